@@ -1,0 +1,12 @@
+//! Build-time generator of unrolled ANCF element kernels.
+//!
+//! The symbolic engine is a hash-consed expression DAG that simplifies on insertion ([`expr`]), symbolic
+//! differentiation on it ([`diff`]), dead-code elimination, ordering and honest operation counts
+//! ([`schedule`]), and a Rust emitter on proc-macro2 + quote ([`emit`]). Elements, materials, quadrature
+//! and kernel specifications are built on top of it.
+#![warn(missing_docs)]
+
+pub mod diff;
+pub mod emit;
+pub mod expr;
+pub mod schedule;

@@ -1,0 +1,7 @@
+//! Linear constraints C e = c and their elimination into e = T q + e_p, plus the rigid-body support check.
+
+mod elimination;
+mod rigid_body;
+
+pub use elimination::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, Reduction, eliminate};
+pub use rigid_body::check_supported;

@@ -1,0 +1,310 @@
+//! Beam2D12: planar fully parameterized ANCF beam (Omar & Shabana 2001).
+//!
+//! Two nodes A (ξ = 0) and B (ξ = 1), each with (r, r_x, r_y) ∈ R², so
+//! e = [r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B] and block k occupies e[2k], e[2k+1]. With ξ = x/l and y measured
+//! from the element's reference line (the laminate mid-surface for a multi-layer element):
+//!
+//! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ,
+//! r(x, y) = Σₖ Sₖ eₖ.
+//!
+//! Everything here assumes a prismatic reference (straight, gradients orthonormal): the material coordinates
+//! (x, y) are then an orthonormal frame of the reference, so F = [∂r/∂x, ∂r/∂y] and dV0 = width dx dy.
+//!
+//! Kernel parameter layout (shared by generic and generated kernels):
+//! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
+
+use crate::quadrature::GaussRule;
+
+/// Number of element coordinates.
+pub const N_COORDS: usize = 12;
+/// Coordinates per node (r, r_x, r_y, each in R²).
+pub const NODE_COORDS: usize = 6;
+/// Number of shape functions (one per 2-vector block of e).
+pub const N_SHAPE: usize = 6;
+/// Kernel parameters before the per-layer block: l, width.
+pub const HEAD_PARAMS: usize = 2;
+/// Kernel parameters per layer: y_bot, y_top, λ, μ.
+pub const LAYER_PARAMS: usize = 4;
+
+/// Length of the kernel parameter vector for `layers` layers: 2 + 4L.
+pub const fn n_params(layers: usize) -> usize {
+    HEAD_PARAMS + LAYER_PARAMS * layers
+}
+
+/// Shape functions S₁..S₆ at (ξ, y) for element length l.
+pub fn shape(xi: f64, y: f64, l: f64) -> [f64; 6] {
+    let (x2, x3) = (xi * xi, xi * xi * xi);
+    [
+        1.0 - 3.0 * x2 + 2.0 * x3,
+        l * (xi - 2.0 * x2 + x3),
+        y * (1.0 - xi),
+        3.0 * x2 - 2.0 * x3,
+        l * (x3 - x2),
+        y * xi,
+    ]
+}
+
+/// ∂Sₖ/∂x (physical x = lξ) at (ξ, y).
+pub fn shape_dx(xi: f64, y: f64, l: f64) -> [f64; 6] {
+    let a = 6.0 * (xi * xi - xi) / l;
+    [a, 1.0 - 4.0 * xi + 3.0 * xi * xi, -y / l, -a, 3.0 * xi * xi - 2.0 * xi, y / l]
+}
+
+/// ∂Sₖ/∂y at ξ (independent of y and l: the element is linear through the thickness).
+pub fn shape_dy(xi: f64, _y: f64, _l: f64) -> [f64; 6] {
+    [0.0, 0.0, 1.0 - xi, 0.0, 0.0, xi]
+}
+
+/// Σₖ sₖ eₖ for a 6-entry weight vector (shape values or their derivatives).
+fn combine(e: &[f64; 12], s: &[f64; 6]) -> [f64; 2] {
+    let mut r = [0.0; 2];
+    for (k, sk) in s.iter().enumerate() {
+        r[0] += sk * e[2 * k];
+        r[1] += sk * e[2 * k + 1];
+    }
+    r
+}
+
+/// Position r(ξ, y) of the material point (ξ, y).
+pub fn position(e: &[f64; 12], xi: f64, y: f64, l: f64) -> [f64; 2] {
+    combine(e, &shape(xi, y, l))
+}
+
+/// Gradients (r_x, r_y) at (ξ, y): the two columns of F for a prismatic reference.
+pub fn gradients(e: &[f64; 12], xi: f64, y: f64, l: f64) -> ([f64; 2], [f64; 2]) {
+    (combine(e, &shape_dx(xi, y, l)), combine(e, &shape_dy(xi, y, l)))
+}
+
+/// Reference coordinates of a straight element starting at `a` with tangent `t` and length l:
+/// r^A = a, r_x = t, r_y = n = (−t_y, t_x), r^B = a + l t. `t` is normalised (a zero `t` is used as given).
+pub fn straight_reference(a: [f64; 2], t: [f64; 2], l: f64) -> [f64; 12] {
+    let norm = t[0].hypot(t[1]);
+    let t = if norm > 0.0 { [t[0] / norm, t[1] / norm] } else { t };
+    let n = [-t[1], t[0]];
+    [a[0], a[1], t[0], t[1], n[0], n[1], a[0] + l * t[0], a[1] + l * t[1], t[0], t[1], n[0], n[1]]
+}
+
+/// Kernel parameter vector p = [l, width, (y_bot, y_top, λ, μ) per layer bottom to top].
+pub fn param_vector(l: f64, width: f64, layers: &[(f64, f64, f64, f64)]) -> Vec<f64> {
+    let mut p = Vec::with_capacity(n_params(layers.len()));
+    p.push(l);
+    p.push(width);
+    for &(yb, yt, lam, mu) in layers {
+        p.extend_from_slice(&[yb, yt, lam, mu]);
+    }
+    p
+}
+
+/// Gauss rules that integrate ρ Sₐ S_b exactly: Sₐ S_b is degree 6 in ξ (4 points, exact to degree 7) and
+/// degree 2 in y (2 points per layer, exact to degree 3); ρ is constant per layer.
+fn mass_rules() -> (GaussRule, GaussRule) {
+    (GaussRule::legendre_on(4, 0.0, 1.0), GaussRule::legendre(2))
+}
+
+/// Calls `f(ξ, y, w)` for every point of the exact mass rule, w = ρ · width · l · w_ξ · (h/2) w_η.
+fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64)) {
+    let (rx, ry) = mass_rules();
+    for &(yb, yt, rho) in layers {
+        let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
+        for (&xi, &wx) in rx.points.iter().zip(&rx.weights) {
+            for (&eta, &wy) in ry.points.iter().zip(&ry.weights) {
+                f(xi, ym + hh * eta, rho * width * l * wx * hh * wy);
+            }
+        }
+    }
+}
+
+/// Consistent mass matrix M = ∫ ρ SᵀS dV0 (row-major 12×12), i.e. the 6×6 scalar matrix ∫ ρ Sₐ S_b dV0
+/// expanded by ⊗ I₂. `layers` = (y_bot, y_top, ρ) per layer. Integrated exactly (see the Gauss orders above).
+pub fn mass_matrix(l: f64, width: f64, layers: &[(f64, f64, f64)]) -> [f64; 144] {
+    let mut m6 = [[0.0; 6]; 6];
+    for_mass_points(l, width, layers, |xi, y, w| {
+        let s = shape(xi, y, l);
+        for a in 0..6 {
+            let wa = w * s[a];
+            for b in a..6 {
+                m6[a][b] += wa * s[b];
+            }
+        }
+    });
+    let mut m = [0.0; 144];
+    for a in 0..6 {
+        for b in 0..6 {
+            let v = m6[a.min(b)][a.max(b)]; // only the upper triangle was accumulated
+            m[(2 * a) * 12 + 2 * b] = v;
+            m[(2 * a + 1) * 12 + 2 * b + 1] = v;
+        }
+    }
+    m
+}
+
+/// Generalised gravity force ∫ ρ Sᵀ g dV0 (constant). `layers` = (y_bot, y_top, ρ); exact with the mass rule.
+pub fn gravity_force(l: f64, width: f64, layers: &[(f64, f64, f64)], g: [f64; 2]) -> [f64; 12] {
+    let mut q = [0.0; 12];
+    for_mass_points(l, width, layers, |xi, y, w| {
+        let s = shape(xi, y, l);
+        for k in 0..6 {
+            q[2 * k] += w * s[k] * g[0];
+            q[2 * k + 1] += w * s[k] * g[1];
+        }
+    });
+    q
+}
+
+/// Generalised force of a point force f applied at the material point (ξ, y): S(ξ, y)ᵀ f.
+pub fn point_force(xi: f64, y: f64, l: f64, f: [f64; 2]) -> [f64; 12] {
+    let s = shape(xi, y, l);
+    let mut q = [0.0; 12];
+    for k in 0..6 {
+        q[2 * k] = s[k] * f[0];
+        q[2 * k + 1] = s[k] * f[1];
+    }
+    q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const L: f64 = 0.7;
+
+    #[test]
+    fn partition_of_unity_and_nodal_values() {
+        for &xi in &[0.0, 0.2, 0.5, 0.9, 1.0] {
+            let s = shape(xi, 0.03, L);
+            assert!((s[0] + s[3] - 1.0).abs() < 1e-15);
+        }
+        let s0 = shape(0.0, 0.0, L);
+        assert_eq!(s0, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let s1 = shape(1.0, 0.0, L);
+        assert!((s1[3] - 1.0).abs() < 1e-15 && s1[0].abs() < 1e-15);
+        assert_eq!(shape_dx(0.0, 0.0, L)[1], 1.0);
+        assert!((shape_dx(1.0, 0.0, L)[4] - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let (xi, y, h) = (0.37, 0.021, 1e-6);
+        let dx = shape_dx(xi, y, L);
+        let dy = shape_dy(xi, y, L);
+        let (sp, sm) = (shape(xi + h / L, y, L), shape(xi - h / L, y, L));
+        let (tp, tm) = (shape(xi, y + h, L), shape(xi, y - h, L));
+        for k in 0..6 {
+            assert!(((sp[k] - sm[k]) / (2.0 * h) - dx[k]).abs() < 1e-8, "dx {k}");
+            assert!(((tp[k] - tm[k]) / (2.0 * h) - dy[k]).abs() < 1e-8, "dy {k}");
+        }
+    }
+
+    #[test]
+    fn straight_reference_reproduces_the_frame() {
+        let (a, th) = ([0.3, -1.2], 0.8f64);
+        let t = [th.cos(), th.sin()];
+        let e = straight_reference(a, [2.0 * t[0], 2.0 * t[1]], L);
+        let n = [-t[1], t[0]];
+        for &(xi, y) in &[(0.0, 0.0), (0.3, 0.05), (1.0, -0.02), (0.77, 0.01)] {
+            let r = position(&e, xi, y, L);
+            let x = xi * L;
+            assert!((r[0] - (a[0] + x * t[0] + y * n[0])).abs() < 1e-15);
+            assert!((r[1] - (a[1] + x * t[1] + y * n[1])).abs() < 1e-15);
+            let (rx, ry) = gradients(&e, xi, y, L);
+            for i in 0..2 {
+                assert!((rx[i] - t[i]).abs() < 1e-14 && (ry[i] - n[i]).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn param_layout() {
+        let p = param_vector(2.0, 0.1, &[(-0.1, 0.0, 1.0, 2.0), (0.0, 0.2, 3.0, 4.0)]);
+        assert_eq!(p, vec![2.0, 0.1, -0.1, 0.0, 1.0, 2.0, 0.0, 0.2, 3.0, 4.0]);
+        assert_eq!(p.len(), n_params(2));
+    }
+
+    fn layers() -> Vec<(f64, f64, f64)> {
+        vec![(-0.03, -0.01, 1200.0), (-0.01, 0.02, 7800.0), (0.02, 0.025, 2700.0)]
+    }
+
+    fn lam_mass(width: f64, l: f64, ls: &[(f64, f64, f64)]) -> (f64, f64) {
+        // total mass and Σ ρ h y_mid (first moment in y)
+        let m: f64 = ls.iter().map(|(b, t, r)| r * (t - b)).sum::<f64>() * width * l;
+        let sy: f64 = ls.iter().map(|(b, t, r)| r * (t - b) * 0.5 * (b + t)).sum::<f64>() * width * l;
+        (m, sy)
+    }
+
+    #[test]
+    fn mass_matrix_total_mass_and_first_moment() {
+        let (width, ls) = (0.05, layers());
+        let m = mass_matrix(L, width, &ls);
+        let (mass, sy) = lam_mass(width, L, &ls);
+        for r in 0..12 {
+            for c in 0..12 {
+                assert_eq!(m[r * 12 + c], m[c * 12 + r]);
+            }
+        }
+        let mul = |u: &[f64; 12], v: &[f64; 12]| {
+            let mut s = 0.0;
+            for r in 0..12 {
+                for c in 0..12 {
+                    s += u[r] * m[r * 12 + c] * v[c];
+                }
+            }
+            s
+        };
+        for dir in [[1.0, 0.0], [0.0, 1.0], [0.6, -0.8]] {
+            let mut u = [0.0; 12];
+            u[0] = dir[0];
+            u[1] = dir[1];
+            u[6] = dir[0];
+            u[7] = dir[1];
+            assert!((mul(&u, &u) - mass).abs() < 1e-13 * mass);
+            // first moment: uᵀ M e_ref = m u·x_c with x_c = a + (l/2) t + y_c n
+            let (a, th) = ([0.4, 0.9], -0.6f64);
+            let t = [th.cos(), th.sin()];
+            let n = [-t[1], t[0]];
+            let e = straight_reference(a, t, L);
+            let yc = sy / mass;
+            let xc = [a[0] + 0.5 * L * t[0] + yc * n[0], a[1] + 0.5 * L * t[1] + yc * n[1]];
+            let got = mul(&u, &e);
+            let want = mass * (dir[0] * xc[0] + dir[1] * xc[1]);
+            assert!((got - want).abs() < 1e-13 * mass, "{got} vs {want}");
+            // second moment: e_refᵀ M e_ref = ∫ ρ |X|² dV
+            let mut i2 = 0.0;
+            for &(b, tp, rho) in &ls {
+                // ∫∫ |a + x t + y n|² dx dy over [0,l]×[b,tp]
+                let a2 = a[0] * a[0] + a[1] * a[1];
+                let at = a[0] * t[0] + a[1] * t[1];
+                let an = a[0] * n[0] + a[1] * n[1];
+                let h = tp - b;
+                let y1 = 0.5 * (tp * tp - b * b);
+                let y2 = (tp.powi(3) - b.powi(3)) / 3.0;
+                i2 += rho * width * (a2 * L * h + 2.0 * at * 0.5 * L * L * h + 2.0 * an * L * y1
+                    + L.powi(3) / 3.0 * h + L * y2);
+            }
+            assert!((mul(&e, &e) - i2).abs() < 1e-12 * i2);
+        }
+    }
+
+    #[test]
+    fn gravity_and_point_force() {
+        let (width, ls) = (0.05, layers());
+        let g = [0.3, -9.81];
+        let q = gravity_force(L, width, &ls, g);
+        let (mass, _) = lam_mass(width, L, &ls);
+        for dir in [[1.0, 0.0], [0.0, 1.0], [0.6, -0.8]] {
+            let w = dir[0] * (q[0] + q[6]) + dir[1] * (q[1] + q[7]);
+            assert!((w - mass * (dir[0] * g[0] + dir[1] * g[1])).abs() < 1e-13 * mass * 10.0);
+        }
+        // gravity equals M applied to the uniform acceleration field
+        let m = mass_matrix(L, width, &ls);
+        let acc = [g[0], g[1], 0.0, 0.0, 0.0, 0.0, g[0], g[1], 0.0, 0.0, 0.0, 0.0];
+        for r in 0..12 {
+            let mr: f64 = (0..12).map(|c| m[r * 12 + c] * acc[c]).sum();
+            assert!((mr - q[r]).abs() < 1e-13 * mass * 10.0);
+        }
+        // a point force does virtual work f·δr(ξ, y)
+        let f = point_force(0.3, 0.01, L, [2.0, -1.0]);
+        let s = shape(0.3, 0.01, L);
+        assert_eq!(f[4], 2.0 * s[2]);
+        assert_eq!(f[11], -s[5]);
+    }
+}

@@ -1,0 +1,472 @@
+//! Generic Beam2D12 kernel with isotropic St. Venant–Kirchhoff layers on a prismatic reference.
+//!
+//! Standard per-point finite-element form, the baseline the generated kernels are measured against. At every
+//! Gauss point (ξ, y) of every layer, with G the 6×2 table of shape derivatives [∂Sₖ/∂x, ∂Sₖ/∂y] and
+//! ē = [e₁ … e₆] the 2×6 matrix of nodal blocks:
+//!
+//! F = ē G, E = ½(FᵀF − I), S = λ tr(E) I + 2μ E, P = F S,
+//! Q̄ += w P Gᵀ (block k: w (∂Sₖ/∂x P₋₁ + ∂Sₖ/∂y P₋₂)),
+//! K += w (Bᵀ C B + (Gₐ · S G_b) I₂) with B = ∂(E11, E22, 2E12)/∂e (3×12) and C the planar Voigt stiffness.
+//!
+//! w = width · l · w_ξ · (h_k/2) w_η. The ξ-only parts of G are tabulated at construction; l and the layer
+//! bounds are runtime parameters, so their contribution is applied per call. No heap allocation per call.
+
+use nalgebra::{Matrix2, SMatrix};
+
+use crate::element::beam2d12::{self, N_COORDS};
+use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+use crate::quadrature::GaussRule;
+
+type Nodal = SMatrix<f64, 2, 6>;
+type Grad = SMatrix<f64, 6, 2>;
+
+/// ξ-dependent shape-derivative coefficients at one point along the element.
+#[derive(Clone, Copy, Debug)]
+struct XiPoint {
+    /// ξ ∈ [0, 1].
+    xi: f64,
+    /// Weight on [0, 1].
+    w: f64,
+    /// ∂S1/∂ξ = 6(ξ² − ξ) (∂S1/∂x = c0/l, ∂S4/∂x = −c0/l).
+    c0: f64,
+    /// ∂S2/∂x = 1 − 4ξ + 3ξ².
+    c1: f64,
+    /// ∂S5/∂x = 3ξ² − 2ξ.
+    c4: f64,
+}
+
+/// Reference kernel for Beam2D12 with L isotropic SVK layers (any L ≥ 1, any Gauss rule).
+///
+/// Parameters: p = [l, width, (y_bot, y_top, λ, μ) per layer], see [`beam2d12`](crate::element::beam2d12).
+#[derive(Clone, Debug)]
+pub struct GenericBeam2D12Svk {
+    layers: usize,
+    integration: Integration,
+    xi: Vec<XiPoint>,
+    /// Through-thickness rule on [−1, 1] (mapped per layer at run time).
+    eta: Vec<(f64, f64)>,
+}
+
+impl GenericBeam2D12Svk {
+    /// Full integration (exact for SVK on a prismatic element): 5 Gauss points along ξ, 3 through each layer.
+    /// The integrand of U is degree 8 in ξ and 4 in y (force and Jacobian no higher), and n points are exact to 2n − 1.
+    pub fn full(layers: usize) -> Self {
+        Self::with_rule(layers, Integration::Full, 5, 3)
+    }
+
+    /// Any tensor Gauss rule: `n_xi` points along ξ and `n_y` through each layer. `integration` is the key this
+    /// rule is reported under (the caller states which scheme the orders realise, so reduced rules reuse this).
+    pub fn with_rule(layers: usize, integration: Integration, n_xi: usize, n_y: usize) -> Self {
+        let rx = GaussRule::legendre_on(n_xi, 0.0, 1.0);
+        let xi = rx
+            .points
+            .iter()
+            .zip(&rx.weights)
+            .map(|(&xi, &w)| XiPoint {
+                xi,
+                w,
+                c0: 6.0 * (xi * xi - xi),
+                c1: 1.0 - 4.0 * xi + 3.0 * xi * xi,
+                c4: 3.0 * xi * xi - 2.0 * xi,
+            })
+            .collect();
+        let ry = GaussRule::legendre(n_y);
+        let eta = ry.points.iter().copied().zip(ry.weights.iter().copied()).collect();
+        GenericBeam2D12Svk { layers, integration, xi, eta }
+    }
+
+    /// Quadrature orders (points along ξ, points per layer).
+    pub fn rule(&self) -> (usize, usize) {
+        (self.xi.len(), self.eta.len())
+    }
+
+    /// Strain energy U = ∫ ½ S:E dV0 = ∫ (½ λ tr(E)² + μ E:E) dV0 (Q = ∂U/∂e; used by tests and diagnostics).
+    pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
+        let en = load_nodal(e);
+        let mut u = 0.0;
+        self.for_points(p, |g, w, lam, mu| {
+            let f = en * g;
+            let ee = green(&f);
+            let tr = ee[(0, 0)] + ee[(1, 1)];
+            u += w * (0.5 * lam * tr * tr + mu * ee.norm_squared());
+        });
+        u
+    }
+
+    /// Calls `f(G, w, λ, μ)` at every quadrature point. Missing parameters read as NaN (never a panic) so a
+    /// malformed call shows up as non-finite output.
+    #[inline(always)]
+    fn for_points(&self, p: &[f64], mut f: impl FnMut(&Grad, f64, f64, f64)) {
+        let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
+        let (l, width) = (par(0), par(1));
+        let inv_l = 1.0 / l;
+        let wl = width * l;
+        for k in 0..self.layers {
+            let b = beam2d12::HEAD_PARAMS + beam2d12::LAYER_PARAMS * k;
+            let (yb, yt, lam, mu) = (par(b), par(b + 1), par(b + 2), par(b + 3));
+            let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
+            for xp in &self.xi {
+                let a = xp.c0 * inv_l;
+                let wx = wl * xp.w * hh;
+                for &(eta, weta) in &self.eta {
+                    let yl = (ym + hh * eta) * inv_l;
+                    #[rustfmt::skip]
+                    let g = Grad::new(
+                        a,      0.0,
+                        xp.c1,  0.0,
+                        -yl,    1.0 - xp.xi,
+                        -a,     0.0,
+                        xp.c4,  0.0,
+                        yl,     xp.xi,
+                    );
+                    f(&g, wx * weta, lam, mu);
+                }
+            }
+        }
+    }
+
+    /// Accumulates Q̄ (2×6, block k in column k) and, if `JAC`, the upper triangle of K (row-major 12×12).
+    #[inline(always)]
+    fn evaluate<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
+        let en = load_nodal(e);
+        self.for_points(p, |g, w, lam, mu| {
+            let f = en * g;
+            let ee = green(&f);
+            let ltr = lam * (ee[(0, 0)] + ee[(1, 1)]);
+            let m2 = 2.0 * mu;
+            let s = Matrix2::new(ltr + m2 * ee[(0, 0)], m2 * ee[(0, 1)], m2 * ee[(1, 0)], ltr + m2 * ee[(1, 1)]);
+            let ws = s * w;
+            let wp = f * ws;
+            *q += wp * g.transpose(); // q̄ᵢₖ += Σⱼ wPᵢⱼ Gₖⱼ
+            if JAC {
+                // B columns c = 2k + i: ∂E11 = F_i1 G_k1, ∂E22 = F_i2 G_k2, ∂(2E12) = F_i1 G_k2 + F_i2 G_k1.
+                let mut b0 = [0.0; 12];
+                let mut b1 = [0.0; 12];
+                let mut b2 = [0.0; 12];
+                for k in 0..6 {
+                    let (gx, gy) = (g[(k, 0)], g[(k, 1)]);
+                    for i in 0..2 {
+                        let c = 2 * k + i;
+                        b0[c] = f[(i, 0)] * gx;
+                        b1[c] = f[(i, 1)] * gy;
+                        b2[c] = f[(i, 0)] * gy + f[(i, 1)] * gx;
+                    }
+                }
+                // w C B with C = [[λ+2μ, λ, 0], [λ, λ+2μ, 0], [0, 0, μ]].
+                let (wl2m, wlam, wmu) = (w * (lam + m2), w * lam, w * mu);
+                let mut cb0 = [0.0; 12];
+                let mut cb1 = [0.0; 12];
+                let mut cb2 = [0.0; 12];
+                for c in 0..12 {
+                    cb0[c] = wl2m * b0[c] + wlam * b1[c];
+                    cb1[c] = wlam * b0[c] + wl2m * b1[c];
+                    cb2[c] = wmu * b2[c];
+                }
+                for r in 0..12 {
+                    let (br0, br1, br2) = (b0[r], b1[r], b2[r]);
+                    let row = &mut kk[r * 12..r * 12 + 12];
+                    for c in r..12 {
+                        row[c] += br0 * cb0[c] + br1 * cb1[c] + br2 * cb2[c];
+                    }
+                }
+                // Geometric part: (Gₐ · wS G_b) I₂.
+                let sg = g * ws; // 6×2, row b = (wS G_b)ᵀ (S symmetric)
+                for a in 0..6 {
+                    let (gax, gay) = (g[(a, 0)], g[(a, 1)]);
+                    for bb in a..6 {
+                        let h = gax * sg[(bb, 0)] + gay * sg[(bb, 1)];
+                        kk[(2 * a) * 12 + 2 * bb] += h;
+                        kk[(2 * a + 1) * 12 + 2 * bb + 1] += h;
+                    }
+                }
+            }
+        });
+    }
+}
+
+/// e (12 entries) as the 2×6 matrix of nodal blocks; missing entries read as NaN.
+#[inline(always)]
+fn load_nodal(e: &[f64]) -> Nodal {
+    debug_assert_eq!(e.len(), N_COORDS);
+    Nodal::from_fn(|i, k| e.get(2 * k + i).copied().unwrap_or(f64::NAN))
+}
+
+/// Green–Lagrange strain ½(FᵀF − I).
+#[inline(always)]
+fn green(f: &Matrix2<f64>) -> Matrix2<f64> {
+    (f.tr_mul(f) - Matrix2::identity()) * 0.5
+}
+
+/// Writes Q̄ (2×6) into q in element order (q[2k + i] = Q̄ᵢₖ); never panics on a short slice.
+#[inline(always)]
+fn store_force(qn: &Nodal, q: &mut [f64]) {
+    debug_assert_eq!(q.len(), N_COORDS);
+    // Column-major storage of a 2×6 matrix is exactly the element order.
+    for (dst, src) in q.iter_mut().zip(qn.as_slice()) {
+        *dst = *src;
+    }
+}
+
+impl ElementKernel for GenericBeam2D12Svk {
+    fn key(&self) -> KernelKey {
+        KernelKey {
+            element: ElementKind::Beam2D12,
+            material: MaterialKind::SvkIsotropic,
+            integration: self.integration,
+            layers: self.layers,
+            geometry: Geometry::Prismatic,
+        }
+    }
+
+    fn origin(&self) -> KernelOrigin {
+        KernelOrigin::Generic
+    }
+
+    fn n_coords(&self) -> usize {
+        N_COORDS
+    }
+
+    fn n_params(&self) -> usize {
+        beam2d12::n_params(self.layers)
+    }
+
+    fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
+        let mut qn = Nodal::zeros();
+        let mut unused = [0.0; 144];
+        self.evaluate::<false>(e, p, &mut qn, &mut unused);
+        store_force(&qn, q);
+    }
+
+    fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
+        debug_assert_eq!(k.len(), N_COORDS * N_COORDS);
+        let mut qn = Nodal::zeros();
+        let mut kk = [0.0; 144];
+        self.evaluate::<true>(e, p, &mut qn, &mut kk);
+        store_force(&qn, q);
+        for r in 0..12 {
+            for c in 0..r {
+                kk[r * 12 + c] = kk[c * 12 + r];
+            }
+        }
+        for (dst, src) in k.iter_mut().zip(kk.iter()) {
+            *dst = *src;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::beam2d12::{param_vector, straight_reference};
+
+    /// Deterministic xorshift64* in [−1, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+            (v >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    const LEN: f64 = 0.8;
+    const WIDTH: f64 = 0.05;
+
+    /// L = 1: one layer [−h/2, h/2]; L = 3: unequal layers with different λ, μ, off-centre reference line.
+    fn params(layers: usize) -> Vec<f64> {
+        match layers {
+            1 => param_vector(LEN, WIDTH, &[(-0.02, 0.02, 115.0, 77.0)]),
+            3 => param_vector(
+                LEN,
+                WIDTH,
+                &[(-0.03, -0.01, 40.0, 12.0), (-0.01, 0.015, 115.0, 77.0), (0.015, 0.02, 300.0, 150.0)],
+            ),
+            _ => unreachable!(),
+        }
+    }
+
+    /// Typical force scale μ·A (force per unit strain).
+    fn force_scale(p: &[f64]) -> f64 {
+        let layers = (p.len() - 2) / 4;
+        (0..layers).map(|k| p[2 + 4 * k + 3] * p[1] * (p[2 + 4 * k + 1] - p[2 + 4 * k])).sum()
+    }
+
+    fn deformed(rng: &mut Rng) -> [f64; 12] {
+        let th = 0.3 + rng.next();
+        let mut e = straight_reference([0.1, -0.2], [th.cos(), th.sin()], LEN);
+        for v in e.iter_mut() {
+            *v += 0.15 * rng.next();
+        }
+        e
+    }
+
+    fn max_abs(v: &[f64]) -> f64 {
+        v.iter().fold(0.0, |m, x| m.max(x.abs()))
+    }
+
+    #[test]
+    fn key_and_sizes() {
+        let k = GenericBeam2D12Svk::full(3);
+        let key = k.key();
+        assert_eq!(key.to_string(), "beam2d12-svk-full-L3-prismatic");
+        assert_eq!(k.origin(), KernelOrigin::Generic);
+        assert_eq!((k.n_coords(), k.n_params()), (12, 14));
+        assert_eq!(k.rule(), (5, 3));
+    }
+
+    /// Central differences with step h = 1e-6 (coordinates are O(1)): truncation O(h²) ≈ 1e-12 relative,
+    /// round-off ≈ 1e-16/h = 1e-10 relative, both far below the 1e-6 tolerance.
+    #[test]
+    fn jacobian_matches_finite_differences_of_force() {
+        let h = 1e-6;
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        for layers in [1, 3] {
+            let kern = GenericBeam2D12Svk::full(layers);
+            let p = params(layers);
+            for _ in 0..5 {
+                let e = deformed(&mut rng);
+                let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
+                kern.force_jacobian(&e, &p, &mut q, &mut k);
+                let mut q2 = [0.0; 12];
+                kern.force(&e, &p, &mut q2);
+                assert_eq!(q, q2, "force() and force_jacobian() disagree");
+                let scale = max_abs(&k);
+                for c in 0..12 {
+                    let (mut ep, mut em) = (e, e);
+                    ep[c] += h;
+                    em[c] -= h;
+                    let (mut qp, mut qm) = ([0.0; 12], [0.0; 12]);
+                    kern.force(&ep, &p, &mut qp);
+                    kern.force(&em, &p, &mut qm);
+                    for r in 0..12 {
+                        let fd = (qp[r] - qm[r]) / (2.0 * h);
+                        let err = (fd - k[r * 12 + c]).abs() / scale;
+                        assert!(err < 1e-6, "L={layers} K[{r},{c}]: {} vs fd {fd} (rel {err:e})", k[r * 12 + c]);
+                    }
+                }
+                for r in 0..12 {
+                    for c in 0..12 {
+                        assert!((k[r * 12 + c] - k[c * 12 + r]).abs() <= 1e-14 * scale);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn force_matches_finite_differences_of_energy() {
+        let h = 1e-6;
+        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+        for layers in [1, 3] {
+            let kern = GenericBeam2D12Svk::full(layers);
+            let p = params(layers);
+            for _ in 0..5 {
+                let e = deformed(&mut rng);
+                let mut q = [0.0; 12];
+                kern.force(&e, &p, &mut q);
+                let scale = max_abs(&q);
+                for c in 0..12 {
+                    let (mut ep, mut em) = (e, e);
+                    ep[c] += h;
+                    em[c] -= h;
+                    let fd = (kern.energy(&ep, &p) - kern.energy(&em, &p)) / (2.0 * h);
+                    let err = (fd - q[c]).abs() / scale;
+                    assert!(err < 1e-6, "L={layers} Q[{c}]: {} vs fd {fd} (rel {err:e})", q[c]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rigid_body_motion_gives_zero_force() {
+        for layers in [1, 3] {
+            let kern = GenericBeam2D12Svk::full(layers);
+            let p = params(layers);
+            let fs = force_scale(&p);
+            let th0 = 0.7f64;
+            let e0 = straight_reference([0.3, 0.4], [th0.cos(), th0.sin()], LEN);
+            for &(th, d) in &[(0.0, [0.0, 0.0]), (0.0, [1.3, -2.1]), (2.345, [0.0, 0.0]), (-1.1, [5.0, 3.0])] {
+                let (c, s) = (f64::cos(th), f64::sin(th));
+                let mut e = [0.0; 12];
+                for k in 0..6 {
+                    let (x, y) = (e0[2 * k], e0[2 * k + 1]);
+                    let pos = k == 0 || k == 3;
+                    let (tx, ty) = if pos { (d[0], d[1]) } else { (0.0, 0.0) };
+                    e[2 * k] = c * x - s * y + tx;
+                    e[2 * k + 1] = s * x + c * y + ty;
+                }
+                let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
+                kern.force_jacobian(&e, &p, &mut q, &mut k);
+                assert!(max_abs(&q) <= 1e-9 * fs, "L={layers} th={th}: |Q| = {:e}", max_abs(&q));
+                assert!(kern.energy(&e, &p).abs() <= 1e-18 * fs);
+            }
+        }
+    }
+
+    /// Uniform axial stretch with r_y unchanged (E11 = ε + ε²/2, E22 = E12 = 0): the axial force at B is
+    /// N = (1 + ε) S11 A with S11 = (λ̄ + 2μ) E11, and A = width·h. Hand values for E = 200, ν = 0.3, ε = 0.01:
+    /// plane strain λ + 2μ = E(1 − ν)/((1 + ν)(1 − 2ν)) = 269.2307…, plane stress λ* + 2μ = E/(1 − ν²) = 219.7802….
+    #[test]
+    fn uniform_axial_stretch() {
+        use crate::material::{IsotropicSvk, Plane};
+        let eps = 0.01;
+        let e11 = eps + 0.5 * eps * eps;
+        for (plane, modulus) in [(Plane::Strain, 200.0 * 0.7 / (1.3 * 0.4)), (Plane::Stress, 200.0 / (1.0 - 0.09))] {
+            let m = IsotropicSvk { youngs_modulus: 200.0, poisson_ratio: 0.3, density: 1.0, plane };
+            let (lam, mu) = m.planar_lame();
+            assert!((lam + 2.0 * mu - modulus).abs() < 1e-12 * modulus);
+            // one layer and the same material split into three layers around an off-centre line
+            for layers in [vec![(-0.02, 0.02, lam, mu)], vec![(-0.01, 0.0, lam, mu), (0.0, 0.01, lam, mu), (0.01, 0.03, lam, mu)]] {
+                let kern = GenericBeam2D12Svk::full(layers.len());
+                let p = param_vector(LEN, WIDTH, &layers);
+                let area = WIDTH * (layers.last().unwrap().1 - layers[0].0);
+                let th = 0.4f64;
+                let (t, n) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+                let mut e = straight_reference([0.2, 0.1], t, LEN);
+                e[6] = e[0] + (1.0 + eps) * LEN * t[0];
+                e[7] = e[1] + (1.0 + eps) * LEN * t[1];
+                for k in [1, 4] {
+                    e[2 * k] = (1.0 + eps) * t[0];
+                    e[2 * k + 1] = (1.0 + eps) * t[1];
+                }
+                let mut q = [0.0; 12];
+                kern.force(&e, &p, &mut q);
+                let nb = (1.0 + eps) * modulus * e11 * area;
+                let qb = q[6] * t[0] + q[7] * t[1];
+                assert!((qb - nb).abs() < 1e-12 * nb, "{plane:?}: {qb} vs {nb}");
+                assert!((q[6] * n[0] + q[7] * n[1]).abs() < 1e-12 * nb);
+                assert!((q[0] + q[6]).abs() < 1e-12 * nb && (q[1] + q[7]).abs() < 1e-12 * nb);
+                // energy = S11 E11 / 2 · V
+                let u = 0.5 * modulus * e11 * e11 * area * LEN;
+                assert!((kern.energy(&e, &p) - u).abs() < 1e-12 * u);
+            }
+        }
+    }
+
+    /// "Full" is exact: a rule with more points gives the same force and Jacobian to round-off.
+    #[test]
+    fn full_rule_is_exact() {
+        let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+        for layers in [1, 3] {
+            let p = params(layers);
+            let full = GenericBeam2D12Svk::full(layers);
+            let more = GenericBeam2D12Svk::with_rule(layers, Integration::Full, 8, 5);
+            let e = deformed(&mut rng);
+            let (mut q1, mut k1, mut q2, mut k2) = ([0.0; 12], [0.0; 144], [0.0; 12], [0.0; 144]);
+            full.force_jacobian(&e, &p, &mut q1, &mut k1);
+            more.force_jacobian(&e, &p, &mut q2, &mut k2);
+            let (sq, sk) = (max_abs(&q1), max_abs(&k1));
+            for i in 0..12 {
+                assert!((q1[i] - q2[i]).abs() < 1e-12 * sq);
+            }
+            for i in 0..144 {
+                assert!((k1[i] - k2[i]).abs() < 1e-12 * sk);
+            }
+            // and a rule one short along ξ is not
+            let less = GenericBeam2D12Svk::with_rule(layers, Integration::Full, 4, 3);
+            assert!((less.energy(&e, &p) - full.energy(&e, &p)).abs() > 1e-10 * full.energy(&e, &p));
+        }
+    }
+}

@@ -1,0 +1,6 @@
+//! Generic reference kernels: plain loops over layers and Gauss points, any layer count, analytic Jacobian.
+//! They define the numbers the generated kernels must reproduce (to 1e-12) and the baseline they are timed against.
+
+mod beam2d12_svk;
+
+pub use beam2d12_svk::GenericBeam2D12Svk;

@@ -1,0 +1,64 @@
+//! Names of kernel combinations: element × material × integration × layer count × reference geometry.
+
+use std::fmt;
+
+/// Element formulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ElementKind {
+    /// Planar fully parameterized beam, 2 nodes × (r, r_x, r_y) ∈ R², 12 coordinates (Omar & Shabana 2001).
+    Beam2D12,
+}
+
+/// Constitutive model of the layers an element integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MaterialKind {
+    /// St. Venant–Kirchhoff, isotropic: parameters (λ, μ) per layer; plane stress uses the condensed λ.
+    SvkIsotropic,
+}
+
+/// Quadrature scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Integration {
+    /// Gauss rule that integrates the SVK force and Jacobian exactly: 5 points along x, 3 through each layer.
+    Full,
+}
+
+/// Reference (stress-free) configuration of an element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Geometry {
+    /// Straight element with its gradients orthonormal in the reference state (any rigid placement).
+    Prismatic,
+}
+
+/// A kernel combination. The generated catalogue and the generic kernels are looked up by it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct KernelKey {
+    /// Element formulation.
+    pub element: ElementKind,
+    /// Layer material model.
+    pub material: MaterialKind,
+    /// Quadrature scheme.
+    pub integration: Integration,
+    /// Number of layers integrated inside the element (≥ 1).
+    pub layers: usize,
+    /// Reference geometry kind.
+    pub geometry: Geometry,
+}
+
+impl fmt::Display for KernelKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let element = match self.element {
+            ElementKind::Beam2D12 => "beam2d12",
+        };
+        let material = match self.material {
+            MaterialKind::SvkIsotropic => "svk",
+        };
+        let integration = match self.integration {
+            Integration::Full => "full",
+        };
+        let geometry = match self.geometry {
+            Geometry::Prismatic => "prismatic",
+        };
+        write!(f, "{element}-{material}-{integration}-L{}-{geometry}", self.layers)
+    }
+}

@@ -1,0 +1,13 @@
+//! Element kernels: the one trait the runtime knows them by, the keys that name a combination, the generated
+//! kernels (from build.rs) and the generic reference kernels, and the choice between them.
+
+mod element_kernel;
+pub mod generated;
+pub mod generic;
+mod key;
+mod select;
+
+pub use element_kernel::{ElementKernel, KernelOrigin};
+pub use key::{ElementKind, Geometry, Integration, KernelKey, MaterialKind};
+pub use select::{KernelChoice, catalogue_hint, generic, select};
+

@@ -1,0 +1,55 @@
+//! Choosing the kernel for a combination: generated where the catalogue has it, the generic kernel otherwise.
+
+use std::sync::Arc;
+
+use super::generic::GenericBeam2D12Svk;
+use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
+
+/// What the scene asked for (`body.kernel`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelChoice {
+    /// Generated if catalogued, else generic with a notice.
+    Auto,
+    /// Generated, or an error naming the catalogue entry to add.
+    Generated,
+    /// The generic reference kernel.
+    Generic,
+}
+
+/// The kernel for `key` under `choice`, and a one-line notice when `Auto` fell back to the generic kernel.
+pub fn select(key: KernelKey, choice: KernelChoice) -> Result<(Arc<dyn ElementKernel>, Option<String>), String> {
+    let generated = || generated::find(&key).map(|entry| Arc::new(entry) as Arc<dyn ElementKernel>);
+    match choice {
+        KernelChoice::Generic => Ok((generic(key), None)),
+        KernelChoice::Generated => generated().map(|k| (k, None)).ok_or_else(|| {
+            format!("kernel {key} is not generated in this build; {}", catalogue_hint(&key))
+        }),
+        KernelChoice::Auto => Ok(match generated() {
+            Some(k) => (k, None),
+            None => (generic(key), Some(format!("kernel {key} runs generic; {}", catalogue_hint(&key)))),
+        }),
+    }
+}
+
+/// The generic kernel serving `key` (it serves every combination the runtime models).
+pub fn generic(key: KernelKey) -> Arc<dyn ElementKernel> {
+    match (key.element, key.material, key.integration) {
+        (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {
+            Arc::new(GenericBeam2D12Svk::full(key.layers))
+        }
+    }
+}
+
+/// How to generate `key`: the catalogue entry to add.
+pub fn catalogue_hint(key: &KernelKey) -> String {
+    let text = key.to_string();
+    let parts: Vec<&str> = text.split('-').collect();
+    match parts.as_slice() {
+        [element, material, integration, layers, geometry] => format!(
+            "to generate it add to runtime/kernels.toml: [[kernel]] element = \"{element}\" material = \"{material}\" \
+             integration = \"{integration}\" geometry = \"{geometry}\" layers = [{}]",
+            layers.trim_start_matches('L')
+        ),
+        _ => format!("to generate it add {text} to runtime/kernels.toml"),
+    }
+}

@@ -1,0 +1,20 @@
+//! Runtime of laminate-ancf: generic kernels, the model, constraint elimination, reduced assembly, solvers,
+//! scene files and reports.
+//!
+//! Data flows one way: scene → model → constraint elimination → kernels → reduced assembly → solver → results.
+#![warn(missing_docs)]
+
+pub mod constraints;
+pub mod element;
+pub mod error;
+pub mod kernel;
+pub mod material;
+pub mod model;
+mod pipeline;
+pub mod quadrature;
+pub mod report;
+pub mod scene;
+pub mod solver;
+
+pub use error::Error;
+pub use pipeline::run_scene;

@@ -1,0 +1,527 @@
+//! Reduced assembly: Q_r = Tᵀ Q(e(q)) and K_r = Tᵀ K T over the independent coordinates q of a
+//! [`Reduction`], with e = T q + e_p.
+//!
+//! Everything that does not change between Newton iterations is precomputed once in [`ReducedModel::new`]:
+//! per element the local block T_e (element coordinates × the element's reduced dofs), or a direct scatter map
+//! when T_e is a pure selection (every row empty or a single 1.0); the sparse pattern of K_r (all entries,
+//! upper and lower, sorted by column then row, with the full diagonal); and, per element, the positions of its
+//! reduced block in the value array. An iteration then only evaluates kernels and adds values.
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+
+use super::Model;
+use crate::constraints::Reduction;
+use crate::error::Error;
+
+/// How an element's local coordinates map to its reduced dofs.
+enum LocalMap {
+    /// T_e is a selection: local coordinate a ↦ local reduced slot (None: fully prescribed coordinate).
+    Selection(Vec<Option<usize>>),
+    /// Dense T_e, n_e × m_e row-major.
+    Dense(Vec<f64>),
+}
+
+/// Precomputed per-element data.
+struct ElementMap {
+    /// Reduced dofs the element touches (sorted, unique); m_e = len.
+    dofs: Vec<usize>,
+    map: LocalMap,
+    /// Position in the K_r value array of reduced block entry (a, b), row-major m_e × m_e.
+    positions: Vec<usize>,
+}
+
+/// Per-evaluation scratch, sized for the largest element (reused across elements: no allocation per element).
+struct Scratch {
+    e: Vec<f64>,
+    f: Vec<f64>,
+    k: Vec<f64>,
+    w: Vec<f64>,
+    fr: Vec<f64>,
+    kr: Vec<f64>,
+}
+
+/// A [`Model`] seen through a [`Reduction`]: the static problem in independent coordinates q.
+pub struct ReducedModel<'a> {
+    model: &'a Model,
+    reduction: &'a Reduction,
+    elements: Vec<ElementMap>,
+    pattern: SymbolicSparseColMat<usize>,
+    external: Vec<f64>,
+    reference_q: Vec<f64>,
+    max_n: usize,
+    max_m: usize,
+    /// Inconsistency found while building (reported by `evaluate`, since `new` cannot fail).
+    invalid: Option<(String, String)>,
+}
+
+impl<'a> ReducedModel<'a> {
+    /// Precomputes element maps, the K_r pattern, Tᵀ F_ext and the reference q. Inconsistent sizes (element
+    /// dofs out of range, kernel/parameter length mismatch, reduction of another model) are reported as
+    /// [`Error::InvalidModel`] by [`evaluate`](Self::evaluate).
+    pub fn new(model: &'a Model, reduction: &'a Reduction) -> Self {
+        let n = reduction.n_reduced();
+        let invalid = check_consistency(model, reduction);
+        let mut elements = Vec::with_capacity(model.elements.len());
+        let mut pairs: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        let (mut max_n, mut max_m) = (0, 0);
+        if invalid.is_none() {
+            for elem in &model.elements {
+                let mut dofs: Vec<usize> =
+                    elem.dofs.iter().flat_map(|&d| reduction.raw_row(d).iter().map(|&(j, _)| j)).collect();
+                dofs.sort_unstable();
+                dofs.dedup();
+                let slot = |j: usize| dofs.binary_search(&j).unwrap_or(usize::MAX);
+                let m = dofs.len();
+                let selection = elem.dofs.iter().all(|&d| match reduction.raw_row(d) {
+                    [] => true,
+                    [(_, t)] => *t == 1.0,
+                    _ => false,
+                });
+                let map = if selection {
+                    LocalMap::Selection(
+                        elem.dofs.iter().map(|&d| reduction.raw_row(d).first().map(|&(j, _)| slot(j))).collect(),
+                    )
+                } else {
+                    let mut t = vec![0.0; elem.dofs.len() * m];
+                    for (a, &d) in elem.dofs.iter().enumerate() {
+                        for &(j, v) in reduction.raw_row(d) {
+                            t[a * m + slot(j)] += v;
+                        }
+                    }
+                    LocalMap::Dense(t)
+                };
+                for &i in &dofs {
+                    for &j in &dofs {
+                        pairs.push((j, i)); // (column, row)
+                    }
+                }
+                max_n = max_n.max(elem.dofs.len());
+                max_m = max_m.max(m);
+                elements.push(ElementMap { dofs, map, positions: Vec::new() });
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut col_ptr = vec![0usize; n + 1];
+        for &(c, _) in &pairs {
+            col_ptr[c + 1] += 1;
+        }
+        for c in 0..n {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
+        drop(pairs);
+        let position = |row: usize, col: usize| -> usize {
+            let range = col_ptr[col]..col_ptr[col + 1];
+            // Present by construction (every element block was inserted).
+            col_ptr[col] + row_idx[range].binary_search(&row).unwrap_or(0)
+        };
+        for el in &mut elements {
+            let m = el.dofs.len();
+            el.positions = (0..m * m).map(|ab| position(el.dofs[ab / m], el.dofs[ab % m])).collect();
+        }
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let (external, reference_q) = if invalid.is_none() {
+            (reduction.reduce(&model.external_force), reduction.project(&model.reference))
+        } else {
+            (vec![0.0; n], vec![0.0; n])
+        };
+        Self { model, reduction, elements, pattern, external, reference_q, max_n, max_m, invalid }
+    }
+
+    /// Number of reduced coordinates (length of q).
+    pub fn n(&self) -> usize {
+        self.reduction.n_reduced()
+    }
+
+    /// The model this reduced view is built on.
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    /// The reduction e = T q + e_p in use.
+    pub fn reduction(&self) -> &Reduction {
+        self.reduction
+    }
+
+    /// Raw coordinates e = T q + e_p.
+    pub fn raw_coordinates(&self, q: &[f64]) -> Vec<f64> {
+        self.reduction.expand(q)
+    }
+
+    /// q of the reference configuration (its independent coordinates; prescribed coordinates that differ from
+    /// the reference — prescribed displacements — come from e_p).
+    pub fn reference_q(&self) -> Vec<f64> {
+        self.reference_q.clone()
+    }
+
+    /// Reduced external force F_r = Tᵀ F_ext at load factor 1.
+    pub fn external_force(&self) -> &[f64] {
+        &self.external
+    }
+
+    /// Number of stored entries of K_r (fixed pattern).
+    pub fn tangent_nnz(&self) -> usize {
+        self.pattern.row_idx().len()
+    }
+
+    /// Internal force Q_r = Tᵀ Q(e(q)) and, if wanted, the tangent K_r = Tᵀ K T (faer SparseColMat<usize, f64>,
+    /// full symmetric pattern, same pattern on every call so a symbolic factorisation can be reused).
+    ///
+    /// Errors: [`Error::NonFinite`] naming the element if a kernel returns NaN/∞ (a solver treats it as
+    /// divergence), [`Error::InvalidModel`] for inconsistent sizes.
+    #[allow(clippy::type_complexity)] // the signature the solvers are written against
+    pub fn evaluate(
+        &self,
+        q: &[f64],
+        want_tangent: bool,
+    ) -> Result<(Vec<f64>, Option<SparseColMat<usize, f64>>), Error> {
+        if let Some((place, message)) = &self.invalid {
+            return Err(Error::InvalidModel { place: place.clone(), message: message.clone() });
+        }
+        if q.len() != self.n() {
+            return Err(Error::InvalidModel {
+                place: "reduced assembly".into(),
+                message: format!("q has {} entries, expected {}", q.len(), self.n()),
+            });
+        }
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { place: format!("reduced coordinate q[{i}]") });
+        }
+        let e_raw = self.reduction.expand(q);
+        let mut force = vec![0.0; self.n()];
+        let mut values = if want_tangent { vec![0.0; self.tangent_nnz()] } else { Vec::new() };
+        let mut s = Scratch {
+            e: vec![0.0; self.max_n],
+            f: vec![0.0; self.max_n],
+            k: vec![0.0; self.max_n * self.max_n],
+            w: vec![0.0; self.max_n * self.max_m],
+            fr: vec![0.0; self.max_m],
+            kr: vec![0.0; self.max_m * self.max_m],
+        };
+        // Sequential for now; a parallel version splits `0..elements.len()` into chunks, each with its own
+        // Scratch, force and value accumulators, summed afterwards (in chunk order, for determinism).
+        for idx in 0..self.elements.len() {
+            self.add_element(idx, &e_raw, want_tangent, &mut s, &mut force, &mut values)?;
+        }
+        let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), values)) } else { None };
+        Ok((force, tangent))
+    }
+
+    /// Evaluates element `idx` at raw state `e_raw` and adds its reduced force (and tangent values).
+    fn add_element(
+        &self,
+        idx: usize,
+        e_raw: &[f64],
+        want_tangent: bool,
+        s: &mut Scratch,
+        force: &mut [f64],
+        values: &mut [f64],
+    ) -> Result<(), Error> {
+        let elem = &self.model.elements[idx];
+        let map = &self.elements[idx];
+        let (n, m) = (elem.dofs.len(), map.dofs.len());
+        if m == 0 {
+            return Ok(()); // fully prescribed element: contributes nothing to the reduced system
+        }
+        let e = &mut s.e[..n];
+        for (x, &d) in e.iter_mut().zip(&elem.dofs) {
+            *x = e_raw[d];
+        }
+        let f = &mut s.f[..n];
+        let k = &mut s.k[..n * n];
+        if want_tangent {
+            elem.kernel.force_jacobian(e, &elem.params, f, k);
+        } else {
+            elem.kernel.force(e, &elem.params, f);
+        }
+        if f.iter().any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { place: format!("elastic force in {}", elem.label) });
+        }
+        if want_tangent && k.iter().any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { place: format!("tangent stiffness in {}", elem.label) });
+        }
+        match &map.map {
+            LocalMap::Selection(slot) => {
+                for (a, sa) in slot.iter().enumerate() {
+                    let Some(sa) = *sa else { continue };
+                    force[map.dofs[sa]] += f[a];
+                    if want_tangent {
+                        for (b, sb) in slot.iter().enumerate() {
+                            if let Some(sb) = *sb {
+                                values[map.positions[sa * m + sb]] += k[a * n + b];
+                            }
+                        }
+                    }
+                }
+            }
+            LocalMap::Dense(t) => {
+                // f_r = T_eᵀ f
+                let fr = &mut s.fr[..m];
+                fr.iter_mut().for_each(|x| *x = 0.0);
+                for a in 0..n {
+                    let fa = f[a];
+                    if fa != 0.0 {
+                        for (x, &tv) in fr.iter_mut().zip(&t[a * m..(a + 1) * m]) {
+                            *x += tv * fa;
+                        }
+                    }
+                }
+                for (j, &x) in fr.iter().enumerate() {
+                    force[map.dofs[j]] += x;
+                }
+                if want_tangent {
+                    // W = K_e T_e (n × m), then K_r = T_eᵀ W (m × m).
+                    let w = &mut s.w[..n * m];
+                    w.iter_mut().for_each(|x| *x = 0.0);
+                    for a in 0..n {
+                        let wa = &mut w[a * m..(a + 1) * m];
+                        for c in 0..n {
+                            let kac = k[a * n + c];
+                            if kac != 0.0 {
+                                for (x, &tv) in wa.iter_mut().zip(&t[c * m..(c + 1) * m]) {
+                                    *x += kac * tv;
+                                }
+                            }
+                        }
+                    }
+                    let kr = &mut s.kr[..m * m];
+                    kr.iter_mut().for_each(|x| *x = 0.0);
+                    for a in 0..n {
+                        let ta = &t[a * m..(a + 1) * m];
+                        let wa = &w[a * m..(a + 1) * m];
+                        for (i, &tai) in ta.iter().enumerate() {
+                            if tai != 0.0 {
+                                for (x, &wv) in kr[i * m..(i + 1) * m].iter_mut().zip(wa) {
+                                    *x += tai * wv;
+                                }
+                            }
+                        }
+                    }
+                    for (pos, &v) in map.positions.iter().zip(kr.iter()) {
+                        values[*pos] += v;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Size checks between model and reduction; Some((place, message)) on the first problem.
+fn check_consistency(model: &Model, reduction: &Reduction) -> Option<(String, String)> {
+    let n = model.n_coords;
+    if reduction.n_raw() != n {
+        return Some((
+            "reduced assembly".into(),
+            format!("the reduction has {} raw coordinates, the model {n}", reduction.n_raw()),
+        ));
+    }
+    if model.reference.len() != n || model.external_force.len() != n {
+        return Some((
+            "model".into(),
+            format!(
+                "reference ({}) and external force ({}) must have {n} entries",
+                model.reference.len(),
+                model.external_force.len()
+            ),
+        ));
+    }
+    for elem in &model.elements {
+        if let Some(&d) = elem.dofs.iter().find(|&&d| d >= n) {
+            return Some((elem.label.clone(), format!("coordinate {d} out of range (model has {n})")));
+        }
+        if elem.dofs.len() != elem.kernel.n_coords() || elem.params.len() != elem.kernel.n_params() {
+            return Some((
+                elem.label.clone(),
+                format!(
+                    "kernel {} expects {} coordinates and {} parameters, got {} and {}",
+                    elem.kernel.key(),
+                    elem.kernel.n_coords(),
+                    elem.kernel.n_params(),
+                    elem.dofs.len(),
+                    elem.params.len()
+                ),
+            ));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::constraints::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, eliminate};
+    use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+    use crate::model::ElementInstance;
+
+    /// Test kernel, a 1-D nonlinear spring with 2 coordinates:, U = k/2 (e1 − e0 − L)² + c/4 (e1 − e0 − L)⁴.
+    struct Spring;
+    impl ElementKernel for Spring {
+        fn key(&self) -> KernelKey {
+            KernelKey {
+                element: ElementKind::Beam2D12,
+                material: MaterialKind::SvkIsotropic,
+                integration: Integration::Full,
+                layers: 1,
+                geometry: Geometry::Prismatic,
+            }
+        }
+        fn origin(&self) -> KernelOrigin {
+            KernelOrigin::Generic
+        }
+        fn n_coords(&self) -> usize {
+            2
+        }
+        fn n_params(&self) -> usize {
+            3
+        }
+        fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
+            let d = e[1] - e[0] - p[0];
+            let t = p[1] * d + p[2] * d * d * d;
+            q[0] = -t;
+            q[1] = t;
+        }
+        fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
+            self.force(e, p, q);
+            let d = e[1] - e[0] - p[0];
+            let s = p[1] + 3.0 * p[2] * d * d;
+            k.copy_from_slice(&[s, -s, -s, s]);
+        }
+    }
+
+    fn chain(n_el: usize) -> Model {
+        let n = n_el + 1;
+        let elements = (0..n_el)
+            .map(|i| ElementInstance {
+                dofs: vec![i, i + 1],
+                params: vec![1.0, 2.0 + i as f64, 0.5],
+                kernel: Arc::new(Spring),
+                label: format!("spring {i}"),
+            })
+            .collect();
+        Model {
+            n_coords: n,
+            reference: (0..n).map(|i| i as f64).collect(),
+            elements,
+            constraints: LinearConstraints::default(),
+            external_force: vec![0.0; n],
+        }
+    }
+
+    /// Dense full assembly K (raw) by finite sums, for comparison.
+    fn raw_force_tangent(model: &Model, e: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = model.n_coords;
+        let mut f = vec![0.0; n];
+        let mut k = vec![0.0; n * n];
+        for el in &model.elements {
+            let ne = el.dofs.len();
+            let el_e: Vec<f64> = el.dofs.iter().map(|&d| e[d]).collect();
+            let mut fe = vec![0.0; ne];
+            let mut ke = vec![0.0; ne * ne];
+            el.kernel.force_jacobian(&el_e, &el.params, &mut fe, &mut ke);
+            for a in 0..ne {
+                f[el.dofs[a]] += fe[a];
+                for b in 0..ne {
+                    k[el.dofs[a] * n + el.dofs[b]] += ke[a * ne + b];
+                }
+            }
+        }
+        (f, k)
+    }
+
+    fn check_against_dense(model: &Model) {
+        let red = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let rm = ReducedModel::new(model, &red);
+        let m = rm.n();
+        let q: Vec<f64> = rm.reference_q().iter().enumerate().map(|(j, x)| x + 0.1 * (j as f64).sin()).collect();
+        let (fr, kr) = rm.evaluate(&q, true).unwrap();
+        let kr = kr.unwrap();
+        let e = rm.raw_coordinates(&q);
+        let (f, k) = raw_force_tangent(model, &e);
+        let n = model.n_coords;
+        // Dense T.
+        let mut t = vec![0.0; n * m];
+        for i in 0..n {
+            for &(j, v) in red.raw_row(i) {
+                t[i * m + j] += v;
+            }
+        }
+        for j in 0..m {
+            let expect: f64 = (0..n).map(|i| t[i * m + j] * f[i]).sum();
+            assert!((fr[j] - expect).abs() < 1e-12, "force {j}: {} vs {expect}", fr[j]);
+        }
+        let krd = kr.to_dense();
+        for a in 0..m {
+            for b in 0..m {
+                let mut expect = 0.0;
+                for i in 0..n {
+                    for l in 0..n {
+                        expect += t[i * m + a] * k[i * n + l] * t[l * m + b];
+                    }
+                }
+                assert!((krd[(a, b)] - expect).abs() < 1e-12, "K[{a},{b}]: {} vs {expect}", krd[(a, b)]);
+            }
+        }
+        let (fr2, none) = rm.evaluate(&q, false).unwrap();
+        assert!(none.is_none());
+        assert_eq!(fr, fr2);
+    }
+
+    #[test]
+    fn selection_reduction_matches_dense() {
+        let mut model = chain(6);
+        model.constraints.fix(0, 0.0, "support");
+        check_against_dense(&model);
+    }
+
+    #[test]
+    fn general_reduction_matches_dense() {
+        let mut model = chain(6);
+        model.constraints.fix(0, 0.0, "support");
+        // Coordinate 3 is the mean of 2 and 5 and coordinate 6 = 2·coordinate 4 − 1.
+        model.constraints.push(ConstraintRow {
+            terms: vec![(3, 1.0), (2, -0.5), (5, -0.5)],
+            rhs: 0.0,
+            label: "mean".into(),
+        });
+        model.constraints.push(ConstraintRow { terms: vec![(6, 1.0), (4, -2.0)], rhs: -1.0, label: "lever".into() });
+        check_against_dense(&model);
+    }
+
+    #[test]
+    fn external_force_and_reference() {
+        let mut model = chain(3);
+        model.constraints.fix(0, 0.0, "support");
+        model.external_force[3] = 2.0;
+        let red = eliminate(4, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let rm = ReducedModel::new(&model, &red);
+        assert_eq!(rm.external_force(), &[0.0, 0.0, 2.0]);
+        assert_eq!(rm.reference_q(), vec![1.0, 2.0, 3.0]);
+        let (f, _) = rm.evaluate(&rm.reference_q(), false).unwrap();
+        assert!(f.iter().all(|&x| x == 0.0));
+    }
+
+    #[test]
+    fn non_finite_force_names_the_element() {
+        let mut model = chain(3);
+        model.elements[1].params[1] = f64::NAN;
+        let red = eliminate(4, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let rm = ReducedModel::new(&model, &red);
+        match rm.evaluate(&rm.reference_q(), true) {
+            Err(Error::NonFinite { place }) => assert_eq!(place, "elastic force in spring 1"),
+            other => panic!("expected NonFinite, got {:?}", other.err()),
+        }
+    }
+
+    #[test]
+    fn inconsistent_model_is_an_error() {
+        let mut model = chain(3);
+        model.elements[0].params.pop();
+        let red = eliminate(4, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let rm = ReducedModel::new(&model, &red);
+        assert!(matches!(rm.evaluate(&rm.reference_q(), false), Err(Error::InvalidModel { .. })));
+    }
+}

@@ -1,0 +1,41 @@
+//! The model: raw nodal coordinates, elements with their kernels and parameters, linear constraints and
+//! constant external forces. Built from a scene; consumed by elimination, assembly and the solvers.
+
+mod assembly;
+mod beam2d;
+
+pub use assembly::ReducedModel;
+pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dMesh, Beam2dSupport};
+
+use std::sync::Arc;
+
+use crate::constraints::LinearConstraints;
+use crate::kernel::ElementKernel;
+
+/// One element of the model: which raw coordinates it reads, its runtime parameters and its kernel.
+#[derive(Clone)]
+pub struct ElementInstance {
+    /// Raw coordinate index of each element coordinate, in the element's local order.
+    pub dofs: Vec<usize>,
+    /// Kernel runtime parameters (layout documented by the element).
+    pub params: Vec<f64>,
+    /// Elastic force / Jacobian kernel.
+    pub kernel: Arc<dyn ElementKernel>,
+    /// Human-readable place, e.g. `layer 0, element 3`.
+    pub label: String,
+}
+
+/// A discretised body (or several) before constraint elimination.
+#[derive(Clone)]
+pub struct Model {
+    /// Number of raw coordinates.
+    pub n_coords: usize,
+    /// Reference (stress-free) configuration e₀, length `n_coords`.
+    pub reference: Vec<f64>,
+    /// Elements.
+    pub elements: Vec<ElementInstance>,
+    /// Linear constraints C e = c (supports; later layer ties and assembly conditions).
+    pub constraints: LinearConstraints,
+    /// Constant external generalized force at load factor 1 (point loads + gravity), length `n_coords`.
+    pub external_force: Vec<f64>,
+}

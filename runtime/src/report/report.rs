@@ -1,0 +1,231 @@
+//! The report of one run and its two renderings: JSON (a contract, keys only ever added) and a terminal summary.
+
+use serde_json::{Map, Value, json};
+
+/// Which kind of element kernel a run used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelUsed {
+    /// The build-time generated kernel of the combination.
+    Generated,
+    /// The generic (reference) kernel.
+    Generic,
+}
+
+impl KernelUsed {
+    /// `"generated"` or `"generic"`, as in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelUsed::Generated => "generated",
+            KernelUsed::Generic => "generic",
+        }
+    }
+}
+
+/// Rows of the linear constraint set C e = c before elimination.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ConstraintCounts {
+    /// Number of constraint rows (layer ties, assembly conditions, supports).
+    pub rows: usize,
+    /// Rows found redundant (consistent but linearly dependent) and dropped.
+    pub redundant: usize,
+}
+
+/// The result at one probe.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeResult {
+    /// Probe name (`probes[i].name`).
+    pub name: String,
+    /// Material point in the reference configuration, m.
+    pub position: Vec<f64>,
+    /// Displacement u = r − X at the converged state, m.
+    pub displacement: Vec<f64>,
+}
+
+/// Everything a run reports. Fill it in the solver driver; render it with [`to_json`](Self::to_json) and
+/// [`summary`](Self::summary).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// Scene file name as given (or the embedded default's label).
+    pub scene: String,
+    /// Analysis kind, `"static"`.
+    pub analysis: String,
+    /// Element type of the body, e.g. `"beam2d"`.
+    pub element: String,
+    /// Number of element columns (multi-layer elements) along x.
+    pub elements: usize,
+    /// Number of layers.
+    pub layers: usize,
+    /// Nodal coordinates before constraint elimination.
+    pub raw_coordinates: usize,
+    /// Constraint rows and how many were redundant.
+    pub constraints: ConstraintCounts,
+    /// Independent (reduced) coordinates after elimination.
+    pub dofs: usize,
+    /// Kernel kind used.
+    pub kernel: KernelUsed,
+    /// Name of the kernel combination, e.g. `beam2d12-svk-full-L1-prismatic`.
+    pub kernel_name: String,
+    /// Load steps requested.
+    pub load_steps: usize,
+    /// Step cuts made on divergence.
+    pub cuts: usize,
+    /// Newton iterations over all load steps.
+    pub newton_iterations: usize,
+    /// Whether the solve reached equilibrium at load factor 1.
+    pub converged: bool,
+    /// Wall time of the solve (model build to converged state), s.
+    pub wall_time_s: f64,
+    /// Probe results, in scene order.
+    pub probes: Vec<ProbeResult>,
+    /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
+    pub notices: Vec<String>,
+}
+
+impl Report {
+    /// The JSON form: `analysis`, `dofs`, `converged`, `kernel`, `newton_iterations`, `wall_time_s`,
+    /// `probes.NAME.{displacement, position}`, `constraints.{rows, redundant}`, plus `scene`, `element`,
+    /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`.
+    pub fn to_json(&self) -> Value {
+        let mut probes = Map::new();
+        for p in &self.probes {
+            probes.insert(
+                p.name.clone(),
+                json!({ "displacement": numbers(&p.displacement), "position": numbers(&p.position) }),
+            );
+        }
+        json!({
+            "scene": self.scene,
+            "analysis": self.analysis,
+            "converged": self.converged,
+            "element": self.element,
+            "elements": self.elements,
+            "layers": self.layers,
+            "raw_coordinates": self.raw_coordinates,
+            "constraints": { "rows": self.constraints.rows, "redundant": self.constraints.redundant },
+            "dofs": self.dofs,
+            "kernel": self.kernel.name(),
+            "kernel_name": self.kernel_name,
+            "load_steps": self.load_steps,
+            "cuts": self.cuts,
+            "newton_iterations": self.newton_iterations,
+            "wall_time_s": number(self.wall_time_s),
+            "probes": probes,
+            "notices": self.notices,
+        })
+    }
+
+    /// A short readable report for the terminal.
+    pub fn summary(&self) -> String {
+        let mut s = String::new();
+        let layers = if self.layers == 1 { "layer" } else { "layers" };
+        s += &format!("scene        {}\n", self.scene);
+        s += &format!(
+            "model        {} analysis, {} × {} elements, {} {layers}\n",
+            self.analysis, self.elements, self.element, self.layers
+        );
+        s += &format!(
+            "coordinates  {} raw, {} constraint rows ({} redundant) → {} dofs\n",
+            self.raw_coordinates, self.constraints.rows, self.constraints.redundant, self.dofs
+        );
+        s += &format!("kernel       {} ({})\n", self.kernel.name(), self.kernel_name);
+        let cuts = match self.cuts {
+            0 => String::new(),
+            1 => ", 1 step cut".to_owned(),
+            n => format!(", {n} step cuts"),
+        };
+        s += &format!(
+            "solve        {} after {} Newton iterations in {} load steps{cuts}, {}\n",
+            if self.converged { "converged" } else { "NOT converged" },
+            self.newton_iterations,
+            self.load_steps,
+            duration(self.wall_time_s)
+        );
+        for p in &self.probes {
+            let names = ["ux", "uy", "uz"];
+            let parts: Vec<String> =
+                p.displacement.iter().zip(names).map(|(u, n)| format!("{n} = {u:+.6e} m")).collect();
+            s += &format!("probe {:<6} at {}: {}\n", p.name, point(&p.position), parts.join(", "));
+        }
+        for n in &self.notices {
+            s += &format!("notice: {n}\n");
+        }
+        s
+    }
+}
+
+/// The JSON of a failed run: `{"analysis": …, "converged": false, "error": "<message>", "scene": …}`.
+/// `analysis` is `null` when the scene could not be read.
+pub fn failure_json(analysis: Option<&str>, scene: &str, error: &str) -> Value {
+    json!({ "scene": scene, "analysis": analysis, "converged": false, "error": error })
+}
+
+/// JSON has no NaN/∞: those become `null` rather than invalid output.
+fn number(v: f64) -> Value {
+    serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
+}
+
+fn numbers(v: &[f64]) -> Value {
+    Value::Array(v.iter().map(|x| number(*x)).collect())
+}
+
+fn point(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+    format!("({})", parts.join(", "))
+}
+
+fn duration(s: f64) -> String {
+    if s < 1e-3 {
+        format!("{:.1} µs", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{s:.3} s")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report() -> Report {
+        Report {
+            scene: "s.toml".into(),
+            analysis: "static".into(),
+            element: "beam2d".into(),
+            elements: 16,
+            layers: 1,
+            raw_coordinates: 192,
+            constraints: ConstraintCounts { rows: 186, redundant: 0 },
+            dofs: 96,
+            kernel: KernelUsed::Generated,
+            kernel_name: "beam2d12-svk-full-L1-prismatic".into(),
+            load_steps: 10,
+            cuts: 0,
+            newton_iterations: 42,
+            converged: true,
+            wall_time_s: 0.0123,
+            probes: vec![ProbeResult { name: "tip".into(), position: vec![2.0, 0.0], displacement: vec![-0.1, -0.5] }],
+            notices: vec!["hello".into()],
+        }
+    }
+
+    #[test]
+    fn json_contract_keys() {
+        let j = report().to_json();
+        for k in ["analysis", "dofs", "converged", "kernel", "newton_iterations", "wall_time_s"] {
+            assert!(j.get(k).is_some(), "{k}");
+        }
+        assert_eq!(j["probes"]["tip"]["displacement"].as_array().map(Vec::len), Some(2));
+        assert_eq!(j["constraints"]["rows"], 186);
+        assert_eq!(j["kernel"], "generated");
+        let s = report().summary();
+        assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
+    }
+
+    #[test]
+    fn failure() {
+        let j = failure_json(Some("static"), "s.toml", "boom");
+        assert_eq!(j["converged"], false);
+        assert_eq!(j["error"], "boom");
+    }
+}

@@ -1,0 +1,474 @@
+//! The scene file's schema: one Rust type per TOML table, field names exactly as in the file.
+//!
+//! Every table rejects unknown keys. Tables whose keys depend on a `model = …` or `kind = …` selector (materials,
+//! loads) are flat structs holding every announced key as an `Option`, so that a misspelt key is reported by the
+//! parser with its line and column; which keys a selector accepts is checked by [`validate`](super::validate).
+//! A [`Scene`] returned by [`load_str`](super::load_str) / [`load_file`](super::load_file) has been validated:
+//! the accessors below (`Body::total_thickness`, `Material::isotropic_svk`, `Load::spec`, …) can rely on that.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::values::{Constants, Elements, LoadAt};
+use crate::material::{IsotropicSvk, Plane as MaterialPlane};
+
+/// A whole scene file.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// `[analysis]`: what to compute.
+    pub analysis: Analysis,
+    /// `[body]`: geometry, mesh, layers and element choices.
+    pub body: Body,
+    /// `[materials.NAME]`: materials referenced by `body.layers[i].material`.
+    #[serde(default)]
+    pub materials: BTreeMap<String, Material>,
+    /// `[[supports]]`: boundary conditions (default: none).
+    #[serde(default)]
+    pub supports: Vec<Support>,
+    /// `[[loads]]`: external loads (default: none).
+    #[serde(default)]
+    pub loads: Vec<Load>,
+    /// `[[probes]]`: material points whose displacement is reported (default: none).
+    #[serde(default)]
+    pub probes: Vec<Probe>,
+}
+
+/// `[analysis]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Analysis {
+    /// `kind`: static | modal | dynamic (only static is available yet).
+    pub kind: AnalysisKind,
+    /// `load_steps`: equal load increments of the static solve (default 10, ≥ 1).
+    #[serde(default = "default_load_steps")]
+    pub load_steps: usize,
+    /// `max_iterations`: Newton iterations allowed per load step before the step is cut (default 25, ≥ 1).
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: usize,
+    /// `tolerance`: relative Newton convergence tolerance (0 < tol < 1); `None` uses the solver's default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+}
+
+fn default_load_steps() -> usize {
+    10
+}
+
+fn default_max_iterations() -> usize {
+    25
+}
+
+/// `analysis.kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnalysisKind {
+    /// Nonlinear static equilibrium with load stepping.
+    Static,
+    /// Eigenfrequencies and mode shapes (not available yet).
+    Modal,
+    /// Implicit time integration (not available yet).
+    Dynamic,
+}
+
+impl AnalysisKind {
+    /// The name used in scene files and reports (`"static"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            AnalysisKind::Static => "static",
+            AnalysisKind::Modal => "modal",
+            AnalysisKind::Dynamic => "dynamic",
+        }
+    }
+}
+
+/// `[body]`: one laminated body meshed along x (and y for plates).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// `element`: beam2d | beam3d | plate (only beam2d is available yet).
+    pub element: ElementType,
+    /// `length`: size along x, m (> 0).
+    pub length: f64,
+    /// `width`: m (> 0). Beams: out-of-plane size (z); plates: size along y.
+    pub width: f64,
+    /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
+    pub elements: Elements,
+    /// `integration`: full | reduced | sri | fbar (default full; only full is available yet).
+    #[serde(default)]
+    pub integration: IntegrationKind,
+    /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
+    #[serde(default)]
+    pub kernel: KernelChoice,
+    /// `connection`: type1 | type2 (default type1; only type1 is available yet).
+    #[serde(default)]
+    pub connection: Connection,
+    /// `continuity`: C0 | C1 between layers (default C1; only C1 is available yet).
+    #[serde(default)]
+    pub continuity: Continuity,
+    /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
+    #[serde(default)]
+    pub layers: Vec<Layer>,
+}
+
+impl Body {
+    /// Total laminate thickness H = Σ h_k, m.
+    pub fn total_thickness(&self) -> f64 {
+        self.layers.iter().map(|l| l.thickness).sum()
+    }
+
+    /// Element count along x (for a plate, nx).
+    pub fn elements_along_x(&self) -> usize {
+        match self.elements {
+            Elements::Count(n) => n,
+            Elements::Grid([nx, _]) => nx,
+        }
+    }
+
+    /// y coordinates of the layer interfaces, bottom to top (`layers.len() + 1` values from −H/2 to H/2).
+    pub fn interfaces(&self) -> Vec<f64> {
+        let mut y = -0.5 * self.total_thickness();
+        let mut out = Vec::with_capacity(self.layers.len() + 1);
+        out.push(y);
+        for layer in &self.layers {
+            y += layer.thickness;
+            out.push(y);
+        }
+        out
+    }
+
+    /// Number of components of points and vectors in this body's scene (2 for beam2d, 3 otherwise).
+    pub fn dimension(&self) -> usize {
+        match self.element {
+            ElementType::Beam2d => 2,
+            ElementType::Beam3d | ElementType::Plate => 3,
+        }
+    }
+}
+
+/// `body.element`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ElementType {
+    /// Planar fully parameterized beam, 12 coordinates.
+    Beam2d,
+    /// Spatial fully parameterized beam, 24 coordinates (not available yet).
+    Beam3d,
+    /// Fully parameterized plate, 48 coordinates (not available yet).
+    Plate,
+}
+
+impl ElementType {
+    /// The name used in scene files (`"beam2d"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            ElementType::Beam2d => "beam2d",
+            ElementType::Beam3d => "beam3d",
+            ElementType::Plate => "plate",
+        }
+    }
+}
+
+/// `body.integration`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegrationKind {
+    /// Gauss rule integrating the SVK element exactly.
+    #[default]
+    Full,
+    /// Reduced Gauss rule (not available yet).
+    Reduced,
+    /// Selective reduced integration (not available yet).
+    Sri,
+    /// F-bar (not available yet).
+    Fbar,
+}
+
+impl IntegrationKind {
+    /// The name used in scene files (`"full"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegrationKind::Full => "full",
+            IntegrationKind::Reduced => "reduced",
+            IntegrationKind::Sri => "sri",
+            IntegrationKind::Fbar => "fbar",
+        }
+    }
+}
+
+/// `body.kernel`: which element kernel evaluates forces and Jacobians.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelChoice {
+    /// Generated if the combination is in the catalogue (runtime/kernels.toml), generic otherwise.
+    #[default]
+    Auto,
+    /// The build-time generated kernel; an error if the combination was not generated.
+    Generated,
+    /// The generic (reference) kernel.
+    Generic,
+}
+
+/// `body.connection`: how multi-layer elements form the body (paper's Fig. 2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Connection {
+    /// Multi-layer element columns joined at the reference surface.
+    #[default]
+    Type1,
+    /// Each layer an ordinary mesh, tied at every interface node (not available yet).
+    Type2,
+}
+
+/// `body.continuity` between neighbouring layers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+pub enum Continuity {
+    /// Equal positions and interface-tangent gradients (not available yet).
+    #[serde(rename = "C0", alias = "c0")]
+    C0,
+    /// C0 plus equal normal gradients: the laminate has the coordinates of one layer.
+    #[default]
+    #[serde(rename = "C1", alias = "c1")]
+    C1,
+}
+
+/// `[[body.layers]]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Layer {
+    /// `thickness`, m (> 0).
+    pub thickness: f64,
+    /// `material`: name of a `[materials.NAME]` table.
+    pub material: String,
+    /// `angle`: fibre angle in degrees about the stacking direction (default 0; only orthotropic plies use it).
+    #[serde(default)]
+    pub angle: f64,
+}
+
+/// `[materials.NAME]`. Which keys apply depends on `model`:
+/// - `svk`: `youngs_modulus` (Pa), `poisson_ratio`, `density` (kg/m³), `plane` (beam2d only, default stress);
+/// - `orthotropic` (not available yet): `youngs_modulus = [E1, E2, E3]`, `poisson_ratio = [ν12, ν13, ν23]`,
+///   `shear_modulus = [G12, G13, G23]`, `density`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// `model`: svk | orthotropic.
+    pub model: MaterialModel,
+    /// `youngs_modulus`: E (Pa), or [E1, E2, E3] for orthotropic.
+    pub youngs_modulus: Constants,
+    /// `poisson_ratio`: ν, or [ν12, ν13, ν23] for orthotropic.
+    pub poisson_ratio: Constants,
+    /// `shear_modulus`: [G12, G13, G23] (Pa), orthotropic only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_modulus: Option<Constants>,
+    /// `density`: ρ, kg/m³ (≥ 0).
+    pub density: f64,
+    /// `plane`: stress | strain, beam2d with svk only (default stress).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plane: Option<Plane>,
+}
+
+impl Material {
+    /// The isotropic St. Venant–Kirchhoff constants, if this is a (validated) `svk` material.
+    pub fn isotropic_svk(&self) -> Option<IsotropicSvk> {
+        match (self.model, &self.youngs_modulus, &self.poisson_ratio) {
+            (MaterialModel::Svk, Constants::Scalar(e), Constants::Scalar(nu)) => Some(IsotropicSvk {
+                youngs_modulus: *e,
+                poisson_ratio: *nu,
+                density: self.density,
+                plane: self.plane.unwrap_or_default().into(),
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// `materials.NAME.model`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MaterialModel {
+    /// Isotropic St. Venant–Kirchhoff.
+    Svk,
+    /// Orthotropic St. Venant–Kirchhoff ply (not available yet).
+    Orthotropic,
+}
+
+impl MaterialModel {
+    /// The name used in scene files (`"svk"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            MaterialModel::Svk => "svk",
+            MaterialModel::Orthotropic => "orthotropic",
+        }
+    }
+}
+
+/// `materials.NAME.plane`: planar assumption of a beam2d layer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Plane {
+    /// Plane stress (σ33 = 0): thin in z.
+    #[default]
+    Stress,
+    /// Plane strain (ε33 = 0): long in z.
+    Strain,
+}
+
+impl From<Plane> for MaterialPlane {
+    fn from(p: Plane) -> Self {
+        match p {
+            Plane::Stress => MaterialPlane::Stress,
+            Plane::Strain => MaterialPlane::Strain,
+        }
+    }
+}
+
+/// `[[supports]]`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// `at`: "x=0" | "x=L" | "x=<number>" (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
+    /// plates (not available yet). Parsed by [`Support::boundary`].
+    pub at: String,
+    /// `kind`: clamped | pinned | simply_supported.
+    pub kind: SupportKind,
+}
+
+impl Support {
+    /// The boundary this support acts on, resolved against the body's size; `None` if `at` is invalid (cannot
+    /// happen for a validated scene).
+    pub fn boundary(&self, body: &Body) -> Option<Boundary> {
+        super::boundary::parse_boundary(&self.at, body.length, body.width).ok()
+    }
+}
+
+/// A boundary of the body, as named by `supports[i].at` or `loads[i].at`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Boundary {
+    /// x = 0.
+    XStart,
+    /// x = L.
+    XEnd,
+    /// y = 0 (plates).
+    YStart,
+    /// y = W (plates).
+    YEnd,
+}
+
+/// `supports[i].kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportKind {
+    /// Position and all gradients fixed.
+    Clamped,
+    /// Position fixed, gradients free.
+    Pinned,
+    /// Plate edge: transverse displacement fixed (not available yet).
+    SimplySupported,
+}
+
+impl SupportKind {
+    /// The name used in scene files (`"clamped"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            SupportKind::Clamped => "clamped",
+            SupportKind::Pinned => "pinned",
+            SupportKind::SimplySupported => "simply_supported",
+        }
+    }
+}
+
+/// `[[loads]]`. Which keys apply depends on `kind`:
+/// - `point`: `at = [x, y]` (material point, reference configuration, m), `force = [fx, fy]` (N, fixed direction);
+/// - `gravity`: `acceleration = [gx, gy]` (m/s², applied to every layer's density);
+/// - `moment` (not available yet): `at = "x=L"`, `moment = [mx, my, mz]` (N·m).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Load {
+    /// `kind`: point | gravity | moment.
+    pub kind: LoadKind,
+    /// `at`: a point `[x, y]` (point loads) or a boundary `"x=L"` (moments).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<LoadAt>,
+    /// `force`: N (point loads).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<Vec<f64>>,
+    /// `acceleration`: m/s² (gravity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<Vec<f64>>,
+    /// `moment`: N·m (moments).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<Vec<f64>>,
+}
+
+/// `loads[i].kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadKind {
+    /// A force at a material point.
+    Point,
+    /// Body force ρ g over every layer.
+    Gravity,
+    /// A moment on a boundary (not available yet).
+    Moment,
+}
+
+impl LoadKind {
+    /// The name used in scene files (`"point"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadKind::Point => "point",
+            LoadKind::Gravity => "gravity",
+            LoadKind::Moment => "moment",
+        }
+    }
+}
+
+/// A validated load in typed form (see [`Load::spec`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadSpec<'a> {
+    /// Force `force` (N) at material point `at` (m, reference configuration).
+    Point {
+        /// Material point.
+        at: &'a [f64],
+        /// Force vector, fixed direction.
+        force: &'a [f64],
+    },
+    /// Gravity acceleration (m/s²).
+    Gravity {
+        /// Acceleration vector.
+        acceleration: &'a [f64],
+    },
+    /// Moment (N·m) on a boundary.
+    Moment {
+        /// The boundary as written (`"x=L"`).
+        at: &'a str,
+        /// Moment vector.
+        moment: &'a [f64],
+    },
+}
+
+impl Load {
+    /// This load in typed form; `None` if the keys do not match `kind` (cannot happen for a validated scene).
+    pub fn spec(&self) -> Option<LoadSpec<'_>> {
+        match (self.kind, &self.at) {
+            (LoadKind::Point, Some(LoadAt::Point(at))) => Some(LoadSpec::Point { at, force: self.force.as_deref()? }),
+            (LoadKind::Gravity, None) => Some(LoadSpec::Gravity { acceleration: self.acceleration.as_deref()? }),
+            (LoadKind::Moment, Some(LoadAt::Boundary(at))) => {
+                Some(LoadSpec::Moment { at, moment: self.moment.as_deref()? })
+            }
+            _ => None,
+        }
+    }
+}
+
+/// `[[probes]]`: a material point whose displacement is reported.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Probe {
+    /// `name`: unique, non-empty; the key in the report's `probes` object.
+    pub name: String,
+    /// `at`: material point in the reference configuration, m (2 components for beam2d).
+    pub at: Vec<f64>,
+}

@@ -1,0 +1,156 @@
+//! Scene parsing and validation: the default scene, defaults, announced-but-unavailable features, bad values.
+
+use super::*;
+use crate::error::Error;
+
+const DEFAULT: &str = include_str!("../../../scenes/cantilever.toml");
+
+fn with(from: &str, to: &str) -> String {
+    assert!(DEFAULT.contains(from), "{from}");
+    DEFAULT.replacen(from, to, 1)
+}
+
+/// The error's key (SceneValue) or message (SceneSyntax), for assertions.
+fn failure(text: &str) -> (String, String) {
+    match load_str(text, "t.toml") {
+        Err(Error::SceneValue { key, message, .. }) => (key, message),
+        Err(Error::SceneSyntax { message, .. }) => ("<syntax>".into(), message),
+        Err(e) => panic!("unexpected error {e}"),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}
+
+#[test]
+fn default_scene_parses_with_defaults() {
+    let s = load_str(DEFAULT, "d").unwrap();
+    assert_eq!(s.analysis.kind, AnalysisKind::Static);
+    assert_eq!(s.analysis.load_steps, 10);
+    assert_eq!(s.analysis.max_iterations, 25);
+    assert_eq!(s.body.elements, Elements::Count(16));
+    assert_eq!(s.body.connection, Connection::Type1);
+    assert_eq!(s.body.continuity, Continuity::C1);
+    assert_eq!(s.body.layers[0].angle, 0.0);
+    assert_eq!(s.body.total_thickness(), 0.1);
+    assert_eq!(s.body.interfaces(), vec![-0.05, 0.05]);
+    let steel = s.materials["steel"].isotropic_svk().unwrap();
+    assert_eq!(steel.youngs_modulus, 2.07e11);
+    assert_eq!(s.supports[0].boundary(&s.body), Some(Boundary::XStart));
+    assert_eq!(s.loads[0].spec(), Some(LoadSpec::Point { at: &[2.0, 0.0], force: &[0.0, -155250.0] }));
+    assert_eq!(s.loads[1].spec(), Some(LoadSpec::Gravity { acceleration: &[0.0, -9.81] }));
+    assert_eq!(s.probes[0].name, "tip");
+}
+
+#[test]
+fn minimal_scene_uses_defaults() {
+    let text = "[analysis]\nkind = \"static\"\n[body]\nelement = \"beam2d\"\nlength = 1\nwidth = 1\nelements = 2\n\
+                [[body.layers]]\nthickness = 0.1\nmaterial = \"m\"\n\
+                [materials.m]\nmodel = \"svk\"\nyoungs_modulus = 1e9\npoisson_ratio = 0.3\ndensity = 0\n";
+    let s = load_str(text, "m").unwrap();
+    assert_eq!(s.body.integration, IntegrationKind::Full);
+    assert_eq!(s.body.kernel, KernelChoice::Auto);
+    assert_eq!(s.materials["m"].plane, None);
+    assert!(s.supports.is_empty() && s.loads.is_empty() && s.probes.is_empty());
+    assert_eq!(s.analysis.tolerance, None);
+}
+
+#[test]
+fn announced_features_parse_then_are_rejected() {
+    let cases = [
+        (with("kind = \"static\"", "kind = \"dynamic\""), "analysis.kind"),
+        (with("element = \"beam2d\"", "element = \"beam3d\""), "body.element"),
+        (
+            with("element = \"beam2d\"", "element = \"plate\"").replace("elements = 16", "elements = [4, 2]"),
+            "body.element",
+        ),
+        (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
+        (with("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\""), "body.connection"),
+        (with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"C0\""), "body.continuity"),
+        (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
+        (
+            with("model = \"svk\" ", "model = \"orthotropic\"\nshear_modulus = [1e9, 1e9, 1e9] ")
+                .replace("youngs_modulus = 2.07e11", "youngs_modulus = [1e11, 1e10, 1e10]")
+                .replace("poisson_ratio = 0.0", "poisson_ratio = [0.3, 0.3, 0.3]")
+                .replace("plane = \"stress\"", ""),
+            "materials.steel.model",
+        ),
+        (
+            with(
+                "kind = \"gravity\"\nacceleration = [0.0, -9.81]",
+                "kind = \"moment\"\nat = \"x=L\"\nmoment = [0.0, 0.0, 1.0]",
+            ),
+            "loads[1].kind",
+        ),
+    ];
+    for (text, key) in cases {
+        let (k, m) = failure(&text);
+        assert_eq!(k, key, "{m}");
+        assert!(m.contains("not available yet"), "{key}: {m}");
+    }
+    // layer angle is accepted (isotropic layers do not depend on it)
+    load_str(&with("material = \"steel\"", "material = \"steel\"\nangle = 45.0"), "a").unwrap();
+}
+
+#[test]
+fn bad_values_name_their_key() {
+    let cases = [
+        (with("length = 2.0", "length = 0.0"), "body.length"),
+        (with("width = 0.1", "width = nan"), "body.width"),
+        (with("elements = 16", "elements = 0"), "body.elements"),
+        (with("elements = 16", "elements = 2000000"), "body.elements"),
+        (with("load_steps = 10", "load_steps = 0"), "analysis.load_steps"),
+        (with("poisson_ratio = 0.0", "poisson_ratio = 0.5"), "materials.steel.poisson_ratio"),
+        (with("youngs_modulus = 2.07e11", "youngs_modulus = -1"), "materials.steel.youngs_modulus"),
+        (with("youngs_modulus = 2.07e11", "youngs_modulus = [1.0, 2.0, 3.0]"), "materials.steel.youngs_modulus"),
+        (with("density = 7800.0", "density = -1.0"), "materials.steel.density"),
+        (with("force = [0.0, -155250.0]", "force = [0.0, inf]"), "loads[0].force[1]"),
+        (with("force = [0.0, -155250.0]", "force = [0.0, 1.0, 2.0]"), "loads[0].force"),
+        (with("at = [2.0, 0.0]", "at = [2.0, 0.2]"), "loads[0].at"),
+        (with("force = [0.0, -155250.0]", ""), "loads[0].force"),
+        (with("acceleration = [0.0, -9.81]", "acceleration = [0.0, -9.81]\nat = [1.0, 0.0]"), "loads[1].at"),
+        (with("name = \"tip\"", "name = \"\""), "probes[0].name"),
+        (with("at = \"x=0\"", "at = \"x=0.5\""), "supports[0].at"),
+        (with("at = \"x=0\"", "at = \"y=0\""), "supports[0].at"),
+        (with("at = \"x=0\"", "at = \"left\""), "supports[0].at"),
+        (DEFAULT.replace("[[body.layers]]", "[[body.layers]]\nthickness = 0.1\nmaterial = \"steel\"\n[[body.layers]]")
+            .replacen("thickness = 0.1 ", "thickness = -0.002 ", 1), "body.layers[1].thickness"),
+        (format!("{DEFAULT}\n[[probes]]\nname = \"tip\"\nat = [0.0, 0.0]\n"), "probes[1].name"),
+        (DEFAULT.replace("[[body.layers]]                # bottom (lowest y) to top; y = 0 is the laminate's mid-surface\nthickness = 0.1                # m\nmaterial = \"steel\"\n", ""), "body.layers"),
+    ];
+    for (text, key) in cases {
+        let (k, m) = failure(&text);
+        assert_eq!(k, key, "{m}");
+    }
+    // numeric boundaries equal to 0 or L are accepted
+    let s = load_str(&with("at = \"x=0\"", "at = \"x=2.0\""), "a").unwrap();
+    assert_eq!(s.supports[0].boundary(&s.body), Some(Boundary::XEnd));
+    // a probe on the top surface, within slack
+    load_str(&with("name = \"tip\"\nat = [2.0, 0.0]", "name = \"tip\"\nat = [2.0, 0.05]"), "a").unwrap();
+}
+
+#[test]
+fn unknown_keys_are_rejected_everywhere() {
+    for (from, to) in [
+        ("load_steps = 10", "load_steps = 10\nsteps = 3"),
+        ("kernel = \"auto\"", "kernel = \"auto\"\nkernal = 1"),
+        ("material = \"steel\"", "material = \"steel\"\nmaterail = 1"),
+        ("density = 7800.0", "density = 7800.0\ndensty = 1"),
+        ("kind = \"clamped\"", "kind = \"clamped\"\nside = 1"),
+        ("acceleration = [0.0, -9.81]", "acceleration = [0.0, -9.81]\ng = 1"),
+        ("name = \"tip\"", "name = \"tip\"\nlabel = 1"),
+    ] {
+        let (k, m) = failure(&with(from, to));
+        let bad = to.lines().last().unwrap().split(' ').next().unwrap();
+        assert_eq!(k, "<syntax>");
+        assert!(m.contains("unknown field") && m.contains(bad) && m.contains("line "), "{m}");
+    }
+    let (_, m) = failure(&format!("{DEFAULT}\n[outputs]\nvtk = true\n"));
+    assert!(m.contains("unknown field `outputs`"), "{m}");
+}
+
+#[test]
+fn syntax_errors_carry_line_and_column() {
+    let (_, m) = failure(&with("length = 2.0", "length = 2.0.0"));
+    assert!(m.starts_with("line 10, column"), "{m}");
+    let (_, m) = failure(&with("length = 2.0", "length = \"long\""));
+    assert!(m.contains("line 10, column 10") && m.contains("expected f64"), "{m}");
+}

@@ -1,0 +1,486 @@
+//! Static equilibrium Q_r(q) = λ F_r by Newton–Raphson in reduced coordinates, with load stepping and step
+//! cutting.
+//!
+//! The load factor λ goes from 0 to 1 in `load_steps` equal increments (the grid λ_i = i / load_steps is always
+//! hit exactly). Each increment is a Newton solve of R(q, λ) = Q_r(q) − λ F_r = 0 from the last converged state
+//! with the sparse tangent K_r (Cholesky, sparse LU when Cholesky fails). A diverging attempt restores the last
+//! converged state and halves the increment (at most `max_cuts` halvings below the nominal increment); after two
+//! successes at a reduced increment it is doubled again.
+
+use super::linear::{SolveFailure, TangentSolver};
+use crate::error::Error;
+use crate::model::ReducedModel;
+
+/// Options of [`solve_static`].
+#[derive(Clone, Debug)]
+pub struct StaticOptions {
+    /// Number of equal load increments from λ = 0 to 1 (≥ 1).
+    pub load_steps: usize,
+    /// Newton iterations allowed per increment before it counts as diverged (default 25).
+    pub max_iterations: usize,
+    /// Residual test ‖R‖ ≤ tol · max(‖λ F_r‖, ‖Q_r‖, tiny) (default 1e-9).
+    pub residual_tolerance: f64,
+    /// Increment test ‖Δq‖ ≤ tol · ‖q − q_ref‖ + round-off floor (default 1e-10).
+    pub increment_tolerance: f64,
+    /// Halvings of a load increment allowed before giving up (default 8: down to 1/256 of the nominal).
+    pub max_cuts: usize,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        Self { load_steps: 1, max_iterations: 25, residual_tolerance: 1e-9, increment_tolerance: 1e-10, max_cuts: 8 }
+    }
+}
+
+/// One converged load increment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticStep {
+    /// Load factor λ reached.
+    pub load_factor: f64,
+    /// Newton iterations of the successful attempt.
+    pub iterations: usize,
+    /// Final residual ‖Q_r − λ F_r‖₂ (absolute, force units).
+    pub residual: f64,
+}
+
+/// Result of [`solve_static`].
+#[derive(Clone, Debug)]
+pub struct StaticSolution {
+    /// Equilibrium reduced coordinates at λ = 1 (raw: `ReducedModel::raw_coordinates`).
+    pub q: Vec<f64>,
+    /// Newton iterations in total, including those of failed (cut) attempts.
+    pub newton_iterations: usize,
+    /// Converged increments in order (cut increments appear as extra, smaller steps).
+    pub steps: Vec<StaticStep>,
+    /// Number of increment halvings performed.
+    pub cuts: usize,
+}
+
+/// Why one Newton attempt failed.
+struct Failure {
+    iterations: usize,
+    reason: String,
+    /// No point in cutting (singular tangent at the reference state, invalid model).
+    fatal: Option<Error>,
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Solves Q_r(q) = F_r (λ = 1) from the reference configuration.
+///
+/// Convergence of an increment: the residual test **and** the increment test (see [`StaticOptions`]); once the
+/// Newton correction is at round-off level (‖Δq‖ ≤ 100 ε ‖q‖) the residual test is waived, since the residual
+/// cannot be computed more accurately than that (tiny loads on stiff models).
+///
+/// Errors: [`Error::NoConvergence`] with the load factor of the failed attempt and the reason (iteration limit
+/// with the residual history, divergence, singular tangent, non-finite element forces);
+/// "tangent stiffness is singular at load factor 0 (is the model supported?)" when the reference tangent is
+/// singular; [`Error::InvalidModel`] for inconsistent input.
+pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<StaticSolution, Error> {
+    let opt = options;
+    if opt.load_steps == 0 || opt.max_iterations == 0 {
+        return Err(Error::InvalidModel {
+            place: "static options".into(),
+            message: "load_steps and max_iterations must be ≥ 1".into(),
+        });
+    }
+    if !(opt.residual_tolerance > 0.0 && opt.increment_tolerance > 0.0) {
+        return Err(Error::InvalidModel {
+            place: "static options".into(),
+            message: "tolerances must be positive".into(),
+        });
+    }
+    let q_ref = model.reference_q();
+    let mut q = q_ref.clone();
+    let mut lambda = 0.0f64;
+    let n_steps = opt.load_steps as f64;
+    let mut level = 0usize;
+    let mut successes_at_level = 0usize;
+    let mut solver = TangentSolver::default();
+    let mut solution = StaticSolution { q: Vec::new(), newton_iterations: 0, steps: Vec::new(), cuts: 0 };
+    while lambda < 1.0 {
+        // Next grid point above λ, and the (possibly cut) increment.
+        let next_grid = ((lambda * n_steps + 1e-9).floor() + 1.0) / n_steps;
+        let increment = 1.0 / n_steps / (1u64 << level.min(62)) as f64;
+        let mut target = lambda + increment;
+        if target >= next_grid - 1e-9 * increment {
+            target = next_grid;
+        }
+        let target = target.min(1.0);
+        solver.reset_preference();
+        let at_reference = lambda == 0.0 && level == 0 && solution.steps.is_empty();
+        match newton(model, &mut solver, &q, &q_ref, lambda, target, at_reference, opt) {
+            Ok((q_new, iterations, residual)) => {
+                solution.newton_iterations += iterations;
+                solution.steps.push(StaticStep { load_factor: target, iterations, residual });
+                q = q_new;
+                lambda = target;
+                if level > 0 {
+                    successes_at_level += 1;
+                    if successes_at_level >= 2 {
+                        level -= 1;
+                        successes_at_level = 0;
+                    }
+                }
+            }
+            Err(f) => {
+                solution.newton_iterations += f.iterations;
+                if let Some(e) = f.fatal {
+                    return Err(e);
+                }
+                if level >= opt.max_cuts {
+                    let reason = if opt.max_cuts > 0 {
+                        format!("{} (after {} halvings of the load increment)", f.reason, level)
+                    } else {
+                        f.reason
+                    };
+                    return Err(Error::NoConvergence { load_factor: target, reason });
+                }
+                level += 1;
+                successes_at_level = 0;
+                solution.cuts += 1;
+            }
+        }
+    }
+    solution.q = q;
+    Ok(solution)
+}
+
+/// One Newton attempt from converged `q0` (at load `lambda0`) to load `lambda`.
+/// Ok((q, iterations, residual norm)).
+#[allow(clippy::too_many_arguments)]
+fn newton(
+    model: &ReducedModel,
+    solver: &mut TangentSolver,
+    q0: &[f64],
+    q_ref: &[f64],
+    lambda0: f64,
+    lambda: f64,
+    at_reference: bool,
+    opt: &StaticOptions,
+) -> Result<(Vec<f64>, usize, f64), Failure> {
+    let f_ext = model.external_force();
+    let load_norm = lambda * norm(f_ext);
+    let scale_q = max_abs(q_ref).max(max_abs(q0));
+    let mut q = q0.to_vec();
+    let fail = |iterations: usize, reason: String| Failure { iterations, reason, fatal: None };
+    // (residual R, ‖R‖, ‖Q_r‖, tangent)
+    type State = (Vec<f64>, f64, f64, faer::sparse::SparseColMat<usize, f64>);
+    let evaluate = |q: &[f64], iterations: usize| -> Result<State, Failure> {
+        match model.evaluate(q, true) {
+            Ok((qr, Some(k))) => {
+                let qn = norm(&qr);
+                let r: Vec<f64> = qr.iter().zip(f_ext).map(|(a, f)| a - lambda * f).collect();
+                let rn = norm(&r);
+                if !rn.is_finite() {
+                    return Err(fail(iterations, "non-finite residual".into()));
+                }
+                Ok((r, rn, qn, k))
+            }
+            Ok((_, None)) => Err(fail(iterations, "assembly returned no tangent".into())),
+            Err(e @ Error::NonFinite { .. }) => Err(fail(iterations, e.to_string())),
+            Err(e) => Err(Failure { iterations, reason: e.to_string(), fatal: Some(e) }),
+        }
+    };
+    let (mut r, mut rn, qn, mut k) = evaluate(&q, 0)?;
+    let tiny = f64::MIN_POSITIVE;
+    if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
+        return Ok((q, 0, rn));
+    }
+    let r_first = rn;
+    let mut growth_streak = 0usize;
+    for it in 1..=opt.max_iterations {
+        let rhs: Vec<f64> = r.iter().map(|x| -x).collect();
+        let state_lambda = if it == 1 { lambda0 } else { lambda };
+        let singular = |detail: &str| {
+            if at_reference && it == 1 {
+                let reason =
+                    format!("tangent stiffness is singular at load factor {state_lambda} (is the model supported?)");
+                Failure {
+                    iterations: it,
+                    reason: reason.clone(),
+                    fatal: Some(Error::NoConvergence {
+                        load_factor: state_lambda,
+                        reason: format!("{reason}; {detail}"),
+                    }),
+                }
+            } else {
+                fail(it, format!("tangent stiffness is singular ({detail}) in Newton iteration {it}"))
+            }
+        };
+        let dq = match solver.solve(&k, &rhs) {
+            Ok(dq) => dq,
+            Err(SolveFailure::Singular(detail)) => return Err(singular(&detail)),
+        };
+        // A correction many orders of magnitude larger than the model itself only comes from a (numerically)
+        // singular tangent: zero-energy modes resolved by round-off.
+        let step = max_abs(&dq);
+        if scale_q > 0.0 && step > 1e8 * scale_q {
+            return Err(singular(&format!("correction {step:.1e} vs coordinates {scale_q:.1e}")));
+        }
+        q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
+        let (r_new, rn_new, qn_new, k_new) = evaluate(&q, it)?;
+        let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
+        let dq_norm = norm(&dq);
+        let u: Vec<f64> = q.iter().zip(q_ref).map(|(a, b)| a - b).collect();
+        let roundoff = 100.0 * f64::EPSILON * norm(&q) + tiny;
+        let inc_ok = dq_norm <= opt.increment_tolerance * norm(&u) + roundoff;
+        if inc_ok && (res_ok || dq_norm <= roundoff) {
+            return Ok((q, it, rn_new));
+        }
+        if rn_new > 2.0 * rn {
+            growth_streak += 1;
+        } else {
+            growth_streak = 0;
+        }
+        if growth_streak >= 4 || rn_new > 1e10 * r_first {
+            return Err(fail(
+                it,
+                format!("Newton diverged in iteration {it} (residual {r_first:.1e} → {rn_new:.1e}, diverging)"),
+            ));
+        }
+        r = r_new;
+        rn = rn_new;
+        k = k_new;
+    }
+    let trend = if rn > r_first { "diverging" } else { "not converging" };
+    Err(fail(
+        opt.max_iterations,
+        format!(
+            "Newton did not converge in {} iterations (residual {r_first:.1e} → {rn:.1e}, {trend})",
+            opt.max_iterations
+        ),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::constraints::{DEFAULT_TOLERANCE, LinearConstraints, eliminate};
+    use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+    use crate::model::{ElementInstance, Model};
+
+    /// 1-D nonlinear spring between two coordinates; params (L, k, c, break), d = e1 − e0 − L: tension
+    /// T(d) = k d + c d³ for c ≥ 0 (stiffening), T(d) = k d / (1 + |c| d²) for c < 0 (softening, limit load
+    /// k / (2√|c|) at d = 1/√|c|); NaN once d > break.
+    struct Spring;
+    impl ElementKernel for Spring {
+        fn key(&self) -> KernelKey {
+            KernelKey {
+                element: ElementKind::Beam2D12,
+                material: MaterialKind::SvkIsotropic,
+                integration: Integration::Full,
+                layers: 1,
+                geometry: Geometry::Prismatic,
+            }
+        }
+        fn origin(&self) -> KernelOrigin {
+            KernelOrigin::Generic
+        }
+        fn n_coords(&self) -> usize {
+            2
+        }
+        fn n_params(&self) -> usize {
+            4
+        }
+        fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
+            let d = e[1] - e[0] - p[0];
+            let t = if d > p[3] {
+                f64::NAN
+            } else if p[2] >= 0.0 {
+                p[1] * d + p[2] * d * d * d
+            } else {
+                p[1] * d / (1.0 - p[2] * d * d)
+            };
+            q[0] = -t;
+            q[1] = t;
+        }
+        fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
+            self.force(e, p, q);
+            let d = e[1] - e[0] - p[0];
+            let s = if p[2] >= 0.0 {
+                p[1] + 3.0 * p[2] * d * d
+            } else {
+                let a = -p[2];
+                p[1] * (1.0 - a * d * d) / ((1.0 + a * d * d) * (1.0 + a * d * d))
+            };
+            k.copy_from_slice(&[s, -s, -s, s]);
+        }
+    }
+
+    /// Chain of springs (k_i, c) along x, node 0 fixed (if `supported`), tip load P.
+    fn chain(ks: &[f64], c: f64, load: f64, supported: bool, break_at: f64) -> Model {
+        let n = ks.len() + 1;
+        let mut constraints = LinearConstraints::default();
+        if supported {
+            constraints.fix(0, 0.0, "support: node 0");
+        }
+        let mut external_force = vec![0.0; n];
+        external_force[n - 1] = load;
+        Model {
+            n_coords: n,
+            reference: (0..n).map(|i| i as f64).collect(),
+            elements: ks
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| ElementInstance {
+                    dofs: vec![i, i + 1],
+                    params: vec![1.0, k, c, break_at],
+                    kernel: Arc::new(Spring),
+                    label: format!("spring {i}"),
+                })
+                .collect(),
+            constraints,
+            external_force,
+        }
+    }
+
+    /// Root of k d + c d³ = t by bisection (monotone branch).
+    fn stretch(k: f64, c: f64, t: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, 1e3);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if k * mid + c * mid * mid * mid > t {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    fn solve(model: &Model, opt: &StaticOptions) -> Result<StaticSolution, Error> {
+        let red = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
+        let rm = ReducedModel::new(model, &red);
+        solve_static(&rm, opt).map(|mut s| {
+            s.q = rm.raw_coordinates(&s.q);
+            s
+        })
+    }
+
+    #[test]
+    fn converges_to_the_analytic_answer() {
+        let ks = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let (c, p) = (0.5, 3.0);
+        let model = chain(&ks, c, p, true, f64::INFINITY);
+        let opt = StaticOptions { load_steps: 4, ..Default::default() };
+        let sol = solve(&model, &opt).unwrap();
+        let mut x = 0.0;
+        for (i, &k) in ks.iter().enumerate() {
+            x += 1.0 + stretch(k, c, p);
+            assert!((sol.q[i + 1] - x).abs() < 1e-10, "node {}: {} vs {x}", i + 1, sol.q[i + 1]);
+        }
+        let lf: Vec<f64> = sol.steps.iter().map(|s| s.load_factor).collect();
+        assert_eq!(lf, vec![0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(sol.cuts, 0);
+        assert!(sol.steps.iter().all(|s| s.iterations >= 1 && s.iterations <= 8), "{:?}", sol.steps);
+        assert_eq!(sol.newton_iterations, sol.steps.iter().map(|s| s.iterations).sum::<usize>());
+    }
+
+    #[test]
+    fn zero_load_converges_immediately() {
+        let model = chain(&[1.0, 1.0], 0.5, 0.0, true, f64::INFINITY);
+        let sol = solve(&model, &StaticOptions::default()).unwrap();
+        assert_eq!(sol.newton_iterations, 0);
+        assert_eq!(sol.q, vec![0.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn softening_spring_fails_below_full_load() {
+        // T(d) = d / (1 + d²) peaks at d = 1 with T_max = 0.5; P = 0.6 → λ* = 5/6.
+        let model = chain(&[1.0], -1.0, 0.6, true, f64::INFINITY);
+        let opt = StaticOptions { load_steps: 5, ..Default::default() };
+        let lambda_star = 0.5 / 0.6;
+        match solve(&model, &opt) {
+            Err(Error::NoConvergence { load_factor, reason }) => {
+                eprintln!("softening: failed at {load_factor}: {reason}");
+                assert!(load_factor < 1.0 && load_factor > lambda_star - 1e-9, "{load_factor}");
+                assert!(load_factor < lambda_star + 0.2 / 256.0 + 1e-9, "{load_factor}");
+                assert!(!reason.is_empty());
+            }
+            other => panic!("expected NoConvergence, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn step_cutting_recovers() {
+        // Strongly stiffening spring: from d = 0, Newton at full load needs many iterations (it overshoots to
+        // d = P/k and shrinks by ~2/3 per iteration); small increments converge quickly.
+        let (k, c, p) = (1.0, 1.0, 100.0);
+        let model = chain(&[k], c, p, true, f64::INFINITY);
+        let opt = StaticOptions { load_steps: 1, max_iterations: 6, ..Default::default() };
+        let sol = solve(&model, &opt).unwrap();
+        assert!(sol.cuts > 0);
+        assert!(sol.steps.len() > 1);
+        assert_eq!(sol.steps.last().map(|s| s.load_factor), Some(1.0));
+        assert!((sol.q[1] - 1.0 - stretch(k, c, p)).abs() < 1e-10);
+        assert!(sol.newton_iterations > sol.steps.iter().map(|s| s.iterations).sum::<usize>());
+        eprintln!("cutting: {} cuts, {} steps, {} iterations", sol.cuts, sol.steps.len(), sol.newton_iterations);
+        // Without cuts the same problem fails at load factor 1.
+        let opt = StaticOptions { max_cuts: 0, ..opt };
+        match solve(&model, &opt) {
+            Err(Error::NoConvergence { load_factor, reason }) => {
+                assert_eq!(load_factor, 1.0);
+                assert!(reason.contains("did not converge in 6 iterations"), "{reason}");
+            }
+            other => panic!("expected NoConvergence, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn unsupported_model_reports_singular_tangent() {
+        let model = chain(&[1.0, 2.0], 0.0, 1.0, false, f64::INFINITY);
+        match solve(&model, &StaticOptions::default()) {
+            Err(Error::NoConvergence { load_factor, reason }) => {
+                assert_eq!(load_factor, 0.0);
+                assert!(
+                    reason.contains("tangent stiffness is singular at load factor 0 (is the model supported?)"),
+                    "{reason}"
+                );
+            }
+            other => panic!("expected NoConvergence, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn non_finite_force_names_the_element() {
+        // Linear springs that break (NaN) beyond d = 0.55; the load needs d = 1 in spring 1.
+        let model = chain(&[4.0, 1.0], 0.0, 1.0, true, 0.55);
+        match solve(&model, &StaticOptions { load_steps: 2, ..Default::default() }) {
+            Err(Error::NoConvergence { load_factor, reason }) => {
+                assert!(load_factor > 0.55 && load_factor <= 0.55 + 0.5 / 256.0 + 1e-12, "{load_factor}");
+                assert!(reason.contains("non-finite elastic force in spring 1"), "{reason}");
+            }
+            other => panic!("expected NoConvergence, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn prescribed_displacement_without_load() {
+        // Tip pulled to x = 2.5 (reference 2): both springs share the stretch 0.5 in proportion to compliance.
+        let mut model = chain(&[1.0, 3.0], 0.0, 0.0, true, f64::INFINITY);
+        model.constraints.fix(2, 2.5, "prescribed tip");
+        let sol = solve(&model, &StaticOptions::default()).unwrap();
+        // Series springs: force t = 0.5 / (1/1 + 1/3) = 0.375 → d0 = 0.375, d1 = 0.125.
+        assert!((sol.q[1] - 1.375).abs() < 1e-12, "{}", sol.q[1]);
+    }
+
+    #[test]
+    fn long_chain_is_fast() {
+        let ks: Vec<f64> = (0..20_000).map(|i| 1.0 + (i % 7) as f64).collect();
+        let model = chain(&ks, 0.3, 2.0, true, f64::INFINITY);
+        let t0 = std::time::Instant::now();
+        let sol = solve(&model, &StaticOptions { load_steps: 2, ..Default::default() }).unwrap();
+        eprintln!("20k-spring chain: {:?}, {} iterations", t0.elapsed(), sol.newton_iterations);
+        let tip: f64 = ks.iter().map(|&k| 1.0 + stretch(k, 0.3, 2.0)).sum();
+        assert!((sol.q[ks.len()] - tip).abs() < 1e-8 * tip);
+    }
+}
