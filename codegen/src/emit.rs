@@ -12,8 +12,8 @@
 use crate::expr::{ExprId, Graph, Node};
 use crate::schedule::{Form, Monomial, OpCount, plan};
 use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
-use std::fmt::Write as _;
 use quote::{format_ident, quote};
+use std::fmt::Write as _;
 
 /// An output argument `name: &mut [f64; len]`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -90,7 +90,8 @@ pub struct EmittedFunction {
 pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
     check_names(f);
     for s in &f.stores {
-        let out = f.outputs.get(s.output).unwrap_or_else(|| panic!("{}: store into missing output {}", f.name, s.output));
+        let out =
+            f.outputs.get(s.output).unwrap_or_else(|| panic!("{}: store into missing output {}", f.name, s.output));
         assert!(s.index < out.len, "{}: store {}[{}] beyond length {}", f.name, out.name, s.index, out.len);
     }
     let roots: Vec<ExprId> = f.stores.iter().map(|s| s.value).collect();
@@ -145,7 +146,9 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
 
     let arg = |name: &str, used: bool| if used { ident(name) } else { format_ident!("_{}", name) };
     let mut args = Vec::with_capacity(2 + f.outputs.len());
-    for (name, len, used) in [(&f.inputs.0, f.inputs.1, !plan.inputs.is_empty()), (&f.params.0, f.params.1, !plan.params.is_empty())] {
+    for (name, len, used) in
+        [(&f.inputs.0, f.inputs.1, !plan.inputs.is_empty()), (&f.params.0, f.params.1, !plan.params.is_empty())]
+    {
         let (a, len) = (arg(name, used), Literal::usize_unsuffixed(len));
         args.push(quote!(#a: &[f64; #len]));
     }
@@ -553,7 +556,10 @@ mod tests {
         let out = emit_function(&g, &f);
         let src = &out.source;
         assert!(src.starts_with("/// Test kernel.\n/// Second line.\n#[inline(never)]\n"), "{src}");
-        assert!(src.contains("pub fn kernel(e: &[f64; 3], _p: &[f64; 2], q: &mut [f64; 3], k: &mut [f64; 1]) {"), "{src}");
+        assert!(
+            src.contains("pub fn kernel(e: &[f64; 3], _p: &[f64; 2], q: &mut [f64; 3], k: &mut [f64; 1]) {"),
+            "{src}"
+        );
         assert!(src.contains("    let e_0: f64 = e[0];\n"), "{src}");
         assert!(src.contains(" = e_0 - 2f64 * e_1;\n"), "{src}");
         assert!(src.contains(" = e_0 / e_2;\n"), "{src}");

@@ -81,9 +81,7 @@ impl Node {
         match self {
             Node::Const(_) | Node::Input(_) | Node::Param(_) => &[],
             Node::Add(ops) | Node::Mul(ops) => ops,
-            Node::Pow(x, _) | Node::Powf(x, _) | Node::Sqrt(x) | Node::Ln(x) | Node::Exp(x) => {
-                std::slice::from_ref(x)
-            }
+            Node::Pow(x, _) | Node::Powf(x, _) | Node::Sqrt(x) | Node::Ln(x) | Node::Exp(x) => std::slice::from_ref(x),
         }
     }
 

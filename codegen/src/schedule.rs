@@ -23,11 +23,7 @@ pub fn schedule(g: &Graph, roots: &[ExprId]) -> Vec<ExprId> {
 }
 
 fn reachable_non_leaves(g: &Graph, reach: &[bool]) -> Vec<ExprId> {
-    (0..reach.len())
-        .filter(|&i| reach[i])
-        .map(|i| ExprId(i as u32))
-        .filter(|&id| !g.node(id).is_leaf())
-        .collect()
+    (0..reach.len()).filter(|&i| reach[i]).map(|i| ExprId(i as u32)).filter(|&id| !g.node(id).is_leaf()).collect()
 }
 
 /// Floating-point operations of generated code, by kind.
@@ -100,12 +96,7 @@ impl Monomial {
     pub fn ops(&self) -> OpCount {
         let nf = u64::from(self.coef.is_some()) + self.num.iter().map(|&(_, k)| u64::from(k)).sum::<u64>();
         let nd: u64 = self.den.iter().map(|&(_, k)| u64::from(k)).sum();
-        OpCount {
-            adds: 0,
-            muls: nf.saturating_sub(1) + nd.saturating_sub(1),
-            divs: u64::from(nd > 0),
-            special: 0,
-        }
+        OpCount { adds: 0, muls: nf.saturating_sub(1) + nd.saturating_sub(1), divs: u64::from(nd > 0), special: 0 }
     }
 }
 
@@ -154,11 +145,9 @@ impl Form {
                 ops
             }
             Form::Product(m) => m.ops(),
-            Form::Power { exp, .. } => OpCount {
-                muls: power_muls(exp.unsigned_abs()),
-                divs: u64::from(*exp < 0),
-                ..OpCount::default()
-            },
+            Form::Power { exp, .. } => {
+                OpCount { muls: power_muls(exp.unsigned_abs()), divs: u64::from(*exp < 0), ..OpCount::default() }
+            }
             Form::Sqrt(_) | Form::Cbrt(_) | Form::Powf(..) | Form::Ln(_) | Form::Exp(_) => special,
         }
     }

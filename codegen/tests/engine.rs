@@ -187,7 +187,11 @@ fn derivatives_match_dual_numbers_and_finite_differences() {
                     dual[i]
                 );
                 let fd = (fp[i] - fm[i]) / (2.0 * h);
-                assert!((sym[i] - fd).abs() <= 1e-5 * scale, "seed {seed} root {i} wrt {j}: symbolic {} vs FD {fd}", sym[i]);
+                assert!(
+                    (sym[i] - fd).abs() <= 1e-5 * scale,
+                    "seed {seed} root {i} wrt {j}: symbolic {} vs FD {fd}",
+                    sym[i]
+                );
                 if j >= i {
                     assert_eq!(upper[i][j], Some(jac[i][j]));
                 } else {
@@ -368,21 +372,24 @@ fn emitted_code_compiles_runs_and_matches_eval() {
     }
 
     let mut rng = Rng(99);
-    let cases: Vec<(Vec<f64>, Vec<f64>)> = (0..4)
-        .map(|k| if k == 0 { point(&mut Rng(7)) } else { point(&mut rng) })
-        .collect();
+    let cases: Vec<(Vec<f64>, Vec<f64>)> =
+        (0..4).map(|k| if k == 0 { point(&mut Rng(7)) } else { point(&mut rng) }).collect();
     let init = initial_outputs(&spec);
     let mut main = String::new();
     main.push_str(&emitted.source);
     main.push_str("\nfn main() {\n");
     for (k, (x, p)) in cases.iter().enumerate() {
-        let bits = |v: &[f64]| v.iter().map(|x| format!("f64::from_bits(0x{:016x})", x.to_bits())).collect::<Vec<_>>().join(", ");
+        let bits = |v: &[f64]| {
+            v.iter().map(|x| format!("f64::from_bits(0x{:016x})", x.to_bits())).collect::<Vec<_>>().join(", ")
+        };
         main.push_str(&format!("    let e{k} = [{}];\n    let p{k} = [{}];\n", bits(x), bits(p)));
         for (o, vals) in spec.outputs.iter().zip(&init) {
             main.push_str(&format!("    let mut {}{k} = [{}];\n", o.name, bits(vals)));
         }
         main.push_str(&format!("    kernel(&e{k}, &p{k}, &mut q{k}, &mut k{k});\n"));
-        main.push_str(&format!("    for v in q{k}.iter().chain(k{k}.iter()) {{ println!(\"{{:016x}}\", v.to_bits()); }}\n"));
+        main.push_str(&format!(
+            "    for v in q{k}.iter().chain(k{k}.iter()) {{ println!(\"{{:016x}}\", v.to_bits()); }}\n"
+        ));
     }
     main.push_str("}\n");
 
@@ -406,10 +413,7 @@ fn emitted_code_compiles_runs_and_matches_eval() {
     let run = std::process::Command::new(&exe).output().expect("run compiled kernel");
     assert!(run.status.success());
     let stdout = String::from_utf8(run.stdout).expect("utf-8 output");
-    let got: Vec<f64> = stdout
-        .lines()
-        .map(|l| f64::from_bits(u64::from_str_radix(l, 16).expect("hex bits")))
-        .collect();
+    let got: Vec<f64> = stdout.lines().map(|l| f64::from_bits(u64::from_str_radix(l, 16).expect("hex bits"))).collect();
 
     let mut want = Vec::new();
     for (x, p) in &cases {
@@ -576,7 +580,12 @@ fn large_dag_generates_quickly() {
     let t = Instant::now();
     let mut stores: Vec<Store> =
         q.iter().enumerate().map(|(i, &v)| Store { output: 0, index: i, value: v, mode: StoreMode::Assign }).collect();
-    stores.extend(k.iter().flatten().enumerate().map(|(i, &v)| Store { output: 1, index: i, value: v, mode: StoreMode::Accumulate }));
+    stores.extend(k.iter().flatten().enumerate().map(|(i, &v)| Store {
+        output: 1,
+        index: i,
+        value: v,
+        mode: StoreMode::Accumulate,
+    }));
     let spec = FunctionSpec {
         name: "big".into(),
         public: false,

@@ -231,7 +231,11 @@ fn newton(
         let u: Vec<f64> = q.iter().zip(q_ref).map(|(a, b)| a - b).collect();
         let roundoff = 100.0 * f64::EPSILON * norm(&q) + tiny;
         let inc_ok = dq_norm <= opt.increment_tolerance * norm(&u) + roundoff;
-        if inc_ok && (res_ok || dq_norm <= roundoff) {
+        // Ill-conditioned models (thin beams: EA/EI ~ (L/h)²) have a residual floor set by round-off in the
+        // element forces, above the relative residual tolerance. A tiny increment whose residual no longer falls
+        // (Newton would halve it at least) is that floor: accept it.
+        let at_floor = rn_new >= 0.5 * rn;
+        if inc_ok && (res_ok || dq_norm <= roundoff || at_floor) {
             return Ok((q, it, rn_new));
         }
         if rn_new > 2.0 * rn {
