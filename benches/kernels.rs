@@ -1,1 +1,107 @@
-fn main(){}
+//! Generated vs generic element kernels: force only, and force + Jacobian, on 1024 distinct deformed elements
+//! (same inputs for both), one thread. Criterion measures each; a closing table prints ns per element, the
+//! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s.
+//!
+//! `cargo bench --bench kernels` (add `-- --quick` for a fast pass).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{Criterion, Throughput};
+use laminate_ancf::element::beam2d12;
+use laminate_ancf::kernel::generated::CATALOGUE;
+use laminate_ancf::kernel::{ElementKernel, ElementKind, KernelKey, generic};
+
+const ELEMENTS: usize = 1024;
+
+/// Deterministic xorshift in [−1, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// 1024 distinct deformed elements (coordinates, parameters) for `key`.
+fn inputs(key: KernelKey) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut rng = Rng(0x5eed_1234_abcd_ef01);
+    (0..ELEMENTS)
+        .map(|_| match key.element {
+            ElementKind::Beam2D12 => {
+                let h = 0.01;
+                let mut y = -0.5 * h * key.layers as f64;
+                let layers: Vec<(f64, f64, f64, f64)> = (0..key.layers)
+                    .map(|_| {
+                        y += h;
+                        (y - h, y, 1.2e11 * (1.0 + 0.1 * rng.next()), 0.8e11)
+                    })
+                    .collect();
+                let p = beam2d12::param_vector(0.125, 0.1, &layers);
+                let mut e = beam2d12::straight_reference([0.0, 0.0], [1.0, 0.0], 0.125).to_vec();
+                e.iter_mut().for_each(|v| *v += 0.01 * rng.next());
+                (e, p)
+            }
+        })
+        .collect()
+}
+
+fn sweep(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) {
+    let n = kernel.n_coords();
+    let mut q = vec![0.0; n];
+    let mut k = vec![0.0; n * n];
+    for (e, p) in cases {
+        if jacobian {
+            kernel.force_jacobian(e, p, &mut q, &mut k);
+        } else {
+            kernel.force(e, p, &mut q);
+        }
+        black_box((&q, &k));
+    }
+}
+
+/// Best-of-repeats time per element, ns.
+fn time_per_element(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..30 {
+        let start = Instant::now();
+        sweep(kernel, cases, jacobian);
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    best / cases.len() as f64 * 1e9
+}
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let mut criterion = Criterion::default().configure_from_args();
+    let mut rows = Vec::new();
+    for entry in CATALOGUE {
+        let cases = inputs(entry.key);
+        let Some(generic_kernel) = generic(entry.key) else { continue };
+        for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
+            let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));
+            group.throughput(Throughput::Elements(ELEMENTS as u64));
+            group.bench_function("generated", |b| b.iter(|| sweep(&entry, &cases, jacobian)));
+            group.bench_function("generic", |b| b.iter(|| sweep(generic_kernel.as_ref(), &cases, jacobian)));
+            group.finish();
+            let t_gen = time_per_element(&entry, &cases, jacobian);
+            let t_ref = time_per_element(generic_kernel.as_ref(), &cases, jacobian);
+            let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
+            rows.push((entry.name, mode, t_gen, t_ref, flops));
+        }
+    }
+    criterion.final_summary();
+    println!(
+        "\n{:<36} {:<15} {:>12} {:>12} {:>8} {:>9} {:>9}",
+        "kernel", "mode", "generated ns", "generic ns", "speedup", "flops", "GFLOP/s"
+    );
+    for (name, mode, t_gen, t_ref, flops) in rows {
+        println!(
+            "{name:<36} {mode:<15} {t_gen:>12.1} {t_ref:>12.1} {:>7.2}x {flops:>9} {:>9.2}",
+            t_ref / t_gen,
+            flops as f64 / t_gen
+        );
+    }
+}

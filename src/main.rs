@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use laminate_ancf::{Error, run_scene};
 use laminate_ancf::report::failure_json;
 use laminate_ancf::scene;
+use laminate_ancf::{Error, run_scene};
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
 const DEFAULT_NAME: &str = "<embedded default: scenes/cantilever.toml>";

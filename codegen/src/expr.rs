@@ -13,11 +13,15 @@
 //! * **Sums** ([`Graph::sum`]): nested sums are flattened; constants are added into one leading constant and a
 //!   zero constant is dropped (`x + 0 → x`); like terms are combined (`c1·x + c2·x → (c1+c2)·x`, a term's
 //!   coefficient being the leading constant of a product) and terms whose coefficient becomes 0 are dropped;
-//!   the remaining terms are sorted by id; a single remaining term is returned as is.
-//! * **Products** ([`Graph::product`]): nested products are flattened; constants are multiplied into one
-//!   leading constant (`x·0 → 0`, `x·1 → x`); equal bases are combined into integer powers (`x·x → x²`,
-//!   `x²·x⁻¹ → x`, `x·x⁻¹ → 1`); factors are sorted by id; a single remaining factor is returned as is.
-//!   A constant times a sum is **not** distributed, which keeps the DAG compact.
+//!   a coefficient common to every term (up to sign) is factored out (`c·a − c·b → c·(a − b)`); the remaining
+//!   terms are sorted by id; a single remaining term is returned as is.
+//! * **Products** ([`Graph::product`]): constants are multiplied into one coefficient (`x·0 → 0`, `x·1 → x`);
+//!   a product is a pure `Mul` of sorted non-constant factors, and a scaled product is `Mul[c, pure]`. A nested
+//!   product stays one shared factor (flattening it into every user would destroy common subexpressions such
+//!   as the quadrature weight times a stress) unless one of its bases also occurs among the other factors:
+//!   then it is flattened so that equal bases combine into integer powers (`x·x → x²`, `x²·x⁻¹ → x`,
+//!   `x·x⁻¹ → 1`). A single remaining factor is returned as is. A constant times a sum is **not** distributed,
+//!   which keeps the DAG compact.
 //! * **Integer powers** ([`Graph::powi`]): `x⁰ → 1`, `x¹ → x`, `(xᵃ)ᵇ → xᵃᵇ`, `(√x)²ᵏ → xᵏ`,
 //!   `(x^c)ⁿ → x^(cn)` when `cn` is an integer, and a negative power of a product is distributed over its
 //!   factors (`(2ab)⁻¹ → 0.5·a⁻¹·b⁻¹`) so that quotients cancel (`a/(ab) → 1/b`).
@@ -256,14 +260,13 @@ impl Graph {
         self.sum(&terms)
     }
 
-    /// Splits a sum term into (coefficient, key): the key is the list of non-constant factors, so that
-    /// `x`, `3·x` and `-x` share the key `[x]` and `2·a·b`, `a·b` share `[a, b]`.
+    /// Splits a sum term into (coefficient, key): a scaled term is `Mul[c, x]` (see [`Graph::product`]), so
+    /// `x`, `3·x` and `-x` share the key `[x]`.
     fn term_parts<'a>(nodes: &'a [Node], term: &'a ExprId) -> (f64, &'a [ExprId]) {
-        if let Node::Mul(ops) = &nodes[term.index()] {
-            if let Node::Const(bits) = nodes[ops[0].index()] {
-                return (f64::from_bits(bits), &ops[1..]);
-            }
-            return (1.0, ops);
+        if let Node::Mul(ops) = &nodes[term.index()]
+            && let Node::Const(bits) = nodes[ops[0].index()]
+        {
+            return (f64::from_bits(bits), &ops[1..]);
         }
         (1.0, std::slice::from_ref(term))
     }
@@ -329,6 +332,25 @@ impl Graph {
             result.push(term);
         }
 
+        // A coefficient common (up to sign) to every term is factored out: c·a − c·b → c·(a − b), one
+        // multiplication instead of one per term. The weight of a quadrature point meets this everywhere.
+        if constant == 0.0 && result.len() > 1 {
+            let nodes = &self.nodes;
+            let first = Self::term_parts(nodes, &result[0]).0.abs();
+            if first != 1.0 && result.iter().all(|t| Self::term_parts(nodes, t).0.abs() == first) {
+                let signed: Vec<(f64, ExprId)> = result
+                    .iter()
+                    .map(|t| {
+                        let (c, key) = Self::term_parts(nodes, t);
+                        (c.signum(), key[0])
+                    })
+                    .collect();
+                let inner: Vec<ExprId> =
+                    signed.into_iter().map(|(sign, x)| if sign < 0.0 { self.scale(-1.0, x) } else { x }).collect();
+                let s = self.sum(&inner);
+                return self.scale(first, s);
+            }
+        }
         match (result.len(), constant != 0.0) {
             (0, _) => self.constant(constant),
             (1, false) => result[0],
@@ -353,37 +375,66 @@ impl Graph {
     }
 
     /// Product of any number of factors, simplified (see the module docs).
+    ///
+    /// Canonical form: a product of non-constant factors is a *pure* `Mul` (sorted, no constant); a scaled
+    /// product is `Mul[c, pure]`. A nested pure product stays one factor — so `w·(a·b)` and `v·(a·b)` share
+    /// `a·b` — unless one of its bases also occurs elsewhere in the product, where flattening lets powers
+    /// combine and quotients cancel (`l·(l⁻¹·y) → y`).
     pub fn product(&mut self, factors: &[ExprId]) -> ExprId {
         let mut work: Vec<ExprId> = factors.to_vec();
         // Re-run when combining powers produced a factor that is not a plain power of its base
         // (`√x·√x → x` may meet another `x`); each round removes a square root, so this terminates.
         loop {
             let mut c = 1.0;
-            // (base, exponent, original factor)
-            let mut parts: Vec<(ExprId, i32, ExprId)> = Vec::with_capacity(work.len() + 2);
+            let mut plain: Vec<ExprId> = Vec::with_capacity(work.len() + 2);
+            let mut nested: Vec<ExprId> = Vec::new();
             for &f in &work {
                 match &self.nodes[f.index()] {
                     Node::Const(bits) => c *= f64::from_bits(*bits),
-                    Node::Mul(ops) => {
-                        for &o in ops.iter() {
-                            match self.nodes[o.index()] {
-                                Node::Const(bits) => c *= f64::from_bits(bits),
-                                _ => {
-                                    let (b, n) = self.base_exp(o);
-                                    parts.push((b, n, o));
-                                }
-                            }
+                    Node::Mul(ops) => match self.nodes[ops[0].index()] {
+                        // Scaled product `Mul[c, x]` (exactly two operands, see the canonical form above).
+                        Node::Const(bits) => {
+                            c *= f64::from_bits(bits);
+                            let x = ops[1];
+                            if matches!(self.nodes[x.index()], Node::Mul(_)) { nested.push(x) } else { plain.push(x) }
                         }
-                    }
-                    _ => {
-                        let (b, n) = self.base_exp(f);
-                        parts.push((b, n, f));
-                    }
+                        _ => nested.push(f),
+                    },
+                    _ => plain.push(f),
                 }
             }
             assert!(c.is_finite(), "non-finite constant {c} from folding a product");
             if c == 0.0 {
                 return self.zero();
+            }
+            // Flatten a nested product whose bases meet another factor's bases (so powers can combine).
+            let mut bases: Vec<ExprId> = plain.iter().map(|&f| self.base_exp(f).0).collect();
+            for &n in &nested {
+                if let Node::Mul(ops) = &self.nodes[n.index()] {
+                    bases.extend(ops.iter().map(|&o| self.base_exp(o).0));
+                }
+            }
+            bases.sort_unstable();
+            let repeated = |b: ExprId| {
+                bases
+                    .binary_search(&b)
+                    .is_ok_and(|i| (i > 0 && bases[i - 1] == b) || (i + 1 < bases.len() && bases[i + 1] == b))
+            };
+            let mut parts: Vec<(ExprId, i32, ExprId)> = Vec::with_capacity(plain.len() + nested.len());
+            for &f in &plain {
+                let (b, n) = self.base_exp(f);
+                parts.push((b, n, f));
+            }
+            for &m in &nested {
+                let Node::Mul(ops) = &self.nodes[m.index()] else { continue };
+                if ops.iter().any(|&o| repeated(self.base_exp(o).0)) {
+                    for &o in ops.iter() {
+                        let (b, n) = self.base_exp(o);
+                        parts.push((b, n, o));
+                    }
+                } else {
+                    parts.push((m, 1, m));
+                }
             }
             parts.sort_by_key(|p| p.0);
 
@@ -412,20 +463,25 @@ impl Graph {
                 work.push(self.constant(c));
                 continue;
             }
-
-            return match (result.len(), c != 1.0) {
-                (0, _) => self.constant(c),
-                (1, false) => result[0],
-                _ => {
-                    result.sort_unstable();
-                    let mut ops = Vec::with_capacity(result.len() + 1);
-                    if c != 1.0 {
-                        ops.push(self.constant(c));
-                    }
-                    ops.extend_from_slice(&result);
-                    self.intern(Node::Mul(ops.into_boxed_slice()))
-                }
+            result.sort_unstable();
+            let body = match result.len() {
+                0 => return self.constant(c),
+                1 => result[0],
+                _ => self.intern(Node::Mul(result.into_boxed_slice())),
             };
+            if c == 1.0 {
+                return body;
+            }
+            // `c · body` where body may itself be a scaled product after power combination: fold again.
+            if let Node::Mul(ops) = &self.nodes[body.index()]
+                && let Node::Const(bits) = self.nodes[ops[0].index()]
+            {
+                let (k, rest) = (f64::from_bits(bits), ops[1]);
+                let kc = self.constant(c * k);
+                return self.intern(Node::Mul(vec![kc, rest].into_boxed_slice()));
+            }
+            let kc = self.constant(c);
+            return self.intern(Node::Mul(vec![kc, body].into_boxed_slice()));
         }
     }
 
@@ -534,6 +590,40 @@ impl Graph {
             }
         }
         reach
+    }
+
+    /// Copy `roots` of `other` into this graph with every `Input(i)` of `other` replaced by `inputs[i]`
+    /// (params and constants are shared names), rebuilt through the simplifying builders in one pass over
+    /// ascending ids. A law written in its own variables — a material's S(E) and ∂S/∂E — is built once in a
+    /// small graph and imported at each quadrature point's strain. Panics if an input index is out of range.
+    pub fn import(&mut self, other: &Graph, roots: &[ExprId], inputs: &[ExprId]) -> Vec<ExprId> {
+        let reach = other.reachable(roots);
+        let mut map: Vec<ExprId> = vec![ExprId(0); reach.len()];
+        for i in 0..reach.len() {
+            if !reach[i] {
+                continue;
+            }
+            let m = |x: &ExprId| map[x.index()];
+            map[i] = match &other.nodes[i] {
+                Node::Input(k) => inputs[*k as usize],
+                Node::Param(k) => self.param(*k as usize),
+                Node::Const(bits) => self.constant(f64::from_bits(*bits)),
+                Node::Add(ops) => {
+                    let ops: Vec<ExprId> = ops.iter().map(m).collect();
+                    self.sum(&ops)
+                }
+                Node::Mul(ops) => {
+                    let ops: Vec<ExprId> = ops.iter().map(m).collect();
+                    self.product(&ops)
+                }
+                Node::Pow(x, n) => self.powi(m(x), *n),
+                Node::Powf(x, c) => self.powf(m(x), f64::from_bits(*c)),
+                Node::Sqrt(x) => self.sqrt(m(x)),
+                Node::Ln(x) => self.ln(m(x)),
+                Node::Exp(x) => self.exp(m(x)),
+            };
+        }
+        roots.iter().map(|r| map[r.index()]).collect()
     }
 
     /// Interpreter: the values of `roots` for the given inputs and parameters — the reference for every
@@ -675,7 +765,7 @@ mod tests {
     }
 
     #[test]
-    fn products_flatten_and_combine_powers() {
+    fn products_keep_shared_factors_and_combine_powers() {
         let (mut g, x, y, p) = setup();
         let xx = g.mul(x, x);
         assert_eq!(g.node(xx), &Node::Pow(x, 2));
@@ -683,11 +773,20 @@ mod tests {
         assert_eq!(g.mul(xx, inv), x);
         assert_eq!(g.mul(x, inv), g.one());
         let c = g.constant(3.0);
+        // 3·x·y is the scaled pure product Mul[3, Mul[x, y]].
         let a = g.product(&[y, c, x]);
+        let Node::Mul(ops) = g.node(a).clone() else { panic!("not a product") };
+        assert_eq!(g.as_constant(ops[0]), Some(3.0));
+        let xy = ops[1];
+        assert_eq!(g.node(xy), &Node::Mul(vec![x, y].into_boxed_slice()));
+        // (3xy)·p·3 keeps x·y as one shared factor: Mul[9, Mul[p, xy]] (sorted by id).
         let b = g.product(&[a, p, c]);
         let Node::Mul(ops) = g.node(b).clone() else { panic!("not a product") };
         assert_eq!(g.as_constant(ops[0]), Some(9.0));
-        assert_eq!(&ops[1..], &[x, y, p]);
+        let mut inner = vec![p, xy];
+        inner.sort();
+        assert_eq!(g.node(ops[1]), &Node::Mul(inner.into_boxed_slice()));
+        // A base shared with another factor flattens the nested product so the quotient cancels.
         let q = g.div(a, x);
         assert_eq!(q, g.mul(c, y));
     }

@@ -8,14 +8,12 @@
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use crate::diff::jacobian_upper;
-use crate::element::beam2d12;
+use crate::element::{Point, point_geometry, points};
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
-use crate::material::svk_plane;
-use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
+use crate::material::{Law, law, voigt_pairs};
 use crate::schedule::OpCount;
-use crate::spec::{Element, Integration, KernelSpec, Material};
+use crate::spec::{HEAD_PARAMS, KernelSpec};
 
 /// The generated module of one kernel and what it costs.
 #[derive(Clone, Debug)]
@@ -36,105 +34,148 @@ pub struct GeneratedKernel {
     pub lets: usize,
 }
 
-/// A quadrature point: ξ station and weight on [0, 1], layer, through-thickness abscissa and weight on [−1, 1].
-#[derive(Clone, Copy, Debug)]
-struct Point {
-    xi: f64,
-    w_xi: f64,
-    layer: usize,
-    t: f64,
-    w_t: f64,
+/// Force and upper-triangle Jacobian contributions of one quadrature point.
+struct PointKernel {
+    /// Q_g, length n.
+    force: Vec<ExprId>,
+    /// (i, j, K_g[i][j]) for j ≥ i.
+    upper: Vec<(usize, usize, ExprId)>,
 }
 
-/// Quadrature points of a spec, ξ-major then layer then thickness: a fixed order, so output is deterministic.
-fn points(spec: &KernelSpec) -> Vec<Point> {
-    let (along, through) = match (spec.element, spec.integration) {
-        // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic Beam2D12: 5 × 3 points integrate it exactly.
-        (Element::Beam2D12, Integration::Full) => (5, 3),
+/// Continuum expansion at one point (any dimension, any law S(E)):
+///
+/// F = Σ_k e_k ⊗ ∇S_k, E = ½(FᵀF − I), S = S(E) with tangent C = ∂S/∂E from the law's DAG,
+/// Q_(a,c) = w Σ_α ∇S_a,α (F S)_cα, and the Jacobian in tangent form
+/// K_(a,c),(b,d) = Σ_αδ ∇S_a,α ∇S_b,δ Ã_αc,δd with Ã_αc,δd = Σ_vu M_v,αc (wC)_vu M_u,δd + δ_cd wS_αδ,
+/// where M_v,αc = ∂ε_v/∂F_cα (Voigt strain). Zero gradients vanish from the DAG, and the geometric part is
+/// shared between components — the Kronecker structure r = Σ S_k e_k costs nothing.
+fn point_kernel(g: &mut Graph, spec: &KernelSpec, law: &Law, pt: &Point, jacobian: bool) -> PointKernel {
+    let d = spec.dim();
+    let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
+    let geo = point_geometry(g, spec, pt, layer_base);
+    let shapes = geo.grads.len();
+    // F[c][β] = Σ_k e[k d + c] ∂S_k/∂X_β.
+    let f: Vec<Vec<ExprId>> = (0..d)
+        .map(|c| {
+            (0..d)
+                .map(|beta| {
+                    let terms: Vec<ExprId> = (0..shapes)
+                        .map(|k| {
+                            let e = g.input(k * d + c);
+                            g.mul(geo.grads[k][beta], e)
+                        })
+                        .collect();
+                    g.sum(&terms)
+                })
+                .collect()
+        })
+        .collect();
+    // Voigt Green strain: normal entries E_αα = ½(F_:α·F_:α − 1), shear entries 2E_αβ = F_:α·F_:β.
+    let pairs = voigt_pairs(d);
+    let column = |f: &Vec<Vec<ExprId>>, a: usize| -> Vec<ExprId> { (0..d).map(|c| f[c][a]).collect() };
+    let strain: Vec<ExprId> = pairs
+        .iter()
+        .map(|&(a, b)| {
+            let (fa, fb) = (column(&f, a), column(&f, b));
+            let dot = g.dot(&fa, &fb);
+            if a == b {
+                let m = g.constant(-1.0);
+                let s = g.add(dot, m);
+                g.scale(0.5, s)
+            } else {
+                dot
+            }
+        })
+        .collect();
+    let stress = g.import(&law.graph, &law.stress, &strain);
+    let ws_voigt: Vec<ExprId> = stress.iter().map(|&s| g.mul(geo.weight, s)).collect();
+    let mut ws = vec![vec![g.zero(); d]; d];
+    for (v, &(a, b)) in pairs.iter().enumerate() {
+        ws[a][b] = ws_voigt[v];
+        ws[b][a] = ws_voigt[v];
+    }
+    // P = F (wS); Q_(a,c) = Σ_α ∇S_a,α P[c][α].
+    let p: Vec<Vec<ExprId>> = (0..d).map(|c| (0..d).map(|alpha| g.dot(&f[c], &column(&ws, alpha))).collect()).collect();
+    let force: Vec<ExprId> = (0..shapes * d)
+        .map(|i| {
+            let (a, c) = (i / d, i % d);
+            g.dot(&geo.grads[a], &p[c])
+        })
+        .collect();
+    if !jacobian {
+        return PointKernel { force, upper: Vec::new() };
+    }
+    // Tangent imported at this strain (constant for SVK), weighted.
+    let flat: Vec<ExprId> = law.tangent.iter().flatten().copied().collect();
+    let c_flat = g.import(&law.graph, &flat, &strain);
+    let nv = pairs.len();
+    let wc: Vec<Vec<ExprId>> =
+        (0..nv).map(|u| (0..nv).map(|v| g.mul(geo.weight, c_flat[u * nv + v])).collect()).collect();
+    // M_v,(α,c) = ∂ε_v/∂F_cα: normal (γ,γ): δ_αγ 2·½ F_cγ = δ_αγ F_cγ; shear (γ,η): δ_αγ F_cη + δ_αη F_cγ.
+    let zero = g.zero();
+    let m = |v: usize, alpha: usize, c: usize| -> ExprId {
+        let (gm, eta) = pairs[v];
+        if gm == eta {
+            if alpha == gm { f[c][gm] } else { zero }
+        } else if alpha == gm {
+            f[c][eta]
+        } else if alpha == eta {
+            f[c][gm]
+        } else {
+            zero
+        }
     };
-    let mut out = Vec::new();
-    for &(xi, w_xi) in &gauss_legendre_unit(along) {
-        for layer in 0..spec.layers {
-            for &(t, w_t) in &gauss_legendre(through) {
-                out.push(Point { xi, w_xi, layer, t, w_t });
+    // N_u,(δ,d) = Σ_v wC_uv M_v,(δ,d); Ã_(α,c),(δ,dd) = Σ_u M_u,(α,c) N_u,(δ,dd) + δ_c,dd wS_αδ.
+    let slots: Vec<(usize, usize)> = (0..d).flat_map(|alpha| (0..d).map(move |c| (alpha, c))).collect();
+    let n_mat: Vec<Vec<ExprId>> = slots
+        .iter()
+        .map(|&(delta, dd)| {
+            let mv: Vec<ExprId> = (0..nv).map(|v| m(v, delta, dd)).collect();
+            (0..nv).map(|u| g.dot(&wc[u], &mv)).collect()
+        })
+        .collect();
+    let mut a_tilde = vec![vec![zero; slots.len()]; slots.len()];
+    for (i, &(alpha, c)) in slots.iter().enumerate() {
+        let mv: Vec<ExprId> = (0..nv).map(|u| m(u, alpha, c)).collect();
+        for (j, &(delta, dd)) in slots.iter().enumerate().skip(i) {
+            let mut value = g.dot(&mv, &n_mat[j]);
+            if c == dd {
+                value = g.add(value, ws[alpha][delta]);
+            }
+            a_tilde[i][j] = value;
+            a_tilde[j][i] = value;
+        }
+    }
+    // V_a,(c; δ,dd) = Σ_α ∇S_a,α Ã_(α,c),(δ,dd), then K_(a,c),(b,dd) = Σ_δ V_a,(c;δ,dd) ∇S_b,δ.
+    let slot = |alpha: usize, c: usize| alpha * d + c;
+    let mut upper = Vec::new();
+    for a in 0..shapes {
+        let v: Vec<Vec<Vec<ExprId>>> = (0..d)
+            .map(|c| {
+                (0..d)
+                    .map(|delta| {
+                        (0..d)
+                            .map(|dd| {
+                                let col: Vec<ExprId> =
+                                    (0..d).map(|alpha| a_tilde[slot(alpha, c)][slot(delta, dd)]).collect();
+                                g.dot(&geo.grads[a], &col)
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        for c in 0..d {
+            let i = a * d + c;
+            for j in i..shapes * d {
+                let (b, dd) = (j / d, j % d);
+                let col: Vec<ExprId> = (0..d).map(|delta| v[c][delta][dd]).collect();
+                let value = g.dot(&col, &geo.grads[b]);
+                upper.push((i, j, value));
             }
         }
     }
-    out
-}
-
-/// Elastic force contribution Q_g (12 entries) of one quadrature point, as DAG nodes over inputs e and params p.
-fn beam2d12_point_force(g: &mut Graph, spec: &KernelSpec, pt: &Point) -> Vec<ExprId> {
-    let Material::SvkIsotropic = spec.material;
-    let l = g.param(0);
-    let width = g.param(1);
-    let base = 2 + 4 * pt.layer;
-    let (y_bot, y_top, lambda, mu) = (g.param(base), g.param(base + 1), g.param(base + 2), g.param(base + 3));
-    let inv_l = g.powi(l, -1);
-    // y = (y_bot + y_top)/2 + t (y_top − y_bot)/2,   dV = width · l dξ · (y_top − y_bot)/2 dt
-    let height = g.sub(y_top, y_bot);
-    let half_height = g.scale(0.5, height);
-    let mid = {
-        let s = g.add(y_bot, y_top);
-        g.scale(0.5, s)
-    };
-    let y = {
-        let t = g.scale(pt.t, half_height);
-        g.add(mid, t)
-    };
-    let weight = {
-        let w = g.product(&[l, half_height, width]);
-        g.scale(pt.w_xi * pt.w_t, w)
-    };
-    let grads = beam2d12::shape_gradients(g, pt.xi, y, inv_l);
-    // r_x and r_y: the columns of F.
-    let column = |g: &mut Graph, pick: fn(&(ExprId, ExprId)) -> ExprId, c: usize| -> ExprId {
-        let terms: Vec<ExprId> = (0..beam2d12::SHAPES)
-            .map(|k| {
-                let e = g.input(2 * k + c);
-                g.mul(pick(&grads[k]), e)
-            })
-            .collect();
-        g.sum(&terms)
-    };
-    let rx = [column(g, |d| d.0, 0), column(g, |d| d.0, 1)];
-    let ry = [column(g, |d| d.1, 0), column(g, |d| d.1, 1)];
-    // Green strain E = ½(FᵀF − I).
-    let half_minus_one = |g: &mut Graph, a: ExprId| {
-        let m = g.constant(-1.0);
-        let s = g.add(a, m);
-        g.scale(0.5, s)
-    };
-    let rxrx = g.dot(&rx, &rx);
-    let ryry = g.dot(&ry, &ry);
-    let rxry = g.dot(&rx, &ry);
-    let e11 = half_minus_one(g, rxrx);
-    let e22 = half_minus_one(g, ryry);
-    let e12 = g.scale(0.5, rxry);
-    let [s11, s22, s12] = svk_plane(g, [e11, e22, e12], lambda, mu);
-    // Weighted first Piola–Kirchhoff stress w·P = w·F S, column a: P[c][a] = Σ_b F[c][b] S[b][a].
-    let ws11 = g.mul(weight, s11);
-    let ws22 = g.mul(weight, s22);
-    let ws12 = g.mul(weight, s12);
-    let mut q = vec![g.zero(); 12];
-    for c in 0..2 {
-        let p1 = {
-            let a = g.mul(rx[c], ws11);
-            let b = g.mul(ry[c], ws12);
-            g.add(a, b)
-        };
-        let p2 = {
-            let a = g.mul(rx[c], ws12);
-            let b = g.mul(ry[c], ws22);
-            g.add(a, b)
-        };
-        for (k, &(sx, sy)) in grads.iter().enumerate() {
-            let a = g.mul(sx, p1);
-            let b = g.mul(sy, p2);
-            q[2 * k + c] = g.add(a, b);
-        }
-    }
-    q
+    PointKernel { force, upper }
 }
 
 /// Index of K[i][j] (j ≥ i) in the packed upper triangle, row-major: Σ_{r<i} (n − r) + (j − i).
@@ -148,76 +189,97 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let np = spec.n_params();
     let n_upper = n * (n + 1) / 2;
     let pts = points(spec);
+    // Points of one ξ station share everything that does not depend on the thickness coordinate (r_y, the
+    // ξ-parts of r_x, parameter products): one graph and one function per station keeps that shared.
+    let mut stations: Vec<Vec<Point>> = Vec::new();
+    for pt in &pts {
+        match stations.last_mut() {
+            Some(group) if group[0].xi == pt.xi => group.push(*pt),
+            _ => stations.push(vec![*pt]),
+        }
+    }
+    // The force alone is small: one function for the whole element unless that gets long.
+    let force_groups: Vec<Vec<Point>> = if pts.len() <= 48 { vec![pts.clone()] } else { stations.clone() };
+    let laws: Vec<Law> = (0..spec.layers)
+        .map(|layer| law(spec.material, spec.dim(), HEAD_PARAMS + layer * spec.layer_params() + 2))
+        .collect();
     let mut functions = Vec::new();
     let mut force_calls = Vec::new();
     let mut jacobian_calls = Vec::new();
     let mut ops_force = OpCount::default();
     let mut ops_jacobian = OpCount::default();
     let mut lets = 0;
-    for (index, pt) in pts.iter().enumerate() {
+    let describe = |group: &[Point]| -> String {
+        let layers: Vec<String> =
+            group.iter().map(|p| format!("(ξ {:?}, layer {}, t {})", p.xi, p.layer, p.t)).collect();
+        format!("{} quadrature points: {}.", group.len(), layers.join(", "))
+    };
+    for (index, group) in force_groups.iter().enumerate() {
         let mut g = Graph::new();
-        let q = match spec.element {
-            Element::Beam2D12 => beam2d12_point_force(&mut g, spec, pt),
-        };
-        let upper = jacobian_upper(&mut g, &q, n);
-        let doc = format!(
-            "Quadrature point {index}: ξ = {}, layer {}, t = {} (weights {}, {}).",
-            pt.xi, pt.layer, pt.t, pt.w_xi, pt.w_t
-        );
-        let force_stores: Vec<Store> = q
-            .iter()
-            .enumerate()
-            .map(|(i, &value)| Store { output: 0, index: i, value, mode: StoreMode::Accumulate })
+        let contributions: Vec<PointKernel> =
+            group.iter().map(|pt| point_kernel(&mut g, spec, &laws[pt.layer], pt, false)).collect();
+        let stores: Vec<Store> = (0..n)
+            .map(|i| {
+                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
+                let value = g.sum(&terms);
+                Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
+            })
             .collect();
-        let mut jacobian_stores = force_stores.clone();
-        for (i, row) in upper.iter().enumerate() {
-            for (j, entry) in row.iter().enumerate().skip(i) {
-                if let Some(value) = *entry {
-                    let index = packed_upper(n, i, j);
-                    jacobian_stores.push(Store { output: 1, index, value, mode: StoreMode::Accumulate });
-                }
-            }
-        }
-        let force_name = format!("force_point_{index}");
-        let jacobian_name = format!("jacobian_point_{index}");
+        let name = format!("force_part_{index}");
         let f = emit_function(
             &g,
             &FunctionSpec {
-                name: force_name.clone(),
+                name: name.clone(),
                 public: false,
                 inline_never: true,
-                doc: Some(doc.clone()),
+                doc: Some(describe(group)),
                 inputs: ("e".into(), n),
                 params: ("p".into(), np),
                 outputs: vec![OutputArray { name: "q".into(), len: n }],
-                stores: force_stores,
-            },
-        );
-        let j = emit_function(
-            &g,
-            &FunctionSpec {
-                name: jacobian_name.clone(),
-                public: false,
-                inline_never: true,
-                doc: Some(doc),
-                inputs: ("e".into(), n),
-                params: ("p".into(), np),
-                outputs: vec![
-                    OutputArray { name: "q".into(), len: n },
-                    OutputArray { name: "k".into(), len: n_upper },
-                ],
-                stores: jacobian_stores,
+                stores,
             },
         );
         ops_force += f.ops;
-        ops_jacobian += j.ops;
-        lets += f.lets + j.lets;
+        lets += f.lets;
         functions.push(f.source);
+        let ident = Ident::new(&name, Span::call_site());
+        force_calls.push(quote! { #ident(e, p, q); });
+    }
+    for (index, group) in stations.iter().enumerate() {
+        let mut g = Graph::new();
+        let contributions: Vec<PointKernel> =
+            group.iter().map(|pt| point_kernel(&mut g, spec, &laws[pt.layer], pt, true)).collect();
+        let mut stores: Vec<Store> = (0..n)
+            .map(|i| {
+                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
+                let value = g.sum(&terms);
+                Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
+            })
+            .collect();
+        for (slot, &(i, j, _)) in contributions[0].upper.iter().enumerate() {
+            let terms: Vec<ExprId> = contributions.iter().map(|c| c.upper[slot].2).collect();
+            let value = g.sum(&terms);
+            stores.push(Store { output: 1, index: packed_upper(n, i, j), value, mode: StoreMode::Accumulate });
+        }
+        let name = format!("jacobian_station_{index}");
+        let j = emit_function(
+            &g,
+            &FunctionSpec {
+                name: name.clone(),
+                public: false,
+                inline_never: true,
+                doc: Some(describe(group)),
+                inputs: ("e".into(), n),
+                params: ("p".into(), np),
+                outputs: vec![OutputArray { name: "q".into(), len: n }, OutputArray { name: "k".into(), len: n_upper }],
+                stores,
+            },
+        );
+        ops_jacobian += j.ops;
+        lets += j.lets;
         functions.push(j.source);
-        let fi = Ident::new(&force_name, Span::call_site());
-        let ji = Ident::new(&jacobian_name, Span::call_site());
-        force_calls.push(quote! { #fi(e, p, q); });
-        jacobian_calls.push(quote! { #ji(e, p, q, &mut upper); });
+        let ident = Ident::new(&name, Span::call_site());
+        jacobian_calls.push(quote! { #ident(e, p, q, &mut upper); });
     }
     // Mirroring the packed triangle into the full matrix costs no flops.
     let mut mirror = Vec::new();
@@ -265,7 +327,9 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
          // let statements: {lets}\n",
         pts.len()
     ));
-    source.push_str(&format!("#[allow(clippy::all, unused_parens, non_snake_case)]\npub mod {module} {{\n"));
+    source.push_str(&format!(
+        "/// Generated kernel `{spec}`.\n#[allow(clippy::all, unused_parens, non_snake_case)]\npub mod {module} {{\n"
+    ));
     source.push_str(&entry.to_string());
     source.push('\n');
     for f in functions {

@@ -10,3 +10,9 @@ pub mod diff;
 pub mod emit;
 pub mod expr;
 pub mod schedule;
+
+pub mod element;
+pub mod kernel;
+pub mod material;
+pub mod quadrature;
+pub mod spec;

@@ -1,23 +1,85 @@
-//! Constitutive laws as symbolic expressions: second Piola–Kirchhoff stress S from Green strain E.
+//! Constitutive laws in Voigt form, built once in a small graph of their own: strain variables are
+//! `Input(0..n)`, layer constants are `Param(base + k)`. A kernel imports the law at each quadrature point's
+//! strain ([`Graph::import`]); the tangent ∂S/∂ε comes from differentiating the law on the DAG.
+//!
+//! Voigt order: 2D ε = [E11, E22, 2E12], S = [S11, S22, S12]; 3D ε = [E11, E22, E33, 2E23, 2E13, 2E12],
+//! S = [S11, S22, S33, S23, S13, S12].
 
+use crate::diff::jacobian;
 use crate::expr::{ExprId, Graph};
+use crate::spec::Material;
 
-/// Plane St. Venant–Kirchhoff: S = λ tr(E) I + 2μ E on the in-plane strain [E11, E22, E12].
-///
-/// Plane stress passes λ* = 2λμ/(λ + 2μ) as `lambda` — exact for SVK, which is linear in E.
-pub fn svk_plane(g: &mut Graph, strain: [ExprId; 3], lambda: ExprId, mu: ExprId) -> [ExprId; 3] {
-    let [e11, e22, e12] = strain;
-    let trace = g.add(e11, e22);
-    let lambda_trace = g.mul(lambda, trace);
-    let two_mu = g.scale(2.0, mu);
-    let s11 = {
-        let t = g.mul(two_mu, e11);
-        g.add(lambda_trace, t)
+/// A law S(ε) and its tangent C = ∂S/∂ε, as nodes of `graph`.
+pub struct Law {
+    /// The law's own graph (inputs: Voigt strain; params: the kernel's parameter vector).
+    pub graph: Graph,
+    /// Voigt stress.
+    pub stress: Vec<ExprId>,
+    /// Tangent, `tangent[i][j] = ∂S_i/∂ε_j`.
+    pub tangent: Vec<Vec<ExprId>>,
+}
+
+/// Voigt size for a spatial dimension.
+pub fn voigt_size(dim: usize) -> usize {
+    dim * (dim + 1) / 2
+}
+
+/// Index pairs (α, β) of the Voigt entries, in Voigt order.
+pub fn voigt_pairs(dim: usize) -> Vec<(usize, usize)> {
+    match dim {
+        2 => vec![(0, 0), (1, 1), (0, 1)],
+        _ => vec![(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)],
+    }
+}
+
+/// Parameters per layer of a material model (after the layer's two thickness bounds).
+pub fn params_per_layer(material: Material, dim: usize) -> usize {
+    match material {
+        // λ, μ (a beam2d layer passes the plane-stress or plane-strain λ).
+        Material::SvkIsotropic => 2,
+        // Upper triangle of the Voigt stiffness, row-major.
+        Material::SvkAnisotropic => voigt_size(dim) * (voigt_size(dim) + 1) / 2,
+    }
+}
+
+/// The law of `material` in `dim` dimensions with its constants at `Param(base..)`.
+pub fn law(material: Material, dim: usize, base: usize) -> Law {
+    let mut g = Graph::new();
+    let n = voigt_size(dim);
+    let strain: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+    let stress = match material {
+        // S = λ tr(E) I + 2μ E; in Voigt the shear entries are μ γ.
+        Material::SvkIsotropic => {
+            let (lambda, mu) = (g.param(base), g.param(base + 1));
+            let trace = g.sum(&strain[..dim]);
+            let lambda_trace = g.mul(lambda, trace);
+            let two_mu = g.scale(2.0, mu);
+            (0..n)
+                .map(|i| {
+                    if i < dim {
+                        let t = g.mul(two_mu, strain[i]);
+                        g.add(lambda_trace, t)
+                    } else {
+                        g.mul(mu, strain[i])
+                    }
+                })
+                .collect()
+        }
+        // S = C ε with C symmetric, its upper triangle read row-major from the parameters.
+        Material::SvkAnisotropic => {
+            let mut c = vec![vec![g.zero(); n]; n];
+            let mut k = base;
+            for i in 0..n {
+                for j in i..n {
+                    let p = g.param(k);
+                    c[i][j] = p;
+                    c[j][i] = p;
+                    k += 1;
+                }
+            }
+            (0..n).map(|i| g.dot(&c[i], &strain)).collect::<Vec<_>>()
+        }
     };
-    let s22 = {
-        let t = g.mul(two_mu, e22);
-        g.add(lambda_trace, t)
-    };
-    let s12 = g.mul(two_mu, e12);
-    [s11, s22, s12]
+    let tangent = jacobian(&mut g, &stress, n);
+    Law { graph: g, stress, tangent }
 }

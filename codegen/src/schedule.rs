@@ -346,12 +346,12 @@ mod tests {
         let p = plan(&g, &[s]);
         assert_eq!(p.lets, vec![s]);
         assert_eq!(p.ops(&g), OpCount { adds: 1, muls: 1, ..OpCount::default() });
-        // a b / c²  → a * b / (c * c): two muls, one div.
+        // a b / c²  → (a * b) / (c * c): two muls, one div; the product a·b stays its own (shareable) node.
         let ab = g.mul(a, b);
         let c2 = g.powi(c, 2);
         let q = g.div(ab, c2);
         let p = plan(&g, &[q]);
-        assert_eq!(p.lets, vec![q]);
+        assert_eq!(p.lets, vec![ab, q]);
         assert_eq!(p.ops(&g), OpCount { muls: 2, divs: 1, ..OpCount::default() });
         // -a is free; a⁵ is three muls; √a is special.
         let na = g.neg(a);

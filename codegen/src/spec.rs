@@ -15,6 +15,9 @@ pub enum Element {
 pub enum Material {
     /// St. Venant–Kirchhoff, isotropic, (λ, μ) per layer (plane stress passes the condensed λ*).
     SvkIsotropic,
+    /// St. Venant–Kirchhoff with a general (e.g. rotated orthotropic ply) Voigt stiffness per layer: its upper
+    /// triangle, row-major (6 entries in 2D, 21 in 3D).
+    SvkAnisotropic,
 }
 
 /// Quadrature scheme.
@@ -30,6 +33,9 @@ pub enum Geometry {
     /// Straight, gradients orthonormal in the reference state: F = ∂r/∂X directly.
     Prismatic,
 }
+
+/// Parameters before the per-layer blocks: the element's two sizes (beam: length and width).
+pub const HEAD_PARAMS: usize = 2;
 
 /// One kernel combination.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -54,11 +60,21 @@ impl KernelSpec {
         }
     }
 
-    /// Number of runtime parameters: `[l, width, (y_bot, y_top, λ, μ) per layer]` for Beam2D12 SVK.
-    pub fn n_params(&self) -> usize {
-        match (self.element, self.material) {
-            (Element::Beam2D12, Material::SvkIsotropic) => 2 + 4 * self.layers,
+    /// Spatial dimension of the element.
+    pub fn dim(&self) -> usize {
+        match self.element {
+            Element::Beam2D12 => 2,
         }
+    }
+
+    /// Parameters of one layer: its two thickness bounds, then the material constants.
+    pub fn layer_params(&self) -> usize {
+        2 + crate::material::params_per_layer(self.material, self.dim())
+    }
+
+    /// Number of runtime parameters: `[l, width, (bottom, top, material constants…) per layer]`.
+    pub fn n_params(&self) -> usize {
+        HEAD_PARAMS + self.layers * self.layer_params()
     }
 
     /// Identifier used for the generated module, e.g. `beam2d12_svk_full_l1_prismatic`.
@@ -74,6 +90,7 @@ impl fmt::Display for KernelSpec {
         };
         let material = match self.material {
             Material::SvkIsotropic => "svk",
+            Material::SvkAnisotropic => "svk_aniso",
         };
         let integration = match self.integration {
             Integration::Full => "full",

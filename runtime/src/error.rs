@@ -25,7 +25,9 @@ pub enum Error {
         message: String,
     },
     /// Linear constraints contradict each other: the named rows cannot hold together.
-    #[error("conflicting constraints: {row} cannot be satisfied together with the rows before it (residual {residual:.3e})")]
+    #[error(
+        "conflicting constraints: {row} cannot be satisfied together with the rows before it (residual {residual:.3e})"
+    )]
     ConflictingConstraints {
         /// Label of the first row found to conflict (names layer, element, node and coordinate).
         row: String,

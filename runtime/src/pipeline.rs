@@ -5,10 +5,10 @@ use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use crate::error::{Error, Result};
-use crate::kernel::{self, ElementKind, KernelOrigin, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
+use crate::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, KernelOrigin, MaterialKind};
 use crate::model::{Beam2dBody, Beam2dLayer, Beam2dMesh, Beam2dSupport, ReducedModel};
-use crate::scene::{self, Boundary, LoadSpec, Scene, SupportKind};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
+use crate::scene::{self, Boundary, LoadSpec, Scene, SupportKind};
 use crate::solver::{StaticOptions, solve_static};
 
 fn value_error(file: &str, key: &str, message: impl Into<String>) -> Error {
@@ -21,11 +21,10 @@ pub fn run_scene(scene: &Scene, file: &str) -> Result<Report> {
     let mut layers = Vec::with_capacity(body.layers.len());
     for (i, layer) in body.layers.iter().enumerate() {
         let key = format!("body.layers[{i}].material");
-        let material = scene
-            .materials
-            .get(&layer.material)
-            .and_then(|m| m.isotropic_svk())
-            .ok_or_else(|| value_error(file, &key, format!("`{}` is not an isotropic svk material", layer.material)))?;
+        let material =
+            scene.materials.get(&layer.material).and_then(|m| m.isotropic_svk()).ok_or_else(|| {
+                value_error(file, &key, format!("`{}` is not an isotropic svk material", layer.material))
+            })?;
         let (lambda, mu) = material.planar_lame();
         layers.push(Beam2dLayer { thickness: layer.thickness, lambda, mu, density: material.density });
     }

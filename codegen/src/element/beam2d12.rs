@@ -3,11 +3,33 @@
 //! ξ = x/l ∈ [0, 1], y from the element's reference line; e = [r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B] ∈ R¹²,
 //! r(x, y) = Σ_k S_k(x, y) e_k with
 //! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ.
+//! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; a prismatic reference makes (x, y) the
+//! material coordinates, so F = ∂r/∂(x, y) and dV0 = width dx dy.
 
+use super::{Point, PointGeometry};
 use crate::expr::{ExprId, Graph};
+use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
+use crate::spec::{Integration, KernelSpec};
 
 /// Number of shape functions (nodal vectors); each carries 2 coordinates.
 pub const SHAPES: usize = 6;
+
+/// Quadrature: ξ-major, then layer, then thickness.
+pub fn points(spec: &KernelSpec) -> Vec<Point> {
+    let (along, through) = match spec.integration {
+        // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic element: 5 × 3 points integrate it exactly.
+        Integration::Full => (5, 3),
+    };
+    let mut out = Vec::new();
+    for &(xi, w_xi) in &gauss_legendre_unit(along) {
+        for layer in 0..spec.layers {
+            for &(t, w_t) in &gauss_legendre(through) {
+                out.push(Point { xi: [xi, 0.0], t, weight: w_xi * w_t, layer });
+            }
+        }
+    }
+    out
+}
 
 /// Physical-coordinate gradients (∂S_k/∂x, ∂S_k/∂y) at ξ (a number), y (a symbol); `inv_l` = 1/l.
 ///
@@ -24,4 +46,28 @@ pub fn shape_gradients(g: &mut Graph, xi: f64, y: ExprId, inv_l: ExprId) -> [(Ex
     let s5x = g.constant(-2.0 * xi + 3.0 * xi * xi);
     let s6y = g.constant(xi);
     [(s1x, zero), (s2x, zero), (s3x, s3y), (s4x, zero), (s5x, zero), (y_over_l, s6y)]
+}
+
+/// Gradients and weight at `pt`: y = mid + t·h/2 in the layer, dV0 = width · l dξ · (h/2) dt.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let l = g.param(0);
+    let width = g.param(1);
+    let (y_bot, y_top) = (g.param(layer_base), g.param(layer_base + 1));
+    let inv_l = g.powi(l, -1);
+    let height = g.sub(y_top, y_bot);
+    let half_height = g.scale(0.5, height);
+    let mid = {
+        let s = g.add(y_bot, y_top);
+        g.scale(0.5, s)
+    };
+    let y = {
+        let t = g.scale(pt.t, half_height);
+        g.add(mid, t)
+    };
+    let weight = {
+        let w = g.product(&[l, half_height, width]);
+        g.scale(pt.weight, w)
+    };
+    let grads = shape_gradients(g, pt.xi[0], y, inv_l).iter().map(|&(x, y)| vec![x, y]).collect();
+    PointGeometry { grads, weight }
 }

@@ -34,14 +34,7 @@ pub const fn n_params(layers: usize) -> usize {
 /// Shape functions S₁..S₆ at (ξ, y) for element length l.
 pub fn shape(xi: f64, y: f64, l: f64) -> [f64; 6] {
     let (x2, x3) = (xi * xi, xi * xi * xi);
-    [
-        1.0 - 3.0 * x2 + 2.0 * x3,
-        l * (xi - 2.0 * x2 + x3),
-        y * (1.0 - xi),
-        3.0 * x2 - 2.0 * x3,
-        l * (x3 - x2),
-        y * xi,
-    ]
+    [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), y * (1.0 - xi), 3.0 * x2 - 2.0 * x3, l * (x3 - x2), y * xi]
 }
 
 /// ∂Sₖ/∂x (physical x = lξ) at (ξ, y).
@@ -277,8 +270,9 @@ mod tests {
                 let h = tp - b;
                 let y1 = 0.5 * (tp * tp - b * b);
                 let y2 = (tp.powi(3) - b.powi(3)) / 3.0;
-                i2 += rho * width * (a2 * L * h + 2.0 * at * 0.5 * L * L * h + 2.0 * an * L * y1
-                    + L.powi(3) / 3.0 * h + L * y2);
+                i2 += rho
+                    * width
+                    * (a2 * L * h + 2.0 * at * 0.5 * L * L * h + 2.0 * an * L * y1 + L.powi(3) / 3.0 * h + L * y2);
             }
             assert!((mul(&e, &e) - i2).abs() < 1e-12 * i2);
         }

@@ -14,6 +14,9 @@ pub enum ElementKind {
 pub enum MaterialKind {
     /// St. Venant–Kirchhoff, isotropic: parameters (λ, μ) per layer; plane stress uses the condensed λ.
     SvkIsotropic,
+    /// St. Venant–Kirchhoff with a general Voigt stiffness per layer (a rotated orthotropic ply): its upper
+    /// triangle row-major, 6 entries in 2D (Voigt [E11, E22, 2E12]), 21 in 3D.
+    SvkAnisotropic,
 }
 
 /// Quadrature scheme.
@@ -52,6 +55,7 @@ impl fmt::Display for KernelKey {
         };
         let material = match self.material {
             MaterialKind::SvkIsotropic => "svk",
+            MaterialKind::SvkAnisotropic => "svk_aniso",
         };
         let integration = match self.integration {
             Integration::Full => "full",

@@ -10,4 +10,3 @@ mod select;
 pub use element_kernel::{ElementKernel, KernelOrigin};
 pub use key::{ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 pub use select::{KernelChoice, catalogue_hint, generic, select};
-

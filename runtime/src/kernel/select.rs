@@ -20,24 +20,32 @@ pub enum KernelChoice {
 pub fn select(key: KernelKey, choice: KernelChoice) -> Result<(Arc<dyn ElementKernel>, Option<String>), String> {
     let generated = || generated::find(&key).map(|entry| Arc::new(entry) as Arc<dyn ElementKernel>);
     match choice {
-        KernelChoice::Generic => Ok((generic(key), None)),
-        KernelChoice::Generated => generated().map(|k| (k, None)).ok_or_else(|| {
-            format!("kernel {key} is not generated in this build; {}", catalogue_hint(&key))
-        }),
-        KernelChoice::Auto => Ok(match generated() {
-            Some(k) => (k, None),
-            None => (generic(key), Some(format!("kernel {key} runs generic; {}", catalogue_hint(&key)))),
-        }),
+        KernelChoice::Generic => Ok((generic(key).ok_or_else(|| no_kernel(&key))?, None)),
+        KernelChoice::Generated => generated()
+            .map(|k| (k, None))
+            .ok_or_else(|| format!("kernel {key} is not generated in this build; {}", catalogue_hint(&key))),
+        KernelChoice::Auto => match generated() {
+            Some(k) => Ok((k, None)),
+            None => {
+                let k = generic(key).ok_or_else(|| no_kernel(&key))?;
+                Ok((k, Some(format!("kernel {key} runs generic; {}", catalogue_hint(&key)))))
+            }
+        },
     }
 }
 
-/// The generic kernel serving `key` (it serves every combination the runtime models).
-pub fn generic(key: KernelKey) -> Arc<dyn ElementKernel> {
+/// The generic kernel serving `key`, if the runtime implements that combination.
+pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
     match (key.element, key.material, key.integration) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {
-            Arc::new(GenericBeam2D12Svk::full(key.layers))
+            Some(Arc::new(GenericBeam2D12Svk::full(key.layers)))
         }
+        _ => None,
     }
+}
+
+fn no_kernel(key: &KernelKey) -> String {
+    format!("no kernel implements {key}")
 }
 
 /// How to generate `key`: the catalogue entry to add.

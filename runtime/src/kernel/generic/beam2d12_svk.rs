@@ -418,7 +418,9 @@ mod tests {
             let (lam, mu) = m.planar_lame();
             assert!((lam + 2.0 * mu - modulus).abs() < 1e-12 * modulus);
             // one layer and the same material split into three layers around an off-centre line
-            for layers in [vec![(-0.02, 0.02, lam, mu)], vec![(-0.01, 0.0, lam, mu), (0.0, 0.01, lam, mu), (0.01, 0.03, lam, mu)]] {
+            for layers in
+                [vec![(-0.02, 0.02, lam, mu)], vec![(-0.01, 0.0, lam, mu), (0.0, 0.01, lam, mu), (0.01, 0.03, lam, mu)]]
+            {
                 let kern = GenericBeam2D12Svk::full(layers.len());
                 let p = param_vector(LEN, WIDTH, &layers);
                 let area = WIDTH * (layers.last().unwrap().1 - layers[0].0);

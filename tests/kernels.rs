@@ -1,0 +1,151 @@
+//! Every generated kernel of the catalogue against the generic reference kernel, finite differences and
+//! rigid-body invariance.
+
+use laminate_ancf::element::beam2d12;
+use laminate_ancf::kernel::generated::{CATALOGUE, GeneratedEntry};
+use laminate_ancf::kernel::{ElementKernel, ElementKind, generic};
+
+/// Deterministic xorshift in [−1, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// Parameters of an L-layer Beam2D12 element with distinct layers, and a deformed state.
+fn beam2d12_case(layers: usize, rng: &mut Rng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
+    let l = 0.3 + 0.05 * rng.next();
+    let h = 0.02;
+    let mut y = -0.5 * h * layers as f64 + 0.003 * rng.next();
+    let bounds: Vec<(f64, f64, f64, f64)> = (0..layers)
+        .map(|_| {
+            let t = h * (1.0 + 0.3 * rng.next());
+            let b = (y, y + t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()));
+            y += t;
+            b
+        })
+        .collect();
+    let p = beam2d12::param_vector(l, 0.05, &bounds);
+    let angle = 0.4 * rng.next();
+    let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
+    for v in e.iter_mut() {
+        *v += amplitude * rng.next();
+    }
+    (e, p)
+}
+
+fn case(entry: &GeneratedEntry, rng: &mut Rng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
+    match entry.key.element {
+        ElementKind::Beam2D12 => beam2d12_case(entry.key.layers, rng, amplitude),
+    }
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Generated == generic for Q and K on random deformed states, relative 1e-12 to the largest entry.
+#[test]
+fn generated_equals_generic() {
+    assert!(!CATALOGUE.is_empty(), "the catalogue generated no kernel");
+    for entry in CATALOGUE {
+        let reference = generic(entry.key).expect("a generic kernel for every catalogued key");
+        let n = entry.n_coords;
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..20 {
+            let (e, p) = case(entry, &mut rng, 0.05);
+            let (mut q1, mut k1) = (vec![0.0; n], vec![0.0; n * n]);
+            let (mut q2, mut k2) = (vec![0.0; n], vec![0.0; n * n]);
+            let mut q3 = vec![0.0; n];
+            (&entry).force_jacobian(&e, &p, &mut q1, &mut k1);
+            (&entry).force(&e, &p, &mut q3);
+            reference.force_jacobian(&e, &p, &mut q2, &mut k2);
+            let (sq, sk) = (max_abs(&q2), max_abs(&k2));
+            for i in 0..n {
+                assert!((q1[i] - q2[i]).abs() <= 1e-12 * sq, "{}: Q[{i}] {} vs {}", entry.name, q1[i], q2[i]);
+                assert!((q3[i] - q2[i]).abs() <= 1e-12 * sq, "{}: force-only Q[{i}]", entry.name);
+            }
+            for i in 0..n * n {
+                assert!((k1[i] - k2[i]).abs() <= 1e-12 * sk, "{}: K[{i}] {} vs {}", entry.name, k1[i], k2[i]);
+            }
+        }
+    }
+}
+
+/// K == central finite differences of the generated Q (step 1e-6 relative to the coordinates' scale,
+/// tolerance 1e-6 of the largest entry: the truncation error of the central difference is O(h²)).
+#[test]
+fn jacobian_equals_finite_differences() {
+    for entry in CATALOGUE {
+        let n = entry.n_coords;
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for _ in 0..5 {
+            let (e, p) = case(entry, &mut rng, 0.05);
+            let (mut q, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+            (&entry).force_jacobian(&e, &p, &mut q, &mut k);
+            let scale = max_abs(&k);
+            let h = 1e-6;
+            for j in 0..n {
+                let (mut ep, mut em) = (e.clone(), e.clone());
+                ep[j] += h;
+                em[j] -= h;
+                let (mut qp, mut qm) = (vec![0.0; n], vec![0.0; n]);
+                (&entry).force(&ep, &p, &mut qp);
+                (&entry).force(&em, &p, &mut qm);
+                for i in 0..n {
+                    let fd = (qp[i] - qm[i]) / (2.0 * h);
+                    assert!(
+                        (k[i * n + j] - fd).abs() <= 1e-6 * scale,
+                        "{}: K[{i}][{j}] {} vs FD {fd}",
+                        entry.name,
+                        k[i * n + j]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Zero elastic force under rigid-body translation and rotation of the reference (relative to the force of a
+/// 1% stretch, tolerance 1e-10).
+#[test]
+fn rigid_body_motion_gives_zero_force() {
+    for entry in CATALOGUE {
+        let n = entry.n_coords;
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let (e0, p) = case(entry, &mut rng, 0.0);
+        let mut stretched = e0.clone();
+        for v in stretched.iter_mut() {
+            *v *= 1.01;
+        }
+        let mut q_ref = vec![0.0; n];
+        (&entry).force(&stretched, &p, &mut q_ref);
+        let scale = max_abs(&q_ref);
+        for angle in [0.3, -1.7, 2.9] {
+            let (c, s) = (f64::cos(angle), f64::sin(angle));
+            let mut e = e0.clone();
+            for block in e.chunks_mut(2) {
+                let (x, y) = (block[0], block[1]);
+                block[0] = c * x - s * y;
+                block[1] = s * x + c * y;
+            }
+            // Translate the position blocks only (r^A at 0, r^B at 6 for Beam2D12).
+            for &b in &[0, 6] {
+                e[b] += 0.37;
+                e[b + 1] -= 1.2;
+            }
+            let mut q = vec![0.0; n];
+            (&entry).force(&e, &p, &mut q);
+            assert!(
+                max_abs(&q) <= 1e-10 * scale,
+                "{}: rigid motion force {:.3e} (scale {scale:.3e})",
+                entry.name,
+                max_abs(&q)
+            );
+        }
+    }
+}
