@@ -1,0 +1,113 @@
+//! The one-way pipeline of a scene: scene → model → constraint elimination → kernels → reduced assembly →
+//! solver → results. Each element family builds its model in its own file; solving and reporting are shared.
+
+mod beam2d;
+
+use std::time::Instant;
+
+use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use crate::error::{Error, Result};
+use crate::kernel::{KernelChoice, KernelOrigin};
+use crate::model::{Model, ReducedModel};
+use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
+use crate::scene::{self, ElementType, Scene};
+use crate::solver::{StaticOptions, solve_static};
+
+/// A material point whose displacement (and, for beams, cross-section rotation) is reported.
+pub struct ProbeEvaluator {
+    /// Probe name from the scene.
+    pub name: String,
+    /// Material point in the reference configuration.
+    pub position: Vec<f64>,
+    /// Displacement at raw coordinates `e`.
+    pub displacement: Box<dyn Fn(&[f64]) -> Vec<f64>>,
+}
+
+/// What an element family's builder hands to the shared solve.
+pub struct BuiltModel {
+    /// The model before elimination.
+    pub model: Model,
+    /// Infinitesimal rigid-body modes (raw vectors) with names, for the support check.
+    pub rigid_modes: Vec<(String, Vec<f64>)>,
+    /// Element columns of the body (multi-layer elements).
+    pub columns: usize,
+    /// Kernel origin.
+    pub kernel: KernelOrigin,
+    /// Kernel combination name.
+    pub kernel_name: String,
+    /// Notices for the report (e.g. a generic fallback).
+    pub notices: Vec<String>,
+    /// Probes.
+    pub probes: Vec<ProbeEvaluator>,
+}
+
+/// A `SceneValue` error.
+pub(crate) fn value_error(file: &str, key: &str, message: impl Into<String>) -> Error {
+    Error::SceneValue { file: file.into(), key: key.into(), message: message.into() }
+}
+
+/// The scene's kernel choice in the runtime's terms.
+pub(crate) fn kernel_choice(choice: scene::KernelChoice) -> KernelChoice {
+    match choice {
+        scene::KernelChoice::Auto => KernelChoice::Auto,
+        scene::KernelChoice::Generated => KernelChoice::Generated,
+        scene::KernelChoice::Generic => KernelChoice::Generic,
+    }
+}
+
+/// Run a validated scene (from [`scene::load_str`] / [`scene::load_file`]) and report its results.
+pub fn run_scene(scene: &Scene, file: &str) -> Result<Report> {
+    let built = match scene.body.element {
+        ElementType::Beam2d => beam2d::build(scene, file)?,
+        other => {
+            return Err(value_error(file, "body.element", format!("`{}` is not available yet", other.name())));
+        }
+    };
+    solve(scene, file, built)
+}
+
+/// Support check, elimination, static solve and report — shared by every element family.
+fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
+    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes } = built;
+    let start = Instant::now();
+    check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
+    let reduced = ReducedModel::new(&model, &reduction);
+    let mut options = StaticOptions {
+        load_steps: scene.analysis.load_steps,
+        max_iterations: scene.analysis.max_iterations,
+        ..StaticOptions::default()
+    };
+    if let Some(tol) = scene.analysis.tolerance {
+        options.residual_tolerance = tol;
+    }
+    let solution = solve_static(&reduced, &options)?;
+    let wall_time_s = start.elapsed().as_secs_f64();
+    let e = reduced.raw_coordinates(&solution.q);
+    let probes = probes
+        .iter()
+        .map(|p| ProbeResult { name: p.name.clone(), position: p.position.clone(), displacement: (p.displacement)(&e) })
+        .collect();
+    Ok(Report {
+        scene: file.to_string(),
+        analysis: scene.analysis.kind.name().to_string(),
+        element: scene.body.element.name().to_string(),
+        elements: columns,
+        layers: scene.body.layers.len(),
+        raw_coordinates: model.n_coords,
+        constraints: ConstraintCounts { rows: reduction.rows(), redundant: reduction.redundant() },
+        dofs: reduction.n_reduced(),
+        kernel: match kernel {
+            KernelOrigin::Generated => KernelUsed::Generated,
+            KernelOrigin::Generic => KernelUsed::Generic,
+        },
+        kernel_name,
+        load_steps: solution.steps.len(),
+        cuts: solution.cuts,
+        newton_iterations: solution.newton_iterations,
+        converged: true,
+        wall_time_s,
+        probes,
+        notices,
+    })
+}
