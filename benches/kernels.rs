@@ -8,44 +8,16 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput};
-use laminate_ancf::element::beam2d12;
 use laminate_ancf::kernel::generated::CATALOGUE;
-use laminate_ancf::kernel::{ElementKernel, ElementKind, KernelKey, generic};
+use laminate_ancf::kernel::samples::{SampleRng, sample};
+use laminate_ancf::kernel::{ElementKernel, KernelKey, generic};
 
 const ELEMENTS: usize = 1024;
 
-/// Deterministic xorshift in [−1, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
-/// 1024 distinct deformed elements (coordinates, parameters) for `key`.
+/// 1024 distinct deformed elements (coordinates, parameters) for `key`, the same for both kernels.
 fn inputs(key: KernelKey) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let mut rng = Rng(0x5eed_1234_abcd_ef01);
-    (0..ELEMENTS)
-        .map(|_| match key.element {
-            ElementKind::Beam2D12 => {
-                let h = 0.01;
-                let mut y = -0.5 * h * key.layers as f64;
-                let layers: Vec<(f64, f64, f64, f64)> = (0..key.layers)
-                    .map(|_| {
-                        y += h;
-                        (y - h, y, 1.2e11 * (1.0 + 0.1 * rng.next()), 0.8e11)
-                    })
-                    .collect();
-                let p = beam2d12::param_vector(0.125, 0.1, &layers);
-                let mut e = beam2d12::straight_reference([0.0, 0.0], [1.0, 0.0], 0.125).to_vec();
-                e.iter_mut().for_each(|v| *v += 0.01 * rng.next());
-                (e, p)
-            }
-        })
-        .collect()
+    let mut rng = SampleRng::new(0x5eed_1234_abcd_ef01);
+    (0..ELEMENTS).filter_map(|_| sample(&key, &mut rng, 0.01)).collect()
 }
 
 fn sweep(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) {
@@ -79,6 +51,9 @@ fn main() {
     let mut rows = Vec::new();
     for entry in CATALOGUE {
         let cases = inputs(entry.key);
+        if cases.is_empty() {
+            continue;
+        }
         let Some(generic_kernel) = generic(entry.key) else { continue };
         for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
             let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));

@@ -1,47 +1,12 @@
 //! Every generated kernel of the catalogue against the generic reference kernel, finite differences and
 //! rigid-body invariance.
 
-use laminate_ancf::element::beam2d12;
 use laminate_ancf::kernel::generated::{CATALOGUE, GeneratedEntry};
-use laminate_ancf::kernel::{ElementKernel, ElementKind, generic};
+use laminate_ancf::kernel::samples::{SampleRng, sample};
+use laminate_ancf::kernel::{ElementKernel, generic};
 
-/// Deterministic xorshift in [−1, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
-/// Parameters of an L-layer Beam2D12 element with distinct layers, and a deformed state.
-fn beam2d12_case(layers: usize, rng: &mut Rng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
-    let l = 0.3 + 0.05 * rng.next();
-    let h = 0.02;
-    let mut y = -0.5 * h * layers as f64 + 0.003 * rng.next();
-    let bounds: Vec<(f64, f64, f64, f64)> = (0..layers)
-        .map(|_| {
-            let t = h * (1.0 + 0.3 * rng.next());
-            let b = (y, y + t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()));
-            y += t;
-            b
-        })
-        .collect();
-    let p = beam2d12::param_vector(l, 0.05, &bounds);
-    let angle = 0.4 * rng.next();
-    let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
-    for v in e.iter_mut() {
-        *v += amplitude * rng.next();
-    }
-    (e, p)
-}
-
-fn case(entry: &GeneratedEntry, rng: &mut Rng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
-    match entry.key.element {
-        ElementKind::Beam2D12 => beam2d12_case(entry.key.layers, rng, amplitude),
-    }
+fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
+    sample(&entry.key, rng, amplitude).expect("a sample state for every catalogued kernel")
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -55,7 +20,7 @@ fn generated_equals_generic() {
     for entry in CATALOGUE {
         let reference = generic(entry.key).expect("a generic kernel for every catalogued key");
         let n = entry.n_coords;
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = SampleRng::new(0x9e37_79b9_7f4a_7c15);
         for _ in 0..20 {
             let (e, p) = case(entry, &mut rng, 0.05);
             let (mut q1, mut k1) = (vec![0.0; n], vec![0.0; n * n]);
@@ -82,7 +47,7 @@ fn generated_equals_generic() {
 fn jacobian_equals_finite_differences() {
     for entry in CATALOGUE {
         let n = entry.n_coords;
-        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let mut rng = SampleRng::new(0x2545_f491_4f6c_dd1d);
         for _ in 0..5 {
             let (e, p) = case(entry, &mut rng, 0.05);
             let (mut q, mut k) = (vec![0.0; n], vec![0.0; n * n]);
@@ -116,7 +81,7 @@ fn jacobian_equals_finite_differences() {
 fn rigid_body_motion_gives_zero_force() {
     for entry in CATALOGUE {
         let n = entry.n_coords;
-        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let mut rng = SampleRng::new(0x1234_5678_9abc_def1);
         let (e0, p) = case(entry, &mut rng, 0.0);
         let mut stretched = e0.clone();
         for v in stretched.iter_mut() {

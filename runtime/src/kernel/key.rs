@@ -7,6 +7,10 @@ use std::fmt;
 pub enum ElementKind {
     /// Planar fully parameterized beam, 2 nodes × (r, r_x, r_y) ∈ R², 12 coordinates (Omar & Shabana 2001).
     Beam2D12,
+    /// Spatial fully parameterized beam BE24, 2 nodes × (r, r_x, r_y, r_z) ∈ R³ (Shabana & Yakoub 2001).
+    Beam3D24,
+    /// Fully parameterized plate, 4 nodes × (r, r_x, r_y, r_z) ∈ R³, 48 coordinates (Mikkola & Shabana 2003).
+    Plate48,
 }
 
 /// Constitutive model of the layers an element integrates.
@@ -22,8 +26,12 @@ pub enum MaterialKind {
 /// Quadrature scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Integration {
-    /// Gauss rule that integrates the SVK force and Jacobian exactly: 5 points along x, 3 through each layer.
+    /// Gauss rule that integrates the SVK force and Jacobian exactly (Beam2D12: 5 points along x, 3 through
+    /// each layer).
     Full,
+    /// Poisson-locking remedy: the elasticity tensor split into a ν = 0 part integrated with the full rule and
+    /// the Poisson coupling integrated at reduced points through the cross-section (3D elements).
+    PoissonSplit,
 }
 
 /// Reference (stress-free) configuration of an element.
@@ -52,6 +60,8 @@ impl fmt::Display for KernelKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let element = match self.element {
             ElementKind::Beam2D12 => "beam2d12",
+            ElementKind::Beam3D24 => "beam3d24",
+            ElementKind::Plate48 => "plate48",
         };
         let material = match self.material {
             MaterialKind::SvkIsotropic => "svk",
@@ -59,6 +69,7 @@ impl fmt::Display for KernelKey {
         };
         let integration = match self.integration {
             Integration::Full => "full",
+            Integration::PoissonSplit => "poisson_split",
         };
         let geometry = match self.geometry {
             Geometry::Prismatic => "prismatic",

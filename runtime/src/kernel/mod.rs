@@ -5,6 +5,7 @@ mod element_kernel;
 pub mod generated;
 pub mod generic;
 mod key;
+pub mod samples;
 mod select;
 
 pub use element_kernel::{ElementKernel, KernelOrigin};

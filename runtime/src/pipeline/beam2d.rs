@@ -72,6 +72,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
                 name: p.name.clone(),
                 position: p.at.clone(),
                 displacement: Box::new(move |e: &[f64]| mesh.displacement(e, at[0], at[1]).to_vec()),
+                rotation: None,
             }
         })
         .collect();

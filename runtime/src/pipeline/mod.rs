@@ -21,6 +21,8 @@ pub struct ProbeEvaluator {
     pub position: Vec<f64>,
     /// Displacement at raw coordinates `e`.
     pub displacement: Box<dyn Fn(&[f64]) -> Vec<f64>>,
+    /// Beams: cross-section rotation (about x, y, z) at raw coordinates `e`.
+    pub rotation: Option<Box<dyn Fn(&[f64]) -> Vec<f64>>>,
 }
 
 /// What an element family's builder hands to the shared solve.
@@ -86,7 +88,12 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
     let e = reduced.raw_coordinates(&solution.q);
     let probes = probes
         .iter()
-        .map(|p| ProbeResult { name: p.name.clone(), position: p.position.clone(), displacement: (p.displacement)(&e) })
+        .map(|p| ProbeResult {
+            name: p.name.clone(),
+            position: p.position.clone(),
+            displacement: (p.displacement)(&e),
+            rotation: p.rotation.as_ref().map(|r| r(&e)),
+        })
         .collect();
     Ok(Report {
         scene: file.to_string(),

@@ -39,6 +39,8 @@ pub struct ProbeResult {
     pub position: Vec<f64>,
     /// Displacement u = r − X at the converged state, m.
     pub displacement: Vec<f64>,
+    /// Beams: small-rotation measure of the cross-section about x, y, z (radians), from the gradient vectors.
+    pub rotation: Option<Vec<f64>>,
 }
 
 /// Everything a run reports. Fill it in the solver driver; render it with [`to_json`](Self::to_json) and
@@ -90,7 +92,14 @@ impl Report {
         for p in &self.probes {
             probes.insert(
                 p.name.clone(),
-                json!({ "displacement": numbers(&p.displacement), "position": numbers(&p.position) }),
+                match &p.rotation {
+                    Some(rotation) => json!({
+                        "displacement": numbers(&p.displacement),
+                        "position": numbers(&p.position),
+                        "rotation": numbers(rotation),
+                    }),
+                    None => json!({ "displacement": numbers(&p.displacement), "position": numbers(&p.position) }),
+                },
             );
         }
         json!({
@@ -204,7 +213,12 @@ mod tests {
             newton_iterations: 42,
             converged: true,
             wall_time_s: 0.0123,
-            probes: vec![ProbeResult { name: "tip".into(), position: vec![2.0, 0.0], displacement: vec![-0.1, -0.5] }],
+            probes: vec![ProbeResult {
+                name: "tip".into(),
+                position: vec![2.0, 0.0],
+                displacement: vec![-0.1, -0.5],
+                rotation: None,
+            }],
             notices: vec!["hello".into()],
         }
     }
