@@ -9,15 +9,21 @@ use std::time::Instant;
 
 use criterion::{Criterion, Throughput};
 use laminate_ancf::kernel::generated::CATALOGUE;
-use laminate_ancf::kernel::samples::{SampleRng, sample};
-use laminate_ancf::kernel::{ElementKernel, KernelKey, generic};
+use laminate_ancf::kernel::generated::GeneratedEntry;
+use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::kernel::{ElementKernel, generic, generic_column};
 
 const ELEMENTS: usize = 1024;
 
-/// 1024 distinct deformed elements (coordinates, parameters) for `key`, the same for both kernels.
-fn inputs(key: KernelKey) -> Vec<(Vec<f64>, Vec<f64>)> {
+/// 1024 distinct deformed elements (coordinates, parameters) for `entry`, the same for both kernels.
+fn inputs(entry: &GeneratedEntry) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = SampleRng::new(0x5eed_1234_abcd_ef01);
-    (0..ELEMENTS).filter_map(|_| sample(&key, &mut rng, 0.01)).collect()
+    (0..ELEMENTS)
+        .filter_map(|_| match entry.column {
+            None => sample(&entry.key, &mut rng, 0.01),
+            Some(_) => sample_column(&entry.key, &mut rng, 0.01),
+        })
+        .collect()
 }
 
 fn sweep(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) {
@@ -50,11 +56,16 @@ fn main() {
     let mut criterion = Criterion::default().configure_from_args();
     let mut rows = Vec::new();
     for entry in CATALOGUE {
-        let cases = inputs(entry.key);
+        let cases = inputs(entry);
         if cases.is_empty() {
             continue;
         }
-        let Some(generic_kernel) = generic(entry.key) else { continue };
+        // Columns compare against L single-layer generic kernels plus the T-transform.
+        let reference = match entry.column {
+            None => generic(entry.key),
+            Some(r) => generic_column(entry.key, r),
+        };
+        let Some(generic_kernel) = reference else { continue };
         for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
             let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));
             group.throughput(Throughput::Elements(ELEMENTS as u64));

@@ -24,6 +24,9 @@ struct Entry {
     integration: String,
     geometry: String,
     layers: Vec<usize>,
+    /// Also generate the connection-type-1, C0 column kernels (reference layer ⌊L/2⌋) for L ≥ 2.
+    #[serde(default)]
+    c0_columns: bool,
 }
 
 fn fail(message: String) -> ! {
@@ -50,16 +53,17 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
         "prismatic" => Geometry::Prismatic,
         other => fail(format!("{}: unknown geometry `{other}` (expected prismatic)", place("geometry"))),
     };
-    entry
-        .layers
-        .iter()
-        .map(|&layers| {
-            if !(1..=16).contains(&layers) {
-                fail(format!("{}: layer count {layers} outside 1..=16", place("layers")));
-            }
-            KernelSpec { element, material, integration, layers, geometry }
-        })
-        .collect()
+    let mut specs = Vec::new();
+    for &layers in &entry.layers {
+        if !(1..=16).contains(&layers) {
+            fail(format!("{}: layer count {layers} outside 1..=16", place("layers")));
+        }
+        specs.push(KernelSpec { element, material, integration, layers, geometry, column: None });
+        if entry.c0_columns && layers >= 2 {
+            specs.push(KernelSpec { element, material, integration, layers, geometry, column: Some(layers / 2) });
+        }
+    }
+    specs
 }
 
 /// Rust expression of the runtime's `KernelKey` for a spec.
@@ -113,11 +117,12 @@ fn main() {
         let m = &kernel.module;
         let _ = write!(
             table,
-            "    GeneratedEntry {{\n        key: {key},\n        name: \"{m}\",\n        n_coords: {m}::N_COORDS,\n        \
+            "    GeneratedEntry {{\n        key: {key},\n        column: {column:?},\n        name: \"{m}\",\n        n_coords: {m}::N_COORDS,\n        \
              n_params: {m}::N_PARAMS,\n        flops_force: {m}::FLOPS_FORCE,\n        flops_jacobian: {m}::FLOPS_JACOBIAN,\n        \
              force: |e, p, q| {m}::force(fixed(e), fixed(p), fixed_mut(q)),\n        \
              force_jacobian: |e, p, q, k| {m}::force_jacobian(fixed(e), fixed(p), fixed_mut(q), fixed_mut(k)),\n    }},\n",
             key = runtime_key(spec),
+            column = spec.column,
         );
     }
     let _ = write!(

@@ -2,11 +2,44 @@
 //! rigid-body invariance.
 
 use laminate_ancf::kernel::generated::{CATALOGUE, GeneratedEntry};
-use laminate_ancf::kernel::samples::{SampleRng, sample};
-use laminate_ancf::kernel::{ElementKernel, generic};
+use std::sync::Arc;
+
+use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::kernel::{ElementKernel, ElementKind, generic, generic_column};
 
 fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
-    sample(&entry.key, rng, amplitude).expect("a sample state for every catalogued kernel")
+    let state = match entry.column {
+        None => sample(&entry.key, rng, amplitude),
+        Some(_) => sample_column(&entry.key, rng, amplitude),
+    };
+    state.expect("a sample state for every catalogued kernel")
+}
+
+/// The generic kernel the generated `entry` must reproduce.
+fn reference_kernel(entry: &GeneratedEntry) -> Arc<dyn ElementKernel> {
+    let kernel = match entry.column {
+        None => generic(entry.key),
+        Some(reference) => generic_column(entry.key, reference),
+    };
+    kernel.expect("a generic kernel for every catalogued key")
+}
+
+/// Spatial dimension of the element's vectors.
+fn dim(entry: &GeneratedEntry) -> usize {
+    match entry.key.element {
+        ElementKind::Beam2D12 => 2,
+        _ => 3,
+    }
+}
+
+/// Raw indices of the position blocks (the only coordinates a rigid translation moves).
+fn position_blocks(entry: &GeneratedEntry) -> Vec<usize> {
+    let nodes = match entry.key.element {
+        ElementKind::Plate48 => 4,
+        _ => 2,
+    };
+    let per_node = entry.n_coords / nodes;
+    (0..nodes).map(|i| i * per_node).collect()
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -18,7 +51,7 @@ fn max_abs(v: &[f64]) -> f64 {
 fn generated_equals_generic() {
     assert!(!CATALOGUE.is_empty(), "the catalogue generated no kernel");
     for entry in CATALOGUE {
-        let reference = generic(entry.key).expect("a generic kernel for every catalogued key");
+        let reference = reference_kernel(entry);
         let n = entry.n_coords;
         let mut rng = SampleRng::new(0x9e37_79b9_7f4a_7c15);
         for _ in 0..20 {
@@ -93,13 +126,14 @@ fn rigid_body_motion_gives_zero_force() {
         for angle in [0.3, -1.7, 2.9] {
             let (c, s) = (f64::cos(angle), f64::sin(angle));
             let mut e = e0.clone();
-            for block in e.chunks_mut(2) {
+            // Rotation about z: every vector's (x, y) components turn.
+            for block in e.chunks_mut(dim(entry)) {
                 let (x, y) = (block[0], block[1]);
                 block[0] = c * x - s * y;
                 block[1] = s * x + c * y;
             }
-            // Translate the position blocks only (r^A at 0, r^B at 6 for Beam2D12).
-            for &b in &[0, 6] {
+            // Translate the position blocks only.
+            for b in position_blocks(entry) {
                 e[b] += 0.37;
                 e[b + 1] -= 1.2;
             }

@@ -8,6 +8,7 @@
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
+use crate::column::layer_coordinates;
 use crate::element::{Point, point_geometry, points};
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
@@ -49,7 +50,14 @@ struct PointKernel {
 /// K_(a,c),(b,d) = Σ_αδ ∇S_a,α ∇S_b,δ Ã_αc,δd with Ã_αc,δd = Σ_vu M_v,αc (wC)_vu M_u,δd + δ_cd wS_αδ,
 /// where M_v,αc = ∂ε_v/∂F_cα (Voigt strain). Zero gradients vanish from the DAG, and the geometric part is
 /// shared between components — the Kronecker structure r = Σ S_k e_k costs nothing.
-fn point_kernel(g: &mut Graph, spec: &KernelSpec, law: &Law, pt: &Point, jacobian: bool) -> PointKernel {
+fn point_kernel(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    law: &Law,
+    pt: &Point,
+    coords: &[ExprId],
+    jacobian: bool,
+) -> PointKernel {
     let d = spec.dim();
     let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
     let geo = point_geometry(g, spec, pt, layer_base);
@@ -59,12 +67,8 @@ fn point_kernel(g: &mut Graph, spec: &KernelSpec, law: &Law, pt: &Point, jacobia
         .map(|c| {
             (0..d)
                 .map(|beta| {
-                    let terms: Vec<ExprId> = (0..shapes)
-                        .map(|k| {
-                            let e = g.input(k * d + c);
-                            g.mul(geo.grads[k][beta], e)
-                        })
-                        .collect();
+                    let terms: Vec<ExprId> =
+                        (0..shapes).map(|k| g.mul(geo.grads[k][beta], coords[k * d + c])).collect();
                     g.sum(&terms)
                 })
                 .collect()
@@ -183,6 +187,127 @@ fn packed_upper(n: usize, i: usize, j: usize) -> usize {
     i * n - i * i.saturating_sub(1) / 2 + (j - i)
 }
 
+/// One emitted function: the sum of the contributions of `group`, stored into `q` (and `k`).
+fn emit_group(
+    spec: &KernelSpec,
+    laws: &[Law],
+    group: &[Point],
+    name: &str,
+    jacobian: bool,
+) -> crate::emit::EmittedFunction {
+    let n = spec.n_coords();
+    let n_element = spec.element_coords();
+    let mut g = Graph::new();
+    // Element coordinates of each layer: the kernel inputs, or (C0 column) linear in them.
+    let layer_coords: Vec<Vec<ExprId>> = match spec.column {
+        None => {
+            let e: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+            vec![e; spec.layers]
+        }
+        Some(reference) => layer_coordinates(&mut g, spec, reference),
+    };
+    let mut force = vec![Vec::new(); n];
+    let mut upper: Vec<Vec<ExprId>> = vec![Vec::new(); n * (n + 1) / 2];
+    for layer in 0..spec.layers {
+        let pts: Vec<&Point> = group.iter().filter(|p| p.layer == layer).collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let contributions: Vec<PointKernel> =
+            pts.iter().map(|pt| point_kernel(&mut g, spec, &laws[layer], pt, &layer_coords[layer], jacobian)).collect();
+        // Sum over the layer's points in its element coordinates first, then map once to the inputs.
+        let q_e: Vec<ExprId> = (0..n_element)
+            .map(|i| {
+                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
+                g.sum(&terms)
+            })
+            .collect();
+        let mut k_e = vec![vec![g.zero(); n_element]; n_element];
+        if jacobian {
+            for (slot, &(i, j, _)) in contributions[0].upper.iter().enumerate() {
+                let terms: Vec<ExprId> = contributions.iter().map(|c| c.upper[slot].2).collect();
+                let v = g.sum(&terms);
+                k_e[i][j] = v;
+                k_e[j][i] = v;
+            }
+        }
+        match spec.column {
+            None => {
+                for i in 0..n {
+                    force[i].push(q_e[i]);
+                    if jacobian {
+                        for j in i..n {
+                            upper[packed_upper(n, i, j)].push(k_e[i][j]);
+                        }
+                    }
+                }
+            }
+            Some(_) => {
+                // Q_col = Tᵀ Q_e and K_col = Tᵀ K_e T with T = ∂ê/∂q (linear, thickness-dependent).
+                let t = jacobian_of(&mut g, &layer_coords[layer], n);
+                for m in 0..n {
+                    let col: Vec<ExprId> = (0..n_element).map(|i| t[i][m]).collect();
+                    force[m].push(g.dot(&col, &q_e));
+                }
+                if jacobian {
+                    let kt: Vec<Vec<ExprId>> = (0..n_element)
+                        .map(|i| {
+                            (0..n)
+                                .map(|m| {
+                                    let col: Vec<ExprId> = (0..n_element).map(|j| t[j][m]).collect();
+                                    g.dot(&k_e[i], &col)
+                                })
+                                .collect()
+                        })
+                        .collect();
+                    for m in 0..n {
+                        let tm: Vec<ExprId> = (0..n_element).map(|i| t[i][m]).collect();
+                        for mm in m..n {
+                            let col: Vec<ExprId> = (0..n_element).map(|i| kt[i][mm]).collect();
+                            upper[packed_upper(n, m, mm)].push(g.dot(&tm, &col));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut stores: Vec<Store> = force
+        .iter()
+        .enumerate()
+        .map(|(i, terms)| {
+            let value = g.sum(terms);
+            Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
+        })
+        .collect();
+    let mut outputs = vec![OutputArray { name: "q".into(), len: n }];
+    if jacobian {
+        for (index, terms) in upper.iter().enumerate() {
+            let value = g.sum(terms);
+            stores.push(Store { output: 1, index, value, mode: StoreMode::Accumulate });
+        }
+        outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
+    }
+    let layers: Vec<String> = group.iter().map(|p| format!("(ξ {:?}, layer {}, t {})", p.xi, p.layer, p.t)).collect();
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!("{} quadrature points: {}.", group.len(), layers.join(", "))),
+            inputs: ("e".into(), n),
+            params: ("p".into(), spec.n_params()),
+            outputs,
+            stores,
+        },
+    )
+}
+
+/// `t[i][m] = ∂coords[i]/∂Input(m)` of linear coordinate expressions.
+fn jacobian_of(g: &mut Graph, coords: &[ExprId], n: usize) -> Vec<Vec<ExprId>> {
+    crate::diff::jacobian(g, coords, n)
+}
+
 /// Generate the module for `spec`.
 pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let n = spec.n_coords();
@@ -209,36 +334,9 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let mut ops_force = OpCount::default();
     let mut ops_jacobian = OpCount::default();
     let mut lets = 0;
-    let describe = |group: &[Point]| -> String {
-        let layers: Vec<String> =
-            group.iter().map(|p| format!("(ξ {:?}, layer {}, t {})", p.xi, p.layer, p.t)).collect();
-        format!("{} quadrature points: {}.", group.len(), layers.join(", "))
-    };
     for (index, group) in force_groups.iter().enumerate() {
-        let mut g = Graph::new();
-        let contributions: Vec<PointKernel> =
-            group.iter().map(|pt| point_kernel(&mut g, spec, &laws[pt.layer], pt, false)).collect();
-        let stores: Vec<Store> = (0..n)
-            .map(|i| {
-                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
-                let value = g.sum(&terms);
-                Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
-            })
-            .collect();
         let name = format!("force_part_{index}");
-        let f = emit_function(
-            &g,
-            &FunctionSpec {
-                name: name.clone(),
-                public: false,
-                inline_never: true,
-                doc: Some(describe(group)),
-                inputs: ("e".into(), n),
-                params: ("p".into(), np),
-                outputs: vec![OutputArray { name: "q".into(), len: n }],
-                stores,
-            },
-        );
+        let f = emit_group(spec, &laws, group, &name, false);
         ops_force += f.ops;
         lets += f.lets;
         functions.push(f.source);
@@ -246,35 +344,8 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
         force_calls.push(quote! { #ident(e, p, q); });
     }
     for (index, group) in stations.iter().enumerate() {
-        let mut g = Graph::new();
-        let contributions: Vec<PointKernel> =
-            group.iter().map(|pt| point_kernel(&mut g, spec, &laws[pt.layer], pt, true)).collect();
-        let mut stores: Vec<Store> = (0..n)
-            .map(|i| {
-                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
-                let value = g.sum(&terms);
-                Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
-            })
-            .collect();
-        for (slot, &(i, j, _)) in contributions[0].upper.iter().enumerate() {
-            let terms: Vec<ExprId> = contributions.iter().map(|c| c.upper[slot].2).collect();
-            let value = g.sum(&terms);
-            stores.push(Store { output: 1, index: packed_upper(n, i, j), value, mode: StoreMode::Accumulate });
-        }
         let name = format!("jacobian_station_{index}");
-        let j = emit_function(
-            &g,
-            &FunctionSpec {
-                name: name.clone(),
-                public: false,
-                inline_never: true,
-                doc: Some(describe(group)),
-                inputs: ("e".into(), n),
-                params: ("p".into(), np),
-                outputs: vec![OutputArray { name: "q".into(), len: n }, OutputArray { name: "k".into(), len: n_upper }],
-                stores,
-            },
-        );
+        let j = emit_group(spec, &laws, group, &name, true);
         ops_jacobian += j.ops;
         lets += j.lets;
         functions.push(j.source);

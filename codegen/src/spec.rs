@@ -50,13 +50,26 @@ pub struct KernelSpec {
     pub layers: usize,
     /// Reference configuration kind.
     pub geometry: Geometry,
+    /// `Some(R)`: a connection-type-1, C0 column kernel whose layers are separate elements tied at their
+    /// interfaces; its inputs are the column's independent coordinates (per node: the reference surface's r,
+    /// r_x, r_y taken in layer R, then r_y of every other layer), see [`crate::column`]. `None`: one element
+    /// integrating every layer (equal to a type-1, C1 column).
+    pub column: Option<usize>,
 }
 
 impl KernelSpec {
-    /// Number of element coordinates.
-    pub fn n_coords(&self) -> usize {
+    /// Coordinates of one ordinary element.
+    pub fn element_coords(&self) -> usize {
         match self.element {
             Element::Beam2D12 => 12,
+        }
+    }
+
+    /// Number of kernel inputs: the element's coordinates, or the column's independent coordinates.
+    pub fn n_coords(&self) -> usize {
+        match self.column {
+            None => self.element_coords(),
+            Some(_) => crate::column::column_coords(self),
         }
     }
 
@@ -98,6 +111,10 @@ impl fmt::Display for KernelSpec {
         let geometry = match self.geometry {
             Geometry::Prismatic => "prismatic",
         };
-        write!(f, "{element}-{material}-{integration}-L{}-{geometry}", self.layers)
+        write!(f, "{element}-{material}-{integration}-L{}-{geometry}", self.layers)?;
+        match self.column {
+            Some(r) => write!(f, "-c0r{r}"),
+            None => Ok(()),
+        }
     }
 }

@@ -12,6 +12,7 @@
 //!
 //! Kernel parameter layout (shared by generic and generated kernels):
 //! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
+//! Anisotropic SVK: per layer y_bot_k, y_top_k, C11, C12, C16, C22, C26, C66 (Voigt [E11, E22, 2E12]), 2 + 8L.
 
 use crate::quadrature::GaussRule;
 
@@ -84,6 +85,29 @@ pub fn param_vector(l: f64, width: f64, layers: &[(f64, f64, f64, f64)]) -> Vec<
     p.push(width);
     for &(yb, yt, lam, mu) in layers {
         p.extend_from_slice(&[yb, yt, lam, mu]);
+    }
+    p
+}
+
+/// Kernel parameters per layer for anisotropic SVK (`MaterialKind::SvkAnisotropic`):
+/// y_bot, y_top, C11, C12, C16, C22, C26, C66.
+pub const LAYER_PARAMS_ANISOTROPIC: usize = 8;
+
+/// Length of the anisotropic kernel parameter vector for `layers` layers: 2 + 8L.
+pub const fn n_params_anisotropic(layers: usize) -> usize {
+    HEAD_PARAMS + LAYER_PARAMS_ANISOTROPIC * layers
+}
+
+/// Anisotropic kernel parameter vector p = [l, width, (y_bot, y_top, C11, C12, C16, C22, C26, C66) per layer
+/// bottom to top]: each layer's 6 entries are the upper triangle row-major of its planar stiffness on Voigt
+/// [E11, E22, 2E12] in element axes (`material::voigt_upper(&material::planar_stiffness(..))`).
+pub fn param_vector_anisotropic(l: f64, width: f64, layers: &[(f64, f64, [f64; 6])]) -> Vec<f64> {
+    let mut p = Vec::with_capacity(n_params_anisotropic(layers.len()));
+    p.push(l);
+    p.push(width);
+    for (yb, yt, c) in layers {
+        p.extend_from_slice(&[*yb, *yt]);
+        p.extend_from_slice(c);
     }
     p
 }

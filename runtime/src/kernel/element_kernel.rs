@@ -44,4 +44,9 @@ pub trait ElementKernel: Send + Sync {
     fn flops(&self) -> Option<(u64, u64)> {
         None
     }
+    /// `Some(R)` for a connection-type-1, C0 column kernel (inputs: the column's independent coordinates with
+    /// reference layer R); `None` for an ordinary (possibly multi-layer) element.
+    fn column_reference(&self) -> Option<usize> {
+        None
+    }
 }

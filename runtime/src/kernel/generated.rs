@@ -8,6 +8,8 @@ use super::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, Kernel
 pub struct GeneratedEntry {
     /// The combination.
     pub key: KernelKey,
+    /// `Some(R)`: a type-1, C0 column kernel with reference layer R (inputs: the column's coordinates).
+    pub column: Option<usize>,
     /// Generated module name.
     pub name: &'static str,
     /// Element coordinates.
@@ -36,9 +38,14 @@ fn fixed_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
 
 include!(concat!(env!("OUT_DIR"), "/generated_kernels.rs"));
 
-/// The generated kernel for `key`, if the catalogue has it.
+/// The generated (single-element) kernel for `key`, if the catalogue has it.
 pub fn find(key: &KernelKey) -> Option<&'static GeneratedEntry> {
-    CATALOGUE.iter().find(|entry| entry.key == *key)
+    CATALOGUE.iter().find(|entry| entry.key == *key && entry.column.is_none())
+}
+
+/// The generated C0 column kernel for `key` with reference layer `reference`, if the catalogue has it.
+pub fn find_column(key: &KernelKey, reference: usize) -> Option<&'static GeneratedEntry> {
+    CATALOGUE.iter().find(|entry| entry.key == *key && entry.column == Some(reference))
 }
 
 impl ElementKernel for &'static GeneratedEntry {
@@ -62,5 +69,8 @@ impl ElementKernel for &'static GeneratedEntry {
     }
     fn flops(&self) -> Option<(u64, u64)> {
         Some((self.flops_force, self.flops_jacobian))
+    }
+    fn column_reference(&self) -> Option<usize> {
+        self.column
     }
 }

@@ -4,6 +4,7 @@
 
 use super::{ElementKind, KernelKey, MaterialKind};
 use crate::element::beam2d12;
+use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
 
 /// Deterministic xorshift64 generator of numbers in [−1, 1).
 #[derive(Clone, Debug)]
@@ -46,6 +47,51 @@ pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(V
             e.iter_mut().for_each(|v| *v += amplitude * rng.next());
             Some((e, p))
         }
+        (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic) => {
+            // Distinct orthotropic plies turned in the x–y plane (normal z) so every entry of the planar
+            // stiffness, C16 and C26 included, is non-zero; plane stress.
+            let l = 0.3 + 0.05 * rng.next();
+            let h = 0.02;
+            let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
+            let layers: Vec<(f64, f64, [f64; 6])> = (0..key.layers)
+                .map(|_| {
+                    let t = h * (1.0 + 0.3 * rng.next());
+                    let ply = OrthotropicPly {
+                        youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * 2.0],
+                        poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.4],
+                        shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
+                        density: 1500.0,
+                    };
+                    let c = planar_stiffness(&ply.element_stiffness(2, 90.0 * rng.next()), Plane::Stress);
+                    let upper = voigt_upper(&c);
+                    let b = (y, y + t, std::array::from_fn(|i| upper.get(i).copied().unwrap_or(0.0)));
+                    y += t;
+                    b
+                })
+                .collect();
+            let p = beam2d12::param_vector_anisotropic(l, 0.05, &layers);
+            let angle = 0.4 * rng.next();
+            let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
+            e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+            Some((e, p))
+        }
         _ => None,
     }
+}
+
+/// A sample for a C0 column kernel of `key` (any reference layer): the column coordinates of a perturbed
+/// element (per node r, r_x, r_y, then each other layer's r_y, perturbed independently) and the layer
+/// parameters of [`sample`].
+pub fn sample_column(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (e, p) = sample(key, rng, amplitude)?;
+    let ElementKind::Beam2D12 = key.element else { return None };
+    let mut q = Vec::with_capacity(2 * (6 + 2 * (key.layers - 1)));
+    for node in 0..2 {
+        q.extend_from_slice(&e[6 * node..6 * node + 6]);
+        for _ in 1..key.layers {
+            q.push(e[6 * node + 4] + amplitude * rng.next());
+            q.push(e[6 * node + 5] + amplitude * rng.next());
+        }
+    }
+    Some((q, p))
 }

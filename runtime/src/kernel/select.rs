@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::generic::GenericBeam2D12Svk;
+use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn};
 use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
 
 /// What the scene asked for (`body.kernel`).
@@ -40,8 +40,24 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {
             Some(Arc::new(GenericBeam2D12Svk::full(key.layers)))
         }
+        (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::Full) => {
+            Some(Arc::new(GenericBeam2D12Svk::full_anisotropic(key.layers)))
+        }
+        // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
+        (ElementKind::Beam3D24, _, _) => {
+            GenericBeam3D24Svk::for_key(&key).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)
+        }
         _ => None,
     }
+}
+
+/// The generic C0 column kernel for `key` with reference layer `reference`: L single-layer generic kernels
+/// plus the transform to the column's coordinates.
+pub fn generic_column(key: KernelKey, reference: usize) -> Option<Arc<dyn ElementKernel>> {
+    let layer_key = KernelKey { layers: 1, ..key };
+    let layer_kernel = generic(layer_key)?;
+    let layer_params = layer_kernel.n_params() - 2;
+    Some(Arc::new(GenericColumn::new(key, layer_kernel, layer_params, reference)))
 }
 
 fn no_kernel(key: &KernelKey) -> String {

@@ -1,29 +1,112 @@
-//! Planar laminated beam bodies (Beam2D12): nodes along x, one multi-layer element per column, supports,
-//! loads and probes expressed on the laminate's reference (mid) surface y = 0.
+//! Planar laminated beam bodies (Beam2D12) along x, in three layouts:
 //!
-//! Node i sits at x = i·l_e, y = 0 with raw coordinates [r, r_x, r_y] ∈ R⁶ at 6i..6i+6. Element j joins nodes j
-//! and j+1; its layers (bottom to top, y = 0 the laminate mid-surface) are integrated inside it with their own
-//! materials — kinematically connection type 1 with C1 continuity.
+//! * [`Beam2dLayout::MultiLayerElement`] — one element per column integrating every layer's slab with its own
+//!   material (the "multi-layer material model", Liu, Tian & Hu 2011). Node i at x = i·l_e, y = 0 with raw
+//!   coordinates [r, r_x, r_y] ∈ R⁶ at 6i..6i+6, shared between columns. Kinematically connection type 1 with C1
+//!   continuity; the fastest route, and what a type 1 + C1 scene runs by default.
+//! * [`Beam2dLayout::Layers`] with [`Connection::Type1`] — each column a multi-layer element whose layers are
+//!   separate Beam2D12 elements (kernel layer count 1), each with its own 12 raw coordinates (column j, layer k at
+//!   12(jL + k)), its own reference line at its mid-height y_k and local y ∈ [−h_k/2, h_k/2]. Layers are tied at
+//!   the two ends A (ξ = 0) and B (ξ = 1) of each interface line (C0: r, r_x; C1: also r_y). Neighbouring columns
+//!   are joined at the laminate reference surface y = 0: equal r, r_x, r_y of the *reference layer* (the layer
+//!   containing y = 0; the layer above when y = 0 is an interface) at (node, y = 0), and for C0 equal r_y of
+//!   every other layer at the shared node (for C1 those rows would be redundant and are not added).
+//! * [`Beam2dLayout::Layers`] with [`Connection::Type2`] — each layer an ordinary chain of Beam2D12 elements with
+//!   shared nodes (layer k, node i at 6((N+1)k + i)), its own reference line and local y; layers tied at every
+//!   interface node i (evaluated in element i at ξ = 0, the last node in the last element at ξ = 1).
+//!
+//! DOF count before supports, N columns, L layers: C1 → 6(N+1) (one layer's), C0 → (6 + 2(L−1))(N+1).
+//!
+//! Supports act on the reference surface at the body's ends; which rows they add is [`SupportLayers`]. Loads,
+//! gravity and probes act on the layer element containing the material point (a point on an interface uses the
+//! lower layer; both are tied there).
 
 use std::sync::Arc;
 
 use crate::constraints::{ConstraintRow, LinearConstraints};
 use crate::element::beam2d12;
-use crate::kernel::ElementKernel;
+use crate::kernel::{ElementKernel, MaterialKind};
 
+use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint};
 use super::{ElementInstance, Model};
 
+/// In-plane stiffness of a layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Beam2dStiffness {
+    /// Isotropic SVK: planar Lamé pair (plane stress: λ* = 2λμ/(λ+2μ)) and shear modulus μ.
+    Isotropic {
+        /// Planar λ.
+        lambda: f64,
+        /// Shear modulus μ.
+        mu: f64,
+    },
+    /// General planar Voigt stiffness C (S_v = C E_v, Voigt [E11, E22, 2E12]), e.g. a rotated orthotropic ply.
+    Voigt([[f64; 3]; 3]),
+}
+
+impl Beam2dStiffness {
+    /// The planar Voigt stiffness.
+    pub fn voigt(&self) -> [[f64; 3]; 3] {
+        match *self {
+            Beam2dStiffness::Isotropic { lambda: l, mu: m } => {
+                [[l + 2.0 * m, l, 0.0], [l, l + 2.0 * m, 0.0], [0.0, 0.0, m]]
+            }
+            Beam2dStiffness::Voigt(c) => c,
+        }
+    }
+}
+
 /// One layer of a planar laminate.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Beam2dLayer {
     /// Thickness (m), along y.
     pub thickness: f64,
-    /// Planar Lamé λ (plane stress: λ* = 2λμ/(λ+2μ)).
-    pub lambda: f64,
-    /// Shear modulus μ.
-    pub mu: f64,
+    /// In-plane stiffness.
+    pub stiffness: Beam2dStiffness,
     /// Density ρ.
     pub density: f64,
+}
+
+impl Beam2dLayer {
+    /// An isotropic layer from its planar Lamé pair.
+    pub fn isotropic(thickness: f64, lambda: f64, mu: f64, density: f64) -> Self {
+        Beam2dLayer { thickness, stiffness: Beam2dStiffness::Isotropic { lambda, mu }, density }
+    }
+}
+
+/// How the layers of a body become elements and constraints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Beam2dLayout {
+    /// One element per column integrating all layers (type 1 + C1 kinematics, no layer ties).
+    MultiLayerElement,
+    /// Every layer its own Beam2D12 elements, tied by constraint rows.
+    Layers {
+        /// Connection type.
+        connection: Connection,
+        /// Continuity between neighbouring layers.
+        continuity: Continuity,
+    },
+}
+
+/// Which rows a support adds when the layers are separate elements (ignored by
+/// [`Beam2dLayout::MultiLayerElement`], whose support fixes the shared node).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SupportLayers {
+    /// "Careful": only the reference layer at y = 0 (clamped: r, r_x, r_y; pinned: r) plus, for a clamped C0
+    /// laminate, every other layer's r_y (so the whole cross-section is held). The ties carry the rest: no
+    /// redundant rows.
+    Reference,
+    /// "Naive": every layer's node is held — its r, and for clamped also its r_y — plus (clamped) the reference
+    /// layer's r_x at y = 0. The rows that repeat what the ties already imply are redundant (consistent) and
+    /// dropped by the elimination: clamped 4(L−1) for C1 and 2(L−1) for C0, pinned 2(L−1). Same solution as
+    /// [`Reference`](Self::Reference). The default of a connection type 2 scene.
+    EveryLayer,
+    /// Every layer's nodal r, r_x and r_y held (the most naive clamp). This **over-constrains**: the r_x tie at
+    /// the support node is evaluated off the layers' reference lines, r_x(0, y) = r_x^A + y (r_y^B − r_y^A)/l,
+    /// so with every nodal r_x fixed it becomes an extra equation on the next node's r_y (2 independent rows
+    /// per interface beyond the careful set; L = 1 is unaffected). Kept to show the failure; not reachable from
+    /// a scene.
+    EveryCoordinate,
 }
 
 /// Geometry and layup of a straight planar laminated beam along x from 0 to `length`.
@@ -33,10 +116,34 @@ pub struct Beam2dBody {
     pub length: f64,
     /// Out-of-plane width (z).
     pub width: f64,
-    /// Elements along x.
+    /// Element columns along x.
     pub elements: usize,
-    /// Layers bottom to top.
+    /// Layers bottom to top (y = 0 is the laminate mid-surface).
     pub layers: Vec<Beam2dLayer>,
+    /// Elements and ties.
+    pub layout: Beam2dLayout,
+    /// Rows a support adds (separate layer elements only).
+    pub support_layers: SupportLayers,
+}
+
+impl Beam2dBody {
+    /// Layers integrated by one element: L for the multi-layer element, 1 for separate layer elements.
+    pub fn kernel_layers(&self) -> usize {
+        match self.layout {
+            Beam2dLayout::MultiLayerElement => self.layers.len(),
+            Beam2dLayout::Layers { .. } => 1,
+        }
+    }
+
+    /// Material model of the kernel: anisotropic as soon as one layer has a general Voigt stiffness (isotropic
+    /// layers then enter through their Voigt matrix).
+    pub fn material_kind(&self) -> MaterialKind {
+        if self.layers.iter().any(|l| matches!(l.stiffness, Beam2dStiffness::Voigt(_))) {
+            MaterialKind::SvkAnisotropic
+        } else {
+            MaterialKind::SvkIsotropic
+        }
+    }
 }
 
 /// Support of a whole cross-section.
@@ -48,47 +155,139 @@ pub enum Beam2dSupport {
     Pinned,
 }
 
+/// A run of layers integrated by one element per column, with the element's raw coordinates per column.
+#[derive(Clone, Debug)]
+struct Slab {
+    /// Laminate y of the elements' reference line (their local y = 0).
+    y_ref: f64,
+    /// Laminate y bounds of the slab.
+    y_bot: f64,
+    y_top: f64,
+    /// Layers it integrates.
+    first_layer: usize,
+    layer_count: usize,
+    /// Raw coordinate indices of the slab's element in each column.
+    dofs: Vec<[usize; 12]>,
+}
+
 /// A meshed planar beam body and the model being built from it.
 pub struct Beam2dMesh {
     /// The body.
     pub body: Beam2dBody,
     /// The model (elements, reference, constraints, external force).
     pub model: Model,
+    slabs: Vec<Slab>,
+    /// Slab holding the reference surface y = 0.
+    reference_slab: usize,
 }
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
 
+/// Nodal reference block [r, r_x, r_y] of a node at (x, y) of a straight beam along x.
+fn node_reference(x: f64, y: f64) -> [f64; 6] {
+    [x, y, 1.0, 0.0, 0.0, 1.0]
+}
+
 impl Beam2dMesh {
-    /// Mesh `body` with `kernel` for every element (its key must match the layer count).
+    /// Mesh `body` with `kernel` for every element; its key must have
+    /// [`kernel_layers`](Beam2dBody::kernel_layers) layers and [`material_kind`](Beam2dBody::material_kind)
+    /// (checked when the model is assembled). Adds the layer ties and assembly conditions of the layout.
     pub fn new(body: Beam2dBody, kernel: Arc<dyn ElementKernel>) -> Self {
-        let le = body.length / body.elements as f64;
-        let nodes = body.elements + 1;
-        let n_coords = beam2d12::NODE_COORDS * nodes;
-        let mut reference = vec![0.0; n_coords];
-        for i in 0..nodes {
-            let node = beam2d12::straight_reference([i as f64 * le, 0.0], [1.0, 0.0], 0.0);
-            reference[6 * i..6 * i + 6].copy_from_slice(&node[..6]);
-        }
+        let n = body.elements;
+        let le = body.length / n as f64;
+        let bounds = layer_bounds(&body.layers);
         let total: f64 = body.layers.iter().map(|l| l.thickness).sum();
-        let mut y = -0.5 * total;
-        let layer_params: Vec<(f64, f64, f64, f64)> = body
-            .layers
-            .iter()
-            .map(|layer| {
-                let bottom = y;
-                y += layer.thickness;
-                (bottom, y, layer.lambda, layer.mu)
-            })
-            .collect();
-        let params = beam2d12::param_vector(le, body.width, &layer_params);
-        let elements = (0..body.elements)
-            .map(|j| ElementInstance {
-                dofs: (6 * j..6 * j + 12).collect(),
-                params: params.clone(),
-                kernel: kernel.clone(),
-                label: format!("element {j}"),
-            })
-            .collect();
+        let tol = 1e-12 * total;
+        let l_count = body.layers.len();
+        let reference_layer = bounds.iter().position(|&(_, top)| top > tol).unwrap_or(l_count.saturating_sub(1));
+        let (slabs, n_coords, reference) = match body.layout {
+            Beam2dLayout::MultiLayerElement => {
+                let dofs = (0..n).map(|j| std::array::from_fn(|a| 6 * j + a)).collect();
+                let slab = Slab {
+                    y_ref: 0.0,
+                    y_bot: -0.5 * total,
+                    y_top: 0.5 * total,
+                    first_layer: 0,
+                    layer_count: l_count,
+                    dofs,
+                };
+                let mut reference = vec![0.0; 6 * (n + 1)];
+                for i in 0..=n {
+                    reference[6 * i..6 * i + 6].copy_from_slice(&node_reference(i as f64 * le, 0.0));
+                }
+                (vec![slab], 6 * (n + 1), reference)
+            }
+            Beam2dLayout::Layers { connection: Connection::Type1, .. } => {
+                let n_coords = 12 * l_count * n;
+                let mut reference = vec![0.0; n_coords];
+                let slabs = bounds
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(bot, top))| {
+                        let y_ref = 0.5 * (bot + top);
+                        let dofs: Vec<[usize; 12]> =
+                            (0..n).map(|j| std::array::from_fn(|a| 12 * (j * l_count + k) + a)).collect();
+                        for (j, d) in dofs.iter().enumerate() {
+                            reference[d[0]..d[0] + 6].copy_from_slice(&node_reference(j as f64 * le, y_ref));
+                            reference[d[6]..d[6] + 6].copy_from_slice(&node_reference((j + 1) as f64 * le, y_ref));
+                        }
+                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs }
+                    })
+                    .collect();
+                (slabs, n_coords, reference)
+            }
+            Beam2dLayout::Layers { connection: Connection::Type2, .. } => {
+                let n_coords = 6 * (n + 1) * l_count;
+                let mut reference = vec![0.0; n_coords];
+                let slabs = bounds
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(bot, top))| {
+                        let y_ref = 0.5 * (bot + top);
+                        let base = 6 * (n + 1) * k;
+                        for i in 0..=n {
+                            reference[base + 6 * i..base + 6 * i + 6]
+                                .copy_from_slice(&node_reference(i as f64 * le, y_ref));
+                        }
+                        let dofs = (0..n).map(|j| std::array::from_fn(|a| base + 6 * j + a)).collect();
+                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs }
+                    })
+                    .collect();
+                (slabs, n_coords, reference)
+            }
+        };
+        let reference_slab = match body.layout {
+            Beam2dLayout::MultiLayerElement => 0,
+            Beam2dLayout::Layers { .. } => reference_layer,
+        };
+        let anisotropic = body.material_kind() == MaterialKind::SvkAnisotropic;
+        let mut elements = Vec::with_capacity(n * slabs.len());
+        for (s, slab) in slabs.iter().enumerate() {
+            let mut params = vec![le, body.width];
+            for k in slab.first_layer..slab.first_layer + slab.layer_count {
+                let (bot, top) = bounds[k];
+                params.extend_from_slice(&[bot - slab.y_ref, top - slab.y_ref]);
+                match (anisotropic, body.layers[k].stiffness) {
+                    (false, Beam2dStiffness::Isotropic { lambda, mu }) => params.extend_from_slice(&[lambda, mu]),
+                    (_, stiffness) => {
+                        let c = stiffness.voigt();
+                        params.extend_from_slice(&[c[0][0], c[0][1], c[0][2], c[1][1], c[1][2], c[2][2]]);
+                    }
+                }
+            }
+            for (j, d) in slab.dofs.iter().enumerate() {
+                let label = match body.layout {
+                    Beam2dLayout::MultiLayerElement => format!("element {j}"),
+                    Beam2dLayout::Layers { .. } => format!("layer {s}, element {j}"),
+                };
+                elements.push(ElementInstance {
+                    dofs: d.to_vec(),
+                    params: params.clone(),
+                    kernel: kernel.clone(),
+                    label,
+                });
+            }
+        }
         let model = Model {
             n_coords,
             reference,
@@ -96,7 +295,9 @@ impl Beam2dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Beam2dMesh { body, model }
+        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab };
+        mesh.add_layer_ties();
+        mesh
     }
 
     /// Element length.
@@ -109,18 +310,10 @@ impl Beam2dMesh {
         self.body.layers.iter().map(|l| l.thickness).sum()
     }
 
-    /// Layer bounds (y_bot, y_top, ρ), bottom to top.
-    fn layer_bounds(&self) -> Vec<(f64, f64, f64)> {
-        let mut y = -0.5 * self.thickness();
-        self.body
-            .layers
-            .iter()
-            .map(|layer| {
-                let bottom = y;
-                y += layer.thickness;
-                (bottom, y, layer.density)
-            })
-            .collect()
+    /// Index of the reference layer: the layer containing y = 0 (the one above when y = 0 is an interface).
+    /// For the multi-layer element, 0 (its single element holds every layer).
+    pub fn reference_layer(&self) -> usize {
+        self.reference_slab
     }
 
     /// Node index at x = 0 or x = L (the only cross-sections a support can hold).
@@ -128,20 +321,181 @@ impl Beam2dMesh {
         if at_end { self.body.elements } else { 0 }
     }
 
-    /// Fix the cross-section of `node` to its reference state; `place` starts each row label.
-    pub fn support(&mut self, node: usize, kind: Beam2dSupport, place: &str) {
-        let count = match kind {
-            Beam2dSupport::Clamped => 6,
-            Beam2dSupport::Pinned => 2,
-        };
-        for c in 0..count {
-            let index = 6 * node + c;
-            self.model.constraints.push(ConstraintRow {
-                terms: vec![(index, 1.0)],
-                rhs: self.model.reference[index],
-                label: format!("{place}: node {node} {}", COORD_NAMES[c]),
-            });
+    fn shape(&self) -> Beam2d12Shape {
+        Beam2d12Shape { length: self.element_length() }
+    }
+
+    /// Column and ξ at which node i is evaluated (element i at ξ = 0; the last node in the last element).
+    fn node_place(&self, node: usize) -> (usize, f64) {
+        if node < self.body.elements { (node, 0.0) } else { (self.body.elements - 1, 1.0) }
+    }
+
+    /// Local y of the laminate reference surface y = 0 in the reference slab.
+    fn reference_local_y(&self) -> f64 {
+        let slab = &self.slabs[self.reference_slab];
+        let tol = 1e-12 * self.thickness();
+        if slab.y_bot.abs() <= tol { slab.y_bot - slab.y_ref } else { -slab.y_ref }
+    }
+
+    /// Continuity of the layer ties, if the layers are separate elements.
+    fn continuity(&self) -> Option<Continuity> {
+        match self.body.layout {
+            Beam2dLayout::MultiLayerElement => None,
+            Beam2dLayout::Layers { continuity, .. } => Some(continuity),
         }
+    }
+
+    fn push_rows(&mut self, rows: Vec<ConstraintRow>) {
+        for row in rows {
+            self.model.constraints.push(row);
+        }
+    }
+
+    /// Rows r_β(a) − r_β(b) = 0 between (slab, column, ξ, local y) points.
+    fn tie_points(&mut self, a: (usize, usize, f64, f64), b: (usize, usize, f64, f64), d: Derivative, label: &str) {
+        let shape = self.shape();
+        let (da, db) = (self.slabs[a.0].dofs[a.1], self.slabs[b.0].dofs[b.1]);
+        let pa = ElementPoint { shape: &shape, dofs: &da, point: &[a.2, a.3] };
+        let pb = ElementPoint { shape: &shape, dofs: &db, point: &[b.2, b.3] };
+        let rows = laminate::tie(&pa, &pb, d, label);
+        self.push_rows(rows);
+    }
+
+    /// Rows r_β(p) = r_β,reference(p) + offset at a (slab, column, ξ, local y) point.
+    fn hold_point(&mut self, p: (usize, usize, f64, f64), d: Derivative, offset: [f64; 2], label: &str) {
+        let shape = self.shape();
+        let dofs = self.slabs[p.0].dofs[p.1];
+        let point = ElementPoint { shape: &shape, dofs: &dofs, point: &[p.2, p.3] };
+        let value = laminate::evaluate(&point, d, &self.model.reference);
+        let target = [value[0] + offset[0], value[1] + offset[1]];
+        let rows = laminate::hold(&point, d, &target, label);
+        self.push_rows(rows);
+    }
+
+    /// Interface ties and (type 1) the assembly conditions between columns.
+    fn add_layer_ties(&mut self) {
+        let Beam2dLayout::Layers { connection, continuity } = self.body.layout else { return };
+        let shape = self.shape();
+        let derivatives = laminate::interface_derivatives(&shape, continuity);
+        let n = self.body.elements;
+        let half: Vec<f64> = self.body.layers.iter().map(|l| 0.5 * l.thickness).collect();
+        let rho = self.reference_slab;
+        match connection {
+            Connection::Type1 => {
+                for j in 0..n {
+                    for k in 0..self.slabs.len().saturating_sub(1) {
+                        for (end, xi) in [("A", 0.0), ("B", 1.0)] {
+                            let label = format!("tie layers {k}/{}, column {j}, end {end}", k + 1);
+                            for &d in &derivatives {
+                                self.tie_points((k, j, xi, half[k]), (k + 1, j, xi, -half[k + 1]), d, &label);
+                            }
+                        }
+                    }
+                }
+                let y0 = self.reference_local_y();
+                for j in 0..n.saturating_sub(1) {
+                    let label = format!("join columns {j}/{} at node {}, reference layer {rho} at y = 0", j + 1, j + 1);
+                    for d in [Derivative::Value, Derivative::Dx, Derivative::Dy] {
+                        self.tie_points((rho, j, 1.0, y0), (rho, j + 1, 0.0, y0), d, &label);
+                    }
+                    if continuity == Continuity::C0 {
+                        for k in (0..self.slabs.len()).filter(|&k| k != rho) {
+                            let label = format!("join columns {j}/{} at node {}, layer {k}", j + 1, j + 1);
+                            self.tie_points((k, j, 1.0, 0.0), (k, j + 1, 0.0, 0.0), Derivative::Dy, &label);
+                        }
+                    }
+                }
+            }
+            Connection::Type2 => {
+                for i in 0..=n {
+                    let (j, xi) = self.node_place(i);
+                    for k in 0..self.slabs.len().saturating_sub(1) {
+                        let label = format!("tie layers {k}/{}, node {i}", k + 1);
+                        for &d in &derivatives {
+                            self.tie_points((k, j, xi, half[k]), (k + 1, j, xi, -half[k + 1]), d, &label);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Fix the cross-section at `node` to its reference state; `place` starts each row label. With separate
+    /// layer elements the rows follow [`Beam2dBody::support_layers`].
+    pub fn support(&mut self, node: usize, kind: Beam2dSupport, place: &str) {
+        let Some(continuity) = self.continuity() else {
+            let count = match kind {
+                Beam2dSupport::Clamped => 6,
+                Beam2dSupport::Pinned => 2,
+            };
+            for c in 0..count {
+                let index = 6 * node + c;
+                self.model.constraints.push(ConstraintRow {
+                    terms: vec![(index, 1.0)],
+                    rhs: self.model.reference[index],
+                    label: format!("{place}: node {node} {}", COORD_NAMES[c]),
+                });
+            }
+            return;
+        };
+        let (j, xi) = self.node_place(node);
+        let rho = self.reference_slab;
+        let y0 = self.reference_local_y();
+        let clamped = kind == Beam2dSupport::Clamped;
+        let reference_label = format!("{place}: reference layer {rho} at y = 0, node {node}");
+        let layer_label = |k: usize| format!("{place}: layer {k}, node {node}");
+        let zero = [0.0; 2];
+        match self.body.support_layers {
+            SupportLayers::Reference => {
+                self.hold_point((rho, j, xi, y0), Derivative::Value, zero, &reference_label);
+                if clamped {
+                    self.hold_point((rho, j, xi, y0), Derivative::Dx, zero, &reference_label);
+                    self.hold_point((rho, j, xi, y0), Derivative::Dy, zero, &reference_label);
+                    if continuity == Continuity::C0 {
+                        for k in (0..self.slabs.len()).filter(|&k| k != rho) {
+                            self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
+                        }
+                    }
+                }
+            }
+            SupportLayers::EveryLayer => {
+                for k in 0..self.slabs.len() {
+                    self.hold_point((k, j, xi, 0.0), Derivative::Value, zero, &layer_label(k));
+                    if clamped {
+                        self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
+                    }
+                }
+                if clamped {
+                    self.hold_point((rho, j, xi, y0), Derivative::Dx, zero, &reference_label);
+                }
+            }
+            SupportLayers::EveryCoordinate => {
+                for k in 0..self.slabs.len() {
+                    for d in [Derivative::Value, Derivative::Dx, Derivative::Dy] {
+                        if clamped || d == Derivative::Value {
+                            self.hold_point((k, j, xi, 0.0), d, zero, &layer_label(k));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Prescribe r_β of layer `layer`'s element at `node` (on the layer's own reference line) to its reference
+    /// value plus `offset` — a support with a prescribed displacement, for hand-built models. For the
+    /// multi-layer element `layer` is ignored (one element holds every layer).
+    pub fn prescribe_layer(
+        &mut self,
+        layer: usize,
+        node: usize,
+        derivative: Derivative,
+        offset: [f64; 2],
+        label: &str,
+    ) {
+        let s = layer.min(self.slabs.len() - 1);
+        let (j, xi) = self.node_place(node.min(self.body.elements));
+        let y = if self.continuity().is_some() { 0.0 } else { self.slabs[s].y_ref };
+        self.hold_point((s, j, xi, y), derivative, offset, &format!("{label}: layer {layer}, node {node}"));
     }
 
     /// Element and ξ of the material point at x (x = L lies in the last element).
@@ -151,46 +505,63 @@ impl Beam2dMesh {
         (j, (x - j as f64 * le) / le)
     }
 
+    /// Slab of the material point at laminate height y (a point on an interface: the lower layer).
+    fn slab_at(&self, y: f64) -> usize {
+        let tol = 1e-9 * self.thickness();
+        self.slabs.iter().position(|s| y <= s.y_top + tol).unwrap_or(self.slabs.len() - 1)
+    }
+
     /// Add a point force of fixed direction at the material point (x, y) to the external force.
     pub fn point_load(&mut self, x: f64, y: f64, force: [f64; 2]) {
         let (j, xi) = self.locate(x);
-        let q = beam2d12::point_force(xi, y, self.element_length(), force);
+        let slab = &self.slabs[self.slab_at(y)];
+        let q = beam2d12::point_force(xi, y - slab.y_ref, self.element_length(), force);
         for (local, value) in q.iter().enumerate() {
-            self.model.external_force[6 * j + local] += value;
+            self.model.external_force[slab.dofs[j][local]] += value;
         }
     }
 
     /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
     pub fn gravity(&mut self, g: [f64; 2]) {
-        let layers = self.layer_bounds();
-        let q = beam2d12::gravity_force(self.element_length(), self.body.width, &layers, g);
-        for j in 0..self.body.elements {
-            for (local, value) in q.iter().enumerate() {
-                self.model.external_force[6 * j + local] += value;
+        let bounds = layer_bounds(&self.body.layers);
+        let (le, width) = (self.element_length(), self.body.width);
+        for slab in &self.slabs {
+            let layers: Vec<(f64, f64, f64)> = (slab.first_layer..slab.first_layer + slab.layer_count)
+                .map(|k| (bounds[k].0 - slab.y_ref, bounds[k].1 - slab.y_ref, self.body.layers[k].density))
+                .collect();
+            let q = beam2d12::gravity_force(le, width, &layers, g);
+            for dofs in &slab.dofs {
+                for (local, value) in q.iter().enumerate() {
+                    self.model.external_force[dofs[local]] += value;
+                }
             }
         }
     }
 
     /// Total mass of the body.
     pub fn mass(&self) -> f64 {
-        self.layer_bounds().iter().map(|(b, t, rho)| rho * (t - b)).sum::<f64>() * self.body.width * self.body.length
+        self.body.layers.iter().map(|l| l.density * l.thickness).sum::<f64>() * self.body.width * self.body.length
     }
 
     /// Displacement of the material point (x, y) for raw coordinates `e`.
     pub fn displacement(&self, e: &[f64], x: f64, y: f64) -> [f64; 2] {
         let (j, xi) = self.locate(x);
+        let slab = &self.slabs[self.slab_at(y)];
         let le = self.element_length();
         let mut current = [0.0; 12];
         let mut reference = [0.0; 12];
-        current.copy_from_slice(&e[6 * j..6 * j + 12]);
-        reference.copy_from_slice(&self.model.reference[6 * j..6 * j + 12]);
-        let r = beam2d12::position(&current, xi, y, le);
-        let r0 = beam2d12::position(&reference, xi, y, le);
+        for (a, &d) in slab.dofs[j].iter().enumerate() {
+            current[a] = e.get(d).copied().unwrap_or(0.0);
+            reference[a] = self.model.reference[d];
+        }
+        let r = beam2d12::position(&current, xi, y - slab.y_ref, le);
+        let r0 = beam2d12::position(&reference, xi, y - slab.y_ref, le);
         [r[0] - r0[0], r[1] - r0[1]]
     }
 
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x and y
-    /// (positions move, gradients do not) and the rotation about z (δv = ẑ × v for every nodal vector).
+    /// (positions move, gradients do not) and the rotation about z (δv = ẑ × v for every nodal vector). Every
+    /// layout stores nodes as [r, r_x, r_y] blocks of 6.
     pub fn rigid_body_modes(&self) -> Vec<(String, Vec<f64>)> {
         let n = self.model.n_coords;
         let mut tx = vec![0.0; n];
@@ -207,4 +578,18 @@ impl Beam2dMesh {
         }
         vec![("translation along x".into(), tx), ("translation along y".into(), ty), ("rotation about z".into(), rz)]
     }
+}
+
+/// Laminate y bounds (bottom, top) of every layer, bottom to top, y = 0 the mid-surface.
+fn layer_bounds(layers: &[Beam2dLayer]) -> Vec<(f64, f64)> {
+    let total: f64 = layers.iter().map(|l| l.thickness).sum();
+    let mut y = -0.5 * total;
+    layers
+        .iter()
+        .map(|layer| {
+            let bottom = y;
+            y += layer.thickness;
+            (bottom, y)
+        })
+        .collect()
 }

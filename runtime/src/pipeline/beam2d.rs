@@ -1,12 +1,24 @@
-//! Planar laminated beams (beam2d): layers, supports, loads and probes of a scene on a [`Beam2dMesh`].
+//! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
+//! probes of a scene on a [`Beam2dMesh`].
+//!
+//! Layout from the scene: `connection = "type1"` + `continuity = "C1"` runs the combined multi-layer element by
+//! default (`layer_elements = "auto"`), which is kinematically type 1 + C1; `layer_elements = "separate"` builds
+//! the same body from separate layer elements tied by constraint rows (the explicit route, equal to round-off).
+//! C0 and type 2 always use separate layer elements. Supports of separate layers follow `layer_supports`
+//! (default `every_layer` for type 2 — the naive choice, whose rows that repeat the ties are reported as
+//! redundant — and `reference` for type 1).
 
 use std::rc::Rc;
 
 use super::{BuiltModel, ProbeEvaluator, kernel_choice, value_error};
 use crate::error::Result;
-use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
-use crate::model::{Beam2dBody, Beam2dLayer, Beam2dMesh, Beam2dSupport};
-use crate::scene::{Boundary, LoadSpec, Scene, SupportKind};
+use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
+use crate::material::{Plane, planar_stiffness};
+use crate::model::{
+    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, Connection, Continuity,
+    SupportLayers,
+};
+use crate::scene::{self, Boundary, LayerElements, LayerSupports, LoadSpec, Scene, SupportKind};
 
 /// Build the model of a validated beam2d scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
@@ -14,24 +26,65 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let mut layers = Vec::with_capacity(body.layers.len());
     for (i, layer) in body.layers.iter().enumerate() {
         let key = format!("body.layers[{i}].material");
-        let material =
-            scene.materials.get(&layer.material).and_then(|m| m.isotropic_svk()).ok_or_else(|| {
-                value_error(file, &key, format!("`{}` is not an isotropic svk material", layer.material))
-            })?;
-        let (lambda, mu) = material.planar_lame();
-        layers.push(Beam2dLayer { thickness: layer.thickness, lambda, mu, density: material.density });
+        let material = scene
+            .materials
+            .get(&layer.material)
+            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
+        if let Some(iso) = material.isotropic_svk() {
+            let (lambda, mu) = iso.planar_lame();
+            layers.push(Beam2dLayer::isotropic(layer.thickness, lambda, mu, iso.density));
+        } else if let Some(ply) = material.orthotropic_ply() {
+            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
+            let plane: Plane = material.plane.unwrap_or_default().into();
+            // Beams stack along y: the ply normal is element axis 1, the fibre turns about it.
+            let c = planar_stiffness(&ply.element_stiffness(1, layer.angle), plane);
+            if c.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
+            }
+            layers.push(Beam2dLayer {
+                thickness: layer.thickness,
+                stiffness: Beam2dStiffness::Voigt(c),
+                density: ply.density,
+            });
+        } else {
+            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
+        }
     }
+    let connection = match body.connection {
+        scene::Connection::Type1 => Connection::Type1,
+        scene::Connection::Type2 => Connection::Type2,
+    };
+    let continuity = match body.continuity {
+        scene::Continuity::C0 => Continuity::C0,
+        scene::Continuity::C1 => Continuity::C1,
+    };
+    let combined = connection == Connection::Type1
+        && continuity == Continuity::C1
+        && body.layer_elements != LayerElements::Separate;
+    let layout =
+        if combined { Beam2dLayout::MultiLayerElement } else { Beam2dLayout::Layers { connection, continuity } };
+    let support_layers = match (body.layer_supports, connection) {
+        (Some(LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
+        (Some(LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+    };
+    let beam = Beam2dBody {
+        length: body.length,
+        width: body.width,
+        elements: body.elements_along_x(),
+        layers,
+        layout,
+        support_layers,
+    };
     let key = KernelKey {
         element: ElementKind::Beam2D12,
-        material: MaterialKind::SvkIsotropic,
+        material: beam.material_kind(),
         integration: Integration::Full,
-        layers: layers.len(),
+        layers: beam.kernel_layers(),
         geometry: Geometry::Prismatic,
     };
     let (kernel, notice) =
         kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let beam = Beam2dBody { length: body.length, width: body.width, elements: body.elements_along_x(), layers };
     let mut mesh = Beam2dMesh::new(beam, kernel);
 
     for (i, support) in scene.supports.iter().enumerate() {

@@ -74,6 +74,14 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
+    let mut notices = notices;
+    if let Some(first) = reduction.redundant_labels().first() {
+        notices.push(format!(
+            "{} of {} constraint rows were redundant (implied by the others) and dropped, first: {first}",
+            reduction.redundant(),
+            reduction.rows()
+        ));
+    }
     let reduced = ReducedModel::new(&model, &reduction);
     let mut options = StaticOptions {
         load_steps: scene.analysis.load_steps,

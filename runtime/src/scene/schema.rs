@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::values::{Constants, Elements, LoadAt};
-use crate::material::{IsotropicSvk, Plane as MaterialPlane};
+use crate::material::{IsotropicSvk, OrthotropicPly, Plane as MaterialPlane};
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -107,6 +107,17 @@ pub struct Body {
     /// `continuity`: C0 | C1 between layers (default C1; only C1 is available yet).
     #[serde(default)]
     pub continuity: Continuity,
+    /// `layer_elements`: auto | combined | separate (default auto). `combined`: one element per column
+    /// integrating every layer's slab with its own material (type 1 + C1 only, the fast route); `separate`: every
+    /// layer its own elements tied by constraint rows; `auto`: combined for type 1 + C1, separate otherwise.
+    #[serde(default)]
+    pub layer_elements: LayerElements,
+    /// `layer_supports`: every_layer | reference — which layers a support holds when layers are separate
+    /// elements (default: every_layer for type2, reference for type1). `every_layer` holds each layer's node
+    /// (position, and for clamped its r_y) plus the reference layer's r_x: the rows the ties already imply are
+    /// reported as redundant. `reference` holds only the reference layer at y = 0 and lets the ties carry the rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer_supports: Option<LayerSupports>,
     /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
     #[serde(default)]
     pub layers: Vec<Layer>,
@@ -221,6 +232,29 @@ pub enum Connection {
     Type2,
 }
 
+/// `body.layer_elements`: how layers become elements.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LayerElements {
+    /// `combined` for type 1 + C1, `separate` otherwise.
+    #[default]
+    Auto,
+    /// One element per column integrating every layer (type 1 + C1 kinematics).
+    Combined,
+    /// Every layer its own Beam2D12 elements, tied by constraint rows.
+    Separate,
+}
+
+/// `body.layer_supports`: which layers a support holds when the layers are separate elements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LayerSupports {
+    /// Every layer's node (redundant rows against the ties are dropped and counted).
+    EveryLayer,
+    /// Only the reference layer at y = 0 (plus, clamped C0, every layer's r_y).
+    Reference,
+}
+
 /// `body.continuity` between neighbouring layers.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Continuity {
@@ -281,6 +315,24 @@ impl Material {
             }),
             _ => None,
         }
+    }
+
+    /// The orthotropic ply constants, if this is an `orthotropic` material with three-component constants (not
+    /// checked for stability: see [`OrthotropicPly::check`]).
+    pub fn orthotropic_ply(&self) -> Option<OrthotropicPly> {
+        let triple = |c: &Constants| match c {
+            Constants::Vector(v) if v.len() == 3 => Some([v[0], v[1], v[2]]),
+            _ => None,
+        };
+        if self.model != MaterialModel::Orthotropic {
+            return None;
+        }
+        Some(OrthotropicPly {
+            youngs_modulus: triple(&self.youngs_modulus)?,
+            poisson_ratio: triple(&self.poisson_ratio)?,
+            shear_modulus: triple(self.shear_modulus.as_ref()?)?,
+            density: self.density,
+        })
     }
 }
 

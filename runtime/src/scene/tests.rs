@@ -63,16 +63,7 @@ fn announced_features_parse_then_are_rejected() {
             "body.element",
         ),
         (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
-        (with("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\""), "body.connection"),
-        (with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"C0\""), "body.continuity"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
-        (
-            with("model = \"svk\" ", "model = \"orthotropic\"\nshear_modulus = [1e9, 1e9, 1e9] ")
-                .replace("youngs_modulus = 2.07e11", "youngs_modulus = [1e11, 1e10, 1e10]")
-                .replace("poisson_ratio = 0.0", "poisson_ratio = [0.3, 0.3, 0.3]")
-                .replace("plane = \"stress\"", ""),
-            "materials.steel.model",
-        ),
         (
             with(
                 "kind = \"gravity\"\nacceleration = [0.0, -9.81]",
@@ -88,6 +79,18 @@ fn announced_features_parse_then_are_rejected() {
     }
     // layer angle is accepted (isotropic layers do not depend on it)
     load_str(&with("material = \"steel\"", "material = \"steel\"\nangle = 45.0"), "a").unwrap();
+    // laminates (issue #3): type 2, C0, orthotropic plies and the layer element keys are accepted
+    load_str(&with("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\"\ncontinuity = \"C0\""), "a")
+        .unwrap();
+    let ortho = with("model = \"svk\" ", "model = \"orthotropic\"\nshear_modulus = [1e9, 1e9, 1e9] ")
+        .replace("youngs_modulus = 2.07e11", "youngs_modulus = [1e11, 1e10, 1e10]")
+        .replace("poisson_ratio = 0.0", "poisson_ratio = [0.3, 0.3, 0.3]");
+    load_str(&ortho, "a").unwrap();
+    let (k, _) =
+        failure(&with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"C0\"\nlayer_elements = \"combined\""));
+    assert_eq!(k, "body.layer_elements");
+    let (k, _) = failure(&with("kernel = \"auto\"", "kernel = \"auto\"\nlayer_supports = \"reference\""));
+    assert_eq!(k, "body.layer_supports");
 }
 
 #[test]

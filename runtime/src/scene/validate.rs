@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use super::boundary::parse_boundary;
 use super::checks::{count_in, finite, finite_vector, non_negative, not_available, point, positive, value_error};
 use super::schema::{
-    Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, Load, LoadKind,
-    Material, MaterialModel, Probe, Scene, Support, SupportKind,
+    Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, LayerElements, Load,
+    LoadKind, Material, MaterialModel, Probe, Scene, Support, SupportKind,
 };
 use super::values::{Constants, Elements, LoadAt};
 use crate::error::Error;
@@ -78,11 +78,23 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             "\"full\"",
         ));
     }
-    if b.connection != Connection::Type1 {
-        return Err(not_available(file, "body.connection", "connection \"type2\"", "\"type1\""));
+    let combined_possible = b.connection == Connection::Type1 && b.continuity == Continuity::C1;
+    if b.layer_elements == LayerElements::Combined && !combined_possible {
+        return Err(value_error(
+            file,
+            "body.layer_elements",
+            "\"combined\" (one element integrating every layer) is connection \"type1\" with continuity \"C1\" \
+             only; use \"separate\" or \"auto\"",
+        ));
     }
-    if b.continuity != Continuity::C1 {
-        return Err(not_available(file, "body.continuity", "continuity \"C0\"", "\"C1\""));
+    let separate = b.layer_elements == LayerElements::Separate || !combined_possible;
+    if b.layer_supports.is_some() && !separate {
+        return Err(value_error(
+            file,
+            "body.layer_supports",
+            "applies to separate layer elements (layer_elements = \"separate\", connection \"type2\" or \
+             continuity \"C0\"); a combined multi-layer element has one node per cross-section",
+        ));
     }
     if b.layers.is_empty() {
         return Err(value_error(
@@ -148,16 +160,20 @@ fn material(m: &Material, key: &str, body: &Body, file: &str) -> Result<(), Erro
             for (i, v) in triple(&m.poisson_ratio, &k, file)?.iter().enumerate() {
                 finite(file, &format!("{k}[{i}]"), *v)?;
             }
-            if m.plane.is_some() {
-                return Err(unused_key(file, &format!("{key}.plane"), "model = \"orthotropic\"", ORTHO_KEYS));
+            if m.plane.is_some() && body.element != ElementType::Beam2d {
+                return Err(unused_key(file, &format!("{key}.plane"), "a 3D element", ORTHO_KEYS));
             }
-            Err(not_available(file, &format!("{key}.model"), "material model \"orthotropic\"", "\"svk\""))
+            match m.orthotropic_ply().map(|ply| ply.check()) {
+                Some(Ok(())) => Ok(()),
+                Some(Err(message)) => Err(value_error(file, &format!("{key}.poisson_ratio"), message)),
+                None => Err(value_error(file, &format!("{key}.model"), "an orthotropic material needs 3-vectors")),
+            }
         }
     }
 }
 
 const SVK_KEYS: &str = "model, youngs_modulus, poisson_ratio, density, plane (beam2d only)";
-const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, density";
+const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, density, plane (beam2d only)";
 
 fn unused_key(file: &str, key: &str, context: &str, keys: &str) -> Error {
     value_error(file, key, format!("is not used with {context} (keys: {keys})"))

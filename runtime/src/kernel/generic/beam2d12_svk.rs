@@ -1,12 +1,17 @@
-//! Generic Beam2D12 kernel with isotropic St. Venant–Kirchhoff layers on a prismatic reference.
+//! Generic Beam2D12 kernel with St. Venant–Kirchhoff layers (isotropic or anisotropic) on a prismatic reference.
 //!
 //! Standard per-point finite-element form, the baseline the generated kernels are measured against. At every
 //! Gauss point (ξ, y) of every layer, with G the 6×2 table of shape derivatives [∂Sₖ/∂x, ∂Sₖ/∂y] and
 //! ē = [e₁ … e₆] the 2×6 matrix of nodal blocks:
 //!
-//! F = ē G, E = ½(FᵀF − I), S = λ tr(E) I + 2μ E, P = F S,
+//! F = ē G, E = ½(FᵀF − I), S = λ tr(E) I + 2μ E (isotropic) or S_v = C E_v (anisotropic), P = F S,
 //! Q̄ += w P Gᵀ (block k: w (∂Sₖ/∂x P₋₁ + ∂Sₖ/∂y P₋₂)),
 //! K += w (Bᵀ C B + (Gₐ · S G_b) I₂) with B = ∂(E11, E22, 2E12)/∂e (3×12) and C the planar Voigt stiffness.
+//!
+//! The two materials share the loops through the private [`Law`] trait (monomorphised, so the isotropic path
+//! is the same code as a dedicated kernel). Per-layer constants after (y_bot, y_top): isotropic (λ̄, μ);
+//! anisotropic [C11, C12, C16, C22, C26, C66], the upper triangle row-major of C on Voigt [E11, E22, 2E12]
+//! ([`voigt_upper`](crate::material::voigt_upper) of [`planar_stiffness`](crate::material::planar_stiffness)).
 //!
 //! w = width · l · w_ξ · (h_k/2) w_η. The ξ-only parts of G are tabulated at construction; l and the layer
 //! bounds are runtime parameters, so their contribution is applied per call. No heap allocation per call.
@@ -35,12 +40,109 @@ struct XiPoint {
     c4: f64,
 }
 
-/// Reference kernel for Beam2D12 with L isotropic SVK layers (any L ≥ 1, any Gauss rule).
+/// Per-layer constitutive law of the kernel loops: reads its constants, gives S, the energy density and w C B.
+trait Law: Copy {
+    /// Parameters per layer, including y_bot, y_top.
+    const LAYER_PARAMS: usize;
+    /// The constants of the layer whose material block starts at `b` (after y_bot, y_top).
+    fn read(par: impl Fn(usize) -> f64, b: usize) -> Self;
+    /// Second Piola–Kirchhoff stress for the Green–Lagrange strain `ee`.
+    fn stress(&self, ee: &Matrix2<f64>) -> Matrix2<f64>;
+    /// Strain energy density ½ S:E.
+    fn energy_density(&self, ee: &Matrix2<f64>) -> f64;
+    /// w C B for the rows b0, b1, b2 of B (∂E11, ∂E22, ∂(2E12)).
+    fn weighted_cb(&self, w: f64, b: [&[f64; 12]; 3], cb: [&mut [f64; 12]; 3]);
+}
+
+/// Isotropic SVK layer: (λ̄, μ).
+#[derive(Clone, Copy, Debug)]
+struct Isotropic {
+    lam: f64,
+    mu: f64,
+}
+
+impl Law for Isotropic {
+    const LAYER_PARAMS: usize = beam2d12::LAYER_PARAMS;
+
+    #[inline(always)]
+    fn read(par: impl Fn(usize) -> f64, b: usize) -> Self {
+        Isotropic { lam: par(b), mu: par(b + 1) }
+    }
+
+    #[inline(always)]
+    fn stress(&self, ee: &Matrix2<f64>) -> Matrix2<f64> {
+        let ltr = self.lam * (ee[(0, 0)] + ee[(1, 1)]);
+        let m2 = 2.0 * self.mu;
+        Matrix2::new(ltr + m2 * ee[(0, 0)], m2 * ee[(0, 1)], m2 * ee[(1, 0)], ltr + m2 * ee[(1, 1)])
+    }
+
+    #[inline(always)]
+    fn energy_density(&self, ee: &Matrix2<f64>) -> f64 {
+        let tr = ee[(0, 0)] + ee[(1, 1)];
+        0.5 * self.lam * tr * tr + self.mu * ee.norm_squared()
+    }
+
+    #[inline(always)]
+    fn weighted_cb(&self, w: f64, [b0, b1, b2]: [&[f64; 12]; 3], [cb0, cb1, cb2]: [&mut [f64; 12]; 3]) {
+        // C = [[λ+2μ, λ, 0], [λ, λ+2μ, 0], [0, 0, μ]].
+        let (wl2m, wlam, wmu) = (w * (self.lam + 2.0 * self.mu), w * self.lam, w * self.mu);
+        for c in 0..12 {
+            cb0[c] = wl2m * b0[c] + wlam * b1[c];
+            cb1[c] = wlam * b0[c] + wl2m * b1[c];
+            cb2[c] = wmu * b2[c];
+        }
+    }
+}
+
+/// Anisotropic SVK layer: symmetric C on Voigt [E11, E22, 2E12], read as [C11, C12, C16, C22, C26, C66].
+#[derive(Clone, Copy, Debug)]
+struct Anisotropic {
+    c: [[f64; 3]; 3],
+}
+
+impl Law for Anisotropic {
+    const LAYER_PARAMS: usize = beam2d12::LAYER_PARAMS_ANISOTROPIC;
+
+    #[inline(always)]
+    fn read(par: impl Fn(usize) -> f64, b: usize) -> Self {
+        let (c11, c12, c16, c22, c26, c66) = (par(b), par(b + 1), par(b + 2), par(b + 3), par(b + 4), par(b + 5));
+        Anisotropic { c: [[c11, c12, c16], [c12, c22, c26], [c16, c26, c66]] }
+    }
+
+    #[inline(always)]
+    fn stress(&self, ee: &Matrix2<f64>) -> Matrix2<f64> {
+        let ev = [ee[(0, 0)], ee[(1, 1)], ee[(0, 1)] + ee[(1, 0)]];
+        let sv: [f64; 3] = std::array::from_fn(|i| self.c[i][0] * ev[0] + self.c[i][1] * ev[1] + self.c[i][2] * ev[2]);
+        Matrix2::new(sv[0], sv[2], sv[2], sv[1])
+    }
+
+    #[inline(always)]
+    fn energy_density(&self, ee: &Matrix2<f64>) -> f64 {
+        let s = self.stress(ee);
+        0.5 * (s[(0, 0)] * ee[(0, 0)] + s[(1, 1)] * ee[(1, 1)] + 2.0 * s[(0, 1)] * ee[(0, 1)])
+    }
+
+    #[inline(always)]
+    fn weighted_cb(&self, w: f64, [b0, b1, b2]: [&[f64; 12]; 3], [cb0, cb1, cb2]: [&mut [f64; 12]; 3]) {
+        let wc: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| w * self.c[i][j]));
+        for c in 0..12 {
+            cb0[c] = wc[0][0] * b0[c] + wc[0][1] * b1[c] + wc[0][2] * b2[c];
+            cb1[c] = wc[1][0] * b0[c] + wc[1][1] * b1[c] + wc[1][2] * b2[c];
+            cb2[c] = wc[2][0] * b0[c] + wc[2][1] * b1[c] + wc[2][2] * b2[c];
+        }
+    }
+}
+
+/// Reference kernel for Beam2D12 with L SVK layers (any L ≥ 1, any Gauss rule), isotropic or anisotropic.
 ///
-/// Parameters: p = [l, width, (y_bot, y_top, λ, μ) per layer], see [`beam2d12`](crate::element::beam2d12).
+/// Parameters (see [`beam2d12`](crate::element::beam2d12)):
+/// - [`MaterialKind::SvkIsotropic`]: p = [l, width, (y_bot, y_top, λ̄, μ) per layer], length 2 + 4L;
+/// - [`MaterialKind::SvkAnisotropic`]: p = [l, width, (y_bot, y_top, C11, C12, C16, C22, C26, C66) per layer],
+///   length 2 + 8L, C the planar Voigt stiffness on [E11, E22, 2E12] in element axes.
 #[derive(Clone, Debug)]
 pub struct GenericBeam2D12Svk {
     layers: usize,
+    material: MaterialKind,
     integration: Integration,
     xi: Vec<XiPoint>,
     /// Through-thickness rule on [−1, 1] (mapped per layer at run time).
@@ -48,14 +150,32 @@ pub struct GenericBeam2D12Svk {
 }
 
 impl GenericBeam2D12Svk {
-    /// Full integration (exact for SVK on a prismatic element): 5 Gauss points along ξ, 3 through each layer.
-    /// The integrand of U is degree 8 in ξ and 4 in y (force and Jacobian no higher), and n points are exact to 2n − 1.
+    /// Full integration (exact for SVK on a prismatic element), isotropic layers: 5 Gauss points along ξ, 3
+    /// through each layer. The integrand of U is degree 8 in ξ and 4 in y (force and Jacobian no higher), and n
+    /// points are exact to 2n − 1.
     pub fn full(layers: usize) -> Self {
         Self::with_rule(layers, Integration::Full, 5, 3)
     }
 
-    /// Any tensor Gauss rule: `n_xi` points along ξ and `n_y` through each layer. `integration` is the key this
-    /// rule is reported under (the caller states which scheme the orders realise, so reduced rules reuse this).
+    /// Full integration with anisotropic layers (same rule as [`full`](Self::full)).
+    pub fn full_anisotropic(layers: usize) -> Self {
+        Self::full(layers).with_material(MaterialKind::SvkAnisotropic)
+    }
+
+    /// The same rule with another layer material model (it changes the parameter layout and the key).
+    pub fn with_material(mut self, material: MaterialKind) -> Self {
+        self.material = material;
+        self
+    }
+
+    /// Layer material model.
+    pub fn material(&self) -> MaterialKind {
+        self.material
+    }
+
+    /// Any tensor Gauss rule, isotropic layers (see [`with_material`](Self::with_material)): `n_xi` points along
+    /// ξ and `n_y` through each layer. `integration` is the key this rule is reported under (the caller states
+    /// which scheme the orders realise, so reduced rules reuse this).
     pub fn with_rule(layers: usize, integration: Integration, n_xi: usize, n_y: usize) -> Self {
         let rx = GaussRule::legendre_on(n_xi, 0.0, 1.0);
         let xi = rx
@@ -72,7 +192,7 @@ impl GenericBeam2D12Svk {
             .collect();
         let ry = GaussRule::legendre(n_y);
         let eta = ry.points.iter().copied().zip(ry.weights.iter().copied()).collect();
-        GenericBeam2D12Svk { layers, integration, xi, eta }
+        GenericBeam2D12Svk { layers, material: MaterialKind::SvkIsotropic, integration, xi, eta }
     }
 
     /// Quadrature orders (points along ξ, points per layer).
@@ -80,30 +200,46 @@ impl GenericBeam2D12Svk {
         (self.xi.len(), self.eta.len())
     }
 
-    /// Strain energy U = ∫ ½ S:E dV0 = ∫ (½ λ tr(E)² + μ E:E) dV0 (Q = ∂U/∂e; used by tests and diagnostics).
+    /// Strain energy U = ∫ ½ S:E dV0 (isotropic: ∫ (½ λ tr(E)² + μ E:E) dV0; Q = ∂U/∂e; used by tests and
+    /// diagnostics).
     pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
+        match self.material {
+            MaterialKind::SvkIsotropic => self.energy_with::<Isotropic>(e, p),
+            MaterialKind::SvkAnisotropic => self.energy_with::<Anisotropic>(e, p),
+        }
+    }
+
+    fn energy_with<M: Law>(&self, e: &[f64], p: &[f64]) -> f64 {
         let en = load_nodal(e);
         let mut u = 0.0;
-        self.for_points(p, |g, w, lam, mu| {
+        self.for_points(p, |g, w, law: &M| {
             let f = en * g;
-            let ee = green(&f);
-            let tr = ee[(0, 0)] + ee[(1, 1)];
-            u += w * (0.5 * lam * tr * tr + mu * ee.norm_squared());
+            u += w * law.energy_density(&green(&f));
         });
         u
     }
 
-    /// Calls `f(G, w, λ, μ)` at every quadrature point. Missing parameters read as NaN (never a panic) so a
+    /// Q̄ and, if `JAC`, the upper triangle of K for the kernel's material.
+    #[inline(always)]
+    fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
+        match self.material {
+            MaterialKind::SvkIsotropic => self.evaluate::<JAC, Isotropic>(e, p, q, kk),
+            MaterialKind::SvkAnisotropic => self.evaluate::<JAC, Anisotropic>(e, p, q, kk),
+        }
+    }
+
+    /// Calls `f(G, w, law)` at every quadrature point. Missing parameters read as NaN (never a panic) so a
     /// malformed call shows up as non-finite output.
     #[inline(always)]
-    fn for_points(&self, p: &[f64], mut f: impl FnMut(&Grad, f64, f64, f64)) {
+    fn for_points<M: Law>(&self, p: &[f64], mut f: impl FnMut(&Grad, f64, &M)) {
         let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
         let (l, width) = (par(0), par(1));
         let inv_l = 1.0 / l;
         let wl = width * l;
         for k in 0..self.layers {
-            let b = beam2d12::HEAD_PARAMS + beam2d12::LAYER_PARAMS * k;
-            let (yb, yt, lam, mu) = (par(b), par(b + 1), par(b + 2), par(b + 3));
+            let b = beam2d12::HEAD_PARAMS + M::LAYER_PARAMS * k;
+            let (yb, yt) = (par(b), par(b + 1));
+            let law = M::read(par, b + 2);
             let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
             for xp in &self.xi {
                 let a = xp.c0 * inv_l;
@@ -119,7 +255,7 @@ impl GenericBeam2D12Svk {
                         xp.c4,  0.0,
                         yl,     xp.xi,
                     );
-                    f(&g, wx * weta, lam, mu);
+                    f(&g, wx * weta, &law);
                 }
             }
         }
@@ -127,15 +263,11 @@ impl GenericBeam2D12Svk {
 
     /// Accumulates Q̄ (2×6, block k in column k) and, if `JAC`, the upper triangle of K (row-major 12×12).
     #[inline(always)]
-    fn evaluate<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
+    fn evaluate<const JAC: bool, M: Law>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
         let en = load_nodal(e);
-        self.for_points(p, |g, w, lam, mu| {
+        self.for_points(p, |g, w, law: &M| {
             let f = en * g;
-            let ee = green(&f);
-            let ltr = lam * (ee[(0, 0)] + ee[(1, 1)]);
-            let m2 = 2.0 * mu;
-            let s = Matrix2::new(ltr + m2 * ee[(0, 0)], m2 * ee[(0, 1)], m2 * ee[(1, 0)], ltr + m2 * ee[(1, 1)]);
-            let ws = s * w;
+            let ws = law.stress(&green(&f)) * w;
             let wp = f * ws;
             *q += wp * g.transpose(); // q̄ᵢₖ += Σⱼ wPᵢⱼ Gₖⱼ
             if JAC {
@@ -152,16 +284,10 @@ impl GenericBeam2D12Svk {
                         b2[c] = f[(i, 0)] * gy + f[(i, 1)] * gx;
                     }
                 }
-                // w C B with C = [[λ+2μ, λ, 0], [λ, λ+2μ, 0], [0, 0, μ]].
-                let (wl2m, wlam, wmu) = (w * (lam + m2), w * lam, w * mu);
                 let mut cb0 = [0.0; 12];
                 let mut cb1 = [0.0; 12];
                 let mut cb2 = [0.0; 12];
-                for c in 0..12 {
-                    cb0[c] = wl2m * b0[c] + wlam * b1[c];
-                    cb1[c] = wlam * b0[c] + wl2m * b1[c];
-                    cb2[c] = wmu * b2[c];
-                }
+                law.weighted_cb(w, [&b0, &b1, &b2], [&mut cb0, &mut cb1, &mut cb2]);
                 for r in 0..12 {
                     let (br0, br1, br2) = (b0[r], b1[r], b2[r]);
                     let row = &mut kk[r * 12..r * 12 + 12];
@@ -211,7 +337,7 @@ impl ElementKernel for GenericBeam2D12Svk {
     fn key(&self) -> KernelKey {
         KernelKey {
             element: ElementKind::Beam2D12,
-            material: MaterialKind::SvkIsotropic,
+            material: self.material,
             integration: self.integration,
             layers: self.layers,
             geometry: Geometry::Prismatic,
@@ -227,13 +353,16 @@ impl ElementKernel for GenericBeam2D12Svk {
     }
 
     fn n_params(&self) -> usize {
-        beam2d12::n_params(self.layers)
+        match self.material {
+            MaterialKind::SvkIsotropic => beam2d12::n_params(self.layers),
+            MaterialKind::SvkAnisotropic => beam2d12::n_params_anisotropic(self.layers),
+        }
     }
 
     fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
         let mut qn = Nodal::zeros();
         let mut unused = [0.0; 144];
-        self.evaluate::<false>(e, p, &mut qn, &mut unused);
+        self.dispatch::<false>(e, p, &mut qn, &mut unused);
         store_force(&qn, q);
     }
 
@@ -241,7 +370,7 @@ impl ElementKernel for GenericBeam2D12Svk {
         debug_assert_eq!(k.len(), N_COORDS * N_COORDS);
         let mut qn = Nodal::zeros();
         let mut kk = [0.0; 144];
-        self.evaluate::<true>(e, p, &mut qn, &mut kk);
+        self.dispatch::<true>(e, p, &mut qn, &mut kk);
         store_force(&qn, q);
         for r in 0..12 {
             for c in 0..r {
@@ -257,7 +386,8 @@ impl ElementKernel for GenericBeam2D12Svk {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::element::beam2d12::{param_vector, straight_reference};
+    use crate::element::beam2d12::{param_vector, param_vector_anisotropic, straight_reference};
+    use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
 
     /// Deterministic xorshift64* in [−1, 1).
     struct Rng(u64);
@@ -287,10 +417,54 @@ mod tests {
         }
     }
 
-    /// Typical force scale μ·A (force per unit strain).
-    fn force_scale(p: &[f64]) -> f64 {
-        let layers = (p.len() - 2) / 4;
-        (0..layers).map(|k| p[2 + 4 * k + 3] * p[1] * (p[2 + 4 * k + 1] - p[2 + 4 * k])).sum()
+    /// Planar stiffness upper triangle of a glass/epoxy-like ply (scaled to O(100)) turned by `angle_deg` in
+    /// the x–y plane, plane stress: all six entries non-zero for a generic angle.
+    fn rotated_ply(angle_deg: f64, scale: f64) -> [f64; 6] {
+        let ply = OrthotropicPly {
+            youngs_modulus: [400.0 * scale, 90.0 * scale, 90.0 * scale],
+            poisson_ratio: [0.28, 0.28, 0.4],
+            shear_modulus: [45.0 * scale, 45.0 * scale, 32.0 * scale],
+            density: 1.0,
+        };
+        let u = voigt_upper(&planar_stiffness(&ply.element_stiffness(2, angle_deg), Plane::Stress));
+        std::array::from_fn(|i| u[i])
+    }
+
+    /// Anisotropic layers: L = 1 one rotated ply; L = 3 distinct angles and moduli, off-centre reference line.
+    fn aniso_params(layers: usize) -> Vec<f64> {
+        match layers {
+            1 => param_vector_anisotropic(LEN, WIDTH, &[(-0.02, 0.02, rotated_ply(30.0, 1.0))]),
+            3 => param_vector_anisotropic(
+                LEN,
+                WIDTH,
+                &[
+                    (-0.03, -0.01, rotated_ply(-45.0, 0.5)),
+                    (-0.01, 0.015, rotated_ply(20.0, 1.0)),
+                    (0.015, 0.02, rotated_ply(75.0, 2.0)),
+                ],
+            ),
+            _ => unreachable!(),
+        }
+    }
+
+    /// Isotropic and anisotropic kernels with L = 1 and 3, and their parameters.
+    fn cases() -> Vec<(GenericBeam2D12Svk, Vec<f64>)> {
+        let mut v = Vec::new();
+        for layers in [1, 3] {
+            v.push((GenericBeam2D12Svk::full(layers), params(layers)));
+            v.push((GenericBeam2D12Svk::full_anisotropic(layers), aniso_params(layers)));
+        }
+        v
+    }
+
+    /// Typical force scale (shear stiffness)·A (force per unit strain).
+    fn force_scale(kern: &GenericBeam2D12Svk, p: &[f64]) -> f64 {
+        let (stride, shear) = match kern.material() {
+            MaterialKind::SvkIsotropic => (4, 3),
+            MaterialKind::SvkAnisotropic => (8, 7),
+        };
+        let layers = (p.len() - 2) / stride;
+        (0..layers).map(|k| p[2 + stride * k + shear] * p[1] * (p[2 + stride * k + 1] - p[2 + stride * k])).sum()
     }
 
     fn deformed(rng: &mut Rng) -> [f64; 12] {
@@ -314,6 +488,87 @@ mod tests {
         assert_eq!(k.origin(), KernelOrigin::Generic);
         assert_eq!((k.n_coords(), k.n_params()), (12, 14));
         assert_eq!(k.rule(), (5, 3));
+        let a = GenericBeam2D12Svk::full_anisotropic(3);
+        assert_eq!(a.key().to_string(), "beam2d12-svk_aniso-full-L3-prismatic");
+        assert_eq!(a.key().material, MaterialKind::SvkAnisotropic);
+        assert_eq!((a.n_coords(), a.n_params()), (12, 26));
+        assert_eq!(a.n_params(), aniso_params(3).len());
+    }
+
+    /// The anisotropic path with C = [[λ+2μ, λ, 0], [λ, λ+2μ, 0], [0, 0, μ]] is the isotropic kernel.
+    #[test]
+    fn anisotropic_with_isotropic_stiffness_equals_isotropic() {
+        let mut rng = Rng(0x0BAD_5EED_1234_5678);
+        for layers in [1, 3] {
+            let p = params(layers);
+            let mut ls = Vec::new();
+            for k in 0..layers {
+                let b = 2 + 4 * k;
+                let (lam, mu) = (p[b + 2], p[b + 3]);
+                ls.push((p[b], p[b + 1], [lam + 2.0 * mu, lam, 0.0, lam + 2.0 * mu, 0.0, mu]));
+            }
+            let pa = param_vector_anisotropic(LEN, WIDTH, &ls);
+            let (iso, aniso) = (GenericBeam2D12Svk::full(layers), GenericBeam2D12Svk::full_anisotropic(layers));
+            for _ in 0..5 {
+                let e = deformed(&mut rng);
+                let (mut q1, mut k1, mut q2, mut k2) = ([0.0; 12], [0.0; 144], [0.0; 12], [0.0; 144]);
+                iso.force_jacobian(&e, &p, &mut q1, &mut k1);
+                aniso.force_jacobian(&e, &pa, &mut q2, &mut k2);
+                let (sq, sk) = (max_abs(&q1), max_abs(&k1));
+                for i in 0..12 {
+                    assert!((q1[i] - q2[i]).abs() <= 1e-12 * sq, "L={layers} Q[{i}]: {} vs {}", q1[i], q2[i]);
+                }
+                for i in 0..144 {
+                    assert!((k1[i] - k2[i]).abs() <= 1e-12 * sk, "L={layers} K[{i}]: {} vs {}", k1[i], k2[i]);
+                }
+                let (u1, u2) = (iso.energy(&e, &p), aniso.energy(&e, &pa));
+                assert!((u1 - u2).abs() <= 1e-12 * u1);
+            }
+        }
+        // and through the material module: plane stress and strain isotropic stiffness_3d → planar_stiffness
+        for plane in [Plane::Stress, Plane::Strain] {
+            let m = crate::material::IsotropicSvk { youngs_modulus: 200.0, poisson_ratio: 0.3, density: 1.0, plane };
+            let (lam, mu) = m.planar_lame();
+            let u = voigt_upper(&planar_stiffness(&m.stiffness_3d(), plane));
+            let pa = param_vector_anisotropic(LEN, WIDTH, &[(-0.02, 0.02, std::array::from_fn(|i| u[i]))]);
+            let p = param_vector(LEN, WIDTH, &[(-0.02, 0.02, lam, mu)]);
+            let e = deformed(&mut rng);
+            let (mut q1, mut q2) = ([0.0; 12], [0.0; 12]);
+            GenericBeam2D12Svk::full(1).force(&e, &p, &mut q1);
+            GenericBeam2D12Svk::full_anisotropic(1).force(&e, &pa, &mut q2);
+            for i in 0..12 {
+                assert!((q1[i] - q2[i]).abs() <= 1e-12 * max_abs(&q1), "{plane:?} Q[{i}]");
+            }
+        }
+    }
+
+    /// A rotated ply really is anisotropic in the kernel: shear coupling makes a pure stretch produce a
+    /// transverse force, and turning the ply by 180° changes nothing while mirroring the angle does.
+    #[test]
+    fn rotated_ply_couples_stretch_and_shear() {
+        let kern = GenericBeam2D12Svk::full_anisotropic(1);
+        let p = |th: f64| param_vector_anisotropic(LEN, WIDTH, &[(-0.02, 0.02, rotated_ply(th, 1.0))]);
+        let mut e = straight_reference([0.0, 0.0], [1.0, 0.0], LEN);
+        // uniform stretch along x: E11 only
+        let eps = 0.01;
+        e[6] *= 1.0 + eps;
+        e[2] = 1.0 + eps;
+        e[8] = 1.0 + eps;
+        let force = |pp: &[f64]| {
+            let mut q = [0.0; 12];
+            kern.force(&e, pp, &mut q);
+            q
+        };
+        let (q0, q30, q210, qm30) = (force(&p(0.0)), force(&p(30.0)), force(&p(210.0)), force(&p(-30.0)));
+        let s = max_abs(&q30);
+        // at 0° no shear stress: the r_y blocks see no x-component
+        assert!(q0[4].abs() <= 1e-12 * max_abs(&q0) && q0[10].abs() <= 1e-12 * max_abs(&q0));
+        // at 30° S12 = C16 E11 ≠ 0 loads the r_y blocks along x
+        assert!(q30[4].abs() > 1e-3 * s);
+        for i in 0..12 {
+            assert!((q30[i] - q210[i]).abs() <= 1e-12 * s);
+        }
+        assert!((q30[4] + qm30[4]).abs() <= 1e-12 * s);
     }
 
     /// Central differences with step h = 1e-6 (coordinates are O(1)): truncation O(h²) ≈ 1e-12 relative,
@@ -322,9 +577,8 @@ mod tests {
     fn jacobian_matches_finite_differences_of_force() {
         let h = 1e-6;
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-        for layers in [1, 3] {
-            let kern = GenericBeam2D12Svk::full(layers);
-            let p = params(layers);
+        for (kern, p) in cases() {
+            let layers = kern.key();
             for _ in 0..5 {
                 let e = deformed(&mut rng);
                 let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
@@ -343,7 +597,7 @@ mod tests {
                     for r in 0..12 {
                         let fd = (qp[r] - qm[r]) / (2.0 * h);
                         let err = (fd - k[r * 12 + c]).abs() / scale;
-                        assert!(err < 1e-6, "L={layers} K[{r},{c}]: {} vs fd {fd} (rel {err:e})", k[r * 12 + c]);
+                        assert!(err < 1e-6, "{layers} K[{r},{c}]: {} vs fd {fd} (rel {err:e})", k[r * 12 + c]);
                     }
                 }
                 for r in 0..12 {
@@ -359,9 +613,8 @@ mod tests {
     fn force_matches_finite_differences_of_energy() {
         let h = 1e-6;
         let mut rng = Rng(0xD1B5_4A32_D192_ED03);
-        for layers in [1, 3] {
-            let kern = GenericBeam2D12Svk::full(layers);
-            let p = params(layers);
+        for (kern, p) in cases() {
+            let layers = kern.key();
             for _ in 0..5 {
                 let e = deformed(&mut rng);
                 let mut q = [0.0; 12];
@@ -373,7 +626,7 @@ mod tests {
                     em[c] -= h;
                     let fd = (kern.energy(&ep, &p) - kern.energy(&em, &p)) / (2.0 * h);
                     let err = (fd - q[c]).abs() / scale;
-                    assert!(err < 1e-6, "L={layers} Q[{c}]: {} vs fd {fd} (rel {err:e})", q[c]);
+                    assert!(err < 1e-6, "{layers} Q[{c}]: {} vs fd {fd} (rel {err:e})", q[c]);
                 }
             }
         }
@@ -381,10 +634,9 @@ mod tests {
 
     #[test]
     fn rigid_body_motion_gives_zero_force() {
-        for layers in [1, 3] {
-            let kern = GenericBeam2D12Svk::full(layers);
-            let p = params(layers);
-            let fs = force_scale(&p);
+        for (kern, p) in cases() {
+            let layers = kern.key();
+            let fs = force_scale(&kern, &p);
             let th0 = 0.7f64;
             let e0 = straight_reference([0.3, 0.4], [th0.cos(), th0.sin()], LEN);
             for &(th, d) in &[(0.0, [0.0, 0.0]), (0.0, [1.3, -2.1]), (2.345, [0.0, 0.0]), (-1.1, [5.0, 3.0])] {
@@ -399,7 +651,7 @@ mod tests {
                 }
                 let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
                 kern.force_jacobian(&e, &p, &mut q, &mut k);
-                assert!(max_abs(&q) <= 1e-9 * fs, "L={layers} th={th}: |Q| = {:e}", max_abs(&q));
+                assert!(max_abs(&q) <= 1e-9 * fs, "{layers} th={th}: |Q| = {:e}", max_abs(&q));
                 assert!(kern.energy(&e, &p).abs() <= 1e-18 * fs);
             }
         }

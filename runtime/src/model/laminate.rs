@@ -1,0 +1,239 @@
+//! Layer ties, assembly conditions and supports as linear constraint rows built by evaluating shape functions
+//! (design §4): every such equation is r_{i,β}(P) − r_{j,β}(P) = 0 (or r_{i,β}(P) = value for a support) with
+//! r_{α,β}(P) = S_{α,β}(P) e_α, β = value, ∂x, ∂y or ∂z.
+//!
+//! Nothing here knows a particular element: an element kind provides a [`ShapeEvaluator`] (number of shape
+//! functions, spatial dimension, shape values and derivatives at a local point) and the raw coordinate index of
+//! each of its coordinates; [`tie`], [`hold`] and [`evaluate`] do the rest. The element's coordinates are
+//! blocks of `dim` numbers per shape function, block k at local positions `dim·k .. dim·k + dim`
+//! (e.g. Beam2D12: 6 blocks r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B of 2 components).
+//!
+//! Which derivatives a tie equates is [`interface_derivatives`]: C0 = position and the interface-tangent
+//! gradients, C1 = C0 plus the normal (stacking-direction) gradient.
+
+use crate::constraints::ConstraintRow;
+use crate::element::beam2d12;
+
+/// Which quantity of the field r is evaluated at a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Derivative {
+    /// r itself.
+    Value,
+    /// ∂r/∂x.
+    Dx,
+    /// ∂r/∂y.
+    Dy,
+    /// ∂r/∂z.
+    Dz,
+}
+
+impl Derivative {
+    /// Name used in row labels: `r`, `r_x`, `r_y`, `r_z`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Derivative::Value => "r",
+            Derivative::Dx => "r_x",
+            Derivative::Dy => "r_y",
+            Derivative::Dz => "r_z",
+        }
+    }
+}
+
+/// Continuity between neighbouring layers (design §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Continuity {
+    /// Equal position and interface-tangent gradients: no gap, each layer keeps its own normal gradient.
+    C0,
+    /// C0 plus equal normal gradient: the laminate has the coordinates of one layer.
+    C1,
+}
+
+/// How multi-layer elements form a body (paper's Fig. 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Connection {
+    /// Element columns whose layers are tied at the interface points; columns joined at the reference surface.
+    Type1,
+    /// Every layer an ordinary mesh with shared nodes; layers tied at every interface node.
+    Type2,
+}
+
+/// Shape functions of one element kind, evaluated at local points.
+pub trait ShapeEvaluator {
+    /// Number of shape functions (coordinate blocks).
+    fn n_shape(&self) -> usize;
+    /// Spatial dimension: components of r and of every coordinate block.
+    fn dim(&self) -> usize;
+    /// Values (or the requested derivative) of every shape function at the local `point` (its layout is the
+    /// element's: Beam2D12 takes (ξ, y)). Length [`n_shape`](Self::n_shape).
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64>;
+    /// The stacking direction of layers (beams: ∂y; plates: ∂z).
+    fn normal(&self) -> Derivative;
+    /// The gradients tangent to an interface (Beam2D12: ∂x; Beam3D24: ∂x, ∂z; Plate48: ∂x, ∂y).
+    fn tangents(&self) -> &'static [Derivative];
+}
+
+/// Beam2D12 shape functions for an element of length `length`; local point (ξ, y), y from the element's own
+/// reference line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beam2d12Shape {
+    /// Element length l.
+    pub length: f64,
+}
+
+impl ShapeEvaluator for Beam2d12Shape {
+    fn n_shape(&self) -> usize {
+        beam2d12::N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let xi = point.first().copied().unwrap_or(0.0);
+        let y = point.get(1).copied().unwrap_or(0.0);
+        let l = self.length;
+        match derivative {
+            Derivative::Value => beam2d12::shape(xi, y, l).to_vec(),
+            Derivative::Dx => beam2d12::shape_dx(xi, y, l).to_vec(),
+            Derivative::Dy => beam2d12::shape_dy(xi, y, l).to_vec(),
+            Derivative::Dz => vec![0.0; beam2d12::N_SHAPE], // a planar field does not vary along z
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dy
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx]
+    }
+}
+
+/// The derivatives a layer tie equates for `continuity`: position, the interface tangents, and for C1 the
+/// normal gradient (Beam2D12: C0 = r, r_x; C1 = r, r_x, r_y).
+pub fn interface_derivatives(shape: &dyn ShapeEvaluator, continuity: Continuity) -> Vec<Derivative> {
+    let mut d = vec![Derivative::Value];
+    d.extend_from_slice(shape.tangents());
+    if continuity == Continuity::C1 {
+        d.push(shape.normal());
+    }
+    d
+}
+
+/// A material point of one element: its shape functions, the raw coordinate index of each element coordinate
+/// (local order, `n_shape · dim` entries) and the local point.
+#[derive(Clone, Copy)]
+pub struct ElementPoint<'a> {
+    /// Shape functions of the element.
+    pub shape: &'a dyn ShapeEvaluator,
+    /// Raw coordinate index of each element coordinate.
+    pub dofs: &'a [usize],
+    /// Local point in the element's own coordinates.
+    pub point: &'a [f64],
+}
+
+const COMPONENTS: [&str; 3] = ["x", "y", "z"];
+
+impl ElementPoint<'_> {
+    /// Sparse coefficient rows of component c of r_β(P) = Σ_k S_{k,β}(P) e_{dim·k + c}: one row per component.
+    /// Exact zeros are left out.
+    pub fn rows(&self, derivative: Derivative) -> Vec<Vec<(usize, f64)>> {
+        let s = self.shape.shape(self.point, derivative);
+        let dim = self.shape.dim();
+        (0..dim)
+            .map(|c| {
+                s.iter()
+                    .enumerate()
+                    .filter(|(_, v)| **v != 0.0)
+                    .filter_map(|(k, &v)| self.dofs.get(dim * k + c).map(|&d| (d, v)))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// Sums repeated indices and drops exact zeros (a shared coordinate may appear on both sides of a tie).
+fn merge(mut terms: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
+    terms.sort_by_key(|&(i, _)| i);
+    let mut out: Vec<(usize, f64)> = Vec::with_capacity(terms.len());
+    for (i, v) in terms {
+        match out.last_mut() {
+            Some((j, w)) if *j == i => *w += v,
+            _ => out.push((i, v)),
+        }
+    }
+    out.retain(|&(_, v)| v != 0.0);
+    out
+}
+
+/// Rows r_β(a) − r_β(b) = 0, one per spatial component, labelled `"{label}, {β}.{component}"`
+/// (e.g. `tie layers 0/1, column 3, end A, r_x.y`).
+pub fn tie(a: &ElementPoint<'_>, b: &ElementPoint<'_>, derivative: Derivative, label: &str) -> Vec<ConstraintRow> {
+    a.rows(derivative)
+        .into_iter()
+        .zip(b.rows(derivative))
+        .enumerate()
+        .map(|(c, (ra, rb))| {
+            let terms = merge(ra.into_iter().chain(rb.into_iter().map(|(i, v)| (i, -v))).collect());
+            ConstraintRow { terms, rhs: 0.0, label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]) }
+        })
+        .collect()
+}
+
+/// Rows r_β(p) = value (a support or a prescribed state), labelled like [`tie`].
+pub fn hold(p: &ElementPoint<'_>, derivative: Derivative, value: &[f64], label: &str) -> Vec<ConstraintRow> {
+    p.rows(derivative)
+        .into_iter()
+        .enumerate()
+        .map(|(c, terms)| ConstraintRow {
+            terms: merge(terms),
+            rhs: value.get(c).copied().unwrap_or(0.0),
+            label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]),
+        })
+        .collect()
+}
+
+/// r_β(p) for raw coordinates `e` (indices out of range count as 0).
+pub fn evaluate(p: &ElementPoint<'_>, derivative: Derivative, e: &[f64]) -> Vec<f64> {
+    p.rows(derivative).iter().map(|row| row.iter().map(|&(i, v)| v * e.get(i).copied().unwrap_or(0.0)).sum()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_reproduce_the_element_field() {
+        let l = 0.4;
+        let shape = Beam2d12Shape { length: l };
+        let e: Vec<f64> = (0..12).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut local = [0.0; 12];
+        local.copy_from_slice(&e);
+        let dofs: Vec<usize> = (0..12).collect();
+        let (xi, y) = (0.3, 0.02);
+        let p = ElementPoint { shape: &shape, dofs: &dofs, point: &[xi, y] };
+        let r = beam2d12::position(&local, xi, y, l);
+        let (rx, ry) = beam2d12::gradients(&local, xi, y, l);
+        for (d, want) in [(Derivative::Value, r), (Derivative::Dx, rx), (Derivative::Dy, ry)] {
+            let got = evaluate(&p, d, &e);
+            assert!((got[0] - want[0]).abs() < 1e-15 && (got[1] - want[1]).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn tie_labels_and_shared_coordinates() {
+        let shape = Beam2d12Shape { length: 1.0 };
+        let a: Vec<usize> = (0..12).collect();
+        let b: Vec<usize> = (6..18).collect(); // shares node B of `a` as its node A
+        let pa = ElementPoint { shape: &shape, dofs: &a, point: &[1.0, 0.0] };
+        let pb = ElementPoint { shape: &shape, dofs: &b, point: &[0.0, 0.0] };
+        let rows = tie(&pa, &pb, Derivative::Value, "join");
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[1].label, "join, r.y");
+        // the same coordinate on both sides cancels: an empty (trivially redundant) row
+        assert!(rows.iter().all(|r| r.terms.is_empty()));
+        assert_eq!(interface_derivatives(&shape, Continuity::C0), vec![Derivative::Value, Derivative::Dx]);
+        assert_eq!(interface_derivatives(&shape, Continuity::C1).len(), 3);
+    }
+}
