@@ -38,7 +38,8 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     let place = |key: &str| format!("{file}: kernel[{index}].{key}");
     let element = match entry.element.as_str() {
         "beam2d12" => Element::Beam2D12,
-        other => fail(format!("{}: unknown element `{other}` (expected beam2d12)", place("element"))),
+        "beam3d24" => Element::Beam3D24,
+        other => fail(format!("{}: unknown element `{other}` (expected beam2d12 | beam3d24)", place("element"))),
     };
     let material = match entry.material.as_str() {
         "svk" => Material::SvkIsotropic,
@@ -47,12 +48,19 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     };
     let integration = match entry.integration.as_str() {
         "full" => Integration::Full,
-        other => fail(format!("{}: unknown integration `{other}` (expected full)", place("integration"))),
+        "poisson_split" => Integration::PoissonSplit,
+        other => fail(format!("{}: unknown integration `{other}` (expected full | poisson_split)", place("integration"))),
     };
     let geometry = match entry.geometry.as_str() {
         "prismatic" => Geometry::Prismatic,
         other => fail(format!("{}: unknown geometry `{other}` (expected prismatic)", place("geometry"))),
     };
+    if entry.c0_columns && element != Element::Beam2D12 {
+        fail(format!("{}: C0 column kernels exist for beam2d12 only", place("c0_columns")));
+    }
+    if integration == Integration::PoissonSplit && material != Material::SvkAnisotropic {
+        fail(format!("{}: poisson_split kernels take the split stiffness blocks: use material = \"svk_aniso\"", place("material")));
+    }
     let mut specs = Vec::new();
     for &layers in &entry.layers {
         if !(1..=16).contains(&layers) {
@@ -70,6 +78,7 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
 fn runtime_key(spec: &KernelSpec) -> String {
     let element = match spec.element {
         Element::Beam2D12 => "Beam2D12",
+        Element::Beam3D24 => "Beam3D24",
     };
     let material = match spec.material {
         Material::SvkIsotropic => "SvkIsotropic",
@@ -77,6 +86,7 @@ fn runtime_key(spec: &KernelSpec) -> String {
     };
     let integration = match spec.integration {
         Integration::Full => "Full",
+        Integration::PoissonSplit => "PoissonSplit",
     };
     let geometry = match spec.geometry {
         Geometry::Prismatic => "Prismatic",

@@ -17,14 +17,13 @@ use crate::spec::{Element, HEAD_PARAMS, KernelSpec};
 
 /// Independent coordinates of a C0 column.
 pub fn column_coords(spec: &KernelSpec) -> usize {
-    match spec.element {
-        Element::Beam2D12 => 2 * (6 + 2 * (spec.layers - 1)),
-    }
+    assert_eq!(spec.element, Element::Beam2D12, "C0 column kernels exist for Beam2D12 only (the catalogue checks)");
+    2 * (6 + 2 * (spec.layers - 1))
 }
 
 /// Each layer's element coordinates (in the laminate's y) as linear expressions of the column inputs.
 pub fn layer_coordinates(g: &mut Graph, spec: &KernelSpec, reference: usize) -> Vec<Vec<ExprId>> {
-    let Element::Beam2D12 = spec.element;
+    assert_eq!(spec.element, Element::Beam2D12, "C0 column kernels exist for Beam2D12 only (the catalogue checks)");
     let layers = spec.layers;
     let per_node = 6 + 2 * (layers - 1);
     let input = |g: &mut Graph, node: usize, slot: usize, c: usize| g.input(node * per_node + 2 * slot + c);

@@ -9,7 +9,7 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use crate::column::layer_coordinates;
-use crate::element::{Point, point_geometry, points};
+use crate::element::{LawPart, Point, point_geometry, points};
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
 use crate::material::{Law, law, voigt_pairs};
@@ -190,7 +190,7 @@ fn packed_upper(n: usize, i: usize, j: usize) -> usize {
 /// One emitted function: the sum of the contributions of `group`, stored into `q` (and `k`).
 fn emit_group(
     spec: &KernelSpec,
-    laws: &[Law],
+    laws: &[[Law; 3]],
     group: &[Point],
     name: &str,
     jacobian: bool,
@@ -214,7 +214,7 @@ fn emit_group(
             continue;
         }
         let contributions: Vec<PointKernel> =
-            pts.iter().map(|pt| point_kernel(&mut g, spec, &laws[layer], pt, &layer_coords[layer], jacobian)).collect();
+            pts.iter().map(|pt| point_kernel(&mut g, spec, &laws[layer][pt.part as usize], pt, &layer_coords[layer], jacobian)).collect();
         // Sum over the layer's points in its element coordinates first, then map once to the inputs.
         let q_e: Vec<ExprId> = (0..n_element)
             .map(|i| {
@@ -287,7 +287,8 @@ fn emit_group(
         }
         outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
     }
-    let layers: Vec<String> = group.iter().map(|p| format!("(ξ {:?}, layer {}, t {})", p.xi, p.layer, p.t)).collect();
+    let layers: Vec<String> =
+        group.iter().map(|p| format!("(ξ {:?}, layer {}, t {}, s {}, {:?})", p.xi, p.layer, p.t, p.s, p.part)).collect();
     emit_function(
         &g,
         &FunctionSpec {
@@ -325,8 +326,12 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     }
     // The force alone is small: one function for the whole element unless that gets long.
     let force_groups: Vec<Vec<Point>> = if pts.len() <= 48 { vec![pts.clone()] } else { stations.clone() };
-    let laws: Vec<Law> = (0..spec.layers)
-        .map(|layer| law(spec.material, spec.dim(), HEAD_PARAMS + layer * spec.layer_params() + 2))
+    // laws[layer][part]: the whole law, or the two halves of the Poisson split.
+    let laws: Vec<[Law; 3]> = (0..spec.layers)
+        .map(|layer| {
+            let base = HEAD_PARAMS + layer * spec.layer_params() + 2;
+            [LawPart::Whole, LawPart::NuZero, LawPart::Poisson].map(|part| law(spec.material, spec.dim(), base, part))
+        })
         .collect();
     let mut functions = Vec::new();
     let mut force_calls = Vec::new();

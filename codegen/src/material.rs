@@ -7,6 +7,7 @@
 
 use crate::diff::jacobian;
 use crate::expr::{ExprId, Graph};
+use crate::element::LawPart;
 use crate::spec::Material;
 
 /// A law S(ε) and its tangent C = ∂S/∂ε, as nodes of `graph`.
@@ -42,12 +43,45 @@ pub fn params_per_layer(material: Material, dim: usize) -> usize {
     }
 }
 
-/// The law of `material` in `dim` dimensions with its constants at `Param(base..)`.
-pub fn law(material: Material, dim: usize, base: usize) -> Law {
+/// The law of `material` in `dim` dimensions with its constants at `Param(base..)`; for a part of the
+/// Poisson split the block is [D0 diagonal (6), Dv upper triangle (21)] whatever the material.
+pub fn law(material: Material, dim: usize, base: usize, part: LawPart) -> Law {
     let mut g = Graph::new();
     let n = voigt_size(dim);
     let strain: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
-    let stress = match material {
+    let stress = match part {
+        LawPart::Whole => whole_law(&mut g, material, dim, base, &strain),
+        // S = D0 ε, D0 diagonal.
+        LawPart::NuZero => (0..n)
+            .map(|i| {
+                let d = g.param(base + i);
+                g.mul(d, strain[i])
+            })
+            .collect(),
+        LawPart::Poisson => symmetric_law(&mut g, n, base + n, &strain),
+    };
+    let tangent = jacobian(&mut g, &stress, n);
+    Law { graph: g, stress, tangent }
+}
+
+/// S = C ε with C symmetric, its upper triangle read row-major from `Param(base..)`.
+fn symmetric_law(g: &mut Graph, n: usize, base: usize, strain: &[ExprId]) -> Vec<ExprId> {
+    let mut c = vec![vec![g.zero(); n]; n];
+    let mut k = base;
+    for i in 0..n {
+        for j in i..n {
+            let p = g.param(k);
+            c[i][j] = p;
+            c[j][i] = p;
+            k += 1;
+        }
+    }
+    (0..n).map(|i| g.dot(&c[i], strain)).collect()
+}
+
+fn whole_law(g: &mut Graph, material: Material, dim: usize, base: usize, strain: &[ExprId]) -> Vec<ExprId> {
+    let n = voigt_size(dim);
+    match material {
         // S = λ tr(E) I + 2μ E; in Voigt the shear entries are μ γ.
         Material::SvkIsotropic => {
             let (lambda, mu) = (g.param(base), g.param(base + 1));
@@ -65,21 +99,6 @@ pub fn law(material: Material, dim: usize, base: usize) -> Law {
                 })
                 .collect()
         }
-        // S = C ε with C symmetric, its upper triangle read row-major from the parameters.
-        Material::SvkAnisotropic => {
-            let mut c = vec![vec![g.zero(); n]; n];
-            let mut k = base;
-            for i in 0..n {
-                for j in i..n {
-                    let p = g.param(k);
-                    c[i][j] = p;
-                    c[j][i] = p;
-                    k += 1;
-                }
-            }
-            (0..n).map(|i| g.dot(&c[i], &strain)).collect::<Vec<_>>()
-        }
-    };
-    let tangent = jacobian(&mut g, &stress, n);
-    Law { graph: g, stress, tangent }
+        Material::SvkAnisotropic => symmetric_law(g, n, base, strain),
+    }
 }

@@ -8,6 +8,8 @@ use std::fmt;
 pub enum Element {
     /// Planar fully parameterized beam (Omar & Shabana 2001): 2 nodes × (r, r_x, r_y) ∈ R², 12 coordinates.
     Beam2D12,
+    /// Spatial fully parameterized beam BE24 (Shabana & Yakoub 2001): 2 nodes × (r, r_x, r_y, r_z) ∈ R³.
+    Beam3D24,
 }
 
 /// Constitutive model.
@@ -23,8 +25,11 @@ pub enum Material {
 /// Quadrature scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Integration {
-    /// The Gauss rule that integrates SVK exactly on a prismatic element.
+    /// The element's full Gauss rule (Beam2D12: exact for SVK; BE24: Chrono's 3 × 2 × 2).
     Full,
+    /// Poisson-locking remedy: the ν = 0 part D0 (diagonal) on the full rule, the Poisson coupling Dv on reduced
+    /// cross-section points. Material block per layer: [D0 diagonal (6), Dv upper triangle (21)].
+    PoissonSplit,
 }
 
 /// Reference configuration kind.
@@ -62,6 +67,7 @@ impl KernelSpec {
     pub fn element_coords(&self) -> usize {
         match self.element {
             Element::Beam2D12 => 12,
+            Element::Beam3D24 => 24,
         }
     }
 
@@ -77,12 +83,16 @@ impl KernelSpec {
     pub fn dim(&self) -> usize {
         match self.element {
             Element::Beam2D12 => 2,
+            Element::Beam3D24 => 3,
         }
     }
 
     /// Parameters of one layer: its two thickness bounds, then the material constants.
     pub fn layer_params(&self) -> usize {
-        2 + crate::material::params_per_layer(self.material, self.dim())
+        2 + match self.integration {
+            Integration::PoissonSplit => 6 + 21,
+            Integration::Full => crate::material::params_per_layer(self.material, self.dim()),
+        }
     }
 
     /// Number of runtime parameters: `[l, width, (bottom, top, material constants…) per layer]`.
@@ -100,6 +110,7 @@ impl fmt::Display for KernelSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let element = match self.element {
             Element::Beam2D12 => "beam2d12",
+            Element::Beam3D24 => "beam3d24",
         };
         let material = match self.material {
             Material::SvkIsotropic => "svk",
@@ -107,6 +118,7 @@ impl fmt::Display for KernelSpec {
         };
         let integration = match self.integration {
             Integration::Full => "full",
+            Integration::PoissonSplit => "poisson_split",
         };
         let geometry = match self.geometry {
             Geometry::Prismatic => "prismatic",

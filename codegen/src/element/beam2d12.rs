@@ -6,7 +6,7 @@
 //! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; a prismatic reference makes (x, y) the
 //! material coordinates, so F = ∂r/∂(x, y) and dV0 = width dx dy.
 
-use super::{Point, PointGeometry};
+use super::{LawPart, Point, PointGeometry};
 use crate::expr::{ExprId, Graph};
 use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Integration, KernelSpec};
@@ -19,12 +19,14 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (along, through) = match spec.integration {
         // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic element: 5 × 3 points integrate it exactly.
         Integration::Full => (5, 3),
+        // Plane stress/strain ν is condensed into λ: no Poisson split for the planar element.
+        Integration::PoissonSplit => (5, 3),
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(along) {
         for layer in 0..spec.layers {
             for &(t, w_t) in &gauss_legendre(through) {
-                out.push(Point { xi: [xi, 0.0], t, weight: w_xi * w_t, layer });
+                out.push(Point { xi: [xi, 0.0], t, s: 0.0, weight: w_xi * w_t, layer, part: LawPart::Whole });
             }
         }
     }

@@ -3,6 +3,7 @@
 //! sizes and layer bounds kept as symbols.
 
 pub mod beam2d12;
+pub mod beam3d24;
 
 use crate::expr::{ExprId, Graph};
 use crate::spec::{Element, KernelSpec};
@@ -14,10 +15,26 @@ pub struct Point {
     pub xi: [f64; 2],
     /// Through-thickness abscissa on [−1, 1] within `layer`.
     pub t: f64,
+    /// Beams in 3D: abscissa across the width (z) on [−1, 1]; 0 otherwise.
+    pub s: f64,
     /// Product of the numeric Gauss weights (on [0, 1] along the element, [−1, 1] through the thickness).
     pub weight: f64,
     /// Layer the point belongs to.
     pub layer: usize,
+    /// Which part of the constitutive law is integrated at this point.
+    pub part: LawPart,
+}
+
+/// Part of the constitutive law integrated at a point: all of it, or one half of the Poisson-locking split
+/// (the ν = 0 part on the full rule, the Poisson coupling on reduced points).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LawPart {
+    /// The whole law.
+    Whole,
+    /// S = D0 ε with D0 diagonal (the ν = 0 part).
+    NuZero,
+    /// S = Dv ε (the Poisson coupling).
+    Poisson,
 }
 
 /// What the kernel needs at one quadrature point.
@@ -32,6 +49,7 @@ pub struct PointGeometry {
 pub fn shapes(element: Element) -> usize {
     match element {
         Element::Beam2D12 => beam2d12::SHAPES,
+        Element::Beam3D24 => beam3d24::SHAPES,
     }
 }
 
@@ -39,6 +57,7 @@ pub fn shapes(element: Element) -> usize {
 pub fn points(spec: &KernelSpec) -> Vec<Point> {
     match spec.element {
         Element::Beam2D12 => beam2d12::points(spec),
+        Element::Beam3D24 => beam3d24::points(spec),
     }
 }
 
@@ -46,5 +65,6 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
 pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> PointGeometry {
     match spec.element {
         Element::Beam2D12 => beam2d12::point_geometry(g, pt, layer_base),
+        Element::Beam3D24 => beam3d24::point_geometry(g, pt, layer_base),
     }
 }

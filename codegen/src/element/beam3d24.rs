@@ -1,0 +1,85 @@
+//! Beam3D24 — spatial fully parameterized beam BE24 (Shabana & Yakoub 2001).
+//!
+//! ξ = x/l ∈ [0, 1], y and z from the element's reference line; e = [r^A, r_x^A, r_y^A, r_z^A, r^B, r_x^B,
+//! r_y^B, r_z^B] ∈ R²⁴, r = Σ_k S_k e_k with S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ),
+//! S4 = z(1 − ξ), S5 = 3ξ² − 2ξ³, S6 = l(−ξ² + ξ³), S7 = yξ, S8 = zξ.
+//! Layers are stacked along y; the width is along z, z ∈ [−width/2, width/2].
+//! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; prismatic reference: F = ∂r/∂(x, y, z).
+//!
+//! Quadrature (Chrono's BE24 rules, so timings compare like with like): `Full` 3 × 2 × 2 points
+//! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1.
+
+use super::{LawPart, Point, PointGeometry};
+use crate::expr::Graph;
+use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
+use crate::spec::{Integration, KernelSpec};
+
+/// Number of shape functions (nodal vectors); each carries 3 coordinates.
+pub const SHAPES: usize = 8;
+
+/// Quadrature: ξ-major, then layer, then y, then z (then the reduced Poisson points of the station).
+pub fn points(spec: &KernelSpec) -> Vec<Point> {
+    let (cross, poisson) = match spec.integration {
+        Integration::Full => ((2, LawPart::Whole), None),
+        Integration::PoissonSplit => ((2, LawPart::NuZero), Some(1)),
+    };
+    let mut out = Vec::new();
+    for &(xi, w_xi) in &gauss_legendre_unit(3) {
+        for layer in 0..spec.layers {
+            for &(t, w_t) in &gauss_legendre(cross.0) {
+                for &(s, w_s) in &gauss_legendre(cross.0) {
+                    out.push(Point { xi: [xi, 0.0], t, s, weight: w_xi * w_t * w_s, layer, part: cross.1 });
+                }
+            }
+            if let Some(n) = poisson {
+                for &(t, w_t) in &gauss_legendre(n) {
+                    for &(s, w_s) in &gauss_legendre(n) {
+                        out.push(Point { xi: [xi, 0.0], t, s, weight: w_xi * w_t * w_s, layer, part: LawPart::Poisson });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 and the weight at `pt`: y = mid + t·h/2 in the layer,
+/// z = s·width/2, dV0 = l dξ · (h/2) dt · (width/2) ds.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let xi = pt.xi[0];
+    let l = g.param(0);
+    let width = g.param(1);
+    let (y_bot, y_top) = (g.param(layer_base), g.param(layer_base + 1));
+    let inv_l = g.powi(l, -1);
+    let height = g.sub(y_top, y_bot);
+    let half_height = g.scale(0.5, height);
+    let mid = {
+        let s = g.add(y_bot, y_top);
+        g.scale(0.5, s)
+    };
+    let y = {
+        let t = g.scale(pt.t, half_height);
+        g.add(mid, t)
+    };
+    let z = g.scale(0.5 * pt.s, width);
+    let weight = {
+        let w = g.product(&[l, half_height, width]);
+        g.scale(0.5 * pt.weight, w)
+    };
+    let zero = g.zero();
+    let c = |g: &mut Graph, v: f64| g.constant(v);
+    let over_l = |g: &mut Graph, v: f64| g.scale(v, inv_l);
+    let y_l = g.mul(y, inv_l);
+    let z_l = g.mul(z, inv_l);
+    let grads = vec![
+        vec![over_l(g, -6.0 * xi + 6.0 * xi * xi), zero, zero],
+        vec![c(g, 1.0 - 4.0 * xi + 3.0 * xi * xi), zero, zero],
+        vec![g.neg(y_l), c(g, 1.0 - xi), zero],
+        vec![g.neg(z_l), zero, c(g, 1.0 - xi)],
+        vec![over_l(g, 6.0 * xi - 6.0 * xi * xi), zero, zero],
+        vec![c(g, -2.0 * xi + 3.0 * xi * xi), zero, zero],
+        vec![y_l, c(g, xi), zero],
+        vec![z_l, zero, c(g, xi)],
+    ];
+    PointGeometry { grads, weight }
+}
