@@ -9,9 +9,12 @@ use std::time::Instant;
 
 use criterion::{Criterion, Throughput};
 use laminate_ancf::kernel::generated::CATALOGUE;
-use laminate_ancf::kernel::generated::GeneratedEntry;
+use std::sync::Arc;
+
+use laminate_ancf::kernel::generated::{GeneratedEntry, find};
+use laminate_ancf::kernel::generic::GenericColumn;
 use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
-use laminate_ancf::kernel::{ElementKernel, generic, generic_column};
+use laminate_ancf::kernel::{ElementKernel, KernelKey, generic, generic_column};
 
 const ELEMENTS: usize = 1024;
 
@@ -55,6 +58,7 @@ fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     let mut criterion = Criterion::default().configure_from_args();
     let mut rows = Vec::new();
+    let mut layer_rows = Vec::new();
     for entry in CATALOGUE {
         let cases = inputs(entry);
         if cases.is_empty() {
@@ -66,6 +70,14 @@ fn main() {
             Some(r) => generic_column(entry.key, r),
         };
         let Some(generic_kernel) = reference else { continue };
+        // Columns also against L *generated* single-layer kernels plus the same T-transform: what a runtime
+        // without layer-count kernels would do with the best element kernel it has.
+        let layered: Option<Arc<dyn ElementKernel>> = entry.column.and_then(|r| {
+            let layer_key = KernelKey { layers: 1, ..entry.key };
+            let layer = find(&layer_key)?;
+            let layer_params = layer.n_params - 2;
+            Some(Arc::new(GenericColumn::new(entry.key, Arc::new(layer), layer_params, r)) as Arc<dyn ElementKernel>)
+        });
         for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
             let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));
             group.throughput(Throughput::Elements(ELEMENTS as u64));
@@ -76,18 +88,29 @@ fn main() {
             let t_ref = time_per_element(generic_kernel.as_ref(), &cases, jacobian);
             let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
             rows.push((entry.name, mode, t_gen, t_ref, flops));
+            if let Some(layered) = &layered {
+                let t_layers = time_per_element(layered.as_ref(), &cases, jacobian);
+                layer_rows.push((entry.name, mode, t_gen, t_layers));
+            }
         }
     }
     criterion.final_summary();
     println!(
-        "\n{:<36} {:<15} {:>12} {:>12} {:>8} {:>9} {:>9}",
+        "\n{:<44} {:<15} {:>12} {:>12} {:>8} {:>9} {:>9}",
         "kernel", "mode", "generated ns", "generic ns", "speedup", "flops", "GFLOP/s"
     );
     for (name, mode, t_gen, t_ref, flops) in rows {
         println!(
-            "{name:<36} {mode:<15} {t_gen:>12.1} {t_ref:>12.1} {:>7.2}x {flops:>9} {:>9.2}",
+            "{name:<44} {mode:<15} {t_gen:>12.1} {t_ref:>12.1} {:>7.2}x {flops:>9} {:>9.2}",
             t_ref / t_gen,
             flops as f64 / t_gen
         );
+    }
+    if !layer_rows.is_empty() {
+        println!("\ncolumn kernels vs L generated single-layer kernels + T-transform (ns per column)");
+        println!("{:<44} {:<15} {:>12} {:>14} {:>8}", "kernel", "mode", "column ns", "layers+T ns", "speedup");
+        for (name, mode, t_gen, t_layers) in layer_rows {
+            println!("{name:<44} {mode:<15} {t_gen:>12.1} {t_layers:>14.1} {:>7.2}x", t_layers / t_gen);
+        }
     }
 }

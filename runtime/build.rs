@@ -39,7 +39,10 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     let element = match entry.element.as_str() {
         "beam2d12" => Element::Beam2D12,
         "beam3d24" => Element::Beam3D24,
-        other => fail(format!("{}: unknown element `{other}` (expected beam2d12 | beam3d24)", place("element"))),
+        "plate48" => Element::Plate48,
+        other => {
+            fail(format!("{}: unknown element `{other}` (expected beam2d12 | beam3d24 | plate48)", place("element")))
+        }
     };
     let material = match entry.material.as_str() {
         "svk" => Material::SvkIsotropic,
@@ -49,7 +52,9 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     let integration = match entry.integration.as_str() {
         "full" => Integration::Full,
         "poisson_split" => Integration::PoissonSplit,
-        other => fail(format!("{}: unknown integration `{other}` (expected full | poisson_split)", place("integration"))),
+        other => {
+            fail(format!("{}: unknown integration `{other}` (expected full | poisson_split)", place("integration")))
+        }
     };
     let geometry = match entry.geometry.as_str() {
         "prismatic" => Geometry::Prismatic,
@@ -59,7 +64,10 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
         fail(format!("{}: C0 column kernels exist for beam2d12 only", place("c0_columns")));
     }
     if integration == Integration::PoissonSplit && material != Material::SvkAnisotropic {
-        fail(format!("{}: poisson_split kernels take the split stiffness blocks: use material = \"svk_aniso\"", place("material")));
+        fail(format!(
+            "{}: poisson_split kernels take the split stiffness blocks: use material = \"svk_aniso\"",
+            place("material")
+        ));
     }
     let mut specs = Vec::new();
     for &layers in &entry.layers {
@@ -79,6 +87,7 @@ fn runtime_key(spec: &KernelSpec) -> String {
     let element = match spec.element {
         Element::Beam2D12 => "Beam2D12",
         Element::Beam3D24 => "Beam3D24",
+        Element::Plate48 => "Plate48",
     };
     let material = match spec.material {
         Material::SvkIsotropic => "SvkIsotropic",

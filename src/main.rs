@@ -34,6 +34,8 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // One thread for faer: the same scene gives bit-identical results on every run and machine load.
+    faer::set_global_parallelism(faer::Par::Seq);
     let (scene_path, json) = match Cli::parse().command {
         None => (None, None),
         Some(Command::Run { scene, json }) => (Some(scene), json),

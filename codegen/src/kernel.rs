@@ -213,8 +213,10 @@ fn emit_group(
         if pts.is_empty() {
             continue;
         }
-        let contributions: Vec<PointKernel> =
-            pts.iter().map(|pt| point_kernel(&mut g, spec, &laws[layer][pt.part as usize], pt, &layer_coords[layer], jacobian)).collect();
+        let contributions: Vec<PointKernel> = pts
+            .iter()
+            .map(|pt| point_kernel(&mut g, spec, &laws[layer][pt.part as usize], pt, &layer_coords[layer], jacobian))
+            .collect();
         // Sum over the layer's points in its element coordinates first, then map once to the inputs.
         let q_e: Vec<ExprId> = (0..n_element)
             .map(|i| {
@@ -287,8 +289,10 @@ fn emit_group(
         }
         outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
     }
-    let layers: Vec<String> =
-        group.iter().map(|p| format!("(ξ {:?}, layer {}, t {}, s {}, {:?})", p.xi, p.layer, p.t, p.s, p.part)).collect();
+    let layers: Vec<String> = group
+        .iter()
+        .map(|p| format!("(ξ {:?}, layer {}, t {}, s {}, {:?})", p.xi, p.layer, p.t, p.s, p.part))
+        .collect();
     emit_function(
         &g,
         &FunctionSpec {
@@ -330,7 +334,8 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let laws: Vec<[Law; 3]> = (0..spec.layers)
         .map(|layer| {
             let base = HEAD_PARAMS + layer * spec.layer_params() + 2;
-            [LawPart::Whole, LawPart::NuZero, LawPart::Poisson].map(|part| law(spec.material, spec.dim(), base, part))
+            [LawPart::Whole, LawPart::NuZero, LawPart::Poisson]
+                .map(|part| law(spec.material, spec.dim(), base, part, spec.split_layout()))
         })
         .collect();
     let mut functions = Vec::new();

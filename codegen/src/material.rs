@@ -6,8 +6,8 @@
 //! S = [S11, S22, S33, S23, S13, S12].
 
 use crate::diff::jacobian;
-use crate::expr::{ExprId, Graph};
 use crate::element::LawPart;
+use crate::expr::{ExprId, Graph};
 use crate::spec::Material;
 
 /// A law S(ε) and its tangent C = ∂S/∂ε, as nodes of `graph`.
@@ -43,22 +43,48 @@ pub fn params_per_layer(material: Material, dim: usize) -> usize {
     }
 }
 
+/// How the two halves of the Poisson split are stored in a layer's material block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplitLayout {
+    /// [D0 diagonal (6), Dv upper triangle (21)] — Chrono's ν = 0 split (beams).
+    Diagonal,
+    /// [D0 upper triangle (21), Dv upper triangle (21)] — a full D0 (plates: the plane-stress part).
+    Full,
+}
+
+impl SplitLayout {
+    /// Material parameters per layer.
+    pub fn params(self) -> usize {
+        match self {
+            SplitLayout::Diagonal => 6 + 21,
+            SplitLayout::Full => 21 + 21,
+        }
+    }
+}
+
 /// The law of `material` in `dim` dimensions with its constants at `Param(base..)`; for a part of the
-/// Poisson split the block is [D0 diagonal (6), Dv upper triangle (21)] whatever the material.
-pub fn law(material: Material, dim: usize, base: usize, part: LawPart) -> Law {
+/// Poisson split the block follows `split` whatever the material.
+pub fn law(material: Material, dim: usize, base: usize, part: LawPart, split: SplitLayout) -> Law {
     let mut g = Graph::new();
     let n = voigt_size(dim);
     let strain: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
     let stress = match part {
         LawPart::Whole => whole_law(&mut g, material, dim, base, &strain),
-        // S = D0 ε, D0 diagonal.
-        LawPart::NuZero => (0..n)
-            .map(|i| {
-                let d = g.param(base + i);
-                g.mul(d, strain[i])
-            })
-            .collect(),
-        LawPart::Poisson => symmetric_law(&mut g, n, base + n, &strain),
+        // S = D0 ε.
+        LawPart::NuZero => match split {
+            SplitLayout::Diagonal => (0..n)
+                .map(|i| {
+                    let d = g.param(base + i);
+                    g.mul(d, strain[i])
+                })
+                .collect(),
+            SplitLayout::Full => symmetric_law(&mut g, n, base, &strain),
+        },
+        // S = Dv ε.
+        LawPart::Poisson => {
+            let offset = split.params() - n * (n + 1) / 2;
+            symmetric_law(&mut g, n, base + offset, &strain)
+        }
     };
     let tangent = jacobian(&mut g, &stress, n);
     Law { graph: g, stress, tangent }

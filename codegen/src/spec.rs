@@ -10,6 +10,8 @@ pub enum Element {
     Beam2D12,
     /// Spatial fully parameterized beam BE24 (Shabana & Yakoub 2001): 2 nodes × (r, r_x, r_y, r_z) ∈ R³.
     Beam3D24,
+    /// Fully parameterized plate (Mikkola & Shabana 2003): 4 nodes × (r, r_x, r_y, r_z) ∈ R³, 48 coordinates.
+    Plate48,
 }
 
 /// Constitutive model.
@@ -68,6 +70,7 @@ impl KernelSpec {
         match self.element {
             Element::Beam2D12 => 12,
             Element::Beam3D24 => 24,
+            Element::Plate48 => 48,
         }
     }
 
@@ -83,15 +86,23 @@ impl KernelSpec {
     pub fn dim(&self) -> usize {
         match self.element {
             Element::Beam2D12 => 2,
-            Element::Beam3D24 => 3,
+            Element::Beam3D24 | Element::Plate48 => 3,
         }
     }
 
     /// Parameters of one layer: its two thickness bounds, then the material constants.
     pub fn layer_params(&self) -> usize {
         2 + match self.integration {
-            Integration::PoissonSplit => 6 + 21,
+            Integration::PoissonSplit => self.split_layout().params(),
             Integration::Full => crate::material::params_per_layer(self.material, self.dim()),
+        }
+    }
+
+    /// Storage of the Poisson split's two stiffness halves for this element.
+    pub fn split_layout(&self) -> crate::material::SplitLayout {
+        match self.element {
+            Element::Plate48 => crate::material::SplitLayout::Full,
+            Element::Beam2D12 | Element::Beam3D24 => crate::material::SplitLayout::Diagonal,
         }
     }
 
@@ -111,6 +122,7 @@ impl fmt::Display for KernelSpec {
         let element = match self.element {
             Element::Beam2D12 => "beam2d12",
             Element::Beam3D24 => "beam3d24",
+            Element::Plate48 => "plate48",
         };
         let material = match self.material {
             Material::SvkIsotropic => "svk",

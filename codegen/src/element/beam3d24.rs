@@ -34,7 +34,14 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
             if let Some(n) = poisson {
                 for &(t, w_t) in &gauss_legendre(n) {
                     for &(s, w_s) in &gauss_legendre(n) {
-                        out.push(Point { xi: [xi, 0.0], t, s, weight: w_xi * w_t * w_s, layer, part: LawPart::Poisson });
+                        out.push(Point {
+                            xi: [xi, 0.0],
+                            t,
+                            s,
+                            weight: w_xi * w_t * w_s,
+                            layer,
+                            part: LawPart::Poisson,
+                        });
                     }
                 }
             }

@@ -4,6 +4,7 @@
 
 pub mod beam2d12;
 pub mod beam3d24;
+pub mod plate48;
 
 use crate::expr::{ExprId, Graph};
 use crate::spec::{Element, KernelSpec};
@@ -50,6 +51,7 @@ pub fn shapes(element: Element) -> usize {
     match element {
         Element::Beam2D12 => beam2d12::SHAPES,
         Element::Beam3D24 => beam3d24::SHAPES,
+        Element::Plate48 => plate48::SHAPES,
     }
 }
 
@@ -58,6 +60,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     match spec.element {
         Element::Beam2D12 => beam2d12::points(spec),
         Element::Beam3D24 => beam3d24::points(spec),
+        Element::Plate48 => plate48::points(spec),
     }
 }
 
@@ -66,5 +69,6 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
     match spec.element {
         Element::Beam2D12 => beam2d12::point_geometry(g, pt, layer_base),
         Element::Beam3D24 => beam3d24::point_geometry(g, pt, layer_base),
+        Element::Plate48 => plate48::point_geometry(g, pt, layer_base),
     }
 }

@@ -1,0 +1,98 @@
+//! Plate48 — fully parameterized ANCF plate (Mikkola & Shabana 2003; Chrono's ShellANCF_3443).
+//!
+//! Element a × b, ξ = x/a, η = y/b ∈ [0, 1], z from the mid-surface; nodes counter-clockwise (0,0), (1,0),
+//! (1,1), (0,1), each [r, r_x, r_y, r_z] ∈ R³ (shape k = 4·node + vector, block e[3k..3k+3]). With node-local
+//! p = ξ or 1 − ξ (s_x = ±1), q = η or 1 − η (s_y = ±1):
+//! S_r = (1−p)(1−q)(1 + p + q − 2p² − 2q²), S_rx = s_x a p(1−p)²(1−q), S_ry = s_y b q(1−q)²(1−p),
+//! S_rz = z (1−p)(1−q) — the runtime's `element::plate48` documents the same set and its derivatives.
+//! Parameters: `[a, b, (z_bot, z_top, material…) per layer]`; flat reference: F = ∂r/∂(x, y, z).
+//!
+//! Quadrature (Chrono's 3443 rule): `Full` 4 × 4 in-plane × 2 through each layer; `PoissonSplit` the D0 part
+//! on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 (each layer's mid-surface).
+
+use super::{LawPart, Point, PointGeometry};
+use crate::expr::{ExprId, Graph};
+use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
+use crate::spec::{Integration, KernelSpec};
+
+/// Number of shape functions (nodal vectors); each carries 3 coordinates.
+pub const SHAPES: usize = 16;
+
+/// Quadrature: in-plane point (ξ-major, then η), then layer, then thickness (then the reduced Poisson point).
+pub fn points(spec: &KernelSpec) -> Vec<Point> {
+    let (part, poisson) = match spec.integration {
+        Integration::Full => (LawPart::Whole, false),
+        Integration::PoissonSplit => (LawPart::NuZero, true),
+    };
+    let rule = gauss_legendre_unit(4);
+    let mut out = Vec::new();
+    for &(xi, w_xi) in &rule {
+        for &(eta, w_eta) in &rule {
+            for layer in 0..spec.layers {
+                for &(t, w_t) in &gauss_legendre(2) {
+                    out.push(Point { xi: [xi, eta], t, s: 0.0, weight: w_xi * w_eta * w_t, layer, part });
+                }
+                if poisson {
+                    out.push(Point {
+                        xi: [xi, eta],
+                        t: 0.0,
+                        s: 0.0,
+                        weight: w_xi * w_eta * 2.0,
+                        layer,
+                        part: LawPart::Poisson,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Gradients of the 16 shape functions and the weight at `pt`: z = mid + t·h/2, dV0 = a b dξ dη (h/2) dt.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let [xi, eta] = pt.xi;
+    let (a, b) = (g.param(0), g.param(1));
+    let (z_bot, z_top) = (g.param(layer_base), g.param(layer_base + 1));
+    let (inv_a, inv_b) = (g.powi(a, -1), g.powi(b, -1));
+    let a_over_b = g.mul(a, inv_b);
+    let b_over_a = g.mul(b, inv_a);
+    let height = g.sub(z_top, z_bot);
+    let half_height = g.scale(0.5, height);
+    let z = {
+        let mid = g.add(z_bot, z_top);
+        let mid = g.scale(0.5, mid);
+        let t = g.scale(pt.t, half_height);
+        g.add(mid, t)
+    };
+    let weight = {
+        let w = g.product(&[a, b, half_height]);
+        g.scale(pt.weight, w)
+    };
+    let zero = g.zero();
+    let mut grads: Vec<Vec<ExprId>> = Vec::with_capacity(SHAPES);
+    for node in 0..4 {
+        let (sx, p) = if node == 0 || node == 3 { (1.0, xi) } else { (-1.0, 1.0 - xi) };
+        let (sy, q) = if node < 2 { (1.0, eta) } else { (-1.0, 1.0 - eta) };
+        let (p1, q1) = (1.0 - p, 1.0 - q);
+        // S_r
+        let rx = g.scale(sx * q1 * (6.0 * p * p - 6.0 * p - q + 2.0 * q * q), inv_a);
+        let ry = g.scale(sy * p1 * (6.0 * q * q - 6.0 * q - p + 2.0 * p * p), inv_b);
+        grads.push(vec![rx, ry, zero]);
+        // S_rx
+        let xx = g.constant((1.0 - 4.0 * p + 3.0 * p * p) * q1);
+        let xy = g.scale(-sx * sy * p * p1 * p1, a_over_b);
+        grads.push(vec![xx, xy, zero]);
+        // S_ry
+        let yx = g.scale(-sx * sy * q * q1 * q1, b_over_a);
+        let yy = g.constant((1.0 - 4.0 * q + 3.0 * q * q) * p1);
+        grads.push(vec![yx, yy, zero]);
+        // S_rz = z (1 − p)(1 − q)
+        let zx = g.product(&[z, inv_a]);
+        let zx = g.scale(-sx * q1, zx);
+        let zy = g.product(&[z, inv_b]);
+        let zy = g.scale(-sy * p1, zy);
+        let zz = g.constant(p1 * q1);
+        grads.push(vec![zx, zy, zz]);
+    }
+    PointGeometry { grads, weight }
+}
