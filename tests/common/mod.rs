@@ -67,3 +67,151 @@ pub fn elastica_tip(alpha: f64) -> (f64, f64) {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+// ---------------------------------------------------------------------------------------------------------------
+// Laminates: transformed-section beam theory and classical laminate theory (CLT), the oracles of tests/laminates.rs.
+// ---------------------------------------------------------------------------------------------------------------
+
+/// Bending stiffness E I of a layered section about its neutral axis by the transformed-section method (Gere &
+/// Timoshenko, *Mechanics of Materials*, §6.2 composite beams): layers (thickness, E) bottom to top, width b;
+/// neutral axis ȳ = Σ E_k A_k y_k / Σ E_k A_k, E I = Σ E_k (I_k + A_k (y_k − ȳ)²). Returns (E I, ȳ measured from the
+/// bottom face).
+pub fn transformed_section_ei(layers: &[(f64, f64)], width: f64) -> (f64, f64) {
+    let mut y = 0.0;
+    let mut parts = Vec::new();
+    for &(h, e) in layers {
+        parts.push((h, e, y + 0.5 * h));
+        y += h;
+    }
+    let ea: f64 = parts.iter().map(|&(h, e, _)| e * h * width).sum();
+    let ybar = parts.iter().map(|&(h, e, yc)| e * h * width * yc).sum::<f64>() / ea;
+    let ei = parts.iter().map(|&(h, e, yc)| e * (width * h.powi(3) / 12.0 + width * h * (yc - ybar).powi(2))).sum();
+    (ei, ybar)
+}
+
+/// Reduced (plane-stress, σ_3 = 0) stiffness Q of an orthotropic lamina in its material axes, Voigt [1, 2, 12]
+/// (Jones, *Mechanics of Composite Materials*, 2nd ed., eq. 2.63; Reddy, *Mechanics of Laminated Composite Plates
+/// and Shells*, eq. 3.3.9): Q11 = E1/(1 − ν12ν21), Q12 = ν12E2/(1 − ν12ν21), Q22 = E2/(1 − ν12ν21), Q66 = G12.
+pub fn clt_q(e1: f64, e2: f64, nu12: f64, g12: f64) -> [[f64; 3]; 3] {
+    let nu21 = nu12 * e2 / e1;
+    let d = 1.0 - nu12 * nu21;
+    [[e1 / d, nu12 * e2 / d, 0.0], [nu12 * e2 / d, e2 / d, 0.0], [0.0, 0.0, g12]]
+}
+
+/// Transformed reduced stiffness Q̄(θ) of a lamina whose fibre is at θ (degrees) from the laminate x axis (Jones
+/// eq. 2.84; Reddy eq. 3.3.24), Voigt [x, y, xy] of the laminate plane.
+pub fn clt_qbar(q: &[[f64; 3]; 3], theta_deg: f64) -> [[f64; 3]; 3] {
+    let (s, c) = theta_deg.to_radians().sin_cos();
+    let (q11, q12, q22, q66) = (q[0][0], q[0][1], q[1][1], q[2][2]);
+    let (c2, s2) = (c * c, s * s);
+    let b11 = q11 * c2 * c2 + 2.0 * (q12 + 2.0 * q66) * s2 * c2 + q22 * s2 * s2;
+    let b12 = (q11 + q22 - 4.0 * q66) * s2 * c2 + q12 * (s2 * s2 + c2 * c2);
+    let b22 = q11 * s2 * s2 + 2.0 * (q12 + 2.0 * q66) * s2 * c2 + q22 * c2 * c2;
+    let b16 = (q11 - q12 - 2.0 * q66) * s * c2 * c + (q12 - q22 + 2.0 * q66) * s2 * s * c;
+    let b26 = (q11 - q12 - 2.0 * q66) * s2 * s * c + (q12 - q22 + 2.0 * q66) * s * c2 * c;
+    let b66 = (q11 + q22 - 2.0 * q12 - 2.0 * q66) * s2 * c2 + q66 * (s2 * s2 + c2 * c2);
+    [[b11, b12, b16], [b12, b22, b26], [b16, b26, b66]]
+}
+
+/// A 3×3 matrix (Voigt [x, y, xy] stiffnesses).
+pub type Mat3 = [[f64; 3]; 3];
+
+/// CLT extensional, coupling and bending stiffnesses (per unit width) of plies (thickness, Q̄) bottom to top,
+/// z measured from the mid-plane (Jones eq. 4.28; Reddy eq. 3.3.17): A = Σ Q̄ (z_k − z_{k−1}),
+/// B = ½ Σ Q̄ (z_k² − z_{k−1}²), D = ⅓ Σ Q̄ (z_k³ − z_{k−1}³).
+pub fn clt_abd(plies: &[(f64, Mat3)]) -> (Mat3, Mat3, Mat3) {
+    let total: f64 = plies.iter().map(|p| p.0).sum();
+    let (mut a, mut b, mut d) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let mut z0 = -0.5 * total;
+    for (h, q) in plies {
+        let z1 = z0 + h;
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] += q[i][j] * (z1 - z0);
+                b[i][j] += q[i][j] * (z1 * z1 - z0 * z0) / 2.0;
+                d[i][j] += q[i][j] * (z1.powi(3) - z0.powi(3)) / 3.0;
+            }
+        }
+        z0 = z1;
+    }
+    (a, b, d)
+}
+
+/// Narrow-beam CLT bending stiffness per unit width, 1/d11: with N = 0 and M_y = M_xy = 0 (free lateral edges), the
+/// bending compliance is the lower-right block d of the inverse of the 6×6 [[A, B], [B, D]] (Reddy §4.2, laminated
+/// beams; Jones §4.5). Equals 1/(D⁻¹)11 for a symmetric laminate.
+pub fn clt_narrow_beam(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3], d: &[[f64; 3]; 3]) -> f64 {
+    let m = nalgebra::Matrix6::<f64>::from_fn(|i, j| match (i < 3, j < 3) {
+        (true, true) => a[i][j],
+        (true, false) => b[i][j - 3],
+        (false, true) => b[i - 3][j],
+        (false, false) => d[i - 3][j - 3],
+    });
+    let inv = m.try_inverse().expect("ABD is invertible");
+    1.0 / inv[(3, 3)]
+}
+
+/// Moduli of one ply of a planar beam (beam axes: x along the beam, y the stacking direction = the ply's material
+/// axis 3, z the width; the fibre turns in the x–z plane by θ). Returns (E_x(θ), C11):
+/// - E_x(θ) = 1/S̄11, the off-axis modulus of the ply plane (Jones eq. 2.97):
+///   1/E_x = cos⁴θ/E1 + (1/G12 − 2ν12/E1) sin²θ cos²θ + sin⁴θ/E2 — the axial modulus of a ply under σ_xx alone
+///   (σ_yy = σ_zz = τ_xz = τ_yz = 0);
+/// - C11 = 1/(S_xx − S_xy²/S_yy) with S_xy = −(ν13/E1) cos²θ − (ν23/E2) sin²θ and S_yy = 1/E3: the axial modulus with
+///   the thickness strain ε_yy held (σ_zz = τ_xz = τ_yz = 0 still), which is what a Beam2D12 element sees in bending
+///   (its ε_yy is constant through the thickness: Poisson locking). Equal to E_x when ν13 = ν23 = 0.
+pub fn ply_beam_moduli(e: [f64; 3], nu: [f64; 3], g: [f64; 3], theta_deg: f64) -> (f64, f64) {
+    let (s, c) = theta_deg.to_radians().sin_cos();
+    let (c2, s2) = (c * c, s * s);
+    let sxx = c2 * c2 / e[0] + (1.0 / g[0] - 2.0 * nu[0] / e[0]) * s2 * c2 + s2 * s2 / e[1];
+    let sxy = -nu[1] / e[0] * c2 - nu[2] / e[1] * s2;
+    let syy = 1.0 / e[2];
+    (1.0 / sxx, 1.0 / (sxx - sxy * sxy / syy))
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Spatial beams: Saint-Venant torsion, the oracle of tests/beam3d_validation.rs.
+// ---------------------------------------------------------------------------------------------------------------
+
+/// Saint-Venant torsion constant J of a solid a × b rectangle (any order of the sides), from the series of
+/// Timoshenko & Goodier, *Theory of Elasticity* (3rd ed., §109): with a ≥ b,
+/// J = a b³ [1/3 − (64/π⁵)(b/a) Σ_{n = 1, 3, 5, …} tanh(nπa/2b)/n⁵] (β = J/(a b³) = 0.1406 for a square,
+/// 0.2287 at a/b = 2, → 1/3 for a thin strip; Roark's table agrees to the digits it gives). 200 odd terms.
+pub fn rectangle_torsion_constant(a: f64, b: f64) -> f64 {
+    let (a, b) = if a >= b { (a, b) } else { (b, a) };
+    let pi = std::f64::consts::PI;
+    let sum: f64 = (0..200)
+        .map(|k| {
+            let n = (2 * k + 1) as f64;
+            (n * pi * a / (2.0 * b)).tanh() / n.powi(5)
+        })
+        .sum();
+    a * b.powi(3) * (1.0 / 3.0 - 64.0 / pi.powi(5) * (b / a) * sum)
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Plates: Kirchhoff plate theory, the oracles of tests/plate_validation.rs.
+// ---------------------------------------------------------------------------------------------------------------
+
+/// Flexural rigidity of an isotropic plate D = E t³ / (12 (1 − ν²)) (Timoshenko & Woinowsky-Krieger, *Theory of
+/// Plates and Shells*, 2nd ed., §2 eq. 3).
+pub fn plate_rigidity(e: f64, t: f64, nu: f64) -> f64 {
+    e * t.powi(3) / (12.0 * (1.0 - nu * nu))
+}
+
+/// Navier solution for a simply supported a × b plate under a uniform load q (Timoshenko & Woinowsky-Krieger
+/// §28, eq. 131): w(x, y) = 16 q / (π⁶ D) Σ_{m, n odd} sin(mπx/a) sin(nπy/b) / (m n (m²/a² + n²/b²)²), summed
+/// over m, n ≤ 2·terms − 1 (the terms fall as 1/(m n (m² + n²)²): 200 odd terms each way converge to ~1e-10).
+/// For the centre of a square plate w = 0.00406235 q a⁴ / D (their Table 8).
+pub fn navier_uniform_load(q: f64, a: f64, b: f64, d: f64, x: f64, y: f64, terms: usize) -> f64 {
+    let pi = std::f64::consts::PI;
+    let mut sum = 0.0;
+    for i in 0..terms {
+        let m = (2 * i + 1) as f64;
+        for j in 0..terms {
+            let n = (2 * j + 1) as f64;
+            let k = m * m / (a * a) + n * n / (b * b);
+            sum += (m * pi * x / a).sin() * (n * pi * y / b).sin() / (m * n * k * k);
+        }
+    }
+    16.0 * q / (pi.powi(6) * d) * sum
+}

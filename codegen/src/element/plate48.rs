@@ -8,7 +8,8 @@
 //! Parameters: `[a, b, (z_bot, z_top, material…) per layer]`; flat reference: F = ∂r/∂(x, y, z).
 //!
 //! Quadrature (Chrono's 3443 rule): `Full` 4 × 4 in-plane × 2 through each layer; `PoissonSplit` the D0 part
-//! on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 (each layer's mid-surface).
+//! (a full symmetric plane-stress part) on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 per layer, placed at z = 0
+//! with the layer's weight.
 
 use super::{LawPart, Point, PointGeometry};
 use crate::expr::{ExprId, Graph};
@@ -58,7 +59,11 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
     let b_over_a = g.mul(b, inv_a);
     let height = g.sub(z_top, z_bot);
     let half_height = g.scale(0.5, height);
-    let z = {
+    // The Poisson part of the split sits on the element's mid-surface z = 0 for every layer: at a layer's own
+    // mid-thickness the outer layers would see bending strain and lock again (measured by the runtime's tests).
+    let z = if pt.part == LawPart::Poisson {
+        g.zero()
+    } else {
         let mid = g.add(z_bot, z_top);
         let mid = g.scale(0.5, mid);
         let t = g.scale(pt.t, half_height);

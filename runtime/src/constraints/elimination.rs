@@ -7,12 +7,17 @@
 //!   **redundant** (a consistent repetition or combination of earlier rows): dropped and counted;
 //! * every remaining coefficient ≤ `tol · scale`, residual larger → **conflicting**:
 //!   [`Error::ConflictingConstraints`] naming the row;
-//! * otherwise the coordinate with the largest |coefficient| (ties → smallest raw index) becomes **dependent**
-//!   (partial pivoting, deterministic).
+//! * otherwise one coordinate becomes **dependent**: threshold partial pivoting, among the coefficients within a
+//!   factor 10 of the largest (or any, for a coordinate only this row references) the coordinate that the fewest
+//!   rows reference (then the fewest later rows, the
+//!   largest |coefficient|, the smallest raw index; deterministic; keeps T sparse for chains of ties, see
+//!   `add_row`).
 //!
 //! `scale` is the row's largest |coefficient|, including the magnitudes of the terms brought in by substitution;
-//! `scale_c` is the largest of |c_i| and the substituted constants' contributions. The independent coordinates
-//! (never pivots) are numbered in increasing raw index and form q.
+//! `scale_c` is the largest of |c_i| and the substituted constants' contributions, where a substituted constant
+//! carries the magnitude of the right-hand sides it was built from (so a residual that is the round-off of
+//! cancelling reference coordinates, e.g. −0.009 + 0.001 + 0.008, is redundant, not conflicting). The
+//! independent coordinates (never pivots) are numbered in increasing raw index and form q.
 //!
 //! Cost: dependent expressions are stored lazily (in terms of coordinates independent *when the pivot was made*)
 //! and brought up to date on demand with path compression, then once more at the end in reverse pivot order.
@@ -25,6 +30,10 @@ use crate::error::Error;
 /// Default rank tolerance of [`eliminate`]: a substituted coefficient is zero when it is at most
 /// `1e-10 ×` the row's largest |coefficient| (and likewise for the right-hand side residual).
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+
+/// Threshold of the pivot choice: a coefficient within this factor of the row's largest remaining one may be the
+/// pivot (sparse LU practice; bounds the growth of T's entries per elimination step by 1 + 1/threshold).
+const PIVOT_THRESHOLD: f64 = 0.1;
 
 /// One linear equation Σ a_k e_k = rhs over raw coordinates.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -235,6 +244,8 @@ impl Accumulator {
 struct Expr {
     terms: Vec<(usize, f64)>,
     constant: f64,
+    /// Largest magnitude of the right-hand-side contributions `constant` was summed from (≥ |constant|).
+    magnitude: f64,
 }
 
 struct Eliminator {
@@ -247,6 +258,10 @@ struct Eliminator {
     acc: Accumulator,
     stack: Vec<(usize, bool)>,
     buf: Vec<(usize, f64)>,
+    /// Number of rows after the current one that reference each raw coordinate (pivot choice).
+    future: Vec<usize>,
+    /// Number of rows that reference each raw coordinate (pivot choice).
+    total: Vec<usize>,
 }
 
 impl Eliminator {
@@ -260,6 +275,8 @@ impl Eliminator {
             acc: Accumulator::new(n),
             stack: Vec::new(),
             buf: Vec::new(),
+            future: vec![0; n],
+            total: vec![0; n],
         }
     }
 
@@ -300,10 +317,12 @@ impl Eliminator {
             // All dependents referenced by x are current: substitute one level.
             self.acc.clear();
             let mut constant = self.exprs[x].constant;
+            let mut magnitude = self.exprs[x].magnitude;
             let terms = std::mem::take(&mut self.exprs[x].terms);
             for &(j, a) in &terms {
                 if self.is_dep[j] {
                     constant += a * self.exprs[j].constant;
+                    magnitude = magnitude.max(a.abs() * self.exprs[j].magnitude);
                     for &(k, b) in &self.exprs[j].terms {
                         self.acc.add(k, a * b);
                     }
@@ -313,7 +332,7 @@ impl Eliminator {
             }
             let mut out = terms;
             self.acc.drain_sorted(&mut out);
-            self.exprs[x] = Expr { terms: out, constant };
+            self.exprs[x] = Expr { terms: out, constant, magnitude };
             self.resolved_at[x] = self.epoch;
         }
     }
@@ -350,7 +369,7 @@ impl Eliminator {
                 let ex = &self.exprs[k];
                 let contrib = c * ex.constant;
                 residual -= contrib;
-                rhs_scale = rhs_scale.max(contrib.abs());
+                rhs_scale = rhs_scale.max(contrib.abs()).max(c.abs() * ex.magnitude);
                 for &(j, a) in &ex.terms {
                     self.acc.add(j, c * a);
                 }
@@ -363,10 +382,31 @@ impl Eliminator {
         for &j in &self.acc.touched {
             scale = scale.max(self.acc.mag[j]);
         }
-        // Pivot: largest |coefficient|, ties → smallest index (`remaining` is sorted, strict > keeps the first).
+        // Pivot: threshold partial pivoting (sparse LU practice, Duff, Erisman & Reid, *Direct Methods for Sparse
+        // Matrices*, §7.8): any coefficient ≥ PIVOT_THRESHOLD × the largest is acceptable (a coordinate no other
+        // row references: any coefficient above the rank tolerance); among those the
+        // coordinate referenced by the fewest rows in all (a static Markowitz column count: few earlier
+        // expressions and few later rows to substitute it into), then by the fewest later rows, then the largest
+        // |coefficient|, then the smallest index (`remaining` is sorted, strict comparisons keep the first).
+        // Plain partial pivoting chains layer ties whose largest coefficient is a gradient of the *next* node
+        // (h/2l > 1 on fine meshes): every node then depends on the first, O(N) entries per row of T.
+        let largest = remaining.iter().fold(0.0f64, |m, &(_, v)| m.max(v.abs()));
         let mut pivot: Option<(usize, f64)> = None;
         for &(j, v) in &remaining {
-            if pivot.is_none_or(|(_, p)| v.abs() > p.abs()) {
+            // A singleton (no other row mentions it) creates no fill and its expression is never substituted:
+            // any coefficient above the rank tolerance will do.
+            let threshold = if self.total[j] == 1 { 0.0 } else { PIVOT_THRESHOLD * largest };
+            if v.abs() < threshold || v.abs() <= tol * scale {
+                continue;
+            }
+            let better = match pivot {
+                None => true,
+                Some((p, cp)) => {
+                    (self.total[j], self.future[j]) < (self.total[p], self.future[p])
+                        || ((self.total[j], self.future[j]) == (self.total[p], self.future[p]) && v.abs() > cp.abs())
+                }
+            };
+            if better {
                 pivot = Some((j, v));
             }
         }
@@ -374,7 +414,9 @@ impl Eliminator {
             Some((p, cp)) if cp.abs() > tol * scale => {
                 let terms: Vec<(usize, f64)> =
                     remaining.iter().filter(|&&(j, _)| j != p).map(|&(j, v)| (j, -v / cp)).collect();
-                self.exprs[p] = Expr { terms, constant: residual / cp };
+                let constant = residual / cp;
+                let magnitude = (rhs_scale / cp.abs()).max(constant.abs());
+                self.exprs[p] = Expr { terms, constant, magnitude };
                 self.is_dep[p] = true;
                 self.epoch += 1;
                 self.resolved_at[p] = self.epoch;
@@ -412,8 +454,21 @@ pub fn eliminate(n_raw: usize, constraints: &LinearConstraints, tol: f64) -> Res
         });
     }
     let mut el = Eliminator::new(n_raw);
+    for row in &constraints.rows {
+        for &(k, _) in &row.terms {
+            if let Some(f) = el.future.get_mut(k) {
+                *f += 1;
+            }
+        }
+    }
+    el.total.clone_from(&el.future);
     let mut redundant_labels = Vec::new();
     for row in &constraints.rows {
+        for &(k, _) in &row.terms {
+            if let Some(f) = el.future.get_mut(k) {
+                *f = f.saturating_sub(1);
+            }
+        }
         if !el.add_row(row, n_raw, tol)? {
             redundant_labels.push(row.label.clone());
         }
@@ -528,7 +583,9 @@ mod tests {
         c.rows.pop();
         let r = eliminate(n, &c, DEFAULT_TOLERANCE).unwrap();
         assert_eq!(r.n_reduced(), 1);
-        assert_eq!(r.independent(), &[n - 1]);
+        // Pivots: e_i in row i (fewer later rows than e_{i+1}), and in the last row e_{n−1}, which only that row
+        // references: e_{n−2} stays independent.
+        assert_eq!(r.independent(), &[n - 2]);
         assert!((0..n).all(|i| r.raw_row(i) == [(0, 1.0)]));
     }
 
@@ -565,6 +622,25 @@ mod tests {
             }
             other => panic!("expected a conflict, got {other:?}"),
         }
+    }
+
+    /// A consistent row whose right-hand side is 0 while the substituted constants cancel only to round-off
+    /// (layer ties between reference coordinates: −0.009 + 0.001 + 0.008 ≠ 0 in floating point) is redundant.
+    #[test]
+    fn round_off_of_cancelling_constants_is_redundant() {
+        let (y0, h0, h1) = (-0.01 + 0.001, 0.001, 0.008);
+        let mut c = LinearConstraints::default();
+        c.fix(0, y0, "layer 0 r.y");
+        c.fix(1, 1.0, "layer 0 r_y.y");
+        // tie: e0 + h0 e1 − e2 + h1 e3 = 0, e3 = 1 → e2 = y0 + h0 + h1 ≈ 0 (round-off)
+        c.fix(3, 1.0, "layer 1 r_y.y");
+        c.push(row(&[(0, 1.0), (1, h0), (2, -1.0), (3, h1)], 0.0, "tie"));
+        c.fix(2, 0.0, "layer 1 r.y (implied)");
+        let r = eliminate(4, &c, DEFAULT_TOLERANCE).expect("consistent up to round-off");
+        assert_eq!(r.redundant_labels(), &["layer 1 r.y (implied)"]);
+        // a real inconsistency of the same size as the data is still a conflict
+        c.fix(2, 1e-3, "layer 1 r.y (displaced)");
+        assert!(matches!(eliminate(4, &c, DEFAULT_TOLERANCE), Err(Error::ConflictingConstraints { .. })));
     }
 
     #[test]

@@ -59,11 +59,18 @@
 //!
 //! `Full` (Chrono's 3443 rule): 4 × 4 Gauss points in-plane on [0, 1]², ξ-major then η, × 2 Gauss points
 //! through each layer's thickness; order: in-plane point, then layer, then thickness point.
-//! `PoissonSplit`: S = D0 ε on the Full rule plus S = Dv ε on 4 × 4 × 1 (one point at each layer's
-//! mid-thickness).
+//! `PoissonSplit`: S = D0 ε on the Full rule plus S = Dv ε on 4 × 4 × 1 per layer: for every in-plane point
+//! and layer k one point at the element's mid-surface z = 0 (not at the layer's mid-thickness) with weight
+//! a b w_ξ w_η h_k — so Dv only ever sees the membrane strain, also in a multi-layer element. (At the layers'
+//! own mid-thickness the outer layers' Dv points see bending strain and the laminate locks again: −1% for a
+//! [0/0/0] carbon strip, −6% for [90/0/90], not converging with the mesh.) Order: in-plane point, layer, then
+//! the layer's 2 D0 points, then its Dv point.
 
 use crate::material::{poisson_split, voigt_upper};
 use crate::quadrature::GaussRule;
+
+/// A 6×6 Voigt stiffness on [E11, E22, E33, 2E23, 2E13, 2E12].
+pub type Stiffness6 = [[f64; 6]; 6];
 
 /// Number of element coordinates.
 pub const N_COORDS: usize = 48;
@@ -243,7 +250,7 @@ pub fn anisotropic_params(a: f64, b: f64, layers: &[(f64, f64, [[f64; 6]; 6])]) 
 
 /// p = [a, b, (z_bot, z_top, upper triangle of D0, upper triangle of Dv) per layer] (`SvkAnisotropic`,
 /// `PoissonSplit`). `layers` = (z_bot, z_top, D0, Dv).
-pub fn split_params(a: f64, b: f64, layers: &[(f64, f64, [[f64; 6]; 6], [[f64; 6]; 6])]) -> Vec<f64> {
+pub fn split_params(a: f64, b: f64, layers: &[(f64, f64, Stiffness6, Stiffness6)]) -> Vec<f64> {
     let mut p = Vec::with_capacity(n_params(SPLIT_LAYER_PARAMS, layers.len()));
     p.extend_from_slice(&[a, b]);
     for (zb, zt, d0, dv) in layers {
@@ -274,7 +281,7 @@ pub fn from_voigt_upper(v: &[f64]) -> [[f64; 6]; 6] {
 ///
 /// D0_ij = C_ij − C_i2 C_j2 / C_22,  D0_22 = C_22,  D0_i2 = 0;  Dv_ij = C_i2 C_j2 / C_22,  Dv_i2 = C_i2,  Dv_22 = 0.
 ///
-/// Integrated as S = D0 ε on the full rule and S = Dv ε at each layer's mid-thickness, the bending part (linear
+/// Integrated as S = D0 ε on the full rule and S = Dv ε at the mid-surface z = 0, the bending part (linear
 /// in z, seen by D0 only) gets the plane-stress (σ33 = 0) stiffness Q = C_ip − c c ᵀ/C33 of plate theory, while
 /// the membrane part (constant in z) sees D0 + Dv = C, from which the free E33 condenses to Q again. E33 of this
 /// element is constant through the thickness, which is what makes the unsplit element lock.

@@ -75,8 +75,121 @@ pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(V
             e.iter_mut().for_each(|v| *v += amplitude * rng.next());
             Some((e, p))
         }
-        _ => None,
+        (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
+        (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }
+}
+
+/// Beam3D24 samples: distinct layers (isotropic 3D Lamé pairs, or orthotropic plies turned about y so all 21
+/// stiffness entries are non-zero; for `PoissonSplit` their D0/Dv split), a reference along a random direction
+/// with a random cross-section orientation, every coordinate perturbed by `amplitude`.
+fn beam3d24_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    use super::Integration;
+    use crate::element::beam3d24::{self, upper21};
+    let (l, width, h) = (0.3 + 0.05 * rng.next(), 0.04 + 0.01 * rng.next(), 0.02);
+    let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
+    let mut bounds = Vec::with_capacity(key.layers);
+    for _ in 0..key.layers {
+        let t = h * (1.0 + 0.3 * rng.next());
+        bounds.push((y, y + t));
+        y += t;
+    }
+    let ply = |rng: &mut SampleRng| {
+        OrthotropicPly {
+            youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
+            poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
+            shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
+            density: 1500.0,
+        }
+        .element_stiffness(1, 90.0 * rng.next())
+    };
+    let p = match (key.material, key.integration) {
+        (MaterialKind::SvkIsotropic, Integration::Full) => {
+            let layers: Vec<_> =
+                bounds.iter().map(|&(b, t)| (b, t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))).collect();
+            beam3d24::param_vector(l, width, &layers)
+        }
+        (MaterialKind::SvkAnisotropic, Integration::Full) => {
+            let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, upper21(&ply(rng)))).collect();
+            beam3d24::param_vector_anisotropic(l, width, &layers)
+        }
+        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+            let layers: Vec<_> = bounds
+                .iter()
+                .map(|&(b, t)| {
+                    let (d0, dv) = crate::material::poisson_split(&ply(rng));
+                    (b, t, d0, upper21(&dv))
+                })
+                .collect();
+            beam3d24::param_vector_poisson_split(l, width, &layers)
+        }
+        _ => return None,
+    };
+    let tangent = [1.0 + 0.3 * rng.next(), 0.4 * rng.next(), 0.4 * rng.next()];
+    let normal = [0.5 * rng.next(), 1.0, 0.5 * rng.next()];
+    let mut e = beam3d24::straight_reference([0.1, -0.2, 0.05], tangent, normal, l).to_vec();
+    e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+    Some((e, p))
+}
+
+/// Plate48 samples: an a × b element (a ≈ 0.3, b ≈ 0.2) with distinct layers along z (isotropic 3D Lamé pairs,
+/// or orthotropic plies turned about z so all 21 stiffness entries of each layer are non-zero; for
+/// `PoissonSplit` their plane-stress D0/Dv split, see `element::plate48::plane_stress_split`), the flat
+/// reference rotated by a random rotation, every coordinate perturbed by `amplitude`.
+fn plate48_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    use super::Integration;
+    use crate::element::plate48;
+    let (a, b, h) = (0.3 + 0.05 * rng.next(), 0.2 + 0.05 * rng.next(), 0.01);
+    let mut z = -0.5 * h * key.layers as f64 + 0.002 * rng.next();
+    let mut bounds = Vec::with_capacity(key.layers);
+    for _ in 0..key.layers {
+        let t = h * (1.0 + 0.3 * rng.next());
+        bounds.push((z, z + t));
+        z += t;
+    }
+    let ply = |rng: &mut SampleRng| {
+        OrthotropicPly {
+            youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
+            poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
+            shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
+            density: 1500.0,
+        }
+        .element_stiffness(2, 90.0 * rng.next())
+    };
+    let p = match (key.material, key.integration) {
+        (MaterialKind::SvkIsotropic, Integration::Full) => {
+            let layers: Vec<_> =
+                bounds.iter().map(|&(b, t)| (b, t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))).collect();
+            plate48::isotropic_params(a, b, &layers)
+        }
+        (MaterialKind::SvkAnisotropic, Integration::Full) => {
+            let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, ply(rng))).collect();
+            plate48::anisotropic_params(a, b, &layers)
+        }
+        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+            let layers: Vec<_> = bounds
+                .iter()
+                .map(|&(b, t)| {
+                    let (d0, dv) = plate48::plane_stress_split(&ply(rng));
+                    (b, t, d0, dv)
+                })
+                .collect();
+            plate48::split_params(a, b, &layers)
+        }
+        _ => return None,
+    };
+    // Random rotation: Rodrigues about a random axis.
+    let mut u = [rng.next(), rng.next(), rng.next() + 1.5];
+    let n = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+    u.iter_mut().for_each(|x| *x /= n);
+    let (s, c) = (0.8 * rng.next()).sin_cos();
+    let cross = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+    let frame: [[f64; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| if i == j { c } else { 0.0 } + s * cross[i][j] + (1.0 - c) * u[i] * u[j])
+    });
+    let mut e = plate48::placed_reference([0.1, -0.2, 0.05], frame, a, b).to_vec();
+    e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+    Some((e, p))
 }
 
 /// A sample for a C0 column kernel of `key` (any reference layer): the column coordinates of a perturbed

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn};
+use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn, GenericPlate48Svk};
 use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
 
 /// What the scene asked for (`body.kernel`).
@@ -46,6 +46,10 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
         // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
         (ElementKind::Beam3D24, _, _) => {
             GenericBeam3D24Svk::for_key(&key).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)
+        }
+        // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
+        (ElementKind::Plate48, material, integration) => {
+            GenericPlate48Svk::new(key.layers, material, integration).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)
         }
         _ => None,
     }

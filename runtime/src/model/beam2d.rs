@@ -101,11 +101,11 @@ pub enum SupportLayers {
     /// dropped by the elimination: clamped 4(L−1) for C1 and 2(L−1) for C0, pinned 2(L−1). Same solution as
     /// [`Reference`](Self::Reference). The default of a connection type 2 scene.
     EveryLayer,
-    /// Every layer's nodal r, r_x and r_y held (the most naive clamp). This **over-constrains**: the r_x tie at
-    /// the support node is evaluated off the layers' reference lines, r_x(0, y) = r_x^A + y (r_y^B − r_y^A)/l,
-    /// so with every nodal r_x fixed it becomes an extra equation on the next node's r_y (2 independent rows
-    /// per interface beyond the careful set; L = 1 is unaffected). Kept to show the failure; not reachable from
-    /// a scene.
+    /// Every layer's nodal r, r_x and r_y held (the most naive clamp). This **over-constrains** (consistently,
+    /// so silently): the r_x tie at the support node is evaluated off the layers' reference lines,
+    /// r_x(0, y) = r_x^A + y (r_y^B − r_y^A)/l, so with every nodal r_x fixed it becomes an equation on the next
+    /// node's r_y — 2(L−1) rows beyond the careful set for C0, 2 for C1 (whose r_y ties make the next node's
+    /// r_y one vector); L = 1 is unaffected. Kept to show the failure; not reachable from a scene.
     EveryCoordinate,
 }
 
@@ -264,10 +264,10 @@ impl Beam2dMesh {
         let mut elements = Vec::with_capacity(n * slabs.len());
         for (s, slab) in slabs.iter().enumerate() {
             let mut params = vec![le, body.width];
-            for k in slab.first_layer..slab.first_layer + slab.layer_count {
-                let (bot, top) = bounds[k];
+            let slab_layers = bounds.iter().zip(&body.layers).skip(slab.first_layer).take(slab.layer_count);
+            for (&(bot, top), layer) in slab_layers {
                 params.extend_from_slice(&[bot - slab.y_ref, top - slab.y_ref]);
-                match (anisotropic, body.layers[k].stiffness) {
+                match (anisotropic, layer.stiffness) {
                     (false, Beam2dStiffness::Isotropic { lambda, mu }) => params.extend_from_slice(&[lambda, mu]),
                     (_, stiffness) => {
                         let c = stiffness.voigt();
@@ -428,12 +428,12 @@ impl Beam2dMesh {
                 Beam2dSupport::Clamped => 6,
                 Beam2dSupport::Pinned => 2,
             };
-            for c in 0..count {
+            for (c, name) in COORD_NAMES.iter().enumerate().take(count) {
                 let index = 6 * node + c;
                 self.model.constraints.push(ConstraintRow {
                     terms: vec![(index, 1.0)],
                     rhs: self.model.reference[index],
-                    label: format!("{place}: node {node} {}", COORD_NAMES[c]),
+                    label: format!("{place}: node {node} {name}"),
                 });
             }
             return;
@@ -592,4 +592,96 @@ fn layer_bounds(layers: &[Beam2dLayer]) -> Vec<(f64, f64)> {
             (bottom, y)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constraints::{DEFAULT_TOLERANCE, eliminate};
+    use crate::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, select};
+
+    fn mesh(thicknesses: &[f64], layout: Beam2dLayout, support_layers: SupportLayers) -> Beam2dMesh {
+        let layers = thicknesses.iter().map(|&h| Beam2dLayer::isotropic(h, 1e9, 1e9, 1000.0 + h)).collect();
+        let body = Beam2dBody { length: 0.7, width: 0.05, elements: 3, layers, layout, support_layers };
+        let key = KernelKey {
+            element: ElementKind::Beam2D12,
+            material: MaterialKind::SvkIsotropic,
+            integration: Integration::Full,
+            layers: body.kernel_layers(),
+            geometry: Geometry::Prismatic,
+        };
+        let (kernel, _) = select(key, KernelChoice::Generic).expect("generic kernel");
+        Beam2dMesh::new(body, kernel)
+    }
+
+    fn layouts() -> Vec<Beam2dLayout> {
+        let mut v = vec![Beam2dLayout::MultiLayerElement];
+        for connection in [Connection::Type1, Connection::Type2] {
+            for continuity in [Continuity::C0, Continuity::C1] {
+                v.push(Beam2dLayout::Layers { connection, continuity });
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn reference_satisfies_every_row_and_dofs_follow_design() {
+        let h = [0.01, 0.004, 0.02];
+        for layout in layouts() {
+            for support_layers in [SupportLayers::Reference, SupportLayers::EveryLayer, SupportLayers::EveryCoordinate]
+            {
+                let mut m = mesh(&h, layout, support_layers);
+                let free = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
+                let per_node = match layout {
+                    Beam2dLayout::Layers { continuity: Continuity::C0, .. } => 6 + 2 * (h.len() - 1),
+                    _ => 6,
+                };
+                assert_eq!(free.n_reduced(), per_node * 4, "{layout:?}");
+                assert_eq!(free.redundant(), 0, "{layout:?}");
+                m.support(0, Beam2dSupport::Clamped, "clamp");
+                m.support(3, Beam2dSupport::Pinned, "pin");
+                for row in &m.model.constraints.rows {
+                    let v: f64 = row.terms.iter().map(|&(i, a)| a * m.model.reference[i]).sum();
+                    assert!((v - row.rhs).abs() < 1e-14, "{layout:?}: {} violated by {}", row.label, v - row.rhs);
+                }
+                eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("supports consistent");
+            }
+        }
+    }
+
+    #[test]
+    fn reference_layer_is_the_one_containing_y0_or_above_it() {
+        let sep = Beam2dLayout::Layers { connection: Connection::Type1, continuity: Continuity::C0 };
+        assert_eq!(mesh(&[0.01, 0.01], sep, SupportLayers::Reference).reference_layer(), 1);
+        assert_eq!(mesh(&[0.01, 0.01, 0.01], sep, SupportLayers::Reference).reference_layer(), 1);
+        assert_eq!(mesh(&[0.03, 0.01, 0.01], sep, SupportLayers::Reference).reference_layer(), 0);
+        assert_eq!(mesh(&[0.01, 0.01, 0.03], sep, SupportLayers::Reference).reference_layer(), 2);
+        let m = mesh(&[0.01, 0.01], sep, SupportLayers::Reference);
+        assert!((m.reference_local_y() + 0.005).abs() < 1e-15);
+    }
+
+    #[test]
+    fn loads_and_gravity_land_on_the_layer_elements() {
+        let h = [0.01, 0.004, 0.02];
+        for layout in layouts() {
+            let mut m = mesh(&h, layout, SupportLayers::Reference);
+            m.gravity([0.0, -10.0]);
+            m.point_load(0.7, 0.016, [3.0, 0.0]);
+            // translation along y / x: the virtual work of the loads is the resultant
+            let modes = m.rigid_body_modes();
+            let work = |v: &[f64]| -> f64 { v.iter().zip(&m.model.external_force).map(|(a, b)| a * b).sum() };
+            let weight = -10.0 * m.mass();
+            assert!((work(&modes[1].1) - weight).abs() < 1e-12 * weight.abs(), "{layout:?}");
+            assert!((work(&modes[0].1) - 3.0).abs() < 1e-12, "{layout:?}");
+            // the top of the top layer displaces with its own element
+            let mut e = m.model.reference.clone();
+            for (i, x) in e.iter_mut().enumerate() {
+                if i % 6 == 1 {
+                    *x += 1e-3; // every nodal position up by 1 mm
+                }
+            }
+            let d = m.displacement(&e, 0.35, 0.017);
+            assert!((d[1] - 1e-3).abs() < 1e-15 && d[0].abs() < 1e-15, "{layout:?}: {d:?}");
+        }
+    }
 }

@@ -79,7 +79,7 @@ pub enum PlateIntegration {
     /// 4 × 4 × 2 per layer with the full stiffness: Poisson/thickness locking when ν ≠ 0 (bending too stiff).
     Full,
     /// The plane-stress split ([`plate48::plane_stress_split`]): D0 on 4 × 4 × 2 per layer, Dv at 4 × 4 × 1
-    /// (each layer's mid-thickness). The remedy: `integration = "poisson_split"` in a scene.
+    /// (one point per layer at the mid-surface z = 0, weight h_k). The remedy: `integration = "poisson_split"` in a scene.
     PoissonSplit,
     /// Chrono's diagonal split ([`plate48::diagonal_split`]) on the same points; bending stiffness E t³/12
     /// instead of E t³/(12(1 − ν²)). For comparison only.
@@ -316,6 +316,23 @@ impl PlateMesh {
                     terms: vec![(index, 1.0)],
                     rhs: self.model.reference[index],
                     label: format!("{place}: node {n} {}", COORD_NAMES[c]),
+                });
+            }
+        }
+    }
+
+    /// Timoshenko's plate strip (cylindrical bending about y, plane strain in y): holds r.y, r_x.y, r_y (all
+    /// three components) and r_z.y of every node at their reference values, so E22 = E12 = E23 = 0 for loads
+    /// uniform in y (a strip cut from an infinitely long plate). Not a scene support: a model-level constraint
+    /// for validation and for users building plates in code.
+    pub fn plate_strip(&mut self) {
+        for n in 0..self.model.n_coords / 12 {
+            for c in [1, 4, 6, 7, 8, 10] {
+                let index = 12 * n + c;
+                self.model.constraints.push(ConstraintRow {
+                    terms: vec![(index, 1.0)],
+                    rhs: self.model.reference[index],
+                    label: format!("plate strip: node {n} {}", COORD_NAMES[c]),
                 });
             }
         }

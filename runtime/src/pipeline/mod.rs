@@ -2,6 +2,8 @@
 //! solver → results. Each element family builds its model in its own file; solving and reporting are shared.
 
 mod beam2d;
+mod beam3d;
+mod plate;
 
 use std::time::Instant;
 
@@ -61,9 +63,8 @@ pub(crate) fn kernel_choice(choice: scene::KernelChoice) -> KernelChoice {
 pub fn run_scene(scene: &Scene, file: &str) -> Result<Report> {
     let built = match scene.body.element {
         ElementType::Beam2d => beam2d::build(scene, file)?,
-        other => {
-            return Err(value_error(file, "body.element", format!("`{}` is not available yet", other.name())));
-        }
+        ElementType::Beam3d => beam3d::build(scene, file)?,
+        ElementType::Plate => plate::build(scene, file)?,
     };
     solve(scene, file, built)
 }

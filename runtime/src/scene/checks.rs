@@ -72,3 +72,170 @@ pub(crate) fn point(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
     format!("({})", parts.join(", "))
 }
+
+/// Plate-specific body checks: integration `full` or `poisson_split`; layers are integrated inside one
+/// multi-layer element per cell (connection `type1`, continuity `C1`, combined layer elements) for now.
+pub(crate) fn plate_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
+    use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
+    if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
+        return Err(not_available(
+            file,
+            "body.integration",
+            &format!("integration {:?} for plates", b.integration.name()),
+            "\"full\", \"poisson_split\"",
+        ));
+    }
+    if b.connection != Connection::Type1 {
+        return Err(not_available(file, "body.connection", "connection \"type2\" for plates", "\"type1\""));
+    }
+    if b.continuity != Continuity::C1 {
+        return Err(not_available(file, "body.continuity", "continuity \"C0\" for plates", "\"C1\""));
+    }
+    if b.layer_elements == LayerElements::Separate {
+        return Err(not_available(
+            file,
+            "body.layer_elements",
+            "separate layer elements for plates",
+            "\"auto\", \"combined\"",
+        ));
+    }
+    if b.layer_supports.is_some() {
+        return Err(value_error(file, "body.layer_supports", "applies to separate layer elements, not to plates"));
+    }
+    Ok(())
+}
+
+/// A plate material point must satisfy 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2 (relative slack
+/// [`INSIDE_TOLERANCE`](super::INSIDE_TOLERANCE)).
+pub(crate) fn plate_inside(
+    at: &[f64],
+    key: &str,
+    what: &str,
+    b: &super::schema::Body,
+    file: &str,
+) -> Result<(), Error> {
+    let (l, w, h) = (b.length, b.width, b.total_thickness());
+    let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
+    let (x, y, z) = (c(0), c(1), c(2));
+    let tol = super::INSIDE_TOLERANCE;
+    if x >= -tol * l
+        && x <= l * (1.0 + tol)
+        && y >= -tol * w
+        && y <= w * (1.0 + tol)
+        && z.abs() <= 0.5 * h * (1.0 + tol)
+    {
+        Ok(())
+    } else {
+        Err(value_error(
+            file,
+            key,
+            format!(
+                "{what} at {} is outside the plate, which spans 0 ≤ x ≤ {l}, 0 ≤ y ≤ {w} and {} ≤ z ≤ {} \
+                 (z = 0 is the mid-surface)",
+                point(at),
+                -0.5 * h,
+                0.5 * h
+            ),
+        ))
+    }
+}
+
+/// Beam3d-specific body checks: integration `full` or `poisson_split`; the layers are integrated inside one
+/// multi-layer element per column (connection `type1`, continuity `C1`, combined layer elements) for now.
+pub(crate) fn beam3d_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
+    use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
+    if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
+        return Err(not_available(
+            file,
+            "body.integration",
+            &format!("integration {:?} for beam3d", b.integration.name()),
+            "\"full\", \"poisson_split\"",
+        ));
+    }
+    if b.connection != Connection::Type1 {
+        return Err(not_available(file, "body.connection", "connection \"type2\" for beam3d", "\"type1\""));
+    }
+    if b.continuity != Continuity::C1 {
+        return Err(not_available(file, "body.continuity", "continuity \"C0\" for beam3d", "\"C1\""));
+    }
+    if b.layer_elements == LayerElements::Separate {
+        return Err(not_available(
+            file,
+            "body.layer_elements",
+            "separate layer elements for beam3d",
+            "\"auto\", \"combined\"",
+        ));
+    }
+    if b.layer_supports.is_some() {
+        return Err(value_error(file, "body.layer_supports", "applies to separate layer elements, not to beam3d"));
+    }
+    Ok(())
+}
+
+/// A beam3d material point must satisfy 0 ≤ x ≤ L, −H/2 ≤ y ≤ H/2, −W/2 ≤ z ≤ W/2 (W = `width`, relative
+/// slack [`INSIDE_TOLERANCE`](super::INSIDE_TOLERANCE)).
+pub(crate) fn beam3d_inside(
+    at: &[f64],
+    key: &str,
+    what: &str,
+    b: &super::schema::Body,
+    file: &str,
+) -> Result<(), Error> {
+    let (l, w, h) = (b.length, b.width, b.total_thickness());
+    let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
+    let (x, y, z) = (c(0), c(1), c(2));
+    let tol = super::INSIDE_TOLERANCE;
+    if x >= -tol * l && x <= l * (1.0 + tol) && y.abs() <= 0.5 * h * (1.0 + tol) && z.abs() <= 0.5 * w * (1.0 + tol) {
+        Ok(())
+    } else {
+        Err(value_error(
+            file,
+            key,
+            format!(
+                "{what} at {} is outside the beam, which spans 0 ≤ x ≤ {l}, {} ≤ y ≤ {} and {} ≤ z ≤ {} \
+                 (y = 0 is the laminate mid-surface, z = 0 the width centre)",
+                point(at),
+                -0.5 * h,
+                0.5 * h,
+                -0.5 * w,
+                0.5 * w
+            ),
+        ))
+    }
+}
+
+/// A beam3d moment: `at` a cross-section "x=0" or "x=L", `moment` three finite components (N·m).
+pub(crate) fn beam3d_moment(
+    l: &super::schema::Load,
+    key: &str,
+    b: &super::schema::Body,
+    file: &str,
+) -> Result<(), Error> {
+    use super::schema::Boundary;
+    use super::values::LoadAt;
+    let Some(LoadAt::Boundary(at)) = &l.at else {
+        return Err(value_error(
+            file,
+            &format!("{key}.at"),
+            "a moment acts on a cross-section: at = \"x=0\" or \"x=L\"",
+        ));
+    };
+    match super::boundary::parse_boundary(at, b.length, b.width) {
+        Ok(Boundary::XStart | Boundary::XEnd) => {}
+        Ok(_) => {
+            return Err(value_error(
+                file,
+                &format!("{key}.at"),
+                format!("{at:?}: a beam moment acts at \"x=0\" or \"x=L\""),
+            ));
+        }
+        Err(m) => return Err(value_error(file, &format!("{key}.at"), m)),
+    }
+    let m = l.moment.as_deref().unwrap_or_default();
+    finite_vector(file, &format!("{key}.moment"), m, 3, "(mx, my, mz)", "beam3d")
+}
+
+/// Component names for a `dim`-vector: `planar` for 2, `spatial` otherwise.
+pub(crate) fn names(dim: usize, planar: &'static str, spatial: &'static str) -> &'static str {
+    if dim == 2 { planar } else { spatial }
+}

@@ -1,8 +1,9 @@
 //! Scene files: the TOML schema ([`Scene`] and its tables), reading ([`load_str`], [`load_file`]) and validation.
 //!
 //! Key names are a contract: they are only ever extended. Announced but unavailable features (beam3d, plate,
-//! orthotropic plies, type-2 connection, C0 continuity, non-full integration, modal/dynamic analysis, moments,
-//! simply supported edges) parse, and are then rejected with a "not available yet" error naming the key.
+//! non-full integration, modal/dynamic analysis, moments, simply supported edges) parse, and are then rejected
+//! with a "not available yet" error naming the key. Laminates (connection type 1/2, C0/C1, orthotropic plies,
+//! `layer_elements`, `layer_supports`) are available for beam2d.
 
 mod boundary;
 mod checks;

@@ -95,16 +95,17 @@ pub struct Body {
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
-    /// `integration`: full | reduced | sri | fbar (default full; only full is available yet).
+    /// `integration`: full | reduced | sri | fbar | poisson_split (default full; plates take full and
+    /// poisson_split, beams full).
     #[serde(default)]
     pub integration: IntegrationKind,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
     #[serde(default)]
     pub kernel: KernelChoice,
-    /// `connection`: type1 | type2 (default type1; only type1 is available yet).
+    /// `connection`: type1 | type2 (default type1).
     #[serde(default)]
     pub connection: Connection,
-    /// `continuity`: C0 | C1 between layers (default C1; only C1 is available yet).
+    /// `continuity`: C0 | C1 between layers (default C1).
     #[serde(default)]
     pub continuity: Continuity,
     /// `layer_elements`: auto | combined | separate (default auto). `combined`: one element per column
@@ -194,6 +195,9 @@ pub enum IntegrationKind {
     Sri,
     /// F-bar (not available yet).
     Fbar,
+    /// Poisson/thickness-locking remedy of the linear-through-thickness elements (plates): the stiffness split
+    /// into a part integrated with the full rule and a Poisson part at each layer's mid-thickness.
+    PoissonSplit,
 }
 
 impl IntegrationKind {
@@ -204,6 +208,7 @@ impl IntegrationKind {
             IntegrationKind::Reduced => "reduced",
             IntegrationKind::Sri => "sri",
             IntegrationKind::Fbar => "fbar",
+            IntegrationKind::PoissonSplit => "poisson_split",
         }
     }
 }
@@ -228,7 +233,7 @@ pub enum Connection {
     /// Multi-layer element columns joined at the reference surface.
     #[default]
     Type1,
-    /// Each layer an ordinary mesh, tied at every interface node (not available yet).
+    /// Each layer an ordinary mesh, tied at every interface node.
     Type2,
 }
 
@@ -258,7 +263,7 @@ pub enum LayerSupports {
 /// `body.continuity` between neighbouring layers.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Continuity {
-    /// Equal positions and interface-tangent gradients (not available yet).
+    /// Equal positions and interface-tangent gradients; each layer keeps its own normal gradient.
     #[serde(rename = "C0", alias = "c0")]
     C0,
     /// C0 plus equal normal gradients: the laminate has the coordinates of one layer.
@@ -282,7 +287,7 @@ pub struct Layer {
 
 /// `[materials.NAME]`. Which keys apply depends on `model`:
 /// - `svk`: `youngs_modulus` (Pa), `poisson_ratio`, `density` (kg/m³), `plane` (beam2d only, default stress);
-/// - `orthotropic` (not available yet): `youngs_modulus = [E1, E2, E3]`, `poisson_ratio = [ν12, ν13, ν23]`,
+/// - `orthotropic`: `youngs_modulus = [E1, E2, E3]`, `poisson_ratio = [ν12, ν13, ν23]`,
 ///   `shear_modulus = [G12, G13, G23]`, `density`.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -342,7 +347,7 @@ impl Material {
 pub enum MaterialModel {
     /// Isotropic St. Venant–Kirchhoff.
     Svk,
-    /// Orthotropic St. Venant–Kirchhoff ply (not available yet).
+    /// Orthotropic St. Venant–Kirchhoff ply, rotated by the layer's `angle`.
     Orthotropic,
 }
 

@@ -57,10 +57,11 @@ fn minimal_scene_uses_defaults() {
 fn announced_features_parse_then_are_rejected() {
     let cases = [
         (with("kind = \"static\"", "kind = \"dynamic\""), "analysis.kind"),
-        (with("element = \"beam2d\"", "element = \"beam3d\""), "body.element"),
         (
-            with("element = \"beam2d\"", "element = \"plate\"").replace("elements = 16", "elements = [4, 2]"),
-            "body.element",
+            with("element = \"beam2d\"", "element = \"plate\"")
+                .replace("elements = 16", "elements = [4, 2]")
+                .replace("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\""),
+            "body.connection",
         ),
         (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),

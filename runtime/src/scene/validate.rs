@@ -5,7 +5,10 @@
 use std::collections::BTreeMap;
 
 use super::boundary::parse_boundary;
-use super::checks::{count_in, finite, finite_vector, non_negative, not_available, point, positive, value_error};
+use super::checks::{
+    beam3d_body, beam3d_inside, beam3d_moment, count_in, finite, finite_vector, names, non_negative, not_available,
+    plate_body, plate_inside, point, positive, value_error,
+};
 use super::schema::{
     Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, LayerElements, Load,
     LoadKind, Material, MaterialModel, Probe, Scene, Support, SupportKind,
@@ -55,12 +58,24 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
 }
 
 fn body(b: &Body, file: &str) -> Result<(), Error> {
-    if b.element != ElementType::Beam2d {
-        return Err(not_available(file, "body.element", &format!("element {:?}", b.element.name()), "\"beam2d\""));
+    if !matches!(b.element, ElementType::Beam2d | ElementType::Beam3d | ElementType::Plate) {
+        return Err(not_available(
+            file,
+            "body.element",
+            &format!("element {:?}", b.element.name()),
+            "\"beam2d\", \"beam3d\", \"plate\"",
+        ));
     }
     positive(file, "body.length", b.length)?;
     positive(file, "body.width", b.width)?;
     match b.elements {
+        Elements::Grid([nx, ny]) if b.element == ElementType::Plate => {
+            count_in(file, "body.elements[0]", nx, 1, MAX_COUNT)?;
+            count_in(file, "body.elements[1]", ny, 1, MAX_COUNT)?;
+        }
+        Elements::Count(_) if b.element == ElementType::Plate => {
+            return Err(value_error(file, "body.elements", "a plate takes a grid [nx, ny] (elements along x and y)"));
+        }
         Elements::Count(n) => count_in(file, "body.elements", n, 1, MAX_COUNT)?,
         Elements::Grid(_) => {
             return Err(value_error(
@@ -70,7 +85,11 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             ));
         }
     }
-    if b.integration != IntegrationKind::Full {
+    if b.element == ElementType::Plate {
+        plate_body(b, file)?;
+    } else if b.element == ElementType::Beam3d {
+        beam3d_body(b, file)?;
+    } else if b.integration != IntegrationKind::Full {
         return Err(not_available(
             file,
             "body.integration",
@@ -218,7 +237,7 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             ),
         ));
     }
-    if s.kind == SupportKind::SimplySupported {
+    if s.kind == SupportKind::SimplySupported && body.element != ElementType::Plate {
         return Err(not_available(
             file,
             &format!("{key}.kind"),
@@ -258,18 +277,22 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
             let Some(LoadAt::Point(at)) = &l.at else {
                 return Err(value_error(file, &format!("{key}.at"), "a point load takes a material point [x, y]"));
             };
-            finite_vector(file, &format!("{key}.at"), at, dim, "(x, y)", element)?;
+            finite_vector(file, &format!("{key}.at"), at, dim, names(dim, "(x, y)", "(x, y, z)"), element)?;
             let force = l.force.as_deref().unwrap_or_default();
-            finite_vector(file, &format!("{key}.force"), force, dim, "(fx, fy)", element)?;
+            finite_vector(file, &format!("{key}.force"), force, dim, names(dim, "(fx, fy)", "(fx, fy, fz)"), element)?;
             inside(at, &format!("{key}.at"), &format!("point load {key}"), body, file)
         }
         LoadKind::Gravity => {
             let g = l.acceleration.as_deref().unwrap_or_default();
-            finite_vector(file, &format!("{key}.acceleration"), g, dim, "(gx, gy)", element)
+            finite_vector(file, &format!("{key}.acceleration"), g, dim, names(dim, "(gx, gy)", "(gx, gy, gz)"), element)
         }
-        LoadKind::Moment => {
-            Err(not_available(file, &format!("{key}.kind"), "load \"moment\"", "\"point\", \"gravity\""))
-        }
+        LoadKind::Moment if body.element == ElementType::Beam3d => beam3d_moment(l, key, body, file),
+        LoadKind::Moment => Err(not_available(
+            file,
+            &format!("{key}.kind"),
+            &format!("load \"moment\" for {element}"),
+            "\"point\", \"gravity\" (moments: beam3d)",
+        )),
     }
 }
 
@@ -287,7 +310,8 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
                 format!("duplicate probe name {:?} (also probes[{j}])", p.name),
             ));
         }
-        finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), "(x, y)", body.element.name())?;
+        let what = names(body.dimension(), "(x, y)", "(x, y, z)");
+        finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.element.name())?;
         inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
     }
     Ok(())
@@ -295,6 +319,12 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
 
 /// A beam2d material point must satisfy 0 ≤ x ≤ L, −H/2 ≤ y ≤ H/2 (with [`INSIDE_TOLERANCE`] relative slack).
 fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<(), Error> {
+    if body.element == ElementType::Plate {
+        return plate_inside(at, key, what, body, file);
+    }
+    if body.element == ElementType::Beam3d {
+        return beam3d_inside(at, key, what, body, file);
+    }
     let (l, h) = (body.length, body.total_thickness());
     let (x, y) = (at.first().copied().unwrap_or(0.0), at.get(1).copied().unwrap_or(0.0));
     let (sx, sy) = (INSIDE_TOLERANCE * l, INSIDE_TOLERANCE * h);

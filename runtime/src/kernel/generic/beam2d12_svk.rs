@@ -8,7 +8,7 @@
 //! Q̄ += w P Gᵀ (block k: w (∂Sₖ/∂x P₋₁ + ∂Sₖ/∂y P₋₂)),
 //! K += w (Bᵀ C B + (Gₐ · S G_b) I₂) with B = ∂(E11, E22, 2E12)/∂e (3×12) and C the planar Voigt stiffness.
 //!
-//! The two materials share the loops through the private [`Law`] trait (monomorphised, so the isotropic path
+//! The two materials share the loops through the private `Law` trait (monomorphised, so the isotropic path
 //! is the same code as a dedicated kernel). Per-layer constants after (y_bot, y_top): isotropic (λ̄, μ);
 //! anisotropic [C11, C12, C16, C22, C26, C66], the upper triangle row-major of C on Voigt [E11, E22, 2E12]
 //! ([`voigt_upper`](crate::material::voigt_upper) of [`planar_stiffness`](crate::material::planar_stiffness)).

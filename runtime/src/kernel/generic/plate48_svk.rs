@@ -7,7 +7,8 @@
 //! with z_m = (z_bot + z_top)/2, h/2 = (z_top − z_bot)/2:
 //!
 //! - `Full`: 2 Gauss points z = z_m ± (h/2)/√3, weight a b w_ξ w_η (h/2), stiffness C of the layer;
-//! - `PoissonSplit`: the same 2 points with D0, plus one point z = z_m with weight a b w_ξ w_η h and Dv.
+//! - `PoissonSplit`: the same 2 points with D0, plus one point at the element mid-surface z = 0 (the laminate
+//!   mid-surface, not the layer's z_m) with weight a b w_ξ w_η h and the layer's Dv.
 //!
 //! At every point S = D ε (ε = [E11, E22, E33, 2E23, 2E13, 2E12], E = ½(FᵀF − I)), energy density ½ ε·D ε.
 //!
@@ -71,7 +72,7 @@ struct LayerData {
     zb: f64,
     zt: f64,
     full: Voigt,
-    /// Dv of `PoissonSplit` (evaluated at mid-thickness).
+    /// Dv of `PoissonSplit` (evaluated at the mid-surface z = 0).
     mid: Option<Voigt>,
 }
 
@@ -98,7 +99,7 @@ impl GenericPlate48Svk {
 
     /// Any tensor rule: `n_inplane` × `n_inplane` in-plane and `n_thick` per layer for the full part (the
     /// reported key is unchanged; used by tests to compare against richer rules). A `PoissonSplit` kernel
-    /// always puts Dv at the single mid-thickness point.
+    /// always puts Dv at one point per layer at z = 0.
     pub fn with_rule(
         layers: usize,
         material: MaterialKind,
@@ -172,7 +173,7 @@ impl GenericPlate48Svk {
                     f(ip.xi, ip.eta, zm + hh * zeta, ab * ip.w * hh * wz, &layer.full);
                 }
                 if let Some(dv) = &layer.mid {
-                    f(ip.xi, ip.eta, zm, ab * ip.w * 2.0 * hh, dv);
+                    f(ip.xi, ip.eta, 0.0, ab * ip.w * 2.0 * hh, dv);
                 }
             }
         }
@@ -241,7 +242,7 @@ impl GenericPlate48Svk {
                     point::<JAC>(&g, z, ab * ip.w * hh * wz, &layer.full, &mut dw, &mut hw);
                 }
                 if let Some(dv) = &layer.mid {
-                    point::<JAC>(&g, zm, ab * ip.w * 2.0 * hh, dv, &mut dw, &mut hw);
+                    point::<JAC>(&g, 0.0, ab * ip.w * 2.0 * hh, dv, &mut dw, &mut hw);
                 }
             }
             for k in 0..16 {

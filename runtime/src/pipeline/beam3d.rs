@@ -1,0 +1,158 @@
+//! Spatial laminated beams (beam3d): layers, supports, loads and probes of a scene on a [`Beam3dMesh`].
+//!
+//! Layers stack along y (bottom first, y = 0 the laminate mid-surface), the width runs along z, each column is
+//! one multi-layer Beam3D24 element (connection type 1, C1). `svk` layers use the 3D Lamé constants (`plane` does
+//! not apply); `orthotropic` plies their stiffness with the fibre turned by `angle` degrees about y (the ply
+//! normal). `integration = "full"` is the plain continuum on Chrono's 3 × 2 × 2 rule (Poisson locking in bending
+//! when ν ≠ 0); `"poisson_split"` the remedy of [`crate::model::Beam3dBody`] (ν = 0 part fully integrated, Poisson
+//! coupling at each layer's centre line, transverse shear with Cowper's κ = 10(1 + ν)/(12 + 11ν) for isotropic
+//! layers and 5/6 for plies). Supports hold whole end cross-sections; loads: `point` (at [x, y, z], force
+//! [fx, fy, fz]), `gravity` ([gx, gy, gz]) and `moment` (at "x=0"/"x=L", [mx, my, mz] N·m, the constant
+//! generalized force of [`crate::element::beam3d24::moment_force`]); probes report 3-component displacements and
+//! the cross-section's small-rotation vector ([`crate::element::beam3d24::rotation`]).
+
+use std::rc::Rc;
+
+use super::{BuiltModel, ProbeEvaluator, kernel_choice, value_error};
+use crate::error::Result;
+use crate::kernel::{self, Integration};
+use crate::model::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
+use crate::scene::{Boundary, IntegrationKind, LoadSpec, Scene, SupportKind, parse_boundary};
+
+/// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
+const PLY_SHEAR_CORRECTION: f64 = 5.0 / 6.0;
+
+/// Build the model of a validated beam3d scene.
+pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
+    let body = &scene.body;
+    let mut layers = Vec::with_capacity(body.layers.len());
+    for (i, layer) in body.layers.iter().enumerate() {
+        let key = format!("body.layers[{i}].material");
+        let material = scene
+            .materials
+            .get(&layer.material)
+            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
+        if let Some(iso) = material.isotropic_svk() {
+            let (lambda, mu) = iso.lame();
+            layers.push(Beam3dLayer {
+                thickness: layer.thickness,
+                stiffness: Beam3dStiffness::Isotropic { lambda, mu },
+                density: iso.density,
+                shear_correction: Beam3dLayer::cowper(iso.poisson_ratio),
+            });
+        } else if let Some(ply) = material.orthotropic_ply() {
+            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
+            // Beams stack along y: the ply normal is element axis 1, the fibre turns about it.
+            let c = ply.element_stiffness(1, layer.angle);
+            if c.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
+            }
+            layers.push(Beam3dLayer {
+                thickness: layer.thickness,
+                stiffness: Beam3dStiffness::Voigt(c),
+                density: ply.density,
+                shear_correction: PLY_SHEAR_CORRECTION,
+            });
+        } else {
+            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
+        }
+    }
+    let integration = match body.integration {
+        IntegrationKind::Full => Integration::Full,
+        IntegrationKind::PoissonSplit => Integration::PoissonSplit,
+        other => {
+            return Err(value_error(
+                file,
+                "body.integration",
+                format!(
+                    "integration {:?} is not available for beam3d (available: \"full\", \"poisson_split\")",
+                    other.name()
+                ),
+            ));
+        }
+    };
+    let beam = Beam3dBody {
+        length: body.length,
+        width: body.width,
+        elements: body.elements_along_x(),
+        layers,
+        integration,
+        poisson_sampling: PoissonSampling::NeutralAxis,
+    };
+    let key = beam.kernel_key();
+    let (kernel, notice) =
+        kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
+    let origin = kernel.origin();
+    let mut mesh = Beam3dMesh::new(beam, kernel);
+
+    for (i, support) in scene.supports.iter().enumerate() {
+        let boundary = support
+            .boundary(body)
+            .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
+        let node = match boundary {
+            Boundary::XStart => mesh.end_node(false),
+            Boundary::XEnd => mesh.end_node(true),
+            _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
+        };
+        let kind = match support.kind {
+            SupportKind::Clamped => Beam3dSupport::Clamped,
+            SupportKind::Pinned => Beam3dSupport::Pinned,
+            SupportKind::SimplySupported => {
+                return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
+            }
+        };
+        mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
+    }
+    for (i, load) in scene.loads.iter().enumerate() {
+        let place = format!("loads[{i}]");
+        let v3 = |v: &[f64]| match v {
+            [a, b, c] => Ok([*a, *b, *c]),
+            _ => Err(value_error(file, &place, "a beam3d load needs 3 components")),
+        };
+        match load.spec() {
+            Some(LoadSpec::Point { at, force }) => {
+                let [x, y, z] = v3(at)?;
+                mesh.point_load(x, y, z, v3(force)?);
+            }
+            Some(LoadSpec::Gravity { acceleration }) => mesh.gravity(v3(acceleration)?),
+            Some(LoadSpec::Moment { at, moment }) => {
+                let x = match parse_boundary(at, body.length, body.width) {
+                    Ok(Boundary::XStart) => 0.0,
+                    Ok(Boundary::XEnd) => body.length,
+                    _ => return Err(value_error(file, &format!("{place}.at"), "a moment acts at x=0 or x=L")),
+                };
+                mesh.moment(x, v3(moment)?);
+            }
+            None => return Err(value_error(file, &place, "invalid load")),
+        }
+    }
+
+    let rigid_modes = mesh.rigid_body_modes();
+    let columns = mesh.columns();
+    let model = mesh.model.clone();
+    let mesh = Rc::new(mesh);
+    let probes = scene
+        .probes
+        .iter()
+        .map(|p| {
+            let c = |i: usize| p.at.get(i).copied().unwrap_or(0.0);
+            let (x, y, z) = (c(0), c(1), c(2));
+            let (m1, m2) = (mesh.clone(), mesh.clone());
+            ProbeEvaluator {
+                name: p.name.clone(),
+                position: p.at.clone(),
+                displacement: Box::new(move |e: &[f64]| m1.displacement(e, x, y, z).to_vec()),
+                rotation: Some(Box::new(move |e: &[f64]| m2.rotation(e, x).to_vec())),
+            }
+        })
+        .collect();
+    Ok(BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel: origin,
+        kernel_name: key.to_string(),
+        notices: notice.into_iter().collect(),
+        probes,
+    })
+}

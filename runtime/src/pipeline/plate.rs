@@ -1,0 +1,131 @@
+//! Rectangular laminated plates (plate): layers, supports, loads and probes of a scene on a [`PlateMesh`].
+//!
+//! Layers stack along z (bottom first, z = 0 the laminate mid-surface), each integrated inside one multi-layer
+//! Plate48 element per cell (connection type 1, C1). `svk` layers use the 3D Lamé constants; `orthotropic`
+//! plies their stiffness turned by `angle` degrees about z (fibre from x towards +y). `integration = "full"`
+//! is the 4 × 4 × 2-per-layer rule (locks in bending when ν ≠ 0), `"poisson_split"` the plane-stress split
+//! remedy ([`crate::element::plate48::plane_stress_split`]). Supports act on whole edges (see
+//! [`crate::model::PlateMesh`] for the coordinates each kind holds); loads: `point` (at [x, y, z], force
+//! [fx, fy, fz]) and `gravity` (acceleration [gx, gy, gz]); probes report 3-component displacements.
+
+use std::rc::Rc;
+
+use super::{BuiltModel, ProbeEvaluator, kernel_choice, value_error};
+use crate::error::Result;
+use crate::kernel;
+use crate::model::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
+use crate::scene::{Boundary, Elements, IntegrationKind, LoadSpec, Scene, SupportKind};
+
+/// Build the model of a validated plate scene.
+pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
+    let body = &scene.body;
+    let mut layers = Vec::with_capacity(body.layers.len());
+    for (i, layer) in body.layers.iter().enumerate() {
+        let key = format!("body.layers[{i}].material");
+        let material = scene
+            .materials
+            .get(&layer.material)
+            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
+        if let Some(iso) = material.isotropic_svk() {
+            let (lambda, mu) = iso.lame();
+            let stiffness = PlateStiffness::Isotropic { lambda, mu };
+            layers.push(PlateLayer { thickness: layer.thickness, stiffness, density: iso.density });
+        } else if let Some(ply) = material.orthotropic_ply() {
+            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
+            // Plates stack along z: the ply normal is element axis 2, the fibre turns about it.
+            let c = ply.element_stiffness(2, layer.angle);
+            if c.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
+            }
+            let stiffness = PlateStiffness::Anisotropic(c);
+            layers.push(PlateLayer { thickness: layer.thickness, stiffness, density: ply.density });
+        } else {
+            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
+        }
+    }
+    let elements = match body.elements {
+        Elements::Grid(g) => g,
+        Elements::Count(_) => return Err(value_error(file, "body.elements", "a plate takes [nx, ny]")),
+    };
+    let integration = match body.integration {
+        IntegrationKind::Full => PlateIntegration::Full,
+        IntegrationKind::PoissonSplit => PlateIntegration::PoissonSplit,
+        other => {
+            return Err(value_error(
+                file,
+                "body.integration",
+                format!(
+                    "integration {:?} is not available for plates (available: \"full\", \"poisson_split\")",
+                    other.name()
+                ),
+            ));
+        }
+    };
+    let plate = PlateBody { length: body.length, width: body.width, elements, layers, integration };
+    let key = plate.kernel_key();
+    let (kernel, notice) =
+        kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
+    let origin = kernel.origin();
+    let mut mesh = PlateMesh::new(plate, kernel)?;
+
+    for (i, support) in scene.supports.iter().enumerate() {
+        let boundary = support
+            .boundary(body)
+            .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
+        let edge = match boundary {
+            Boundary::XStart => PlateEdge::XStart,
+            Boundary::XEnd => PlateEdge::XEnd,
+            Boundary::YStart => PlateEdge::YStart,
+            Boundary::YEnd => PlateEdge::YEnd,
+        };
+        let kind = match support.kind {
+            SupportKind::Clamped => PlateSupport::Clamped,
+            SupportKind::Pinned => PlateSupport::Pinned,
+            SupportKind::SimplySupported => PlateSupport::SimplySupported,
+        };
+        mesh.support(edge, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
+    }
+    for (i, load) in scene.loads.iter().enumerate() {
+        let v3 = |v: &[f64]| [v.first().copied(), v.get(1).copied(), v.get(2).copied()];
+        match load.spec() {
+            Some(LoadSpec::Point { at, force }) => match (v3(at), v3(force)) {
+                ([Some(x), Some(y), Some(z)], [Some(fx), Some(fy), Some(fz)]) => mesh.point_load(x, y, z, [fx, fy, fz]),
+                _ => return Err(value_error(file, &format!("loads[{i}]"), "a plate point load needs 3 components")),
+            },
+            Some(LoadSpec::Gravity { acceleration }) => match v3(acceleration) {
+                [Some(gx), Some(gy), Some(gz)] => mesh.gravity([gx, gy, gz]),
+                _ => return Err(value_error(file, &format!("loads[{i}]"), "plate gravity needs 3 components")),
+            },
+            _ => return Err(value_error(file, &format!("loads[{i}]"), "this load is not available for plates yet")),
+        }
+    }
+
+    let rigid_modes = mesh.rigid_body_modes();
+    let columns = mesh.body.elements[0] * mesh.body.elements[1];
+    let model = mesh.model.clone();
+    let mesh = Rc::new(mesh);
+    let probes = scene
+        .probes
+        .iter()
+        .map(|p| {
+            let (mesh, at) = (mesh.clone(), p.at.clone());
+            let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
+            let (x, y, z) = (c(0), c(1), c(2));
+            ProbeEvaluator {
+                name: p.name.clone(),
+                position: p.at.clone(),
+                displacement: Box::new(move |e: &[f64]| mesh.displacement(e, x, y, z).to_vec()),
+                rotation: None,
+            }
+        })
+        .collect();
+    Ok(BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel: origin,
+        kernel_name: key.to_string(),
+        notices: notice.into_iter().collect(),
+        probes,
+    })
+}

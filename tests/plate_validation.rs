@@ -1,0 +1,355 @@
+//! Plate48 plates against Kirchhoff plate theory and classical laminate theory. Each test states its reference,
+//! source and tolerance.
+//!
+//! The linear-through-thickness Plate48 element locks in bending when ν ≠ 0 (its E33 is constant through the
+//! thickness, so the bending strains see the 3D stiffness λ + 2μ instead of the plate's E/(1 − ν²)). The tests show
+//! the error of the full rule and of Chrono's diagonal Poisson split, and check the remedy the runtime uses
+//! (`integration = "poisson_split"`, the plane-stress split of `element::plate48::plane_stress_split`).
+
+mod common;
+
+use common::{clt_abd, clt_q, clt_qbar, navier_uniform_load, plate_rigidity, rel};
+use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::kernel::{self, KernelChoice};
+use laminate_ancf::material::OrthotropicPly;
+use laminate_ancf::model::{
+    PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+};
+use laminate_ancf::solver::{StaticOptions, solve_static};
+use laminate_ancf::{run_scene, scene};
+
+const E: f64 = 2.1e11;
+const NU: f64 = 0.3;
+const RHO: f64 = 7800.0;
+
+fn steel() -> PlateStiffness {
+    let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
+    PlateStiffness::Isotropic { lambda, mu: E / (2.0 * (1.0 + NU)) }
+}
+
+/// Mesh a body with the generic kernel of its key.
+fn mesh(body: PlateBody) -> PlateMesh {
+    let (kernel, _) = kernel::select(body.kernel_key(), KernelChoice::Auto).expect("a kernel for every plate key");
+    PlateMesh::new(body, kernel).expect("valid plate")
+}
+
+/// Static solve of a mesh; returns the raw coordinates at equilibrium and the Newton iteration count.
+fn solve(mesh: &PlateMesh, load_steps: usize) -> (Vec<f64>, usize) {
+    let model = &mesh.model;
+    check_supported(model.n_coords, &model.constraints, &mesh.rigid_body_modes()).expect("supported");
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
+    let reduced = ReducedModel::new(model, &reduction);
+    let options = StaticOptions { load_steps, max_iterations: 30, ..StaticOptions::default() };
+    let solution = solve_static(&reduced, &options).expect("converges");
+    (reduced.raw_coordinates(&solution.q), solution.newton_iterations)
+}
+
+/// A plate strip (cylindrical bending, [`PlateMesh::plate_strip`]) of span `l` along x and thickness `t`, one
+/// element across its width, clamped at x = 0, with a tip line force `f` (N/m) or self-weight `g`; returns the
+/// tip deflection (−w at x = L, mid-surface).
+fn strip(layers: Vec<PlateLayer>, l: f64, nx: usize, integration: PlateIntegration, f: f64, g: f64) -> f64 {
+    let body = PlateBody { length: l, width: 0.1 * l, elements: [nx, 1], layers, integration };
+    let mut m = mesh(body);
+    m.plate_strip();
+    m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+    if f != 0.0 {
+        m.edge_load(PlateEdge::XEnd, [0.0, 0.0, -f]);
+    }
+    if g != 0.0 {
+        m.gravity([0.0, 0.0, -g]);
+    }
+    let (e, _) = solve(&m, 1);
+    -m.displacement(&e, l, 0.05 * l, 0.0)[2]
+}
+
+fn steel_layer(t: f64) -> Vec<PlateLayer> {
+    vec![PlateLayer { thickness: t, stiffness: steel(), density: RHO }]
+}
+
+const INTEGRATIONS: [(PlateIntegration, &str); 3] = [
+    (PlateIntegration::Full, "full 4x4x2"),
+    (PlateIntegration::PoissonSplit, "plane-stress split (remedy)"),
+    (PlateIntegration::PoissonSplitDiagonal, "Chrono diagonal split"),
+];
+
+/// Plate-strip cantilever under a tip line force F (N/m), ν = 0.3, L/t = 50, 16 elements.
+/// Reference: cylindrical bending of a plate strip (Timoshenko & Woinowsky-Krieger §1–2), w = F L³/(3D) with
+/// D = E t³/(12(1 − ν²)), plus the transverse shear term F L/(κ G t), κ = 5/6 (0.03% here).
+/// Tolerance 2% with the remedy (issue #4); the full rule must show its locking error (> 10%).
+#[test]
+fn strip_cantilever_tip_line_force() {
+    let (l, t): (f64, f64) = (1.0, 0.02);
+    let d = plate_rigidity(E, t, NU);
+    let f = 3.0 * d * 1e-4 / l.powi(3); // w/L ≈ 1e-4: linear range
+    let g_mod = E / (2.0 * (1.0 + NU));
+    let reference = f * l.powi(3) / (3.0 * d) + f * l / (5.0 / 6.0 * g_mod * t);
+    let mut errors = Vec::new();
+    for (integration, name) in INTEGRATIONS {
+        let w = strip(steel_layer(t), l, 16, integration, f, 0.0);
+        let err = rel(w, reference);
+        println!(
+            "strip, tip line force, {name:28}: w = {w:.6e}, reference {reference:.6e}, error {:+.3}%",
+            100.0 * (w - reference) / reference
+        );
+        errors.push(err);
+    }
+    assert!(errors[1] < 0.02, "remedy: error {:.3e} ≥ 2%", errors[1]);
+    assert!(errors[0] > 0.1, "the full rule should lock visibly (error {:.3e})", errors[0]);
+}
+
+/// Plate-strip cantilever under self-weight q = ρ g t, ν = 0.3, L/t = 50, 16 elements.
+/// Reference: w = q L⁴/(8D) + q L²/(2 κ G t) (Timoshenko & Woinowsky-Krieger §1–2; κ = 5/6). Tolerance 2% with the
+/// remedy.
+#[test]
+fn strip_cantilever_gravity() {
+    let (l, t): (f64, f64) = (1.0, 0.02);
+    let d = plate_rigidity(E, t, NU);
+    let g = 8.0 * d * 1e-4 / (RHO * t * l.powi(3));
+    let q = RHO * g * t;
+    let g_mod = E / (2.0 * (1.0 + NU));
+    let reference = q * l.powi(4) / (8.0 * d) + q * l * l / (2.0 * 5.0 / 6.0 * g_mod * t);
+    let mut errors = Vec::new();
+    for (integration, name) in INTEGRATIONS {
+        let w = strip(steel_layer(t), l, 16, integration, 0.0, g);
+        let err = rel(w, reference);
+        println!(
+            "strip, gravity, {name:28}: w = {w:.6e}, reference {reference:.6e}, error {:+.3}%",
+            100.0 * (w - reference) / reference
+        );
+        errors.push(err);
+    }
+    assert!(errors[1] < 0.02, "remedy: error {:.3e} ≥ 2%", errors[1]);
+    assert!(errors[0] > 0.1, "the full rule should lock visibly (error {:.3e})", errors[0]);
+}
+
+/// A scene for a plate; `extra` holds supports, loads and probes.
+fn plate_scene(
+    l: f64,
+    w: f64,
+    elements: [usize; 2],
+    integration: &str,
+    layers: &str,
+    extra: &str,
+    steps: usize,
+) -> String {
+    format!(
+        r#"
+[analysis]
+kind = "static"
+load_steps = {steps}
+
+[body]
+element = "plate"
+length = {l}
+width = {w}
+elements = [{}, {}]
+integration = "{integration}"
+
+{layers}
+
+[materials.steel]
+model = "svk"
+youngs_modulus = {E}
+poisson_ratio = {NU}
+density = {RHO}
+
+[materials.carbon]
+model = "orthotropic"
+youngs_modulus = [{}, {}, {}]
+poisson_ratio = [{}, {}, {}]
+shear_modulus = [{}, {}, {}]
+density = {}
+
+{extra}
+"#,
+        elements[0],
+        elements[1],
+        CARBON.youngs_modulus[0],
+        CARBON.youngs_modulus[1],
+        CARBON.youngs_modulus[2],
+        CARBON.poisson_ratio[0],
+        CARBON.poisson_ratio[1],
+        CARBON.poisson_ratio[2],
+        CARBON.shear_modulus[0],
+        CARBON.shear_modulus[1],
+        CARBON.shear_modulus[2],
+        CARBON.density,
+    )
+}
+
+/// A T300/5208-like carbon/epoxy ply (Jones, *Mechanics of Composite Materials*, Table 2.3 order of magnitude),
+/// transversely isotropic in 2–3.
+const CARBON: OrthotropicPly = OrthotropicPly {
+    youngs_modulus: [140e9, 10e9, 10e9],
+    poisson_ratio: [0.3, 0.3, 0.45],
+    shear_modulus: [5e9, 5e9, 10e9 / (2.0 * 1.45)],
+    density: 1600.0,
+};
+
+/// Simply supported square plate under a uniform load q (self-weight q = ρ g t), a/t = 100, ν = 0.3, run from a
+/// scene (`integration = "poisson_split"`, `simply_supported` on all four edges).
+/// Reference: the Navier double series (Timoshenko & Woinowsky-Krieger §28, eq. 131; 200 × 200 odd terms),
+/// w_centre = 0.00406235 q a⁴/D. Tolerance 2% at 16 × 16 elements with the remedy; the error must fall from 8 × 8
+/// to 16 × 16; the full rule is shown for comparison (it locks, > 10%).
+#[test]
+fn simply_supported_square_plate_matches_navier() {
+    let (a, t): (f64, f64) = (1.0, 0.01);
+    let d = plate_rigidity(E, t, NU);
+    // q such that w/t ≈ 0.01: linear range
+    let q = 0.01 * t * d / (0.00406235 * a.powi(4));
+    let g = q / (RHO * t);
+    let reference = navier_uniform_load(q, a, a, d, 0.5 * a, 0.5 * a, 200);
+    assert!(rel(reference, 0.00406235 * q * a.powi(4) / d) < 1e-5, "series vs the tabulated coefficient");
+    let layers = format!("[[body.layers]]\nthickness = {t}\nmaterial = \"steel\"");
+    let mut extra = String::new();
+    for edge in ["x=0", "x=L", "y=0", "y=W"] {
+        extra += &format!("[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n\n");
+    }
+    extra += &format!("[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, {}]\n\n", -g);
+    extra += &format!("[[probes]]\nname = \"centre\"\nat = [{}, {}, 0.0]\n", 0.5 * a, 0.5 * a);
+    let mut errors = Vec::new();
+    for (n, integration) in [(8, "poisson_split"), (16, "poisson_split"), (16, "full")] {
+        let text = plate_scene(a, a, [n, n], integration, &layers, &extra, 1);
+        let s = scene::load_str(&text, "ss_plate.toml").expect("valid scene");
+        let report = run_scene(&s, "ss_plate.toml").expect("solves");
+        let w = -report.probes[0].displacement[2];
+        let err = rel(w, reference);
+        println!(
+            "SS square plate {n}x{n}, {integration:13}: w_c = {w:.6e}, Navier {reference:.6e}, error {:+.3}% ({} dofs, {})",
+            100.0 * (w - reference) / reference,
+            report.dofs,
+            report.kernel_name
+        );
+        errors.push(err);
+    }
+    assert!(errors[1] < 0.02, "16x16 with the remedy: error {:.3e} ≥ 2%", errors[1]);
+    assert!(errors[1] < errors[0], "error does not fall with refinement: {errors:?}");
+    assert!(errors[2] > 0.1, "the full rule should lock visibly (error {:.3e})", errors[2]);
+}
+
+/// Orthotropic laminated plate strip [0/90/0] (equal plies, carbon/epoxy), cantilever under a tip line force,
+/// L/t = 100, 16 elements, cylindrical bending. Reference: CLT (Jones §4.2; Reddy §3.3) with D11 from the ply stack,
+/// D11 = ⅓ Σ Q̄11 (z_k³ − z_{k−1}³) with the reduced (σ33 = 0) ply stiffness; in cylindrical bending (κ_y = κ_xy = 0
+/// held) of a symmetric laminate w = F L³/(3 D11). Transverse shear adds F L/(κ Ḡ13 t) (≈ 0.3%, included with
+/// κ = 5/6 and the thickness average of G13 of the plies). Tolerance 2% with the remedy; [0/0/0] and [0/90/0]
+/// agree with their own D11; the full rule is printed.
+#[test]
+fn orthotropic_strip_matches_clt() {
+    let (l, t): (f64, f64) = (1.0, 0.01);
+    let [e1, e2, _] = CARBON.youngs_modulus;
+    let q = clt_q(e1, e2, CARBON.poisson_ratio[0], CARBON.shear_modulus[0]);
+    for (name, angles) in
+        [("[0/90/0]", [0.0, 90.0, 0.0]), ("[0/0/0]", [0.0, 0.0, 0.0]), ("[90/0/90]", [90.0, 0.0, 90.0])]
+    {
+        let plies: Vec<(f64, [[f64; 3]; 3])> = angles.iter().map(|&th| (t / 3.0, clt_qbar(&q, th))).collect();
+        let (_, _, dm) = clt_abd(&plies);
+        let d11 = dm[0][0];
+        // G13 of a ply in the x–z plane: G13 at 0°, G23 at 90°
+        let g13: f64 = angles
+            .iter()
+            .map(|&th| if th == 0.0 { CARBON.shear_modulus[1] } else { CARBON.shear_modulus[2] })
+            .sum::<f64>()
+            / 3.0;
+        let f = 3.0 * d11 * 1e-4 / l.powi(3);
+        let reference = f * l.powi(3) / (3.0 * d11) + f * l / (5.0 / 6.0 * g13 * t);
+        let layers = |integration| -> (PlateIntegration, Vec<PlateLayer>) {
+            let ls = angles
+                .iter()
+                .map(|&th| PlateLayer {
+                    thickness: t / 3.0,
+                    stiffness: PlateStiffness::Anisotropic(CARBON.element_stiffness(2, th)),
+                    density: CARBON.density,
+                })
+                .collect();
+            (integration, ls)
+        };
+        let mut errors = Vec::new();
+        for (integration, label) in INTEGRATIONS {
+            let (integration, ls) = layers(integration);
+            let w = strip(ls, l, 16, integration, f, 0.0);
+            println!(
+                "{name:9} strip, {label:28}: w = {w:.6e}, CLT {reference:.6e} (D11 = {d11:.4e}), error {:+.3}%",
+                100.0 * (w - reference) / reference
+            );
+            errors.push(rel(w, reference));
+        }
+        assert!(errors[1] < 0.02, "{name}: remedy error {:.3e} ≥ 2%", errors[1]);
+    }
+}
+
+/// Laminated carbon/epoxy plate cantilever under self-weight, large deflection: 1.5 m × 0.3 m, four 0.5 mm plies
+/// ([0/0/0/0] and [0/90/90/0]), clamped at x = 0, 12 × 2 elements, 10 load steps, run from scenes (type 1 + C1
+/// multi-layer elements, `poisson_split`). No closed-form reference: the solve must converge, the tip must sag by
+/// more than 10% of the span (large deflection, beyond the linear estimate's validity), the two corners at x = L
+/// must agree (symmetric layups), and the cross-ply laminate (smaller D11) must sag more. Corner deflections are
+/// printed, with the linear CLT estimate q L⁴/(8 D11) for scale.
+#[test]
+fn laminated_cantilever_self_weight_large_deflection() {
+    let (l, w, ply) = (1.5, 0.3, 0.0005);
+    let [e1, e2, _] = CARBON.youngs_modulus;
+    let q = clt_q(e1, e2, CARBON.poisson_ratio[0], CARBON.shear_modulus[0]);
+    let mut tips = Vec::new();
+    for (name, angles) in [("[0/0/0/0]", [0.0; 4]), ("[0/90/90/0]", [0.0, 90.0, 90.0, 0.0])] {
+        let mut layers = String::new();
+        for th in angles {
+            layers += &format!("[[body.layers]]\nthickness = {ply}\nmaterial = \"carbon\"\nangle = {th}\n\n");
+        }
+        let mut extra = String::from("[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n");
+        extra += "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n\n";
+        extra += &format!("[[probes]]\nname = \"corner_y0\"\nat = [{l}, 0.0, 0.0]\n\n");
+        extra += &format!("[[probes]]\nname = \"corner_yW\"\nat = [{l}, {w}, 0.0]\n\n");
+        extra += &format!("[[probes]]\nname = \"tip_mid\"\nat = [{l}, {}, 0.0]\n", 0.5 * w);
+        let text = plate_scene(l, w, [12, 2], "poisson_split", &layers, &extra, 10);
+        let s = scene::load_str(&text, "laminated_cantilever.toml").expect("valid scene");
+        let report = run_scene(&s, "laminated_cantilever.toml").expect("solves");
+        let plies: Vec<(f64, [[f64; 3]; 3])> = angles.iter().map(|&th| (ply, clt_qbar(&q, th))).collect();
+        let d11 = clt_abd(&plies).2[0][0];
+        let linear = CARBON.density * 9.81 * 4.0 * ply * l.powi(4) / (8.0 * d11);
+        let c0 = &report.probes[0].displacement;
+        let c1 = &report.probes[1].displacement;
+        println!(
+            "{name:12}: corner (L, 0) u = [{:.5}, {:.5}, {:.5}] m, corner (L, W) u = [{:.5}, {:.5}, {:.5}] m; \
+             linear CLT estimate w = {linear:.4} m; {} load steps, {} Newton iterations, {} dofs",
+            c0[0], c0[1], c0[2], c1[0], c1[1], c1[2], report.load_steps, report.newton_iterations, report.dofs
+        );
+        assert!(report.converged);
+        assert!(-c0[2] > 0.1 * l, "{name}: tip sag {} is not a large deflection", -c0[2]);
+        assert!(-c0[2] < linear, "{name}: large deflection should be below the linear estimate");
+        assert!((c0[2] - c1[2]).abs() < 1e-6 * l, "{name}: corners differ: {} vs {}", c0[2], c1[2]);
+        tips.push(-c0[2]);
+    }
+    assert!(tips[1] > tips[0], "cross-ply should sag more: {tips:?}");
+}
+
+/// Plate scene errors name their key: a beam element count, an integration plates do not take, a point outside
+/// the plate, and a plate with no support (rigid-body motion).
+#[test]
+fn plate_scene_errors_name_the_key() {
+    let layers = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"";
+    let clamp = "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n";
+    let base = plate_scene(1.0, 0.5, [4, 2], "full", layers, clamp, 1);
+    scene::load_str(&base, "ok.toml").expect("valid plate scene");
+    let cases = [
+        (base.replace("elements = [4, 2]", "elements = 4"), "body.elements"),
+        (base.replace("integration = \"full\"", "integration = \"sri\""), "body.integration"),
+        (
+            format!("{base}\n[[loads]]\nkind = \"point\"\nat = [1.0, 0.7, 0.0]\nforce = [0.0, 0.0, 1.0]\n"),
+            "loads[0].at",
+        ),
+        (format!("{base}\n[[probes]]\nname = \"p\"\nat = [0.5, 0.2]\n"), "probes[0].at"),
+    ];
+    for (text, key) in cases {
+        match scene::load_str(&text, "bad.toml") {
+            Err(laminate_ancf::Error::SceneValue { key: k, message, .. }) => {
+                assert_eq!(k, key, "{message}");
+                println!("{key}: {message}");
+            }
+            other => panic!("{key}: expected a SceneValue error, got {:?}", other.map(|_| ())),
+        }
+    }
+    let free = plate_scene(1.0, 0.5, [4, 2], "full", layers, "", 1);
+    let s = scene::load_str(&free, "free.toml").expect("parses");
+    let err = run_scene(&s, "free.toml").expect_err("an unsupported plate cannot be solved");
+    println!("no supports: {err}");
+    assert!(err.to_string().contains("rotation") || err.to_string().contains("translation"), "{err}");
+}
