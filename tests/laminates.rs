@@ -479,8 +479,8 @@ fn example_scene_json_contract() {
 /// A rough check that the example scene is physically sensible: the sandwich tip deflection lies between
 /// the face-only bending stiffness (core carries nothing) with core shear, and the rigid-core value.
 /// Reference: sandwich beam theory (Allen 1969; Zenkert, *An Introduction to Sandwich Construction*, §4):
-/// D = E_f t d² b / 2 (thin faces), S = G_c b d²/c; δ = P L³/(3D) + P L/S. Tolerance: within 25% (the faces'
-/// own bending, the core's axial stiffness and the element's discretisation are left out).
+/// D = E_f t d² b / 2 (thin faces), S = G_c b d²/c; δ = P L³/(3D) + P L/S. Tolerance: within 5% (the faces'
+/// own bending, the core's axial stiffness and the element's discretisation, a few percent, are left out).
 #[test]
 fn example_scene_is_close_to_sandwich_theory() {
     let scene = scene::load_file(std::path::Path::new(EXAMPLE)).expect("scene");
@@ -497,7 +497,7 @@ fn example_scene_is_close_to_sandwich_theory() {
         p * l.powi(3) / (3.0 * bending),
         p * l / shear
     );
-    assert!(rel(tip, reference) < 0.25, "{tip} vs {reference}");
+    assert!(rel(tip, reference) < 0.05, "{tip} vs {reference}");
 }
 
 /// Elimination stays sparse and linear in size for every layout (issue #3 item 3): the rows of T = ∂e/∂q have a

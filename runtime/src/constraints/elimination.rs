@@ -9,9 +9,8 @@
 //!   [`Error::ConflictingConstraints`] naming the row;
 //! * otherwise one coordinate becomes **dependent**: threshold partial pivoting, among the coefficients within a
 //!   factor 10 of the largest (or any, for a coordinate only this row references) the coordinate that the fewest
-//!   rows reference (then the fewest later rows, the
-//!   largest |coefficient|, the smallest raw index; deterministic; keeps T sparse for chains of ties, see
-//!   `add_row`).
+//!   rows reference (then the fewest later rows, the largest |coefficient|, the smallest raw index;
+//!   deterministic; keeps T sparse for chains of ties, see `add_row`).
 //!
 //! `scale` is the row's largest |coefficient|, including the magnitudes of the terms brought in by substitution;
 //! `scale_c` is the largest of |c_i| and the substituted constants' contributions, where a substituted constant
