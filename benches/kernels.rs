@@ -2,7 +2,7 @@
 //! (same inputs for both), one thread. Criterion measures each; a closing table prints ns per element, the
 //! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s.
 //!
-//! `cargo bench --bench kernels` (add `-- --quick` for a fast pass).
+//! `cargo bench --bench kernels` (add `-- --quick` for a fast pass; `ANCF_BENCH_KERNELS=beam3d` to run a subset).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -59,7 +59,9 @@ fn main() {
     let mut criterion = Criterion::default().configure_from_args();
     let mut rows = Vec::new();
     let mut layer_rows = Vec::new();
-    for entry in CATALOGUE {
+    // ANCF_BENCH_KERNELS=substring limits the run to matching kernel names.
+    let only = std::env::var("ANCF_BENCH_KERNELS").unwrap_or_default();
+    for entry in CATALOGUE.iter().filter(|e| e.name.contains(only.as_str())) {
         let cases = inputs(entry);
         if cases.is_empty() {
             continue;
