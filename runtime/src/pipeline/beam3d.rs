@@ -13,7 +13,7 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, kernel_choice, value_error};
+use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, value_error};
 use crate::error::Result;
 use crate::kernel::{self, Integration};
 use crate::model::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
@@ -86,21 +86,8 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let mut mesh = Beam3dMesh::new(beam, kernel);
 
     for (i, support) in scene.supports.iter().enumerate() {
-        let boundary = support
-            .boundary(body)
-            .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
-        let node = match boundary {
-            Boundary::XStart => mesh.end_node(false),
-            Boundary::XEnd => mesh.end_node(true),
-            _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
-        };
-        let kind = match support.kind {
-            SupportKind::Clamped => Beam3dSupport::Clamped,
-            SupportKind::Pinned => Beam3dSupport::Pinned,
-            SupportKind::SimplySupported => {
-                return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
-            }
-        };
+        let node = mesh.end_node(beam_support_end(file, body, i, support)?);
+        let kind = if support.kind == SupportKind::Clamped { Beam3dSupport::Clamped } else { Beam3dSupport::Pinned };
         mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
     }
     for (i, load) in scene.loads.iter().enumerate() {

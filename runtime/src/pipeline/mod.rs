@@ -50,6 +50,23 @@ pub(crate) fn value_error(file: &str, key: &str, message: impl Into<String>) -> 
     Error::SceneValue { file: file.into(), key: key.into(), message: message.into() }
 }
 
+/// A beam support's cross-section end (`true` for x = L), checked: beams hold whole cross-sections at x = 0 or
+/// x = L, clamped or pinned. Shared by the beam2d and beam3d builders.
+pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support: &scene::Support) -> Result<bool> {
+    let boundary = support
+        .boundary(body)
+        .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
+    let at_end = match boundary {
+        scene::Boundary::XStart => false,
+        scene::Boundary::XEnd => true,
+        _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
+    };
+    if support.kind == scene::SupportKind::SimplySupported {
+        return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
+    }
+    Ok(at_end)
+}
+
 /// The scene's kernel choice in the runtime's terms.
 pub(crate) fn kernel_choice(choice: scene::KernelChoice) -> KernelChoice {
     match choice {
