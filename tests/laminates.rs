@@ -98,6 +98,7 @@ const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/laminate_type
 const SEPARATE_C1: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"separate\"";
 const TYPE1_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"";
 const TYPE2_C0: &str = "connection = \"type2\"\ncontinuity = \"C0\"";
+const SEPARATE_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"\nlayer_elements = \"separate\"";
 
 /// L identical layers (same material) are the single-layer body: type 1 + C1 with explicit layer elements vs the
 /// one-layer scene. Reference: the one-layer run (design §4: C1 ties leave exactly one layer's coordinates, and the
@@ -169,6 +170,59 @@ fn explicit_layer_elements_equal_the_multi_layer_element() {
     assert!(tc[1] < -0.05, "large deflection expected: {tc:?}");
     assert!(err < 1e-9, "{err:.2e}");
     assert_eq!(rc.dofs, rs.dofs);
+}
+
+/// Type 1 + C0 on the column's own coordinates (one C0 column kernel per column, no tie rows) == the same body
+/// from separate layer elements tied by constraint rows and eliminated. Reference: the separate-layer run (design
+/// §4: the column coordinates are an independent set of the tied layer coordinates, so both are the same
+/// kinematics). Large deflection (δ/L ≈ 5–10%), ν ≠ 0, layups whose reference layer (holding y = 0) is ⌊L/2⌋
+/// (generated column kernels of the default catalogue) and one where it is not (generic column, with a notice).
+/// Tolerance 1e-9 relative (round-off of the converged states); DOF counts equal.
+#[test]
+fn c0_column_equals_separate_layer_elements() {
+    let mats = iso("a", 7.0e10, 0.33, 2700.0)
+        + &iso("b", 2.1e11, 0.3, 7800.0)
+        + &iso("c", 3.0e9, 0.4, 1200.0)
+        + &ortho("ply", [181e9, 10.3e9, 10.3e9], [0.28, 0.28, 0.4], [7.17e9, 7.17e9, 3.68e9]);
+    let cases: [(&str, Vec<(f64, &str, f64)>, f64, &str); 5] = [
+        ("2 iso", vec![(0.006, "a", 0.0), (0.006, "b", 0.0)], -400.0, "generated"),
+        ("3 iso", vec![(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)], -200.0, "generated"),
+        (
+            "4 iso",
+            vec![(0.003, "b", 0.0), (0.004, "c", 0.0), (0.004, "c", 0.0), (0.003, "a", 0.0)],
+            -200.0,
+            "generated",
+        ),
+        ("3 iso, y = 0 in layer 0", vec![(0.012, "b", 0.0), (0.002, "c", 0.0), (0.003, "a", 0.0)], -600.0, "generic"),
+        ("[0/90] ply", vec![(0.004, "ply", 0.0), (0.004, "ply", 90.0)], -80.0, "generated"),
+    ];
+    for (name, layers, force, expected_kernel) in cases {
+        let mut column = Lam::new(1.0, 0.03, 6, &layers, &mats).with(TYPE1_C0);
+        column.force = [0.0, force];
+        column.steps = 4;
+        let mut separate = column.with(SEPARATE_C0);
+        separate.force = column.force;
+        separate.steps = 4;
+        let (rc, rs) = (column.run(), separate.run());
+        let (tc, ts) = (&rc.probes[0].displacement, &rs.probes[0].displacement);
+        let err = rel(tc[1], ts[1]).max(rel(tc[0], ts[0]));
+        println!(
+            "{name}: column {tc:?} ({} dofs, {} rows, {} {}), separate {ts:?} ({} dofs, {} rows): rel. diff {err:.2e}",
+            rc.dofs,
+            rc.constraints.rows,
+            rc.kernel.name(),
+            rc.kernel_name,
+            rs.dofs,
+            rs.constraints.rows
+        );
+        assert!(tc[1] < -0.04, "{name}: large deflection expected: {tc:?}");
+        assert!(err < 1e-9, "{name}: {err:.2e}");
+        assert_eq!(rc.dofs, rs.dofs, "{name}");
+        assert_eq!(rc.kernel.name(), expected_kernel, "{name}: {}", rc.kernel_name);
+        if expected_kernel == "generic" {
+            assert!(rc.notices.iter().any(|n| n.contains("reference layer")), "{name}: {:?}", rc.notices);
+        }
+    }
 }
 
 /// Bi-material cantilever (aluminium under steel, ν = 0) vs transformed-section beam theory (Gere & Timoshenko,
@@ -409,14 +463,16 @@ fn conflicting_supports_fail_with_the_row_named() {
 }
 
 /// DOF / row / redundant counts of a 3-layer, 4-element clamped beam in each (connection, continuity), separate
-/// layer elements, default supports. Reference: design §4 counting: raw type 1 = 12·L·N, type 2 = 6·L·(N+1); C1
-/// leaves 6(N+1) − 6, C0 leaves 10(N+1) − 10.
+/// layer elements (and the C0 column), default supports. Reference: design §4 counting: raw type 1 = 12·L·N,
+/// type 2 = 6·L·(N+1), C0 column (6 + 2(L−1))(N+1); C1 leaves 6(N+1) − 6, C0 leaves 10(N+1) − 10.
 #[test]
 fn dof_and_row_counts_of_a_three_layer_beam() {
     let base = sandwich().elements(4);
     let cases = [
         ("type1", "C1", SEPARATE_C1.to_string(), 144, 120, 0, 24),
-        ("type1", "C0", TYPE1_C0.to_string(), 144, 104, 0, 40),
+        ("type1", "C0", SEPARATE_C0.to_string(), 144, 104, 0, 40),
+        // The C0 column on its own coordinates: 10 per node, only the clamp's 10 rows.
+        ("type1", "C0 column", TYPE1_C0.to_string(), 50, 10, 0, 40),
         ("type2", "C1", "connection = \"type2\"\ncontinuity = \"C1\"".to_string(), 90, 74, 8, 24),
         ("type2", "C0", TYPE2_C0.to_string(), 90, 54, 4, 40),
     ];

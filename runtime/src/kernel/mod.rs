@@ -10,4 +10,4 @@ mod select;
 
 pub use element_kernel::{ElementKernel, KernelOrigin};
 pub use key::{ElementKind, Geometry, Integration, KernelKey, MaterialKind};
-pub use select::{KernelChoice, catalogue_hint, generic, generic_column, select};
+pub use select::{KernelChoice, catalogue_hint, generic, generic_column, select, select_column};

@@ -34,6 +34,41 @@ pub fn select(key: KernelKey, choice: KernelChoice) -> Result<(Arc<dyn ElementKe
     }
 }
 
+/// The C0 column kernel for `key` with reference layer `reference` under `choice` (generated where the
+/// catalogue has this key *and* reference layer, generic otherwise), and a notice when `Auto` fell back.
+pub fn select_column(
+    key: KernelKey,
+    reference: usize,
+    choice: KernelChoice,
+) -> Result<(Arc<dyn ElementKernel>, Option<String>), String> {
+    let generated = || generated::find_column(&key, reference).map(|entry| Arc::new(entry) as Arc<dyn ElementKernel>);
+    let generic = || generic_column(key, reference).ok_or_else(|| no_kernel(&key));
+    let hint = || column_hint(&key, reference);
+    match choice {
+        KernelChoice::Generic => Ok((generic()?, None)),
+        KernelChoice::Generated => generated().map(|k| (k, None)).ok_or_else(|| {
+            format!("C0 column kernel {key} (reference layer {reference}) is not generated; {}", hint())
+        }),
+        KernelChoice::Auto => match generated() {
+            Some(k) => Ok((k, None)),
+            None => Ok((generic()?, Some(format!("C0 column kernel {key} runs generic; {}", hint())))),
+        },
+    }
+}
+
+/// How to generate the C0 column kernel for `key` and `reference`, or why the catalogue cannot.
+fn column_hint(key: &KernelKey, reference: usize) -> String {
+    let generated_reference = key.layers / 2;
+    if reference != generated_reference {
+        format!(
+            "the catalogue generates columns whose reference layer (the layer holding the laminate mid-surface \
+             y = 0) is layer {generated_reference}, this layup's is layer {reference}"
+        )
+    } else {
+        format!("{} c0_columns = true", catalogue_hint(key))
+    }
+}
+
 /// The generic kernel serving `key`, if the runtime implements that combination.
 pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
     match (key.element, key.material, key.integration) {

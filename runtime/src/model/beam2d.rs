@@ -11,6 +11,13 @@
 //!   are joined at the laminate reference surface y = 0: equal r, r_x, r_y of the *reference layer* (the layer
 //!   containing y = 0; the layer above when y = 0 is an interface) at (node, y = 0), and for C0 equal r_y of
 //!   every other layer at the shared node (for C1 those rows would be redundant and are not added).
+//! * [`Beam2dLayout::C0Column`] — connection type 1 with C0 continuity in the column's own independent
+//!   coordinates: node i holds, at (6 + 2(L−1))·i, the reference surface's r, r_x, r_y (the reference layer's
+//!   field at y = 0) and then r_y of every other layer in ascending order; column j reads nodes j and j+1 and is
+//!   one C0 column kernel (generated per layer count, or the generic column). The interface ties are built into
+//!   the coordinates ([`crate::kernel::generic::column`]) and neighbouring columns share the node, so the model has
+//!   no tie rows at all — the same kinematics as `Layers { Type1, C0 }` with the global elimination, to round-off.
+//!   Each layer's field is [`ColumnLayerShape`] in the laminate's y.
 //! * [`Beam2dLayout::Layers`] with [`Connection::Type2`] — each layer an ordinary chain of Beam2D12 elements with
 //!   shared nodes (layer k, node i at 6((N+1)k + i)), its own reference line and local y; layers tied at every
 //!   interface node i (evaluated in element i at ξ = 0, the last node in the last element at ξ = 1).
@@ -27,8 +34,10 @@ use crate::constraints::{ConstraintRow, LinearConstraints};
 use crate::element::beam2d12;
 use crate::kernel::{ElementKernel, MaterialKind};
 
-use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint};
+use super::c0_column::ColumnLayerShape;
+use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
 use super::{ElementInstance, Model};
+use crate::kernel::generic::column::{column_coords, layer_maps};
 
 /// In-plane stiffness of a layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,6 +88,8 @@ impl Beam2dLayer {
 pub enum Beam2dLayout {
     /// One element per column integrating all layers (type 1 + C1 kinematics, no layer ties).
     MultiLayerElement,
+    /// One C0 column kernel per column on the column's independent coordinates (type 1 + C0, no layer ties).
+    C0Column,
     /// Every layer its own Beam2D12 elements, tied by constraint rows.
     Layers {
         /// Connection type.
@@ -127,12 +138,22 @@ pub struct Beam2dBody {
 }
 
 impl Beam2dBody {
-    /// Layers integrated by one element: L for the multi-layer element, 1 for separate layer elements.
+    /// Layers integrated by one element: L for the multi-layer element and the C0 column, 1 for separate layer
+    /// elements.
     pub fn kernel_layers(&self) -> usize {
         match self.layout {
-            Beam2dLayout::MultiLayerElement => self.layers.len(),
+            Beam2dLayout::MultiLayerElement | Beam2dLayout::C0Column => self.layers.len(),
             Beam2dLayout::Layers { .. } => 1,
         }
+    }
+
+    /// The reference layer: the layer containing the laminate mid-surface y = 0 (the one above when y = 0 is an
+    /// interface). Supports and the joins between type-1 columns act on its field at y = 0.
+    pub fn reference_layer(&self) -> usize {
+        let total: f64 = self.layers.iter().map(|l| l.thickness).sum();
+        let tol = 1e-12 * total;
+        let bounds = layer_bounds(&self.layers);
+        bounds.iter().position(|&(_, top)| top > tol).unwrap_or(self.layers.len().saturating_sub(1))
     }
 
     /// Material model of the kernel: anisotropic as soon as one layer has a general Voigt stiffness (isotropic
@@ -155,10 +176,11 @@ pub enum Beam2dSupport {
     Pinned,
 }
 
-/// A run of layers integrated by one element per column, with the element's raw coordinates per column.
+/// A run of layers integrated by one element per column, with the element's raw coordinates per column — or,
+/// in a C0 column, one layer whose field is a combination of the column's coordinates.
 #[derive(Clone, Debug)]
 struct Slab {
-    /// Laminate y of the elements' reference line (their local y = 0).
+    /// Laminate y of the elements' reference line (their local y = 0; 0 in a C0 column).
     y_ref: f64,
     /// Laminate y bounds of the slab.
     y_bot: f64,
@@ -166,8 +188,17 @@ struct Slab {
     /// Layers it integrates.
     first_layer: usize,
     layer_count: usize,
-    /// Raw coordinate indices of the slab's element in each column.
-    dofs: Vec<[usize; 12]>,
+    /// Raw coordinate indices the slab's field reads in each column (its element's 12, or the column's).
+    dofs: Vec<Vec<usize>>,
+    /// The layer's field in the column's coordinates (C0 column only); `None`: the Beam2D12 element's own.
+    column_shape: Option<ColumnLayerShape>,
+}
+
+impl Slab {
+    /// Local y of the middle of the slab (where a layer's "own reference line" is).
+    fn mid_local(&self) -> f64 {
+        0.5 * (self.y_bot + self.y_top) - self.y_ref
+    }
 }
 
 /// A meshed planar beam body and the model being built from it.
@@ -179,6 +210,10 @@ pub struct Beam2dMesh {
     slabs: Vec<Slab>,
     /// Slab holding the reference surface y = 0.
     reference_slab: usize,
+    /// Beam2D12 shape functions of one element (length l_e).
+    element_shape: Beam2d12Shape,
+    /// Raw coordinates per node (6, or 6 + 2(L − 1) in a C0 column); nodes are contiguous blocks.
+    node_block: usize,
 }
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
@@ -197,12 +232,13 @@ impl Beam2dMesh {
         let le = body.length / n as f64;
         let bounds = layer_bounds(&body.layers);
         let total: f64 = body.layers.iter().map(|l| l.thickness).sum();
-        let tol = 1e-12 * total;
         let l_count = body.layers.len();
-        let reference_layer = bounds.iter().position(|&(_, top)| top > tol).unwrap_or(l_count.saturating_sub(1));
+        let reference_layer = body.reference_layer();
+        let element_shape = Beam2d12Shape { length: le };
+        let mut node_block = 6;
         let (slabs, n_coords, reference) = match body.layout {
             Beam2dLayout::MultiLayerElement => {
-                let dofs = (0..n).map(|j| std::array::from_fn(|a| 6 * j + a)).collect();
+                let dofs = (0..n).map(|j| (6 * j..6 * j + 12).collect()).collect();
                 let slab = Slab {
                     y_ref: 0.0,
                     y_bot: -0.5 * total,
@@ -210,12 +246,42 @@ impl Beam2dMesh {
                     first_layer: 0,
                     layer_count: l_count,
                     dofs,
+                    column_shape: None,
                 };
                 let mut reference = vec![0.0; 6 * (n + 1)];
                 for i in 0..=n {
                     reference[6 * i..6 * i + 6].copy_from_slice(&node_reference(i as f64 * le, 0.0));
                 }
                 (vec![slab], 6 * (n + 1), reference)
+            }
+            Beam2dLayout::C0Column => {
+                let per_column = column_coords(l_count);
+                node_block = per_column / 2;
+                let mut reference = vec![0.0; node_block * (n + 1)];
+                for i in 0..=n {
+                    let node = &mut reference[node_block * i..node_block * (i + 1)];
+                    node[..6].copy_from_slice(&node_reference(i as f64 * le, 0.0));
+                    for v in 3..node_block / 2 {
+                        node[2 * v + 1] = 1.0; // every other layer's r_y = (0, 1)
+                    }
+                }
+                let dofs: Vec<Vec<usize>> =
+                    (0..n).map(|j| (node_block * j..node_block * j + per_column).collect()).collect();
+                let slabs = layer_maps(le, &bounds, reference_layer)
+                    .into_iter()
+                    .zip(&bounds)
+                    .enumerate()
+                    .map(|(k, (map, &(bot, top)))| Slab {
+                        y_ref: 0.0,
+                        y_bot: bot,
+                        y_top: top,
+                        first_layer: k,
+                        layer_count: 1,
+                        dofs: dofs.clone(),
+                        column_shape: Some(ColumnLayerShape { element: element_shape, map, vectors: per_column / 2 }),
+                    })
+                    .collect();
+                (slabs, node_block * (n + 1), reference)
             }
             Beam2dLayout::Layers { connection: Connection::Type1, .. } => {
                 let n_coords = 12 * l_count * n;
@@ -225,13 +291,13 @@ impl Beam2dMesh {
                     .enumerate()
                     .map(|(k, &(bot, top))| {
                         let y_ref = 0.5 * (bot + top);
-                        let dofs: Vec<[usize; 12]> =
-                            (0..n).map(|j| std::array::from_fn(|a| 12 * (j * l_count + k) + a)).collect();
+                        let dofs: Vec<Vec<usize>> =
+                            (0..n).map(|j| (12 * (j * l_count + k)..12 * (j * l_count + k + 1)).collect()).collect();
                         for (j, d) in dofs.iter().enumerate() {
                             reference[d[0]..d[0] + 6].copy_from_slice(&node_reference(j as f64 * le, y_ref));
                             reference[d[6]..d[6] + 6].copy_from_slice(&node_reference((j + 1) as f64 * le, y_ref));
                         }
-                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs }
+                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs, column_shape: None }
                     })
                     .collect();
                 (slabs, n_coords, reference)
@@ -249,8 +315,8 @@ impl Beam2dMesh {
                             reference[base + 6 * i..base + 6 * i + 6]
                                 .copy_from_slice(&node_reference(i as f64 * le, y_ref));
                         }
-                        let dofs = (0..n).map(|j| std::array::from_fn(|a| base + 6 * j + a)).collect();
-                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs }
+                        let dofs = (0..n).map(|j| (base + 6 * j..base + 6 * j + 12).collect()).collect();
+                        Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs, column_shape: None }
                     })
                     .collect();
                 (slabs, n_coords, reference)
@@ -258,11 +324,24 @@ impl Beam2dMesh {
         };
         let reference_slab = match body.layout {
             Beam2dLayout::MultiLayerElement => 0,
-            Beam2dLayout::Layers { .. } => reference_layer,
+            Beam2dLayout::C0Column | Beam2dLayout::Layers { .. } => reference_layer,
         };
         let anisotropic = body.material_kind() == MaterialKind::SvkAnisotropic;
-        let mut elements = Vec::with_capacity(n * slabs.len());
-        for (s, slab) in slabs.iter().enumerate() {
+        // The slabs one kernel call integrates: a C0 column's kernel spans every layer (laminate y, y_ref = 0).
+        let kernel_slabs = match body.layout {
+            Beam2dLayout::C0Column => vec![Slab {
+                y_ref: 0.0,
+                y_bot: -0.5 * total,
+                y_top: 0.5 * total,
+                first_layer: 0,
+                layer_count: l_count,
+                dofs: slabs[0].dofs.clone(),
+                column_shape: None,
+            }],
+            _ => slabs.clone(),
+        };
+        let mut elements = Vec::with_capacity(n * kernel_slabs.len());
+        for (s, slab) in kernel_slabs.iter().enumerate() {
             let mut params = vec![le, body.width];
             let slab_layers = bounds.iter().zip(&body.layers).skip(slab.first_layer).take(slab.layer_count);
             for (&(bot, top), layer) in slab_layers {
@@ -278,10 +357,11 @@ impl Beam2dMesh {
             for (j, d) in slab.dofs.iter().enumerate() {
                 let label = match body.layout {
                     Beam2dLayout::MultiLayerElement => format!("element {j}"),
+                    Beam2dLayout::C0Column => format!("column {j}"),
                     Beam2dLayout::Layers { .. } => format!("layer {s}, element {j}"),
                 };
                 elements.push(ElementInstance {
-                    dofs: d.to_vec(),
+                    dofs: d.clone(),
                     params: params.clone(),
                     kernel: kernel.clone(),
                     label,
@@ -295,7 +375,7 @@ impl Beam2dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab };
+        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab, element_shape, node_block };
         mesh.add_layer_ties();
         mesh
     }
@@ -321,8 +401,17 @@ impl Beam2dMesh {
         if at_end { self.body.elements } else { 0 }
     }
 
-    fn shape(&self) -> Beam2d12Shape {
-        Beam2d12Shape { length: self.element_length() }
+    /// Shape functions of slab `s`'s field in the coordinates it reads.
+    fn shape_of(&self, s: usize) -> &dyn ShapeEvaluator {
+        match &self.slabs[s].column_shape {
+            Some(column) => column,
+            None => &self.element_shape,
+        }
+    }
+
+    /// Slab `s`'s field at (column, ξ, local y).
+    fn point(&self, s: usize, column: usize, xi: f64, y: f64) -> PointAt<'_> {
+        PointAt { shape: self.shape_of(s), dofs: &self.slabs[s].dofs[column], point: [xi, y] }
     }
 
     /// Column and ξ at which node i is evaluated (element i at ξ = 0; the last node in the last element).
@@ -337,10 +426,11 @@ impl Beam2dMesh {
         if slab.y_bot.abs() <= tol { slab.y_bot - slab.y_ref } else { -slab.y_ref }
     }
 
-    /// Continuity of the layer ties, if the layers are separate elements.
+    /// Continuity between the layers, if each layer has its own field (separate elements or a C0 column).
     fn continuity(&self) -> Option<Continuity> {
         match self.body.layout {
             Beam2dLayout::MultiLayerElement => None,
+            Beam2dLayout::C0Column => Some(Continuity::C0),
             Beam2dLayout::Layers { continuity, .. } => Some(continuity),
         }
     }
@@ -353,19 +443,15 @@ impl Beam2dMesh {
 
     /// Rows r_β(a) − r_β(b) = 0 between (slab, column, ξ, local y) points.
     fn tie_points(&mut self, a: (usize, usize, f64, f64), b: (usize, usize, f64, f64), d: Derivative, label: &str) {
-        let shape = self.shape();
-        let (da, db) = (self.slabs[a.0].dofs[a.1], self.slabs[b.0].dofs[b.1]);
-        let pa = ElementPoint { shape: &shape, dofs: &da, point: &[a.2, a.3] };
-        let pb = ElementPoint { shape: &shape, dofs: &db, point: &[b.2, b.3] };
-        let rows = laminate::tie(&pa, &pb, d, label);
+        let (pa, pb) = (self.point(a.0, a.1, a.2, a.3), self.point(b.0, b.1, b.2, b.3));
+        let rows = laminate::tie(&pa.get(), &pb.get(), d, label);
         self.push_rows(rows);
     }
 
     /// Rows r_β(p) = r_β,reference(p) + offset at a (slab, column, ξ, local y) point.
     fn hold_point(&mut self, p: (usize, usize, f64, f64), d: Derivative, offset: [f64; 2], label: &str) {
-        let shape = self.shape();
-        let dofs = self.slabs[p.0].dofs[p.1];
-        let point = ElementPoint { shape: &shape, dofs: &dofs, point: &[p.2, p.3] };
+        let at = self.point(p.0, p.1, p.2, p.3);
+        let point = at.get();
         let value = laminate::evaluate(&point, d, &self.model.reference);
         let target = [value[0] + offset[0], value[1] + offset[1]];
         let rows = laminate::hold(&point, d, &target, label);
@@ -375,8 +461,7 @@ impl Beam2dMesh {
     /// Interface ties and (type 1) the assembly conditions between columns.
     fn add_layer_ties(&mut self) {
         let Beam2dLayout::Layers { connection, continuity } = self.body.layout else { return };
-        let shape = self.shape();
-        let derivatives = laminate::interface_derivatives(&shape, continuity);
+        let derivatives = laminate::interface_derivatives(&self.element_shape, continuity);
         let n = self.body.elements;
         let half: Vec<f64> = self.body.layers.iter().map(|l| 0.5 * l.thickness).collect();
         let rho = self.reference_slab;
@@ -453,16 +538,18 @@ impl Beam2dMesh {
                     self.hold_point((rho, j, xi, y0), Derivative::Dy, zero, &reference_label);
                     if continuity == Continuity::C0 {
                         for k in (0..self.slabs.len()).filter(|&k| k != rho) {
-                            self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
+                            let y = self.slabs[k].mid_local();
+                            self.hold_point((k, j, xi, y), Derivative::Dy, zero, &layer_label(k));
                         }
                     }
                 }
             }
             SupportLayers::EveryLayer => {
                 for k in 0..self.slabs.len() {
-                    self.hold_point((k, j, xi, 0.0), Derivative::Value, zero, &layer_label(k));
+                    let y = self.slabs[k].mid_local();
+                    self.hold_point((k, j, xi, y), Derivative::Value, zero, &layer_label(k));
                     if clamped {
-                        self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
+                        self.hold_point((k, j, xi, y), Derivative::Dy, zero, &layer_label(k));
                     }
                 }
                 if clamped {
@@ -471,9 +558,10 @@ impl Beam2dMesh {
             }
             SupportLayers::EveryCoordinate => {
                 for k in 0..self.slabs.len() {
+                    let y = self.slabs[k].mid_local();
                     for d in [Derivative::Value, Derivative::Dx, Derivative::Dy] {
                         if clamped || d == Derivative::Value {
-                            self.hold_point((k, j, xi, 0.0), d, zero, &layer_label(k));
+                            self.hold_point((k, j, xi, y), d, zero, &layer_label(k));
                         }
                     }
                 }
@@ -494,7 +582,7 @@ impl Beam2dMesh {
     ) {
         let s = layer.min(self.slabs.len() - 1);
         let (j, xi) = self.node_place(node.min(self.body.elements));
-        let y = if self.continuity().is_some() { 0.0 } else { self.slabs[s].y_ref };
+        let y = if self.continuity().is_some() { self.slabs[s].mid_local() } else { self.slabs[s].y_ref };
         self.hold_point((s, j, xi, y), derivative, offset, &format!("{label}: layer {layer}, node {node}"));
     }
 
@@ -514,10 +602,13 @@ impl Beam2dMesh {
     /// Add a point force of fixed direction at the material point (x, y) to the external force.
     pub fn point_load(&mut self, x: f64, y: f64, force: [f64; 2]) {
         let (j, xi) = self.locate(x);
-        let slab = &self.slabs[self.slab_at(y)];
-        let q = beam2d12::point_force(xi, y - slab.y_ref, self.element_length(), force);
-        for (local, value) in q.iter().enumerate() {
-            self.model.external_force[slab.dofs[j][local]] += value;
+        let s = self.slab_at(y);
+        // Virtual work f · δr(P): row c of r(P) weighted by f_c.
+        let rows = self.point(s, j, xi, y - self.slabs[s].y_ref).get().rows(Derivative::Value);
+        for (row, f) in rows.iter().zip(force) {
+            for &(d, v) in row {
+                self.model.external_force[d] += f * v;
+            }
         }
     }
 
@@ -530,6 +621,15 @@ impl Beam2dMesh {
                 .map(|k| (bounds[k].0 - slab.y_ref, bounds[k].1 - slab.y_ref, self.body.layers[k].density))
                 .collect();
             let q = beam2d12::gravity_force(le, width, &layers, g);
+            // In a C0 column the layer's element coordinates are T_k q: its generalized force is T_kᵀ Q_k.
+            let q = match &slab.column_shape {
+                Some(column) => {
+                    let mut t = vec![0.0; 2 * column.vectors];
+                    column.map.add_transposed(&q, &mut t);
+                    t
+                }
+                None => q.to_vec(),
+            };
             for dofs in &slab.dofs {
                 for (local, value) in q.iter().enumerate() {
                     self.model.external_force[dofs[local]] += value;
@@ -546,37 +646,47 @@ impl Beam2dMesh {
     /// Displacement of the material point (x, y) for raw coordinates `e`.
     pub fn displacement(&self, e: &[f64], x: f64, y: f64) -> [f64; 2] {
         let (j, xi) = self.locate(x);
-        let slab = &self.slabs[self.slab_at(y)];
-        let le = self.element_length();
-        let mut current = [0.0; 12];
-        let mut reference = [0.0; 12];
-        for (a, &d) in slab.dofs[j].iter().enumerate() {
-            current[a] = e.get(d).copied().unwrap_or(0.0);
-            reference[a] = self.model.reference[d];
-        }
-        let r = beam2d12::position(&current, xi, y - slab.y_ref, le);
-        let r0 = beam2d12::position(&reference, xi, y - slab.y_ref, le);
+        let s = self.slab_at(y);
+        let at = self.point(s, j, xi, y - self.slabs[s].y_ref);
+        let point = at.get();
+        let r = laminate::evaluate(&point, Derivative::Value, e);
+        let r0 = laminate::evaluate(&point, Derivative::Value, &self.model.reference);
         [r[0] - r0[0], r[1] - r0[1]]
     }
 
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x and y
     /// (positions move, gradients do not) and the rotation about z (δv = ẑ × v for every nodal vector). Every
-    /// layout stores nodes as [r, r_x, r_y] blocks of 6.
+    /// layout stores nodes as contiguous blocks of vectors whose first is a position ([r, r_x, r_y], and in a
+    /// C0 column the other layers' r_y after them).
     pub fn rigid_body_modes(&self) -> Vec<(String, Vec<f64>)> {
         let n = self.model.n_coords;
+        let b = self.node_block;
         let mut tx = vec![0.0; n];
         let mut ty = vec![0.0; n];
         let mut rz = vec![0.0; n];
-        for node in 0..n / 6 {
-            tx[6 * node] = 1.0;
-            ty[6 * node + 1] = 1.0;
-            for v in 0..3 {
-                let (x, y) = (self.model.reference[6 * node + 2 * v], self.model.reference[6 * node + 2 * v + 1]);
-                rz[6 * node + 2 * v] = -y;
-                rz[6 * node + 2 * v + 1] = x;
+        for node in 0..n / b {
+            tx[b * node] = 1.0;
+            ty[b * node + 1] = 1.0;
+            for v in 0..b / 2 {
+                let (x, y) = (self.model.reference[b * node + 2 * v], self.model.reference[b * node + 2 * v + 1]);
+                rz[b * node + 2 * v] = -y;
+                rz[b * node + 2 * v + 1] = x;
             }
         }
         vec![("translation along x".into(), tx), ("translation along y".into(), ty), ("rotation about z".into(), rz)]
+    }
+}
+
+/// A slab's field at one local point, owned long enough to borrow as an [`ElementPoint`].
+struct PointAt<'a> {
+    shape: &'a dyn ShapeEvaluator,
+    dofs: &'a [usize],
+    point: [f64; 2],
+}
+
+impl PointAt<'_> {
+    fn get(&self) -> ElementPoint<'_> {
+        ElementPoint { shape: self.shape, dofs: self.dofs, point: &self.point }
     }
 }
 
@@ -598,7 +708,7 @@ fn layer_bounds(layers: &[Beam2dLayer]) -> Vec<(f64, f64)> {
 mod tests {
     use super::*;
     use crate::constraints::{DEFAULT_TOLERANCE, eliminate};
-    use crate::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, select};
+    use crate::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, generic_column, select};
 
     fn mesh(thicknesses: &[f64], layout: Beam2dLayout, support_layers: SupportLayers) -> Beam2dMesh {
         let layers = thicknesses.iter().map(|&h| Beam2dLayer::isotropic(h, 1e9, 1e9, 1000.0 + h)).collect();
@@ -610,12 +720,15 @@ mod tests {
             layers: body.kernel_layers(),
             geometry: Geometry::Prismatic,
         };
-        let (kernel, _) = select(key, KernelChoice::Generic).expect("generic kernel");
+        let kernel = match layout {
+            Beam2dLayout::C0Column => generic_column(key, body.reference_layer()).expect("generic column"),
+            _ => select(key, KernelChoice::Generic).expect("generic kernel").0,
+        };
         Beam2dMesh::new(body, kernel)
     }
 
     fn layouts() -> Vec<Beam2dLayout> {
-        let mut v = vec![Beam2dLayout::MultiLayerElement];
+        let mut v = vec![Beam2dLayout::MultiLayerElement, Beam2dLayout::C0Column];
         for connection in [Connection::Type1, Connection::Type2] {
             for continuity in [Continuity::C0, Continuity::C1] {
                 v.push(Beam2dLayout::Layers { connection, continuity });
@@ -633,7 +746,9 @@ mod tests {
                 let mut m = mesh(&h, layout, support_layers);
                 let free = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
                 let per_node = match layout {
-                    Beam2dLayout::Layers { continuity: Continuity::C0, .. } => 6 + 2 * (h.len() - 1),
+                    Beam2dLayout::Layers { continuity: Continuity::C0, .. } | Beam2dLayout::C0Column => {
+                        6 + 2 * (h.len() - 1)
+                    }
                     _ => 6,
                 };
                 assert_eq!(free.n_reduced(), per_node * 4, "{layout:?}");
@@ -675,10 +790,8 @@ mod tests {
             assert!((work(&modes[0].1) - 3.0).abs() < 1e-12, "{layout:?}");
             // the top of the top layer displaces with its own element
             let mut e = m.model.reference.clone();
-            for (i, x) in e.iter_mut().enumerate() {
-                if i % 6 == 1 {
-                    *x += 1e-3; // every nodal position up by 1 mm
-                }
+            for (x, t) in e.iter_mut().zip(&modes[1].1) {
+                *x += 1e-3 * t; // every nodal position up by 1 mm
             }
             let d = m.displacement(&e, 0.35, 0.017);
             assert!((d[1] - 1e-3).abs() < 1e-15 && d[0].abs() < 1e-15, "{layout:?}: {d:?}");

@@ -1,10 +1,11 @@
 //! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
 //! probes of a scene on a [`Beam2dMesh`].
 //!
-//! Layout from the scene: `connection = "type1"` + `continuity = "C1"` runs the combined multi-layer element by
-//! default (`layer_elements = "auto"`), which is kinematically type 1 + C1; `layer_elements = "separate"` builds
-//! the same body from separate layer elements tied by constraint rows (the explicit route, equal to round-off).
-//! C0 and type 2 always use separate layer elements. Supports of separate layers follow `layer_supports`
+//! Layout from the scene: connection type 1 runs one element per column by default (`layer_elements = "auto"`
+//! or `"combined"`): with `continuity = "C1"` the multi-layer element, with `"C0"` the C0 column kernel on the
+//! column's own coordinates (no tie rows); `layer_elements = "separate"` builds the same body from separate
+//! layer elements tied by constraint rows and eliminated (the explicit route, equal to round-off). Type 2
+//! always uses separate layer elements. Supports of layers with their own fields follow `layer_supports`
 //! (default `every_layer` for type 2 — the naive choice, whose rows that repeat the ties are reported as
 //! redundant — and `reference` for type 1).
 
@@ -58,11 +59,12 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         scene::Continuity::C0 => Continuity::C0,
         scene::Continuity::C1 => Continuity::C1,
     };
-    let combined = connection == Connection::Type1
-        && continuity == Continuity::C1
-        && body.layer_elements != LayerElements::Separate;
-    let layout =
-        if combined { Beam2dLayout::MultiLayerElement } else { Beam2dLayout::Layers { connection, continuity } };
+    let combined = connection == Connection::Type1 && body.layer_elements != LayerElements::Separate;
+    let layout = match (combined, continuity) {
+        (true, Continuity::C1) => Beam2dLayout::MultiLayerElement,
+        (true, Continuity::C0) => Beam2dLayout::C0Column,
+        (false, _) => Beam2dLayout::Layers { connection, continuity },
+    };
     let support_layers = match (body.layer_supports, connection) {
         (Some(LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
         (Some(LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
@@ -82,9 +84,18 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         layers: beam.kernel_layers(),
         geometry: Geometry::Prismatic,
     };
-    let (kernel, notice) =
-        kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
+    let choice = kernel_choice(body.kernel);
+    let (kernel, notice) = match layout {
+        Beam2dLayout::C0Column => kernel::select_column(key, beam.reference_layer(), choice),
+        _ => kernel::select(key, choice),
+    }
+    .map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
+    // The name the catalogue gives the kernel (a C0 column: `…-c0r{R}`, R its reference layer).
+    let kernel_name = match kernel.column_reference() {
+        Some(r) => format!("{key}-c0r{r}"),
+        None => key.to_string(),
+    };
     let mut mesh = Beam2dMesh::new(beam, kernel);
 
     for (i, support) in scene.supports.iter().enumerate() {
@@ -122,7 +133,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         rigid_modes,
         columns,
         kernel: origin,
-        kernel_name: key.to_string(),
+        kernel_name,
         notices: notice.into_iter().collect(),
         probes,
     })

@@ -241,12 +241,13 @@ pub enum Connection {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LayerElements {
-    /// `combined` for type 1 + C1, `separate` otherwise.
+    /// `combined` for connection type 1, `separate` for type 2.
     #[default]
     Auto,
-    /// One element per column integrating every layer (type 1 + C1 kinematics).
+    /// One element per column: for C1 the multi-layer element integrating every layer, for C0 (beam2d) the C0
+    /// column kernel on the column's own coordinates. Connection type 1 only.
     Combined,
-    /// Every layer its own Beam2D12 elements, tied by constraint rows.
+    /// Every layer its own elements, tied by constraint rows that the elimination removes.
     Separate,
 }
 

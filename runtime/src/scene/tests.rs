@@ -87,8 +87,11 @@ fn announced_features_parse_then_are_rejected() {
         .replace("youngs_modulus = 2.07e11", "youngs_modulus = [1e11, 1e10, 1e10]")
         .replace("poisson_ratio = 0.0", "poisson_ratio = [0.3, 0.3, 0.3]");
     load_str(&ortho, "a").unwrap();
+    // "combined" is one element per column: type 1 only (C0 included: the C0 column kernel)
+    load_str(&with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"C0\"\nlayer_elements = \"combined\""), "a")
+        .unwrap();
     let (k, _) =
-        failure(&with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"C0\"\nlayer_elements = \"combined\""));
+        failure(&with("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\"\nlayer_elements = \"combined\""));
     assert_eq!(k, "body.layer_elements");
     let (k, _) = failure(&with("kernel = \"auto\"", "kernel = \"auto\"\nlayer_supports = \"reference\""));
     assert_eq!(k, "body.layer_supports");

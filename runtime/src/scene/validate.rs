@@ -97,21 +97,24 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             "\"full\"",
         ));
     }
-    let combined_possible = b.connection == Connection::Type1 && b.continuity == Continuity::C1;
+    // One element per column (the multi-layer element for C1, the C0 column kernel for C0) is connection type 1.
+    let combined_possible = b.connection == Connection::Type1;
     if b.layer_elements == LayerElements::Combined && !combined_possible {
         return Err(value_error(
             file,
             "body.layer_elements",
-            "\"combined\" (one element integrating every layer) is connection \"type1\" with continuity \"C1\" \
-             only; use \"separate\" or \"auto\"",
+            "\"combined\" (one element per column: the multi-layer element for C1, the C0 column for C0) is \
+             connection \"type1\" only; use \"separate\" or \"auto\"",
         ));
     }
-    let separate = b.layer_elements == LayerElements::Separate || !combined_possible;
-    if b.layer_supports.is_some() && !separate {
+    // Layers keep their own fields unless they are one multi-layer (C1) element.
+    let own_fields =
+        b.layer_elements == LayerElements::Separate || !combined_possible || b.continuity == Continuity::C0;
+    if b.layer_supports.is_some() && !own_fields {
         return Err(value_error(
             file,
             "body.layer_supports",
-            "applies to separate layer elements (layer_elements = \"separate\", connection \"type2\" or \
+            "applies to layers with their own fields (layer_elements = \"separate\", connection \"type2\" or \
              continuity \"C0\"); a combined multi-layer element has one node per cross-section",
         ));
     }
