@@ -246,6 +246,11 @@ fn beam2d12_and_beam3d24_laminates_agree() {
             "[analysis]\nkind = \"static\"\nload_steps = {steps}\n[body]\nelement = \"{element}\"\nlength = {l}\n\
              width = {b}\nelements = 16\n"
         );
+        // The plain continuum on both sides: with ν = 0 nothing locks, and the split's shear correction κ would
+        // make BE24 a different (Timoshenko-corrected) model from the planar continuum.
+        if element == "beam3d" {
+            s += "integration = \"full\"\n";
+        }
         for (k, (t, _)) in layers.iter().enumerate() {
             s += &format!("[[body.layers]]\nthickness = {t}\nmaterial = \"m{k}\"\n");
         }

@@ -27,7 +27,8 @@ pub enum Material {
 /// Quadrature scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Integration {
-    /// The element's full Gauss rule (Beam2D12: exact for SVK; BE24: Chrono's 3 × 2 × 2).
+    /// The element's full Gauss rule on the plain continuum (Beam2D12: exact for SVK; BE24: Chrono's 3 × 2 × 2 and
+    /// Plate48: 4 × 4 × 2 per layer, the references' rules — not exact, and locking in bending when ν ≠ 0).
     Full,
     /// Poisson-locking remedy: the ν = 0 part D0 (diagonal) on the full rule, the Poisson coupling Dv on reduced
     /// cross-section points. Material block per layer: [D0 diagonal (6), Dv upper triangle (21)].

@@ -26,8 +26,10 @@ pub enum MaterialKind {
 /// Quadrature scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Integration {
-    /// Gauss rule that integrates the SVK force and Jacobian exactly (Beam2D12: 5 points along x, 3 through
-    /// each layer).
+    /// The element's full Gauss rule on the plain continuum. Exact for the Beam2D12 SVK force and Jacobian (5
+    /// points along x, 3 through each layer); for BE24 (Chrono's 3 × 2 × 2) and Plate48 (4 × 4 in-plane, 2
+    /// through each layer) it is the references' rule, not exact for the quartic SVK energy of the cubic shape
+    /// functions, and it locks in bending when ν ≠ 0 (use `PoissonSplit`).
     Full,
     /// Poisson-locking remedy: the elasticity tensor split into a ν = 0 part integrated with the full rule and
     /// the Poisson coupling integrated at reduced points through the cross-section (3D elements).

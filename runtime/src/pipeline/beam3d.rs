@@ -57,7 +57,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
         }
     }
-    let integration = match body.integration {
+    let integration = match body.integration_kind() {
         IntegrationKind::Full => Integration::Full,
         IntegrationKind::PoissonSplit => Integration::PoissonSplit,
         other => {

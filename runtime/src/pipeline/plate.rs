@@ -47,7 +47,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Elements::Grid(g) => g,
         Elements::Count(_) => return Err(value_error(file, "body.elements", "a plate takes [nx, ny]")),
     };
-    let integration = match body.integration {
+    let integration = match body.integration_kind() {
         IntegrationKind::Full => PlateIntegration::Full,
         IntegrationKind::PoissonSplit => PlateIntegration::PoissonSplit,
         other => {

@@ -77,11 +77,11 @@ pub(crate) fn point(v: &[f64]) -> String {
 /// multi-layer element per cell (connection `type1`, continuity `C1`, combined layer elements) for now.
 pub(crate) fn plate_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
     use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
-    if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
+    if !matches!(b.integration_kind(), IntegrationKind::Full | IntegrationKind::PoissonSplit) {
         return Err(not_available(
             file,
             "body.integration",
-            &format!("integration {:?} for plates", b.integration.name()),
+            &format!("integration {:?} for plates", b.integration_kind().name()),
             "\"full\", \"poisson_split\"",
         ));
     }
@@ -144,11 +144,11 @@ pub(crate) fn plate_inside(
 /// multi-layer element per column (connection `type1`, continuity `C1`, combined layer elements) for now.
 pub(crate) fn beam3d_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
     use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
-    if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
+    if !matches!(b.integration_kind(), IntegrationKind::Full | IntegrationKind::PoissonSplit) {
         return Err(not_available(
             file,
             "body.integration",
-            &format!("integration {:?} for beam3d", b.integration.name()),
+            &format!("integration {:?} for beam3d", b.integration_kind().name()),
             "\"full\", \"poisson_split\"",
         ));
     }

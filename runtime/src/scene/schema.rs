@@ -87,7 +87,7 @@ impl AnalysisKind {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
-    /// `element`: beam2d | beam3d | plate (only beam2d is available yet).
+    /// `element`: beam2d | beam3d | plate.
     pub element: ElementType,
     /// `length`: size along x, m (> 0).
     pub length: f64,
@@ -95,10 +95,10 @@ pub struct Body {
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
-    /// `integration`: full | reduced | sri | fbar | poisson_split (default full; plates take full and
-    /// poisson_split, beams full).
-    #[serde(default)]
-    pub integration: IntegrationKind,
+    /// `integration`: full | reduced | sri | fbar | poisson_split. Beam2d takes full; beam3d and plate take full
+    /// and poisson_split. When absent, [`Body::integration_kind`] picks the element's default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
     #[serde(default)]
     pub kernel: KernelChoice,
@@ -125,6 +125,17 @@ pub struct Body {
 }
 
 impl Body {
+    /// The integration the body runs: `integration` if given, else the element's default chosen by measurement
+    /// (README, "Poisson locking"): `full` for beam2d (its rule is exact, and a planar element has no thickness
+    /// locking to remedy), `poisson_split` for beam3d and plate, where `full` is 18–26% too stiff in bending at
+    /// ν = 0.3 and the split within 0.2% at the same cost.
+    pub fn integration_kind(&self) -> IntegrationKind {
+        self.integration.unwrap_or(match self.element {
+            ElementType::Beam2d => IntegrationKind::Full,
+            ElementType::Beam3d | ElementType::Plate => IntegrationKind::PoissonSplit,
+        })
+    }
+
     /// Total laminate thickness H = Σ h_k, m.
     pub fn total_thickness(&self) -> f64 {
         self.layers.iter().map(|l| l.thickness).sum()
@@ -165,9 +176,9 @@ impl Body {
 pub enum ElementType {
     /// Planar fully parameterized beam, 12 coordinates.
     Beam2d,
-    /// Spatial fully parameterized beam, 24 coordinates (not available yet).
+    /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001), 24 coordinates; layers stack along y.
     Beam3d,
-    /// Fully parameterized plate, 48 coordinates (not available yet).
+    /// Fully parameterized plate (Mikkola & Shabana 2003), 48 coordinates; layers stack along z.
     Plate,
 }
 
@@ -183,11 +194,11 @@ impl ElementType {
 }
 
 /// `body.integration`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegrationKind {
-    /// Gauss rule integrating the SVK element exactly.
-    #[default]
+    /// The plain continuum on the element's Gauss rule (exact for the Beam2D12 SVK element; the 3D elements'
+    /// rules are Chrono's and lock in bending when ν ≠ 0).
     Full,
     /// Reduced Gauss rule (not available yet).
     Reduced,

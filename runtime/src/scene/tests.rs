@@ -46,7 +46,13 @@ fn minimal_scene_uses_defaults() {
                 [[body.layers]]\nthickness = 0.1\nmaterial = \"m\"\n\
                 [materials.m]\nmodel = \"svk\"\nyoungs_modulus = 1e9\npoisson_ratio = 0.3\ndensity = 0\n";
     let s = load_str(text, "m").unwrap();
-    assert_eq!(s.body.integration, IntegrationKind::Full);
+    assert_eq!(s.body.integration, None);
+    assert_eq!(s.body.integration_kind(), IntegrationKind::Full);
+    // beam3d and plate default to the Poisson-locking remedy (chosen by measurement, README)
+    for element in [ElementType::Beam3d, ElementType::Plate] {
+        let body = Body { element, ..s.body.clone() };
+        assert_eq!(body.integration_kind(), IntegrationKind::PoissonSplit, "{element:?}");
+    }
     assert_eq!(s.body.kernel, KernelChoice::Auto);
     assert_eq!(s.materials["m"].plane, None);
     assert!(s.supports.is_empty() && s.loads.is_empty() && s.probes.is_empty());

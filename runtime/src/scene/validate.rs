@@ -89,11 +89,11 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
         plate_body(b, file)?;
     } else if b.element == ElementType::Beam3d {
         beam3d_body(b, file)?;
-    } else if b.integration != IntegrationKind::Full {
+    } else if b.integration_kind() != IntegrationKind::Full {
         return Err(not_available(
             file,
             "body.integration",
-            &format!("integration {:?}", b.integration.name()),
+            &format!("integration {:?}", b.integration_kind().name()),
             "\"full\"",
         ));
     }
