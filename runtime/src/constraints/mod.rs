@@ -2,6 +2,8 @@
 
 mod elimination;
 mod rigid_body;
+mod terms;
 
 pub use elimination::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, Reduction, eliminate};
 pub use rigid_body::check_supported;
+pub use terms::canonical_terms;

@@ -11,7 +11,7 @@
 //! Which derivatives a tie equates is [`interface_derivatives`]: C0 = position and the interface-tangent
 //! gradients, C1 = C0 plus the normal (stacking-direction) gradient.
 
-use crate::constraints::ConstraintRow;
+use crate::constraints::{ConstraintRow, canonical_terms};
 use crate::element::beam2d12;
 
 /// Which quantity of the field r is evaluated at a point.
@@ -153,20 +153,6 @@ impl ElementPoint<'_> {
     }
 }
 
-/// Sums repeated indices and drops exact zeros (a shared coordinate may appear on both sides of a tie).
-fn merge(mut terms: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
-    terms.sort_by_key(|&(i, _)| i);
-    let mut out: Vec<(usize, f64)> = Vec::with_capacity(terms.len());
-    for (i, v) in terms {
-        match out.last_mut() {
-            Some((j, w)) if *j == i => *w += v,
-            _ => out.push((i, v)),
-        }
-    }
-    out.retain(|&(_, v)| v != 0.0);
-    out
-}
-
 /// Rows r_β(a) − r_β(b) = 0, one per spatial component, labelled `"{label}, {β}.{component}"`
 /// (e.g. `tie layers 0/1, column 3, end A, r_x.y`).
 pub fn tie(a: &ElementPoint<'_>, b: &ElementPoint<'_>, derivative: Derivative, label: &str) -> Vec<ConstraintRow> {
@@ -175,7 +161,7 @@ pub fn tie(a: &ElementPoint<'_>, b: &ElementPoint<'_>, derivative: Derivative, l
         .zip(b.rows(derivative))
         .enumerate()
         .map(|(c, (ra, rb))| {
-            let terms = merge(ra.into_iter().chain(rb.into_iter().map(|(i, v)| (i, -v))).collect());
+            let terms = canonical_terms(ra.into_iter().chain(rb.into_iter().map(|(i, v)| (i, -v))).collect());
             ConstraintRow { terms, rhs: 0.0, label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]) }
         })
         .collect()
@@ -187,7 +173,7 @@ pub fn hold(p: &ElementPoint<'_>, derivative: Derivative, value: &[f64], label: 
         .into_iter()
         .enumerate()
         .map(|(c, terms)| ConstraintRow {
-            terms: merge(terms),
+            terms: canonical_terms(terms),
             rhs: value.get(c).copied().unwrap_or(0.0),
             label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]),
         })

@@ -15,6 +15,7 @@
 
 use std::sync::Arc;
 
+use crate::constraints::canonical_terms;
 use crate::kernel::{ElementKernel, KernelKey, KernelOrigin};
 
 /// Independent coordinates of a Beam2D12 C0 column with `layers` layers.
@@ -112,30 +113,15 @@ pub fn layer_maps(l: f64, bounds: &[(f64, f64)], reference: usize) -> Vec<LayerM
     (0..layers)
         .map(|k| LayerMap {
             blocks: [
-                merge(&a[k][0]),
-                merge(&ax[k][0]),
+                canonical_terms(a[k][0].clone()),
+                canonical_terms(ax[k][0].clone()),
                 vec![(ry(k, 0), 1.0)],
-                merge(&a[k][1]),
-                merge(&ax[k][1]),
+                canonical_terms(a[k][1].clone()),
+                canonical_terms(ax[k][1].clone()),
                 vec![(ry(k, 1), 1.0)],
             ],
         })
         .collect()
-}
-
-/// Sums repeated column vectors (ascending order) and drops exact zeros.
-fn merge(terms: &[(usize, f64)]) -> Vec<(usize, f64)> {
-    let mut sorted = terms.to_vec();
-    sorted.sort_by_key(|&(v, _)| v);
-    let mut out: Vec<(usize, f64)> = Vec::with_capacity(sorted.len());
-    for (v, w) in sorted {
-        match out.last_mut() {
-            Some((u, x)) if *u == v => *x += w,
-            _ => out.push((v, w)),
-        }
-    }
-    out.retain(|&(_, w)| w != 0.0);
-    out
 }
 
 /// Generic C0 column kernel over a single-layer Beam2D12 kernel (isotropic or anisotropic).
