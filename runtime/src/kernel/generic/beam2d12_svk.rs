@@ -387,19 +387,8 @@ impl ElementKernel for GenericBeam2D12Svk {
 mod tests {
     use super::*;
     use crate::element::beam2d12::{param_vector, param_vector_anisotropic, straight_reference};
+    use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
-
-    /// Deterministic xorshift64* in [−1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-            (v >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
 
     const LEN: f64 = 0.8;
     const WIDTH: f64 = 0.05;
@@ -474,10 +463,6 @@ mod tests {
             *v += 0.15 * rng.next();
         }
         e
-    }
-
-    fn max_abs(v: &[f64]) -> f64 {
-        v.iter().fold(0.0, |m, x| m.max(x.abs()))
     }
 
     #[test]
@@ -571,63 +556,17 @@ mod tests {
         assert!((q30[4] + qm30[4]).abs() <= 1e-12 * s);
     }
 
-    /// Central differences with step h = 1e-6 (coordinates are O(1)): truncation O(h²) ≈ 1e-12 relative,
-    /// round-off ≈ 1e-16/h = 1e-10 relative, both far below the 1e-6 tolerance.
+    /// Jacobian vs central differences of the force, force vs central differences of the energy (tolerances in
+    /// [`checks`](crate::kernel::generic::checks)).
     #[test]
-    fn jacobian_matches_finite_differences_of_force() {
-        let h = 1e-6;
+    fn jacobian_and_force_match_finite_differences() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         for (kern, p) in cases() {
-            let layers = kern.key();
+            let label = kern.key().to_string();
             for _ in 0..5 {
                 let e = deformed(&mut rng);
-                let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
-                kern.force_jacobian(&e, &p, &mut q, &mut k);
-                let mut q2 = [0.0; 12];
-                kern.force(&e, &p, &mut q2);
-                assert_eq!(q, q2, "force() and force_jacobian() disagree");
-                let scale = max_abs(&k);
-                for c in 0..12 {
-                    let (mut ep, mut em) = (e, e);
-                    ep[c] += h;
-                    em[c] -= h;
-                    let (mut qp, mut qm) = ([0.0; 12], [0.0; 12]);
-                    kern.force(&ep, &p, &mut qp);
-                    kern.force(&em, &p, &mut qm);
-                    for r in 0..12 {
-                        let fd = (qp[r] - qm[r]) / (2.0 * h);
-                        let err = (fd - k[r * 12 + c]).abs() / scale;
-                        assert!(err < 1e-6, "{layers} K[{r},{c}]: {} vs fd {fd} (rel {err:e})", k[r * 12 + c]);
-                    }
-                }
-                for r in 0..12 {
-                    for c in 0..12 {
-                        assert!((k[r * 12 + c] - k[c * 12 + r]).abs() <= 1e-14 * scale);
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn force_matches_finite_differences_of_energy() {
-        let h = 1e-6;
-        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
-        for (kern, p) in cases() {
-            let layers = kern.key();
-            for _ in 0..5 {
-                let e = deformed(&mut rng);
-                let mut q = [0.0; 12];
-                kern.force(&e, &p, &mut q);
-                let scale = max_abs(&q);
-                for c in 0..12 {
-                    let (mut ep, mut em) = (e, e);
-                    ep[c] += h;
-                    em[c] -= h;
-                    let fd = (kern.energy(&ep, &p) - kern.energy(&em, &p)) / (2.0 * h);
-                    let err = (fd - q[c]).abs() / scale;
-                    assert!(err < 1e-6, "{layers} Q[{c}]: {} vs fd {fd} (rel {err:e})", q[c]);
-                }
+                assert_jacobian_matches_fd(&kern, &e, &p, &label);
+                assert_force_is_energy_gradient(&kern, |x| kern.energy(x, &p), &e, &p, &label);
             }
         }
     }

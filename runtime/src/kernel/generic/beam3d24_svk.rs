@@ -553,19 +553,8 @@ mod tests {
     use crate::element::beam3d24::{
         param_vector, param_vector_anisotropic, param_vector_poisson_split, straight_reference, upper21,
     };
+    use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::material::{IsotropicSvk, OrthotropicPly, Plane, poisson_split};
-
-    /// Deterministic xorshift64* in [−1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-            (v >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
 
     const LEN: f64 = 0.8;
     const WIDTH: f64 = 0.05;
@@ -625,10 +614,6 @@ mod tests {
         e
     }
 
-    fn max_abs(v: &[f64]) -> f64 {
-        v.iter().fold(0.0, |m, x| m.max(x.abs()))
-    }
-
     #[test]
     fn keys_sizes_and_selection() {
         let k = GenericBeam3D24Svk::full(3);
@@ -645,66 +630,19 @@ mod tests {
         assert!(GenericBeam3D24Svk::for_key(&bad).is_none());
     }
 
-    /// Central differences, h = 1e-6 on O(1) coordinates: truncation ~1e-12, round-off ~1e-10 relative, far below
-    /// the 1e-6 tolerance (relative to the largest entry of K).
+    /// Jacobian vs central differences of the force, force vs central differences of the energy (tolerances in
+    /// [`checks`](crate::kernel::generic::checks)).
     #[test]
-    fn jacobian_matches_finite_differences_of_force() {
-        let h = 1e-6;
+    fn jacobian_and_force_match_finite_differences() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         for layout in LAYOUTS {
             for layers in [1, 3] {
                 let (kern, p) = setup(layout, layers);
+                let label = format!("{layout:?} L={layers}");
                 for _ in 0..3 {
                     let e = deformed(&mut rng);
-                    let (mut q, mut k) = ([0.0; 24], [0.0; NN]);
-                    kern.force_jacobian(&e, &p, &mut q, &mut k);
-                    let mut q2 = [0.0; 24];
-                    kern.force(&e, &p, &mut q2);
-                    assert_eq!(q, q2, "force() and force_jacobian() disagree");
-                    let scale = max_abs(&k);
-                    for c in 0..24 {
-                        let (mut ep, mut em) = (e, e);
-                        ep[c] += h;
-                        em[c] -= h;
-                        let (mut qp, mut qm) = ([0.0; 24], [0.0; 24]);
-                        kern.force(&ep, &p, &mut qp);
-                        kern.force(&em, &p, &mut qm);
-                        for r in 0..24 {
-                            let fd = (qp[r] - qm[r]) / (2.0 * h);
-                            let err = (fd - k[r * 24 + c]).abs() / scale;
-                            assert!(err < 1e-6, "{layout:?} L={layers} K[{r},{c}]: {} vs fd {fd}", k[r * 24 + c]);
-                        }
-                    }
-                    for r in 0..24 {
-                        for c in 0..24 {
-                            assert!((k[r * 24 + c] - k[c * 24 + r]).abs() <= 1e-14 * scale);
-                        }
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn force_matches_finite_differences_of_energy() {
-        let h = 1e-6;
-        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
-        for layout in LAYOUTS {
-            for layers in [1, 3] {
-                let (kern, p) = setup(layout, layers);
-                for _ in 0..3 {
-                    let e = deformed(&mut rng);
-                    let mut q = [0.0; 24];
-                    kern.force(&e, &p, &mut q);
-                    let scale = max_abs(&q);
-                    for c in 0..24 {
-                        let (mut ep, mut em) = (e, e);
-                        ep[c] += h;
-                        em[c] -= h;
-                        let fd = (kern.energy(&ep, &p) - kern.energy(&em, &p)) / (2.0 * h);
-                        let err = (fd - q[c]).abs() / scale;
-                        assert!(err < 1e-6, "{layout:?} L={layers} Q[{c}]: {} vs fd {fd} (rel {err:e})", q[c]);
-                    }
+                    assert_jacobian_matches_fd(&kern, &e, &p, &label);
+                    assert_force_is_energy_gradient(&kern, |x| kern.energy(x, &p), &e, &p, &label);
                 }
             }
         }

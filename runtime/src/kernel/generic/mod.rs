@@ -3,6 +3,8 @@
 
 mod beam2d12_svk;
 mod beam3d24_svk;
+#[cfg(test)]
+mod checks;
 pub mod column;
 mod plate48_svk;
 

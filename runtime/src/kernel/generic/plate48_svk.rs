@@ -413,19 +413,8 @@ mod tests {
     use crate::element::plate48::{
         anisotropic_params, diagonal_split, isotropic_params, placed_reference, plane_stress_split, split_params,
     };
+    use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::material::OrthotropicPly;
-
-    /// Deterministic xorshift64* in [−1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-            (v >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
 
     const A: f64 = 0.6;
     const B: f64 = 0.4;
@@ -510,10 +499,6 @@ mod tests {
         e
     }
 
-    fn max_abs(v: &[f64]) -> f64 {
-        v.iter().fold(0.0, |m, x| m.max(x.abs()))
-    }
-
     #[test]
     fn keys_and_sizes() {
         let k = GenericPlate48Svk::isotropic(3);
@@ -527,58 +512,17 @@ mod tests {
         assert!(GenericPlate48Svk::new(1, MaterialKind::SvkIsotropic, Integration::PoissonSplit).is_none());
     }
 
-    /// Central differences, h = 1e-6 on O(1) coordinates: truncation ~1e-12, round-off ~1e-10 relative.
+    /// Jacobian vs central differences of the force (and symmetric), force vs central differences of the energy
+    /// (tolerances in [`checks`](crate::kernel::generic::checks)).
     #[test]
-    fn jacobian_matches_finite_differences_and_is_symmetric() {
-        let h = 1e-6;
+    fn jacobian_and_force_match_finite_differences() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         for (kern, p) in cases() {
+            let label = kern.key().to_string();
             for _ in 0..2 {
                 let e = deformed(&mut rng);
-                let (mut q, mut k) = ([0.0; 48], vec![0.0; 2304]);
-                kern.force_jacobian(&e, &p, &mut q, &mut k);
-                let mut q2 = [0.0; 48];
-                kern.force(&e, &p, &mut q2);
-                assert_eq!(q, q2, "force() and force_jacobian() disagree");
-                let scale = max_abs(&k);
-                for c in 0..48 {
-                    let (mut ep, mut em) = (e, e);
-                    ep[c] += h;
-                    em[c] -= h;
-                    let (mut qp, mut qm) = ([0.0; 48], [0.0; 48]);
-                    kern.force(&ep, &p, &mut qp);
-                    kern.force(&em, &p, &mut qm);
-                    for r in 0..48 {
-                        let fd = (qp[r] - qm[r]) / (2.0 * h);
-                        let err = (fd - k[r * 48 + c]).abs() / scale;
-                        assert!(err < 1e-6, "{}: K[{r},{c}] {} vs fd {fd} ({err:e})", kern.key(), k[r * 48 + c]);
-                    }
-                }
-                for r in 0..48 {
-                    for c in 0..48 {
-                        assert_eq!(k[r * 48 + c], k[c * 48 + r]);
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn force_is_the_gradient_of_the_energy() {
-        let h = 1e-6;
-        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
-        for (kern, p) in cases() {
-            let e = deformed(&mut rng);
-            let mut q = [0.0; 48];
-            kern.force(&e, &p, &mut q);
-            let scale = max_abs(&q);
-            for c in 0..48 {
-                let (mut ep, mut em) = (e, e);
-                ep[c] += h;
-                em[c] -= h;
-                let fd = (kern.energy(&ep, &p) - kern.energy(&em, &p)) / (2.0 * h);
-                let err = (fd - q[c]).abs() / scale;
-                assert!(err < 1e-6, "{}: Q[{c}] {} vs fd {fd} ({err:e})", kern.key(), q[c]);
+                assert_jacobian_matches_fd(&kern, &e, &p, &label);
+                assert_force_is_energy_gradient(&kern, |x| kern.energy(x, &p), &e, &p, &label);
             }
         }
     }
