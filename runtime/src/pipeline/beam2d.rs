@@ -60,8 +60,11 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         scene::Continuity::C1 => Continuity::C1,
     };
     let combined = connection == Connection::Type1 && body.layer_elements != LayerElements::Separate;
+    // One layer has no interface: its C0 column is the single-layer element.
+    let single = layers.len() == 1;
     let layout = match (combined, continuity) {
         (true, Continuity::C1) => Beam2dLayout::MultiLayerElement,
+        (true, Continuity::C0) if single => Beam2dLayout::MultiLayerElement,
         (true, Continuity::C0) => Beam2dLayout::C0Column,
         (false, _) => Beam2dLayout::Layers { connection, continuity },
     };
