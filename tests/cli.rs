@@ -39,6 +39,10 @@ fn run_writes_json_with_every_contract_key() {
     assert!(matches!(j["kernel"].as_str(), Some("generated" | "generic")), "{j}");
     assert!(j["newton_iterations"].as_u64().is_some_and(|n| n >= 1), "{j}");
     assert!(j["wall_time_s"].as_f64().is_some_and(|t| t >= 0.0), "{j}");
+    for phase in ["kernel_s", "assembly_s", "factorisation_s", "other_s", "total_s"] {
+        assert!(j["timing"][phase].as_f64().is_some_and(|t| t >= 0.0), "timing.{phase}: {j}");
+    }
+    assert_eq!(j["timing"]["newton_iterations"], j["newton_iterations"], "{j}");
     let tip = j["probes"]["tip"]["displacement"].as_array().expect("probes.tip.displacement");
     assert_eq!(tip.len(), 2, "{j}");
     assert!(tip.iter().all(|u| u.as_f64().is_some_and(f64::is_finite)), "{j}");

@@ -6,12 +6,25 @@
 //! when T_e is a pure selection (every row empty or a single 1.0); the sparse pattern of K_r (all entries,
 //! upper and lower, sorted by column then row, with the full diagonal); and, per element, the positions of its
 //! reduced block in the value array. An iteration then only evaluates kernels and adds values.
+//!
+//! Elements are processed in batches: gather the coordinates of a batch, call the kernels of the whole batch,
+//! then scatter the batch. That keeps the element results in cache (a batch is a few hundred KiB) and lets
+//! [`ReducedModel::evaluate_timed`] time the kernel calls apart from the assembly with two clock reads per batch
+//! instead of per element (a kernel call takes 0.5–50 µs, a clock read ~25 ns). Contributions are added in
+//! element order, as an element-by-element loop would, so the results do not depend on the batch size.
+
+use std::time::Instant;
 
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 use super::Model;
 use crate::constraints::Reduction;
 use crate::error::Error;
+
+/// Target size of one batch's element buffers, in f64 (256 KiB: fits in L2 next to the pattern data).
+const BATCH_VALUES: usize = 32 * 1024;
+/// At least this many elements per batch, so the clock reads stay negligible for large elements.
+const MIN_BATCH: usize = 16;
 
 /// How an element's local coordinates map to its reduced dofs.
 enum LocalMap {
@@ -30,14 +43,19 @@ struct ElementMap {
     positions: Vec<usize>,
 }
 
-/// Per-evaluation scratch, sized for the largest element (reused across elements: no allocation per element).
+/// Scratch of the dense T_e products, sized for the largest element (reused: no allocation per element).
 struct Scratch {
-    e: Vec<f64>,
-    f: Vec<f64>,
-    k: Vec<f64>,
     w: Vec<f64>,
     fr: Vec<f64>,
     kr: Vec<f64>,
+}
+
+/// Element inputs and results of one batch: slot `s` holds coordinates at `e[s·n..]`, forces at `f[s·n..]` and
+/// the Jacobian at `k[s·n²..]`, n the largest element size.
+struct Batch {
+    e: Vec<f64>,
+    f: Vec<f64>,
+    k: Vec<f64>,
 }
 
 /// A [`Model`] seen through a [`Reduction`]: the static problem in independent coordinates q.
@@ -176,6 +194,19 @@ impl<'a> ReducedModel<'a> {
         q: &[f64],
         want_tangent: bool,
     ) -> Result<(Vec<f64>, Option<SparseColMat<usize, f64>>), Error> {
+        self.evaluate_timed(q, want_tangent, &mut 0.0)
+    }
+
+    /// [`evaluate`](Self::evaluate), adding the seconds spent in element kernel calls to `kernel_s` (also when it
+    /// fails). The caller times the whole call; the difference is the assembly: e = T q + e_p, gathering element
+    /// coordinates, finiteness checks of the element results, Tᵀ-reduction and scatter into Q_r and K_r.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn evaluate_timed(
+        &self,
+        q: &[f64],
+        want_tangent: bool,
+        kernel_s: &mut f64,
+    ) -> Result<(Vec<f64>, Option<SparseColMat<usize, f64>>), Error> {
         if let Some((place, message)) = &self.invalid {
             return Err(Error::InvalidModel { place: place.clone(), message: message.clone() });
         }
@@ -191,29 +222,62 @@ impl<'a> ReducedModel<'a> {
         let e_raw = self.reduction.expand(q);
         let mut force = vec![0.0; self.n()];
         let mut values = if want_tangent { vec![0.0; self.tangent_nnz()] } else { Vec::new() };
+        let n_max = self.max_n;
+        let k_len = if want_tangent { n_max * n_max } else { 0 };
+        let batch_len = (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH).min(self.elements.len().max(1));
+        let mut batch =
+            Batch { e: vec![0.0; batch_len * n_max], f: vec![0.0; batch_len * n_max], k: vec![0.0; batch_len * k_len] };
         let mut s = Scratch {
-            e: vec![0.0; self.max_n],
-            f: vec![0.0; self.max_n],
-            k: vec![0.0; self.max_n * self.max_n],
             w: vec![0.0; self.max_n * self.max_m],
             fr: vec![0.0; self.max_m],
             kr: vec![0.0; self.max_m * self.max_m],
         };
-        // Sequential for now; a parallel version splits `0..elements.len()` into chunks, each with its own
-        // Scratch, force and value accumulators, summed afterwards (in chunk order, for determinism).
-        for idx in 0..self.elements.len() {
-            self.add_element(idx, &e_raw, want_tangent, &mut s, &mut force, &mut values)?;
+        // Sequential for now; a parallel version hands batches to threads, each with its own force and value
+        // accumulators, summed afterwards (in batch order, for determinism).
+        let n_elements = self.elements.len();
+        for first in (0..n_elements).step_by(batch_len) {
+            let indices = first..(first + batch_len).min(n_elements);
+            for (slot, idx) in indices.clone().enumerate() {
+                let dofs = &self.model.elements[idx].dofs;
+                for (x, &d) in batch.e[slot * n_max..].iter_mut().zip(dofs) {
+                    *x = e_raw[d];
+                }
+            }
+            let kernels = Instant::now();
+            for (slot, idx) in indices.clone().enumerate() {
+                let elem = &self.model.elements[idx];
+                if self.elements[idx].dofs.is_empty() {
+                    continue; // fully prescribed element: contributes nothing to the reduced system
+                }
+                let n = elem.dofs.len();
+                let e = &batch.e[slot * n_max..slot * n_max + n];
+                let f = &mut batch.f[slot * n_max..slot * n_max + n];
+                if want_tangent {
+                    let k = &mut batch.k[slot * k_len..slot * k_len + n * n];
+                    elem.kernel.force_jacobian(e, &elem.params, f, k);
+                } else {
+                    elem.kernel.force(e, &elem.params, f);
+                }
+            }
+            *kernel_s += kernels.elapsed().as_secs_f64();
+            for (slot, idx) in indices.enumerate() {
+                let n = self.model.elements[idx].dofs.len();
+                let f = &batch.f[slot * n_max..slot * n_max + n];
+                let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + n * n] } else { &[][..] };
+                self.add_element(idx, f, k, &mut s, &mut force, &mut values)?;
+            }
         }
         let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), values)) } else { None };
         Ok((force, tangent))
     }
 
-    /// Evaluates element `idx` at raw state `e_raw` and adds its reduced force (and tangent values).
+    /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted) — and adds
+    /// its reduced force (and tangent values).
     fn add_element(
         &self,
         idx: usize,
-        e_raw: &[f64],
-        want_tangent: bool,
+        f: &[f64],
+        k: &[f64],
         s: &mut Scratch,
         force: &mut [f64],
         values: &mut [f64],
@@ -224,17 +288,7 @@ impl<'a> ReducedModel<'a> {
         if m == 0 {
             return Ok(()); // fully prescribed element: contributes nothing to the reduced system
         }
-        let e = &mut s.e[..n];
-        for (x, &d) in e.iter_mut().zip(&elem.dofs) {
-            *x = e_raw[d];
-        }
-        let f = &mut s.f[..n];
-        let k = &mut s.k[..n * n];
-        if want_tangent {
-            elem.kernel.force_jacobian(e, &elem.params, f, k);
-        } else {
-            elem.kernel.force(e, &elem.params, f);
-        }
+        let want_tangent = !k.is_empty();
         if f.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite { place: format!("elastic force in {}", elem.label) });
         }

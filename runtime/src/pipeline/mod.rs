@@ -140,6 +140,7 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
         newton_iterations: solution.newton_iterations,
         converged: true,
         wall_time_s,
+        timing: solution.timing,
         probes,
         notices,
     })

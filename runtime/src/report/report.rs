@@ -2,6 +2,8 @@
 
 use serde_json::{Map, Value, json};
 
+use crate::solver::SolveTiming;
+
 /// Which kind of element kernel a run used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KernelUsed {
@@ -77,6 +79,8 @@ pub struct Report {
     pub converged: bool,
     /// Wall time of the solve (model build to converged state), s.
     pub wall_time_s: f64,
+    /// Where the time of the static solve (a part of `wall_time_s`) went: kernel, assembly, factorisation.
+    pub timing: SolveTiming,
     /// Probe results, in scene order.
     pub probes: Vec<ProbeResult>,
     /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
@@ -86,7 +90,11 @@ pub struct Report {
 impl Report {
     /// The JSON form: `analysis`, `dofs`, `converged`, `kernel`, `newton_iterations`, `wall_time_s`,
     /// `probes.NAME.{displacement, position}`, `constraints.{rows, redundant}`, plus `scene`, `element`,
-    /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`.
+    /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`, and
+    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations}`.
+    ///
+    /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene;
+    /// everything else is bit-identical (faer runs single-threaded in the CLI). Compare results without them.
     pub fn to_json(&self) -> Value {
         let mut probes = Map::new();
         for p in &self.probes {
@@ -118,6 +126,15 @@ impl Report {
             "cuts": self.cuts,
             "newton_iterations": self.newton_iterations,
             "wall_time_s": number(self.wall_time_s),
+            "timing": {
+                "kernel_s": number(self.timing.kernel_s),
+                "assembly_s": number(self.timing.assembly_s),
+                "factorisation_s": number(self.timing.factorisation_s),
+                "other_s": number(self.timing.other_s),
+                "total_s": number(self.timing.total_s),
+                "newton_iterations": self.timing.newton_iterations,
+                "evaluations": self.timing.evaluations,
+            },
             "probes": probes,
             "notices": self.notices,
         })
@@ -148,6 +165,14 @@ impl Report {
             self.newton_iterations,
             self.load_steps,
             duration(self.wall_time_s)
+        );
+        let t = &self.timing;
+        s += &format!(
+            "time         kernels {}, assembly {}, factorisation + solve {}, other {}\n",
+            duration(t.kernel_s),
+            duration(t.assembly_s),
+            duration(t.factorisation_s),
+            duration(t.other_s)
         );
         for p in &self.probes {
             let names = ["ux", "uy", "uz"];
@@ -213,6 +238,15 @@ mod tests {
             newton_iterations: 42,
             converged: true,
             wall_time_s: 0.0123,
+            timing: SolveTiming {
+                kernel_s: 0.004,
+                assembly_s: 0.002,
+                factorisation_s: 0.005,
+                other_s: 0.001,
+                total_s: 0.012,
+                newton_iterations: 42,
+                evaluations: 52,
+            },
             probes: vec![ProbeResult {
                 name: "tip".into(),
                 position: vec![2.0, 0.0],
@@ -232,6 +266,8 @@ mod tests {
         assert_eq!(j["probes"]["tip"]["displacement"].as_array().map(Vec::len), Some(2));
         assert_eq!(j["constraints"]["rows"], 186);
         assert_eq!(j["kernel"], "generated");
+        assert_eq!(j["timing"]["newton_iterations"], 42);
+        assert_eq!(j["timing"]["factorisation_s"], 0.005);
         let s = report().summary();
         assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
     }

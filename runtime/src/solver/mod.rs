@@ -3,4 +3,4 @@
 mod linear;
 mod static_newton;
 
-pub use static_newton::{StaticOptions, StaticSolution, StaticStep, solve_static};
+pub use static_newton::{SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static};

@@ -6,6 +6,12 @@
 //! with the sparse tangent K_r (Cholesky, sparse LU when Cholesky fails). A diverging attempt restores the last
 //! converged state and halves the increment (at most `max_cuts` halvings below the nominal increment); after two
 //! successes at a reduced increment it is doubled again.
+//!
+//! The solve times itself ([`SolveTiming`]): element kernel calls, assembly, factorisation + solve of the tangent
+//! system, and the rest, with a few clock reads per Newton iteration (none per element), so that a user sees
+//! where the time of a solve goes without a profiler.
+
+use std::time::Instant;
 
 use super::linear::{SolveFailure, TangentSolver};
 use crate::error::Error;
@@ -43,6 +49,30 @@ pub struct StaticStep {
     pub residual: f64,
 }
 
+/// Where the wall time of one [`solve_static`] call went, in seconds. The phases are disjoint and
+/// `kernel_s + assembly_s + factorisation_s + other_s = total_s`. Measured with `Instant` around whole blocks
+/// (an assembly pass, a batch of kernel calls, a linear solve); the only non-deterministic part of a solution.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveTiming {
+    /// Element kernel calls: elastic force + Jacobian of every element.
+    pub kernel_s: f64,
+    /// Reduced assembly around the kernel calls: e = T q + e_p, gathering element coordinates, checking element
+    /// results, reducing (Tᵀ f, T_eᵀ K_e T_e) and scattering them into Q_r and K_r.
+    pub assembly_s: f64,
+    /// Tangent solves: sparse Cholesky (symbolic analysis once, numeric every iteration) or the LU fallback,
+    /// triangular solves, iterative refinement and the backward-error check.
+    pub factorisation_s: f64,
+    /// The rest: residuals and norms, convergence tests, load stepping, copies.
+    pub other_s: f64,
+    /// The whole solve.
+    pub total_s: f64,
+    /// Newton iterations (= tangent solves attempted), as [`StaticSolution::newton_iterations`].
+    pub newton_iterations: usize,
+    /// Assemblies (force + tangent): one per Newton iteration plus one at the start of every attempt (a load
+    /// step or a retry after a cut).
+    pub evaluations: usize,
+}
+
 /// Result of [`solve_static`].
 #[derive(Clone, Debug)]
 pub struct StaticSolution {
@@ -54,6 +84,17 @@ pub struct StaticSolution {
     pub steps: Vec<StaticStep>,
     /// Number of increment halvings performed.
     pub cuts: usize,
+    /// Where the time went.
+    pub timing: SolveTiming,
+}
+
+/// Running totals of the timed phases of a solve (kernel, assembly, factorisation + solve).
+#[derive(Default)]
+struct Clock {
+    kernel_s: f64,
+    assembly_s: f64,
+    factorisation_s: f64,
+    evaluations: usize,
 }
 
 /// Why one Newton attempt failed.
@@ -96,6 +137,8 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
             message: "tolerances must be positive".into(),
         });
     }
+    let start = Instant::now();
+    let mut clock = Clock::default();
     let q_ref = model.reference_q();
     let mut q = q_ref.clone();
     let mut lambda = 0.0f64;
@@ -103,7 +146,13 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
     let mut level = 0usize;
     let mut successes_at_level = 0usize;
     let mut solver = TangentSolver::default();
-    let mut solution = StaticSolution { q: Vec::new(), newton_iterations: 0, steps: Vec::new(), cuts: 0 };
+    let mut solution = StaticSolution {
+        q: Vec::new(),
+        newton_iterations: 0,
+        steps: Vec::new(),
+        cuts: 0,
+        timing: SolveTiming::default(),
+    };
     while lambda < 1.0 {
         // Next grid point above λ, and the (possibly cut) increment.
         let next_grid = ((lambda * n_steps + 1e-9).floor() + 1.0) / n_steps;
@@ -115,7 +164,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         let target = target.min(1.0);
         solver.reset_preference();
         let at_reference = lambda == 0.0 && level == 0 && solution.steps.is_empty();
-        match newton(model, &mut solver, &q, &q_ref, lambda, target, at_reference, opt) {
+        match newton(model, &mut solver, &mut clock, &q, &q_ref, lambda, target, at_reference, opt) {
             Ok((q_new, iterations, residual)) => {
                 solution.newton_iterations += iterations;
                 solution.steps.push(StaticStep { load_factor: target, iterations, residual });
@@ -149,6 +198,17 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         }
     }
     solution.q = q;
+    let total_s = start.elapsed().as_secs_f64();
+    let timed = clock.kernel_s + clock.assembly_s + clock.factorisation_s;
+    solution.timing = SolveTiming {
+        kernel_s: clock.kernel_s,
+        assembly_s: clock.assembly_s,
+        factorisation_s: clock.factorisation_s,
+        other_s: (total_s - timed).max(0.0),
+        total_s: total_s.max(timed),
+        newton_iterations: solution.newton_iterations,
+        evaluations: clock.evaluations,
+    };
     Ok(solution)
 }
 
@@ -158,6 +218,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
 fn newton(
     model: &ReducedModel,
     solver: &mut TangentSolver,
+    clock: &mut Clock,
     q0: &[f64],
     q_ref: &[f64],
     lambda0: f64,
@@ -172,8 +233,14 @@ fn newton(
     let fail = |iterations: usize, reason: String| Failure { iterations, reason, fatal: None };
     // (residual R, ‖R‖, ‖Q_r‖, tangent)
     type State = (Vec<f64>, f64, f64, faer::sparse::SparseColMat<usize, f64>);
-    let evaluate = |q: &[f64], iterations: usize| -> Result<State, Failure> {
-        match model.evaluate(q, true) {
+    let evaluate = |q: &[f64], iterations: usize, clock: &mut Clock| -> Result<State, Failure> {
+        let start = Instant::now();
+        let mut kernel_s = 0.0;
+        let evaluated = model.evaluate_timed(q, true, &mut kernel_s);
+        clock.kernel_s += kernel_s;
+        clock.assembly_s += (start.elapsed().as_secs_f64() - kernel_s).max(0.0);
+        clock.evaluations += 1;
+        match evaluated {
             Ok((qr, Some(k))) => {
                 let qn = norm(&qr);
                 let r: Vec<f64> = qr.iter().zip(f_ext).map(|(a, f)| a - lambda * f).collect();
@@ -188,7 +255,7 @@ fn newton(
             Err(e) => Err(Failure { iterations, reason: e.to_string(), fatal: Some(e) }),
         }
     };
-    let (mut r, mut rn, qn, mut k) = evaluate(&q, 0)?;
+    let (mut r, mut rn, qn, mut k) = evaluate(&q, 0, clock)?;
     let tiny = f64::MIN_POSITIVE;
     if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
         return Ok((q, 0, rn));
@@ -214,7 +281,10 @@ fn newton(
                 fail(it, format!("tangent stiffness is singular ({detail}) in Newton iteration {it}"))
             }
         };
-        let dq = match solver.solve(&k, &rhs) {
+        let solve_start = Instant::now();
+        let solved = solver.solve(&k, &rhs);
+        clock.factorisation_s += solve_start.elapsed().as_secs_f64();
+        let dq = match solved {
             Ok(dq) => dq,
             Err(SolveFailure::Singular(detail)) => return Err(singular(&detail)),
         };
@@ -225,7 +295,7 @@ fn newton(
             return Err(singular(&format!("correction {step:.1e} vs coordinates {scale_q:.1e}")));
         }
         q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
-        let (r_new, rn_new, qn_new, k_new) = evaluate(&q, it)?;
+        let (r_new, rn_new, qn_new, k_new) = evaluate(&q, it, clock)?;
         let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         let dq_norm = norm(&dq);
         let u: Vec<f64> = q.iter().zip(q_ref).map(|(a, b)| a - b).collect();
@@ -387,6 +457,22 @@ mod tests {
         assert_eq!(sol.cuts, 0);
         assert!(sol.steps.iter().all(|s| s.iterations >= 1 && s.iterations <= 8), "{:?}", sol.steps);
         assert_eq!(sol.newton_iterations, sol.steps.iter().map(|s| s.iterations).sum::<usize>());
+    }
+
+    #[test]
+    fn timing_phases_add_up() {
+        let ks: Vec<f64> = (0..200).map(|i| 1.0 + (i % 5) as f64).collect();
+        let model = chain(&ks, 0.5, 3.0, true, f64::INFINITY);
+        let sol = solve(&model, &StaticOptions { load_steps: 3, ..Default::default() }).unwrap();
+        let t = sol.timing;
+        let phases = [t.kernel_s, t.assembly_s, t.factorisation_s, t.other_s];
+        assert!(phases.iter().all(|&p| p >= 0.0 && p.is_finite()), "{t:?}");
+        let timed = t.kernel_s + t.assembly_s + t.factorisation_s;
+        assert!(timed <= t.total_s, "{t:?}");
+        assert!((timed + t.other_s - t.total_s).abs() <= 1e-12 * t.total_s.max(1.0), "{t:?}");
+        assert_eq!(t.newton_iterations, sol.newton_iterations);
+        // one assembly per iteration plus one at the start of each of the 3 load steps
+        assert_eq!(t.evaluations, sol.newton_iterations + 3);
     }
 
     #[test]

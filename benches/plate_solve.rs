@@ -1,0 +1,169 @@
+//! Where the time of a plate static solve goes: a 32 × 32-element carbon/epoxy plate, clamped at x = 0 and
+//! sagging under its own weight (large deflection: Newton takes several iterations), solved by
+//! [`solve_static`] with faer single-threaded (as the CLI runs it). For each layup and integration rule it
+//! prints dofs, nnz of the tangent, Newton iterations and the milliseconds per Newton iteration spent in element
+//! kernels, assembly, factorisation + solve and the rest ([`SolveTiming`]), plus µs per element kernel call and,
+//! for generated kernels (which carry flop counts), the achieved GFLOP/s.
+//!
+//! Layups: four 0.5 mm T300/5208-like plies [0/90/90/0] and one 2 mm ply [0], each with
+//! `integration = "poisson_split"` and `"full"`. Plate48 runs on the generic kernel: the generated Plate48
+//! kernels are not in the default catalogue (runtime/kernels.toml; minutes of compile time per kernel); a build
+//! whose catalogue has them gets a "generated" row as well.
+//!
+//! `cargo bench --bench plate_solve` (about a minute). Each case is solved `ANCF_PLATE_REPEATS` times (default 3)
+//! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32).
+
+use std::sync::Arc;
+
+use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
+use laminate_ancf::kernel::generated::find;
+use laminate_ancf::kernel::{ElementKernel, generic};
+use laminate_ancf::material::OrthotropicPly;
+use laminate_ancf::model::{
+    PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+};
+use laminate_ancf::solver::{SolveTiming, StaticOptions, solve_static};
+
+/// A T300/5208-like carbon/epoxy ply (as in tests/plate_validation.rs), transversely isotropic in 2–3.
+const CARBON: OrthotropicPly = OrthotropicPly {
+    youngs_modulus: [140e9, 10e9, 10e9],
+    poisson_ratio: [0.3, 0.3, 0.45],
+    shear_modulus: [5e9, 5e9, 10e9 / (2.0 * 1.45)],
+    density: 1600.0,
+};
+
+/// Laminate thickness (m) of every case; the plate is 1 m × 1 m.
+const THICKNESS: f64 = 0.002;
+
+fn env_usize(name: &str, default: usize) -> usize {
+    std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+}
+
+fn body(angles: &[f64], integration: PlateIntegration, n: usize) -> PlateBody {
+    let layers = angles
+        .iter()
+        .map(|&angle| PlateLayer {
+            thickness: THICKNESS / angles.len() as f64,
+            stiffness: PlateStiffness::Anisotropic(CARBON.element_stiffness(2, angle)),
+            density: CARBON.density,
+        })
+        .collect();
+    PlateBody { length: 1.0, width: 1.0, elements: [n, n], layers, integration }
+}
+
+/// One measured case.
+struct Row {
+    case: String,
+    kernel: &'static str,
+    elements: usize,
+    dofs: usize,
+    nnz: usize,
+    tip: f64,
+    timing: SolveTiming,
+    flops_jacobian: Option<u64>,
+}
+
+/// Fastest of `repeats` solves of the clamped, self-weighted plate.
+fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'static str, repeats: usize) -> Row {
+    let flops_jacobian = find(&body.kernel_key()).filter(|_| label == "generated").map(|e| e.flops_jacobian);
+    let mut mesh = PlateMesh::new(body, kernel).expect("valid plate");
+    mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+    mesh.gravity([0.0, 0.0, -9.81]);
+    let model = &mesh.model;
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
+    let reduced = ReducedModel::new(model, &reduction);
+    let options = StaticOptions { load_steps: 1, max_iterations: 30, ..StaticOptions::default() };
+    let mut best: Option<(SolveTiming, Vec<f64>)> = None;
+    for _ in 0..repeats.max(1) {
+        let solution = solve_static(&reduced, &options).expect("the plate solve converges");
+        if best.as_ref().is_none_or(|(t, _)| solution.timing.total_s < t.total_s) {
+            best = Some((solution.timing, solution.q));
+        }
+    }
+    let (timing, q) = best.expect("at least one solve");
+    let e = reduced.raw_coordinates(&q);
+    let [_, _, w] = mesh.displacement(&e, 1.0, 0.5, 0.0);
+    Row {
+        case: case.to_string(),
+        kernel: label,
+        elements: model.elements.len(),
+        dofs: reduced.n(),
+        nnz: reduced.tangent_nnz(),
+        tip: w,
+        timing,
+        flops_jacobian,
+    }
+}
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let n = env_usize("ANCF_PLATE_N", 32);
+    let repeats = env_usize("ANCF_PLATE_REPEATS", 3);
+    let cases: [(&str, &[f64], PlateIntegration); 4] = [
+        ("[0/90/90/0] poisson_split", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::PoissonSplit),
+        ("[0/90/90/0] full", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::Full),
+        ("[0] poisson_split", &[0.0], PlateIntegration::PoissonSplit),
+        ("[0] full", &[0.0], PlateIntegration::Full),
+    ];
+    let mut rows = Vec::new();
+    for (case, angles, integration) in cases {
+        let b = body(angles, integration, n);
+        let key = b.kernel_key();
+        if let Some(entry) = find(&key) {
+            rows.push(run(case, b.clone(), Arc::new(entry), "generated", repeats));
+        }
+        let Some(kernel) = generic(key) else {
+            eprintln!("{case}: no generic kernel for {key}");
+            continue;
+        };
+        rows.push(run(case, b, kernel, "generic", repeats));
+    }
+    println!(
+        "\n{n} × {n} Plate48 elements, 1 m × 1 m × {} mm carbon/epoxy, clamped at x = 0, self-weight, 1 load step;",
+        THICKNESS * 1e3
+    );
+    println!("fastest of {repeats} solves, faer single-threaded; ms per Newton iteration (phase total / iterations)\n");
+    println!(
+        "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>8} {:>10}",
+        "case",
+        "kernel",
+        "dofs",
+        "nnz",
+        "it",
+        "kernel",
+        "assembly",
+        "factor.",
+        "other",
+        "total",
+        "µs/elem",
+        "GFLOP/s",
+        "tip w (m)"
+    );
+    for r in &rows {
+        let t = &r.timing;
+        let it = t.newton_iterations.max(1) as f64;
+        let ms = |s: f64| s * 1e3 / it;
+        let calls = (t.evaluations * r.elements).max(1) as f64;
+        let gflops =
+            r.flops_jacobian.map_or("–".to_string(), |f| format!("{:.2}", f as f64 * calls / t.kernel_s / 1e9));
+        println!(
+            "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>8} {:>10.4e}",
+            r.case,
+            r.kernel,
+            r.dofs,
+            r.nnz,
+            t.newton_iterations,
+            ms(t.kernel_s),
+            ms(t.assembly_s),
+            ms(t.factorisation_s),
+            ms(t.other_s),
+            ms(t.total_s),
+            t.kernel_s / calls * 1e6,
+            gflops,
+            r.tip
+        );
+    }
+    println!(
+        "\n(evaluations = iterations + 1: the assembly before the first iteration is included in the per-iteration figures)"
+    );
+}
