@@ -11,9 +11,11 @@
 //! whose catalogue has them gets a "generated" row as well.
 //!
 //! `cargo bench --bench plate_solve` (about a minute). Each case is solved `ANCF_PLATE_REPEATS` times (default 3)
-//! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32).
+//! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32); `ANCF_PLATE_EVALUATE=N`
+//! also prints the best of N assemblies at the reference state.
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
 use laminate_ancf::kernel::generated::find;
@@ -81,6 +83,23 @@ fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'sta
         }
     }
     let (timing, q) = best.expect("at least one solve");
+    // ANCF_PLATE_EVALUATE=N: best of N assemblies (force + tangent) at the reference state, to compare the
+    // assembly code between builds (the instrumentation overhead was measured this way).
+    let evaluations = env_usize("ANCF_PLATE_EVALUATE", 0);
+    if evaluations > 0 {
+        let q_ref = reduced.reference_q();
+        let mut fastest = f64::INFINITY;
+        for _ in 0..evaluations {
+            let start = Instant::now();
+            let evaluated = reduced.evaluate(&q_ref, true).expect("finite reference state");
+            fastest = fastest.min(start.elapsed().as_secs_f64());
+            drop(evaluated);
+        }
+        eprintln!(
+            "{case} ({label}): one assembly at the reference state, best of {evaluations}: {:.2} ms",
+            fastest * 1e3
+        );
+    }
     let e = reduced.raw_coordinates(&q);
     let [_, _, w] = mesh.displacement(&e, 1.0, 0.5, 0.0);
     Row {
