@@ -14,6 +14,7 @@
 //! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32); `ANCF_PLATE_EVALUATE=N`
 //! also prints the best of N assemblies at the reference state.
 
+use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -22,7 +23,7 @@ use laminate_ancf::kernel::generated::find;
 use laminate_ancf::kernel::{ElementKernel, generic};
 use laminate_ancf::material::OrthotropicPly;
 use laminate_ancf::model::{
-    PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+    Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
 };
 use laminate_ancf::solver::{SolveTiming, StaticOptions, solve_static};
 
@@ -62,6 +63,7 @@ struct Row {
     nnz: usize,
     tip: f64,
     timing: SolveTiming,
+    kernel_alone_us: f64,
     flops_jacobian: Option<u64>,
 }
 
@@ -102,6 +104,7 @@ fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'sta
     }
     let e = reduced.raw_coordinates(&q);
     let [_, _, w] = mesh.displacement(&e, 1.0, 0.5, 0.0);
+    let kernel_alone_us = kernel_alone(model, &e);
     Row {
         case: case.to_string(),
         kernel: label,
@@ -110,8 +113,27 @@ fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'sta
         nnz: reduced.tangent_nnz(),
         tip: w,
         timing,
+        kernel_alone_us,
         flops_jacobian,
     }
+}
+
+/// The kernel on its own: µs per force + Jacobian call, best of 10 sweeps over every element at the converged
+/// state `e` (less exposed to a busy machine than the in-solve figure, which is one pass per assembly).
+fn kernel_alone(model: &Model, e: &[f64]) -> f64 {
+    let states: Vec<Vec<f64>> = model.elements.iter().map(|el| el.dofs.iter().map(|&d| e[d]).collect()).collect();
+    let n = model.elements.first().map_or(0, |el| el.dofs.len());
+    let (mut f, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+    let mut best = f64::INFINITY;
+    for _ in 0..10 {
+        let start = Instant::now();
+        for (el, state) in model.elements.iter().zip(&states) {
+            el.kernel.force_jacobian(state, &el.params, &mut f, &mut k);
+            black_box((&f, &k));
+        }
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    best / model.elements.len().max(1) as f64 * 1e6
 }
 
 fn main() {
@@ -143,7 +165,7 @@ fn main() {
     );
     println!("fastest of {repeats} solves, faer single-threaded; ms per Newton iteration (phase total / iterations)\n");
     println!(
-        "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>8} {:>10}",
+        "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
         "case",
         "kernel",
         "dofs",
@@ -155,6 +177,7 @@ fn main() {
         "other",
         "total",
         "µs/elem",
+        "alone µs",
         "GFLOP/s",
         "tip w (m)"
     );
@@ -166,7 +189,7 @@ fn main() {
         let gflops =
             r.flops_jacobian.map_or("–".to_string(), |f| format!("{:.2}", f as f64 * calls / t.kernel_s / 1e9));
         println!(
-            "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>8} {:>10.4e}",
+            "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
             r.case,
             r.kernel,
             r.dofs,
@@ -178,11 +201,15 @@ fn main() {
             ms(t.other_s),
             ms(t.total_s),
             t.kernel_s / calls * 1e6,
+            r.kernel_alone_us,
             gflops,
             r.tip
         );
     }
     println!(
-        "\n(evaluations = iterations + 1: the assembly before the first iteration is included in the per-iteration figures)"
+        "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
+         first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
+         alone µs: the same kernel, best of 10 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
+         (the generic kernel has no flop count)."
     );
 }
