@@ -118,14 +118,14 @@ fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'sta
     }
 }
 
-/// The kernel on its own: µs per force + Jacobian call, best of 10 sweeps over every element at the converged
+/// The kernel on its own: µs per force + Jacobian call, best of 20 sweeps over every element at the converged
 /// state `e` (less exposed to a busy machine than the in-solve figure, which is one pass per assembly).
 fn kernel_alone(model: &Model, e: &[f64]) -> f64 {
     let states: Vec<Vec<f64>> = model.elements.iter().map(|el| el.dofs.iter().map(|&d| e[d]).collect()).collect();
     let n = model.elements.first().map_or(0, |el| el.dofs.len());
     let (mut f, mut k) = (vec![0.0; n], vec![0.0; n * n]);
     let mut best = f64::INFINITY;
-    for _ in 0..10 {
+    for _ in 0..20 {
         let start = Instant::now();
         for (el, state) in model.elements.iter().zip(&states) {
             el.kernel.force_jacobian(state, &el.params, &mut f, &mut k);
@@ -209,7 +209,7 @@ fn main() {
     println!(
         "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
          first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
-         alone µs: the same kernel, best of 10 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
+         alone µs: the same kernel, best of 20 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
          (the generic kernel has no flop count)."
     );
 }
