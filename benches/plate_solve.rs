@@ -1,0 +1,215 @@
+//! Where the time of a plate static solve goes: a 32 × 32-element carbon/epoxy plate, clamped at x = 0 and
+//! sagging under its own weight (large deflection: Newton takes several iterations), solved by
+//! [`solve_static`] with faer single-threaded (as the CLI runs it). For each layup and integration rule it
+//! prints dofs, nnz of the tangent, Newton iterations and the milliseconds per Newton iteration spent in element
+//! kernels, assembly, factorisation + solve and the rest ([`SolveTiming`]), plus µs per element kernel call and,
+//! for generated kernels (which carry flop counts), the achieved GFLOP/s.
+//!
+//! Layups: four 0.5 mm T300/5208-like plies [0/90/90/0] and one 2 mm ply [0], each with
+//! `integration = "poisson_split"` and `"full"`. Plate48 runs on the generic kernel: the generated Plate48
+//! kernels are not in the default catalogue (runtime/kernels.toml; minutes of compile time per kernel); a build
+//! whose catalogue has them gets a "generated" row as well.
+//!
+//! `cargo bench --bench plate_solve` (about a minute). Each case is solved `ANCF_PLATE_REPEATS` times (default 3)
+//! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32); `ANCF_PLATE_EVALUATE=N`
+//! also prints the best of N assemblies at the reference state.
+
+use std::hint::black_box;
+use std::sync::Arc;
+use std::time::Instant;
+
+use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
+use laminate_ancf::kernel::generated::find;
+use laminate_ancf::kernel::{ElementKernel, generic};
+use laminate_ancf::material::OrthotropicPly;
+use laminate_ancf::model::{
+    Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+};
+use laminate_ancf::solver::{SolveTiming, StaticOptions, solve_static};
+
+/// A T300/5208-like carbon/epoxy ply (as in tests/plate_validation.rs), transversely isotropic in 2–3.
+const CARBON: OrthotropicPly = OrthotropicPly {
+    youngs_modulus: [140e9, 10e9, 10e9],
+    poisson_ratio: [0.3, 0.3, 0.45],
+    shear_modulus: [5e9, 5e9, 10e9 / (2.0 * 1.45)],
+    density: 1600.0,
+};
+
+/// Laminate thickness (m) of every case; the plate is 1 m × 1 m.
+const THICKNESS: f64 = 0.002;
+
+fn env_usize(name: &str, default: usize) -> usize {
+    std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+}
+
+fn body(angles: &[f64], integration: PlateIntegration, n: usize) -> PlateBody {
+    let layers = angles
+        .iter()
+        .map(|&angle| PlateLayer {
+            thickness: THICKNESS / angles.len() as f64,
+            stiffness: PlateStiffness::Anisotropic(CARBON.element_stiffness(2, angle)),
+            density: CARBON.density,
+        })
+        .collect();
+    PlateBody { length: 1.0, width: 1.0, elements: [n, n], layers, integration }
+}
+
+/// One measured case.
+struct Row {
+    case: String,
+    kernel: &'static str,
+    elements: usize,
+    dofs: usize,
+    nnz: usize,
+    tip: f64,
+    timing: SolveTiming,
+    kernel_alone_us: f64,
+    flops_jacobian: Option<u64>,
+}
+
+/// Fastest of `repeats` solves of the clamped, self-weighted plate.
+fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'static str, repeats: usize) -> Row {
+    let flops_jacobian = find(&body.kernel_key()).filter(|_| label == "generated").map(|e| e.flops_jacobian);
+    let mut mesh = PlateMesh::new(body, kernel).expect("valid plate");
+    mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+    mesh.gravity([0.0, 0.0, -9.81]);
+    let model = &mesh.model;
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
+    let reduced = ReducedModel::new(model, &reduction);
+    let options = StaticOptions { load_steps: 1, max_iterations: 30, ..StaticOptions::default() };
+    let mut best: Option<(SolveTiming, Vec<f64>)> = None;
+    for _ in 0..repeats.max(1) {
+        let solution = solve_static(&reduced, &options).expect("the plate solve converges");
+        if best.as_ref().is_none_or(|(t, _)| solution.timing.total_s < t.total_s) {
+            best = Some((solution.timing, solution.q));
+        }
+    }
+    let (timing, q) = best.expect("at least one solve");
+    // ANCF_PLATE_EVALUATE=N: best of N assemblies (force + tangent) at the reference state, to compare the
+    // assembly code between builds (the instrumentation overhead was measured this way).
+    let evaluations = env_usize("ANCF_PLATE_EVALUATE", 0);
+    if evaluations > 0 {
+        let q_ref = reduced.reference_q();
+        let mut fastest = f64::INFINITY;
+        for _ in 0..evaluations {
+            let start = Instant::now();
+            let evaluated = reduced.evaluate(&q_ref, true).expect("finite reference state");
+            fastest = fastest.min(start.elapsed().as_secs_f64());
+            drop(evaluated);
+        }
+        eprintln!(
+            "{case} ({label}): one assembly at the reference state, best of {evaluations}: {:.2} ms",
+            fastest * 1e3
+        );
+    }
+    let e = reduced.raw_coordinates(&q);
+    let [_, _, w] = mesh.displacement(&e, 1.0, 0.5, 0.0);
+    let kernel_alone_us = kernel_alone(model, &e);
+    Row {
+        case: case.to_string(),
+        kernel: label,
+        elements: model.elements.len(),
+        dofs: reduced.n(),
+        nnz: reduced.tangent_nnz(),
+        tip: w,
+        timing,
+        kernel_alone_us,
+        flops_jacobian,
+    }
+}
+
+/// The kernel on its own: µs per force + Jacobian call, best of 20 sweeps over every element at the converged
+/// state `e` (less exposed to a busy machine than the in-solve figure, which is one pass per assembly).
+fn kernel_alone(model: &Model, e: &[f64]) -> f64 {
+    let states: Vec<Vec<f64>> = model.elements.iter().map(|el| el.dofs.iter().map(|&d| e[d]).collect()).collect();
+    let n = model.elements.first().map_or(0, |el| el.dofs.len());
+    let (mut f, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+    let mut best = f64::INFINITY;
+    for _ in 0..20 {
+        let start = Instant::now();
+        for (el, state) in model.elements.iter().zip(&states) {
+            el.kernel.force_jacobian(state, &el.params, &mut f, &mut k);
+            black_box((&f, &k));
+        }
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    best / model.elements.len().max(1) as f64 * 1e6
+}
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let n = env_usize("ANCF_PLATE_N", 32);
+    let repeats = env_usize("ANCF_PLATE_REPEATS", 3);
+    let cases: [(&str, &[f64], PlateIntegration); 4] = [
+        ("[0/90/90/0] poisson_split", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::PoissonSplit),
+        ("[0/90/90/0] full", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::Full),
+        ("[0] poisson_split", &[0.0], PlateIntegration::PoissonSplit),
+        ("[0] full", &[0.0], PlateIntegration::Full),
+    ];
+    let mut rows = Vec::new();
+    for (case, angles, integration) in cases {
+        let b = body(angles, integration, n);
+        let key = b.kernel_key();
+        if let Some(entry) = find(&key) {
+            rows.push(run(case, b.clone(), Arc::new(entry), "generated", repeats));
+        }
+        let Some(kernel) = generic(key) else {
+            eprintln!("{case}: no generic kernel for {key}");
+            continue;
+        };
+        rows.push(run(case, b, kernel, "generic", repeats));
+    }
+    println!(
+        "\n{n} × {n} Plate48 elements, 1 m × 1 m × {} mm carbon/epoxy, clamped at x = 0, self-weight, 1 load step;",
+        THICKNESS * 1e3
+    );
+    println!("fastest of {repeats} solves, faer single-threaded; ms per Newton iteration (phase total / iterations)\n");
+    println!(
+        "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
+        "case",
+        "kernel",
+        "dofs",
+        "nnz",
+        "it",
+        "kernel",
+        "assembly",
+        "factor.",
+        "other",
+        "total",
+        "µs/elem",
+        "alone µs",
+        "GFLOP/s",
+        "tip w (m)"
+    );
+    for r in &rows {
+        let t = &r.timing;
+        let it = t.newton_iterations.max(1) as f64;
+        let ms = |s: f64| s * 1e3 / it;
+        let calls = (t.evaluations * r.elements).max(1) as f64;
+        let gflops =
+            r.flops_jacobian.map_or("–".to_string(), |f| format!("{:.2}", f as f64 * calls / t.kernel_s / 1e9));
+        println!(
+            "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
+            r.case,
+            r.kernel,
+            r.dofs,
+            r.nnz,
+            t.newton_iterations,
+            ms(t.kernel_s),
+            ms(t.assembly_s),
+            ms(t.factorisation_s),
+            ms(t.other_s),
+            ms(t.total_s),
+            t.kernel_s / calls * 1e6,
+            r.kernel_alone_us,
+            gflops,
+            r.tip
+        );
+    }
+    println!(
+        "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
+         first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
+         alone µs: the same kernel, best of 20 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
+         (the generic kernel has no flop count)."
+    );
+}
