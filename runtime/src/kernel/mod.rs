@@ -7,6 +7,8 @@ pub mod generic;
 mod key;
 pub mod samples;
 mod select;
+#[cfg(test)]
+pub(crate) mod test_spring;
 
 pub use element_kernel::{ElementKernel, KernelOrigin};
 pub use key::{ElementKind, Geometry, Integration, KernelKey, MaterialKind};

@@ -408,50 +408,15 @@ mod tests {
 
     use super::*;
     use crate::constraints::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, eliminate};
-    use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+    use crate::kernel::test_spring::Spring;
     use crate::model::ElementInstance;
-
-    /// Test kernel, a 1-D nonlinear spring with 2 coordinates:, U = k/2 (e1 − e0 − L)² + c/4 (e1 − e0 − L)⁴.
-    struct Spring;
-    impl ElementKernel for Spring {
-        fn key(&self) -> KernelKey {
-            KernelKey {
-                element: ElementKind::Beam2D12,
-                material: MaterialKind::SvkIsotropic,
-                integration: Integration::Full,
-                layers: 1,
-                geometry: Geometry::Prismatic,
-            }
-        }
-        fn origin(&self) -> KernelOrigin {
-            KernelOrigin::Generic
-        }
-        fn n_coords(&self) -> usize {
-            2
-        }
-        fn n_params(&self) -> usize {
-            3
-        }
-        fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
-            let d = e[1] - e[0] - p[0];
-            let t = p[1] * d + p[2] * d * d * d;
-            q[0] = -t;
-            q[1] = t;
-        }
-        fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
-            self.force(e, p, q);
-            let d = e[1] - e[0] - p[0];
-            let s = p[1] + 3.0 * p[2] * d * d;
-            k.copy_from_slice(&[s, -s, -s, s]);
-        }
-    }
 
     fn chain(n_el: usize) -> Model {
         let n = n_el + 1;
         let elements = (0..n_el)
             .map(|i| ElementInstance {
                 dofs: vec![i, i + 1],
-                params: vec![1.0, 2.0 + i as f64, 0.5],
+                params: vec![1.0, 2.0 + i as f64, 0.5, f64::INFINITY],
                 kernel: Arc::new(Spring),
                 label: format!("spring {i}"),
             })
