@@ -87,26 +87,11 @@ fn beam3d24_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opti
     use super::Integration;
     use crate::element::beam3d24::{self, upper21};
     let (l, width, h) = (0.3 + 0.05 * rng.next(), 0.04 + 0.01 * rng.next(), 0.02);
-    let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
-    let mut bounds = Vec::with_capacity(key.layers);
-    for _ in 0..key.layers {
-        let t = h * (1.0 + 0.3 * rng.next());
-        bounds.push((y, y + t));
-        y += t;
-    }
-    let ply = |rng: &mut SampleRng| {
-        OrthotropicPly {
-            youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
-            poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
-            shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
-            density: 1500.0,
-        }
-        .element_stiffness(1, 90.0 * rng.next())
-    };
+    let bounds = random_bounds(rng, key.layers, h, 0.003);
+    let ply = |rng: &mut SampleRng| random_ply(rng, 1);
     let p = match (key.material, key.integration) {
         (MaterialKind::SvkIsotropic, Integration::Full) => {
-            let layers: Vec<_> =
-                bounds.iter().map(|&(b, t)| (b, t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))).collect();
+            let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
             beam3d24::param_vector(l, width, &layers)
         }
         (MaterialKind::SvkAnisotropic, Integration::Full) => {
@@ -140,26 +125,11 @@ fn plate48_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Optio
     use super::Integration;
     use crate::element::plate48;
     let (a, b, h) = (0.3 + 0.05 * rng.next(), 0.2 + 0.05 * rng.next(), 0.01);
-    let mut z = -0.5 * h * key.layers as f64 + 0.002 * rng.next();
-    let mut bounds = Vec::with_capacity(key.layers);
-    for _ in 0..key.layers {
-        let t = h * (1.0 + 0.3 * rng.next());
-        bounds.push((z, z + t));
-        z += t;
-    }
-    let ply = |rng: &mut SampleRng| {
-        OrthotropicPly {
-            youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
-            poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
-            shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
-            density: 1500.0,
-        }
-        .element_stiffness(2, 90.0 * rng.next())
-    };
+    let bounds = random_bounds(rng, key.layers, h, 0.002);
+    let ply = |rng: &mut SampleRng| random_ply(rng, 2);
     let p = match (key.material, key.integration) {
         (MaterialKind::SvkIsotropic, Integration::Full) => {
-            let layers: Vec<_> =
-                bounds.iter().map(|&(b, t)| (b, t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))).collect();
+            let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
             plate48::isotropic_params(a, b, &layers)
         }
         (MaterialKind::SvkAnisotropic, Integration::Full) => {
@@ -190,6 +160,35 @@ fn plate48_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Optio
     let mut e = plate48::placed_reference([0.1, -0.2, 0.05], frame, a, b).to_vec();
     e.iter_mut().for_each(|v| *v += amplitude * rng.next());
     Some((e, p))
+}
+
+/// `layers` layer bounds of thickness h (±30%) stacked upwards from −hL/2 (shifted by up to ±`shift`).
+fn random_bounds(rng: &mut SampleRng, layers: usize, h: f64, shift: f64) -> Vec<(f64, f64)> {
+    let mut y = -0.5 * h * layers as f64 + shift * rng.next();
+    (0..layers)
+        .map(|_| {
+            let bottom = y;
+            y += h * (1.0 + 0.3 * rng.next());
+            (bottom, y)
+        })
+        .collect()
+}
+
+/// A distinct orthotropic ply (carbon/epoxy-like moduli, random within ±25%) turned by a random angle about
+/// element axis `normal`: every one of its 21 stiffness entries is non-zero.
+fn random_ply(rng: &mut SampleRng, normal: usize) -> [[f64; 6]; 6] {
+    OrthotropicPly {
+        youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
+        poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
+        shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
+        density: 1500.0,
+    }
+    .element_stiffness(normal, 90.0 * rng.next())
+}
+
+/// An isotropic layer (bottom, top, λ, μ) with a random 3D Lamé pair.
+fn random_lame(rng: &mut SampleRng, bottom: f64, top: f64) -> (f64, f64, f64, f64) {
+    (bottom, top, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))
 }
 
 /// A sample for a C0 column kernel of `key` (any reference layer): the column coordinates of a perturbed
