@@ -1,10 +1,20 @@
-//! Spatial laminated beam bodies (Beam3D24) along x: one multi-layer element per column, supports, loads and
-//! probes on the laminate's reference line (y = 0 the laminate mid-surface, z = 0 the width centre).
+//! Spatial laminated beams (Beam3D24) along x, layers stacked along y (y = 0 the laminate mid-surface, z = 0 the
+//! width centre), in the layouts of [`LayerLayout`]:
 //!
-//! Node i sits at x = i·l_e with raw coordinates [r, r_x, r_y, r_z] ∈ R¹² at 12i..12i+12, shared between
-//! neighbouring columns; element j joins nodes j and j+1. Its layers (stacked along y, bottom to top) are
-//! integrated inside it with their own materials — kinematically connection type 1 with C1 continuity, the
-//! "multi-layer material model" route of the planar beams.
+//! * [`LayerLayout::MultiLayerElement`] — one multi-layer element per column integrating every layer with its own
+//!   material (kinematically connection type 1 with C1 continuity, the "multi-layer material model" route of the
+//!   planar beams). Node i sits at x = i·l_e with raw coordinates [r, r_x, r_y, r_z] ∈ R¹² at 12i..12i+12, shared
+//!   between neighbouring columns; element j joins nodes j and j+1. The fastest route.
+//! * [`LayerLayout::Layers`] — separate single-layer elements (kernel layer count 1, each layer's own material and
+//!   parameters) tied by constraint rows, connection type 1 or 2 with C0 or C1 continuity: see
+//!   [`super::LayeredMesh`] (ties at the ends A, B of each interface line: C0 r, r_x, r_z; C1 also r_y; type 1
+//!   columns joined at y = 0 through the reference layer's r, r_x, r_y, r_z and, for C0, every other layer's
+//!   r_y). DOF count before supports, N columns: C1 → 12(N+1), C0 → (12 + 3(L−1))(N+1).
+//!
+//! Supports act on the end cross-sections at the reference surface (separate layers: by
+//! [`SupportLayers`](super::SupportLayers)); loads, gravity and displacement probes act on the layer element
+//! containing the material point; a moment and the rotation probe use the reference layer's cross-section
+//! vectors (with C1 every layer's r_y, r_z are the same vectors).
 //!
 //! Integration ([`Integration`]): `Full` is the plain continuum on Chrono's 3 × 2 × 2 rule — it shows Poisson
 //! locking for ν ≠ 0 (the cross-section vectors r_y, r_z cannot vary over the section, so the transverse
@@ -31,7 +41,9 @@ use crate::element::beam3d24::{self, upper21};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 use crate::material::poisson_split;
 
-use super::{ElementInstance, Model};
+use super::laminate::{Beam3d24Shape, Derivative};
+use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of a layer in element axes (x along the beam, y the stacking direction, z across the width).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -158,6 +170,24 @@ impl Beam3dBody {
         }
     }
 
+    /// Key of the single-layer kernel every separate layer element uses: [`kernel_key`](Self::kernel_key) with
+    /// one layer (its material is the body's, so one kernel serves every layer).
+    pub fn layer_kernel_key(&self) -> KernelKey {
+        KernelKey { layers: 1, ..self.kernel_key() }
+    }
+
+    /// Layer `k` as a one-layer body of its own (its element's parameters are this body's
+    /// [`params`](Self::params)): an isotropic layer of an anisotropic body enters through its Voigt stiffness, so
+    /// its key is [`layer_kernel_key`](Self::layer_kernel_key); with `PoissonSplit` the layer is its own split
+    /// (its centre line is its own neutral axis).
+    pub fn layer_body(&self, k: usize) -> Option<Beam3dBody> {
+        let mut layer = *self.layers.get(k)?;
+        if self.kernel_key().material == MaterialKind::SvkAnisotropic {
+            layer.stiffness = Beam3dStiffness::Voigt(layer.stiffness.voigt());
+        }
+        Some(Beam3dBody { layers: vec![layer], poisson_sampling: PoissonSampling::LayerCentres, ..self.clone() })
+    }
+
     /// Total laminate thickness.
     pub fn thickness(&self) -> f64 {
         self.layers.iter().map(|l| l.thickness).sum()
@@ -243,10 +273,14 @@ pub struct Beam3dMesh {
     pub body: Beam3dBody,
     /// The model (elements, reference, constraints, external force).
     pub model: Model,
+    /// Separate layer elements (`None`: the multi-layer element).
+    layered: Option<LayeredMesh<Beam3d24Shape>>,
 }
 
-const COORD_NAMES: [&str; 12] =
-    ["r.x", "r.y", "r.z", "r_x.x", "r_x.y", "r_x.z", "r_y.x", "r_y.y", "r_y.z", "r_z.x", "r_z.y", "r_z.z"];
+/// An element's 24 coordinates from a slice (missing entries NaN: never a panic).
+fn coords24(v: &[f64]) -> [f64; 24] {
+    std::array::from_fn(|i| v.get(i).copied().unwrap_or(f64::NAN))
+}
 
 impl Beam3dMesh {
     /// Mesh `body` with `kernel` for every element (its key should be [`Beam3dBody::kernel_key`]; a mismatch
@@ -277,12 +311,58 @@ impl Beam3dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Beam3dMesh { body, model }
+        Beam3dMesh { body, model, layered: None }
+    }
+
+    /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements take
+    /// `kernel` with key [`Beam3dBody::layer_kernel_key`] for every element (each with its layer's parameters),
+    /// add the layer ties and joins of [`LayeredMesh`], and hold supports by `support_layers`.
+    pub fn with_layout(
+        body: Beam3dBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+    ) -> Self {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        let n = body.elements.max(1);
+        let le = body.length / n as f64;
+        let surface = SurfaceMesh {
+            nodes: (0..=n).map(|i| [i as f64 * le, 0.0, 0.0]).collect(),
+            cells: (0..n).map(|j| vec![j, j + 1]).collect(),
+            corners: vec![[0.0; 3], [1.0, 0.0, 0.0]],
+            labels: (0..n).map(|j| format!("element {j}")).collect(),
+        };
+        let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|b| b.params(le)).collect();
+        let shape = Beam3d24Shape { length: le };
+        let (mesh, model) = LayeredMesh::build(
+            shape,
+            1,
+            surface,
+            &body.layer_bounds(),
+            params,
+            kernel,
+            (connection, continuity),
+            support_layers,
+        );
+        Beam3dMesh { body, model, layered: Some(mesh) }
+    }
+
+    /// The layout of the mesh.
+    pub fn layout(&self) -> LayerLayout {
+        match &self.layered {
+            None => LayerLayout::MultiLayerElement,
+            Some(l) => LayerLayout::Layers { connection: l.connection(), continuity: l.continuity() },
+        }
+    }
+
+    /// The separate layer elements, if the layers are separate.
+    pub fn layers(&self) -> Option<&LayeredMesh<Beam3d24Shape>> {
+        self.layered.as_ref()
     }
 
     /// Number of element columns.
     pub fn columns(&self) -> usize {
-        self.model.elements.len()
+        self.body.elements.max(1)
     }
 
     /// Element length.
@@ -303,6 +383,17 @@ impl Beam3dMesh {
     /// Fix the cross-section of `node` to its reference state (clamped: r, r_x, r_y, r_z; pinned: r); `place`
     /// starts each row label.
     pub fn support(&mut self, node: usize, kind: Beam3dSupport, place: &str) {
+        if let Some(layers) = &self.layered {
+            let all = [true; 3];
+            let held: &[(Derivative, [bool; 3])] = match kind {
+                Beam3dSupport::Clamped => {
+                    &[(Derivative::Value, all), (Derivative::Dx, all), (Derivative::Dy, all), (Derivative::Dz, all)]
+                }
+                Beam3dSupport::Pinned => &[(Derivative::Value, all)],
+            };
+            layers.support(&mut self.model, node, held, place);
+            return;
+        }
         let count = match kind {
             Beam3dSupport::Clamped => 12,
             Beam3dSupport::Pinned => 3,
@@ -342,12 +433,25 @@ impl Beam3dMesh {
     /// Add a point force of fixed direction at the material point (x, y, z).
     pub fn point_load(&mut self, x: f64, y: f64, z: f64, force: [f64; 3]) {
         let (j, xi) = self.locate(x);
+        if let Some(layers) = &self.layered {
+            layers.point_load(&mut self.model, j, [xi, y, z], force);
+            return;
+        }
         let q = beam3d24::point_force(xi, y, z, self.element_length(), force);
         self.add_element_force(j, &q);
     }
 
     /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
     pub fn gravity(&mut self, g: [f64; 3]) {
+        if let Some(layers) = &self.layered {
+            for (k, layer) in self.body.layers.iter().enumerate() {
+                let half = 0.5 * layer.thickness;
+                let q =
+                    beam3d24::gravity_force(self.element_length(), self.body.width, &[(-half, half, layer.density)], g);
+                layers.add_to_every_cell(&mut self.model, k, &q);
+            }
+            return;
+        }
         let q = beam3d24::gravity_force(self.element_length(), self.body.width, &self.mass_layers(), g);
         for j in 0..self.columns() {
             self.add_element_force(j, &q);
@@ -358,6 +462,13 @@ impl Beam3dMesh {
     /// to the small-rotation measure ([`beam3d24::moment_force`]; valid for small rotations of that section).
     pub fn moment(&mut self, x: f64, moment: [f64; 3]) {
         let (j, xi) = self.locate(x);
+        if let Some(layers) = &self.layered {
+            let rho = layers.reference_layer();
+            let reference = coords24(&layers.element_coords(&self.model.reference, rho, j));
+            let q = beam3d24::moment_force(&reference, xi, self.element_length(), moment);
+            layers.add_element_force(&mut self.model, rho, j, &q);
+            return;
+        }
         let reference = Self::element_coords(&self.model.reference, j);
         let q = beam3d24::moment_force(&reference, xi, self.element_length(), moment);
         self.add_element_force(j, &q);
@@ -371,6 +482,9 @@ impl Beam3dMesh {
     /// Displacement of the material point (x, y, z) for raw coordinates `e`.
     pub fn displacement(&self, e: &[f64], x: f64, y: f64, z: f64) -> [f64; 3] {
         let (j, xi) = self.locate(x);
+        if let Some(layers) = &self.layered {
+            return layers.displacement(&self.model.reference, e, j, [xi, y, z]);
+        }
         let le = self.element_length();
         let r = beam3d24::position(&Self::element_coords(e, j), xi, y, z, le);
         let r0 = beam3d24::position(&Self::element_coords(&self.model.reference, j), xi, y, z, le);
@@ -380,36 +494,21 @@ impl Beam3dMesh {
     /// Small-rotation vector (about x, y, z, radians) of the cross-section at x ([`beam3d24::rotation`]).
     pub fn rotation(&self, e: &[f64], x: f64) -> [f64; 3] {
         let (j, xi) = self.locate(x);
+        if let Some(layers) = &self.layered {
+            let rho = layers.reference_layer();
+            let current = coords24(&layers.element_coords(e, rho, j));
+            let reference = coords24(&layers.element_coords(&self.model.reference, rho, j));
+            return beam3d24::rotation(&current, &reference, xi, self.element_length());
+        }
         let reference = Self::element_coords(&self.model.reference, j);
         beam3d24::rotation(&Self::element_coords(e, j), &reference, xi, self.element_length())
     }
 
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x, y, z
     /// (positions move, gradients do not) and rotations about x, y, z (δv = ω × v for every nodal vector:
-    /// positions and gradients).
+    /// positions and gradients). Every layout stores nodes as [r, r_x, r_y, r_z] blocks of 12.
     pub fn rigid_body_modes(&self) -> Vec<(String, Vec<f64>)> {
-        let n = self.model.n_coords;
-        let mut modes = Vec::with_capacity(6);
-        for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-            let mut t = vec![0.0; n];
-            for node in 0..n / 12 {
-                t[12 * node + axis] = 1.0;
-            }
-            modes.push((format!("translation along {name}"), t));
-        }
-        for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-            let mut omega = [0.0; 3];
-            omega[axis] = 1.0;
-            let mut r = vec![0.0; n];
-            for v in 0..n / 3 {
-                let p = &self.model.reference[3 * v..3 * v + 3];
-                r[3 * v] = omega[1] * p[2] - omega[2] * p[1];
-                r[3 * v + 1] = omega[2] * p[0] - omega[0] * p[2];
-                r[3 * v + 2] = omega[0] * p[1] - omega[1] * p[0];
-            }
-            modes.push((format!("rotation about {name}"), r));
-        }
-        modes
+        layered::rigid_body_modes(&self.model.reference)
     }
 }
 

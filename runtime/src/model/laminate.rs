@@ -10,9 +10,12 @@
 //!
 //! Which derivatives a tie equates is [`interface_derivatives`]: C0 = position and the interface-tangent
 //! gradients, C1 = C0 plus the normal (stacking-direction) gradient.
+//!
+//! Evaluators: [`Beam2d12Shape`] (local point (ξ, y), normal ∂y, tangent ∂x), [`Beam3d24Shape`] ((ξ, y, z),
+//! normal ∂y, tangents ∂x, ∂z) and [`Plate48Shape`] ((ξ, η, z), normal ∂z, tangents ∂x, ∂y).
 
 use crate::constraints::ConstraintRow;
-use crate::element::beam2d12;
+use crate::element::{beam2d12, beam3d24, plate48};
 
 /// Which quantity of the field r is evaluated at a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -107,6 +110,82 @@ impl ShapeEvaluator for Beam2d12Shape {
 
     fn tangents(&self) -> &'static [Derivative] {
         &[Derivative::Dx]
+    }
+}
+
+/// Beam3D24 (BE24) shape functions for an element of length `length`; local point (ξ, y, z), y and z from the
+/// element's own reference line (layers stack along y, the width runs along z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beam3d24Shape {
+    /// Element length l.
+    pub length: f64,
+}
+
+impl ShapeEvaluator for Beam3d24Shape {
+    fn n_shape(&self) -> usize {
+        beam3d24::N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
+        let (xi, y, z, l) = (c(0), c(1), c(2), self.length);
+        match derivative {
+            Derivative::Value => beam3d24::shape(xi, y, z, l).to_vec(),
+            Derivative::Dx => beam3d24::shape_dx(xi, y, z, l).to_vec(),
+            Derivative::Dy => beam3d24::shape_dy(xi).to_vec(),
+            Derivative::Dz => beam3d24::shape_dz(xi).to_vec(),
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dy
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx, Derivative::Dz]
+    }
+}
+
+/// Plate48 shape functions for an `a` × `b` element; local point (ξ, η, z), z from the element's own mid-surface
+/// (layers stack along z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plate48Shape {
+    /// Element size along x.
+    pub a: f64,
+    /// Element size along y.
+    pub b: f64,
+}
+
+impl ShapeEvaluator for Plate48Shape {
+    fn n_shape(&self) -> usize {
+        plate48::N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
+        let (xi, eta, z, a, b) = (c(0), c(1), c(2), self.a, self.b);
+        match derivative {
+            Derivative::Value => plate48::shape(xi, eta, z, a, b).to_vec(),
+            Derivative::Dx => plate48::shape_dx(xi, eta, z, a, b).to_vec(),
+            Derivative::Dy => plate48::shape_dy(xi, eta, z, a, b).to_vec(),
+            Derivative::Dz => plate48::shape_dz(xi, eta).to_vec(),
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dz
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx, Derivative::Dy]
     }
 }
 
@@ -219,6 +298,59 @@ mod tests {
             let got = evaluate(&p, d, &e);
             assert!((got[0] - want[0]).abs() < 1e-15 && (got[1] - want[1]).abs() < 1e-15);
         }
+    }
+
+    /// Coordinates of a deformed element: smooth, non-symmetric values.
+    fn deformed(n: usize) -> Vec<f64> {
+        (0..n).map(|i| (i as f64 * 0.37).sin() + 0.1 * i as f64).collect()
+    }
+
+    fn assert_close(got: &[f64], want: &[f64; 3], what: &str) {
+        for c in 0..3 {
+            assert!((got[c] - want[c]).abs() < 1e-13 * (1.0 + want[c].abs()), "{what}.{c}: {got:?} vs {want:?}");
+        }
+    }
+
+    #[test]
+    fn beam3d24_rows_reproduce_the_element_field() {
+        let l = 0.4;
+        let shape = Beam3d24Shape { length: l };
+        let e = deformed(24);
+        let mut local = [0.0; 24];
+        local.copy_from_slice(&e);
+        let dofs: Vec<usize> = (0..24).collect();
+        let (xi, y, z) = (0.3, 0.02, -0.015);
+        let p = ElementPoint { shape: &shape, dofs: &dofs, point: &[xi, y, z] };
+        let r = beam3d24::position(&local, xi, y, z, l);
+        let [rx, ry, rz] = beam3d24::gradients(&local, xi, y, z, l);
+        for (d, want) in [(Derivative::Value, r), (Derivative::Dx, rx), (Derivative::Dy, ry), (Derivative::Dz, rz)] {
+            assert_close(&evaluate(&p, d, &e), &want, d.name());
+        }
+        assert_eq!(
+            interface_derivatives(&shape, Continuity::C0),
+            vec![Derivative::Value, Derivative::Dx, Derivative::Dz]
+        );
+        assert_eq!(interface_derivatives(&shape, Continuity::C1).last(), Some(&Derivative::Dy));
+    }
+
+    #[test]
+    fn plate48_rows_reproduce_the_element_field() {
+        let (a, b) = (0.4, 0.25);
+        let shape = Plate48Shape { a, b };
+        let e = deformed(48);
+        let dofs: Vec<usize> = (0..48).collect();
+        let (xi, eta, z) = (0.3, 0.8, 0.004);
+        let p = ElementPoint { shape: &shape, dofs: &dofs, point: &[xi, eta, z] };
+        let r = plate48::position(&e, xi, eta, z, a, b);
+        let [rx, ry, rz] = plate48::gradients(&e, xi, eta, z, a, b);
+        for (d, want) in [(Derivative::Value, r), (Derivative::Dx, rx), (Derivative::Dy, ry), (Derivative::Dz, rz)] {
+            assert_close(&evaluate(&p, d, &e), &want, d.name());
+        }
+        assert_eq!(
+            interface_derivatives(&shape, Continuity::C0),
+            vec![Derivative::Value, Derivative::Dx, Derivative::Dy]
+        );
+        assert_eq!(interface_derivatives(&shape, Continuity::C1).last(), Some(&Derivative::Dz));
     }
 
     #[test]

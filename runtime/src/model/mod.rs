@@ -5,12 +5,16 @@ mod assembly;
 mod beam2d;
 mod beam3d;
 pub mod laminate;
+mod layered;
 mod plate;
 
 pub use assembly::ReducedModel;
 pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
 pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
-pub use laminate::{Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
+pub use laminate::{
+    Beam2d12Shape, Beam3d24Shape, Connection, Continuity, Derivative, ElementPoint, Plate48Shape, ShapeEvaluator,
+};
+pub use layered::{LayerLayout, LayeredMesh};
 pub use plate::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
 
 use std::sync::Arc;

@@ -1,9 +1,19 @@
-//! Rectangular laminated plates (Plate48): a `length` (x) × `width` (y) plate meshed into nx × ny elements, one
-//! multi-layer element per cell (layers bottom to top along z, z = 0 the laminate mid-surface, each layer
-//! integrated inside the element with its own material — kinematically connection type 1 with C1 continuity),
-//! nodal coordinates shared between neighbouring cells.
+//! Rectangular laminated plates (Plate48): a `length` (x) × `width` (y) plate meshed into nx × ny cells, layers
+//! bottom to top along z (z = 0 the laminate mid-surface), in the layouts of [`LayerLayout`]:
 //!
-//! Node (i, j) (i = 0..=nx along x, j = 0..=ny along y) sits at (i·a, j·b, 0) and has index n = j(nx + 1) + i;
+//! * [`LayerLayout::MultiLayerElement`] — one multi-layer element per cell, each layer integrated inside the
+//!   element with its own material (kinematically connection type 1 with C1 continuity), nodal coordinates
+//!   shared between neighbouring cells. The fastest route.
+//! * [`LayerLayout::Layers`] — separate single-layer Plate48 elements (kernel layer count 1, each layer's own
+//!   material and parameters) tied by constraint rows, connection type 1 or 2 with C0 or C1 continuity: see
+//!   [`super::LayeredMesh`] (ties at the 4 corners of each interface face: C0 r, r_x, r_y; C1 also r_z; type 1
+//!   cells joined at z = 0 through the reference layer's r, r_x, r_y, r_z and, for C0, every other layer's r_z).
+//!   DOF count before supports: C1 → 12(nx+1)(ny+1), C0 → (12 + 3(L−1))(nx+1)(ny+1). Supports hold the same
+//!   quantities as below at the reference surface z = 0 of every edge node (by
+//!   [`SupportLayers`](super::SupportLayers)); loads and probes act on the layer element containing the
+//!   material point, an edge load on the reference layer at z = 0.
+//!
+//! Multi-layer element: node (i, j) (i = 0..=nx along x, j = 0..=ny along y) sits at (i·a, j·b, 0) and has index n = j(nx + 1) + i;
 //! its raw coordinates [r, r_x, r_y, r_z] ∈ R¹² are at 12n..12n + 12 (vector v, component c at 12n + 3v + c).
 //! Cell (i, j) has nodes (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1) (counter-clockwise, the element's
 //! nodes 1–4).
@@ -26,7 +36,9 @@ use crate::element::plate48::{self, Edge};
 use crate::error::Error;
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 
-use super::{ElementInstance, Model};
+use super::laminate::{Derivative, Plate48Shape};
+use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of one plate layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,6 +133,24 @@ impl PlateBody {
             layers: self.layers.len(),
             geometry: Geometry::Prismatic,
         }
+    }
+
+    /// Key of the single-layer kernel every separate layer element uses: [`kernel_key`](Self::kernel_key) with
+    /// one layer (its material is the body's, so one kernel serves every layer).
+    pub fn layer_kernel_key(&self) -> KernelKey {
+        KernelKey { layers: 1, ..self.kernel_key() }
+    }
+
+    /// Layer `k` as a one-layer plate of its own (its [`element_params`](Self::element_params) are the layer
+    /// element's): an isotropic layer of an anisotropic body enters through its Voigt stiffness, so its key is
+    /// [`layer_kernel_key`](Self::layer_kernel_key); with a Poisson split the layer is its own split, the Poisson
+    /// part at the layer's own mid-surface.
+    pub fn layer_body(&self, k: usize) -> Option<PlateBody> {
+        let mut layer = *self.layers.get(k)?;
+        if self.kernel_key().material == MaterialKind::SvkAnisotropic {
+            layer.stiffness = PlateStiffness::Anisotropic(layer.stiffness.voigt());
+        }
+        Some(PlateBody { layers: vec![layer], ..self.clone() })
     }
 
     /// Total laminate thickness.
@@ -218,10 +248,9 @@ pub struct PlateMesh {
     pub body: PlateBody,
     /// The model (elements, reference, constraints, external force).
     pub model: Model,
+    /// Separate layer elements (`None`: the multi-layer element).
+    layered: Option<LayeredMesh<Plate48Shape>>,
 }
-
-const COORD_NAMES: [&str; 12] =
-    ["r.x", "r.y", "r.z", "r_x.x", "r_x.y", "r_x.z", "r_y.x", "r_y.y", "r_y.z", "r_z.x", "r_z.y", "r_z.z"];
 
 impl PlateMesh {
     /// Mesh `body` with `kernel` for every element. The kernel's key must be `body.kernel_key()` (its parameter
@@ -272,7 +301,66 @@ impl PlateMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Ok(PlateMesh { body, model })
+        Ok(PlateMesh { body, model, layered: None })
+    }
+
+    /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements need
+    /// `kernel` with key [`PlateBody::layer_kernel_key`] for every element (each with its layer's parameters),
+    /// add the layer ties and joins of [`LayeredMesh`], and hold supports by `support_layers`. Errors as
+    /// [`new`](Self::new).
+    pub fn with_layout(
+        body: PlateBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+    ) -> Result<Self, Error> {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
+        let [nx, ny] = body.elements;
+        if nx == 0 || ny == 0 || body.layers.is_empty() {
+            return Err(invalid(format!("needs nx, ny ≥ 1 and a layer (got [{nx}, {ny}], {})", body.layers.len())));
+        }
+        let key = body.layer_kernel_key();
+        if kernel.key() != key {
+            return Err(invalid(format!("kernel {} given, the layer elements need {key}", kernel.key())));
+        }
+        let (a, b) = body.element_size();
+        let node = |i: usize, j: usize| j * (nx + 1) + i;
+        let cells: Vec<(usize, usize)> = (0..ny).flat_map(|j| (0..nx).map(move |i| (i, j))).collect();
+        let surface = SurfaceMesh {
+            nodes: (0..=ny).flat_map(|j| (0..=nx).map(move |i| [i as f64 * a, j as f64 * b, 0.0])).collect(),
+            cells: cells
+                .iter()
+                .map(|&(i, j)| vec![node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)])
+                .collect(),
+            corners: plate48::NODE_CORNERS.iter().map(|&(xi, eta)| [xi, eta, 0.0]).collect(),
+            labels: cells.iter().map(|(i, j)| format!("element ({i}, {j})")).collect(),
+        };
+        let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|l| l.element_params()).collect();
+        let (mesh, model) = LayeredMesh::build(
+            Plate48Shape { a, b },
+            2,
+            surface,
+            &body.layer_bounds(),
+            params,
+            kernel,
+            (connection, continuity),
+            support_layers,
+        );
+        Ok(PlateMesh { body, model, layered: Some(mesh) })
+    }
+
+    /// The layout of the mesh.
+    pub fn layout(&self) -> LayerLayout {
+        match &self.layered {
+            None => LayerLayout::MultiLayerElement,
+            Some(l) => LayerLayout::Layers { connection: l.connection(), continuity: l.continuity() },
+        }
+    }
+
+    /// The separate layer elements, if the layers are separate.
+    pub fn layers(&self) -> Option<&LayeredMesh<Plate48Shape>> {
+        self.layered.as_ref()
     }
 
     /// Node index of node (i, j).
@@ -308,6 +396,27 @@ impl PlateMesh {
     /// Hold the coordinates of `kind` at every node of `edge` at their reference values; `place` starts each
     /// row label.
     pub fn support(&mut self, edge: PlateEdge, kind: PlateSupport, place: &str) {
+        if let Some(layers) = &self.layered {
+            let all = [true; 3];
+            let along_y = matches!(edge, PlateEdge::XStart | PlateEdge::XEnd);
+            let held: &[(Derivative, [bool; 3])] = match kind {
+                PlateSupport::Clamped => {
+                    &[(Derivative::Value, all), (Derivative::Dx, all), (Derivative::Dy, all), (Derivative::Dz, all)]
+                }
+                PlateSupport::Pinned => &[(Derivative::Value, all)],
+                // the coordinates of `supported_coordinates`, at z = 0: r.z, r.y, r_y.z / r.z, r.x, r_x.z
+                PlateSupport::SimplySupported if along_y => {
+                    &[(Derivative::Value, [false, true, true]), (Derivative::Dy, [false, false, true])]
+                }
+                PlateSupport::SimplySupported => {
+                    &[(Derivative::Value, [true, false, true]), (Derivative::Dx, [false, false, true])]
+                }
+            };
+            for n in self.edge_nodes(edge) {
+                layers.support(&mut self.model, n, held, place);
+            }
+            return;
+        }
         let coords = Self::supported_coordinates(edge, kind);
         for n in self.edge_nodes(edge) {
             for &c in &coords {
@@ -324,7 +433,8 @@ impl PlateMesh {
     /// Timoshenko's plate strip (cylindrical bending about y, plane strain in y): holds r.y, r_x.y, r_y (all
     /// three components) and r_z.y of every node at their reference values, so E22 = E12 = E23 = 0 for loads
     /// uniform in y (a strip cut from an infinitely long plate). Not a scene support: a model-level constraint
-    /// for validation and for users building plates in code.
+    /// for validation and for users building plates in code. With separate layer elements every layer's nodes
+    /// are held (the ties then repeat some of these rows: reported as redundant).
     pub fn plate_strip(&mut self) {
         for n in 0..self.model.n_coords / 12 {
             for c in [1, 4, 6, 7, 8, 10] {
@@ -348,8 +458,13 @@ impl PlateMesh {
         (j * nx + i, (x - i as f64 * a) / a, (y - j as f64 * b) / b)
     }
 
-    /// Adds an element-local generalised force to the external force.
+    /// Adds an element-local generalised force to the external force (separate layers: to the reference layer's
+    /// element, the one holding z = 0).
     fn add_element_force(&mut self, element: usize, q: &[f64; 48]) {
+        if let Some(layers) = &self.layered {
+            layers.add_element_force(&mut self.model, layers.reference_layer(), element, q);
+            return;
+        }
         for (local, value) in q.iter().enumerate() {
             let d = self.model.elements[element].dofs[local];
             self.model.external_force[d] += value;
@@ -359,6 +474,10 @@ impl PlateMesh {
     /// A point force of fixed direction at the material point (x, y, z).
     pub fn point_load(&mut self, x: f64, y: f64, z: f64, force: [f64; 3]) {
         let (el, xi, eta) = self.locate(x, y);
+        if let Some(layers) = &self.layered {
+            layers.point_load(&mut self.model, el, [xi, eta, z], force);
+            return;
+        }
         let (a, b) = self.body.element_size();
         let q = plate48::point_force(xi, eta, z, a, b, force);
         self.add_element_force(el, &q);
@@ -367,6 +486,14 @@ impl PlateMesh {
     /// Self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element, exact).
     pub fn gravity(&mut self, g: [f64; 3]) {
         let (a, b) = self.body.element_size();
+        if let Some(layers) = &self.layered {
+            for (k, layer) in self.body.layers.iter().enumerate() {
+                let half = 0.5 * layer.thickness;
+                let q = plate48::gravity_force(a, b, &[(-half, half, layer.density)], g);
+                layers.add_to_every_cell(&mut self.model, k, &q);
+            }
+            return;
+        }
         let layers = self.density_bounds();
         let q = plate48::gravity_force(a, b, &layers, g);
         for el in 0..self.model.elements.len() {
@@ -385,8 +512,10 @@ impl PlateMesh {
             PlateEdge::YStart => (0..nx).map(|i| (i, Edge::EtaStart)).collect(),
             PlateEdge::YEnd => (0..nx).map(|i| ((ny - 1) * nx + i, Edge::EtaEnd)).collect(),
         };
+        // z = 0 in the element holding it: the reference layer's, at its local height of the mid-surface
+        let z = self.layered.as_ref().map_or(0.0, |l| l.reference_local());
         for (el, e) in cells {
-            let q = plate48::edge_line_force(e, 0.0, a, b, force);
+            let q = plate48::edge_line_force(e, z, a, b, force);
             self.add_element_force(el, &q);
         }
     }
@@ -404,6 +533,9 @@ impl PlateMesh {
     /// Displacement of the material point (x, y, z) for raw coordinates `e`.
     pub fn displacement(&self, e: &[f64], x: f64, y: f64, z: f64) -> [f64; 3] {
         let (el, xi, eta) = self.locate(x, y);
+        if let Some(layers) = &self.layered {
+            return layers.displacement(&self.model.reference, e, el, [xi, eta, z]);
+        }
         let (a, b) = self.body.element_size();
         let dofs = &self.model.elements[el].dofs;
         let current: Vec<f64> = dofs.iter().map(|&d| e.get(d).copied().unwrap_or(f64::NAN)).collect();
@@ -414,31 +546,10 @@ impl PlateMesh {
     }
 
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x, y, z
-    /// (positions move, gradients do not) and rotations about x, y, z (δv = ω × v for every nodal vector).
+    /// (positions move, gradients do not) and rotations about x, y, z (δv = ω × v for every nodal vector). Every
+    /// layout stores nodes as [r, r_x, r_y, r_z] blocks of 12.
     pub fn rigid_body_modes(&self) -> Vec<(String, Vec<f64>)> {
-        let n = self.model.n_coords;
-        let axes = ["x", "y", "z"];
-        let mut modes = Vec::with_capacity(6);
-        for (c, name) in axes.iter().enumerate() {
-            let mut t = vec![0.0; n];
-            for node in 0..n / 12 {
-                t[12 * node + c] = 1.0;
-            }
-            modes.push((format!("translation along {name}"), t));
-        }
-        for (c, name) in axes.iter().enumerate() {
-            let mut w = [0.0; 3];
-            w[c] = 1.0;
-            let mut r = vec![0.0; n];
-            for v in 0..n / 3 {
-                let x = &self.model.reference[3 * v..3 * v + 3];
-                r[3 * v] = w[1] * x[2] - w[2] * x[1];
-                r[3 * v + 1] = w[2] * x[0] - w[0] * x[2];
-                r[3 * v + 2] = w[0] * x[1] - w[1] * x[0];
-            }
-            modes.push((format!("rotation about {name}"), r));
-        }
-        modes
+        layered::rigid_body_modes(&self.model.reference)
     }
 }
 

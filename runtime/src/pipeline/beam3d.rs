@@ -1,7 +1,10 @@
-//! Spatial laminated beams (beam3d): layers, supports, loads and probes of a scene on a [`Beam3dMesh`].
+//! Spatial laminated beams (beam3d): layers, layout (connection, continuity, layer elements), supports, loads and
+//! probes of a scene on a [`Beam3dMesh`].
 //!
-//! Layers stack along y (bottom first, y = 0 the laminate mid-surface), the width runs along z, each column is
-//! one multi-layer Beam3D24 element (connection type 1, C1). `svk` layers use the 3D Lamé constants (`plane` does
+//! Layers stack along y (bottom first, y = 0 the laminate mid-surface), the width runs along z. Layout as for
+//! beam2d ([`super::layer_layout`]): `connection = "type1"` + `continuity = "C1"` runs one combined multi-layer
+//! Beam3D24 element per column by default; `layer_elements = "separate"`, C0 and type 2 run separate single-layer
+//! elements tied by constraint rows ([`crate::model::LayeredMesh`]), with supports by `layer_supports`. `svk` layers use the 3D Lamé constants (`plane` does
 //! not apply); `orthotropic` plies their stiffness with the fibre turned by `angle` degrees about y (the ply
 //! normal). `integration = "full"` is the plain continuum on Chrono's 3 × 2 × 2 rule (Poisson locking in bending
 //! when ν ≠ 0); `"poisson_split"` the remedy of [`crate::model::Beam3dBody`] (ν = 0 part fully integrated, Poisson
@@ -13,10 +16,10 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, value_error};
+use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, Integration};
-use crate::model::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
+use crate::model::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling};
 use crate::scene::{Boundary, IntegrationKind, LoadSpec, Scene, SupportKind, parse_boundary};
 
 /// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
@@ -79,11 +82,12 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         integration,
         poisson_sampling: PoissonSampling::NeutralAxis,
     };
-    let key = beam.kernel_key();
+    let (layout, support_layers) = layer_layout(file, body)?;
+    let key = if layout == LayerLayout::MultiLayerElement { beam.kernel_key() } else { beam.layer_kernel_key() };
     let (kernel, notice) =
         kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let mut mesh = Beam3dMesh::new(beam, kernel);
+    let mut mesh = Beam3dMesh::with_layout(beam, layout, support_layers, kernel);
 
     for (i, support) in scene.supports.iter().enumerate() {
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);

@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use crate::error::{Error, Result};
 use crate::kernel::{KernelChoice, KernelOrigin};
-use crate::model::{Model, ReducedModel};
+use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
 use crate::scene::{self, ElementType, Scene};
 use crate::solver::{StaticOptions, solve_static};
@@ -65,6 +65,44 @@ pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support
         return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
     }
     Ok(at_end)
+}
+
+/// The layout of a beam3d or plate scene's layers, exactly as beam2d reads it: `connection = "type1"` +
+/// `continuity = "C1"` is the combined multi-layer element unless `layer_elements = "separate"`; every other
+/// combination is separate layer elements. Supports of separate layers follow `layer_supports` (default
+/// `every_layer` for type 2, `reference` for type 1). A combination no layout serves is an error naming its key
+/// (validation rejects it first; this guards scenes built in code).
+pub(crate) fn layer_layout(file: &str, body: &scene::Body) -> Result<(LayerLayout, SupportLayers)> {
+    let connection = match body.connection {
+        scene::Connection::Type1 => Connection::Type1,
+        scene::Connection::Type2 => Connection::Type2,
+    };
+    let continuity = match body.continuity {
+        scene::Continuity::C0 => Continuity::C0,
+        scene::Continuity::C1 => Continuity::C1,
+    };
+    let type1_c1 = connection == Connection::Type1 && continuity == Continuity::C1;
+    let combined = match body.layer_elements {
+        scene::LayerElements::Auto => type1_c1,
+        scene::LayerElements::Combined if type1_c1 => true,
+        scene::LayerElements::Combined => {
+            return Err(value_error(
+                file,
+                "body.layer_elements",
+                "\"combined\" (one element integrating every layer) is connection \"type1\" with continuity \"C1\" only",
+            ));
+        }
+        scene::LayerElements::Separate => false,
+    };
+    if combined && body.layer_supports.is_some() {
+        return Err(value_error(file, "body.layer_supports", "applies to separate layer elements only"));
+    }
+    let support_layers = match (body.layer_supports, connection) {
+        (Some(scene::LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
+        (Some(scene::LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+    };
+    let layout = if combined { LayerLayout::MultiLayerElement } else { LayerLayout::Layers { connection, continuity } };
+    Ok((layout, support_layers))
 }
 
 /// The scene's kernel choice in the runtime's terms.

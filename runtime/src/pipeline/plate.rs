@@ -1,7 +1,11 @@
-//! Rectangular laminated plates (plate): layers, supports, loads and probes of a scene on a [`PlateMesh`].
+//! Rectangular laminated plates (plate): layers, layout (connection, continuity, layer elements), supports, loads
+//! and probes of a scene on a [`PlateMesh`].
 //!
-//! Layers stack along z (bottom first, z = 0 the laminate mid-surface), each integrated inside one multi-layer
-//! Plate48 element per cell (connection type 1, C1). `svk` layers use the 3D Lamé constants; `orthotropic`
+//! Layers stack along z (bottom first, z = 0 the laminate mid-surface). Layout as for beam2d
+//! ([`super::layer_layout`]): `connection = "type1"` + `continuity = "C1"` integrates every layer inside one
+//! multi-layer Plate48 element per cell by default; `layer_elements = "separate"`, C0 and type 2 run separate
+//! single-layer elements tied by constraint rows ([`crate::model::LayeredMesh`]), with supports by
+//! `layer_supports`. `svk` layers use the 3D Lamé constants; `orthotropic`
 //! plies their stiffness turned by `angle` degrees about z (fibre from x towards +y). `integration = "full"`
 //! is the 4 × 4 × 2-per-layer rule (locks in bending when ν ≠ 0), `"poisson_split"` the plane-stress split
 //! remedy ([`crate::element::plate48::plane_stress_split`]). Supports act on whole edges (see
@@ -10,10 +14,12 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, kernel_choice, value_error};
+use super::{BuiltModel, ProbeEvaluator, kernel_choice, layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel;
-use crate::model::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
+use crate::model::{
+    LayerLayout, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport,
+};
 use crate::scene::{Boundary, Elements, IntegrationKind, LoadSpec, Scene, SupportKind};
 
 /// Build the model of a validated plate scene.
@@ -62,11 +68,12 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         }
     };
     let plate = PlateBody { length: body.length, width: body.width, elements, layers, integration };
-    let key = plate.kernel_key();
+    let (layout, support_layers) = layer_layout(file, body)?;
+    let key = if layout == LayerLayout::MultiLayerElement { plate.kernel_key() } else { plate.layer_kernel_key() };
     let (kernel, notice) =
         kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let mut mesh = PlateMesh::new(plate, kernel)?;
+    let mut mesh = PlateMesh::with_layout(plate, layout, support_layers, kernel)?;
 
     for (i, support) in scene.supports.iter().enumerate() {
         let boundary = support

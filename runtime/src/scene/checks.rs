@@ -73,34 +73,18 @@ pub(crate) fn point(v: &[f64]) -> String {
     format!("({})", parts.join(", "))
 }
 
-/// Plate-specific body checks: integration `full` or `poisson_split`; layers are integrated inside one
-/// multi-layer element per cell (connection `type1`, continuity `C1`, combined layer elements) for now.
-pub(crate) fn plate_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
-    use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
+/// Body checks of the spatial elements (beam3d, plate): integration `full` or `poisson_split`. Every connection,
+/// continuity and layer-element choice is available (combined layer elements only with type 1 + C1, checked with
+/// the other elements in `validate`).
+pub(crate) fn spatial_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
+    use super::schema::IntegrationKind;
     if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
         return Err(not_available(
             file,
             "body.integration",
-            &format!("integration {:?} for plates", b.integration.name()),
+            &format!("integration {:?} for {}", b.integration.name(), b.element.name()),
             "\"full\", \"poisson_split\"",
         ));
-    }
-    if b.connection != Connection::Type1 {
-        return Err(not_available(file, "body.connection", "connection \"type2\" for plates", "\"type1\""));
-    }
-    if b.continuity != Continuity::C1 {
-        return Err(not_available(file, "body.continuity", "continuity \"C0\" for plates", "\"C1\""));
-    }
-    if b.layer_elements == LayerElements::Separate {
-        return Err(not_available(
-            file,
-            "body.layer_elements",
-            "separate layer elements for plates",
-            "\"auto\", \"combined\"",
-        ));
-    }
-    if b.layer_supports.is_some() {
-        return Err(value_error(file, "body.layer_supports", "applies to separate layer elements, not to plates"));
     }
     Ok(())
 }
@@ -138,38 +122,6 @@ pub(crate) fn plate_inside(
             ),
         ))
     }
-}
-
-/// Beam3d-specific body checks: integration `full` or `poisson_split`; the layers are integrated inside one
-/// multi-layer element per column (connection `type1`, continuity `C1`, combined layer elements) for now.
-pub(crate) fn beam3d_body(b: &super::schema::Body, file: &str) -> Result<(), Error> {
-    use super::schema::{Connection, Continuity, IntegrationKind, LayerElements};
-    if !matches!(b.integration, IntegrationKind::Full | IntegrationKind::PoissonSplit) {
-        return Err(not_available(
-            file,
-            "body.integration",
-            &format!("integration {:?} for beam3d", b.integration.name()),
-            "\"full\", \"poisson_split\"",
-        ));
-    }
-    if b.connection != Connection::Type1 {
-        return Err(not_available(file, "body.connection", "connection \"type2\" for beam3d", "\"type1\""));
-    }
-    if b.continuity != Continuity::C1 {
-        return Err(not_available(file, "body.continuity", "continuity \"C0\" for beam3d", "\"C1\""));
-    }
-    if b.layer_elements == LayerElements::Separate {
-        return Err(not_available(
-            file,
-            "body.layer_elements",
-            "separate layer elements for beam3d",
-            "\"auto\", \"combined\"",
-        ));
-    }
-    if b.layer_supports.is_some() {
-        return Err(value_error(file, "body.layer_supports", "applies to separate layer elements, not to beam3d"));
-    }
-    Ok(())
 }
 
 /// A beam3d material point must satisfy 0 ≤ x ≤ L, −H/2 ≤ y ≤ H/2, −W/2 ≤ z ≤ W/2 (W = `width`, relative

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 
 use super::boundary::parse_boundary;
 use super::checks::{
-    beam3d_body, beam3d_inside, beam3d_moment, count_in, finite, finite_vector, names, non_negative, not_available,
-    plate_body, plate_inside, point, positive, value_error,
+    beam3d_inside, beam3d_moment, count_in, finite, finite_vector, names, non_negative, not_available, plate_inside,
+    point, positive, spatial_body, value_error,
 };
 use super::schema::{
     Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, LayerElements, Load,
@@ -85,10 +85,8 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             ));
         }
     }
-    if b.element == ElementType::Plate {
-        plate_body(b, file)?;
-    } else if b.element == ElementType::Beam3d {
-        beam3d_body(b, file)?;
+    if matches!(b.element, ElementType::Plate | ElementType::Beam3d) {
+        spatial_body(b, file)?;
     } else if b.integration != IntegrationKind::Full {
         return Err(not_available(
             file,
