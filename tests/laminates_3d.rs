@@ -1,0 +1,291 @@
+//! Laminates of the spatial elements (issue #4): Beam3D24 (layers along y) and Plate48 (layers along z) with
+//! separate layer elements — connection type 1 or 2, continuity C0 or C1 — against the single layer, the combined
+//! multi-layer element and the planar Beam2D12 laminate, run through scenes. Each test states its reference,
+//! source and tolerance.
+
+mod common;
+
+use common::rel;
+use laminate_ancf::report::Report;
+use laminate_ancf::{Error, run_scene, scene};
+
+/// A laminated body scene: `element` "beam3d" or "plate", clamped at x = 0, with loads and probes in `extra`.
+#[derive(Clone)]
+struct Body3 {
+    element: &'static str,
+    length: f64,
+    width: f64,
+    /// `elements = …` value: "8" for a beam, "[4, 2]" for a plate.
+    elements: String,
+    integration: &'static str,
+    /// (thickness, material, angle in degrees), bottom to top.
+    layers: Vec<(f64, &'static str, f64)>,
+    materials: String,
+    /// Extra `[body]` lines (connection, continuity, layer_elements, layer_supports).
+    body: String,
+    /// Loads and probes.
+    extra: String,
+    steps: usize,
+}
+
+impl Body3 {
+    fn with(&self, body: &str) -> Self {
+        Body3 { body: body.to_string(), ..self.clone() }
+    }
+
+    fn elements(&self, elements: &str) -> Self {
+        Body3 { elements: elements.to_string(), ..self.clone() }
+    }
+
+    fn text(&self) -> String {
+        let mut t = format!(
+            "[analysis]\nkind = \"static\"\nload_steps = {}\ntolerance = 1e-12\n\n[body]\nelement = \"{}\"\n\
+             length = {}\nwidth = {}\nelements = {}\nintegration = \"{}\"\n{}\n",
+            self.steps, self.element, self.length, self.width, self.elements, self.integration, self.body
+        );
+        for (h, m, a) in &self.layers {
+            t += &format!("\n[[body.layers]]\nthickness = {h}\nmaterial = \"{m}\"\nangle = {a}\n");
+        }
+        t += &self.materials;
+        t += "\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n";
+        t += &self.extra;
+        t
+    }
+
+    fn run(&self) -> Report {
+        let text = self.text();
+        let scene = scene::load_str(&text, "laminate3d.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        run_scene(&scene, "laminate3d.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+    }
+}
+
+fn iso(name: &str, e: f64, nu: f64, rho: f64) -> String {
+    format!("\n[materials.{name}]\nmodel = \"svk\"\nyoungs_modulus = {e:e}\npoisson_ratio = {nu}\ndensity = {rho}\n")
+}
+
+/// A T300/5208-like carbon/epoxy ply (as in tests/plate_validation.rs), transversely isotropic in 2–3.
+fn carbon() -> String {
+    "\n[materials.carbon]\nmodel = \"orthotropic\"\nyoungs_modulus = [140e9, 10e9, 10e9]\n\
+     poisson_ratio = [0.3, 0.3, 0.45]\nshear_modulus = [5e9, 5e9, 3.4482758620689653e9]\ndensity = 1600.0\n"
+        .to_string()
+}
+
+/// A beam3d cantilever: tip force `force` at (L, 0, 0), probe "tip" there and "top" at (L, H/2, W/2).
+fn beam(length: f64, width: f64, n: usize, layers: &[(f64, &'static str, f64)], materials: &str) -> Body3 {
+    let h: f64 = layers.iter().map(|l| l.0).sum();
+    Body3 {
+        element: "beam3d",
+        length,
+        width,
+        elements: n.to_string(),
+        integration: "full",
+        layers: layers.to_vec(),
+        materials: materials.to_string(),
+        body: String::new(),
+        extra: format!(
+            "\n[[probes]]\nname = \"tip\"\nat = [{length}, 0.0, 0.0]\n\n[[probes]]\nname = \"top\"\n\
+             at = [{length}, {}, {}]\n",
+            0.5 * h,
+            0.5 * width
+        ),
+        steps: 1,
+    }
+}
+
+fn with_tip_force(b: &Body3, force: [f64; 3]) -> Body3 {
+    let mut b = b.clone();
+    b.extra += &format!(
+        "\n[[loads]]\nkind = \"point\"\nat = [{}, 0.0, 0.0]\nforce = [{}, {}, {}]\n",
+        b.length, force[0], force[1], force[2]
+    );
+    b
+}
+
+/// A plate cantilever [0, L] × [0, W] clamped at x = 0: probes "corner" at (L, 0, 0) and "corner_top" at
+/// (L, W, H/2).
+fn plate(length: f64, width: f64, grid: [usize; 2], layers: &[(f64, &'static str, f64)], materials: &str) -> Body3 {
+    let h: f64 = layers.iter().map(|l| l.0).sum();
+    Body3 {
+        element: "plate",
+        length,
+        width,
+        elements: format!("[{}, {}]", grid[0], grid[1]),
+        integration: "full",
+        layers: layers.to_vec(),
+        materials: materials.to_string(),
+        body: String::new(),
+        extra: format!(
+            "\n[[probes]]\nname = \"corner\"\nat = [{length}, 0.0, 0.0]\n\n[[probes]]\nname = \"corner_top\"\n\
+             at = [{length}, {width}, {}]\n",
+            0.5 * h
+        ),
+        steps: 1,
+    }
+}
+
+/// Two point forces f at the tip corners (L, 0, 0) and (L, W, 0) of a plate.
+fn with_corner_forces(p: &Body3, f: [f64; 3]) -> Body3 {
+    let mut p = p.clone();
+    for y in [0.0, p.width] {
+        p.extra += &format!(
+            "\n[[loads]]\nkind = \"point\"\nat = [{}, {y}, 0.0]\nforce = [{}, {}, {}]\n",
+            p.length, f[0], f[1], f[2]
+        );
+    }
+    p
+}
+
+fn probe(r: &Report, i: usize) -> Vec<f64> {
+    r.probes[i].displacement.clone()
+}
+
+/// Largest relative difference over the components of two displacements, relative to the largest component of
+/// the reference.
+fn rel_vec(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / scale))
+}
+
+const SEPARATE_C1: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"separate\"";
+const COMBINED: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"combined\"";
+const TYPE1_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"";
+const TYPE2_C1: &str = "connection = \"type2\"\ncontinuity = \"C1\"";
+const TYPE2_C0: &str = "connection = \"type2\"\ncontinuity = \"C0\"";
+/// The four separate-layer layouts, named.
+const LAYOUTS: [(&str, &str); 4] =
+    [("type1 C1", SEPARATE_C1), ("type1 C0", TYPE1_C0), ("type2 C1", TYPE2_C1), ("type2 C0", TYPE2_C0)];
+
+/// L identical layers (one steel, ν = 0.3) are the single-layer body: type 1 + C1 separate layer elements vs the
+/// one-layer scene, beam3d and plate, L = 2, 3. Reference: the one-layer run (design §4: C1 ties leave exactly one
+/// layer's coordinates, and the linear stiffness is integrated exactly per layer by the 2 Gauss points through
+/// each layer's thickness). Small load (δ/L ≈ 1e-4, the linear range: 2 points per layer integrate the linear
+/// terms exactly, not the y⁴ of the nonlinear ones, so a large load differs by the quadrature of those).
+/// Tolerance 1e-9 relative on the tip (beam) / corner (plate) displacement. DOF counts exact: C1 = the single
+/// layer's; C0 = + 3 (the extra layer's normal gradient) per extra layer per node.
+#[test]
+fn identical_layers_equal_the_single_layer() {
+    let steel = iso("steel", 2.0e11, 0.3, 7800.0);
+    let (l, h, w): (f64, f64, f64) = (1.0, 0.02, 0.03);
+    let p = 3.0 * 2.0e11 * w * h.powi(3) / 12.0 * 1e-4 / l.powi(3);
+    let n = 8;
+    let cases = [
+        // (name, one-layer scene, nodes, nodes on the clamped edge)
+        ("beam3d", with_tip_force(&beam(l, w, n, &[(h, "steel", 0.0)], &steel), [0.0, -p, 0.0]), n + 1, 1),
+        ("plate", with_corner_forces(&plate(l, 0.2, [4, 2], &[(h, "steel", 0.0)], &steel), [0.0, 0.0, -p]), 15, 3),
+    ];
+    for (what, one, nodes, support_nodes) in cases {
+        let single = one.run();
+        let d1 = probe(&single, 0);
+        println!("{what} single layer: {d1:?}, dofs {}", single.dofs);
+        assert_eq!(single.dofs, 12 * (nodes - support_nodes));
+        for layers in [2usize, 3] {
+            let stack: Vec<(f64, &'static str, f64)> = (0..layers).map(|_| (h / layers as f64, "steel", 0.0)).collect();
+            let lam = Body3 { layers: stack, ..one.clone() }.with(SEPARATE_C1);
+            let r = lam.run();
+            let d = probe(&r, 0);
+            let err = rel_vec(&d, &d1);
+            println!(
+                "{what} L = {layers}, type1 C1 separate: {d:?}, rel. diff {err:.2e}, dofs {}, rows {}, redundant {}, {}",
+                r.dofs, r.constraints.rows, r.constraints.redundant, r.kernel_name
+            );
+            assert!(err < 1e-9, "{what} L = {layers}: {d:?} vs {d1:?} ({err:.2e})");
+            assert_eq!(r.dofs, single.dofs, "{what}: C1 keeps one layer's DOFs");
+            assert_eq!(r.constraints.redundant, 0);
+            let r0 = lam.with(TYPE1_C0).run();
+            let per_node = 12 + 3 * (layers - 1);
+            println!("{what} L = {layers}, type1 C0: dofs {} = {per_node}·({nodes} − {support_nodes})", r0.dofs);
+            assert_eq!(r0.dofs, per_node * (nodes - support_nodes), "{what}: C0 DOFs");
+        }
+    }
+}
+
+/// Type 1 + C1 separate layer elements == the combined multi-layer element (one element per column/cell
+/// integrating every layer's slab with its own material). Reference: the combined run (design §4: the same
+/// kinematics; with `full` integration both sample each layer on the same Gauss points). Three different
+/// isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8% beam, plate corner ≈ 5% of the span).
+/// Tolerance 1e-9 relative (round-off of the converged states).
+///
+/// With `poisson_split` the two legitimately differ: the combined element samples the Poisson part Dv on the
+/// section's neutral axis (beam3d, `PoissonSampling::NeutralAxis`) or the laminate mid-surface (plate), every
+/// separate layer element on its own centre line / mid-surface, where the laminate's bending strain is not zero
+/// (partial Poisson locking; here the soft core has ν = 0.4). Measured (printed): separate layers stiffer by 40.3%
+/// (beam3d) and 16.7% (plate, whose separate split lands within 1% of the locked `full` value); asserted loosely:
+/// stiffer, by less than 60%.
+#[test]
+fn separate_layers_equal_the_multi_layer_element() {
+    let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0) + &iso("c", 3.0e9, 0.4, 1200.0);
+    let stack = [(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)];
+    let cases = [
+        ("beam3d", with_tip_force(&beam(1.0, 0.03, 6, &stack, &mats), [0.0, -300.0, 40.0])),
+        ("plate", with_corner_forces(&plate(1.0, 0.3, [4, 2], &stack, &mats), [0.0, 0.0, -1000.0])),
+    ];
+    for (what, base) in cases {
+        for integration in ["full", "poisson_split"] {
+            let combined = Body3 { integration, steps: 4, ..base.with(COMBINED) };
+            let separate = combined.with(SEPARATE_C1);
+            let (rc, rs) = (combined.run(), separate.run());
+            let (dc, ds) = (probe(&rc, 0), probe(&rs, 0));
+            let err = rel_vec(&ds, &dc);
+            let stiffer = (dc.iter().map(|v| v * v).sum::<f64>() / ds.iter().map(|v| v * v).sum::<f64>()).sqrt() - 1.0;
+            println!(
+                "{what} {integration}: combined {dc:?} ({} dofs, {}), separate {ds:?} ({} dofs, {} rows, {}): \
+                 rel. diff {err:.2e}, separate stiffer by {:+.2}%",
+                rc.dofs,
+                rc.kernel_name,
+                rs.dofs,
+                rs.constraints.rows,
+                rs.kernel_name,
+                100.0 * stiffer
+            );
+            assert_eq!(rc.dofs, rs.dofs);
+            if integration == "full" {
+                assert!(err < 1e-9, "{what}: {err:.2e}");
+                let sag = if what == "beam3d" { -dc[1] } else { -dc[2] };
+                assert!(sag > 0.04, "{what}: a large deflection expected, {dc:?}");
+            } else {
+                assert!(stiffer > 0.0 && stiffer < 0.6, "{what} poisson_split: {:.3}%", 100.0 * stiffer);
+            }
+        }
+    }
+}
+
+/// A sandwich (stiff faces, soft thick core, ν = 0) where zig-zag kinematics matter.
+fn sandwich_beam(n: usize) -> Body3 {
+    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
+    let b = beam(0.3, 0.02, n, &[(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)], &mats);
+    with_tip_force(&b, [0.0, -5.0, 0.0])
+}
+
+/// The sandwich as a plate strip 0.3 × 0.06 m, nx × 1 cells, a line of tip forces.
+fn sandwich_plate(nx: usize) -> Body3 {
+    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
+    let p = plate(0.3, 0.06, [nx, 1], &[(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)], &mats);
+    with_corner_forces(&p, [0.0, 0.0, -7.5])
+}
+
+/// Connection type 1 vs type 2, both C0, on a sandwich cantilever (faces 1000× stiffer than the core, L/H = 15),
+/// beam3d and plate. Reference: each other (design §4: type 1 joins columns only at the reference surface and by
+/// the normal gradient, type 2 shares every layer's nodes; not kinematically equivalent, so on a coarse mesh their
+/// static stiffness differs visibly, > 1% at 2 elements, and the difference falls as the mesh is refined: both
+/// converge to the same zig-zag continuum). Asserted: monotone fall, beam3d over 2…32 elements to < 1/10 of the
+/// coarse difference (as tests/laminates.rs for beam2d), plate over 2, 4, 8 cells to < 1/3.
+#[test]
+fn type1_and_type2_differ_on_coarse_meshes_and_converge() {
+    let cases: [(&str, Vec<usize>, f64, fn(usize) -> Body3, usize); 2] =
+        [("beam3d", vec![2, 4, 8, 16, 32], 10.0, sandwich_beam, 1), ("plate", vec![2, 4, 8], 3.0, sandwich_plate, 2)];
+    for (what, meshes, factor, body, axis) in cases {
+        let mut diffs = Vec::new();
+        for &n in &meshes {
+            let t1 = probe(&body(n).with(TYPE1_C0).run(), 0)[axis];
+            let t2 = probe(&body(n).with(TYPE2_C0).run(), 0)[axis];
+            let d = rel(t1, t2);
+            println!("{what} {n:2} elements: type 1 tip {t1:.6e}, type 2 tip {t2:.6e}, rel. difference {d:.3e}");
+            diffs.push(d);
+        }
+        assert!(diffs[0] > 1e-2, "{what}: coarse meshes should differ visibly: {diffs:?}");
+        for pair in diffs.windows(2) {
+            assert!(pair[1] < pair[0], "{what}: difference does not fall: {diffs:?}");
+        }
+        assert!(diffs[diffs.len() - 1] < diffs[0] / factor, "{what}: {diffs:?}");
+    }
+}
