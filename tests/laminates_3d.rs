@@ -289,3 +289,120 @@ fn type1_and_type2_differ_on_coarse_meshes_and_converge() {
         assert!(diffs[diffs.len() - 1] < diffs[0] / factor, "{what}: {diffs:?}");
     }
 }
+
+/// Same model, two elements: a beam3d C0 two-material laminate (aluminium under steel, ν = 0) vs the beam2d C0
+/// laminate of the same section (plane stress; with ν = 0 plane stress and 3D coincide and `full` has no Poisson
+/// locking), type 1 and type 2, under a tip force in the x–y plane. Reference: the beam2d run (the BE24 layer
+/// element restricted to the x–y plane is Beam2D12's kinematics, and the C0 ties, joins and supports are the same
+/// rows plus the r_z ones). Small load (δ/L ≈ 1e-4): both integrate the linear stiffness exactly; tolerance 1e-6
+/// relative (the existing C1 comparison in tests/beam3d_validation.rs agrees to the same level; measured here:
+/// printed). No out-of-plane motion (|u_z| < 1e-12).
+#[test]
+fn beam3d_c0_laminate_equals_the_beam2d_c0_laminate() {
+    let (l, b): (f64, f64) = (1.0, 0.02);
+    let (h1, e1, h2, e2): (f64, f64, f64, f64) = (0.006, 7.0e10, 0.004, 2.1e11);
+    let ei: f64 = 1.0e11 * b * (h1 + h2).powi(3) / 12.0;
+    let p = 3.0 * ei * 1e-4 / l.powi(3);
+    let text = |element: &str, layout: &str| {
+        let mut s = format!(
+            "[analysis]\nkind = \"static\"\nload_steps = 1\ntolerance = 1e-12\n[body]\nelement = \"{element}\"\n\
+             length = {l}\nwidth = {b}\nelements = 16\n{layout}\n\
+             [[body.layers]]\nthickness = {h1}\nmaterial = \"alu\"\n[[body.layers]]\nthickness = {h2}\nmaterial = \"steel\"\n"
+        );
+        let plane = if element == "beam2d" { "plane = \"stress\"\n" } else { "" };
+        for (name, e) in [("alu", e1), ("steel", e2)] {
+            s += &format!(
+                "[materials.{name}]\nmodel = \"svk\"\nyoungs_modulus = {e}\npoisson_ratio = 0.0\ndensity = 1000.0\n{plane}"
+            );
+        }
+        let (at, top, force) = if element == "beam2d" {
+            (format!("[{l}, 0.0]"), format!("[{l}, {}]", 0.5 * (h1 + h2)), format!("[0.0, {}]", -p))
+        } else {
+            (format!("[{l}, 0.0, 0.0]"), format!("[{l}, {}, 0.0]", 0.5 * (h1 + h2)), format!("[0.0, {}, 0.0]", -p))
+        };
+        s += &format!(
+            "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n[[loads]]\nkind = \"point\"\nat = {at}\nforce = {force}\n\
+             [[probes]]\nname = \"tip\"\nat = {at}\n[[probes]]\nname = \"top\"\nat = {top}\n"
+        );
+        s
+    };
+    let run = |t: String| {
+        let scene = scene::load_str(&t, "same.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
+        run_scene(&scene, "same.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
+    };
+    for layout in [TYPE1_C0, TYPE2_C0] {
+        let (r2, r3) = (run(text("beam2d", layout)), run(text("beam3d", layout)));
+        for i in 0..2 {
+            let (d2, d3) = (probe(&r2, i), probe(&r3, i));
+            let err = rel(d3[0], d2[0]).max(rel(d3[1], d2[1]));
+            println!(
+                "{} probe {i}: beam2d {d2:?} ({} dofs), beam3d {d3:?} ({} dofs), rel. diff {err:.2e}",
+                layout.replace('\n', " "),
+                r2.dofs,
+                r3.dofs
+            );
+            assert!(d3[2].abs() < 1e-12, "out-of-plane motion {}", d3[2]);
+            assert!(err < 1e-6, "{layout}: {err:.2e}");
+        }
+    }
+}
+
+/// The laminated carbon/epoxy plate cantilever under self-weight of tests/plate_validation.rs (1.5 m × 0.3 m,
+/// four 0.5 mm plies [0/0/0/0] and [0/90/90/0], clamped at x = 0, `poisson_split`, large deflection) with every
+/// connection and continuity (type 1 / type 2 × C0 / C1, separate layer elements) and the combined multi-layer
+/// element for comparison. No closed-form reference: each run must converge with a finite corner deflection w at
+/// (L, 0, 0), a large one (sag > 10% of the span), both tip corners equal (symmetric layups), and every layout
+/// within 10% of the type 1 + C1 separate-layer value (C0 and type 2 only add zig-zag freedom and change the
+/// column joins: the spread measured at the coarse mesh is printed). `coarse` runs 6 × 1 cells (the default test);
+/// the ignored variant the 12 × 2 mesh of the plate validation test.
+fn self_weight_plate_every_layout(grid: [usize; 2]) {
+    let (l, w, ply): (f64, f64, f64) = (1.5, 0.3, 0.0005);
+    for (name, angles) in [("[0/0/0/0]", [0.0; 4]), ("[0/90/90/0]", [0.0, 90.0, 90.0, 0.0])] {
+        let layers: Vec<(f64, &'static str, f64)> = angles.iter().map(|&a| (ply, "carbon", a)).collect();
+        let mut base = plate(l, w, grid, &layers, &carbon());
+        base.integration = "poisson_split";
+        base.steps = 10;
+        base.extra += "\n[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n";
+        base.extra += &format!("\n[[probes]]\nname = \"corner_yW\"\nat = [{l}, {w}, 0.0]\n");
+        let mut reference = None;
+        let mut line = Vec::new();
+        for (layout, body) in LAYOUTS.iter().copied().chain([("combined", COMBINED)]) {
+            let start = std::time::Instant::now();
+            let r = base.with(body).run();
+            let (c0, c1) = (probe(&r, 0), probe(&r, 2));
+            let wc = c0[2];
+            println!(
+                "self-weight plate {name:12} {}x{} {layout:9}: corner w = {wc:.6} m (u = {:.6}), {} dofs, {} rows \
+                 ({} redundant), {} steps, {} Newton iterations, {:.2} s",
+                grid[0],
+                grid[1],
+                c0[0],
+                r.dofs,
+                r.constraints.rows,
+                r.constraints.redundant,
+                r.load_steps,
+                r.newton_iterations,
+                start.elapsed().as_secs_f64()
+            );
+            assert!(r.converged && wc.is_finite(), "{name} {layout}");
+            assert!(-wc > 0.1 * l, "{name} {layout}: sag {} is not a large deflection", -wc);
+            assert!((c0[2] - c1[2]).abs() < 1e-6 * l, "{name} {layout}: corners differ");
+            let w1 = *reference.get_or_insert(wc);
+            assert!(rel(wc, w1) < 0.1, "{name} {layout}: w = {wc} vs type1 C1 {w1}");
+            line.push(format!("{layout} {wc:.5}"));
+        }
+        println!("self-weight plate {name} corner w (m): {}", line.join(", "));
+    }
+}
+
+#[test]
+fn self_weight_plate_solves_with_every_layout() {
+    self_weight_plate_every_layout([6, 1]);
+}
+
+/// The 12 × 2 mesh of tests/plate_validation.rs (slow with generic Plate48 kernels: run with `--ignored`).
+#[test]
+#[ignore]
+fn self_weight_plate_solves_with_every_layout_fine() {
+    self_weight_plate_every_layout([12, 2]);
+}
