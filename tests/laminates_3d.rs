@@ -352,9 +352,10 @@ fn beam3d_c0_laminate_equals_the_beam2d_c0_laminate() {
 /// connection and continuity (type 1 / type 2 × C0 / C1, separate layer elements) and the combined multi-layer
 /// element for comparison. No closed-form reference: each run must converge with a finite corner deflection w at
 /// (L, 0, 0), a large one (sag > 10% of the span), both tip corners equal (symmetric layups), and every layout
-/// within 10% of the type 1 + C1 separate-layer value (C0 and type 2 only add zig-zag freedom and change the
-/// column joins: the spread measured at the coarse mesh is printed). `coarse` runs 6 × 1 cells (the default test);
-/// the ignored variant the 12 × 2 mesh of the plate validation test.
+/// within 3% of the type 1 + C1 separate-layer value (C0 and type 2 only add zig-zag freedom and change the
+/// column joins; measured spread 1.1% at 6 × 1 and 1.6% at 12 × 2, the combined element's Poisson sampling on the
+/// mid-surface included). The default test runs 6 × 1 cells (1.5 s); the ignored variant the 12 × 2 mesh of the
+/// plate validation test (6 s).
 fn self_weight_plate_every_layout(grid: [usize; 2]) {
     let (l, w, ply): (f64, f64, f64) = (1.5, 0.3, 0.0005);
     for (name, angles) in [("[0/0/0/0]", [0.0; 4]), ("[0/90/90/0]", [0.0, 90.0, 90.0, 0.0])] {
@@ -388,7 +389,7 @@ fn self_weight_plate_every_layout(grid: [usize; 2]) {
             assert!(-wc > 0.1 * l, "{name} {layout}: sag {} is not a large deflection", -wc);
             assert!((c0[2] - c1[2]).abs() < 1e-6 * l, "{name} {layout}: corners differ");
             let w1 = *reference.get_or_insert(wc);
-            assert!(rel(wc, w1) < 0.1, "{name} {layout}: w = {wc} vs type1 C1 {w1}");
+            assert!(rel(wc, w1) < 0.03, "{name} {layout}: w = {wc} vs type1 C1 {w1}");
             line.push(format!("{layout} {wc:.5}"));
         }
         println!("self-weight plate {name} corner w (m): {}", line.join(", "));
@@ -400,9 +401,96 @@ fn self_weight_plate_solves_with_every_layout() {
     self_weight_plate_every_layout([6, 1]);
 }
 
-/// The 12 × 2 mesh of tests/plate_validation.rs (slow with generic Plate48 kernels: run with `--ignored`).
+/// The 12 × 2 mesh of tests/plate_validation.rs (generic Plate48 kernels, 10 runs: run with `--ignored`).
 #[test]
 #[ignore]
 fn self_weight_plate_solves_with_every_layout_fine() {
     self_weight_plate_every_layout([12, 2]);
+}
+
+/// DOF / row / redundant counts of a 3-layer clamped cantilever in each layout, beam3d (4 elements) and plate
+/// (2 × 1 cells), default supports. Reference: the counting of design §4 and `LayeredMesh`: raw type 1 = 12·n_e·L
+/// per cell, type 2 = 12·L per node; ties 3·(interface derivatives)·(L − 1) per interface point; type 1 joins
+/// 12 + 3(L − 1)·[C0] per shared node and cell; free DOFs C1 = 12 per free node, C0 = 12 + 3(L − 1). The naive
+/// type-2 clamp (every layer held, the scene default) repeats 6(L − 1) rows per clamped node with C1 and 3(L − 1)
+/// with C0: reported as redundant, same solution as `layer_supports = "reference"` (tolerance 1e-9 relative).
+#[test]
+fn dof_and_row_counts_and_naive_type2_supports() {
+    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
+    let stack = [(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)];
+    let b = with_tip_force(&beam(0.3, 0.02, 4, &stack, &mats), [0.0, -5.0, 0.0]);
+    let p = with_corner_forces(&plate(0.3, 0.06, [2, 1], &stack, &mats), [0.0, 0.0, -7.5]);
+    // (element, layout, raw, redundant, dofs): beam 5 nodes (1 clamped), plate 6 nodes (2 clamped)
+    let cases = [
+        (&b, "type1 C1", 24 * 3 * 4, 0, 12 * 4),
+        (&b, "type1 C0", 24 * 3 * 4, 0, 18 * 4),
+        (&b, "type2 C1", 12 * 3 * 5, 6 * 2, 12 * 4),
+        (&b, "type2 C0", 12 * 3 * 5, 3 * 2, 18 * 4),
+        (&p, "type1 C1", 48 * 3 * 2, 0, 12 * 4),
+        (&p, "type1 C0", 48 * 3 * 2, 0, 18 * 4),
+        (&p, "type2 C1", 12 * 3 * 6, 2 * 6 * 2, 12 * 4),
+        (&p, "type2 C0", 12 * 3 * 6, 2 * 3 * 2, 18 * 4),
+    ];
+    for (body, layout, raw, redundant, dofs) in cases {
+        let text = LAYOUTS.iter().find(|(n, _)| *n == layout).map(|l| l.1).unwrap_or_default();
+        let r = body.with(text).run();
+        println!(
+            "{} {layout}: raw {} rows {} redundant {} dofs {}; notices {:?}",
+            body.element, r.raw_coordinates, r.constraints.rows, r.constraints.redundant, r.dofs, r.notices
+        );
+        assert_eq!((r.raw_coordinates, r.constraints.redundant, r.dofs), (raw, redundant, dofs), "{} {layout}", body.element);
+        if redundant > 0 {
+            assert!(r.notices.iter().any(|n| n.contains("redundant")), "{:?}", r.notices);
+            let careful = body.with(&format!("{text}\nlayer_supports = \"reference\"")).run();
+            assert_eq!((careful.constraints.redundant, careful.dofs), (0, r.dofs));
+            let (dn, dc) = (probe(&r, 0), probe(&careful, 0));
+            assert!(rel_vec(&dn, &dc) < 1e-9, "{dn:?} vs {dc:?}");
+        }
+    }
+    for body in [&b, &p] {
+        let r = body.run();
+        println!("{} combined: raw {} rows {} dofs {}", body.element, r.raw_coordinates, r.constraints.rows, r.dofs);
+        assert_eq!(r.dofs, 48);
+    }
+}
+
+/// Bad input for the 3D layouts: every combination a scene can name either runs or is an error naming its key.
+/// Combined layer elements with C0 or type 2, and `layer_supports` on a combined element, are rejected by
+/// validation (key `body.layer_elements` / `body.layer_supports`); a scene built in code that skips validation
+/// gets the same keys from the pipeline; a misspelt value is a parse error naming the key.
+#[test]
+fn unsupported_3d_combinations_name_the_key() {
+    let mats = iso("steel", 2.0e11, 0.3, 7800.0);
+    let b = with_tip_force(&beam(1.0, 0.02, 2, &[(0.01, "steel", 0.0), (0.01, "steel", 0.0)], &mats), [0.0, -1.0, 0.0]);
+    let p = with_corner_forces(&plate(1.0, 0.2, [2, 1], &[(0.01, "steel", 0.0)], &mats), [0.0, 0.0, -1.0]);
+    for body in [&b, &p] {
+        let cases = [
+            ("connection = \"type2\"\nlayer_elements = \"combined\"", "body.layer_elements"),
+            ("continuity = \"C0\"\nlayer_elements = \"combined\"", "body.layer_elements"),
+            ("layer_supports = \"reference\"", "body.layer_supports"),
+            ("connection = \"type3\"", "body.connection"),
+        ];
+        for (extra, key) in cases {
+            let text = body.with(extra).text();
+            match scene::load_str(&text, "bad3d.toml") {
+                Err(Error::SceneValue { key: k, message, .. }) => {
+                    println!("{} {key}: {message}", body.element);
+                    assert_eq!(k, key, "{message}");
+                }
+                Err(other) => {
+                    println!("{} {key}: {other}", body.element);
+                    assert!(other.to_string().contains(key.rsplit('.').next().unwrap_or(key)), "{other}");
+                }
+                Ok(_) => panic!("{}: `{extra}` should be rejected", body.element),
+            }
+        }
+        // a scene edited in code after validation: the pipeline names the key too
+        let mut s = scene::load_str(&body.text(), "ok.toml").expect("valid scene");
+        s.body.continuity = scene::Continuity::C0;
+        s.body.layer_elements = scene::LayerElements::Combined;
+        match run_scene(&s, "edited.toml") {
+            Err(Error::SceneValue { key, .. }) => assert_eq!(key, "body.layer_elements"),
+            other => panic!("expected a SceneValue error, got {:?}", other.map(|r| r.dofs)),
+        }
+    }
 }
