@@ -345,7 +345,10 @@ fn beam3d_scene_contract() {
         (ok.replace("at = \"x=L\"\nmoment", "at = \"x=0.2\"\nmoment"), "loads[0].at"),
         (ok.replace("at = \"x=L\"\nmoment", "at = [0.508, 0.0, 0.0]\nmoment"), "loads[0].at"),
         (ok.replace("elements = 4", "elements = 4\nintegration = \"sri\""), "body.integration"),
-        (ok.replace("elements = 4", "elements = 4\nconnection = \"type2\""), "body.connection"),
+        (
+            ok.replace("elements = 4", "elements = 4\nconnection = \"type2\"\nlayer_elements = \"combined\""),
+            "body.layer_elements",
+        ),
         (ok.replace("density = 2700.0", "density = 2700.0\nplane = \"stress\""), "materials.al.plane"),
     ];
     for (text, key) in cases {

@@ -438,7 +438,12 @@ fn dof_and_row_counts_and_naive_type2_supports() {
             "{} {layout}: raw {} rows {} redundant {} dofs {}; notices {:?}",
             body.element, r.raw_coordinates, r.constraints.rows, r.constraints.redundant, r.dofs, r.notices
         );
-        assert_eq!((r.raw_coordinates, r.constraints.redundant, r.dofs), (raw, redundant, dofs), "{} {layout}", body.element);
+        assert_eq!(
+            (r.raw_coordinates, r.constraints.redundant, r.dofs),
+            (raw, redundant, dofs),
+            "{} {layout}",
+            body.element
+        );
         if redundant > 0 {
             assert!(r.notices.iter().any(|n| n.contains("redundant")), "{:?}", r.notices);
             let careful = body.with(&format!("{text}\nlayer_supports = \"reference\"")).run();

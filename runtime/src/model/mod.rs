@@ -1,5 +1,11 @@
 //! The model: raw nodal coordinates, elements with their kernels and parameters, linear constraints and
 //! constant external forces. Built from a scene; consumed by elimination, assembly and the solvers.
+//!
+//! Laminates (design §4) in every element family: the combined multi-layer element (type 1 + C1, one element per
+//! column integrating every layer) and separate layer elements tied by constraint rows — connection type 1 or 2,
+//! continuity C0 or C1 — for the planar beam ([`Beam2dMesh`]) and, through the shared [`LayeredMesh`], the spatial
+//! beam ([`Beam3dMesh`]) and the plate ([`PlateMesh`]). The tie rows are built by evaluating shape functions
+//! ([`laminate`]), one mechanism for every element kind.
 
 mod assembly;
 mod beam2d;

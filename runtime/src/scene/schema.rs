@@ -87,7 +87,7 @@ impl AnalysisKind {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
-    /// `element`: beam2d | beam3d | plate (only beam2d is available yet).
+    /// `element`: beam2d | beam3d | plate.
     pub element: ElementType,
     /// `length`: size along x, m (> 0).
     pub length: f64,
@@ -95,8 +95,8 @@ pub struct Body {
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
-    /// `integration`: full | reduced | sri | fbar | poisson_split (default full; plates take full and
-    /// poisson_split, beams full).
+    /// `integration`: full | reduced | sri | fbar | poisson_split (default full; plates and beam3d take full and
+    /// poisson_split, beam2d full). With separate layer elements every layer element is its own one-layer split.
     #[serde(default)]
     pub integration: IntegrationKind,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
@@ -115,8 +115,9 @@ pub struct Body {
     pub layer_elements: LayerElements,
     /// `layer_supports`: every_layer | reference — which layers a support holds when layers are separate
     /// elements (default: every_layer for type2, reference for type1). `every_layer` holds each layer's node
-    /// (position, and for clamped its r_y) plus the reference layer's r_x: the rows the ties already imply are
-    /// reported as redundant. `reference` holds only the reference layer at y = 0 and lets the ties carry the rest.
+    /// (position, and for clamped its normal gradient: r_y for beams, r_z for plates) plus the reference layer's
+    /// tangent gradients: the rows the ties already imply are reported as redundant. `reference` holds only the
+    /// reference layer at the laminate reference surface (y = 0, plates z = 0) and lets the ties carry the rest.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layer_supports: Option<LayerSupports>,
     /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
@@ -165,9 +166,9 @@ impl Body {
 pub enum ElementType {
     /// Planar fully parameterized beam, 12 coordinates.
     Beam2d,
-    /// Spatial fully parameterized beam, 24 coordinates (not available yet).
+    /// Spatial fully parameterized beam, 24 coordinates.
     Beam3d,
-    /// Fully parameterized plate, 48 coordinates (not available yet).
+    /// Fully parameterized plate, 48 coordinates.
     Plate,
 }
 
@@ -246,7 +247,7 @@ pub enum LayerElements {
     Auto,
     /// One element per column integrating every layer (type 1 + C1 kinematics).
     Combined,
-    /// Every layer its own Beam2D12 elements, tied by constraint rows.
+    /// Every layer its own single-layer elements (Beam2D12, Beam3D24 or Plate48), tied by constraint rows.
     Separate,
 }
 
@@ -256,7 +257,7 @@ pub enum LayerElements {
 pub enum LayerSupports {
     /// Every layer's node (redundant rows against the ties are dropped and counted).
     EveryLayer,
-    /// Only the reference layer at y = 0 (plus, clamped C0, every layer's r_y).
+    /// Only the reference layer at y = 0 (plates: z = 0), plus, clamped C0, every layer's normal gradient.
     Reference,
 }
 

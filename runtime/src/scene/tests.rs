@@ -60,8 +60,8 @@ fn announced_features_parse_then_are_rejected() {
         (
             with("element = \"beam2d\"", "element = \"plate\"")
                 .replace("elements = 16", "elements = [4, 2]")
-                .replace("kernel = \"auto\"", "kernel = \"auto\"\nconnection = \"type2\""),
-            "body.connection",
+                .replace("integration = \"full\"", "integration = \"fbar\""),
+            "body.integration",
         ),
         (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
