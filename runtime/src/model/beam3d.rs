@@ -349,10 +349,7 @@ impl Beam3dMesh {
 
     /// The layout of the mesh.
     pub fn layout(&self) -> LayerLayout {
-        match &self.layered {
-            None => LayerLayout::MultiLayerElement,
-            Some(l) => LayerLayout::Layers { connection: l.connection(), continuity: l.continuity() },
-        }
+        self.layered.as_ref().map_or(LayerLayout::MultiLayerElement, LayeredMesh::layout)
     }
 
     /// The separate layer elements, if the layers are separate.
@@ -384,12 +381,9 @@ impl Beam3dMesh {
     /// starts each row label.
     pub fn support(&mut self, node: usize, kind: Beam3dSupport, place: &str) {
         if let Some(layers) = &self.layered {
-            let all = [true; 3];
             let held: &[(Derivative, [bool; 3])] = match kind {
-                Beam3dSupport::Clamped => {
-                    &[(Derivative::Value, all), (Derivative::Dx, all), (Derivative::Dy, all), (Derivative::Dz, all)]
-                }
-                Beam3dSupport::Pinned => &[(Derivative::Value, all)],
+                Beam3dSupport::Clamped => &layered::CLAMPED,
+                Beam3dSupport::Pinned => &layered::PINNED,
             };
             layers.support(&mut self.model, node, held, place);
             return;

@@ -59,6 +59,17 @@ pub enum LayerLayout {
     },
 }
 
+/// What a clamped cross-section or edge node holds: r and every gradient, all components.
+pub(crate) const CLAMPED: [(Derivative, [bool; 3]); 4] = [
+    (Derivative::Value, [true; 3]),
+    (Derivative::Dx, [true; 3]),
+    (Derivative::Dy, [true; 3]),
+    (Derivative::Dz, [true; 3]),
+];
+
+/// What a pinned cross-section or edge node holds: r.
+pub(crate) const PINNED: [(Derivative, [bool; 3]); 1] = [(Derivative::Value, [true; 3])];
+
 /// The laminate reference surface meshed into cells: shared by every layer.
 pub(crate) struct SurfaceMesh {
     /// Reference position of every node on the laminate reference surface.
@@ -183,8 +194,11 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
                 });
             }
         }
-        let rho = &slabs[reference_layer.min(l_count.saturating_sub(1))];
-        let reference_local = if rho.bottom.abs() <= tol { rho.bottom - rho.offset } else { -rho.offset };
+        let reference_local = match slabs.get(reference_layer) {
+            Some(rho) if rho.bottom.abs() <= tol => rho.bottom - rho.offset,
+            Some(rho) => -rho.offset,
+            None => 0.0,
+        };
         let mesh = LayeredMesh {
             shape,
             normal_axis,
@@ -209,6 +223,11 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
         };
         mesh.add_layer_ties(&mut model);
         (mesh, model)
+    }
+
+    /// The layout these elements realise.
+    pub fn layout(&self) -> LayerLayout {
+        LayerLayout::Layers { connection: self.connection, continuity: self.continuity }
     }
 
     /// Connection type.
@@ -247,7 +266,8 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     }
 
     fn element_point<'a>(&'a self, p: &'a LayerPoint) -> ElementPoint<'a> {
-        ElementPoint { shape: &self.shape, dofs: &self.slabs[p.0].dofs[p.1], point: &p.2 }
+        let dofs = self.slabs.get(p.0).and_then(|s| s.dofs.get(p.1)).map(Vec::as_slice).unwrap_or_default();
+        ElementPoint { shape: &self.shape, dofs, point: &p.2 }
     }
 
     fn tie(&self, model: &mut Model, a: LayerPoint, b: LayerPoint, d: Derivative, label: &str) {
@@ -387,7 +407,7 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     /// Layer containing the laminate normal coordinate `normal` (a point on an interface: the lower layer).
     pub fn layer_at(&self, normal: f64) -> usize {
         let tol = 1e-9 * self.thickness;
-        self.slabs.iter().position(|s| normal <= s.top + tol).unwrap_or(self.slabs.len() - 1)
+        self.slabs.iter().position(|s| normal <= s.top + tol).unwrap_or(self.slabs.len().saturating_sub(1))
     }
 
     /// The layer element point of the material point `point` of cell `cell` (element-local, with the laminate's
@@ -395,7 +415,7 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     fn material_point(&self, cell: usize, point: [f64; 3]) -> LayerPoint {
         let k = self.layer_at(point[self.normal_axis]);
         let mut local = point;
-        local[self.normal_axis] -= self.slabs[k].offset;
+        local[self.normal_axis] -= self.slabs.get(k).map_or(0.0, |s| s.offset);
         (k, cell.min(self.cells().saturating_sub(1)), local)
     }
 

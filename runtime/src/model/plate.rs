@@ -352,10 +352,7 @@ impl PlateMesh {
 
     /// The layout of the mesh.
     pub fn layout(&self) -> LayerLayout {
-        match &self.layered {
-            None => LayerLayout::MultiLayerElement,
-            Some(l) => LayerLayout::Layers { connection: l.connection(), continuity: l.continuity() },
-        }
+        self.layered.as_ref().map_or(LayerLayout::MultiLayerElement, LayeredMesh::layout)
     }
 
     /// The separate layer elements, if the layers are separate.
@@ -397,13 +394,10 @@ impl PlateMesh {
     /// row label.
     pub fn support(&mut self, edge: PlateEdge, kind: PlateSupport, place: &str) {
         if let Some(layers) = &self.layered {
-            let all = [true; 3];
             let along_y = matches!(edge, PlateEdge::XStart | PlateEdge::XEnd);
             let held: &[(Derivative, [bool; 3])] = match kind {
-                PlateSupport::Clamped => {
-                    &[(Derivative::Value, all), (Derivative::Dx, all), (Derivative::Dy, all), (Derivative::Dz, all)]
-                }
-                PlateSupport::Pinned => &[(Derivative::Value, all)],
+                PlateSupport::Clamped => &layered::CLAMPED,
+                PlateSupport::Pinned => &layered::PINNED,
                 // the coordinates of `supported_coordinates`, at z = 0: r.z, r.y, r_y.z / r.z, r.x, r_x.z
                 PlateSupport::SimplySupported if along_y => {
                     &[(Derivative::Value, [false, true, true]), (Derivative::Dy, [false, false, true])]

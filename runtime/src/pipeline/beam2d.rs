@@ -1,8 +1,8 @@
 //! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
 //! probes of a scene on a [`Beam2dMesh`].
 //!
-//! Layout from the scene: `connection = "type1"` + `continuity = "C1"` runs the combined multi-layer element by
-//! default (`layer_elements = "auto"`), which is kinematically type 1 + C1; `layer_elements = "separate"` builds
+//! Layout from the scene ([`super::layer_layout`], shared with beam3d and plate): `connection = "type1"` +
+//! `continuity = "C1"` runs the combined multi-layer element by default (`layer_elements = "auto"`), which is kinematically type 1 + C1; `layer_elements = "separate"` builds
 //! the same body from separate layer elements tied by constraint rows (the explicit route, equal to round-off).
 //! C0 and type 2 always use separate layer elements. Supports of separate layers follow `layer_supports`
 //! (default `every_layer` for type 2 — the naive choice, whose rows that repeat the ties are reported as
@@ -10,15 +10,12 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, value_error};
+use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
-use crate::model::{
-    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, Connection, Continuity,
-    SupportLayers,
-};
-use crate::scene::{self, LayerElements, LayerSupports, LoadSpec, Scene, SupportKind};
+use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, LayerLayout};
+use crate::scene::{LoadSpec, Scene, SupportKind};
 
 /// Build the model of a validated beam2d scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
@@ -50,22 +47,10 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
         }
     }
-    let connection = match body.connection {
-        scene::Connection::Type1 => Connection::Type1,
-        scene::Connection::Type2 => Connection::Type2,
-    };
-    let continuity = match body.continuity {
-        scene::Continuity::C0 => Continuity::C0,
-        scene::Continuity::C1 => Continuity::C1,
-    };
-    let combined = connection == Connection::Type1
-        && continuity == Continuity::C1
-        && body.layer_elements != LayerElements::Separate;
-    let layout =
-        if combined { Beam2dLayout::MultiLayerElement } else { Beam2dLayout::Layers { connection, continuity } };
-    let support_layers = match (body.layer_supports, connection) {
-        (Some(LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
-        (Some(LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+    let (layout, support_layers) = layer_layout(file, body)?;
+    let layout = match layout {
+        LayerLayout::MultiLayerElement => Beam2dLayout::MultiLayerElement,
+        LayerLayout::Layers { connection, continuity } => Beam2dLayout::Layers { connection, continuity },
     };
     let beam = Beam2dBody {
         length: body.length,
