@@ -33,10 +33,6 @@ impl Body3 {
         Body3 { body: body.to_string(), ..self.clone() }
     }
 
-    fn elements(&self, elements: &str) -> Self {
-        Body3 { elements: elements.to_string(), ..self.clone() }
-    }
-
     fn text(&self) -> String {
         let mut t = format!(
             "[analysis]\nkind = \"static\"\nload_steps = {}\ntolerance = 1e-12\n\n[body]\nelement = \"{}\"\n\
@@ -97,6 +93,15 @@ fn with_tip_force(b: &Body3, force: [f64; 3]) -> Body3 {
     b.extra += &format!(
         "\n[[loads]]\nkind = \"point\"\nat = [{}, 0.0, 0.0]\nforce = [{}, {}, {}]\n",
         b.length, force[0], force[1], force[2]
+    );
+    b
+}
+
+fn with_moment(b: &Body3, moment: [f64; 3]) -> Body3 {
+    let mut b = b.clone();
+    b.extra += &format!(
+        "\n[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [{}, {}, {}]\n",
+        moment[0], moment[1], moment[2]
     );
     b
 }
@@ -202,8 +207,9 @@ fn identical_layers_equal_the_single_layer() {
 /// Type 1 + C1 separate layer elements == the combined multi-layer element (one element per column/cell
 /// integrating every layer's slab with its own material). Reference: the combined run (design §4: the same
 /// kinematics; with `full` integration both sample each layer on the same Gauss points). Three different
-/// isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8% beam, plate corner ≈ 5% of the span).
-/// Tolerance 1e-9 relative (round-off of the converged states).
+/// isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8% beam, plate corner ≈ 5% of the span); the
+/// beam also carries a tip torque (on the reference layer's cross-section vectors) and reports the tip rotation.
+/// Tolerance 1e-9 relative on displacement and rotation (round-off of the converged states).
 ///
 /// With `poisson_split` the two legitimately differ: the combined element samples the Poisson part Dv on the
 /// section's neutral axis (beam3d, `PoissonSampling::NeutralAxis`) or the laminate mid-surface (plate), every
@@ -216,7 +222,10 @@ fn separate_layers_equal_the_multi_layer_element() {
     let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0) + &iso("c", 3.0e9, 0.4, 1200.0);
     let stack = [(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)];
     let cases = [
-        ("beam3d", with_tip_force(&beam(1.0, 0.03, 6, &stack, &mats), [0.0, -300.0, 40.0])),
+        (
+            "beam3d",
+            with_moment(&with_tip_force(&beam(1.0, 0.03, 6, &stack, &mats), [0.0, -300.0, 40.0]), [2.0, 0.0, 0.0]),
+        ),
         ("plate", with_corner_forces(&plate(1.0, 0.3, [4, 2], &stack, &mats), [0.0, 0.0, -1000.0])),
     ];
     for (what, base) in cases {
@@ -240,6 +249,10 @@ fn separate_layers_equal_the_multi_layer_element() {
             assert_eq!(rc.dofs, rs.dofs);
             if integration == "full" {
                 assert!(err < 1e-9, "{what}: {err:.2e}");
+                if let (Some(qc), Some(qs)) = (&rc.probes[0].rotation, &rs.probes[0].rotation) {
+                    println!("{what}: tip rotation combined {qc:?}, separate {qs:?}");
+                    assert!(rel_vec(qs, qc) < 1e-9, "{what}: rotation {qs:?} vs {qc:?}");
+                }
                 let sag = if what == "beam3d" { -dc[1] } else { -dc[2] };
                 assert!(sag > 0.04, "{what}: a large deflection expected, {dc:?}");
             } else {
@@ -498,4 +511,54 @@ fn unsupported_3d_combinations_name_the_key() {
             other => panic!("expected a SceneValue error, got {:?}", other.map(|r| r.dofs)),
         }
     }
+}
+
+/// A simply supported square plate (all four edges `simply_supported`, two isotropic layers, self-weight,
+/// `full`, 4 × 4 cells): type 1 + C1 separate layer elements == the combined element (design §4, as above), and
+/// type 2 C1 with the naive `every_layer` supports == type 2 with `reference`; tolerance 1e-9 relative on the
+/// centre deflection, same DOFs. Type 2 vs the combined element differs by the connection (measured 3.7% on this
+/// coarse mesh; asserted < 10%). The corner nodes are held by two edges: r.z there is
+/// repeated, 4 redundant rows in every layout (as for the combined element). A simply supported edge leaves the
+/// cross-section free to rotate, so `every_layer` holds it on the reference layer only (holding every layer's
+/// position there would also fix the through-thickness fibre: measured 36 DOFs fewer and 9% stiffer before that
+/// rule).
+#[test]
+fn simply_supported_plate_layouts_agree() {
+    let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0);
+    let mut p = plate(1.0, 1.0, [4, 4], &[(0.006, "a", 0.0), (0.004, "b", 0.0)], &mats);
+    p.extra = "\n[[probes]]\nname = \"centre\"\nat = [0.5, 0.5, 0.0]\n\n[[loads]]\nkind = \"gravity\"\n\
+               acceleration = [0.0, 0.0, -9.81]\n"
+        .to_string();
+    for edge in ["x=L", "y=0", "y=W"] {
+        p.extra += &format!("\n[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n");
+    }
+    let text = p.text().replace("kind = \"clamped\"", "kind = \"simply_supported\"");
+    let run = |body: &str| {
+        let t = text.replacen("integration = \"full\"\n", &format!("integration = \"full\"\n{body}\n"), 1);
+        let scene = scene::load_str(&t, "ss.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
+        run_scene(&scene, "ss.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
+    };
+    let combined = run(COMBINED);
+    let careful = run(&format!("{TYPE2_C1}\nlayer_supports = \"reference\""));
+    // (layout, its reference run, tolerance)
+    let cases = [(SEPARATE_C1, &combined, 1e-9), (TYPE2_C1, &careful, 1e-9), (TYPE2_C1, &combined, 0.1)];
+    for (body, reference, tol) in cases {
+        let r = run(body);
+        let (w, wr) = (probe(&r, 0)[2], probe(reference, 0)[2]);
+        println!(
+            "SS plate {}: w_c = {w:.9e} (reference {wr:.9e}, rel. diff {:.2e}), {} dofs, {} rows, {} redundant",
+            body.replace('\n', " "),
+            rel(w, wr),
+            r.dofs,
+            r.constraints.rows,
+            r.constraints.redundant
+        );
+        assert!(rel(w, wr) < tol, "{body}: {w} vs {wr}");
+        assert_eq!((r.dofs, r.constraints.redundant), (combined.dofs, 4));
+    }
+    println!(
+        "SS plate combined: {} dofs, {} rows, {} redundant",
+        combined.dofs, combined.constraints.rows, combined.constraints.redundant
+    );
+    assert_eq!(combined.constraints.redundant, 4);
 }

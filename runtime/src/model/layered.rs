@@ -363,12 +363,14 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     /// * `Reference`: the reference layer at (node, normal coordinate 0), plus, when the normal gradient is held
     ///   and the continuity is C0, every other layer's normal gradient (so the whole cross-section is held). The
     ///   ties carry the rest: no redundant rows.
-    /// * `EveryLayer` (the naive choice, default of type 2): r and the normal gradient of every layer at its own
-    ///   node, the tangent gradients of the reference layer at 0. Redundant, measured for L layers: clamped
-    ///   6(L − 1) per node with C1 (the r and normal-gradient ties), 3(L − 1) with C0 (the r ties). For a
-    ///   support that holds r but not the normal gradient (pinned, simply supported), holding every layer's r
-    ///   also fixes the through-thickness fibre there (the r ties then read (h_k + h_{k+1})/2 · Δr_n = 0): a
-    ///   stiffer support than `Reference`, as in the planar beams.
+    /// * `EveryLayer` (the naive choice, default of type 2): where the support holds the whole cross-section (the
+    ///   normal gradient is held: clamped), r and the normal gradient of every layer at its own node and the
+    ///   tangent gradients of the reference layer at 0. Redundant, measured for L layers: 6(L − 1) per node with
+    ///   C1 (the r and normal-gradient ties), 3(L − 1) with C0 (the r ties); same solution as `Reference`. A
+    ///   support that leaves the cross-section free to rotate (pinned, simply supported) is held on the reference
+    ///   layer only, as `Reference`: holding every layer's r there would also fix the through-thickness fibre
+    ///   through the r ties ((h_k + h_{k+1})/2 · Δr_n = 0 with C1) — a silently stiffer support (measured: a
+    ///   simply supported 2-layer plate lost 36 of 244 DOFs and was 9% stiffer).
     /// * `EveryCoordinate`: every held quantity of every layer at its own node (over-constrains through the
     ///   tangent ties; kept to show the failure).
     pub fn support(&self, model: &mut Model, node: usize, held: &[(Derivative, [bool; 3])], place: &str) {
@@ -378,10 +380,11 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
         let reference_label = format!("{place}: reference layer {rho} at {axis} = 0, node {node}");
         let layer_label = |k: usize| format!("{place}: layer {k}, node {node}");
         let at_reference = self.node_point(rho, node, self.reference_local);
+        let whole_section = held.iter().any(|&(d, _)| d == normal);
         for &(d, mask) in held {
             let every_layer = match self.support_layers {
                 SupportLayers::Reference => false,
-                SupportLayers::EveryLayer => d == Derivative::Value || d == normal,
+                SupportLayers::EveryLayer => whole_section && (d == Derivative::Value || d == normal),
                 SupportLayers::EveryCoordinate => true,
             };
             if every_layer {
