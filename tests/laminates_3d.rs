@@ -562,3 +562,65 @@ fn simply_supported_plate_layouts_agree() {
     );
     assert_eq!(combined.constraints.redundant, 4);
 }
+
+/// A pinned end leaves the cross-section free to rotate, so the naive `every_layer` supports (the type 2
+/// default) hold a pinned node on the reference layer only, in every element family: a propped sandwich
+/// cantilever (clamped at x = 0, pinned at x = L; beam2d and beam3d, type 2, C1 and C0, mid-span force) has the
+/// DOFs and the deflection of
+/// `layer_supports = "reference"`. Reference: the `reference` run; tolerance 1e-9 relative. (Holding every layer's
+/// r at a pin would also fix the normal gradient through the r ties: the beam2d pin was measured 4× too stiff
+/// before that rule.)
+#[test]
+fn naive_pinned_supports_leave_the_section_free() {
+    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
+    let layers = "[[body.layers]]\nthickness = 0.002\nmaterial = \"face\"\n[[body.layers]]\nthickness = 0.016\n\
+                  material = \"core\"\n[[body.layers]]\nthickness = 0.002\nmaterial = \"face\"\n";
+    for (element, at, force) in
+        [("beam2d", "[0.15, 0.0]", "[0.0, -5.0]"), ("beam3d", "[0.15, 0.0, 0.0]", "[0.0, -5.0, 0.0]")]
+    {
+        for continuity in ["C1", "C0"] {
+            let run = |supports: &str| {
+                let t = format!(
+                    "[analysis]\nkind = \"static\"\nload_steps = 1\ntolerance = 1e-12\n[body]\nelement = \"{element}\"\n\
+                     length = 0.3\nwidth = 0.02\nelements = 8\nconnection = \"type2\"\ncontinuity = \"{continuity}\"\n\
+                     layer_supports = \"{supports}\"\n{layers}{mats}\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\
+                     [[supports]]\nat = \"x=L\"\nkind = \"pinned\"\n[[loads]]\nkind = \"point\"\nat = {at}\n\
+                     force = {force}\n[[probes]]\nname = \"mid\"\nat = {at}\n"
+                );
+                let s = scene::load_str(&t, "pinned.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
+                run_scene(&s, "pinned.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
+            };
+            let (naive, careful) = (run("every_layer"), run("reference"));
+            let (dn, dc) = (probe(&naive, 0), probe(&careful, 0));
+            println!(
+                "{element} type2 {continuity} clamped-pinned: every_layer {dn:?} ({} dofs), reference {dc:?} ({} dofs)",
+                naive.dofs, careful.dofs
+            );
+            assert_eq!(naive.dofs, careful.dofs, "{element} {continuity}");
+            assert!(rel_vec(&dn, &dc) < 1e-9, "{element} {continuity}: {dn:?} vs {dc:?}");
+        }
+    }
+}
+
+/// The support check sees through tied layer elements: a pinned–pinned beam3d laminate (3 layers, type 2, both
+/// pins on the beam axis) leaves the rotation about x free — a rigid motion that every tie satisfies up to
+/// round-off (row residues ~1e-19) — and must fail with that mode named, as the one-layer beam does. Reference:
+/// rigid-body kinematics; exact (an error, not a number).
+#[test]
+fn free_torsion_of_a_tied_laminate_is_reported() {
+    let mats = iso("steel", 2.0e11, 0.0, 7800.0);
+    for (layers, body) in [(1, ""), (3, TYPE2_C1), (3, TYPE1_C0)] {
+        let stack: Vec<(f64, &'static str, f64)> = (0..layers).map(|_| (0.02 / layers as f64, "steel", 0.0)).collect();
+        let mut b = with_tip_force(&beam(0.3, 0.02, 4, &stack, &mats), [0.0, -5.0, 0.0]);
+        b.extra += "\n[[supports]]\nat = \"x=L\"\nkind = \"pinned\"\n";
+        let text = b.with(body).text().replace("kind = \"clamped\"", "kind = \"pinned\"");
+        let s = scene::load_str(&text, "free.toml").expect("valid scene");
+        match run_scene(&s, "free.toml") {
+            Err(e @ Error::RigidBodyMotion { .. }) => {
+                println!("{layers} layer(s) {}: {e}", body.replace('\n', " "));
+                assert!(e.to_string().contains("rotation about x"), "{e}");
+            }
+            other => panic!("{layers} layers {body}: expected a free rotation, got {:?}", other.map(|r| r.dofs)),
+        }
+    }
+}

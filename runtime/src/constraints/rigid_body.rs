@@ -36,10 +36,14 @@ pub fn check_supported(
         }
     }
     // A = C R, accumulated directly into G = AᵀA row by row (k ≤ 6: O(rows · k²)).
+    // Alongside, the size of each column without cancellation, Σ_rows (Σ_i |c_i v_i|)²: the scale of a mode.
     let mut g = DMatrix::<f64>::zeros(k, k);
+    let mut magnitude = vec![0.0; k];
     let mut a_row = vec![0.0; k];
+    let mut abs_row = vec![0.0; k];
     for row in &constraints.rows {
         a_row.iter_mut().for_each(|x| *x = 0.0);
+        abs_row.iter_mut().for_each(|x| *x = 0.0);
         for &(i, c) in &row.terms {
             if i >= n_raw {
                 return Err(Error::InvalidModel {
@@ -49,7 +53,11 @@ pub fn check_supported(
             }
             for (m, (_, v)) in modes.iter().enumerate() {
                 a_row[m] += c * v[i];
+                abs_row[m] += (c * v[i]).abs();
             }
+        }
+        for (m, x) in abs_row.iter().enumerate() {
+            magnitude[m] += x * x;
         }
         for a in 0..k {
             for b in 0..k {
@@ -63,9 +71,11 @@ pub fn check_supported(
             message: "constraint coefficients or rigid-body modes are not finite".into(),
         });
     }
-    // Scale columns of A to unit length: G_s = D G D with D = diag(1/‖A_m‖); an untouched mode (zero column)
-    // keeps scale 1 and shows up as a zero eigenvalue like any other free combination.
-    let s: Vec<f64> = (0..k).map(|m| if g[(m, m)] > 0.0 { g[(m, m)].sqrt() } else { 1.0 }).collect();
+    // Scale columns of A by their size without cancellation: G_s = D G D with D = diag(1/‖|C| |v_m|‖), so metres
+    // vs radians do not matter and a mode the rows cancel exactly up to round-off (a rigid motion of tied layer
+    // elements: residues ~1e-19) keeps a tiny column instead of being blown up to unit length and passing as
+    // held. An untouched mode (zero column) keeps scale 1 and shows up as a zero eigenvalue.
+    let s: Vec<f64> = magnitude.iter().map(|&m2| if m2 > 0.0 { m2.sqrt() } else { 1.0 }).collect();
     let gs = DMatrix::from_fn(k, k, |a, b| g[(a, b)] / (s[a] * s[b]));
     let eig = SymmetricEigen::new(gs.clone());
     let trace: f64 = (0..k).map(|m| gs[(m, m)]).sum();

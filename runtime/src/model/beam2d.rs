@@ -96,10 +96,13 @@ pub enum SupportLayers {
     /// laminate, every other layer's r_y (so the whole cross-section is held). The ties carry the rest: no
     /// redundant rows.
     Reference,
-    /// "Naive": every layer's node is held — its r, and for clamped also its r_y — plus (clamped) the reference
-    /// layer's r_x at y = 0. The rows that repeat what the ties already imply are redundant (consistent) and
-    /// dropped by the elimination: clamped 4(L−1) for C1 and 2(L−1) for C0, pinned 2(L−1). Same solution as
-    /// [`Reference`](Self::Reference). The default of a connection type 2 scene.
+    /// "Naive": every layer's node is held — its r and its r_y — plus the reference layer's r_x at y = 0, where
+    /// the support holds the whole cross-section (clamped). The rows that repeat what the ties already imply are
+    /// redundant (consistent) and dropped by the elimination: 4(L−1) for C1 and 2(L−1) for C0. Same solution as
+    /// [`Reference`](Self::Reference). A pinned support leaves the cross-section free to rotate and is held on
+    /// the reference layer only (as `Reference`): every layer's r held would also fix r_y through the r ties
+    /// ((h_k + h_{k+1})/2 · Δr_y = 0 with C1), turning the pin into a near clamp (measured: a pinned–pinned
+    /// sandwich 4× too stiff). The default of a connection type 2 scene.
     EveryLayer,
     /// Every layer's nodal r, r_x and r_y held (the most naive clamp). This **over-constrains** (consistently,
     /// so silently): the r_x tie at the support node is evaluated off the layers' reference lines,
@@ -458,16 +461,15 @@ impl Beam2dMesh {
                     }
                 }
             }
+            SupportLayers::EveryLayer if !clamped => {
+                self.hold_point((rho, j, xi, y0), Derivative::Value, zero, &reference_label);
+            }
             SupportLayers::EveryLayer => {
                 for k in 0..self.slabs.len() {
                     self.hold_point((k, j, xi, 0.0), Derivative::Value, zero, &layer_label(k));
-                    if clamped {
-                        self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
-                    }
+                    self.hold_point((k, j, xi, 0.0), Derivative::Dy, zero, &layer_label(k));
                 }
-                if clamped {
-                    self.hold_point((rho, j, xi, y0), Derivative::Dx, zero, &reference_label);
-                }
+                self.hold_point((rho, j, xi, y0), Derivative::Dx, zero, &reference_label);
             }
             SupportLayers::EveryCoordinate => {
                 for k in 0..self.slabs.len() {

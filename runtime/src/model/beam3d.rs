@@ -12,7 +12,7 @@
 //!   r_y). DOF count before supports, N columns: C1 → 12(N+1), C0 → (12 + 3(L−1))(N+1).
 //!
 //! Supports act on the end cross-sections at the reference surface (separate layers: by
-//! [`SupportLayers`](super::SupportLayers)); loads, gravity and displacement probes act on the layer element
+//! [`SupportLayers`]); loads, gravity and displacement probes act on the layer element
 //! containing the material point; a moment and the rotation probe use the reference layer's cross-section
 //! vectors (with C1 every layer's r_y, r_z are the same vectors).
 //!

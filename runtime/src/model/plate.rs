@@ -10,7 +10,7 @@
 //!   cells joined at z = 0 through the reference layer's r, r_x, r_y, r_z and, for C0, every other layer's r_z).
 //!   DOF count before supports: C1 → 12(nx+1)(ny+1), C0 → (12 + 3(L−1))(nx+1)(ny+1). Supports hold the same
 //!   quantities as below at the reference surface z = 0 of every edge node (by
-//!   [`SupportLayers`](super::SupportLayers)); loads and probes act on the layer element containing the
+//!   [`SupportLayers`]); loads and probes act on the layer element containing the
 //!   material point, an edge load on the reference layer at z = 0.
 //!
 //! Multi-layer element: node (i, j) (i = 0..=nx along x, j = 0..=ny along y) sits at (i·a, j·b, 0) and has index n = j(nx + 1) + i;
