@@ -624,3 +624,65 @@ fn free_torsion_of_a_tied_laminate_is_reported() {
         }
     }
 }
+
+/// Why separate layers lock with `poisson_split` (see `separate_layers_equal_the_multi_layer_element`): type 1 + C1
+/// separate Beam3D24 layer elements, each its own one-layer split, are exactly the combined element that samples
+/// the Poisson part at every layer's centre line (`PoissonSampling::LayerCentres`). Reference: that combined
+/// element, built through the library; tolerance 1e-9 relative. One steel section (ν = 0.3) as L = 2, 4 layers;
+/// the single layer is printed for scale (measured: both L = 2 routes 20.6% stiffer than one layer, the 20.7% of
+/// tests/beam3d_validation.rs).
+#[test]
+fn poisson_split_separate_layers_equal_layer_centre_sampling() {
+    use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
+    use laminate_ancf::kernel::{Integration, generic};
+    use laminate_ancf::model::{
+        Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout,
+        PoissonSampling, ReducedModel, SupportLayers,
+    };
+    use laminate_ancf::solver::{StaticOptions, solve_static};
+    let (e, nu): (f64, f64) = (2.0e11, 0.3);
+    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
+    let p = 3.0 * e * 0.03 * 0.02f64.powi(3) / 12.0 * 1e-4;
+    let tip = |layers: usize, separate: bool| {
+        let layer = Beam3dLayer {
+            thickness: 0.02 / layers as f64,
+            stiffness: Beam3dStiffness::Isotropic { lambda, mu },
+            density: 1.0,
+            shear_correction: Beam3dLayer::cowper(nu),
+        };
+        let body = Beam3dBody {
+            length: 1.0,
+            width: 0.03,
+            elements: 16,
+            layers: vec![layer; layers],
+            integration: Integration::PoissonSplit,
+            poisson_sampling: PoissonSampling::LayerCentres,
+        };
+        let mut m = if separate {
+            let kernel = generic(body.layer_kernel_key()).expect("generic kernel");
+            let layout = LayerLayout::Layers { connection: Connection::Type1, continuity: Continuity::C1 };
+            Beam3dMesh::with_layout(body, layout, SupportLayers::Reference, kernel)
+        } else {
+            let kernel = generic(body.kernel_key()).expect("generic kernel");
+            Beam3dMesh::new(body, kernel)
+        };
+        m.support(0, Beam3dSupport::Clamped, "clamp");
+        m.point_load(1.0, 0.0, 0.0, [0.0, -p, 0.0]);
+        let red = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
+        let reduced = ReducedModel::new(&m.model, &red);
+        let solution =
+            solve_static(&reduced, &StaticOptions { load_steps: 1, ..StaticOptions::default() }).expect("solves");
+        m.displacement(&reduced.raw_coordinates(&solution.q), 1.0, 0.0, 0.0)[1]
+    };
+    let one = tip(1, false);
+    for layers in [2, 4] {
+        let (combined, separate) = (tip(layers, false), tip(layers, true));
+        println!(
+            "poisson_split, {layers} layers: layer-centre combined {combined:.9e}, separate {separate:.9e} \
+             (rel. diff {:.2e}); one layer {one:.9e} ({:+.2}%)",
+            rel(separate, combined),
+            100.0 * (separate / one - 1.0)
+        );
+        assert!(rel(separate, combined) < 1e-9, "{layers} layers: {separate} vs {combined}");
+    }
+}
