@@ -1,18 +1,28 @@
 //! The model: raw nodal coordinates, elements with their kernels and parameters, linear constraints and
 //! constant external forces. Built from a scene; consumed by elimination, assembly and the solvers.
+//!
+//! Laminates (design §4) in every element family: the combined multi-layer element (type 1 + C1, one element per
+//! column integrating every layer) and separate layer elements tied by constraint rows — connection type 1 or 2,
+//! continuity C0 or C1 — for the planar beam ([`Beam2dMesh`]) and, through the shared [`LayeredMesh`], the spatial
+//! beam ([`Beam3dMesh`]) and the plate ([`PlateMesh`]). The tie rows are built by evaluating shape functions
+//! ([`laminate`]), one mechanism for every element kind.
 
 mod assembly;
 mod beam2d;
 mod beam3d;
 mod c0_column;
 pub mod laminate;
+mod layered;
 mod plate;
 
 pub use assembly::ReducedModel;
 pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
 pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
 pub use c0_column::ColumnLayerShape;
-pub use laminate::{Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
+pub use laminate::{
+    Beam2d12Shape, Beam3d24Shape, Connection, Continuity, Derivative, ElementPoint, Plate48Shape, ShapeEvaluator,
+};
+pub use layered::{LayerLayout, LayeredMesh};
 pub use plate::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
 
 use std::sync::Arc;

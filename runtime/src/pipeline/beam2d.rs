@@ -1,25 +1,22 @@
 //! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
 //! probes of a scene on a [`Beam2dMesh`].
 //!
-//! Layout from the scene: connection type 1 runs one element per column by default (`layer_elements = "auto"`
-//! or `"combined"`): with `continuity = "C1"` the multi-layer element, with `"C0"` the C0 column kernel on the
-//! column's own coordinates (no tie rows); `layer_elements = "separate"` builds the same body from separate
-//! layer elements tied by constraint rows and eliminated (the explicit route, equal to round-off). Type 2
-//! always uses separate layer elements. Supports of layers with their own fields follow `layer_supports`
-//! (default `every_layer` for type 2 — the naive choice, whose rows that repeat the ties are reported as
-//! redundant — and `reference` for type 1).
+//! Layout from the scene ([`super::layer_layout`], shared with beam3d and plate): connection type 1 runs one
+//! element per column by default (`layer_elements = "auto"` or `"combined"`): with `continuity = "C1"` the
+//! multi-layer element, with `"C0"` the C0 column kernel on the column's own coordinates (no tie rows);
+//! `layer_elements = "separate"` builds the same body from separate layer elements tied by constraint rows and
+//! eliminated (the explicit route, equal to round-off). Type 2 always uses separate layer elements. Supports of
+//! layers with their own fields follow `layer_supports` (default `every_layer` for type 2 — the naive choice,
+//! whose rows that repeat the ties are reported as redundant — and `reference` for type 1).
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, value_error};
+use super::{BuiltModel, ProbeEvaluator, SceneLayout, beam_support_end, kernel_choice, layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
-use crate::model::{
-    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, Connection, Continuity,
-    SupportLayers,
-};
-use crate::scene::{self, LayerElements, LayerSupports, LoadSpec, Scene, SupportKind};
+use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport};
+use crate::scene::{LoadSpec, Scene, SupportKind};
 
 /// Build the model of a validated beam2d scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
@@ -51,26 +48,11 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
         }
     }
-    let connection = match body.connection {
-        scene::Connection::Type1 => Connection::Type1,
-        scene::Connection::Type2 => Connection::Type2,
-    };
-    let continuity = match body.continuity {
-        scene::Continuity::C0 => Continuity::C0,
-        scene::Continuity::C1 => Continuity::C1,
-    };
-    let combined = connection == Connection::Type1 && body.layer_elements != LayerElements::Separate;
-    // One layer has no interface: its C0 column is the single-layer element.
-    let single = layers.len() == 1;
-    let layout = match (combined, continuity) {
-        (true, Continuity::C1) => Beam2dLayout::MultiLayerElement,
-        (true, Continuity::C0) if single => Beam2dLayout::MultiLayerElement,
-        (true, Continuity::C0) => Beam2dLayout::C0Column,
-        (false, _) => Beam2dLayout::Layers { connection, continuity },
-    };
-    let support_layers = match (body.layer_supports, connection) {
-        (Some(LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
-        (Some(LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+    let (layout, support_layers) = layer_layout(file, body, true)?;
+    let layout = match layout {
+        SceneLayout::MultiLayerElement => Beam2dLayout::MultiLayerElement,
+        SceneLayout::C0Column => Beam2dLayout::C0Column,
+        SceneLayout::Layers { connection, continuity } => Beam2dLayout::Layers { connection, continuity },
     };
     let beam = Beam2dBody {
         length: body.length,

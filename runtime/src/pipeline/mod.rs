@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use crate::error::{Error, Result};
 use crate::kernel::{KernelChoice, KernelOrigin};
-use crate::model::{Model, ReducedModel};
+use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
 use crate::scene::{self, ElementType, Scene};
 use crate::solver::{StaticOptions, solve_static};
@@ -65,6 +65,86 @@ pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support
         return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
     }
     Ok(at_end)
+}
+
+/// How a scene's layers become elements, before an element kind builds them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SceneLayout {
+    /// One multi-layer element per column integrating every layer (type 1 + C1).
+    MultiLayerElement,
+    /// One C0 column kernel per column on the column's own coordinates (type 1 + C0; beam2d only).
+    C0Column,
+    /// Separate layer elements tied by constraint rows.
+    Layers {
+        /// Connection type.
+        connection: Connection,
+        /// Continuity between neighbouring layers.
+        continuity: Continuity,
+    },
+}
+
+/// The layout of a scene's layers, the same for every element kind. Connection type 1 runs one element per
+/// column unless `layer_elements = "separate"`: for C1 the combined multi-layer element, for C0 the C0 column
+/// kernel where the element has one (`c0_columns`: beam2d), separate layer elements otherwise; a one-layer C0
+/// body is the single-layer element. Type 2 is always separate layer elements. Supports of layers with their
+/// own fields follow `layer_supports` (default `every_layer` for type 2, `reference` for type 1). A combination
+/// no layout serves is an error naming its key (validation rejects it first; this guards scenes built in code).
+pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> Result<(SceneLayout, SupportLayers)> {
+    let connection = match body.connection {
+        scene::Connection::Type1 => Connection::Type1,
+        scene::Connection::Type2 => Connection::Type2,
+    };
+    let continuity = match body.continuity {
+        scene::Continuity::C0 => Continuity::C0,
+        scene::Continuity::C1 => Continuity::C1,
+    };
+    let type1 = connection == Connection::Type1;
+    let single = body.layers.len() == 1;
+    let layers = SceneLayout::Layers { connection, continuity };
+    let one_per_column = match continuity {
+        Continuity::C1 => SceneLayout::MultiLayerElement,
+        Continuity::C0 if single => SceneLayout::MultiLayerElement,
+        Continuity::C0 if c0_columns => SceneLayout::C0Column,
+        Continuity::C0 => layers,
+    };
+    let layout = match body.layer_elements {
+        scene::LayerElements::Auto if type1 => one_per_column,
+        scene::LayerElements::Auto | scene::LayerElements::Separate => layers,
+        scene::LayerElements::Combined if type1 && one_per_column != layers => one_per_column,
+        scene::LayerElements::Combined => {
+            return Err(value_error(
+                file,
+                "body.layer_elements",
+                "\"combined\" (one element per column) is connection \"type1\" only, with continuity \"C1\" (or \
+                 \"C0\" for beam2d, the C0 column kernel)",
+            ));
+        }
+    };
+    if layout == SceneLayout::MultiLayerElement && !single && body.layer_supports.is_some() {
+        return Err(value_error(
+            file,
+            "body.layer_supports",
+            "applies to layers with their own fields only (separate layer elements, or a beam2d C0 column)",
+        ));
+    }
+    let support_layers = match (body.layer_supports, connection) {
+        (Some(scene::LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
+        (Some(scene::LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+    };
+    Ok((layout, support_layers))
+}
+
+/// [`layer_layout`] for the 3D elements, which have no C0 column kernels: the model's [`LayerLayout`].
+pub(crate) fn spatial_layer_layout(file: &str, body: &scene::Body) -> Result<(LayerLayout, SupportLayers)> {
+    let (layout, support_layers) = layer_layout(file, body, false)?;
+    let layout = match layout {
+        SceneLayout::MultiLayerElement => LayerLayout::MultiLayerElement,
+        SceneLayout::Layers { connection, continuity } => LayerLayout::Layers { connection, continuity },
+        SceneLayout::C0Column => {
+            return Err(value_error(file, "body.layer_elements", "C0 column kernels exist for beam2d only"));
+        }
+    };
+    Ok((layout, support_layers))
 }
 
 /// The scene's kernel choice in the runtime's terms.

@@ -96,7 +96,8 @@ pub struct Body {
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
     /// `integration`: full | reduced | sri | fbar | poisson_split. Beam2d takes full; beam3d and plate take full
-    /// and poisson_split. When absent, [`Body::integration_kind`] picks the element's default.
+    /// and poisson_split (with separate layer elements every layer element is its own one-layer split). When
+    /// absent, [`Body::integration_kind`] picks the element's default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
@@ -115,8 +116,9 @@ pub struct Body {
     pub layer_elements: LayerElements,
     /// `layer_supports`: every_layer | reference — which layers a support holds when layers are separate
     /// elements (default: every_layer for type2, reference for type1). `every_layer` holds each layer's node
-    /// (position, and for clamped its r_y) plus the reference layer's r_x: the rows the ties already imply are
-    /// reported as redundant. `reference` holds only the reference layer at y = 0 and lets the ties carry the rest.
+    /// (position, and for clamped its normal gradient: r_y for beams, r_z for plates) plus the reference layer's
+    /// tangent gradients: the rows the ties already imply are reported as redundant. `reference` holds only the
+    /// reference layer at the laminate reference surface (y = 0, plates z = 0) and lets the ties carry the rest.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layer_supports: Option<LayerSupports>,
     /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
@@ -258,7 +260,7 @@ pub enum LayerElements {
     /// One element per column: for C1 the multi-layer element integrating every layer, for C0 (beam2d) the C0
     /// column kernel on the column's own coordinates. Connection type 1 only.
     Combined,
-    /// Every layer its own elements, tied by constraint rows that the elimination removes.
+    /// Every layer its own single-layer elements (Beam2D12, Beam3D24 or Plate48), tied by constraint rows.
     Separate,
 }
 
@@ -268,7 +270,7 @@ pub enum LayerElements {
 pub enum LayerSupports {
     /// Every layer's node (redundant rows against the ties are dropped and counted).
     EveryLayer,
-    /// Only the reference layer at y = 0 (plus, clamped C0, every layer's r_y).
+    /// Only the reference layer at y = 0 (plates: z = 0), plus, clamped C0, every layer's normal gradient.
     Reference,
 }
 

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 
 use super::boundary::parse_boundary;
 use super::checks::{
-    beam3d_body, beam3d_inside, beam3d_moment, count_in, finite, finite_vector, names, non_negative, not_available,
-    plate_body, plate_inside, point, positive, value_error,
+    beam3d_inside, beam3d_moment, count_in, finite, finite_vector, names, non_negative, not_available, plate_inside,
+    point, positive, spatial_body, value_error,
 };
 use super::schema::{
     Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, LayerElements, Load,
@@ -85,10 +85,8 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             ));
         }
     }
-    if b.element == ElementType::Plate {
-        plate_body(b, file)?;
-    } else if b.element == ElementType::Beam3d {
-        beam3d_body(b, file)?;
+    if matches!(b.element, ElementType::Plate | ElementType::Beam3d) {
+        spatial_body(b, file)?;
     } else if b.integration_kind() != IntegrationKind::Full {
         return Err(not_available(
             file,
@@ -105,6 +103,21 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             "body.layer_elements",
             "\"combined\" (one element per column: the multi-layer element for C1, the C0 column for C0) is \
              connection \"type1\" only; use \"separate\" or \"auto\"",
+        ));
+    }
+    if b.layer_elements == LayerElements::Combined
+        && b.continuity == Continuity::C0
+        && b.element != ElementType::Beam2d
+        && b.layers.len() > 1
+    {
+        return Err(value_error(
+            file,
+            "body.layer_elements",
+            format!(
+                "\"combined\" with continuity \"C0\" is the C0 column kernel, which exists for beam2d only; a {} C0 \
+                 laminate uses \"separate\" (or \"auto\") layer elements",
+                b.element.name()
+            ),
         ));
     }
     // Layers keep their own fields unless they are one multi-layer (C1) element.
