@@ -215,3 +215,42 @@ pub fn navier_uniform_load(q: f64, a: f64, b: f64, d: f64, x: f64, y: f64, terms
     }
     16.0 * q / (pi.powi(6) * d) * sum
 }
+
+// ---------------------------------------------------------------------------------------------------------------
+// Curved beams: Castigliano's theorem for a thin circular arc, the oracle of tests/curved_validation.rs.
+// ---------------------------------------------------------------------------------------------------------------
+
+/// Tip displacement [δx, δy] of a circular-arc cantilever by Castigliano's second theorem for a thin curved bar
+/// (Timoshenko, *Strength of Materials*, Part I, "Deflection of curved bars"; Roark's *Formulas for Stress and
+/// Strain*, ch. 9, curved beams): the arc of radius R starts at the origin along +x (clamped), bends towards +y
+/// (centre (0, R)) through the opening angle φ, and carries the tip force F = (Fx, Fy). At the section θ the
+/// free part gives M = R(sin φ − sin θ) Fy − R(cos θ − cos φ) Fx, N = F·t, V = F·n with t = (cos θ, sin θ),
+/// n = (−sin θ, cos θ), and δᵢ = ∂U*/∂Fᵢ with U* = ∫ (M²/2EI + N²/2EA + V²/2κGA) R dθ — bending, axial and
+/// shear flexibility, without the curved-bar M–N coupling and the Winkler correction (both relative O((h/R)²)).
+/// Integrated by composite Simpson with 2000 intervals (the integrand is a trigonometric polynomial: error
+/// ~1e-13 relative).
+pub fn curved_cantilever_tip(r: f64, phi: f64, ei: f64, ea: f64, kga: f64, f: [f64; 2]) -> [f64; 2] {
+    let n = 2000;
+    let h = phi / n as f64;
+    let mut d = [0.0; 2];
+    for i in 0..=n {
+        let th = i as f64 * h;
+        let w = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let (dx, dy) = (r * (phi.sin() - th.sin()), r * (th.cos() - phi.cos()));
+        let (t, nn) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+        let m = dx * f[1] - dy * f[0];
+        let axial = f[0] * t[0] + f[1] * t[1];
+        let shear = f[0] * nn[0] + f[1] * nn[1];
+        let dm = [-dy, dx];
+        for c in 0..2 {
+            d[c] += w * (m * dm[c] / ei + axial * t[c] / ea + shear * nn[c] / kga) * r;
+        }
+    }
+    [d[0] * h / 3.0, d[1] * h / 3.0]
+}

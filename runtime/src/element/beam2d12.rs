@@ -7,12 +7,14 @@
 //! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ,
 //! r(x, y) = Σₖ Sₖ eₖ.
 //!
-//! Everything here assumes a prismatic reference (straight, gradients orthonormal): the material coordinates
+//! Everything in this module assumes a prismatic reference (straight, gradients orthonormal): the material coordinates
 //! (x, y) are then an orthonormal frame of the reference, so F = [∂r/∂x, ∂r/∂y] and dV0 = width dx dy.
 //!
 //! Kernel parameter layout (shared by generic and generated kernels):
 //! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
 //! Anisotropic SVK: per layer y_bot_k, y_top_k, C11, C12, C16, C22, C26, C66 (Voigt [E11, E22, 2E12]), 2 + 8L.
+//! A general (e.g. curved) reference, key geometry `general`: either layout followed by the element's reference
+//! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
 use crate::quadrature::GaussRule;
 

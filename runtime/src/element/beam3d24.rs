@@ -20,6 +20,8 @@
 //! - `SvkAnisotropic`, `PoissonSplit`: per layer y_bot, y_top, D0 (the 6 diagonal values, Voigt order), Dv (its
 //!   21-entry upper triangle) — 2 + 29L. The stress is S = D0 ε on the full rule plus Dv ε on the reduced rule;
 //!   C = diag(D0) + Dv (see [`material::poisson_split`](crate::material::poisson_split)).
+//! - a general (e.g. curved) reference, key geometry `general`: any layout above followed by the element's
+//!   reference coordinates e0 (24 values); see [`general`](crate::kernel::generic::general).
 //!
 //! Loads: gravity and point forces are constant generalized forces (∫ ρ Sᵀ g dV0, S(P)ᵀ f). A moment at a
 //! cross-section is the constant generalized force conjugate to the small-rotation measure [`rotation`]; see

@@ -54,6 +54,8 @@
 //!   [E11, E22, E33, 2E23, 2E13, 2E12] — 23 values per layer;
 //! - `SvkAnisotropic`, `PoissonSplit`: [D0 upper triangle (21), Dv upper triangle (21)] — 44 values per layer,
 //!   C = D0 + Dv; see [`plane_stress_split`] (the split the runtime uses) and [`diagonal_split`] (Chrono's).
+//! - a general (e.g. curved) reference, key geometry `general`: any layout above followed by the element's
+//!   reference coordinates e0 (48 values); see [`general`](crate::kernel::generic::general).
 //!
 //! # Quadrature (see `kernel::generic::GenericPlate48Svk`)
 //!

@@ -41,6 +41,22 @@ pub enum Integration {
 pub enum Geometry {
     /// Straight element with its gradients orthonormal in the reference state (any rigid placement).
     Prismatic,
+    /// Any stress-free reference (curved, tapered, skewed): the kernel parameters are the prismatic layout of
+    /// the same element, material, integration and layer count, followed by the element's reference
+    /// coordinates e0 (`n_coords` values, element order). The material law acts in the local orthonormal frame
+    /// of the reference gradients (see [`generic::general`](crate::kernel::generic::general)). Only the generic
+    /// kernels evaluate it; the generator emits prismatic kernels only.
+    General,
+}
+
+impl Geometry {
+    /// Name used in kernel keys and the catalogue (`"prismatic"`, `"general"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Geometry::Prismatic => "prismatic",
+            Geometry::General => "general",
+        }
+    }
 }
 
 /// A kernel combination. The generated catalogue and the generic kernels are looked up by it.
@@ -73,9 +89,7 @@ impl fmt::Display for KernelKey {
             Integration::Full => "full",
             Integration::PoissonSplit => "poisson_split",
         };
-        let geometry = match self.geometry {
-            Geometry::Prismatic => "prismatic",
-        };
+        let geometry = self.geometry.name();
         write!(f, "{element}-{material}-{integration}-L{}-{geometry}", self.layers)
     }
 }

@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn, GenericPlate48Svk};
-use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
+use super::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind, generated};
 
 /// What the scene asked for (`body.kernel`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,30 +69,37 @@ fn column_hint(key: &KernelKey, reference: usize) -> String {
     }
 }
 
-/// The generic kernel serving `key`, if the runtime implements that combination.
+/// The generic kernel serving `key`, if the runtime implements that combination. Every combination below exists
+/// on both reference geometries ([`Geometry::General`]: the prismatic layout followed by e0).
 pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
+    if key.layers == 0 {
+        return None;
+    }
     match (key.element, key.material, key.integration) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {
-            Some(Arc::new(GenericBeam2D12Svk::full(key.layers)))
+            Some(Arc::new(GenericBeam2D12Svk::full(key.layers).with_geometry(key.geometry)))
         }
         (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::Full) => {
-            Some(Arc::new(GenericBeam2D12Svk::full_anisotropic(key.layers)))
+            Some(Arc::new(GenericBeam2D12Svk::full_anisotropic(key.layers).with_geometry(key.geometry)))
         }
         // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
         (ElementKind::Beam3D24, _, _) => {
             GenericBeam3D24Svk::for_key(&key).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)
         }
         // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
-        (ElementKind::Plate48, material, integration) => {
-            GenericPlate48Svk::new(key.layers, material, integration).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)
-        }
+        (ElementKind::Plate48, material, integration) => GenericPlate48Svk::new(key.layers, material, integration)
+            .map(|k| Arc::new(k.with_geometry(key.geometry)) as Arc<dyn ElementKernel>),
         _ => None,
     }
 }
 
 /// The generic C0 column kernel for `key` with reference layer `reference`: L single-layer generic kernels
-/// plus the transform to the column's coordinates.
+/// plus the transform to the column's coordinates. Prismatic only (the column map ties layers of straight
+/// elements).
 pub fn generic_column(key: KernelKey, reference: usize) -> Option<Arc<dyn ElementKernel>> {
+    if key.geometry != Geometry::Prismatic {
+        return None;
+    }
     let layer_key = KernelKey { layers: 1, ..key };
     let layer_kernel = generic(layer_key)?;
     let layer_params = layer_kernel.n_params() - 2;
@@ -103,8 +110,13 @@ fn no_kernel(key: &KernelKey) -> String {
     format!("no kernel implements {key}")
 }
 
-/// How to generate `key`: the catalogue entry to add.
+/// How to generate `key`: the catalogue entry to add (or, for a general geometry, why none can be).
 pub fn catalogue_hint(key: &KernelKey) -> String {
+    if key.geometry == Geometry::General {
+        return "the generator emits prismatic kernels only: general (curved) references run on the generic kernel \
+                (kernel = \"generic\" or \"auto\")"
+            .to_string();
+    }
     let text = key.to_string();
     let parts: Vec<&str> = text.split('-').collect();
     match parts.as_slice() {

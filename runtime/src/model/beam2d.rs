@@ -27,12 +27,17 @@
 //! Supports act on the reference surface at the body's ends; which rows they add is [`SupportLayers`]. Loads,
 //! gravity and probes act on the layer element containing the material point (a point on an interface uses the
 //! lower layer; both are tied there).
+//!
+//! The reference line is straight along x or, for [`Beam2dLayout::MultiLayerElement`], a circular arc
+//! ([`ReferenceLine::Arc`], built by [`Beam2dMesh::with_reference_line`]): material points are then (s, y) with
+//! s the arc length from the start and y the offset along the normal, and the elements run on the
+//! general-geometry kernel (parameters followed by each element's e0).
 
 use std::sync::Arc;
 
 use crate::constraints::{ConstraintRow, LinearConstraints};
 use crate::element::beam2d12;
-use crate::kernel::{ElementKernel, MaterialKind};
+use crate::kernel::{ElementKernel, Geometry, MaterialKind};
 
 use super::c0_column::ColumnLayerShape;
 use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
@@ -218,9 +223,37 @@ pub struct Beam2dMesh {
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
 
-/// Nodal reference block [r, r_x, r_y] of a node at (x, y) of a straight beam along x.
-fn node_reference(x: f64, y: f64) -> [f64; 6] {
-    [x, y, 1.0, 0.0, 0.0, 1.0]
+/// The body's reference line (its laminate mid-surface y = 0) in the stress-free configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferenceLine {
+    /// Straight along +x from the origin: material point (x, y) at (x, y).
+    Straight,
+    /// Circular arc of radius `radius` (m) in the x–y plane, starting at the origin along +x and bending towards
+    /// +y (centre (0, R)). The body's x is the arc length s; the material point (s, y) sits at
+    /// c(s) + y n(s) with θ = s/R, c = (R sin θ, R(1 − cos θ)), tangent t = (cos θ, sin θ) and normal
+    /// n = (−sin θ, cos θ) (pointing to the centre; the straight line's +y). A node's reference block is
+    /// r = c + y n, r_x = ∂r/∂s = (1 − y/R) t, r_y = n. The elements interpolate these nodal values with their
+    /// cubic Hermite shape functions, so the element's reference is that interpolated curve (a circle to
+    /// O((l_e/R)⁴) in position), which is also the stress-free state.
+    Arc {
+        /// Radius R > 0 (m).
+        radius: f64,
+    },
+}
+
+impl ReferenceLine {
+    /// Nodal reference block [r, r_x, r_y] of the material point at (s, y).
+    pub fn node_reference(&self, s: f64, y: f64) -> [f64; 6] {
+        match *self {
+            ReferenceLine::Straight => [s, y, 1.0, 0.0, 0.0, 1.0],
+            ReferenceLine::Arc { radius } => {
+                let (sin, cos) = (s / radius).sin_cos();
+                let (t, n) = ([cos, sin], [-sin, cos]);
+                let stretch = 1.0 - y / radius;
+                [radius * sin + y * n[0], radius * (1.0 - cos) + y * n[1], stretch * t[0], stretch * t[1], n[0], n[1]]
+            }
+        }
+    }
 }
 
 impl Beam2dMesh {
@@ -228,6 +261,39 @@ impl Beam2dMesh {
     /// [`kernel_layers`](Beam2dBody::kernel_layers) layers and [`material_kind`](Beam2dBody::material_kind)
     /// (checked when the model is assembled). Adds the layer ties and assembly conditions of the layout.
     pub fn new(body: Beam2dBody, kernel: Arc<dyn ElementKernel>) -> Self {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`new`](Self::new) on the reference line `line`. A curved line takes the multi-layer element layout (one
+    /// element per column: single layers and combined C1 laminates) and a [`Geometry::General`] kernel, whose
+    /// parameters get each element's reference coordinates appended. Errors name what is not supported:
+    /// layouts whose layers have their own reference lines (C0 columns, separate layer elements) would need the
+    /// offset lines' ties to hold exactly on the interpolated arcs, which they do not.
+    pub fn with_reference_line(
+        body: Beam2dBody,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, String> {
+        if let ReferenceLine::Arc { radius } = line {
+            if !(radius.is_finite() && radius > 0.0) {
+                return Err(format!("the arc radius must be positive and finite, got {radius}"));
+            }
+            if body.layout != Beam2dLayout::MultiLayerElement {
+                return Err(format!(
+                    "a curved beam runs on one element per column (a single layer, or connection \"type1\" with \
+                     continuity \"C1\" and combined layer elements); the layout {:?} is not available curved yet",
+                    body.layout
+                ));
+            }
+            if kernel.key().geometry != Geometry::General {
+                return Err(format!("a curved beam needs a general-geometry kernel, got {}", kernel.key()));
+            }
+        }
+        Ok(Self::build(body, kernel, line))
+    }
+
+    fn build(body: Beam2dBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Self {
+        let node_reference = |s: f64, y: f64| line.node_reference(s, y);
         let n = body.elements;
         let le = body.length / n as f64;
         let bounds = layer_bounds(&body.layers);
@@ -360,12 +426,12 @@ impl Beam2dMesh {
                     Beam2dLayout::C0Column => format!("column {j}"),
                     Beam2dLayout::Layers { .. } => format!("layer {s}, element {j}"),
                 };
-                elements.push(ElementInstance {
-                    dofs: d.clone(),
-                    params: params.clone(),
-                    kernel: kernel.clone(),
-                    label,
-                });
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if kernel.key().geometry == Geometry::General {
+                    params.extend(d.iter().map(|&i| reference.get(i).copied().unwrap_or(f64::NAN)));
+                }
+                elements.push(ElementInstance { dofs: d.clone(), params, kernel: kernel.clone(), label });
             }
         }
         let model = Model {
@@ -612,7 +678,9 @@ impl Beam2dMesh {
         }
     }
 
-    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
+    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element). The measure is width dx dy in the
+    /// element's coordinates; on a curved line x is the arc length, so the total weight is exact and the
+    /// (1 − y/R) thinning of the fibres towards the centre is neglected (a relative O((h/R)²) redistribution).
     pub fn gravity(&mut self, g: [f64; 2]) {
         let bounds = layer_bounds(&self.body.layers);
         let (le, width) = (self.element_length(), self.body.width);

@@ -9,7 +9,9 @@ pub mod laminate;
 mod plate;
 
 pub use assembly::ReducedModel;
-pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
+pub use beam2d::{
+    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine, SupportLayers,
+};
 pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
 pub use c0_column::ColumnLayerShape;
 pub use laminate::{Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};

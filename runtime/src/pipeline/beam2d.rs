@@ -8,6 +8,9 @@
 //! always uses separate layer elements. Supports of layers with their own fields follow `layer_supports`
 //! (default `every_layer` for type 2 — the naive choice, whose rows that repeat the ties are reported as
 //! redundant — and `reference` for type 1).
+//!
+//! `body.radius` makes the reference line a circular arc ([`ReferenceLine::Arc`]): the elements run on the
+//! general-geometry kernel (there are no generated ones), material points are (arc length, normal offset).
 
 use std::rc::Rc;
 
@@ -17,7 +20,7 @@ use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
 use crate::model::{
     Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, Connection, Continuity,
-    SupportLayers,
+    ReferenceLine, SupportLayers,
 };
 use crate::scene::{self, LayerElements, LayerSupports, LoadSpec, Scene, SupportKind};
 
@@ -85,7 +88,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         material: beam.material_kind(),
         integration: Integration::Full,
         layers: beam.kernel_layers(),
-        geometry: Geometry::Prismatic,
+        geometry: if body.radius.is_some() { Geometry::General } else { Geometry::Prismatic },
     };
     let choice = kernel_choice(body.kernel);
     let (kernel, notice) = match layout {
@@ -99,7 +102,12 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Some(r) => format!("{key}-c0r{r}"),
         None => key.to_string(),
     };
-    let mut mesh = Beam2dMesh::new(beam, kernel);
+    let line = match body.radius {
+        Some(radius) => ReferenceLine::Arc { radius },
+        None => ReferenceLine::Straight,
+    };
+    let mut mesh =
+        Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
 
     for (i, support) in scene.supports.iter().enumerate() {
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);

@@ -89,8 +89,16 @@ impl AnalysisKind {
 pub struct Body {
     /// `element`: beam2d | beam3d | plate.
     pub element: ElementType,
-    /// `length`: size along x, m (> 0).
+    /// `length`: size along x, m (> 0); for a curved beam (`radius`) the arc length of its reference line.
     pub length: f64,
+    /// `radius`: m (> 0, larger than half the laminate thickness), beam2d only; absent = straight. The
+    /// reference line (laminate mid-surface) is then a circular arc of this radius in the x–y plane, starting at
+    /// the origin along +x and bending towards +y (centre (0, R)); material points (loads' and probes' `at`) are
+    /// [s, y] with s the arc length from the start and y the offset along the normal towards the centre, and
+    /// supports `x=0` / `x=L` hold the arc's start and end. One element per column only (a single layer, or
+    /// type1 + C1 combined layers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
     /// `width`: m (> 0). Beams: out-of-plane size (z); plates: size along y.
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).

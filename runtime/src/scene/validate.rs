@@ -129,6 +129,45 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
         positive(file, &format!("body.layers[{i}].thickness"), layer.thickness)?;
         finite(file, &format!("body.layers[{i}].angle"), layer.angle)?;
     }
+    if let Some(radius) = b.radius {
+        curved_body(b, radius, file)?;
+    }
+    Ok(())
+}
+
+/// A curved beam (`body.radius`): beam2d, R > H/2 (the inner face keeps a positive reference volume), and one
+/// element per column (the layouts whose layers have their own offset reference lines are not available curved).
+fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
+    positive(file, "body.radius", radius)?;
+    if b.element != ElementType::Beam2d {
+        return Err(not_available(
+            file,
+            "body.radius",
+            &format!("a curved reference for {}", b.element.name()),
+            "\"beam2d\" (curved beam3d and plate bodies exist at the kernel level only)",
+        ));
+    }
+    let h = b.total_thickness();
+    if radius <= 0.5 * h {
+        return Err(value_error(
+            file,
+            "body.radius",
+            format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
+        ));
+    }
+    let one_element_per_column = b.layers.len() == 1
+        || (b.connection == Connection::Type1
+            && b.continuity == Continuity::C1
+            && b.layer_elements != LayerElements::Separate);
+    if !one_element_per_column {
+        return Err(value_error(
+            file,
+            "body.radius",
+            "a curved beam runs on one element per column: a single layer, or several layers with connection \
+             \"type1\", continuity \"C1\" and layer_elements \"auto\"/\"combined\" (C0 columns and separate layer \
+             elements are not available curved yet)",
+        ));
+    }
     Ok(())
 }
 

@@ -15,9 +15,13 @@
 //!
 //! w = width · l · w_ξ · (h_k/2) w_η. The ξ-only parts of G are tabulated at construction; l and the layer
 //! bounds are runtime parameters, so their contribution is applied per call. No heap allocation per call.
+//!
+//! [`Geometry::General`]: the same points, laws and layout followed by e0 (12 values); G is mapped to the local
+//! frame of the reference at every point and w scaled by det J0 ([`general`](super::general)).
 
 use nalgebra::{Matrix2, SMatrix};
 
+use super::general::{Curved, PointMap, Prismatic};
 use crate::element::beam2d12::{self, N_COORDS};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::quadrature::GaussRule;
@@ -144,6 +148,7 @@ pub struct GenericBeam2D12Svk {
     layers: usize,
     material: MaterialKind,
     integration: Integration,
+    geometry: Geometry,
     xi: Vec<XiPoint>,
     /// Through-thickness rule on [−1, 1] (mapped per layer at run time).
     eta: Vec<(f64, f64)>,
@@ -192,7 +197,28 @@ impl GenericBeam2D12Svk {
             .collect();
         let ry = GaussRule::legendre(n_y);
         let eta = ry.points.iter().copied().zip(ry.weights.iter().copied()).collect();
-        GenericBeam2D12Svk { layers, material: MaterialKind::SvkIsotropic, integration, xi, eta }
+        GenericBeam2D12Svk {
+            layers,
+            material: MaterialKind::SvkIsotropic,
+            integration,
+            geometry: Geometry::Prismatic,
+            xi,
+            eta,
+        }
+    }
+
+    /// The same kernel on another reference geometry (`General` appends e0 to the parameters).
+    pub fn with_geometry(mut self, geometry: Geometry) -> Self {
+        self.geometry = geometry;
+        self
+    }
+
+    /// Parameters of the prismatic layout (before e0 of a general kernel).
+    fn prismatic_params(&self) -> usize {
+        match self.material {
+            MaterialKind::SvkIsotropic => beam2d12::n_params(self.layers),
+            MaterialKind::SvkAnisotropic => beam2d12::n_params_anisotropic(self.layers),
+        }
     }
 
     /// Quadrature orders (points along ξ, points per layer).
@@ -203,16 +229,19 @@ impl GenericBeam2D12Svk {
     /// Strain energy U = ∫ ½ S:E dV0 (isotropic: ∫ (½ λ tr(E)² + μ E:E) dV0; Q = ∂U/∂e; used by tests and
     /// diagnostics).
     pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
-        match self.material {
-            MaterialKind::SvkIsotropic => self.energy_with::<Isotropic>(e, p),
-            MaterialKind::SvkAnisotropic => self.energy_with::<Anisotropic>(e, p),
+        let curved = Curved::<2, 6>::from_params(p, self.prismatic_params());
+        match (self.material, self.geometry) {
+            (MaterialKind::SvkIsotropic, Geometry::Prismatic) => self.energy_with::<Isotropic>(e, p, &Prismatic),
+            (MaterialKind::SvkAnisotropic, Geometry::Prismatic) => self.energy_with::<Anisotropic>(e, p, &Prismatic),
+            (MaterialKind::SvkIsotropic, Geometry::General) => self.energy_with::<Isotropic>(e, p, &curved),
+            (MaterialKind::SvkAnisotropic, Geometry::General) => self.energy_with::<Anisotropic>(e, p, &curved),
         }
     }
 
-    fn energy_with<M: Law>(&self, e: &[f64], p: &[f64]) -> f64 {
+    fn energy_with<M: Law>(&self, e: &[f64], p: &[f64], map: &impl PointMap<2, 6>) -> f64 {
         let en = load_nodal(e);
         let mut u = 0.0;
-        self.for_points(p, |g, w, law: &M| {
+        self.for_points(p, map, |g, w, law: &M| {
             let f = en * g;
             u += w * law.energy_density(&green(&f));
         });
@@ -222,16 +251,28 @@ impl GenericBeam2D12Svk {
     /// Q̄ and, if `JAC`, the upper triangle of K for the kernel's material.
     #[inline(always)]
     fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
-        match self.material {
-            MaterialKind::SvkIsotropic => self.evaluate::<JAC, Isotropic>(e, p, q, kk),
-            MaterialKind::SvkAnisotropic => self.evaluate::<JAC, Anisotropic>(e, p, q, kk),
+        match (self.material, self.geometry) {
+            (MaterialKind::SvkIsotropic, Geometry::Prismatic) => {
+                self.evaluate::<JAC, Isotropic>(e, p, &Prismatic, q, kk)
+            }
+            (MaterialKind::SvkAnisotropic, Geometry::Prismatic) => {
+                self.evaluate::<JAC, Anisotropic>(e, p, &Prismatic, q, kk)
+            }
+            (material, Geometry::General) => {
+                let curved = Curved::<2, 6>::from_params(p, self.prismatic_params());
+                match material {
+                    MaterialKind::SvkIsotropic => self.evaluate::<JAC, Isotropic>(e, p, &curved, q, kk),
+                    MaterialKind::SvkAnisotropic => self.evaluate::<JAC, Anisotropic>(e, p, &curved, q, kk),
+                }
+            }
         }
     }
 
-    /// Calls `f(G, w, law)` at every quadrature point. Missing parameters read as NaN (never a panic) so a
-    /// malformed call shows up as non-finite output.
+    /// Calls `f(G, w, law)` at every quadrature point, G and w mapped by `map` (the identity for a prismatic
+    /// reference). Missing parameters read as NaN (never a panic) so a malformed call shows up as non-finite
+    /// output.
     #[inline(always)]
-    fn for_points<M: Law>(&self, p: &[f64], mut f: impl FnMut(&Grad, f64, &M)) {
+    fn for_points<M: Law>(&self, p: &[f64], map: &impl PointMap<2, 6>, mut f: impl FnMut(&Grad, f64, &M)) {
         let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
         let (l, width) = (par(0), par(1));
         let inv_l = 1.0 / l;
@@ -247,7 +288,7 @@ impl GenericBeam2D12Svk {
                 for &(eta, weta) in &self.eta {
                     let yl = (ym + hh * eta) * inv_l;
                     #[rustfmt::skip]
-                    let g = Grad::new(
+                    let mut g = Grad::new(
                         a,      0.0,
                         xp.c1,  0.0,
                         -yl,    1.0 - xp.xi,
@@ -255,7 +296,8 @@ impl GenericBeam2D12Svk {
                         xp.c4,  0.0,
                         yl,     xp.xi,
                     );
-                    f(&g, wx * weta, &law);
+                    let det = map.map(&mut g);
+                    f(&g, wx * weta * det, &law);
                 }
             }
         }
@@ -263,9 +305,16 @@ impl GenericBeam2D12Svk {
 
     /// Accumulates Q̄ (2×6, block k in column k) and, if `JAC`, the upper triangle of K (row-major 12×12).
     #[inline(always)]
-    fn evaluate<const JAC: bool, M: Law>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; 144]) {
+    fn evaluate<const JAC: bool, M: Law>(
+        &self,
+        e: &[f64],
+        p: &[f64],
+        map: &impl PointMap<2, 6>,
+        q: &mut Nodal,
+        kk: &mut [f64; 144],
+    ) {
         let en = load_nodal(e);
-        self.for_points(p, |g, w, law: &M| {
+        self.for_points(p, map, |g, w, law: &M| {
             let f = en * g;
             let ws = law.stress(&green(&f)) * w;
             let wp = f * ws;
@@ -340,7 +389,7 @@ impl ElementKernel for GenericBeam2D12Svk {
             material: self.material,
             integration: self.integration,
             layers: self.layers,
-            geometry: Geometry::Prismatic,
+            geometry: self.geometry,
         }
     }
 
@@ -353,9 +402,9 @@ impl ElementKernel for GenericBeam2D12Svk {
     }
 
     fn n_params(&self) -> usize {
-        match self.material {
-            MaterialKind::SvkIsotropic => beam2d12::n_params(self.layers),
-            MaterialKind::SvkAnisotropic => beam2d12::n_params_anisotropic(self.layers),
+        match self.geometry {
+            Geometry::Prismatic => self.prismatic_params(),
+            Geometry::General => self.prismatic_params() + N_COORDS,
         }
     }
 

@@ -24,9 +24,15 @@
 //!
 //! The ξ-only parts of G are tabulated at construction; l, width and the layer bounds are runtime parameters.
 //! No heap allocation per call.
+//!
+//! [`Geometry::General`]: the same points, laws and layouts followed by e0 (24 values); G is mapped to the
+//! local frame of the reference at every point (the reduced points too) and w scaled by det J0
+//! ([`general`](super::general)). The 3D laws and the per-point update are shared with the general Plate48
+//! path (generic over the shape count).
 
 use nalgebra::{Matrix3, SMatrix};
 
+use super::general::{Curved, PointMap, Prismatic};
 use crate::element::beam3d24::{self, N_COORDS};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::quadrature::GaussRule;
@@ -62,12 +68,12 @@ pub enum Beam3dLayout {
     PoissonSplit,
 }
 
-/// Per-point constitutive law: stress and w C B from the Voigt strain.
-trait Law: Copy {
+/// Per-point constitutive law: stress and w C B from the Voigt strain (any element coordinate count NC).
+pub(super) trait Law: Copy {
     /// Voigt stress [S11, S22, S33, S23, S13, S12] of the Voigt strain ε.
     fn stress(&self, ev: &[f64; 6]) -> [f64; 6];
     /// cb = w C b (rows of B in Voigt order).
-    fn weighted_cb(&self, w: f64, b: &[[f64; 24]; 6], cb: &mut [[f64; 24]; 6]);
+    fn weighted_cb<const NC: usize>(&self, w: f64, b: &[[f64; NC]; 6], cb: &mut [[f64; NC]; 6]);
 }
 
 /// Isotropic SVK: (λ, μ).
@@ -86,9 +92,9 @@ impl Law for Isotropic {
     }
 
     #[inline(always)]
-    fn weighted_cb(&self, w: f64, b: &[[f64; 24]; 6], cb: &mut [[f64; 24]; 6]) {
+    fn weighted_cb<const NC: usize>(&self, w: f64, b: &[[f64; NC]; 6], cb: &mut [[f64; NC]; 6]) {
         let (wl, wm2, wm) = (w * self.lam, 2.0 * w * self.mu, w * self.mu);
-        for c in 0..24 {
+        for c in 0..NC {
             let t = wl * (b[0][c] + b[1][c] + b[2][c]);
             cb[0][c] = t + wm2 * b[0][c];
             cb[1][c] = t + wm2 * b[1][c];
@@ -113,10 +119,10 @@ impl Law for Diagonal {
     }
 
     #[inline(always)]
-    fn weighted_cb(&self, w: f64, b: &[[f64; 24]; 6], cb: &mut [[f64; 24]; 6]) {
+    fn weighted_cb<const NC: usize>(&self, w: f64, b: &[[f64; NC]; 6], cb: &mut [[f64; NC]; 6]) {
         for m in 0..6 {
             let wd = w * self.d[m];
-            for c in 0..24 {
+            for c in 0..NC {
                 cb[m][c] = wd * b[m][c];
             }
         }
@@ -125,8 +131,9 @@ impl Law for Diagonal {
 
 /// General symmetric 6×6 Voigt stiffness.
 #[derive(Clone, Copy, Debug)]
-struct General {
-    c: [[f64; 6]; 6],
+pub(super) struct General {
+    /// The stiffness, symmetric.
+    pub(super) c: [[f64; 6]; 6],
 }
 
 impl General {
@@ -153,11 +160,11 @@ impl Law for General {
     }
 
     #[inline(always)]
-    fn weighted_cb(&self, w: f64, b: &[[f64; 24]; 6], cb: &mut [[f64; 24]; 6]) {
+    fn weighted_cb<const NC: usize>(&self, w: f64, b: &[[f64; NC]; 6], cb: &mut [[f64; NC]; 6]) {
         let wc: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| w * self.c[i][j]));
         for m in 0..6 {
             let row = &wc[m];
-            for c in 0..24 {
+            for c in 0..NC {
                 cb[m][c] = row[0] * b[0][c]
                     + row[1] * b[1][c]
                     + row[2] * b[2][c]
@@ -228,6 +235,7 @@ impl LayerModel for SplitModel {
 pub struct GenericBeam3D24Svk {
     layers: usize,
     layout: Beam3dLayout,
+    geometry: Geometry,
     xi: Vec<XiPoint>,
     /// Through-thickness rule on [−1, 1] (mapped per layer at run time).
     eta: Vec<(f64, f64)>,
@@ -252,7 +260,7 @@ impl GenericBeam3D24Svk {
     }
 
     /// The kernel serving `key`, if it is a Beam3D24 combination this kernel implements: (SvkIsotropic, Full),
-    /// (SvkAnisotropic, Full), (SvkAnisotropic, PoissonSplit).
+    /// (SvkAnisotropic, Full), (SvkAnisotropic, PoissonSplit), on either geometry.
     pub fn for_key(key: &KernelKey) -> Option<Self> {
         if key.element != ElementKind::Beam3D24 || key.layers == 0 {
             return None;
@@ -263,6 +271,7 @@ impl GenericBeam3D24Svk {
             (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => Some(Self::poisson_split(key.layers)),
             _ => None,
         }
+        .map(|k| k.with_geometry(key.geometry))
     }
 
     /// Any tensor Gauss rule for the full points: `n_xi` along ξ, `n_y` through each layer, `n_z` across the
@@ -286,9 +295,25 @@ impl GenericBeam3D24Svk {
         GenericBeam3D24Svk {
             layers,
             layout,
+            geometry: Geometry::Prismatic,
             xi,
             eta: pairs(GaussRule::legendre(n_y)),
             zeta: pairs(GaussRule::legendre(n_z)),
+        }
+    }
+
+    /// The same kernel on another reference geometry (`General` appends e0 to the parameters).
+    pub fn with_geometry(mut self, geometry: Geometry) -> Self {
+        self.geometry = geometry;
+        self
+    }
+
+    /// Parameters of the prismatic layout (before e0 of a general kernel).
+    fn prismatic_params(&self) -> usize {
+        match self.layout {
+            Beam3dLayout::Isotropic => beam3d24::n_params(self.layers),
+            Beam3dLayout::Anisotropic => beam3d24::n_params_anisotropic(self.layers),
+            Beam3dLayout::PoissonSplit => beam3d24::n_params_poisson_split(self.layers),
         }
     }
 
@@ -304,24 +329,35 @@ impl GenericBeam3D24Svk {
 
     /// Strain energy U = Σ w ½ S:E over the kernel's points (Q = ∂U/∂e; used by tests and diagnostics).
     pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
-        match self.layout {
-            Beam3dLayout::Isotropic => self.energy_with::<IsoModel>(e, p),
-            Beam3dLayout::Anisotropic => self.energy_with::<AnisoModel>(e, p),
-            Beam3dLayout::PoissonSplit => self.energy_with::<SplitModel>(e, p),
-        }
-    }
-
-    fn energy_with<M: LayerModel>(&self, e: &[f64], p: &[f64]) -> f64 {
         let mut v = EnergyVisitor { en: load_nodal(e), u: 0.0 };
-        self.for_points::<M, _>(p, &mut v);
+        self.visit_all(p, &mut v);
         v.u
     }
 
-    /// Visits every full point with the layer's full-rule law and, for the split, every reduced point with its
-    /// reduced-rule law, in the documented order. Missing parameters read as NaN (never a panic), so a malformed
-    /// call shows up as non-finite output.
+    /// [`for_points`](Self::for_points) with the kernel's layout and geometry.
     #[inline(always)]
-    fn for_points<M: LayerModel, V: Visitor>(&self, p: &[f64], v: &mut V) {
+    fn visit_all<V: Visitor>(&self, p: &[f64], v: &mut V) {
+        match self.geometry {
+            Geometry::Prismatic => self.visit_mapped(p, &Prismatic, v),
+            Geometry::General => self.visit_mapped(p, &Curved::<3, 8>::from_params(p, self.prismatic_params()), v),
+        }
+    }
+
+    #[inline(always)]
+    fn visit_mapped<V: Visitor>(&self, p: &[f64], map: &impl PointMap<3, 8>, v: &mut V) {
+        match self.layout {
+            Beam3dLayout::Isotropic => self.for_points::<IsoModel, V>(p, map, v),
+            Beam3dLayout::Anisotropic => self.for_points::<AnisoModel, V>(p, map, v),
+            Beam3dLayout::PoissonSplit => self.for_points::<SplitModel, V>(p, map, v),
+        }
+    }
+
+    /// Visits every full point with the layer's full-rule law and, for the split, every reduced point with its
+    /// reduced-rule law, in the documented order, G and w mapped by `map` (the identity for a prismatic
+    /// reference). Missing parameters read as NaN (never a panic), so a malformed call shows up as non-finite
+    /// output.
+    #[inline(always)]
+    fn for_points<M: LayerModel, V: Visitor>(&self, p: &[f64], map: &impl PointMap<3, 8>, v: &mut V) {
         let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
         let (l, width) = (par(0), par(1));
         let inv_l = 1.0 / l;
@@ -333,11 +369,13 @@ impl GenericBeam3D24Svk {
             let grad = |y: f64, z: f64| {
                 let (yl, zl) = (y * inv_l, z * inv_l);
                 // Columns ∂S/∂x, ∂S/∂y, ∂S/∂z (nalgebra storage is column-major).
-                Grad::from_array_storage(nalgebra::ArrayStorage([
+                let mut g = Grad::from_array_storage(nalgebra::ArrayStorage([
                     [a, xp.c1, -yl, -zl, -a, xp.c5, yl, zl],
                     [0.0, 0.0, s0, 0.0, 0.0, 0.0, s1, 0.0],
                     [0.0, 0.0, 0.0, s0, 0.0, 0.0, 0.0, s1],
-                ]))
+                ]));
+                let det = map.map(&mut g);
+                (g, det)
             };
             for k in 0..self.layers {
                 let b = beam3d24::HEAD_PARAMS + M::LAYER_PARAMS * k;
@@ -348,11 +386,13 @@ impl GenericBeam3D24Svk {
                     let y = ym + hh * eta;
                     let wy = wx * hh * weta;
                     for &(zeta, wzeta) in &self.zeta {
-                        v.visit(&grad(y, hw * zeta), wy * hw * wzeta, &law_full);
+                        let (g, det) = grad(y, hw * zeta);
+                        v.visit(&g, wy * hw * wzeta * det, &law_full);
                     }
                 }
                 if M::SPLIT {
-                    v.visit(&grad(ym, 0.0), wx * 2.0 * hh * width, &law_reduced);
+                    let (g, det) = grad(ym, 0.0);
+                    v.visit(&g, wx * 2.0 * hh * width * det, &law_reduced);
                 }
             }
         }
@@ -360,18 +400,9 @@ impl GenericBeam3D24Svk {
 
     /// Q̄ (3×8, block k in column k) and, if `JAC`, the upper triangle of K (row-major 24×24).
     #[inline(always)]
-    fn evaluate<const JAC: bool, M: LayerModel>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; NN]) {
-        let mut v = ForceVisitor::<JAC> { en: load_nodal(e), q, kk };
-        self.for_points::<M, _>(p, &mut v);
-    }
-
-    #[inline(always)]
     fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut Nodal, kk: &mut [f64; NN]) {
-        match self.layout {
-            Beam3dLayout::Isotropic => self.evaluate::<JAC, IsoModel>(e, p, q, kk),
-            Beam3dLayout::Anisotropic => self.evaluate::<JAC, AnisoModel>(e, p, q, kk),
-            Beam3dLayout::PoissonSplit => self.evaluate::<JAC, SplitModel>(e, p, q, kk),
-        }
+        let mut v = ForceVisitor::<JAC> { en: load_nodal(e), q, kk };
+        self.visit_all(p, &mut v);
     }
 }
 
@@ -389,10 +420,16 @@ struct EnergyVisitor {
 impl Visitor for EnergyVisitor {
     #[inline(always)]
     fn visit<L: Law>(&mut self, g: &Grad, w: f64, law: &L) {
-        let ev = voigt_strain(&(self.en * g));
-        let sv = law.stress(&ev);
-        self.u += w * 0.5 * (0..6).map(|i| sv[i] * ev[i]).sum::<f64>();
+        self.u += w * energy_density(&(self.en * g), law);
     }
+}
+
+/// Strain energy density ½ S:E of the deformation gradient `f`.
+#[inline(always)]
+pub(super) fn energy_density<L: Law>(f: &Matrix3<f64>, law: &L) -> f64 {
+    let ev = voigt_strain(f);
+    let sv = law.stress(&ev);
+    0.5 * (0..6).map(|i| sv[i] * ev[i]).sum::<f64>()
 }
 
 /// Accumulates Q̄ and, if `JAC`, the upper triangle of K.
@@ -405,20 +442,28 @@ struct ForceVisitor<'a, const JAC: bool> {
 impl<const JAC: bool> Visitor for ForceVisitor<'_, JAC> {
     #[inline(always)]
     fn visit<L: Law>(&mut self, g: &Grad, w: f64, law: &L) {
-        point::<JAC, L>(&self.en, g, w, law, self.q, self.kk);
+        point::<JAC, L, 8, N_COORDS>(&self.en, g, w, law, self.q, self.kk);
     }
 }
 
 /// ε = [E11, E22, E33, 2E23, 2E13, 2E12] of F.
 #[inline(always)]
-fn voigt_strain(f: &Matrix3<f64>) -> [f64; 6] {
+pub(super) fn voigt_strain(f: &Matrix3<f64>) -> [f64; 6] {
     let c = f.tr_mul(f);
     [0.5 * (c[(0, 0)] - 1.0), 0.5 * (c[(1, 1)] - 1.0), 0.5 * (c[(2, 2)] - 1.0), c[(1, 2)], c[(0, 2)], c[(0, 1)]]
 }
 
-/// One quadrature point: Q̄ += w P Gᵀ and, if `JAC`, the upper triangle of w (BᵀCB + (Gₐ·S G_b) I₃).
+/// One quadrature point of a 3D element with NS shape functions and NC = 3 NS coordinates: Q̄ += w P Gᵀ and, if
+/// `JAC`, the upper triangle of w (BᵀCB + (Gₐ · S G_b) I₃) into the row-major NC × NC `kk`.
 #[inline(always)]
-fn point<const JAC: bool, L: Law>(en: &Nodal, g: &Grad, w: f64, law: &L, q: &mut Nodal, kk: &mut [f64; NN]) {
+pub(super) fn point<const JAC: bool, L: Law, const NS: usize, const NC: usize>(
+    en: &SMatrix<f64, 3, NS>,
+    g: &SMatrix<f64, NS, 3>,
+    w: f64,
+    law: &L,
+    q: &mut SMatrix<f64, 3, NS>,
+    kk: &mut [f64],
+) {
     let f = en * g;
     let sv = law.stress(&voigt_strain(&f));
     #[rustfmt::skip]
@@ -433,8 +478,8 @@ fn point<const JAC: bool, L: Law>(en: &Nodal, g: &Grad, w: f64, law: &L, q: &mut
         return;
     }
     // B columns c = 3k + i: ∂εₘ/∂e_{k,i} with ∂E_ab = ½(G_ka F_ib + F_ia G_kb).
-    let mut b = [[0.0; 24]; 6];
-    for k in 0..8 {
+    let mut b = [[0.0; NC]; 6];
+    for k in 0..NS {
         let (gx, gy, gz) = (g[(k, 0)], g[(k, 1)], g[(k, 2)]);
         for i in 0..3 {
             let c = 3 * k + i;
@@ -447,12 +492,12 @@ fn point<const JAC: bool, L: Law>(en: &Nodal, g: &Grad, w: f64, law: &L, q: &mut
             b[5][c] = f1 * gy + f2 * gx;
         }
     }
-    let mut cb = [[0.0; 24]; 6];
+    let mut cb = [[0.0; NC]; 6];
     law.weighted_cb(w, &b, &mut cb);
-    for r in 0..24 {
+    for r in 0..NC {
         let br = [b[0][r], b[1][r], b[2][r], b[3][r], b[4][r], b[5][r]];
-        let row = &mut kk[r * 24..r * 24 + 24];
-        for c in r..24 {
+        let row = &mut kk[r * NC..r * NC + NC];
+        for c in r..NC {
             row[c] += br[0] * cb[0][c]
                 + br[1] * cb[1][c]
                 + br[2] * cb[2][c]
@@ -462,13 +507,13 @@ fn point<const JAC: bool, L: Law>(en: &Nodal, g: &Grad, w: f64, law: &L, q: &mut
         }
     }
     // Geometric part: (Gₐ · wS G_b) I₃.
-    let sg = g * ws; // 8×3, row b = (wS G_b)ᵀ (S symmetric)
-    for a in 0..8 {
+    let sg = g * ws; // NS×3, row b = (wS G_b)ᵀ (S symmetric)
+    for a in 0..NS {
         let (gax, gay, gaz) = (g[(a, 0)], g[(a, 1)], g[(a, 2)]);
-        for bb in a..8 {
+        for bb in a..NS {
             let h = gax * sg[(bb, 0)] + gay * sg[(bb, 1)] + gaz * sg[(bb, 2)];
             for i in 0..3 {
-                kk[(3 * a + i) * 24 + 3 * bb + i] += h;
+                kk[(3 * a + i) * NC + 3 * bb + i] += h;
             }
         }
     }
@@ -503,7 +548,7 @@ impl ElementKernel for GenericBeam3D24Svk {
             material,
             integration,
             layers: self.layers,
-            geometry: Geometry::Prismatic,
+            geometry: self.geometry,
         }
     }
 
@@ -516,10 +561,9 @@ impl ElementKernel for GenericBeam3D24Svk {
     }
 
     fn n_params(&self) -> usize {
-        match self.layout {
-            Beam3dLayout::Isotropic => beam3d24::n_params(self.layers),
-            Beam3dLayout::Anisotropic => beam3d24::n_params_anisotropic(self.layers),
-            Beam3dLayout::PoissonSplit => beam3d24::n_params_poisson_split(self.layers),
+        match self.geometry {
+            Geometry::Prismatic => self.prismatic_params(),
+            Geometry::General => self.prismatic_params() + N_COORDS,
         }
     }
 

@@ -24,9 +24,19 @@
 //! element-sized work per in-plane point is thus independent of the layer count. The normalised shape tables
 //! are built at construction; a, b and the layer data are runtime parameters read per call; no heap
 //! allocation per call.
+//!
+//! # General geometry
+//!
+//! [`Geometry::General`]: the same points, weights and layer blocks followed by e0 (48 values). J0 varies
+//! through the thickness of a curved shell, so the g-vector shortcut (which needs F linear in z) does not hold:
+//! every point is evaluated on its own, G (16 × 3, from [`plate48::shape_dx`] etc.) mapped to the local frame of
+//! the reference and w scaled by det J0 ([`general`](super::general)), through the per-point 3D update the BE24
+//! kernel uses. The energy of both geometries is computed that way.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
+use super::beam3d24_svk::{General, energy_density, point as solid_point};
+use super::general::{Curved, PointMap, Prismatic};
 use crate::element::plate48::{self, N_COORDS};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::quadrature::GaussRule;
@@ -62,6 +72,7 @@ pub struct GenericPlate48Svk {
     layers: usize,
     material: MaterialKind,
     integration: Integration,
+    geometry: Geometry,
     inplane: Vec<InPlanePoint>,
     /// Through-thickness rule of the full part on [−1, 1].
     thick: Vec<(f64, f64)>,
@@ -116,7 +127,18 @@ impl GenericPlate48Svk {
         }
         let rz = GaussRule::legendre(n_thick);
         let thick = rz.points.iter().copied().zip(rz.weights.iter().copied()).collect();
-        GenericPlate48Svk { layers, material, integration, inplane, thick }
+        GenericPlate48Svk { layers, material, integration, geometry: Geometry::Prismatic, inplane, thick }
+    }
+
+    /// The same kernel on another reference geometry (`General` appends e0 to the parameters).
+    pub fn with_geometry(mut self, geometry: Geometry) -> Self {
+        self.geometry = geometry;
+        self
+    }
+
+    /// Parameters of the prismatic layout (before e0 of a general kernel).
+    fn prismatic_params(&self) -> usize {
+        plate48::n_params(self.layer_params(), self.layers)
     }
 
     /// Per-layer parameter count of this kernel's layout.
@@ -179,19 +201,37 @@ impl GenericPlate48Svk {
         }
     }
 
-    /// Strain energy U = Σ w ½ ε·D ε over the kernel's rule, computed directly from the element's shape
-    /// functions (independently of the force path; Q = ∂U/∂e).
+    /// Strain energy U = Σ w ½ ε·D ε over the kernel's rule, computed point by point from the element's shape
+    /// functions (independently of the prismatic force path; Q = ∂U/∂e).
     pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
+        match self.geometry {
+            Geometry::Prismatic => self.energy_mapped(e, p, &Prismatic),
+            Geometry::General => self.energy_mapped(e, p, &Curved::<3, 16>::from_params(p, self.prismatic_params())),
+        }
+    }
+
+    fn energy_mapped(&self, e: &[f64], p: &[f64], map: &impl PointMap<3, 16>) -> f64 {
         let (a, b) = (p.first().copied().unwrap_or(f64::NAN), p.get(1).copied().unwrap_or(f64::NAN));
+        let en = load_nodal(e);
         let mut u = 0.0;
         self.for_points(p, |xi, eta, z, w, d| {
-            let g = plate48::gradients(e, xi, eta, z, a, b);
-            let f = Matrix3::from_fn(|i, c| g[c][i]);
-            let eps = voigt_strain(&f);
-            let s = mul6(d, &eps);
-            u += 0.5 * w * eps.iter().zip(&s).map(|(x, y)| x * y).sum::<f64>();
+            let mut g = shape_gradients(xi, eta, z, a, b);
+            let det = map.map(&mut g);
+            u += w * det * energy_density(&(en * g), &General { c: *d });
         });
         u
+    }
+
+    /// General geometry: Q̄ (3 × 16) and, if `JAC`, the upper triangle of K (row-major 48 × 48), point by point.
+    fn evaluate_general<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut SMatrix<f64, 3, 16>, kk: &mut [f64]) {
+        let (a, b) = (p.first().copied().unwrap_or(f64::NAN), p.get(1).copied().unwrap_or(f64::NAN));
+        let map = Curved::<3, 16>::from_params(p, self.prismatic_params());
+        let en = load_nodal(e);
+        self.for_points(p, |xi, eta, z, w, d| {
+            let mut g = shape_gradients(xi, eta, z, a, b);
+            let det = map.map(&mut g);
+            solid_point::<JAC, General, 16, N_COORDS>(&en, &g, w * det, &General { c: *d }, q, kk);
+        });
     }
 
     /// Q̄ (block k = shape k) and, if `JAC`, the full 48×48 K row-major (upper blocks computed, then mirrored).
@@ -344,11 +384,22 @@ fn point<const JAC: bool>(
     }
 }
 
-/// Voigt Green–Lagrange strain [E11, E22, E33, 2E23, 2E13, 2E12] of F.
-#[inline(always)]
-fn voigt_strain(f: &Matrix3<f64>) -> [f64; 6] {
-    let c = f.tr_mul(f);
-    [0.5 * (c[(0, 0)] - 1.0), 0.5 * (c[(1, 1)] - 1.0), 0.5 * (c[(2, 2)] - 1.0), c[(1, 2)], c[(0, 2)], c[(0, 1)]]
+use super::beam3d24_svk::voigt_strain;
+
+/// The parametric shape-gradient table [∂Sₖ/∂x, ∂Sₖ/∂y, ∂Sₖ/∂z] (16 × 3) at (ξ, η, z).
+fn shape_gradients(xi: f64, eta: f64, z: f64, a: f64, b: f64) -> SMatrix<f64, 16, 3> {
+    let (dx, dy, dz) =
+        (plate48::shape_dx(xi, eta, z, a, b), plate48::shape_dy(xi, eta, z, a, b), plate48::shape_dz(xi, eta));
+    SMatrix::from_fn(|k, c| match c {
+        0 => dx[k],
+        1 => dy[k],
+        _ => dz[k],
+    })
+}
+
+/// e (48 entries) as the 3 × 16 matrix of coordinate blocks; missing entries read as NaN.
+fn load_nodal(e: &[f64]) -> SMatrix<f64, 3, 16> {
+    SMatrix::from_fn(|i, k| e.get(3 * k + i).copied().unwrap_or(f64::NAN))
 }
 
 #[inline(always)]
@@ -371,7 +422,7 @@ impl ElementKernel for GenericPlate48Svk {
             material: self.material,
             integration: self.integration,
             layers: self.layers,
-            geometry: Geometry::Prismatic,
+            geometry: self.geometry,
         }
     }
 
@@ -384,10 +435,19 @@ impl ElementKernel for GenericPlate48Svk {
     }
 
     fn n_params(&self) -> usize {
-        plate48::n_params(self.layer_params(), self.layers)
+        match self.geometry {
+            Geometry::Prismatic => self.prismatic_params(),
+            Geometry::General => self.prismatic_params() + N_COORDS,
+        }
     }
 
     fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
+        if self.geometry == Geometry::General {
+            let mut qn = SMatrix::<f64, 3, 16>::zeros();
+            self.evaluate_general::<false>(e, p, &mut qn, &mut []);
+            q.iter_mut().zip(qn.as_slice()).for_each(|(dst, src)| *dst = *src);
+            return;
+        }
         let mut qn = [Vector3::zeros(); 16];
         self.evaluate::<false>(e, p, &mut qn, &mut []);
         store_force(&qn, q);
@@ -402,6 +462,17 @@ impl ElementKernel for GenericPlate48Svk {
             return;
         }
         k.iter_mut().for_each(|x| *x = 0.0);
+        if self.geometry == Geometry::General {
+            let mut qg = SMatrix::<f64, 3, 16>::zeros();
+            self.evaluate_general::<true>(e, p, &mut qg, k);
+            q.iter_mut().zip(qg.as_slice()).for_each(|(dst, src)| *dst = *src);
+            for r in 0..N_COORDS {
+                for c in 0..r {
+                    k[r * N_COORDS + c] = k[c * N_COORDS + r];
+                }
+            }
+            return;
+        }
         self.evaluate::<true>(e, p, &mut qn, k);
         store_force(&qn, q);
     }

@@ -1,0 +1,191 @@
+//! Curved planar beams (beam2d with `body.radius`): a quarter-circle cantilever against Castigliano's theorem,
+//! and the stress-free reference. Each test states its reference and tolerance.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::curved_cantilever_tip;
+use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, ReferenceLine, SupportLayers};
+use laminate_ancf::report::Report;
+use laminate_ancf::{run_scene, scene};
+
+const E: f64 = 2.07e11;
+const R: f64 = 0.5;
+const H: f64 = 0.01;
+const W: f64 = 0.01;
+
+/// A quarter-circle cantilever (R/h = 50, ν = 0), clamped at the arc's start, with `loads` (TOML), probing the
+/// tip's reference line.
+fn quarter_circle(elements: usize, loads: &str) -> Report {
+    let l = 0.5 * PI * R;
+    let text = format!(
+        r#"
+[analysis]
+kind = "static"
+load_steps = 1
+
+[body]
+element = "beam2d"
+length = {l}
+radius = {R}
+width = {W}
+elements = {elements}
+
+[[body.layers]]
+thickness = {H}
+material = "steel"
+
+[materials.steel]
+model = "svk"
+youngs_modulus = {E}
+poisson_ratio = 0.0
+density = 7800.0
+plane = "stress"
+
+[[supports]]
+at = "x=0"
+kind = "clamped"
+
+{loads}
+
+[[probes]]
+name = "tip"
+at = [{l}, 0.0]
+"#
+    );
+    let scene = scene::load_str(&text, "quarter_circle.toml").expect("valid scene");
+    run_scene(&scene, "quarter_circle.toml").expect("solves")
+}
+
+/// Quarter-circle cantilever under a tip force, R/h = 50, ν = 0, tip displacement ≈ 1e-4 R (linear range).
+/// Reference: Castigliano's theorem for a thin curved bar with bending, axial and shear flexibility
+/// ([`curved_cantilever_tip`], κ = 5/6, G = E/2); the shear and axial terms are ~1e-4 of the bending one here.
+/// Two load cases (F along x, F along y), both tip components each. Tolerance: 1% of |δ| at 32 and 64 elements
+/// (2.8° and 1.4° per element); the error must fall with every refinement from 1 to 64 elements.
+///
+/// **Membrane locking** is what sets the mesh: a curved Beam2D12 cannot bend inextensibly (its cubic position
+/// field cannot keep the arc length while the curvature changes), so coarse curved elements are far too stiff —
+/// one element per quarter circle gives 1e-3 of the deflection, 8 elements 25% too little, 16 elements 2%. The
+/// error falls like l_e⁴ (≈ 16× per halving) until the mesh resolves it.
+#[test]
+fn quarter_circle_cantilever_matches_castigliano() {
+    let (ei, ea, kga) = (E * W * H.powi(3) / 12.0, E * W * H, 5.0 / 6.0 * 0.5 * E * W * H);
+    let p = 1e-4 * ei / (R * R);
+    for force in [[p, 0.0], [0.0, p]] {
+        let reference = curved_cantilever_tip(R, 0.5 * PI, ei, ea, kga, force);
+        let bending_only = curved_cantilever_tip(R, 0.5 * PI, ei, f64::INFINITY, f64::INFINITY, force);
+        let size = reference[0].hypot(reference[1]);
+        println!(
+            "F = {force:?}: Castigliano tip [{:.6e}, {:.6e}] (bending only [{:.6e}, {:.6e}])",
+            reference[0], reference[1], bending_only[0], bending_only[1]
+        );
+        let loads =
+            format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
+        let mut errors = Vec::new();
+        for n in [1, 2, 4, 8, 16, 32, 64] {
+            let report = quarter_circle(n, &loads);
+            assert_eq!(report.kernel_name, "beam2d12-svk-full-L1-general");
+            let d = &report.probes[0].displacement;
+            let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
+            println!("  elements {n:2}: tip [{:.6e}, {:.6e}], error {err:.3e} of |δ|", d[0], d[1]);
+            errors.push(err);
+        }
+        let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+        println!("  observed orders {orders:.2?}");
+        assert!(errors[5] < 1e-2 && errors[6] < 1e-2, "F = {force:?}: errors {errors:.3?}");
+        for pair in errors.windows(2) {
+            assert!(pair[1] < pair[0], "F = {force:?}: error does not fall with refinement: {errors:.3?}");
+        }
+    }
+}
+
+/// The curved reference is stress-free: with no load the solve returns zero displacement (tolerance 1e-12 R),
+/// and every element's elastic force at e = e0 vanishes (tolerance 1e-12 of the force of a 1% stretch).
+#[test]
+fn curved_reference_is_stress_free() {
+    let report = quarter_circle(8, "");
+    let d = &report.probes[0].displacement;
+    assert!(d[0].abs() <= 1e-12 * R && d[1].abs() <= 1e-12 * R, "{d:?}");
+
+    for layers in [vec![H], vec![0.3 * H, 0.5 * H, 0.2 * H]] {
+        let body = Beam2dBody {
+            length: 0.5 * PI * R,
+            width: W,
+            elements: 6,
+            layers: layers.iter().map(|&h| Beam2dLayer::isotropic(h, 0.0, 0.5 * E, 7800.0)).collect(),
+            layout: Beam2dLayout::MultiLayerElement,
+            support_layers: SupportLayers::Reference,
+        };
+        let key = KernelKey {
+            element: ElementKind::Beam2D12,
+            material: MaterialKind::SvkIsotropic,
+            integration: Integration::Full,
+            layers: layers.len(),
+            geometry: Geometry::General,
+        };
+        let (kernel, notice) = select(key, KernelChoice::Auto).expect("generic general kernel");
+        assert!(notice.is_some_and(|n| n.contains("generic")));
+        let mesh = Beam2dMesh::with_reference_line(body, kernel.clone(), ReferenceLine::Arc { radius: R })
+            .expect("curved mesh");
+        let model = &mesh.model;
+        for el in &model.elements {
+            let e0: Vec<f64> = el.dofs.iter().map(|&i| model.reference[i]).collect();
+            let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
+            let (mut q, mut q_ref) = (vec![0.0; 12], vec![0.0; 12]);
+            el.kernel.force(&e0, &el.params, &mut q);
+            el.kernel.force(&stretched, &el.params, &mut q_ref);
+            let scale = q_ref.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(worst <= 1e-12 * scale, "{}: |Q(e0)| = {worst:e} vs {scale:e}", el.label);
+        }
+        // The arc's end is where the circle puts it (nodes sit exactly on the arc).
+        let end = &model.reference[6 * 6..6 * 6 + 6];
+        assert!((end[0] - R).abs() < 1e-14 && (end[1] - R).abs() < 1e-14 && end[2].abs() < 1e-15);
+    }
+}
+
+/// Bad input: a radius on a plate, a radius inside the half thickness, and a C0 laminate are rejected with errors
+/// naming `body.radius`; a generated kernel for a curved beam is an error naming `body.kernel`.
+#[test]
+fn curved_bad_input_names_the_key() {
+    let base = |extra: &str, element: &str, layers: &str| {
+        format!(
+            r#"
+[analysis]
+kind = "static"
+[body]
+element = "{element}"
+length = 1.0
+width = 0.1
+elements = {}
+{extra}
+{layers}
+[materials.steel]
+model = "svk"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.0
+density = 7800.0
+"#,
+            if element == "plate" { "[2, 2]" } else { "4" }
+        )
+    };
+    let one = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"";
+    let two = format!("{one}\n{one}");
+    let cases = [
+        (base("radius = 1.0", "plate", one), "body.radius"),
+        (base("radius = 0.004", "beam2d", one), "body.radius"),
+        (base("radius = -1.0", "beam2d", one), "body.radius"),
+        (base("radius = 1.0\ncontinuity = \"C0\"", "beam2d", &two), "body.radius"),
+        (base("radius = 1.0\nlayer_elements = \"separate\"", "beam2d", &two), "body.radius"),
+    ];
+    for (text, key) in cases {
+        let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
+        assert!(err.to_string().contains(key), "{err}");
+    }
+    let text = base("radius = 1.0\nkernel = \"generated\"", "beam2d", one);
+    let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
+    let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
+    assert!(err.to_string().contains("body.kernel") && err.to_string().contains("general"), "{err}");
+}
