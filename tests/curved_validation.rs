@@ -19,12 +19,17 @@ const W: f64 = 0.01;
 /// A quarter-circle cantilever (R/h = 50, ν = 0), clamped at the arc's start, with `loads` (TOML), probing the
 /// tip's reference line.
 fn quarter_circle(elements: usize, loads: &str) -> Report {
+    quarter_circle_steps(elements, 1, loads)
+}
+
+/// [`quarter_circle`] with `steps` load steps.
+fn quarter_circle_steps(elements: usize, steps: usize, loads: &str) -> Report {
     let l = 0.5 * PI * R;
     let text = format!(
         r#"
 [analysis]
 kind = "static"
-load_steps = 1
+load_steps = {steps}
 
 [body]
 element = "beam2d"
@@ -188,4 +193,27 @@ density = 7800.0
     let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
     let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
     assert!(err.to_string().contains("body.kernel") && err.to_string().contains("general"), "{err}");
+}
+
+/// Large deflection of the quarter-circle cantilever (R/h = 50, ν = 0): a tip force along +x with
+/// F R²/EI = 2 opens the arc (tip displacement ≈ 0.8 R). Reference: the inextensible Kirchhoff rod with natural
+/// curvature 1/R by shooting ([`curved_elastica_tip`]); at this slenderness the extension and shear the
+/// element carries move the tip by ~1e-4 R. 32 elements (enough for membrane locking, above), 20 load steps.
+/// Tolerance: tip displacement within 0.1% of its magnitude (measured 4e-5).
+#[test]
+fn quarter_circle_large_deflection_matches_the_curved_elastica() {
+    let ei = E * W * H.powi(3) / 12.0;
+    let p = 2.0 * ei / (R * R);
+    let (x, y) = common::curved_elastica_tip(0.5 * PI * R, 1.0 / R, ei, [p, 0.0]);
+    let reference = [x - R, y - R];
+    let size = reference[0].hypot(reference[1]);
+    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{p}, 0.0]", 0.5 * PI * R);
+    let report = quarter_circle_steps(32, 20, &loads);
+    let d = &report.probes[0].displacement;
+    let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
+    println!(
+        "tip [{:.6e}, {:.6e}] vs rod [{:.6e}, {:.6e}]: error {err:.3e} of |δ| = {size:.4e} (R = {R})",
+        d[0], d[1], reference[0], reference[1]
+    );
+    assert!(err < 1e-3, "error {err:.3e}");
 }

@@ -254,3 +254,51 @@ pub fn curved_cantilever_tip(r: f64, phi: f64, ei: f64, ea: f64, kga: f64, f: [f
     }
     [d[0] * h / 3.0, d[1] * h / 3.0]
 }
+
+/// Tip position (x, y) of an inextensible, unshearable planar rod (Kirchhoff–Euler elastica) with natural
+/// curvature κ0 (κ0 = 0: the straight elastica), clamped at the origin along +x, length L, under a tip force
+/// F = (Fx, Fy) of fixed direction (Frisch-Fay, *Flexible Bars*, 1962, initially curved bars; Antman, *Nonlinear
+/// Problems of Elasticity*, §4.1). With M = EI(θ' − κ0) = (r_tip − r) × F: θ'' = (Fx sin θ − Fy cos θ)/EI,
+/// θ(0) = 0, θ'(L) = κ0 (free end). Shooting on θ'(0): RK4 with 4000 steps, the first sign change of
+/// θ'(L) − κ0 scanning θ'(0) upwards from κ0 − 20/L, then bisection to 1e-14.
+pub fn curved_elastica_tip(l: f64, kappa0: f64, ei: f64, f: [f64; 2]) -> (f64, f64) {
+    let steps = 4000;
+    let integrate = |k0: f64| -> (f64, f64, f64) {
+        let h = l / steps as f64;
+        let (mut th, mut k, mut x, mut y) = (0.0f64, k0, 0.0f64, 0.0f64);
+        let rhs = |th: f64, k: f64| (k, (f[0] * th.sin() - f[1] * th.cos()) / ei, th.cos(), th.sin());
+        for _ in 0..steps {
+            let a = rhs(th, k);
+            let b = rhs(th + 0.5 * h * a.0, k + 0.5 * h * a.1);
+            let c = rhs(th + 0.5 * h * b.0, k + 0.5 * h * b.1);
+            let d = rhs(th + h * c.0, k + h * c.1);
+            th += h / 6.0 * (a.0 + 2.0 * b.0 + 2.0 * c.0 + d.0);
+            k += h / 6.0 * (a.1 + 2.0 * b.1 + 2.0 * c.1 + d.1);
+            x += h / 6.0 * (a.2 + 2.0 * b.2 + 2.0 * c.2 + d.2);
+            y += h / 6.0 * (a.3 + 2.0 * b.3 + 2.0 * c.3 + d.3);
+        }
+        (k - kappa0, x, y)
+    };
+    let (mut lo, mut hi) = (kappa0 - 20.0 / l, kappa0 - 20.0 / l);
+    let f_lo = integrate(lo).0;
+    for i in 1..=4000 {
+        hi = kappa0 - 20.0 / l + 40.0 / l * i as f64 / 4000.0;
+        if integrate(hi).0.signum() != f_lo.signum() {
+            break;
+        }
+        lo = hi;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if integrate(mid).0.signum() == f_lo.signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-14 {
+            break;
+        }
+    }
+    let (_, x, y) = integrate(0.5 * (lo + hi));
+    (x, y)
+}
