@@ -19,48 +19,58 @@ pub fn euler_bernoulli_uniform_load(q: f64, l: f64, e: f64, i: f64) -> f64 {
 /// in elliptic integrals): RK4 in s with 4000 steps, bisection on θ'(0) ∈ [0, α/L] to 1e-14.
 /// Returns (u/L, v/L).
 pub fn elastica_tip(alpha: f64) -> (f64, f64) {
-    let steps = 4000;
     // Nondimensional: s ∈ [0, 1], θ'' = −α cos θ.
-    let integrate = |kappa0: f64| -> (f64, f64, f64) {
-        let h = 1.0 / steps as f64;
-        let (mut theta, mut kappa, mut x, mut y) = (0.0f64, kappa0, 0.0f64, 0.0f64);
-        let f = |theta: f64, kappa: f64| (kappa, -alpha * theta.cos(), theta.cos(), theta.sin());
-        for _ in 0..steps {
-            let k1 = f(theta, kappa);
-            let k2 = f(theta + 0.5 * h * k1.0, kappa + 0.5 * h * k1.1);
-            let k3 = f(theta + 0.5 * h * k2.0, kappa + 0.5 * h * k2.1);
-            let k4 = f(theta + h * k3.0, kappa + h * k3.1);
-            theta += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-            kappa += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-            x += h / 6.0 * (k1.2 + 2.0 * k2.2 + 2.0 * k3.2 + k4.2);
-            y += h / 6.0 * (k1.3 + 2.0 * k2.3 + 2.0 * k3.3 + k4.3);
-        }
-        (kappa, x, y)
-    };
-    let (mut lo, mut hi) = (0.0, alpha);
-    // θ'(1) < 0 at κ0 = 0; find the first sign change scanning upwards (the fundamental branch).
-    let n_scan = 200;
-    for i in 1..=n_scan {
-        let k = alpha * i as f64 / n_scan as f64;
-        if integrate(k).0 > 0.0 {
-            hi = k;
-            lo = alpha * (i - 1) as f64 / n_scan as f64;
+    let integrate = |kappa0: f64| rod_rk4(1.0, kappa0, |theta| -alpha * theta.cos());
+    // θ'(1) < 0 at κ0 = 0; the first sign change scanning upwards is the fundamental branch.
+    let (_, x, y) = integrate(shoot(0.0, alpha, 200, |k| integrate(k).0));
+    (1.0 - x, y)
+}
+
+/// RK4 (4000 steps) of a planar rod from the clamp (θ = 0 at the origin along +x) over length `l`, with
+/// θ'(0) = `kappa0` and θ'' = `accel`(θ): returns (θ'(l), x(l), y(l)).
+fn rod_rk4(l: f64, kappa0: f64, accel: impl Fn(f64) -> f64) -> (f64, f64, f64) {
+    let steps = 4000;
+    let h = l / steps as f64;
+    let (mut theta, mut kappa, mut x, mut y) = (0.0f64, kappa0, 0.0f64, 0.0f64);
+    let f = |theta: f64, kappa: f64| (kappa, accel(theta), theta.cos(), theta.sin());
+    for _ in 0..steps {
+        let k1 = f(theta, kappa);
+        let k2 = f(theta + 0.5 * h * k1.0, kappa + 0.5 * h * k1.1);
+        let k3 = f(theta + 0.5 * h * k2.0, kappa + 0.5 * h * k2.1);
+        let k4 = f(theta + h * k3.0, kappa + h * k3.1);
+        theta += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        kappa += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        x += h / 6.0 * (k1.2 + 2.0 * k2.2 + 2.0 * k3.2 + k4.2);
+        y += h / 6.0 * (k1.3 + 2.0 * k2.3 + 2.0 * k3.3 + k4.3);
+    }
+    (kappa, x, y)
+}
+
+/// The first root of `miss` scanning [lo, hi] upwards in `scan` steps (the first sign change), refined by
+/// bisection to 1e-14 (200 halvings at most).
+fn shoot(lo: f64, hi: f64, scan: usize, miss: impl Fn(f64) -> f64) -> f64 {
+    let start = miss(lo).signum();
+    let (mut a, mut b) = (lo, hi);
+    for i in 1..=scan {
+        let k = lo + (hi - lo) * i as f64 / scan as f64;
+        if miss(k).signum() != start {
+            b = k;
+            a = lo + (hi - lo) * (i - 1) as f64 / scan as f64;
             break;
         }
     }
     for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if integrate(mid).0 > 0.0 {
-            hi = mid;
+        let mid = 0.5 * (a + b);
+        if miss(mid).signum() == start {
+            a = mid;
         } else {
-            lo = mid;
+            b = mid;
         }
-        if hi - lo < 1e-14 {
+        if b - a < 1e-14 {
             break;
         }
     }
-    let (_, x, y) = integrate(0.5 * (lo + hi));
-    (1.0 - x, y)
+    0.5 * (a + b)
 }
 
 /// Relative difference |a − b| / |b|.
@@ -262,43 +272,8 @@ pub fn curved_cantilever_tip(r: f64, phi: f64, ei: f64, ea: f64, kga: f64, f: [f
 /// θ(0) = 0, θ'(L) = κ0 (free end). Shooting on θ'(0): RK4 with 4000 steps, the first sign change of
 /// θ'(L) − κ0 scanning θ'(0) upwards from κ0 − 20/L, then bisection to 1e-14.
 pub fn curved_elastica_tip(l: f64, kappa0: f64, ei: f64, f: [f64; 2]) -> (f64, f64) {
-    let steps = 4000;
-    let integrate = |k0: f64| -> (f64, f64, f64) {
-        let h = l / steps as f64;
-        let (mut th, mut k, mut x, mut y) = (0.0f64, k0, 0.0f64, 0.0f64);
-        let rhs = |th: f64, k: f64| (k, (f[0] * th.sin() - f[1] * th.cos()) / ei, th.cos(), th.sin());
-        for _ in 0..steps {
-            let a = rhs(th, k);
-            let b = rhs(th + 0.5 * h * a.0, k + 0.5 * h * a.1);
-            let c = rhs(th + 0.5 * h * b.0, k + 0.5 * h * b.1);
-            let d = rhs(th + h * c.0, k + h * c.1);
-            th += h / 6.0 * (a.0 + 2.0 * b.0 + 2.0 * c.0 + d.0);
-            k += h / 6.0 * (a.1 + 2.0 * b.1 + 2.0 * c.1 + d.1);
-            x += h / 6.0 * (a.2 + 2.0 * b.2 + 2.0 * c.2 + d.2);
-            y += h / 6.0 * (a.3 + 2.0 * b.3 + 2.0 * c.3 + d.3);
-        }
-        (k - kappa0, x, y)
-    };
-    let (mut lo, mut hi) = (kappa0 - 20.0 / l, kappa0 - 20.0 / l);
-    let f_lo = integrate(lo).0;
-    for i in 1..=4000 {
-        hi = kappa0 - 20.0 / l + 40.0 / l * i as f64 / 4000.0;
-        if integrate(hi).0.signum() != f_lo.signum() {
-            break;
-        }
-        lo = hi;
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if integrate(mid).0.signum() == f_lo.signum() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo < 1e-14 {
-            break;
-        }
-    }
-    let (_, x, y) = integrate(0.5 * (lo + hi));
+    let integrate = |k0: f64| rod_rk4(l, k0, |th| (f[0] * th.sin() - f[1] * th.cos()) / ei);
+    let k0 = shoot(kappa0 - 20.0 / l, kappa0 + 20.0 / l, 4000, |k| integrate(k).0 - kappa0);
+    let (_, x, y) = integrate(k0);
     (x, y)
 }
