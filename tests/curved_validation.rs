@@ -217,3 +217,19 @@ fn quarter_circle_large_deflection_matches_the_curved_elastica() {
     );
     assert!(err < 1e-3, "error {err:.3e}");
 }
+
+/// The example scene scenes/curved_cantilever.toml (the large-deflection case above with 10 load steps) loads,
+/// runs on the generic general kernel with a one-line notice, and matches the curved elastica to 0.1% of |δ|.
+#[test]
+fn example_scene_runs() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/curved_cantilever.toml");
+    let scene = scene::load_file(std::path::Path::new(path)).expect("valid example scene");
+    let report = run_scene(&scene, path).expect("solves");
+    assert_eq!(report.kernel_name, "beam2d12-svk-full-L1-general");
+    assert_eq!(report.notices.len(), 1, "{:?}", report.notices);
+    let ei = E * W * H.powi(3) / 12.0;
+    let (x, y) = common::curved_elastica_tip(0.5 * PI * R, 1.0 / R, ei, [2.0 * ei / (R * R), 0.0]);
+    let d = &report.probes[0].displacement;
+    let err = (d[0] - (x - R)).hypot(d[1] - (y - R)) / (x - R).hypot(y - R);
+    assert!(err < 1e-3, "error {err:.3e}");
+}
