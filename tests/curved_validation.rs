@@ -22,8 +22,17 @@ fn quarter_circle(elements: usize, loads: &str) -> Report {
     quarter_circle_steps(elements, 1, loads)
 }
 
+/// The isotropic steel of the quarter circle (ν = 0, plane stress).
+const STEEL: &str =
+    "model = \"svk\"\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.0\ndensity = 7800.0\nplane = \"stress\"";
+
 /// [`quarter_circle`] with `steps` load steps.
 fn quarter_circle_steps(elements: usize, steps: usize, loads: &str) -> Report {
+    quarter_circle_with(elements, steps, STEEL, 0.0, loads)
+}
+
+/// [`quarter_circle_steps`] with the layer's material table `material` (its keys) and fibre `angle`.
+fn quarter_circle_with(elements: usize, steps: usize, material: &str, angle: f64, loads: &str) -> Report {
     let l = 0.5 * PI * R;
     let text = format!(
         r#"
@@ -40,14 +49,11 @@ elements = {elements}
 
 [[body.layers]]
 thickness = {H}
-material = "steel"
+material = "layer"
+angle = {angle}
 
-[materials.steel]
-model = "svk"
-youngs_modulus = {E}
-poisson_ratio = 0.0
-density = 7800.0
-plane = "stress"
+[materials.layer]
+{material}
 
 [[supports]]
 at = "x=0"
@@ -232,4 +238,40 @@ fn example_scene_runs() {
     let d = &report.probes[0].displacement;
     let err = (d[0] - (x - R)).hypot(d[1] - (y - R)) / (x - R).hypot(y - R);
     assert!(err < 1e-3, "error {err:.3e}");
+}
+
+/// The material frame of a curved beam is the local tangent frame: an orthotropic ply whose fibre is along the
+/// beam axis (angle 0; E1 = E, E2 = E3 = E/10, ν = 0, G = E/2 as the isotropic case) bends the quarter circle
+/// like the isotropic E everywhere along the arc — also near the tip, where the tangent is the global y axis
+/// (a law applied in global axes would see E2 there). Reference: the Castigliano tip of the isotropic case;
+/// tolerance 0.5% of |δ| at 32 elements. Turned by 90° (fibre across the beam: bending modulus E2), the tip
+/// moves ~10× as far (checked within 5% of 10× the E1 deflection; E1 still sets the thickness-direction terms).
+#[test]
+fn orthotropic_fibre_follows_the_tangent() {
+    let (ei, ea, kga) = (E * W * H.powi(3) / 12.0, E * W * H, 5.0 / 6.0 * 0.5 * E * W * H);
+    let p = 1e-4 * ei / (R * R);
+    let force = [p, 0.0];
+    let reference = curved_cantilever_tip(R, 0.5 * PI, ei, ea, kga, force);
+    let size = reference[0].hypot(reference[1]);
+    let ply = format!(
+        "model = \"orthotropic\"\nyoungs_modulus = [{E}, {e2}, {e2}]\npoisson_ratio = [0.0, 0.0, 0.0]\n\
+         shear_modulus = [{g}, {g}, {g}]\ndensity = 1600.0",
+        e2 = 0.1 * E,
+        g = 0.5 * E
+    );
+    let loads =
+        format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
+    let along = quarter_circle_with(32, 1, &ply, 0.0, &loads);
+    let d = &along.probes[0].displacement;
+    let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
+    println!(
+        "fibre along the tangent: tip [{:.6e}, {:.6e}] vs [{:.6e}, {:.6e}], error {err:.3e}",
+        d[0], d[1], reference[0], reference[1]
+    );
+    assert!(err < 5e-3, "error {err:.3e}");
+    let across = quarter_circle_with(32, 1, &ply, 90.0, &loads);
+    let d = &across.probes[0].displacement;
+    let ratio = d[0].hypot(d[1]) / size;
+    println!("fibre across: |δ| ratio {ratio:.4}");
+    assert!((ratio - 10.0).abs() < 0.5, "ratio {ratio}");
 }
