@@ -33,6 +33,20 @@ fn quarter_circle_steps(elements: usize, steps: usize, loads: &str) -> Report {
 
 /// [`quarter_circle_steps`] with the layer's material table `material` (its keys) and fibre `angle`.
 fn quarter_circle_with(elements: usize, steps: usize, material: &str, angle: f64, loads: &str) -> Report {
+    let layer = format!("[[body.layers]]\nthickness = {H}\nmaterial = \"layer\"\nangle = {angle}");
+    quarter_circle_laminate(elements, steps, &layer, material, "", loads)
+}
+
+/// The quarter circle with the `[[body.layers]]` tables `layers` (material "layer" = `material`) and extra
+/// `[body]` keys `body`.
+fn quarter_circle_laminate(
+    elements: usize,
+    steps: usize,
+    layers: &str,
+    material: &str,
+    body: &str,
+    loads: &str,
+) -> Report {
     let l = 0.5 * PI * R;
     let text = format!(
         r#"
@@ -46,11 +60,9 @@ length = {l}
 radius = {R}
 width = {W}
 elements = {elements}
+{body}
 
-[[body.layers]]
-thickness = {H}
-material = "layer"
-angle = {angle}
+{layers}
 
 [materials.layer]
 {material}
@@ -157,7 +169,7 @@ fn curved_reference_is_stress_free() {
     }
 }
 
-/// Bad input: a radius on a plate, a radius inside the half thickness, and a C0 laminate are rejected with errors
+/// Bad input: a radius on a plate, a radius inside the half thickness, and a type 2 laminate are rejected with errors
 /// naming `body.radius`; a generated kernel for a curved beam is an error naming `body.kernel`.
 #[test]
 fn curved_bad_input_names_the_key() {
@@ -188,8 +200,7 @@ density = 7800.0
         (base("radius = 1.0", "plate", one), "body.radius"),
         (base("radius = 0.004", "beam2d", one), "body.radius"),
         (base("radius = -1.0", "beam2d", one), "body.radius"),
-        (base("radius = 1.0\ncontinuity = \"C0\"", "beam2d", &two), "body.radius"),
-        (base("radius = 1.0\nlayer_elements = \"separate\"", "beam2d", &two), "body.radius"),
+        (base("radius = 1.0\nconnection = \"type2\"", "beam2d", &two), "body.radius"),
     ];
     for (text, key) in cases {
         let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
@@ -274,4 +285,44 @@ fn orthotropic_fibre_follows_the_tangent() {
     let ratio = d[0].hypot(d[1]) / size;
     println!("fibre across: |δ| ratio {ratio:.4}");
     assert!((ratio - 10.0).abs() < 0.5, "ratio {ratio}");
+}
+
+/// Curved laminates on every connection type 1 layout: three layers of the same steel (0.3 h, 0.5 h, 0.2 h) under
+/// the small tip force of the Castigliano test, 32 elements. The multi-layer element (C1, combined) equals separate
+/// C1 layer elements, and the C0 column equals separate C0 layer elements, to 1e-9 of |δ| (the same kinematics;
+/// design §4); all four are within 1% of the homogeneous Castigliano tip (C0 adds zig-zag freedom, which a
+/// homogeneous section does not use).
+#[test]
+fn curved_laminate_layouts_agree() {
+    let (ei, ea, kga) = (E * W * H.powi(3) / 12.0, E * W * H, 5.0 / 6.0 * 0.5 * E * W * H);
+    let force = [1e-4 * ei / (R * R), 0.0];
+    let reference = curved_cantilever_tip(R, 0.5 * PI, ei, ea, kga, force);
+    let size = reference[0].hypot(reference[1]);
+    let layers: String = [0.3, 0.5, 0.2]
+        .iter()
+        .map(|f| format!("[[body.layers]]\nthickness = {}\nmaterial = \"layer\"\n", f * H))
+        .collect();
+    let loads =
+        format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
+    let run = |body: &str| {
+        let report = quarter_circle_laminate(32, 1, &layers, STEEL, body, &loads);
+        let d = &report.probes[0].displacement;
+        [d[0], d[1]]
+    };
+    let c1 = run("continuity = \"C1\"");
+    let c1_separate = run("continuity = \"C1\"\nlayer_elements = \"separate\"");
+    let c0 = run("continuity = \"C0\"");
+    let c0_separate = run("continuity = \"C0\"\nlayer_elements = \"separate\"");
+    let diff = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) / size;
+    println!(
+        "C1 combined vs separate {:.2e}, C0 column vs separate {:.2e}",
+        diff(c1, c1_separate),
+        diff(c0, c0_separate)
+    );
+    assert!(diff(c1, c1_separate) < 1e-9 && diff(c0, c0_separate) < 1e-9);
+    for (name, d) in [("C1", c1), ("C0", c0)] {
+        let err = diff(d, reference);
+        println!("{name}: tip [{:.6e}, {:.6e}], error {err:.3e} of |δ|", d[0], d[1]);
+        assert!(err < 1e-2, "{name}: {err:.3e}");
+    }
 }

@@ -58,6 +58,9 @@ pub fn select_column(
 
 /// How to generate the C0 column kernel for `key` and `reference`, or why the catalogue cannot.
 fn column_hint(key: &KernelKey, reference: usize) -> String {
+    if key.geometry == Geometry::General {
+        return catalogue_hint(key);
+    }
     let generated_reference = key.layers / 2;
     if reference != generated_reference {
         format!(
@@ -94,15 +97,13 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
 }
 
 /// The generic C0 column kernel for `key` with reference layer `reference`: L single-layer generic kernels
-/// plus the transform to the column's coordinates. Prismatic only (the column map ties layers of straight
-/// elements).
+/// plus the transform to the column's coordinates (on a general geometry each layer's reference is the column
+/// reference mapped by its T_k).
 pub fn generic_column(key: KernelKey, reference: usize) -> Option<Arc<dyn ElementKernel>> {
-    if key.geometry != Geometry::Prismatic {
-        return None;
-    }
     let layer_key = KernelKey { layers: 1, ..key };
     let layer_kernel = generic(layer_key)?;
-    let layer_params = layer_kernel.n_params() - 2;
+    let layer_reference = if key.geometry == Geometry::General { layer_kernel.n_coords() } else { 0 };
+    let layer_params = layer_kernel.n_params() - 2 - layer_reference;
     Some(Arc::new(GenericColumn::new(key, layer_kernel, layer_params, reference)))
 }
 

@@ -28,10 +28,10 @@
 //! gravity and probes act on the layer element containing the material point (a point on an interface uses the
 //! lower layer; both are tied there).
 //!
-//! The reference line is straight along x or, for [`Beam2dLayout::MultiLayerElement`], a circular arc
-//! ([`ReferenceLine::Arc`], built by [`Beam2dMesh::with_reference_line`]): material points are then (s, y) with
-//! s the arc length from the start and y the offset along the normal, and the elements run on the
-//! general-geometry kernel (parameters followed by each element's e0).
+//! The reference line is straight along x or a circular arc ([`ReferenceLine::Arc`], built by
+//! [`Beam2dMesh::with_reference_line`]; every connection type 1 layout, and type 2 with one layer): material
+//! points are then (s, y) with s the arc length from the start and y the offset along the normal, and the
+//! elements run on the general-geometry kernel (parameters followed by each element's e0).
 
 use std::sync::Arc;
 
@@ -264,11 +264,12 @@ impl Beam2dMesh {
         Self::build(body, kernel, ReferenceLine::Straight)
     }
 
-    /// [`new`](Self::new) on the reference line `line`. A curved line takes the multi-layer element layout (one
-    /// element per column: single layers and combined C1 laminates) and a [`Geometry::General`] kernel, whose
-    /// parameters get each element's reference coordinates appended. Errors name what is not supported:
-    /// layouts whose layers have their own reference lines (C0 columns, separate layer elements) would need the
-    /// offset lines' ties to hold exactly on the interpolated arcs, which they do not.
+    /// [`new`](Self::new) on the reference line `line`, with a [`Geometry::General`] kernel for a curved line
+    /// (its parameters get each element's reference coordinates appended). Every connection type 1 layout is
+    /// available curved: the layers' own reference lines are the mid-surface element's field shifted along its
+    /// normal ([`offset_element`]), so ties and joins hold exactly in the reference. Connection type 2 with more
+    /// than one layer is an error: its layers share nodes along offset lines, whose gradients cannot match the
+    /// neighbouring elements' shifted fields and the interface ties at once on an interpolated arc.
     pub fn with_reference_line(
         body: Beam2dBody,
         kernel: Arc<dyn ElementKernel>,
@@ -278,12 +279,12 @@ impl Beam2dMesh {
             if !(radius.is_finite() && radius > 0.0) {
                 return Err(format!("the arc radius must be positive and finite, got {radius}"));
             }
-            if body.layout != Beam2dLayout::MultiLayerElement {
-                return Err(format!(
-                    "a curved beam runs on one element per column (a single layer, or connection \"type1\" with \
-                     continuity \"C1\" and combined layer elements); the layout {:?} is not available curved yet",
-                    body.layout
-                ));
+            if matches!(body.layout, Beam2dLayout::Layers { connection: Connection::Type2, .. })
+                && body.layers.len() > 1
+            {
+                return Err("a curved laminate takes connection \"type1\" (connection \"type2\" with more than one \
+                            layer is not available curved)"
+                    .to_string());
             }
             if kernel.key().geometry != Geometry::General {
                 return Err(format!("a curved beam needs a general-geometry kernel, got {}", kernel.key()));
@@ -326,9 +327,11 @@ impl Beam2dMesh {
                 let mut reference = vec![0.0; node_block * (n + 1)];
                 for i in 0..=n {
                     let node = &mut reference[node_block * i..node_block * (i + 1)];
-                    node[..6].copy_from_slice(&node_reference(i as f64 * le, 0.0));
+                    let mid = node_reference(i as f64 * le, 0.0);
+                    node[..6].copy_from_slice(&mid);
                     for v in 3..node_block / 2 {
-                        node[2 * v + 1] = 1.0; // every other layer's r_y = (0, 1)
+                        // every other layer's r_y = the reference surface's (its normal)
+                        node[2 * v..2 * v + 2].copy_from_slice(&mid[4..6]);
                     }
                 }
                 let dofs: Vec<Vec<usize>> =
@@ -360,8 +363,10 @@ impl Beam2dMesh {
                         let dofs: Vec<Vec<usize>> =
                             (0..n).map(|j| (12 * (j * l_count + k)..12 * (j * l_count + k + 1)).collect()).collect();
                         for (j, d) in dofs.iter().enumerate() {
-                            reference[d[0]..d[0] + 6].copy_from_slice(&node_reference(j as f64 * le, y_ref));
-                            reference[d[6]..d[6] + 6].copy_from_slice(&node_reference((j + 1) as f64 * le, y_ref));
+                            let (a, b) = (node_reference(j as f64 * le, 0.0), node_reference((j + 1) as f64 * le, 0.0));
+                            let [ra, rb] = offset_element(&a, &b, le, y_ref);
+                            reference[d[0]..d[0] + 6].copy_from_slice(&ra);
+                            reference[d[6]..d[6] + 6].copy_from_slice(&rb);
                         }
                         Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs, column_shape: None }
                     })
@@ -745,6 +750,17 @@ impl Beam2dMesh {
     }
 }
 
+/// Nodal blocks (A, B) of the element whose reference line is the line y = `y` of the element with mid-surface
+/// blocks `a`, `b` and length `le`: r = r⁰ + y r_y⁰, r_x = r_x⁰ + y (r_y⁰,B − r_y⁰,A)/le, r_y = r_y⁰. Its field is
+/// exactly the mid-surface element's field shifted by y (the Hermite interpolant of a linear function is that
+/// function), so layer ties and joins hold exactly in the reference, also on a curved line; on a straight line
+/// these are the offset line's own blocks.
+fn offset_element(a: &[f64; 6], b: &[f64; 6], le: f64, y: f64) -> [[f64; 6]; 2] {
+    let slope = [(b[4] - a[4]) / le, (b[5] - a[5]) / le];
+    let block = |n: &[f64; 6]| [n[0] + y * n[4], n[1] + y * n[5], n[2] + y * slope[0], n[3] + y * slope[1], n[4], n[5]];
+    [block(a), block(b)]
+}
+
 /// A slab's field at one local point, owned long enough to borrow as an [`ElementPoint`].
 struct PointAt<'a> {
     shape: &'a dyn ShapeEvaluator,
@@ -793,6 +809,60 @@ mod tests {
             _ => select(key, KernelChoice::Generic).expect("generic kernel").0,
         };
         Beam2dMesh::new(body, kernel)
+    }
+
+    /// A quarter circle of radius 0.5 with `thicknesses` on `layout`, general-geometry kernel.
+    fn curved_mesh(thicknesses: &[f64], layout: Beam2dLayout) -> Result<Beam2dMesh, String> {
+        let layers = thicknesses.iter().map(|&h| Beam2dLayer::isotropic(h, 1e9, 1e9, 1000.0)).collect();
+        let length = 0.25 * std::f64::consts::PI;
+        let support_layers = SupportLayers::Reference;
+        let body = Beam2dBody { length, width: 0.05, elements: 5, layers, layout, support_layers };
+        let key = KernelKey {
+            element: ElementKind::Beam2D12,
+            material: MaterialKind::SvkIsotropic,
+            integration: Integration::Full,
+            layers: body.kernel_layers(),
+            geometry: Geometry::General,
+        };
+        let kernel = match layout {
+            Beam2dLayout::C0Column => generic_column(key, body.reference_layer()).expect("generic column"),
+            _ => select(key, KernelChoice::Generic).expect("generic kernel").0,
+        };
+        Beam2dMesh::with_reference_line(body, kernel, ReferenceLine::Arc { radius: 0.5 })
+    }
+
+    /// Curved laminates on every connection type 1 layout: the reference satisfies every tie, join and support
+    /// row (to 1e-14 m), and every element is stress-free there (|Q(e0)| ≤ 1e-12 of the force of a 1% stretch).
+    /// Type 2 with several layers is refused.
+    #[test]
+    fn curved_reference_satisfies_every_row_and_is_stress_free() {
+        let h = [0.01, 0.004, 0.02];
+        for layout in layouts() {
+            let mesh = curved_mesh(&h, layout);
+            let Beam2dLayout::Layers { connection: Connection::Type2, .. } = layout else {
+                let mut m = mesh.expect("curved type 1 mesh");
+                m.support(0, Beam2dSupport::Clamped, "clamp");
+                m.support(5, Beam2dSupport::Pinned, "pin");
+                for row in &m.model.constraints.rows {
+                    let v: f64 = row.terms.iter().map(|&(i, a)| a * m.model.reference[i]).sum();
+                    assert!((v - row.rhs).abs() < 1e-14, "{layout:?}: {} violated by {:e}", row.label, v - row.rhs);
+                }
+                eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
+                for el in &m.model.elements {
+                    let e0: Vec<f64> = el.dofs.iter().map(|&i| m.model.reference[i]).collect();
+                    let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
+                    let n = el.kernel.n_coords();
+                    let (mut q, mut q_ref) = (vec![0.0; n], vec![0.0; n]);
+                    el.kernel.force(&e0, &el.params, &mut q);
+                    el.kernel.force(&stretched, &el.params, &mut q_ref);
+                    let scale = q_ref.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let worst = q.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    assert!(worst <= 1e-12 * scale, "{layout:?} {}: |Q(e0)| {worst:e} vs {scale:e}", el.label);
+                }
+                continue;
+            };
+            assert!(mesh.is_err(), "{layout:?}");
+        }
     }
 
     fn layouts() -> Vec<Beam2dLayout> {

@@ -95,8 +95,8 @@ pub struct Body {
     /// reference line (laminate mid-surface) is then a circular arc of this radius in the x–y plane, starting at
     /// the origin along +x and bending towards +y (centre (0, R)); material points (loads' and probes' `at`) are
     /// [s, y] with s the arc length from the start and y the offset along the normal towards the centre, and
-    /// supports `x=0` / `x=L` hold the arc's start and end. One element per column only (a single layer, or
-    /// type1 + C1 combined layers).
+    /// supports `x=0` / `x=L` hold the arc's start and end. Connection type1 (any continuity and layer
+    /// elements), or a single layer.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// `width`: m (> 0). Beams: out-of-plane size (z); plates: size along y.

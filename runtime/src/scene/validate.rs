@@ -135,8 +135,8 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
     Ok(())
 }
 
-/// A curved beam (`body.radius`): beam2d, R > H/2 (the inner face keeps a positive reference volume), and one
-/// element per column (the layouts whose layers have their own offset reference lines are not available curved).
+/// A curved beam (`body.radius`): beam2d, R > H/2 (the inner face keeps a positive reference volume), and a
+/// single layer or connection type 1 (type 2 laminates are not available curved).
 fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
     positive(file, "body.radius", radius)?;
     if b.element != ElementType::Beam2d {
@@ -155,17 +155,12 @@ fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
             format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
         ));
     }
-    let one_element_per_column = b.layers.len() == 1
-        || (b.connection == Connection::Type1
-            && b.continuity == Continuity::C1
-            && b.layer_elements != LayerElements::Separate);
-    if !one_element_per_column {
+    if b.layers.len() > 1 && b.connection == Connection::Type2 {
         return Err(value_error(
             file,
             "body.radius",
-            "a curved beam runs on one element per column: a single layer, or several layers with connection \
-             \"type1\", continuity \"C1\" and layer_elements \"auto\"/\"combined\" (C0 columns and separate layer \
-             elements are not available curved yet)",
+            "a curved laminate takes connection \"type1\" (any continuity and layer_elements); connection \
+             \"type2\" with more than one layer is not available curved",
         ));
     }
     Ok(())

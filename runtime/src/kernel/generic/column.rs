@@ -12,11 +12,15 @@
 //! The map acts on whole vectors (both components alike): T_k = T̃_k ⊗ I₂, with T̃_k a 6 × (n/2) matrix whose
 //! rows hold 1 + 2|k − R| (positions) or 1 + 4|k − R| (slopes) non-zeros. [`layer_maps`] keeps exactly those
 //! ([`LayerMap`]), so the transform costs O(nnz) per layer instead of the dense 12 × n products.
+//!
+//! On a general (curved) reference (key geometry `general`) the parameters are followed by the column's reference
+//! coordinates q0, and layer k's general kernel gets its own reference T_k q0 after its layer block.
 
 use std::sync::Arc;
 
 use crate::constraints::canonical_terms;
-use crate::kernel::{ElementKernel, KernelKey, KernelOrigin};
+use crate::element::beam2d12::N_COORDS;
+use crate::kernel::{ElementKernel, Geometry, KernelKey, KernelOrigin};
 
 /// Independent coordinates of a Beam2D12 C0 column with `layers` layers.
 pub fn column_coords(layers: usize) -> usize {
@@ -134,7 +138,8 @@ pub struct GenericColumn {
 
 impl GenericColumn {
     /// A column of `key.layers` layers with reference layer `reference`, each layer evaluated by `layer_kernel`
-    /// (a one-layer kernel taking `[l, width, y_bot, y_top, material…]`, `layer_params` values per layer).
+    /// (a one-layer kernel taking `[l, width, y_bot, y_top, material…]`, `layer_params` values per layer, and for
+    /// a general `key` the layer's 12 reference coordinates after them).
     pub fn new(key: KernelKey, layer_kernel: Arc<dyn ElementKernel>, layer_params: usize, reference: usize) -> Self {
         GenericColumn { key, layer_kernel, layer_params, reference }
     }
@@ -152,11 +157,17 @@ impl GenericColumn {
         }
         let lp = self.layer_params;
         let bounds: Vec<(f64, f64)> = (0..self.key.layers).map(|k| (p[2 + k * lp], p[3 + k * lp])).collect();
-        let mut pk = vec![0.0; 2 + lp];
+        let general = self.key.geometry == Geometry::General;
+        let column_reference = &p[2 + self.key.layers * lp..];
+        let mut pk = vec![0.0; 2 + lp + if general { N_COORDS } else { 0 }];
         pk[..2].copy_from_slice(&p[..2]);
-        let (mut ek, mut qk, mut kk) = ([0.0; 12], [0.0; 12], [0.0; 144]);
+        let (mut ek, mut qk, mut kk, mut ek0) = ([0.0; 12], [0.0; 12], [0.0; 144], [0.0; 12]);
         for (layer, map) in layer_maps(p[0], &bounds, self.reference).iter().enumerate() {
-            pk[2..].copy_from_slice(&p[2 + layer * lp..2 + (layer + 1) * lp]);
+            pk[2..2 + lp].copy_from_slice(&p[2 + layer * lp..2 + (layer + 1) * lp]);
+            if general {
+                map.element_coordinates(column_reference, &mut ek0);
+                pk[2 + lp..].copy_from_slice(&ek0);
+            }
             map.element_coordinates(e, &mut ek);
             match k.as_deref_mut() {
                 None => self.layer_kernel.force(&ek, &pk, &mut qk),
@@ -181,7 +192,8 @@ impl ElementKernel for GenericColumn {
         column_coords(self.key.layers)
     }
     fn n_params(&self) -> usize {
-        2 + self.key.layers * self.layer_params
+        let reference = if self.key.geometry == Geometry::General { self.n_coords() } else { 0 };
+        2 + self.key.layers * self.layer_params + reference
     }
     fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
         self.evaluate(e, p, q, None);
