@@ -120,8 +120,9 @@ fn mass_rules() -> (GaussRule, GaussRule) {
     (GaussRule::legendre_on(4, 0.0, 1.0), GaussRule::legendre(2))
 }
 
-/// Calls `f(ξ, y, w)` for every point of the exact mass rule, w = ρ · width · l · w_ξ · (h/2) w_η.
-fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64)) {
+/// Calls `f(ξ, y, w)` for every point of the exact mass rule, w = ρ · width · l · w_ξ · (h/2) w_η (on a curved
+/// reference multiply by det J0, linear in y and cubic in ξ: the rule stays exact).
+pub fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64)) {
     let (rx, ry) = mass_rules();
     for &(yb, yt, rho) in layers {
         let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));

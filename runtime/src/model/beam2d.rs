@@ -219,6 +219,8 @@ pub struct Beam2dMesh {
     element_shape: Beam2d12Shape,
     /// Raw coordinates per node (6, or 6 + 2(L − 1) in a C0 column); nodes are contiguous blocks.
     node_block: usize,
+    /// The reference line the nodes were placed on.
+    line: ReferenceLine,
 }
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
@@ -234,7 +236,9 @@ pub enum ReferenceLine {
     /// n = (−sin θ, cos θ) (pointing to the centre; the straight line's +y). A node's reference block is
     /// r = c + y n, r_x = ∂r/∂s = (1 − y/R) t, r_y = n. The elements interpolate these nodal values with their
     /// cubic Hermite shape functions, so the element's reference is that interpolated curve (a circle to
-    /// O((l_e/R)⁴) in position), which is also the stress-free state.
+    /// O((l_e/R)⁴) in position), which is also the stress-free state. Its normal r_y is linear between the unit
+    /// nodal normals, so mid-element it is shorter, cos(θ_e/2) with θ_e = l_e/R: the reference section is up to
+    /// θ_e²/8 thinner there (1% at 18° per element, 2e-4 at 2.25°), which the volume, mass and stiffness follow.
     Arc {
         /// Radius R > 0 (m).
         radius: f64,
@@ -446,7 +450,7 @@ impl Beam2dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab, element_shape, node_block };
+        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab, element_shape, node_block, line };
         mesh.add_layer_ties();
         mesh
     }
@@ -683,10 +687,13 @@ impl Beam2dMesh {
         }
     }
 
-    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element). The measure is width dx dy in the
-    /// element's coordinates; on a curved line x is the arc length, so the total weight is exact and the
-    /// (1 − y/R) thinning of the fibres towards the centre is neglected (a relative O((h/R)²) redistribution).
+    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element). On a curved line dV0 =
+    /// det J0 · width dx dy of the reference field (the fibres towards the centre are shorter), applied as the
+    /// virtual work of ρ g at every point of the exact mass rule ([`beam2d12::for_mass_points`]).
     pub fn gravity(&mut self, g: [f64; 2]) {
+        if self.line != ReferenceLine::Straight {
+            return self.gravity_on_reference(g);
+        }
         let bounds = layer_bounds(&self.body.layers);
         let (le, width) = (self.element_length(), self.body.width);
         for slab in &self.slabs {
@@ -709,6 +716,36 @@ impl Beam2dMesh {
                 }
             }
         }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0, for any layout (through each slab's
+    /// field, like [`point_load`](Self::point_load)).
+    fn gravity_on_reference(&mut self, g: [f64; 2]) {
+        let bounds = layer_bounds(&self.body.layers);
+        let (le, width) = (self.element_length(), self.body.width);
+        let mut force = vec![0.0; self.model.n_coords];
+        for (s, slab) in self.slabs.iter().enumerate() {
+            let layers: Vec<(f64, f64, f64)> = (slab.first_layer..slab.first_layer + slab.layer_count)
+                .map(|k| (bounds[k].0 - slab.y_ref, bounds[k].1 - slab.y_ref, self.body.layers[k].density))
+                .collect();
+            let mut points = Vec::new();
+            beam2d12::for_mass_points(le, width, &layers, |xi, y, w| points.push((xi, y, w)));
+            for column in 0..slab.dofs.len() {
+                for &(xi, y, w) in &points {
+                    let at = self.point(s, column, xi, y);
+                    let point = at.get();
+                    let rx = laminate::evaluate(&point, Derivative::Dx, &self.model.reference);
+                    let ry = laminate::evaluate(&point, Derivative::Dy, &self.model.reference);
+                    let det = (rx[0] * ry[1] - rx[1] * ry[0]).abs();
+                    for (row, gc) in point.rows(Derivative::Value).iter().zip(g) {
+                        for &(d, v) in row {
+                            force[d] += w * det * gc * v;
+                        }
+                    }
+                }
+            }
+        }
+        self.model.external_force.iter_mut().zip(&force).for_each(|(f, add)| *f += add);
     }
 
     /// Total mass of the body.
@@ -812,11 +849,11 @@ mod tests {
     }
 
     /// A quarter circle of radius 0.5 with `thicknesses` on `layout`, general-geometry kernel.
-    fn curved_mesh(thicknesses: &[f64], layout: Beam2dLayout) -> Result<Beam2dMesh, String> {
+    fn curved_mesh(thicknesses: &[f64], layout: Beam2dLayout, elements: usize) -> Result<Beam2dMesh, String> {
         let layers = thicknesses.iter().map(|&h| Beam2dLayer::isotropic(h, 1e9, 1e9, 1000.0)).collect();
         let length = 0.25 * std::f64::consts::PI;
         let support_layers = SupportLayers::Reference;
-        let body = Beam2dBody { length, width: 0.05, elements: 5, layers, layout, support_layers };
+        let body = Beam2dBody { length, width: 0.05, elements, layers, layout, support_layers };
         let key = KernelKey {
             element: ElementKind::Beam2D12,
             material: MaterialKind::SvkIsotropic,
@@ -831,6 +868,37 @@ mod tests {
         Beam2dMesh::with_reference_line(body, kernel, ReferenceLine::Arc { radius: 0.5 })
     }
 
+    /// Curved self-weight on every type 1 layout: the virtual work of the y translation is the weight of the
+    /// curved body, Σ ρ_k g width L (h_k − (y_top² − y_bot²)/(2R)) (∫ (1 − y/R) dy over each layer), to 2e-4 at
+    /// 40 elements (2.25° each). The interpolated reference is slightly thinner than the arc between nodes (its
+    /// r_y is linear between the unit nodal normals, |r_y| = cos(θ_e/2) mid-element: −θ_e²/8 = −1.9e-4 here);
+    /// the straight measure (no det J0) would be off by 1.7e-3.
+    #[test]
+    fn curved_gravity_is_the_weight_of_the_curved_body() {
+        let h = [0.01, 0.004, 0.02];
+        let rho = [1000.0, 7800.0, 2700.0];
+        let radius = 0.5;
+        for layout in
+            layouts().into_iter().filter(|l| !matches!(l, Beam2dLayout::Layers { connection: Connection::Type2, .. }))
+        {
+            let mut m = curved_mesh(&h, layout, 40).expect("curved mesh");
+            m.body.layers.iter_mut().zip(rho).for_each(|(l, r)| l.density = r);
+            m.gravity([0.0, -10.0]);
+            let work: f64 = m.rigid_body_modes()[1].1.iter().zip(&m.model.external_force).map(|(a, b)| a * b).sum();
+            let bounds = layer_bounds(&m.body.layers);
+            let weight: f64 = bounds
+                .iter()
+                .zip(rho)
+                .map(|(&(b, t), r)| r * m.body.width * m.body.length * ((t - b) - (t * t - b * b) / (2.0 * radius)))
+                .sum::<f64>()
+                * -10.0;
+            let straight = -10.0 * m.mass();
+            println!("{layout:?}: weight {work:.6} vs {weight:.6}, rel {:.2e}", (work - weight) / weight);
+            assert!((work - weight).abs() < 2e-4 * weight.abs(), "{layout:?}: {work} vs {weight}");
+            assert!((straight - weight).abs() > 1e-3 * weight.abs(), "{layout:?}: the test does not see det J0");
+        }
+    }
+
     /// Curved laminates on every connection type 1 layout: the reference satisfies every tie, join and support
     /// row (to 1e-14 m), and every element is stress-free there (|Q(e0)| ≤ 1e-12 of the force of a 1% stretch).
     /// Type 2 with several layers is refused.
@@ -838,7 +906,7 @@ mod tests {
     fn curved_reference_satisfies_every_row_and_is_stress_free() {
         let h = [0.01, 0.004, 0.02];
         for layout in layouts() {
-            let mesh = curved_mesh(&h, layout);
+            let mesh = curved_mesh(&h, layout, 5);
             let Beam2dLayout::Layers { connection: Connection::Type2, .. } = layout else {
                 let mut m = mesh.expect("curved type 1 mesh");
                 m.support(0, Beam2dSupport::Clamped, "clamp");
