@@ -271,7 +271,7 @@ impl Beam2dMesh {
     /// [`new`](Self::new) on the reference line `line`, with a [`Geometry::General`] kernel for a curved line
     /// (its parameters get each element's reference coordinates appended). Every connection type 1 layout is
     /// available curved: the layers' own reference lines are the mid-surface element's field shifted along its
-    /// normal ([`offset_element`]), so ties and joins hold exactly in the reference. Connection type 2 with more
+    /// normal (`offset_element`), so ties and joins hold exactly in the reference. Connection type 2 with more
     /// than one layer is an error: its layers share nodes along offset lines, whose gradients cannot match the
     /// neighbouring elements' shifted fields and the interface ties at once on an interpolated arc.
     pub fn with_reference_line(

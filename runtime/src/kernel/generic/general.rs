@@ -27,7 +27,7 @@
 //!
 //! Because F_loc = ē G_loc has the prismatic form with G replaced by G_loc, every formula of the prismatic
 //! kernels (Q̄ = Σ w P G_locᵀ, K = Σ w (BᵀCB + geometric)) applies unchanged: the kernels are generic over a
-//! [`PointMap`], identity ([`Prismatic`], compiled away) or [`Curved`]. No allocation per call.
+//! `PointMap`, identity (`Prismatic`, compiled away) or `Curved`. No allocation per call.
 //!
 //! A degenerate reference (a zero or non-finite gradient, or J0 singular) maps to NaN, so the kernel output is
 //! non-finite and the assembly reports the element, never a panic or a silently wrong number.
