@@ -19,48 +19,58 @@ pub fn euler_bernoulli_uniform_load(q: f64, l: f64, e: f64, i: f64) -> f64 {
 /// in elliptic integrals): RK4 in s with 4000 steps, bisection on θ'(0) ∈ [0, α/L] to 1e-14.
 /// Returns (u/L, v/L).
 pub fn elastica_tip(alpha: f64) -> (f64, f64) {
-    let steps = 4000;
     // Nondimensional: s ∈ [0, 1], θ'' = −α cos θ.
-    let integrate = |kappa0: f64| -> (f64, f64, f64) {
-        let h = 1.0 / steps as f64;
-        let (mut theta, mut kappa, mut x, mut y) = (0.0f64, kappa0, 0.0f64, 0.0f64);
-        let f = |theta: f64, kappa: f64| (kappa, -alpha * theta.cos(), theta.cos(), theta.sin());
-        for _ in 0..steps {
-            let k1 = f(theta, kappa);
-            let k2 = f(theta + 0.5 * h * k1.0, kappa + 0.5 * h * k1.1);
-            let k3 = f(theta + 0.5 * h * k2.0, kappa + 0.5 * h * k2.1);
-            let k4 = f(theta + h * k3.0, kappa + h * k3.1);
-            theta += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-            kappa += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-            x += h / 6.0 * (k1.2 + 2.0 * k2.2 + 2.0 * k3.2 + k4.2);
-            y += h / 6.0 * (k1.3 + 2.0 * k2.3 + 2.0 * k3.3 + k4.3);
-        }
-        (kappa, x, y)
-    };
-    let (mut lo, mut hi) = (0.0, alpha);
-    // θ'(1) < 0 at κ0 = 0; find the first sign change scanning upwards (the fundamental branch).
-    let n_scan = 200;
-    for i in 1..=n_scan {
-        let k = alpha * i as f64 / n_scan as f64;
-        if integrate(k).0 > 0.0 {
-            hi = k;
-            lo = alpha * (i - 1) as f64 / n_scan as f64;
+    let integrate = |kappa0: f64| rod_rk4(1.0, kappa0, |theta| -alpha * theta.cos());
+    // θ'(1) < 0 at κ0 = 0; the first sign change scanning upwards is the fundamental branch.
+    let (_, x, y) = integrate(shoot(0.0, alpha, 200, |k| integrate(k).0));
+    (1.0 - x, y)
+}
+
+/// RK4 (4000 steps) of a planar rod from the clamp (θ = 0 at the origin along +x) over length `l`, with
+/// θ'(0) = `kappa0` and θ'' = `accel`(θ): returns (θ'(l), x(l), y(l)).
+fn rod_rk4(l: f64, kappa0: f64, accel: impl Fn(f64) -> f64) -> (f64, f64, f64) {
+    let steps = 4000;
+    let h = l / steps as f64;
+    let (mut theta, mut kappa, mut x, mut y) = (0.0f64, kappa0, 0.0f64, 0.0f64);
+    let f = |theta: f64, kappa: f64| (kappa, accel(theta), theta.cos(), theta.sin());
+    for _ in 0..steps {
+        let k1 = f(theta, kappa);
+        let k2 = f(theta + 0.5 * h * k1.0, kappa + 0.5 * h * k1.1);
+        let k3 = f(theta + 0.5 * h * k2.0, kappa + 0.5 * h * k2.1);
+        let k4 = f(theta + h * k3.0, kappa + h * k3.1);
+        theta += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        kappa += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        x += h / 6.0 * (k1.2 + 2.0 * k2.2 + 2.0 * k3.2 + k4.2);
+        y += h / 6.0 * (k1.3 + 2.0 * k2.3 + 2.0 * k3.3 + k4.3);
+    }
+    (kappa, x, y)
+}
+
+/// The first root of `miss` scanning [lo, hi] upwards in `scan` steps (the first sign change), refined by
+/// bisection to 1e-14 (200 halvings at most).
+fn shoot(lo: f64, hi: f64, scan: usize, miss: impl Fn(f64) -> f64) -> f64 {
+    let start = miss(lo).signum();
+    let (mut a, mut b) = (lo, hi);
+    for i in 1..=scan {
+        let k = lo + (hi - lo) * i as f64 / scan as f64;
+        if miss(k).signum() != start {
+            b = k;
+            a = lo + (hi - lo) * (i - 1) as f64 / scan as f64;
             break;
         }
     }
     for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if integrate(mid).0 > 0.0 {
-            hi = mid;
+        let mid = 0.5 * (a + b);
+        if miss(mid).signum() == start {
+            a = mid;
         } else {
-            lo = mid;
+            b = mid;
         }
-        if hi - lo < 1e-14 {
+        if b - a < 1e-14 {
             break;
         }
     }
-    let (_, x, y) = integrate(0.5 * (lo + hi));
-    (1.0 - x, y)
+    0.5 * (a + b)
 }
 
 /// Relative difference |a − b| / |b|.
@@ -214,4 +224,56 @@ pub fn navier_uniform_load(q: f64, a: f64, b: f64, d: f64, x: f64, y: f64, terms
         }
     }
     16.0 * q / (pi.powi(6) * d) * sum
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Curved beams: Castigliano's theorem for a thin circular arc, the oracle of tests/curved_validation.rs.
+// ---------------------------------------------------------------------------------------------------------------
+
+/// Tip displacement [δx, δy] of a circular-arc cantilever by Castigliano's second theorem for a thin curved bar
+/// (Timoshenko, *Strength of Materials*, Part I, "Deflection of curved bars"; Roark's *Formulas for Stress and
+/// Strain*, ch. 9, curved beams): the arc of radius R starts at the origin along +x (clamped), bends towards +y
+/// (centre (0, R)) through the opening angle φ, and carries the tip force F = (Fx, Fy). At the section θ the
+/// free part gives M = R(sin φ − sin θ) Fy − R(cos θ − cos φ) Fx, N = F·t, V = F·n with t = (cos θ, sin θ),
+/// n = (−sin θ, cos θ), and δᵢ = ∂U*/∂Fᵢ with U* = ∫ (M²/2EI + N²/2EA + V²/2κGA) R dθ — bending, axial and
+/// shear flexibility, without the curved-bar M–N coupling and the Winkler correction (both relative O((h/R)²)).
+/// Integrated by composite Simpson with 2000 intervals (the integrand is a trigonometric polynomial: error
+/// ~1e-13 relative).
+pub fn curved_cantilever_tip(r: f64, phi: f64, ei: f64, ea: f64, kga: f64, f: [f64; 2]) -> [f64; 2] {
+    let n = 2000;
+    let h = phi / n as f64;
+    let mut d = [0.0; 2];
+    for i in 0..=n {
+        let th = i as f64 * h;
+        let w = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let (dx, dy) = (r * (phi.sin() - th.sin()), r * (th.cos() - phi.cos()));
+        let (t, nn) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+        let m = dx * f[1] - dy * f[0];
+        let axial = f[0] * t[0] + f[1] * t[1];
+        let shear = f[0] * nn[0] + f[1] * nn[1];
+        let dm = [-dy, dx];
+        for c in 0..2 {
+            d[c] += w * (m * dm[c] / ei + axial * t[c] / ea + shear * nn[c] / kga) * r;
+        }
+    }
+    [d[0] * h / 3.0, d[1] * h / 3.0]
+}
+
+/// Tip position (x, y) of an inextensible, unshearable planar rod (Kirchhoff–Euler elastica) with natural
+/// curvature κ0 (κ0 = 0: the straight elastica), clamped at the origin along +x, length L, under a tip force
+/// F = (Fx, Fy) of fixed direction (Frisch-Fay, *Flexible Bars*, 1962, initially curved bars; Antman, *Nonlinear
+/// Problems of Elasticity*, §4.1). With M = EI(θ' − κ0) = (r_tip − r) × F: θ'' = (Fx sin θ − Fy cos θ)/EI,
+/// θ(0) = 0, θ'(L) = κ0 (free end). Shooting on θ'(0): RK4 with 4000 steps, the first sign change of
+/// θ'(L) − κ0 scanning θ'(0) upwards from κ0 − 20/L, then bisection to 1e-14.
+pub fn curved_elastica_tip(l: f64, kappa0: f64, ei: f64, f: [f64; 2]) -> (f64, f64) {
+    let integrate = |k0: f64| rod_rk4(l, k0, |th| (f[0] * th.sin() - f[1] * th.cos()) / ei);
+    let k0 = shoot(kappa0 - 20.0 / l, kappa0 + 20.0 / l, 4000, |k| integrate(k).0 - kappa0);
+    let (_, x, y) = integrate(k0);
+    (x, y)
 }

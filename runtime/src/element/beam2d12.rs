@@ -7,12 +7,14 @@
 //! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ,
 //! r(x, y) = Σₖ Sₖ eₖ.
 //!
-//! Everything here assumes a prismatic reference (straight, gradients orthonormal): the material coordinates
+//! Everything in this module assumes a prismatic reference (straight, gradients orthonormal): the material coordinates
 //! (x, y) are then an orthonormal frame of the reference, so F = [∂r/∂x, ∂r/∂y] and dV0 = width dx dy.
 //!
 //! Kernel parameter layout (shared by generic and generated kernels):
 //! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
 //! Anisotropic SVK: per layer y_bot_k, y_top_k, C11, C12, C16, C22, C26, C66 (Voigt [E11, E22, 2E12]), 2 + 8L.
+//! A general (e.g. curved) reference, key geometry `general`: either layout followed by the element's reference
+//! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
 use crate::quadrature::GaussRule;
 
@@ -118,8 +120,9 @@ fn mass_rules() -> (GaussRule, GaussRule) {
     (GaussRule::legendre_on(4, 0.0, 1.0), GaussRule::legendre(2))
 }
 
-/// Calls `f(ξ, y, w)` for every point of the exact mass rule, w = ρ · width · l · w_ξ · (h/2) w_η.
-fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64)) {
+/// Calls `f(ξ, y, w)` for every point of the exact mass rule, w = ρ · width · l · w_ξ · (h/2) w_η (on a curved
+/// reference multiply by det J0, linear in y and cubic in ξ: the rule stays exact).
+pub fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64)) {
     let (rx, ry) = mass_rules();
     for &(yb, yt, rho) in layers {
         let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));

@@ -27,12 +27,17 @@
 //! Supports act on the reference surface at the body's ends; which rows they add is [`SupportLayers`]. Loads,
 //! gravity and probes act on the layer element containing the material point (a point on an interface uses the
 //! lower layer; both are tied there).
+//!
+//! The reference line is straight along x or a circular arc ([`ReferenceLine::Arc`], built by
+//! [`Beam2dMesh::with_reference_line`]; every connection type 1 layout, and type 2 with one layer): material
+//! points are then (s, y) with s the arc length from the start and y the offset along the normal, and the
+//! elements run on the general-geometry kernel (parameters followed by each element's e0).
 
 use std::sync::Arc;
 
 use crate::constraints::{ConstraintRow, LinearConstraints};
 use crate::element::beam2d12;
-use crate::kernel::{ElementKernel, MaterialKind};
+use crate::kernel::{ElementKernel, Geometry, MaterialKind};
 
 use super::c0_column::ColumnLayerShape;
 use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
@@ -217,13 +222,45 @@ pub struct Beam2dMesh {
     element_shape: Beam2d12Shape,
     /// Raw coordinates per node (6, or 6 + 2(L − 1) in a C0 column); nodes are contiguous blocks.
     node_block: usize,
+    /// The reference line the nodes were placed on.
+    line: ReferenceLine,
 }
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
 
-/// Nodal reference block [r, r_x, r_y] of a node at (x, y) of a straight beam along x.
-fn node_reference(x: f64, y: f64) -> [f64; 6] {
-    [x, y, 1.0, 0.0, 0.0, 1.0]
+/// The body's reference line (its laminate mid-surface y = 0) in the stress-free configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferenceLine {
+    /// Straight along +x from the origin: material point (x, y) at (x, y).
+    Straight,
+    /// Circular arc of radius `radius` (m) in the x–y plane, starting at the origin along +x and bending towards
+    /// +y (centre (0, R)). The body's x is the arc length s; the material point (s, y) sits at
+    /// c(s) + y n(s) with θ = s/R, c = (R sin θ, R(1 − cos θ)), tangent t = (cos θ, sin θ) and normal
+    /// n = (−sin θ, cos θ) (pointing to the centre; the straight line's +y). A node's reference block is
+    /// r = c + y n, r_x = ∂r/∂s = (1 − y/R) t, r_y = n. The elements interpolate these nodal values with their
+    /// cubic Hermite shape functions, so the element's reference is that interpolated curve (a circle to
+    /// O((l_e/R)⁴) in position), which is also the stress-free state. Its normal r_y is linear between the unit
+    /// nodal normals, so mid-element it is shorter, cos(θ_e/2) with θ_e = l_e/R: the reference section is up to
+    /// θ_e²/8 thinner there (1% at 18° per element, 2e-4 at 2.25°), which the volume, mass and stiffness follow.
+    Arc {
+        /// Radius R > 0 (m).
+        radius: f64,
+    },
+}
+
+impl ReferenceLine {
+    /// Nodal reference block [r, r_x, r_y] of the material point at (s, y).
+    pub fn node_reference(&self, s: f64, y: f64) -> [f64; 6] {
+        match *self {
+            ReferenceLine::Straight => [s, y, 1.0, 0.0, 0.0, 1.0],
+            ReferenceLine::Arc { radius } => {
+                let (sin, cos) = (s / radius).sin_cos();
+                let (t, n) = ([cos, sin], [-sin, cos]);
+                let stretch = 1.0 - y / radius;
+                [radius * sin + y * n[0], radius * (1.0 - cos) + y * n[1], stretch * t[0], stretch * t[1], n[0], n[1]]
+            }
+        }
+    }
 }
 
 impl Beam2dMesh {
@@ -231,6 +268,40 @@ impl Beam2dMesh {
     /// [`kernel_layers`](Beam2dBody::kernel_layers) layers and [`material_kind`](Beam2dBody::material_kind)
     /// (checked when the model is assembled). Adds the layer ties and assembly conditions of the layout.
     pub fn new(body: Beam2dBody, kernel: Arc<dyn ElementKernel>) -> Self {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`new`](Self::new) on the reference line `line`, with a [`Geometry::General`] kernel for a curved line
+    /// (its parameters get each element's reference coordinates appended). Every connection type 1 layout is
+    /// available curved: the layers' own reference lines are the mid-surface element's field shifted along its
+    /// normal (`offset_element`), so ties and joins hold exactly in the reference. Connection type 2 with more
+    /// than one layer is an error: its layers share nodes along offset lines, whose gradients cannot match the
+    /// neighbouring elements' shifted fields and the interface ties at once on an interpolated arc.
+    pub fn with_reference_line(
+        body: Beam2dBody,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, String> {
+        if let ReferenceLine::Arc { radius } = line {
+            if !(radius.is_finite() && radius > 0.0) {
+                return Err(format!("the arc radius must be positive and finite, got {radius}"));
+            }
+            if matches!(body.layout, Beam2dLayout::Layers { connection: Connection::Type2, .. })
+                && body.layers.len() > 1
+            {
+                return Err("a curved laminate takes connection \"type1\" (connection \"type2\" with more than one \
+                            layer is not available curved)"
+                    .to_string());
+            }
+            if kernel.key().geometry != Geometry::General {
+                return Err(format!("a curved beam needs a general-geometry kernel, got {}", kernel.key()));
+            }
+        }
+        Ok(Self::build(body, kernel, line))
+    }
+
+    fn build(body: Beam2dBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Self {
+        let node_reference = |s: f64, y: f64| line.node_reference(s, y);
         let n = body.elements;
         let le = body.length / n as f64;
         let bounds = layer_bounds(&body.layers);
@@ -263,9 +334,11 @@ impl Beam2dMesh {
                 let mut reference = vec![0.0; node_block * (n + 1)];
                 for i in 0..=n {
                     let node = &mut reference[node_block * i..node_block * (i + 1)];
-                    node[..6].copy_from_slice(&node_reference(i as f64 * le, 0.0));
+                    let mid = node_reference(i as f64 * le, 0.0);
+                    node[..6].copy_from_slice(&mid);
                     for v in 3..node_block / 2 {
-                        node[2 * v + 1] = 1.0; // every other layer's r_y = (0, 1)
+                        // every other layer's r_y = the reference surface's (its normal)
+                        node[2 * v..2 * v + 2].copy_from_slice(&mid[4..6]);
                     }
                 }
                 let dofs: Vec<Vec<usize>> =
@@ -297,8 +370,10 @@ impl Beam2dMesh {
                         let dofs: Vec<Vec<usize>> =
                             (0..n).map(|j| (12 * (j * l_count + k)..12 * (j * l_count + k + 1)).collect()).collect();
                         for (j, d) in dofs.iter().enumerate() {
-                            reference[d[0]..d[0] + 6].copy_from_slice(&node_reference(j as f64 * le, y_ref));
-                            reference[d[6]..d[6] + 6].copy_from_slice(&node_reference((j + 1) as f64 * le, y_ref));
+                            let (a, b) = (node_reference(j as f64 * le, 0.0), node_reference((j + 1) as f64 * le, 0.0));
+                            let [ra, rb] = offset_element(&a, &b, le, y_ref);
+                            reference[d[0]..d[0] + 6].copy_from_slice(&ra);
+                            reference[d[6]..d[6] + 6].copy_from_slice(&rb);
                         }
                         Slab { y_ref, y_bot: bot, y_top: top, first_layer: k, layer_count: 1, dofs, column_shape: None }
                     })
@@ -363,12 +438,12 @@ impl Beam2dMesh {
                     Beam2dLayout::C0Column => format!("column {j}"),
                     Beam2dLayout::Layers { .. } => format!("layer {s}, element {j}"),
                 };
-                elements.push(ElementInstance {
-                    dofs: d.clone(),
-                    params: params.clone(),
-                    kernel: kernel.clone(),
-                    label,
-                });
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if kernel.key().geometry == Geometry::General {
+                    params.extend(d.iter().map(|&i| reference.get(i).copied().unwrap_or(f64::NAN)));
+                }
+                elements.push(ElementInstance { dofs: d.clone(), params, kernel: kernel.clone(), label });
             }
         }
         let model = Model {
@@ -378,7 +453,7 @@ impl Beam2dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab, element_shape, node_block };
+        let mut mesh = Beam2dMesh { body, model, slabs, reference_slab, element_shape, node_block, line };
         mesh.add_layer_ties();
         mesh
     }
@@ -614,8 +689,13 @@ impl Beam2dMesh {
         }
     }
 
-    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
+    /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element). On a curved line dV0 =
+    /// det J0 · width dx dy of the reference field (the fibres towards the centre are shorter), applied as the
+    /// virtual work of ρ g at every point of the exact mass rule ([`beam2d12::for_mass_points`]).
     pub fn gravity(&mut self, g: [f64; 2]) {
+        if self.line != ReferenceLine::Straight {
+            return self.gravity_on_reference(g);
+        }
         let bounds = layer_bounds(&self.body.layers);
         let (le, width) = (self.element_length(), self.body.width);
         for slab in &self.slabs {
@@ -638,6 +718,36 @@ impl Beam2dMesh {
                 }
             }
         }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0, for any layout (through each slab's
+    /// field, like [`point_load`](Self::point_load)).
+    fn gravity_on_reference(&mut self, g: [f64; 2]) {
+        let bounds = layer_bounds(&self.body.layers);
+        let (le, width) = (self.element_length(), self.body.width);
+        let mut force = vec![0.0; self.model.n_coords];
+        for (s, slab) in self.slabs.iter().enumerate() {
+            let layers: Vec<(f64, f64, f64)> = (slab.first_layer..slab.first_layer + slab.layer_count)
+                .map(|k| (bounds[k].0 - slab.y_ref, bounds[k].1 - slab.y_ref, self.body.layers[k].density))
+                .collect();
+            let mut points = Vec::new();
+            beam2d12::for_mass_points(le, width, &layers, |xi, y, w| points.push((xi, y, w)));
+            for column in 0..slab.dofs.len() {
+                for &(xi, y, w) in &points {
+                    let at = self.point(s, column, xi, y);
+                    let point = at.get();
+                    let rx = laminate::evaluate(&point, Derivative::Dx, &self.model.reference);
+                    let ry = laminate::evaluate(&point, Derivative::Dy, &self.model.reference);
+                    let det = (rx[0] * ry[1] - rx[1] * ry[0]).abs();
+                    for (row, gc) in point.rows(Derivative::Value).iter().zip(g) {
+                        for &(d, v) in row {
+                            force[d] += w * det * gc * v;
+                        }
+                    }
+                }
+            }
+        }
+        self.model.external_force.iter_mut().zip(&force).for_each(|(f, add)| *f += add);
     }
 
     /// Total mass of the body.
@@ -677,6 +787,17 @@ impl Beam2dMesh {
         }
         vec![("translation along x".into(), tx), ("translation along y".into(), ty), ("rotation about z".into(), rz)]
     }
+}
+
+/// Nodal blocks (A, B) of the element whose reference line is the line y = `y` of the element with mid-surface
+/// blocks `a`, `b` and length `le`: r = r⁰ + y r_y⁰, r_x = r_x⁰ + y (r_y⁰,B − r_y⁰,A)/le, r_y = r_y⁰. Its field is
+/// exactly the mid-surface element's field shifted by y (the Hermite interpolant of a linear function is that
+/// function), so layer ties and joins hold exactly in the reference, also on a curved line; on a straight line
+/// these are the offset line's own blocks.
+fn offset_element(a: &[f64; 6], b: &[f64; 6], le: f64, y: f64) -> [[f64; 6]; 2] {
+    let slope = [(b[4] - a[4]) / le, (b[5] - a[5]) / le];
+    let block = |n: &[f64; 6]| [n[0] + y * n[4], n[1] + y * n[5], n[2] + y * slope[0], n[3] + y * slope[1], n[4], n[5]];
+    [block(a), block(b)]
 }
 
 /// A slab's field at one local point, owned long enough to borrow as an [`ElementPoint`].
@@ -727,6 +848,91 @@ mod tests {
             _ => select(key, KernelChoice::Generic).expect("generic kernel").0,
         };
         Beam2dMesh::new(body, kernel)
+    }
+
+    /// A quarter circle of radius 0.5 with `thicknesses` on `layout`, general-geometry kernel.
+    fn curved_mesh(thicknesses: &[f64], layout: Beam2dLayout, elements: usize) -> Result<Beam2dMesh, String> {
+        let layers = thicknesses.iter().map(|&h| Beam2dLayer::isotropic(h, 1e9, 1e9, 1000.0)).collect();
+        let length = 0.25 * std::f64::consts::PI;
+        let support_layers = SupportLayers::Reference;
+        let body = Beam2dBody { length, width: 0.05, elements, layers, layout, support_layers };
+        let key = KernelKey {
+            element: ElementKind::Beam2D12,
+            material: MaterialKind::SvkIsotropic,
+            integration: Integration::Full,
+            layers: body.kernel_layers(),
+            geometry: Geometry::General,
+        };
+        let kernel = match layout {
+            Beam2dLayout::C0Column => generic_column(key, body.reference_layer()).expect("generic column"),
+            _ => select(key, KernelChoice::Generic).expect("generic kernel").0,
+        };
+        Beam2dMesh::with_reference_line(body, kernel, ReferenceLine::Arc { radius: 0.5 })
+    }
+
+    /// Curved self-weight on every type 1 layout: the virtual work of the y translation is the weight of the
+    /// curved body, Σ ρ_k g width L (h_k − (y_top² − y_bot²)/(2R)) (∫ (1 − y/R) dy over each layer), to 2e-4 at
+    /// 40 elements (2.25° each). The interpolated reference is slightly thinner than the arc between nodes (its
+    /// r_y is linear between the unit nodal normals, |r_y| = cos(θ_e/2) mid-element: −θ_e²/8 = −1.9e-4 here);
+    /// the straight measure (no det J0) would be off by 1.7e-3.
+    #[test]
+    fn curved_gravity_is_the_weight_of_the_curved_body() {
+        let h = [0.01, 0.004, 0.02];
+        let rho = [1000.0, 7800.0, 2700.0];
+        let radius = 0.5;
+        for layout in
+            layouts().into_iter().filter(|l| !matches!(l, Beam2dLayout::Layers { connection: Connection::Type2, .. }))
+        {
+            let mut m = curved_mesh(&h, layout, 40).expect("curved mesh");
+            m.body.layers.iter_mut().zip(rho).for_each(|(l, r)| l.density = r);
+            m.gravity([0.0, -10.0]);
+            let work: f64 = m.rigid_body_modes()[1].1.iter().zip(&m.model.external_force).map(|(a, b)| a * b).sum();
+            let bounds = layer_bounds(&m.body.layers);
+            let weight: f64 = bounds
+                .iter()
+                .zip(rho)
+                .map(|(&(b, t), r)| r * m.body.width * m.body.length * ((t - b) - (t * t - b * b) / (2.0 * radius)))
+                .sum::<f64>()
+                * -10.0;
+            let straight = -10.0 * m.mass();
+            println!("{layout:?}: weight {work:.6} vs {weight:.6}, rel {:.2e}", (work - weight) / weight);
+            assert!((work - weight).abs() < 2e-4 * weight.abs(), "{layout:?}: {work} vs {weight}");
+            assert!((straight - weight).abs() > 1e-3 * weight.abs(), "{layout:?}: the test does not see det J0");
+        }
+    }
+
+    /// Curved laminates on every connection type 1 layout: the reference satisfies every tie, join and support
+    /// row (to 1e-14 m), and every element is stress-free there (|Q(e0)| ≤ 1e-12 of the force of a 1% stretch).
+    /// Type 2 with several layers is refused.
+    #[test]
+    fn curved_reference_satisfies_every_row_and_is_stress_free() {
+        let h = [0.01, 0.004, 0.02];
+        for layout in layouts() {
+            let mesh = curved_mesh(&h, layout, 5);
+            let Beam2dLayout::Layers { connection: Connection::Type2, .. } = layout else {
+                let mut m = mesh.expect("curved type 1 mesh");
+                m.support(0, Beam2dSupport::Clamped, "clamp");
+                m.support(5, Beam2dSupport::Pinned, "pin");
+                for row in &m.model.constraints.rows {
+                    let v: f64 = row.terms.iter().map(|&(i, a)| a * m.model.reference[i]).sum();
+                    assert!((v - row.rhs).abs() < 1e-14, "{layout:?}: {} violated by {:e}", row.label, v - row.rhs);
+                }
+                eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
+                for el in &m.model.elements {
+                    let e0: Vec<f64> = el.dofs.iter().map(|&i| m.model.reference[i]).collect();
+                    let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
+                    let n = el.kernel.n_coords();
+                    let (mut q, mut q_ref) = (vec![0.0; n], vec![0.0; n]);
+                    el.kernel.force(&e0, &el.params, &mut q);
+                    el.kernel.force(&stretched, &el.params, &mut q_ref);
+                    let scale = q_ref.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let worst = q.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    assert!(worst <= 1e-12 * scale, "{layout:?} {}: |Q(e0)| {worst:e} vs {scale:e}", el.label);
+                }
+                continue;
+            };
+            assert!(mesh.is_err(), "{layout:?}");
+        }
     }
 
     fn layouts() -> Vec<Beam2dLayout> {

@@ -8,6 +8,9 @@
 //! eliminated (the explicit route, equal to round-off). Type 2 always uses separate layer elements. Supports of
 //! layers with their own fields follow `layer_supports` (default `every_layer` for type 2 — the naive choice,
 //! whose rows that repeat the ties are reported as redundant — and `reference` for type 1).
+//!
+//! `body.radius` makes the reference line a circular arc ([`ReferenceLine::Arc`]): the elements run on the
+//! general-geometry kernel (there are no generated ones), material points are (arc length, normal offset).
 
 use std::rc::Rc;
 
@@ -15,7 +18,7 @@ use super::{BuiltModel, ProbeEvaluator, SceneLayout, beam_support_end, kernel_ch
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
-use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport};
+use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine};
 use crate::scene::{LoadSpec, Scene, SupportKind};
 
 /// Build the model of a validated beam2d scene.
@@ -67,7 +70,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         material: beam.material_kind(),
         integration: Integration::Full,
         layers: beam.kernel_layers(),
-        geometry: Geometry::Prismatic,
+        geometry: if body.radius.is_some() { Geometry::General } else { Geometry::Prismatic },
     };
     let choice = kernel_choice(body.kernel);
     let (kernel, notice) = match layout {
@@ -81,7 +84,12 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Some(r) => format!("{key}-c0r{r}"),
         None => key.to_string(),
     };
-    let mut mesh = Beam2dMesh::new(beam, kernel);
+    let line = match body.radius {
+        Some(radius) => ReferenceLine::Arc { radius },
+        None => ReferenceLine::Straight,
+    };
+    let mut mesh =
+        Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
 
     for (i, support) in scene.supports.iter().enumerate() {
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);

@@ -142,6 +142,40 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
         positive(file, &format!("body.layers[{i}].thickness"), layer.thickness)?;
         finite(file, &format!("body.layers[{i}].angle"), layer.angle)?;
     }
+    if let Some(radius) = b.radius {
+        curved_body(b, radius, file)?;
+    }
+    Ok(())
+}
+
+/// A curved beam (`body.radius`): beam2d, R > H/2 (the inner face keeps a positive reference volume), and a
+/// single layer or connection type 1 (type 2 laminates are not available curved).
+fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
+    positive(file, "body.radius", radius)?;
+    if b.element != ElementType::Beam2d {
+        return Err(not_available(
+            file,
+            "body.radius",
+            &format!("a curved reference for {}", b.element.name()),
+            "\"beam2d\" (curved beam3d and plate bodies exist at the kernel level only)",
+        ));
+    }
+    let h = b.total_thickness();
+    if radius <= 0.5 * h {
+        return Err(value_error(
+            file,
+            "body.radius",
+            format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
+        ));
+    }
+    if b.layers.len() > 1 && b.connection == Connection::Type2 {
+        return Err(value_error(
+            file,
+            "body.radius",
+            "a curved laminate takes connection \"type1\" (any continuity and layer_elements); connection \
+             \"type2\" with more than one layer is not available curved",
+        ));
+    }
     Ok(())
 }
 
