@@ -2,8 +2,8 @@
 //! readable source text.
 //!
 //! The function reads each used input and parameter once into a `let`, computes every planned node in its
-//! own `let tN: f64 = …;` (the arithmetic form and the op count come from [`crate::schedule`]), and ends with
-//! the stores. Node variables are `t<id>` (power temporaries `t<id>p<k>`); input and parameter locals are
+//! own `let tN: f64 = …;` (the arithmetic form and the op count come from [`crate::schedule`]), and writes
+//! each store right after its value is computed, stores keeping their given order. Node variables are `t<id>` (power temporaries `t<id>p<k>`); input and parameter locals are
 //! `<array>_<index>`, so the two families never collide. Negative literals are written as a unary minus in
 //! front of a positive literal, only where precedence makes that exact (`-2f64 * x` is `(-2)·x`). No
 //! `mul_add`: without the `fma` target feature it is a libm call. The output depends only on the graph and
@@ -63,7 +63,7 @@ pub struct FunctionSpec {
     pub params: (String, usize),
     /// Output arguments `name: &mut [f64; len]`, after inputs and params.
     pub outputs: Vec<OutputArray>,
-    /// The writes, emitted in this order after all computation.
+    /// The writes, emitted in this order, each as soon as its value (and every earlier write) is computed.
     pub stores: Vec<Store>,
 }
 
@@ -107,7 +107,6 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
     // completed, so each token is built once and never copied between intermediate streams.
     let w = Writer { g, input: &f.inputs.0, param: &f.params.0 };
     let mut body = Body { tokens: Vec::new(), stmt_start: 0, text: String::new(), statements: 0 };
-    let mut ops = OpCount::default();
     for (array, indices, var) in [(&f.inputs.0, &plan.inputs, w.input), (&f.params.0, &plan.params, w.param)] {
         for &i in indices {
             let t = body.begin_let(leaf_var(var, i));
@@ -117,18 +116,25 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
             body.end();
         }
     }
-    for &id in &plan.lets {
-        let form = plan.form(g, id);
-        ops += form.ops();
-        w.compute(&mut body, id, &form);
+    // Each store is written as soon as its value is computed (stores keep their relative order), so a value
+    // does not stay live until the end of a long function just to be stored.
+    let mut position = vec![0usize; g.len()];
+    for (k, &id) in plan.lets.iter().enumerate() {
+        position[id.index()] = k + 1;
     }
-    let lets = body.statements;
-
-    let mut output_used = vec![false; f.outputs.len()];
+    let mut at = Vec::with_capacity(f.stores.len());
+    let mut last = 0;
     for s in &f.stores {
+        last = last.max(position[s.value.index()]);
+        at.push(last);
+    }
+    let mut output_used = vec![false; f.outputs.len()];
+    let mut next_store = 0;
+    let mut ops = OpCount::default();
+    let mut store = |body: &mut Body, ops: &mut OpCount, s: &Store| {
         let accumulate = s.mode == StoreMode::Accumulate;
         if accumulate && g.as_constant(s.value) == Some(0.0) {
-            continue; // `+= 0.0` does nothing
+            return; // `+= 0.0` does nothing
         }
         output_used[s.output] = true;
         ops.adds += u64::from(accumulate);
@@ -142,7 +148,20 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
         t.push(Punct::new('=', Spacing::Alone).into());
         w.store_value(t, s.value);
         body.end();
+    };
+    for k in 0..=plan.lets.len() {
+        if k > 0 {
+            let id = plan.lets[k - 1];
+            let form = plan.form(g, id);
+            ops += form.ops();
+            w.compute(&mut body, id, &form);
+        }
+        while next_store < f.stores.len() && at[next_store] == k {
+            store(&mut body, &mut ops, &f.stores[next_store]);
+            next_store += 1;
+        }
     }
+    let lets = body.statements;
 
     let arg = |name: &str, used: bool| if used { ident(name) } else { format_ident!("_{}", name) };
     let mut args = Vec::with_capacity(2 + f.outputs.len());

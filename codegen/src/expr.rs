@@ -14,7 +14,8 @@
 //!   zero constant is dropped (`x + 0 → x`); like terms are combined (`c1·x + c2·x → (c1+c2)·x`, a term's
 //!   coefficient being the leading constant of a product) and terms whose coefficient becomes 0 are dropped;
 //!   a coefficient common to every term (up to sign) is factored out (`c·a − c·b → c·(a − b)`); the remaining
-//!   terms are sorted by id; a single remaining term is returned as is.
+//!   terms are sorted by id; a single remaining term is returned as is. [`Graph::accumulate`] is the one
+//!   exception to flattening: a running sum `acc + term` whose `acc` stays a nested operand.
 //! * **Products** ([`Graph::product`]): constants are multiplied into one coefficient (`x·0 → 0`, `x·1 → x`);
 //!   a product is a pure `Mul` of sorted non-constant factors, and a scaled product is `Mul[c, pure]`. A nested
 //!   product stays one shared factor (flattening it into every user would destroy common subexpressions such
@@ -224,6 +225,18 @@ impl Graph {
     /// `a + b`.
     pub fn add(&mut self, a: ExprId, b: ExprId) -> ExprId {
         self.sum(&[a, b])
+    }
+
+    /// `acc + term` as a two-operand sum that keeps `acc` as one operand instead of flattening it into the
+    /// new node: a running sum (a quadrature sum accumulated point by point), so each term is consumed where
+    /// it is computed and the emitted code keeps short live ranges. The value is exactly `acc + term`;
+    /// constants and zeros go through [`Graph::sum`].
+    pub fn accumulate(&mut self, acc: ExprId, term: ExprId) -> ExprId {
+        if self.as_constant(acc).is_some() || self.as_constant(term).is_some() || acc == term {
+            return self.sum(&[acc, term]);
+        }
+        let (a, b) = if acc < term { (acc, term) } else { (term, acc) };
+        self.intern(Node::Add(vec![a, b].into_boxed_slice()))
     }
 
     /// `a - b`, i.e. `a + (-1)·b`.

@@ -1,15 +1,19 @@
-//! From a [`KernelSpec`] to a generated Rust module: expansion at each quadrature point, differentiation for the
-//! Jacobian, and emission of one force function and one force + Jacobian function per point.
+//! From a [`KernelSpec`] to a generated Rust module: expansion at the quadrature points, the Jacobian in
+//! tangent form, and emission of the force and one force + Jacobian function per ξ station.
 //!
-//! Each quadrature point gets its own [`Graph`], so its shape-function numbers are baked in and its DAG stays
-//! small. The Jacobian K = ∂Q/∂e is symmetric (Q is the gradient of the strain energy): only its upper triangle
-//! is differentiated and emitted, and the entry function mirrors it.
+//! Each station gets its own [`Graph`], so its shape-function numbers are baked in and its DAG stays small.
+//! On a prismatic reference the gradients are affine in the thickness coordinates over a station
+//! ([`crate::element::station_geometry`]), so the points' weighted stress and tangent are summed into
+//! thickness moments first and the element-sized contraction is done once per station instead of once per
+//! point (which took 1.2–2.3× the flops on every element: see [`station_kernel`]). The Jacobian
+//! K = ∂Q/∂e is symmetric (Q is the gradient of the strain energy): only its upper triangle is formed and
+//! emitted, and the entry function mirrors it.
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use crate::column::layer_coordinates;
-use crate::element::{LawPart, Point, point_geometry, points};
+use crate::element::{LawPart, Point, points, station_geometry, thickness};
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
 use crate::material::{Law, law, voigt_pairs};
@@ -35,7 +39,7 @@ pub struct GeneratedKernel {
     pub lets: usize,
 }
 
-/// Force and upper-triangle Jacobian contributions of one quadrature point.
+/// Force and upper-triangle Jacobian contributions of one quadrature point or one station.
 struct PointKernel {
     /// Q_g, length n.
     force: Vec<ExprId>,
@@ -43,44 +47,23 @@ struct PointKernel {
     upper: Vec<(usize, usize, ExprId)>,
 }
 
-/// Continuum expansion at one point (any dimension, any law S(E)):
-///
-/// F = Σ_k e_k ⊗ ∇S_k, E = ½(FᵀF − I), S = S(E) with tangent C = ∂S/∂E from the law's DAG,
-/// Q_(a,c) = w Σ_α ∇S_a,α (F S)_cα, and the Jacobian in tangent form
-/// K_(a,c),(b,d) = Σ_αδ ∇S_a,α ∇S_b,δ Ã_αc,δd with Ã_αc,δd = Σ_vu M_v,αc (wC)_vu M_u,δd + δ_cd wS_αδ,
-/// where M_v,αc = ∂ε_v/∂F_cα (Voigt strain). Zero gradients vanish from the DAG, and the geometric part is
-/// shared between components — the Kronecker structure r = Σ S_k e_k costs nothing.
-fn point_kernel(
-    g: &mut Graph,
-    spec: &KernelSpec,
-    law: &Law,
-    pt: &Point,
-    coords: &[ExprId],
-    jacobian: bool,
-) -> PointKernel {
-    let d = spec.dim();
-    let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
-    let geo = point_geometry(g, spec, pt, layer_base);
-    let shapes = geo.grads.len();
-    // F[c][β] = Σ_k e[k d + c] ∂S_k/∂X_β.
-    let f: Vec<Vec<ExprId>> = (0..d)
-        .map(|c| {
-            (0..d)
-                .map(|beta| {
-                    let terms: Vec<ExprId> =
-                        (0..shapes).map(|k| g.mul(geo.grads[k][beta], coords[k * d + c])).collect();
-                    g.sum(&terms)
-                })
-                .collect()
-        })
-        .collect();
+/// The material response of one point, weighted by its dV0: P = F (wS) as `p[c][α]`, and (for the
+/// Jacobian) the tangent Ã_(α,c),(δ,dd) = Σ_vu M_v,αc (wC)_vu M_u,δdd + δ_c,dd wS_αδ, slot (α, c) = α d + c.
+struct Response {
+    p: Vec<Vec<ExprId>>,
+    a_tilde: Vec<Vec<ExprId>>,
+}
+
+/// E = ½(FᵀF − I), S = S(E) with tangent C = ∂S/∂E from the law's DAG, weighted by `weight`; M_v,αc =
+/// ∂ε_v/∂F_cα (Voigt strain).
+fn response(g: &mut Graph, d: usize, law: &Law, f: &[Vec<ExprId>], weight: ExprId, jacobian: bool) -> Response {
     // Voigt Green strain: normal entries E_αα = ½(F_:α·F_:α − 1), shear entries 2E_αβ = F_:α·F_:β.
     let pairs = voigt_pairs(d);
-    let column = |f: &Vec<Vec<ExprId>>, a: usize| -> Vec<ExprId> { (0..d).map(|c| f[c][a]).collect() };
+    let column = |f: &[Vec<ExprId>], a: usize| -> Vec<ExprId> { (0..d).map(|c| f[c][a]).collect() };
     let strain: Vec<ExprId> = pairs
         .iter()
         .map(|&(a, b)| {
-            let (fa, fb) = (column(&f, a), column(&f, b));
+            let (fa, fb) = (column(f, a), column(f, b));
             let dot = g.dot(&fa, &fb);
             if a == b {
                 let m = g.constant(-1.0);
@@ -92,29 +75,22 @@ fn point_kernel(
         })
         .collect();
     let stress = g.import(&law.graph, &law.stress, &strain);
-    let ws_voigt: Vec<ExprId> = stress.iter().map(|&s| g.mul(geo.weight, s)).collect();
+    let ws_voigt: Vec<ExprId> = stress.iter().map(|&s| g.mul(weight, s)).collect();
     let mut ws = vec![vec![g.zero(); d]; d];
     for (v, &(a, b)) in pairs.iter().enumerate() {
         ws[a][b] = ws_voigt[v];
         ws[b][a] = ws_voigt[v];
     }
-    // P = F (wS); Q_(a,c) = Σ_α ∇S_a,α P[c][α].
+    // P = F (wS).
     let p: Vec<Vec<ExprId>> = (0..d).map(|c| (0..d).map(|alpha| g.dot(&f[c], &column(&ws, alpha))).collect()).collect();
-    let force: Vec<ExprId> = (0..shapes * d)
-        .map(|i| {
-            let (a, c) = (i / d, i % d);
-            g.dot(&geo.grads[a], &p[c])
-        })
-        .collect();
     if !jacobian {
-        return PointKernel { force, upper: Vec::new() };
+        return Response { p, a_tilde: Vec::new() };
     }
     // Tangent imported at this strain (constant for SVK), weighted.
     let flat: Vec<ExprId> = law.tangent.iter().flatten().copied().collect();
     let c_flat = g.import(&law.graph, &flat, &strain);
     let nv = pairs.len();
-    let wc: Vec<Vec<ExprId>> =
-        (0..nv).map(|u| (0..nv).map(|v| g.mul(geo.weight, c_flat[u * nv + v])).collect()).collect();
+    let wc: Vec<Vec<ExprId>> = (0..nv).map(|u| (0..nv).map(|v| g.mul(weight, c_flat[u * nv + v])).collect()).collect();
     // M_v,(α,c) = ∂ε_v/∂F_cα: normal (γ,γ): δ_αγ 2·½ F_cγ = δ_αγ F_cγ; shear (γ,η): δ_αγ F_cη + δ_αη F_cγ.
     let zero = g.zero();
     let m = |v: usize, alpha: usize, c: usize| -> ExprId {
@@ -150,19 +126,42 @@ fn point_kernel(
             a_tilde[j][i] = value;
         }
     }
-    // V_a,(c; δ,dd) = Σ_α ∇S_a,α Ã_(α,c),(δ,dd), then K_(a,c),(b,dd) = Σ_δ V_a,(c;δ,dd) ∇S_b,δ.
-    let slot = |alpha: usize, c: usize| alpha * d + c;
+    Response { p, a_tilde }
+}
+
+/// The element-sized contraction with gradients `grads[a][j]` (j over `grads[a].len()` gradient slots):
+/// Q_(a,c) = Σ_j grads_a,j P_c,j and, given `a_hat` (slot (j, c) = j d + c, symmetric),
+/// K_(a,c),(b,dd) = Σ_δ V_a,(c;δ,dd) grads_b,δ with V_a,(c;δ,dd) = Σ_j grads_a,j Â_(j,c),(δ,dd).
+/// Zero gradients vanish from the DAG.
+fn contract(
+    g: &mut Graph,
+    d: usize,
+    grads: &[Vec<ExprId>],
+    p: &[Vec<ExprId>],
+    a_hat: Option<&Vec<Vec<ExprId>>>,
+) -> PointKernel {
+    let shapes = grads.len();
+    let slots = grads[0].len();
+    let force: Vec<ExprId> = (0..shapes * d)
+        .map(|i| {
+            let (a, c) = (i / d, i % d);
+            g.dot(&grads[a], &p[c])
+        })
+        .collect();
+    let Some(a_hat) = a_hat else {
+        return PointKernel { force, upper: Vec::new() };
+    };
+    let slot = |j: usize, c: usize| j * d + c;
     let mut upper = Vec::new();
     for a in 0..shapes {
         let v: Vec<Vec<Vec<ExprId>>> = (0..d)
             .map(|c| {
-                (0..d)
+                (0..slots)
                     .map(|delta| {
                         (0..d)
                             .map(|dd| {
-                                let col: Vec<ExprId> =
-                                    (0..d).map(|alpha| a_tilde[slot(alpha, c)][slot(delta, dd)]).collect();
-                                g.dot(&geo.grads[a], &col)
+                                let col: Vec<ExprId> = (0..slots).map(|j| a_hat[slot(j, c)][slot(delta, dd)]).collect();
+                                g.dot(&grads[a], &col)
                             })
                             .collect()
                     })
@@ -173,13 +172,111 @@ fn point_kernel(
             let i = a * d + c;
             for j in i..shapes * d {
                 let (b, dd) = (j / d, j % d);
-                let col: Vec<ExprId> = (0..d).map(|delta| v[c][delta][dd]).collect();
-                let value = g.dot(&col, &geo.grads[b]);
+                let col: Vec<ExprId> = (0..slots).map(|delta| v[c][delta][dd]).collect();
+                let value = g.dot(&col, &grads[b]);
                 upper.push((i, j, value));
             }
         }
     }
     PointKernel { force, upper }
+}
+
+/// F[c][β] = Σ_k e[k d + c] grads[k][β].
+fn deformation_gradient(g: &mut Graph, d: usize, grads: &[Vec<ExprId>], coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+    (0..d)
+        .map(|c| {
+            (0..d)
+                .map(|beta| {
+                    let terms: Vec<ExprId> =
+                        (0..grads.len()).map(|k| g.mul(grads[k][beta], coords[k * d + c])).collect();
+                    g.sum(&terms)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The points of one station (same ξ, any layers and law parts) with the thickness summed first.
+///
+/// With ∇S_a,α(p) = Σ_m t_m(p) Gm_aα (t_0 ≡ 1, [`station_geometry`]): F(p) = Σ_m t_m(p) Fm with
+/// Fm = Σ_k e_k ⊗ Gm_k, and
+/// Q_(a,c) = Σ_(m,α) Gm_aα P̂_c,(m,α),       P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα,
+/// K_(a,c),(b,dd) = Σ_(m,α),(n,δ) Gm_aα Gn_bδ Â_(m,α,c),(n,δ,dd),  Â = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd),
+/// i.e. [`contract`] over the extended gradient slots (m, α), once per station instead of once per point.
+/// Slots whose G column is zero for every shape (most Gm columns) are never formed.
+///
+/// Flops of force + Jacobian against contracting every point (the previous generator): Beam2D12 L1 5870 →
+/// 3703, L4 22925 → 10423, its C0 column L2 14154 → 9625; BE24 18568 → 10327, BE24 Poisson split L1
+/// 23054 → 12500, L3 68498 → 30194; Plate48 L1 263182 → 160286. No element is cheaper per point.
+fn station_kernel(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[&Point],
+    coords: &[ExprId],
+    jacobian: bool,
+) -> PointKernel {
+    let d = spec.dim();
+    let station = station_geometry(g, spec, pts[0].xi);
+    let nm = station.basis.len();
+    let shapes = station.basis[0].len();
+    let slots = nm * d;
+    // ext[k][(m, α)] = Gm_kα.
+    let ext: Vec<Vec<ExprId>> =
+        (0..shapes).map(|k| (0..nm).flat_map(|m| station.basis[m][k].iter().copied()).collect()).collect();
+    let zero = g.zero();
+    let one = g.one();
+    let active: Vec<bool> = (0..slots).map(|j| ext.iter().any(|row| row[j] != zero)).collect();
+    let fm: Vec<Vec<Vec<ExprId>>> =
+        station.basis.iter().map(|basis| deformation_gradient(g, d, basis, coords)).collect();
+    let n_hat = slots * d;
+    // Running sums over the points (each point's terms are consumed where they are computed).
+    let mut p_hat: Vec<Vec<ExprId>> = vec![vec![zero; slots]; d];
+    let mut a_hat: Vec<Vec<ExprId>> = vec![vec![zero; n_hat]; if jacobian { n_hat } else { 0 }];
+    for pt in pts {
+        let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
+        let (t, weight) = thickness(g, spec, pt, layer_base);
+        let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
+        let f: Vec<Vec<ExprId>> = (0..d)
+            .map(|c| {
+                (0..d)
+                    .map(|beta| {
+                        let terms: Vec<ExprId> = (0..nm).map(|m| g.mul(tt[m], fm[m][c][beta])).collect();
+                        g.sum(&terms)
+                    })
+                    .collect()
+            })
+            .collect();
+        let r = response(g, d, &laws[pt.layer][pt.part as usize], &f, weight, jacobian);
+        for (c, row) in p_hat.iter_mut().enumerate() {
+            for j in (0..slots).filter(|&j| active[j]) {
+                let (m, alpha) = (j / d, j % d);
+                let term = g.mul(tt[m], r.p[c][alpha]);
+                row[j] = g.accumulate(row[j], term);
+            }
+        }
+        if !jacobian {
+            continue;
+        }
+        for i in (0..n_hat).filter(|&i| active[i / d]) {
+            let (m, alpha, c) = (i / (d * d), (i / d) % d, i % d);
+            for j in (i..n_hat).filter(|&j| active[j / d]) {
+                let (n, delta, dd) = (j / (d * d), (j / d) % d, j % d);
+                let s = g.mul(tt[m], tt[n]);
+                let term = g.mul(s, r.a_tilde[alpha * d + c][delta * d + dd]);
+                a_hat[i][j] = g.accumulate(a_hat[i][j], term);
+            }
+        }
+    }
+    if !jacobian {
+        return contract(g, d, &ext, &p_hat, None);
+    }
+    for i in 0..n_hat {
+        for j in 0..i {
+            a_hat[i][j] = a_hat[j][i];
+        }
+    }
+    contract(g, d, &ext, &p_hat, Some(&a_hat))
 }
 
 /// Index of K[i][j] (j ≥ i) in the packed upper triangle, row-major: Σ_{r<i} (n − r) + (j − i).
@@ -206,40 +303,45 @@ fn emit_group(
         }
         Some(reference) => layer_coordinates(&mut g, spec, reference),
     };
-    let mut force = vec![Vec::new(); n];
-    let mut upper: Vec<Vec<ExprId>> = vec![Vec::new(); n * (n + 1) / 2];
-    for layer in 0..spec.layers {
-        let pts: Vec<&Point> = group.iter().filter(|p| p.layer == layer).collect();
+    let zero = g.zero();
+    let mut force = vec![zero; n];
+    let mut upper = vec![zero; n * (n + 1) / 2];
+    // Regions of points sharing element coordinates: the whole group, or (C0 column) each layer.
+    let regions = if spec.column.is_some() { spec.layers } else { 1 };
+    for layer in 0..regions {
+        let pts: Vec<&Point> = group.iter().filter(|p| spec.column.is_none() || p.layer == layer).collect();
         if pts.is_empty() {
             continue;
         }
-        let contributions: Vec<PointKernel> = pts
-            .iter()
-            .map(|pt| point_kernel(&mut g, spec, &laws[layer][pt.part as usize], pt, &layer_coords[layer], jacobian))
-            .collect();
-        // Sum over the layer's points in its element coordinates first, then map once to the inputs.
-        let q_e: Vec<ExprId> = (0..n_element)
-            .map(|i| {
-                let terms: Vec<ExprId> = contributions.iter().map(|c| c.force[i]).collect();
-                g.sum(&terms)
-            })
-            .collect();
+        // Sum over the region's points (or stations) in its element coordinates first, then map once to the
+        // inputs; running sums, so each contribution is consumed where it is computed.
+        let mut q_e = vec![g.zero(); n_element];
         let mut k_e = vec![vec![g.zero(); n_element]; n_element];
-        if jacobian {
-            for (slot, &(i, j, _)) in contributions[0].upper.iter().enumerate() {
-                let terms: Vec<ExprId> = contributions.iter().map(|c| c.upper[slot].2).collect();
-                let v = g.sum(&terms);
-                k_e[i][j] = v;
-                k_e[j][i] = v;
+        let mut add = |g: &mut Graph, c: PointKernel| {
+            for (i, &v) in c.force.iter().enumerate() {
+                q_e[i] = g.accumulate(q_e[i], v);
+            }
+            for &(i, j, v) in &c.upper {
+                k_e[i][j] = g.accumulate(k_e[i][j], v);
+            }
+        };
+        for station in stations(&pts) {
+            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[layer], jacobian);
+            add(&mut g, c);
+        }
+        for i in 0..n_element {
+            for j in 0..i {
+                k_e[i][j] = k_e[j][i];
             }
         }
         match spec.column {
             None => {
                 for i in 0..n {
-                    force[i].push(q_e[i]);
+                    force[i] = g.accumulate(force[i], q_e[i]);
                     if jacobian {
                         for j in i..n {
-                            upper[packed_upper(n, i, j)].push(k_e[i][j]);
+                            let idx = packed_upper(n, i, j);
+                            upper[idx] = g.accumulate(upper[idx], k_e[i][j]);
                         }
                     }
                 }
@@ -249,7 +351,8 @@ fn emit_group(
                 let t = jacobian_of(&mut g, &layer_coords[layer], n);
                 for m in 0..n {
                     let col: Vec<ExprId> = (0..n_element).map(|i| t[i][m]).collect();
-                    force[m].push(g.dot(&col, &q_e));
+                    let v = g.dot(&col, &q_e);
+                    force[m] = g.accumulate(force[m], v);
                 }
                 if jacobian {
                     let kt: Vec<Vec<ExprId>> = (0..n_element)
@@ -266,7 +369,9 @@ fn emit_group(
                         let tm: Vec<ExprId> = (0..n_element).map(|i| t[i][m]).collect();
                         for mm in m..n {
                             let col: Vec<ExprId> = (0..n_element).map(|i| kt[i][mm]).collect();
-                            upper[packed_upper(n, m, mm)].push(g.dot(&tm, &col));
+                            let v = g.dot(&tm, &col);
+                            let idx = packed_upper(n, m, mm);
+                            upper[idx] = g.accumulate(upper[idx], v);
                         }
                     }
                 }
@@ -276,15 +381,11 @@ fn emit_group(
     let mut stores: Vec<Store> = force
         .iter()
         .enumerate()
-        .map(|(i, terms)| {
-            let value = g.sum(terms);
-            Store { output: 0, index: i, value, mode: StoreMode::Accumulate }
-        })
+        .map(|(i, &value)| Store { output: 0, index: i, value, mode: StoreMode::Accumulate })
         .collect();
     let mut outputs = vec![OutputArray { name: "q".into(), len: n }];
     if jacobian {
-        for (index, terms) in upper.iter().enumerate() {
-            let value = g.sum(terms);
+        for (index, &value) in upper.iter().enumerate() {
             stores.push(Store { output: 1, index, value, mode: StoreMode::Accumulate });
         }
         outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
@@ -306,6 +407,18 @@ fn emit_group(
             stores,
         },
     )
+}
+
+/// `pts` grouped by station (equal ξ), in order of first appearance.
+fn stations<'a>(pts: &[&'a Point]) -> Vec<Vec<&'a Point>> {
+    let mut out: Vec<Vec<&Point>> = Vec::new();
+    for &pt in pts {
+        match out.iter_mut().find(|s| s[0].xi == pt.xi) {
+            Some(station) => station.push(pt),
+            None => out.push(vec![pt]),
+        }
+    }
+    out
 }
 
 /// `t[i][m] = ∂coords[i]/∂Input(m)` of linear coordinate expressions.

@@ -50,12 +50,11 @@ pub fn shape_gradients(g: &mut Graph, xi: f64, y: ExprId, inv_l: ExprId) -> [(Ex
     [(s1x, zero), (s2x, zero), (s3x, s3y), (s4x, zero), (s5x, zero), (y_over_l, s6y)]
 }
 
-/// Gradients and weight at `pt`: y = mid + t·h/2 in the layer, dV0 = width · l dξ · (h/2) dt.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+/// The layer's y = mid + t·h/2 at `pt` and the point's dV0 = width · l dξ · (h/2) dt.
+pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
     let (y_bot, y_top) = (g.param(layer_base), g.param(layer_base + 1));
-    let inv_l = g.powi(l, -1);
     let height = g.sub(y_top, y_bot);
     let half_height = g.scale(0.5, height);
     let mid = {
@@ -70,6 +69,19 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
         let w = g.product(&[l, half_height, width]);
         g.scale(pt.weight, w)
     };
-    let grads = shape_gradients(g, pt.xi[0], y, inv_l).iter().map(|&(x, y)| vec![x, y]).collect();
+    (vec![y], weight)
+}
+
+/// Gradients `[k][α]` at ξ for the thickness coordinate `coords = [y]` (affine in y).
+pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+    let l = g.param(0);
+    let inv_l = g.powi(l, -1);
+    shape_gradients(g, xi, coords[0], inv_l).iter().map(|&(x, y)| vec![x, y]).collect()
+}
+
+/// Gradients and weight at `pt`: y = mid + t·h/2 in the layer, dV0 = width · l dξ · (h/2) dt.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let (coords, weight) = thickness(g, pt, layer_base);
+    let grads = gradients(g, pt.xi[0], &coords);
     PointGeometry { grads, weight }
 }

@@ -10,7 +10,7 @@
 //! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1.
 
 use super::{LawPart, Point, PointGeometry};
-use crate::expr::Graph;
+use crate::expr::{ExprId, Graph};
 use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Integration, KernelSpec};
 
@@ -50,14 +50,11 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     out
 }
 
-/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 and the weight at `pt`: y = mid + t·h/2 in the layer,
-/// z = s·width/2, dV0 = l dξ · (h/2) dt · (width/2) ds.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
-    let xi = pt.xi[0];
+/// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds.
+pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
     let (y_bot, y_top) = (g.param(layer_base), g.param(layer_base + 1));
-    let inv_l = g.powi(l, -1);
     let height = g.sub(y_top, y_bot);
     let half_height = g.scale(0.5, height);
     let mid = {
@@ -73,12 +70,21 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
         let w = g.product(&[l, half_height, width]);
         g.scale(0.5 * pt.weight, w)
     };
+    (vec![y, z], weight)
+}
+
+/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 at ξ for the cross-section coordinates `coords = [y, z]` (affine
+/// in them).
+pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+    let (y, z) = (coords[0], coords[1]);
+    let l = g.param(0);
+    let inv_l = g.powi(l, -1);
     let zero = g.zero();
     let c = |g: &mut Graph, v: f64| g.constant(v);
     let over_l = |g: &mut Graph, v: f64| g.scale(v, inv_l);
     let y_l = g.mul(y, inv_l);
     let z_l = g.mul(z, inv_l);
-    let grads = vec![
+    vec![
         vec![over_l(g, -6.0 * xi + 6.0 * xi * xi), zero, zero],
         vec![c(g, 1.0 - 4.0 * xi + 3.0 * xi * xi), zero, zero],
         vec![g.neg(y_l), c(g, 1.0 - xi), zero],
@@ -87,6 +93,13 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
         vec![c(g, -2.0 * xi + 3.0 * xi * xi), zero, zero],
         vec![y_l, c(g, xi), zero],
         vec![z_l, zero, c(g, xi)],
-    ];
+    ]
+}
+
+/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 and the weight at `pt`: y = mid + t·h/2 in the layer,
+/// z = s·width/2, dV0 = l dξ · (h/2) dt · (width/2) ds.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let (coords, weight) = thickness(g, pt, layer_base);
+    let grads = gradients(g, pt.xi[0], &coords);
     PointGeometry { grads, weight }
 }

@@ -1,6 +1,12 @@
 //! Element formulations as the generator sees them: quadrature points, and at each the shape-function
 //! gradients ∂S_k/∂X_α and the volume weight, with the polynomial parts evaluated to numbers and the element
 //! sizes and layer bounds kept as symbols.
+//!
+//! On a prismatic reference the gradients are affine in the thickness coordinates of a point (Beam2D12: y;
+//! Beam3D24: y, z; Plate48: z): ∇S_k(p) = G0_k + Σ_m t_m(p) Gm_k at every point of one station (one ξ, or
+//! one in-plane point), with the same G's for all of its points, whatever their layer. [`station_geometry`]
+//! gives the G's, [`thickness`] a point's t_m and weight, so the kernel can sum over the thickness before the
+//! element-sized work.
 
 pub mod beam2d12;
 pub mod beam3d24;
@@ -46,6 +52,13 @@ pub struct PointGeometry {
     pub weight: ExprId,
 }
 
+/// The affine decomposition of the gradients over one station: `basis[m][k][α]` is G0 for m = 0 and the
+/// coefficient of the m-th thickness coordinate for m ≥ 1.
+pub struct StationGeometry {
+    /// `basis[m][k][α]`.
+    pub basis: Vec<Vec<Vec<ExprId>>>,
+}
+
 /// Number of shape functions (nodal vectors).
 pub fn shapes(element: Element) -> usize {
     match element {
@@ -70,5 +83,95 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
         Element::Beam2D12 => beam2d12::point_geometry(g, pt, layer_base),
         Element::Beam3D24 => beam3d24::point_geometry(g, pt, layer_base),
         Element::Plate48 => plate48::point_geometry(g, pt, layer_base),
+    }
+}
+
+/// A point's thickness coordinates t_1.. (physical, in the element's frame: parameter expressions) and its
+/// dV0; the layer's bounds are `Param(layer_base)`, `Param(layer_base + 1)`.
+pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+    match spec.element {
+        Element::Beam2D12 => beam2d12::thickness(g, pt, layer_base),
+        Element::Beam3D24 => beam3d24::thickness(g, pt, layer_base),
+        Element::Plate48 => plate48::thickness(g, pt, layer_base),
+    }
+}
+
+/// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them).
+pub fn gradients(g: &mut Graph, spec: &KernelSpec, xi: [f64; 2], coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+    match spec.element {
+        Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords),
+        Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords),
+        Element::Plate48 => plate48::gradients(g, xi, coords),
+    }
+}
+
+/// Number of thickness coordinates of the element.
+pub fn thickness_coords(element: Element) -> usize {
+    match element {
+        Element::Beam2D12 | Element::Plate48 => 1,
+        Element::Beam3D24 => 2,
+    }
+}
+
+/// G0 (the gradients at zero thickness coordinates) and Gm = ∇S(t = e_m) − G0 at the station `xi`: exact
+/// because the gradients are affine in the thickness coordinates (checked by this module's tests).
+pub fn station_geometry(g: &mut Graph, spec: &KernelSpec, xi: [f64; 2]) -> StationGeometry {
+    let m = thickness_coords(spec.element);
+    let zero = g.zero();
+    let one = g.one();
+    let g0 = gradients(g, spec, xi, &vec![zero; m]);
+    let mut basis = vec![g0.clone()];
+    for k in 0..m {
+        let unit: Vec<ExprId> = (0..m).map(|j| if j == k { one } else { zero }).collect();
+        let at = gradients(g, spec, xi, &unit);
+        let gm = at.iter().zip(&g0).map(|(r, r0)| r.iter().zip(r0).map(|(&x, &x0)| g.sub(x, x0)).collect()).collect();
+        basis.push(gm);
+    }
+    StationGeometry { basis }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{Geometry, Integration, Material};
+
+    /// ∇S(p) = G0 + Σ_m t_m(p) Gm at every point of every element, numerically (random parameters).
+    #[test]
+    fn gradients_are_affine_in_the_thickness_coordinates() {
+        for element in [Element::Beam2D12, Element::Beam3D24, Element::Plate48] {
+            for integration in [Integration::Full, Integration::PoissonSplit] {
+                let spec = KernelSpec {
+                    element,
+                    material: Material::SvkAnisotropic,
+                    integration,
+                    layers: 3,
+                    geometry: Geometry::Prismatic,
+                    column: None,
+                };
+                let params: Vec<f64> = (0..spec.n_params()).map(|i| 0.3 + 0.17 * ((i * 7919) % 13) as f64).collect();
+                for pt in points(&spec) {
+                    let mut g = Graph::new();
+                    let base = crate::spec::HEAD_PARAMS + pt.layer * spec.layer_params();
+                    let geo = point_geometry(&mut g, &spec, &pt, base);
+                    let station = station_geometry(&mut g, &spec, pt.xi);
+                    let (t, weight) = thickness(&mut g, &spec, &pt, base);
+                    assert_eq!(weight, geo.weight);
+                    let tv = g.eval(&t, &[], &params);
+                    for (k, row) in geo.grads.iter().enumerate() {
+                        for (alpha, &direct) in row.iter().enumerate() {
+                            let want = g.eval(&[direct], &[], &params)[0];
+                            let mut got = g.eval(&[station.basis[0][k][alpha]], &[], &params)[0];
+                            for (m, tm) in tv.iter().enumerate() {
+                                got += tm * g.eval(&[station.basis[m + 1][k][alpha]], &[], &params)[0];
+                            }
+                            assert!(
+                                (got - want).abs() <= 1e-13 * (1.0 + want.abs()),
+                                "{element:?} {pt:?} k {k} α {alpha}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

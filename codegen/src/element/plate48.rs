@@ -49,14 +49,10 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     out
 }
 
-/// Gradients of the 16 shape functions and the weight at `pt`: z = mid + t·h/2, dV0 = a b dξ dη (h/2) dt.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
-    let [xi, eta] = pt.xi;
+/// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt.
+pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let (a, b) = (g.param(0), g.param(1));
     let (z_bot, z_top) = (g.param(layer_base), g.param(layer_base + 1));
-    let (inv_a, inv_b) = (g.powi(a, -1), g.powi(b, -1));
-    let a_over_b = g.mul(a, inv_b);
-    let b_over_a = g.mul(b, inv_a);
     let height = g.sub(z_top, z_bot);
     let half_height = g.scale(0.5, height);
     // The Poisson part of the split sits on the element's mid-surface z = 0 for every layer: at a layer's own
@@ -73,6 +69,17 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
         let w = g.product(&[a, b, half_height]);
         g.scale(pt.weight, w)
     };
+    (vec![z], weight)
+}
+
+/// Gradients of the 16 shape functions at the in-plane point `xi` = (ξ, η) for `coords = [z]` (affine in z).
+pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+    let [xi, eta] = xi;
+    let z = coords[0];
+    let (a, b) = (g.param(0), g.param(1));
+    let (inv_a, inv_b) = (g.powi(a, -1), g.powi(b, -1));
+    let a_over_b = g.mul(a, inv_b);
+    let b_over_a = g.mul(b, inv_a);
     let zero = g.zero();
     let mut grads: Vec<Vec<ExprId>> = Vec::with_capacity(SHAPES);
     for node in 0..4 {
@@ -99,5 +106,12 @@ pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeom
         let zz = g.constant(p1 * q1);
         grads.push(vec![zx, zy, zz]);
     }
+    grads
+}
+
+/// Gradients of the 16 shape functions and the weight at `pt`: z = mid + t·h/2, dV0 = a b dξ dη (h/2) dt.
+pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
+    let (coords, weight) = thickness(g, pt, layer_base);
+    let grads = gradients(g, pt.xi, &coords);
     PointGeometry { grads, weight }
 }
