@@ -9,11 +9,11 @@
 //! K = ∂Q/∂e is symmetric (Q is the gradient of the strain energy): only its upper triangle is formed and
 //! emitted, and the entry function mirrors it.
 
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::column::layer_coordinates;
-use crate::element::{LawPart, Point, points, station_geometry, thickness};
+use crate::element::{LawPart, Point, StationNumbers, points, station_geometry, thickness};
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
 use crate::material::{Law, law, voigt_pairs};
@@ -215,9 +215,11 @@ fn station_kernel(
     pts: &[&Point],
     coords: &[ExprId],
     jacobian: bool,
+    numbers: &mut StationNumbers,
 ) -> PointKernel {
     let d = spec.dim();
-    let station = station_geometry(g, spec, pts[0].xi);
+    let station = station_geometry(g, spec, pts[0].xi, numbers);
+    let station_weight = numbers.number(g, pts[0].station_weight);
     let nm = station.basis.len();
     let shapes = station.basis[0].len();
     let slots = nm * d;
@@ -235,7 +237,9 @@ fn station_kernel(
     let mut a_hat: Vec<Vec<ExprId>> = vec![vec![zero; n_hat]; if jacobian { n_hat } else { 0 }];
     for pt in pts {
         let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
-        let (t, weight) = thickness(g, spec, pt, layer_base);
+        debug_assert_eq!(pt.station_weight.to_bits(), pts[0].station_weight.to_bits());
+        let (t, volume) = thickness(g, spec, pt, layer_base);
+        let weight = g.mul(station_weight, volume);
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
         let f: Vec<Vec<ExprId>> = (0..d)
             .map(|c| {
@@ -291,6 +295,7 @@ fn emit_group(
     group: &[Point],
     name: &str,
     jacobian: bool,
+    numbers: &mut StationNumbers,
 ) -> crate::emit::EmittedFunction {
     let n = spec.n_coords();
     let n_element = spec.element_coords();
@@ -326,7 +331,7 @@ fn emit_group(
             }
         };
         for station in stations(&pts) {
-            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[layer], jacobian);
+            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[layer], jacobian, numbers);
             add(&mut g, c);
         }
         for i in 0..n_element {
@@ -390,9 +395,19 @@ fn emit_group(
         }
         outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
     }
-    let layers: Vec<String> = group
+    let slots = numbers.values.len();
+    let (listed, doc) = if slots == 0 {
+        (group.to_vec(), "")
+    } else {
+        let first: Vec<Point> = group.iter().filter(|p| p.xi == group[0].xi).copied().collect();
+        (first, " Run once per station: `p` is the parameters followed by the station's numbers.")
+    };
+    let layers: Vec<String> = listed
         .iter()
-        .map(|p| format!("(ξ {:?}, layer {}, t {}, s {}, {:?})", p.xi, p.layer, p.t, p.s, p.part))
+        .map(|p| {
+            let xi = if slots == 0 { format!("ξ {:?}, ", p.xi) } else { String::new() };
+            format!("({xi}layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)
+        })
         .collect();
     emit_function(
         &g,
@@ -400,13 +415,27 @@ fn emit_group(
             name: name.into(),
             public: false,
             inline_never: true,
-            doc: Some(format!("{} quadrature points: {}.", group.len(), layers.join(", "))),
+            doc: Some(format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "))),
             inputs: ("e".into(), n),
-            params: ("p".into(), spec.n_params()),
+            params: ("p".into(), spec.n_params() + slots),
             outputs,
             stores,
         },
     )
+}
+
+/// The numbers of one station, in slot order: what its station function reads after the parameters.
+fn station_numbers(spec: &KernelSpec, station: &[Point]) -> Vec<f64> {
+    let mut g = Graph::new();
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    station_geometry(&mut g, spec, station[0].xi, &mut numbers);
+    numbers.number(&mut g, station[0].station_weight);
+    numbers.values
+}
+
+/// `ops` run `n` times.
+fn times(ops: OpCount, n: u64) -> OpCount {
+    OpCount { adds: ops.adds * n, muls: ops.muls * n, divs: ops.divs * n, special: ops.special * n }
 }
 
 /// `pts` grouped by station (equal ξ), in order of first appearance.
@@ -451,29 +480,64 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
                 .map(|part| law(spec.material, spec.dim(), base, part, spec.split_layout()))
         })
         .collect();
+    // Every station runs the same code: the numbers that depend on ξ (shape-function polynomials, the ξ
+    // weight) are read from a table after the parameters instead of being baked in, so one station function
+    // serves all of them. Baked per-station functions were as many flops but 2–3× slower once their code
+    // outgrew the instruction cache (measured: Beam2D12 L3, BE24, C0 columns at ~4 GFLOP/s).
+    let table: Vec<Vec<f64>> = stations.iter().map(|station| station_numbers(spec, station)).collect();
+    let slots = table[0].len();
+    assert!(table.iter().all(|t| t.len() == slots), "{spec}: stations ask for different numbers");
+    for station in &stations[1..] {
+        let same = station.len() == stations[0].len()
+            && station.iter().zip(&stations[0]).all(|(a, b)| {
+                (a.layer, a.part, a.t.to_bits(), a.s.to_bits(), a.thickness_weight.to_bits())
+                    == (b.layer, b.part, b.t.to_bits(), b.s.to_bits(), b.thickness_weight.to_bits())
+            });
+        assert!(same, "{spec}: stations with different thickness points cannot share code");
+    }
+    let n_stations = stations.len() as u64;
+    let np_station = np + slots;
+    let rows: Vec<TokenStream> = table
+        .iter()
+        .map(|row| {
+            let v = row.iter().map(|&x| quote! { #x });
+            quote! { [#(#v),*] }
+        })
+        .collect();
+    let n_rows = rows.len();
     let mut functions = Vec::new();
-    let mut force_calls = Vec::new();
-    let mut jacobian_calls = Vec::new();
     let mut ops_force = OpCount::default();
     let mut ops_jacobian = OpCount::default();
     let mut lets = 0;
-    for (index, group) in force_groups.iter().enumerate() {
-        let name = format!("force_part_{index}");
-        let f = emit_group(spec, &laws, group, &name, false);
+    let force_body = if force_groups.len() == 1 {
+        let f = emit_group(spec, &laws, &force_groups[0], "force_part_0", false, &mut StationNumbers::baked());
         ops_force += f.ops;
         lets += f.lets;
         functions.push(f.source);
-        let ident = Ident::new(&name, Span::call_site());
-        force_calls.push(quote! { #ident(e, p, q); });
-    }
-    for (index, group) in stations.iter().enumerate() {
-        let name = format!("jacobian_station_{index}");
-        let j = emit_group(spec, &laws, group, &name, true);
-        ops_jacobian += j.ops;
+        quote! { force_part_0(e, p, q); }
+    } else {
+        let mut numbers = StationNumbers::slots(np);
+        let f = emit_group(spec, &laws, &stations[0], "force_station", false, &mut numbers);
+        assert_eq!(numbers.values, table[0], "{spec}: force and table disagree on the station numbers");
+        ops_force += times(f.ops, n_stations);
+        lets += f.lets;
+        functions.push(f.source);
+        quote! {
+            let mut ps = [0.0f64; #np_station];
+            ps[..#np].copy_from_slice(p);
+            for row in STATIONS.iter() {
+                ps[#np..].copy_from_slice(row);
+                force_station(e, &ps, q);
+            }
+        }
+    };
+    {
+        let mut numbers = StationNumbers::slots(np);
+        let j = emit_group(spec, &laws, &stations[0], "jacobian_station", true, &mut numbers);
+        assert_eq!(numbers.values, table[0], "{spec}: Jacobian and table disagree on the station numbers");
+        ops_jacobian += times(j.ops, n_stations);
         lets += j.lets;
         functions.push(j.source);
-        let ident = Ident::new(&name, Span::call_site());
-        jacobian_calls.push(quote! { #ident(e, p, q, &mut upper); });
     }
     // Mirroring the packed triangle into the full matrix costs no flops.
     let mut mirror = Vec::new();
@@ -500,16 +564,24 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
         pub const FLOPS_FORCE: u64 = #flops_force;
         /// Floating-point operations of [`force_jacobian`].
         pub const FLOPS_JACOBIAN: u64 = #flops_jacobian;
+        /// The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), read by the
+        /// station functions after the parameters.
+        const STATIONS: [[f64; #slots]; #n_rows] = [#(#rows),*];
         /// Elastic force `q = Q(e)`.
         pub fn force(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n]) {
             *q = [0.0; #n];
-            #(#force_calls)*
+            #force_body
         }
         /// Elastic force `q = Q(e)` and Jacobian `k = ∂Q/∂e` (row-major, symmetric).
         pub fn force_jacobian(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n], k: &mut [f64; #n * #n]) {
             *q = [0.0; #n];
             let mut upper = [0.0f64; #n_upper];
-            #(#jacobian_calls)*
+            let mut ps = [0.0f64; #np_station];
+            ps[..#np].copy_from_slice(p);
+            for row in STATIONS.iter() {
+                ps[#np..].copy_from_slice(row);
+                jacobian_station(e, &ps, q, &mut upper);
+            }
             #(#mirror)*
         }
     };
@@ -518,7 +590,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     source.push_str(&format!(
         "// @generated by ancf-codegen — do not edit.\n// spec: {spec}\n// quadrature points: {}\n\
          // flops per element evaluation: force {flops_force} ({ops_force:?}), force + Jacobian {flops_jacobian} ({ops_jacobian:?})\n\
-         // let statements: {lets}\n",
+         // let statements: {lets}\n// stations: {n_rows}, one station function run once per station with its numbers from STATIONS\n",
         pts.len()
     ));
     source.push_str(&format!(

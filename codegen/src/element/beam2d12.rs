@@ -6,7 +6,7 @@
 //! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; a prismatic reference makes (x, y) the
 //! material coordinates, so F = ∂r/∂(x, y) and dV0 = width dx dy.
 
-use super::{LawPart, Point, PointGeometry};
+use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
 use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Integration, KernelSpec};
@@ -26,7 +26,15 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     for &(xi, w_xi) in &gauss_legendre_unit(along) {
         for layer in 0..spec.layers {
             for &(t, w_t) in &gauss_legendre(through) {
-                out.push(Point { xi: [xi, 0.0], t, s: 0.0, weight: w_xi * w_t, layer, part: LawPart::Whole });
+                out.push(Point {
+                    xi: [xi, 0.0],
+                    t,
+                    s: 0.0,
+                    station_weight: w_xi,
+                    thickness_weight: w_t,
+                    layer,
+                    part: LawPart::Whole,
+                });
             }
         }
     }
@@ -36,21 +44,32 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
 /// Physical-coordinate gradients (∂S_k/∂x, ∂S_k/∂y) at ξ (a number), y (a symbol); `inv_l` = 1/l.
 ///
 /// ∂/∂x = (1/l) ∂/∂ξ. The ξ-polynomials are evaluated here, so zero entries vanish from the DAG.
-pub fn shape_gradients(g: &mut Graph, xi: f64, y: ExprId, inv_l: ExprId) -> [(ExprId, ExprId); SHAPES] {
+pub fn shape_gradients(
+    g: &mut Graph,
+    xi: f64,
+    y: ExprId,
+    inv_l: ExprId,
+    numbers: &mut StationNumbers,
+) -> [(ExprId, ExprId); SHAPES] {
     let zero = g.zero();
-    let dx_over_l = |g: &mut Graph, c: f64| g.scale(c, inv_l);
-    let s1x = dx_over_l(g, -6.0 * xi + 6.0 * xi * xi);
-    let s2x = g.constant(1.0 - 4.0 * xi + 3.0 * xi * xi);
+    let dx_over_l = |g: &mut Graph, numbers: &mut StationNumbers, c: f64| {
+        let c = numbers.number(g, c);
+        g.mul(c, inv_l)
+    };
+    // S4,x = −S1,x: one number.
+    let s1x = dx_over_l(g, numbers, -6.0 * xi + 6.0 * xi * xi);
+    let s2x = numbers.number(g, 1.0 - 4.0 * xi + 3.0 * xi * xi);
     let y_over_l = g.mul(y, inv_l);
     let s3x = g.neg(y_over_l);
-    let s3y = g.constant(1.0 - xi);
-    let s4x = dx_over_l(g, 6.0 * xi - 6.0 * xi * xi);
-    let s5x = g.constant(-2.0 * xi + 3.0 * xi * xi);
-    let s6y = g.constant(xi);
+    let s3y = numbers.number(g, 1.0 - xi);
+    let s4x = g.neg(s1x);
+    let s5x = numbers.number(g, -2.0 * xi + 3.0 * xi * xi);
+    let s6y = numbers.number(g, xi);
     [(s1x, zero), (s2x, zero), (s3x, s3y), (s4x, zero), (s5x, zero), (y_over_l, s6y)]
 }
 
-/// The layer's y = mid + t·h/2 at `pt` and the point's dV0 = width · l dξ · (h/2) dt.
+/// The layer's y = mid + t·h/2 at `pt` and the point's dV0 = width · l dξ · (h/2) dt without the station
+/// weight dξ.
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
@@ -67,21 +86,14 @@ pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, 
     };
     let weight = {
         let w = g.product(&[l, half_height, width]);
-        g.scale(pt.weight, w)
+        g.scale(pt.thickness_weight, w)
     };
     (vec![y], weight)
 }
 
 /// Gradients `[k][α]` at ξ for the thickness coordinate `coords = [y]` (affine in y).
-pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
     let l = g.param(0);
     let inv_l = g.powi(l, -1);
-    shape_gradients(g, xi, coords[0], inv_l).iter().map(|&(x, y)| vec![x, y]).collect()
-}
-
-/// Gradients and weight at `pt`: y = mid + t·h/2 in the layer, dV0 = width · l dξ · (h/2) dt.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
-    let (coords, weight) = thickness(g, pt, layer_base);
-    let grads = gradients(g, pt.xi[0], &coords);
-    PointGeometry { grads, weight }
+    shape_gradients(g, xi, coords[0], inv_l, numbers).iter().map(|&(x, y)| vec![x, y]).collect()
 }

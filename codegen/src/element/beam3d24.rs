@@ -9,7 +9,7 @@
 //! Quadrature (Chrono's BE24 rules, so timings compare like with like): `Full` 3 × 2 × 2 points
 //! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1.
 
-use super::{LawPart, Point, PointGeometry};
+use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
 use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Integration, KernelSpec};
@@ -28,7 +28,15 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         for layer in 0..spec.layers {
             for &(t, w_t) in &gauss_legendre(cross.0) {
                 for &(s, w_s) in &gauss_legendre(cross.0) {
-                    out.push(Point { xi: [xi, 0.0], t, s, weight: w_xi * w_t * w_s, layer, part: cross.1 });
+                    out.push(Point {
+                        xi: [xi, 0.0],
+                        t,
+                        s,
+                        station_weight: w_xi,
+                        thickness_weight: w_t * w_s,
+                        layer,
+                        part: cross.1,
+                    });
                 }
             }
             if let Some(n) = poisson {
@@ -38,7 +46,8 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
                             xi: [xi, 0.0],
                             t,
                             s,
-                            weight: w_xi * w_t * w_s,
+                            station_weight: w_xi,
+                            thickness_weight: w_t * w_s,
                             layer,
                             part: LawPart::Poisson,
                         });
@@ -50,7 +59,8 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     out
 }
 
-/// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds.
+/// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds
+/// without the station weight dξ.
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
@@ -68,38 +78,38 @@ pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, 
     let z = g.scale(0.5 * pt.s, width);
     let weight = {
         let w = g.product(&[l, half_height, width]);
-        g.scale(0.5 * pt.weight, w)
+        g.scale(0.5 * pt.thickness_weight, w)
     };
     (vec![y, z], weight)
 }
 
 /// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 at ξ for the cross-section coordinates `coords = [y, z]` (affine
 /// in them).
-pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
     let (y, z) = (coords[0], coords[1]);
     let l = g.param(0);
     let inv_l = g.powi(l, -1);
     let zero = g.zero();
-    let c = |g: &mut Graph, v: f64| g.constant(v);
-    let over_l = |g: &mut Graph, v: f64| g.scale(v, inv_l);
+    let s1x = {
+        let c = numbers.number(g, -6.0 * xi + 6.0 * xi * xi);
+        g.mul(c, inv_l)
+    };
+    // S5,x = −S1,x.
+    let s5x = g.neg(s1x);
+    let s2x = numbers.number(g, 1.0 - 4.0 * xi + 3.0 * xi * xi);
+    let one_minus_xi = numbers.number(g, 1.0 - xi);
+    let s6x = numbers.number(g, -2.0 * xi + 3.0 * xi * xi);
+    let xi = numbers.number(g, xi);
     let y_l = g.mul(y, inv_l);
     let z_l = g.mul(z, inv_l);
     vec![
-        vec![over_l(g, -6.0 * xi + 6.0 * xi * xi), zero, zero],
-        vec![c(g, 1.0 - 4.0 * xi + 3.0 * xi * xi), zero, zero],
-        vec![g.neg(y_l), c(g, 1.0 - xi), zero],
-        vec![g.neg(z_l), zero, c(g, 1.0 - xi)],
-        vec![over_l(g, 6.0 * xi - 6.0 * xi * xi), zero, zero],
-        vec![c(g, -2.0 * xi + 3.0 * xi * xi), zero, zero],
-        vec![y_l, c(g, xi), zero],
-        vec![z_l, zero, c(g, xi)],
+        vec![s1x, zero, zero],
+        vec![s2x, zero, zero],
+        vec![g.neg(y_l), one_minus_xi, zero],
+        vec![g.neg(z_l), zero, one_minus_xi],
+        vec![s5x, zero, zero],
+        vec![s6x, zero, zero],
+        vec![y_l, xi, zero],
+        vec![z_l, zero, xi],
     ]
-}
-
-/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 and the weight at `pt`: y = mid + t·h/2 in the layer,
-/// z = s·width/2, dV0 = l dξ · (h/2) dt · (width/2) ds.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
-    let (coords, weight) = thickness(g, pt, layer_base);
-    let grads = gradients(g, pt.xi[0], &coords);
-    PointGeometry { grads, weight }
 }

@@ -24,8 +24,10 @@ pub struct Point {
     pub t: f64,
     /// Beams in 3D: abscissa across the width (z) on [−1, 1]; 0 otherwise.
     pub s: f64,
-    /// Product of the numeric Gauss weights (on [0, 1] along the element, [−1, 1] through the thickness).
-    pub weight: f64,
+    /// Numeric Gauss weight of the station (on [0, 1] along the element; plates: the in-plane product).
+    pub station_weight: f64,
+    /// Numeric Gauss weight within the station (on [−1, 1] through the thickness, and across the width).
+    pub thickness_weight: f64,
     /// Layer the point belongs to.
     pub layer: usize,
     /// Which part of the constitutive law is integrated at this point.
@@ -50,6 +52,46 @@ pub struct PointGeometry {
     pub grads: Vec<Vec<ExprId>>,
     /// dV0 of the point: numeric weight × element sizes × layer thickness.
     pub weight: ExprId,
+}
+
+/// The numbers that depend on the station (shape-function polynomials at ξ, the station's Gauss weight):
+/// baked into the DAG as constants, or (one code for every station) read from runtime slots
+/// `Param(base + k)`, in the order the element asks for them — the same order at every station.
+#[derive(Clone, Debug)]
+pub struct StationNumbers {
+    base: Option<usize>,
+    next: usize,
+    /// The values of the slots, in slot order (empty when baked).
+    pub values: Vec<f64>,
+}
+
+impl StationNumbers {
+    /// Numbers baked in as constants.
+    pub fn baked() -> Self {
+        StationNumbers { base: None, next: 0, values: Vec::new() }
+    }
+
+    /// Numbers read from `Param(base..)`.
+    pub fn slots(base: usize) -> Self {
+        StationNumbers { base: Some(base), next: 0, values: Vec::new() }
+    }
+
+    /// A station-dependent number.
+    pub fn number(&mut self, g: &mut Graph, v: f64) -> ExprId {
+        let Some(base) = self.base else { return g.constant(v) };
+        let k = self.next;
+        self.next += 1;
+        match self.values.get(k) {
+            Some(&old) => assert_eq!(old.to_bits(), v.to_bits(), "station number {k} asked for with two values"),
+            None => self.values.push(v),
+        }
+        g.param(base + k)
+    }
+
+    /// Start the same sequence of numbers again (another evaluation at the same station gets the same slots).
+    pub fn rewind(&mut self) {
+        self.next = 0;
+    }
 }
 
 /// The affine decomposition of the gradients over one station: `basis[m][k][α]` is G0 for m = 0 and the
@@ -79,15 +121,14 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
 
 /// Gradients and weight at `pt`; the layer's bounds are `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> PointGeometry {
-    match spec.element {
-        Element::Beam2D12 => beam2d12::point_geometry(g, pt, layer_base),
-        Element::Beam3D24 => beam3d24::point_geometry(g, pt, layer_base),
-        Element::Plate48 => plate48::point_geometry(g, pt, layer_base),
-    }
+    let (coords, volume) = thickness(g, spec, pt, layer_base);
+    let grads = gradients(g, spec, pt.xi, &coords, &mut StationNumbers::baked());
+    PointGeometry { grads, weight: g.scale(pt.station_weight, volume) }
 }
 
 /// A point's thickness coordinates t_1.. (physical, in the element's frame: parameter expressions) and its
-/// dV0; the layer's bounds are `Param(layer_base)`, `Param(layer_base + 1)`.
+/// dV0 without the station's Gauss weight [`Point::station_weight`]; the layer's bounds are
+/// `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     match spec.element {
         Element::Beam2D12 => beam2d12::thickness(g, pt, layer_base),
@@ -96,12 +137,19 @@ pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize
     }
 }
 
-/// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them).
-pub fn gradients(g: &mut Graph, spec: &KernelSpec, xi: [f64; 2], coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+/// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them); the numbers
+/// that depend on ξ come from `numbers`.
+pub fn gradients(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    xi: [f64; 2],
+    coords: &[ExprId],
+    numbers: &mut StationNumbers,
+) -> Vec<Vec<ExprId>> {
     match spec.element {
-        Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords),
-        Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords),
-        Element::Plate48 => plate48::gradients(g, xi, coords),
+        Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords, numbers),
+        Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords, numbers),
+        Element::Plate48 => plate48::gradients(g, xi, coords, numbers),
     }
 }
 
@@ -114,16 +162,24 @@ pub fn thickness_coords(element: Element) -> usize {
 }
 
 /// G0 (the gradients at zero thickness coordinates) and Gm = ∇S(t = e_m) − G0 at the station `xi`: exact
-/// because the gradients are affine in the thickness coordinates (checked by this module's tests).
-pub fn station_geometry(g: &mut Graph, spec: &KernelSpec, xi: [f64; 2]) -> StationGeometry {
+/// because the gradients are affine in the thickness coordinates (checked by this module's tests). Leaves
+/// `numbers` after the gradients' numbers (the caller takes the station weight next).
+pub fn station_geometry(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    xi: [f64; 2],
+    numbers: &mut StationNumbers,
+) -> StationGeometry {
     let m = thickness_coords(spec.element);
     let zero = g.zero();
     let one = g.one();
-    let g0 = gradients(g, spec, xi, &vec![zero; m]);
+    numbers.rewind();
+    let g0 = gradients(g, spec, xi, &vec![zero; m], numbers);
     let mut basis = vec![g0.clone()];
     for k in 0..m {
         let unit: Vec<ExprId> = (0..m).map(|j| if j == k { one } else { zero }).collect();
-        let at = gradients(g, spec, xi, &unit);
+        numbers.rewind();
+        let at = gradients(g, spec, xi, &unit, numbers);
         let gm = at.iter().zip(&g0).map(|(r, r0)| r.iter().zip(r0).map(|(&x, &x0)| g.sub(x, x0)).collect()).collect();
         basis.push(gm);
     }
@@ -153,9 +209,39 @@ mod tests {
                     let mut g = Graph::new();
                     let base = crate::spec::HEAD_PARAMS + pt.layer * spec.layer_params();
                     let geo = point_geometry(&mut g, &spec, &pt, base);
-                    let station = station_geometry(&mut g, &spec, pt.xi);
-                    let (t, weight) = thickness(&mut g, &spec, &pt, base);
+                    let mut numbers = StationNumbers::baked();
+                    let station = station_geometry(&mut g, &spec, pt.xi, &mut numbers);
+                    let (t, volume) = thickness(&mut g, &spec, &pt, base);
+                    let weight = g.scale(pt.station_weight, volume);
                     assert_eq!(weight, geo.weight);
+                    // The same station with its numbers in runtime slots after the parameters.
+                    let mut slots = StationNumbers::slots(params.len());
+                    let symbolic = station_geometry(&mut g, &spec, pt.xi, &mut slots);
+                    let w_slot = slots.number(&mut g, pt.station_weight);
+                    let w_symbolic = g.mul(w_slot, volume);
+                    let mut extended = params.clone();
+                    extended.extend_from_slice(&slots.values);
+                    let (w, w_baked) = (g.eval(&[w_symbolic], &[], &extended)[0], g.eval(&[weight], &[], &params)[0]);
+                    assert!((w - w_baked).abs() <= 1e-15 * w.abs(), "{element:?} {pt:?} weight");
+                    for (m, basis) in station.basis.iter().enumerate() {
+                        for (k, row) in basis.iter().enumerate() {
+                            for (alpha, &baked) in row.iter().enumerate() {
+                                let (a, b) = (
+                                    g.eval(&[baked], &[], &params)[0],
+                                    g.eval(&[symbolic.basis[m][k][alpha]], &[], &extended)[0],
+                                );
+                                assert!(
+                                    (a - b).abs() <= 1e-15 * (1.0 + a.abs()),
+                                    "{element:?} {pt:?} G{m} k {k} α {alpha}"
+                                );
+                                assert_eq!(
+                                    g.as_constant(baked) == Some(0.0),
+                                    g.as_constant(symbolic.basis[m][k][alpha]) == Some(0.0),
+                                    "zero pattern"
+                                );
+                            }
+                        }
+                    }
                     let tv = g.eval(&t, &[], &params);
                     for (k, row) in geo.grads.iter().enumerate() {
                         for (alpha, &direct) in row.iter().enumerate() {

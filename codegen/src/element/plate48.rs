@@ -11,7 +11,7 @@
 //! (a full symmetric plane-stress part) on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 per layer, placed at z = 0
 //! with the layer's weight.
 
-use super::{LawPart, Point, PointGeometry};
+use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
 use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Integration, KernelSpec};
@@ -31,14 +31,23 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         for &(eta, w_eta) in &rule {
             for layer in 0..spec.layers {
                 for &(t, w_t) in &gauss_legendre(2) {
-                    out.push(Point { xi: [xi, eta], t, s: 0.0, weight: w_xi * w_eta * w_t, layer, part });
+                    out.push(Point {
+                        xi: [xi, eta],
+                        t,
+                        s: 0.0,
+                        station_weight: w_xi * w_eta,
+                        thickness_weight: w_t,
+                        layer,
+                        part,
+                    });
                 }
                 if poisson {
                     out.push(Point {
                         xi: [xi, eta],
                         t: 0.0,
                         s: 0.0,
-                        weight: w_xi * w_eta * 2.0,
+                        station_weight: w_xi * w_eta,
+                        thickness_weight: 2.0,
                         layer,
                         part: LawPart::Poisson,
                     });
@@ -49,7 +58,8 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     out
 }
 
-/// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt.
+/// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt
+/// without the station weight dξ dη.
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let (a, b) = (g.param(0), g.param(1));
     let (z_bot, z_top) = (g.param(layer_base), g.param(layer_base + 1));
@@ -67,13 +77,13 @@ pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, 
     };
     let weight = {
         let w = g.product(&[a, b, half_height]);
-        g.scale(pt.weight, w)
+        g.scale(pt.thickness_weight, w)
     };
     (vec![z], weight)
 }
 
 /// Gradients of the 16 shape functions at the in-plane point `xi` = (ξ, η) for `coords = [z]` (affine in z).
-pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId]) -> Vec<Vec<ExprId>> {
+pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
     let [xi, eta] = xi;
     let z = coords[0];
     let (a, b) = (g.param(0), g.param(1));
@@ -86,32 +96,29 @@ pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId]) -> Vec<Vec<Expr
         let (sx, p) = if node == 0 || node == 3 { (1.0, xi) } else { (-1.0, 1.0 - xi) };
         let (sy, q) = if node < 2 { (1.0, eta) } else { (-1.0, 1.0 - eta) };
         let (p1, q1) = (1.0 - p, 1.0 - q);
+        let times = |g: &mut Graph, numbers: &mut StationNumbers, v: f64, x: ExprId| {
+            let c = numbers.number(g, v);
+            g.mul(c, x)
+        };
         // S_r
-        let rx = g.scale(sx * q1 * (6.0 * p * p - 6.0 * p - q + 2.0 * q * q), inv_a);
-        let ry = g.scale(sy * p1 * (6.0 * q * q - 6.0 * q - p + 2.0 * p * p), inv_b);
+        let rx = times(g, numbers, sx * q1 * (6.0 * p * p - 6.0 * p - q + 2.0 * q * q), inv_a);
+        let ry = times(g, numbers, sy * p1 * (6.0 * q * q - 6.0 * q - p + 2.0 * p * p), inv_b);
         grads.push(vec![rx, ry, zero]);
         // S_rx
-        let xx = g.constant((1.0 - 4.0 * p + 3.0 * p * p) * q1);
-        let xy = g.scale(-sx * sy * p * p1 * p1, a_over_b);
+        let xy = times(g, numbers, -sx * sy * p * p1 * p1, a_over_b);
+        let xx = numbers.number(g, (1.0 - 4.0 * p + 3.0 * p * p) * q1);
         grads.push(vec![xx, xy, zero]);
         // S_ry
-        let yx = g.scale(-sx * sy * q * q1 * q1, b_over_a);
-        let yy = g.constant((1.0 - 4.0 * q + 3.0 * q * q) * p1);
+        let yx = times(g, numbers, -sx * sy * q * q1 * q1, b_over_a);
+        let yy = numbers.number(g, (1.0 - 4.0 * q + 3.0 * q * q) * p1);
         grads.push(vec![yx, yy, zero]);
         // S_rz = z (1 − p)(1 − q)
         let zx = g.product(&[z, inv_a]);
-        let zx = g.scale(-sx * q1, zx);
+        let zx = times(g, numbers, -sx * q1, zx);
         let zy = g.product(&[z, inv_b]);
-        let zy = g.scale(-sy * p1, zy);
-        let zz = g.constant(p1 * q1);
+        let zy = times(g, numbers, -sy * p1, zy);
+        let zz = numbers.number(g, p1 * q1);
         grads.push(vec![zx, zy, zz]);
     }
     grads
-}
-
-/// Gradients of the 16 shape functions and the weight at `pt`: z = mid + t·h/2, dV0 = a b dξ dη (h/2) dt.
-pub fn point_geometry(g: &mut Graph, pt: &Point, layer_base: usize) -> PointGeometry {
-    let (coords, weight) = thickness(g, pt, layer_base);
-    let grads = gradients(g, pt.xi, &coords);
-    PointGeometry { grads, weight }
 }
