@@ -9,7 +9,7 @@
 //! K = ∂Q/∂e is symmetric (Q is the gradient of the strain energy): only its upper triangle is formed and
 //! emitted, and the entry function mirrors it.
 
-use proc_macro2::TokenStream;
+use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use crate::column::layer_coordinates;
@@ -19,6 +19,7 @@ use crate::expr::{ExprId, Graph};
 use crate::material::{Law, law, voigt_pairs};
 use crate::schedule::OpCount;
 use crate::spec::{HEAD_PARAMS, KernelSpec};
+use std::ops::Range;
 
 /// The generated module of one kernel and what it costs.
 #[derive(Clone, Debug)]
@@ -132,17 +133,19 @@ fn response(g: &mut Graph, d: usize, law: &Law, f: &[Vec<ExprId>], weight: ExprI
 /// The element-sized contraction with gradients `grads[a][j]` (j over `grads[a].len()` gradient slots):
 /// Q_(a,c) = Σ_j grads_a,j P_c,j and, given `a_hat` (slot (j, c) = j d + c, symmetric),
 /// K_(a,c),(b,dd) = Σ_δ V_a,(c;δ,dd) grads_b,δ with V_a,(c;δ,dd) = Σ_j grads_a,j Â_(j,c),(δ,dd).
-/// Zero gradients vanish from the DAG.
+/// Zero gradients vanish from the DAG. Only the rows of the shapes `rows` are formed (`force` holds the
+/// entries of those rows, in order).
 fn contract(
     g: &mut Graph,
     d: usize,
     grads: &[Vec<ExprId>],
     p: &[Vec<ExprId>],
     a_hat: Option<&Vec<Vec<ExprId>>>,
+    rows: Range<usize>,
 ) -> PointKernel {
     let shapes = grads.len();
     let slots = grads[0].len();
-    let force: Vec<ExprId> = (0..shapes * d)
+    let force: Vec<ExprId> = (rows.start * d..rows.end * d)
         .map(|i| {
             let (a, c) = (i / d, i % d);
             g.dot(&grads[a], &p[c])
@@ -153,7 +156,7 @@ fn contract(
     };
     let slot = |j: usize, c: usize| j * d + c;
     let mut upper = Vec::new();
-    for a in 0..shapes {
+    for a in rows {
         let v: Vec<Vec<Vec<ExprId>>> = (0..d)
             .map(|c| {
                 (0..slots)
@@ -217,18 +220,62 @@ fn station_kernel(
     jacobian: bool,
     numbers: &mut StationNumbers,
 ) -> PointKernel {
-    let d = spec.dim();
-    let station = station_geometry(g, spec, pts[0].xi, numbers);
-    let station_weight = numbers.number(g, pts[0].station_weight);
+    let m = station_moments(g, spec, laws, pts, coords, jacobian, numbers);
+    let shapes = m.ext.len();
+    contract(g, spec.dim(), &m.ext, &m.p_hat, jacobian.then_some(&m.a_hat), 0..shapes)
+}
+
+/// The thickness moments of some points of one station, and the extended gradients they contract with.
+struct Moments {
+    /// `ext[k][(m, α)]` = Gm_kα.
+    ext: Vec<Vec<ExprId>>,
+    /// P̂_c,(m,α).
+    p_hat: Vec<Vec<ExprId>>,
+    /// Â, symmetric (empty for the force alone).
+    a_hat: Vec<Vec<ExprId>>,
+}
+
+/// The station's gradient basis and its Gauss weight (the number after the gradients' numbers).
+fn station_with_weight(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    pt: &Point,
+    numbers: &mut StationNumbers,
+) -> (crate::element::StationGeometry, ExprId) {
+    let station = station_geometry(g, spec, pt.xi, numbers);
+    let weight = numbers.number(g, pt.station_weight);
+    (station, weight)
+}
+
+/// The extended gradients `ext[k][(m, α)]` = Gm_kα and which slots are not zero for every shape.
+fn extended(g: &mut Graph, station: &crate::element::StationGeometry) -> (Vec<Vec<ExprId>>, Vec<bool>) {
     let nm = station.basis.len();
     let shapes = station.basis[0].len();
-    let slots = nm * d;
-    // ext[k][(m, α)] = Gm_kα.
     let ext: Vec<Vec<ExprId>> =
         (0..shapes).map(|k| (0..nm).flat_map(|m| station.basis[m][k].iter().copied()).collect()).collect();
     let zero = g.zero();
+    let slots = ext[0].len();
+    let active = (0..slots).map(|j| ext.iter().any(|row| row[j] != zero)).collect();
+    (ext, active)
+}
+
+/// See [`station_kernel`]: the moments P̂ and Â of `pts`.
+fn station_moments(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[&Point],
+    coords: &[ExprId],
+    jacobian: bool,
+    numbers: &mut StationNumbers,
+) -> Moments {
+    let d = spec.dim();
+    let (station, station_weight) = station_with_weight(g, spec, pts[0], numbers);
+    let nm = station.basis.len();
+    let slots = nm * d;
+    let (ext, active) = extended(g, &station);
+    let zero = g.zero();
     let one = g.one();
-    let active: Vec<bool> = (0..slots).map(|j| ext.iter().any(|row| row[j] != zero)).collect();
     let fm: Vec<Vec<Vec<ExprId>>> =
         station.basis.iter().map(|basis| deformation_gradient(g, d, basis, coords)).collect();
     let n_hat = slots * d;
@@ -272,15 +319,12 @@ fn station_kernel(
             }
         }
     }
-    if !jacobian {
-        return contract(g, d, &ext, &p_hat, None);
-    }
-    for i in 0..n_hat {
+    for i in 0..a_hat.len() {
         for j in 0..i {
             a_hat[i][j] = a_hat[j][i];
         }
     }
-    contract(g, d, &ext, &p_hat, Some(&a_hat))
+    Moments { ext, p_hat, a_hat }
 }
 
 /// Index of K[i][j] (j ≥ i) in the packed upper triangle, row-major: Σ_{r<i} (n − r) + (j − i).
@@ -424,6 +468,152 @@ fn emit_group(
     )
 }
 
+/// Flops above which one station function's code outgrows the instruction cache: measured here (64 KiB
+/// L1i), station functions of ≤ 4.9k flops ran at 9–10 GFLOP/s and of 9–10k flops at ~2 GFLOP/s.
+const STATION_FLOPS: u64 = 5000;
+
+/// Flops of each part of a station too long for one function ([`STATION_FLOPS`]): chunks of layers adding
+/// into the station's moments, then blocks of rows of the contraction. Plate48 L1 force + Jacobian: 72 µs as
+/// one station function, 22 µs in parts of ≤ 5000 flops, 17 µs of ≤ 2500 (single runs on a shared machine).
+const PART_FLOPS: u64 = 2500;
+
+/// An entry of the moments array of a split station: P̂_c,j, or Â_i,j (i ≤ j).
+#[derive(Clone, Copy)]
+enum MomentEntry {
+    P(usize, usize),
+    A(usize, usize),
+}
+
+/// The non-zero moments of a station, in a fixed order.
+fn moment_layout(spec: &KernelSpec, pt: &Point) -> Vec<MomentEntry> {
+    let d = spec.dim();
+    let mut g = Graph::new();
+    let (station, _) = station_with_weight(&mut g, spec, pt, &mut StationNumbers::slots(spec.n_params()));
+    let (_, active) = extended(&mut g, &station);
+    let slots = active.len();
+    let mut layout = Vec::new();
+    for c in 0..d {
+        layout.extend((0..slots).filter(|&j| active[j]).map(|j| MomentEntry::P(c, j)));
+    }
+    let n_hat = slots * d;
+    for i in (0..n_hat).filter(|&i| active[i / d]) {
+        layout.extend((i..n_hat).filter(|&j| active[j / d]).map(|j| MomentEntry::A(i, j)));
+    }
+    layout
+}
+
+/// A split station, first part: one function adding the moments of `pts` (some points of one station) into
+/// `m` (layout [`moment_layout`]).
+fn emit_station_points(
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[Point],
+    name: &str,
+    layout: &[MomentEntry],
+) -> crate::emit::EmittedFunction {
+    let n = spec.n_coords();
+    let mut g = Graph::new();
+    let e: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    let refs: Vec<&Point> = pts.iter().collect();
+    let m = station_moments(&mut g, spec, laws, &refs, &e, true, &mut numbers);
+    let stores = layout
+        .iter()
+        .enumerate()
+        .map(|(index, entry)| {
+            let value = match *entry {
+                MomentEntry::P(c, j) => m.p_hat[c][j],
+                MomentEntry::A(i, j) => m.a_hat[i][j],
+            };
+            Store { output: 0, index, value, mode: StoreMode::Accumulate }
+        })
+        .collect();
+    let listed: Vec<String> =
+        pts.iter().map(|p| format!("(layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)).collect();
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!(
+                "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the \
+                 parameters followed by the station's numbers.",
+                pts.len(),
+                listed.join(", ")
+            )),
+            inputs: ("e".into(), n),
+            params: ("p".into(), spec.n_params() + numbers.values.len()),
+            outputs: vec![OutputArray { name: "m".into(), len: layout.len() }],
+            stores,
+        },
+    )
+}
+
+/// A split station, second part: one function contracting the moments `m` with the gradients for the rows
+/// of the shapes `rows` of Q and of the upper triangle of K.
+fn emit_station_rows(
+    spec: &KernelSpec,
+    pt: &Point,
+    name: &str,
+    layout: &[MomentEntry],
+    rows: Range<usize>,
+) -> crate::emit::EmittedFunction {
+    let n = spec.n_coords();
+    let d = spec.dim();
+    let mut g = Graph::new();
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    let (station, _) = station_with_weight(&mut g, spec, pt, &mut numbers);
+    let (ext, _) = extended(&mut g, &station);
+    let slots = ext[0].len();
+    let zero = g.zero();
+    let mut p_hat = vec![vec![zero; slots]; d];
+    let mut a_hat = vec![vec![zero; slots * d]; slots * d];
+    for (k, entry) in layout.iter().enumerate() {
+        let v = g.input(k);
+        match *entry {
+            MomentEntry::P(c, j) => p_hat[c][j] = v,
+            MomentEntry::A(i, j) => {
+                a_hat[i][j] = v;
+                a_hat[j][i] = v;
+            }
+        }
+    }
+    let first = rows.start * d;
+    let pk = contract(&mut g, d, &ext, &p_hat, Some(&a_hat), rows.clone());
+    let mut stores: Vec<Store> = pk
+        .force
+        .iter()
+        .enumerate()
+        .map(|(k, &value)| Store { output: 0, index: first + k, value, mode: StoreMode::Accumulate })
+        .collect();
+    stores.extend(pk.upper.iter().map(|&(i, j, value)| Store {
+        output: 1,
+        index: packed_upper(n, i, j),
+        value,
+        mode: StoreMode::Accumulate,
+    }));
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!(
+                "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
+                rows.start, rows.end
+            )),
+            inputs: ("m".into(), layout.len()),
+            params: ("p".into(), spec.n_params() + numbers.values.len()),
+            outputs: vec![
+                OutputArray { name: "q".into(), len: n },
+                OutputArray { name: "k".into(), len: n * (n + 1) / 2 },
+            ],
+            stores,
+        },
+    )
+}
+
 /// The numbers of one station, in slot order: what its station function reads after the parameters.
 fn station_numbers(spec: &KernelSpec, station: &[Point]) -> Vec<f64> {
     let mut g = Graph::new();
@@ -431,6 +621,11 @@ fn station_numbers(spec: &KernelSpec, station: &[Point]) -> Vec<f64> {
     station_geometry(&mut g, spec, station[0].xi, &mut numbers);
     numbers.number(&mut g, station[0].station_weight);
     numbers.values
+}
+
+/// Number of shape functions of the spec's element.
+fn n_element_shapes(spec: &KernelSpec) -> usize {
+    crate::element::shapes(spec.element)
 }
 
 /// `ops` run `n` times.
@@ -470,8 +665,6 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
             _ => stations.push(vec![*pt]),
         }
     }
-    // The force alone is small: one function for the whole element unless that gets long.
-    let force_groups: Vec<Vec<Point>> = if pts.len() <= 48 { vec![pts.clone()] } else { stations.clone() };
     // laws[layer][part]: the whole law, or the two halves of the Poisson split.
     let laws: Vec<[Law; 3]> = (0..spec.layers)
         .map(|layer| {
@@ -509,8 +702,11 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let mut ops_force = OpCount::default();
     let mut ops_jacobian = OpCount::default();
     let mut lets = 0;
-    let force_body = if force_groups.len() == 1 {
-        let f = emit_group(spec, &laws, &force_groups[0], "force_part_0", false, &mut StationNumbers::baked());
+    // The force alone: one function for the whole element with every number baked in, unless that gets long.
+    let whole_force = (pts.len() <= 48)
+        .then(|| emit_group(spec, &laws, &pts, "force_part_0", false, &mut StationNumbers::baked()))
+        .filter(|f| f.ops.flops() <= STATION_FLOPS);
+    let force_body = if let Some(f) = whole_force {
         ops_force += f.ops;
         lets += f.lets;
         functions.push(f.source);
@@ -531,14 +727,82 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
             }
         }
     };
-    {
-        let mut numbers = StationNumbers::slots(np);
-        let j = emit_group(spec, &laws, &stations[0], "jacobian_station", true, &mut numbers);
-        assert_eq!(numbers.values, table[0], "{spec}: Jacobian and table disagree on the station numbers");
+    let mut numbers = StationNumbers::slots(np);
+    let j = emit_group(spec, &laws, &stations[0], "jacobian_station", true, &mut numbers);
+    assert_eq!(numbers.values, table[0], "{spec}: Jacobian and table disagree on the station numbers");
+    let jacobian_body = if j.ops.flops() <= STATION_FLOPS || spec.column.is_some() {
         ops_jacobian += times(j.ops, n_stations);
         lets += j.lets;
         functions.push(j.source);
-    }
+        quote! {
+            for row in STATIONS.iter() {
+                ps[#np..].copy_from_slice(row);
+                jacobian_station(e, &ps, q, &mut upper);
+            }
+        }
+    } else {
+        // Too long for one function: the station's points in chunks of whole layers, each adding into the
+        // station's moments, then the contraction in blocks of rows; each part runs over all stations before
+        // the next, so only one part's code is hot at a time.
+        let first = &stations[0];
+        let layout = moment_layout(spec, &first[0]);
+        let n_moments = layout.len();
+        let by_layer: Vec<Vec<Point>> =
+            (0..spec.layers).map(|layer| first.iter().filter(|p| p.layer == layer).copied().collect()).collect();
+        let one_layer = emit_station_points(spec, &laws, &by_layer[0], "station_points_0", &layout);
+        let per_chunk = (PART_FLOPS / one_layer.ops.flops().max(1)).max(1) as usize;
+        let mut parts = Vec::new();
+        for (c, chunk) in by_layer.chunks(per_chunk).enumerate() {
+            let name = format!("station_points_{c}");
+            let pts: Vec<Point> = chunk.iter().flatten().copied().collect();
+            let f = emit_station_points(spec, &laws, &pts, &name, &layout);
+            ops_jacobian += times(f.ops, n_stations);
+            lets += f.lets;
+            functions.push(f.source);
+            let ident = Ident::new(&name, Span::call_site());
+            parts.push(quote! {
+                for (s, row) in STATIONS.iter().enumerate() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(e, &ps, &mut m[s]);
+                }
+            });
+        }
+        let shapes = n_element_shapes(spec);
+        let all_rows = emit_station_rows(spec, &first[0], "station_rows_0", &layout, 0..shapes);
+        let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
+        // Blocks of shapes with about equal work: a shape's rows of the upper triangle plus its share of V.
+        let d = spec.dim();
+        let work: Vec<usize> =
+            (0..shapes).map(|a| (0..d).map(|c| n - (a * d + c)).sum::<usize>() + n_moments).collect();
+        let total: usize = work.iter().sum();
+        let mut bounds = vec![0];
+        let mut acc = 0;
+        for (a, w) in work.iter().enumerate() {
+            acc += w;
+            if bounds.len() < blocks && acc * blocks >= total * bounds.len() && a + 1 < shapes {
+                bounds.push(a + 1);
+            }
+        }
+        bounds.push(shapes);
+        for (b, range) in bounds.windows(2).enumerate() {
+            let name = format!("station_rows_{b}");
+            let f = emit_station_rows(spec, &first[0], &name, &layout, range[0]..range[1]);
+            ops_jacobian += times(f.ops, n_stations);
+            lets += f.lets;
+            functions.push(f.source);
+            let ident = Ident::new(&name, Span::call_site());
+            parts.push(quote! {
+                for (s, row) in STATIONS.iter().enumerate() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(&m[s], &ps, q, &mut upper);
+                }
+            });
+        }
+        quote! {
+            let mut m = [[0.0f64; #n_moments]; #n_rows];
+            #(#parts)*
+        }
+    };
     // Mirroring the packed triangle into the full matrix costs no flops.
     let mut mirror = Vec::new();
     for i in 0..n {
@@ -578,10 +842,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
             let mut upper = [0.0f64; #n_upper];
             let mut ps = [0.0f64; #np_station];
             ps[..#np].copy_from_slice(p);
-            for row in STATIONS.iter() {
-                ps[#np..].copy_from_slice(row);
-                jacobian_station(e, &ps, q, &mut upper);
-            }
+            #jacobian_body
             #(#mirror)*
         }
     };
@@ -590,7 +851,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     source.push_str(&format!(
         "// @generated by ancf-codegen — do not edit.\n// spec: {spec}\n// quadrature points: {}\n\
          // flops per element evaluation: force {flops_force} ({ops_force:?}), force + Jacobian {flops_jacobian} ({ops_jacobian:?})\n\
-         // let statements: {lets}\n// stations: {n_rows}, one station function run once per station with its numbers from STATIONS\n",
+         // let statements: {lets}\n// stations: {n_rows} (the station functions run once per station, its numbers from STATIONS)\n",
         pts.len()
     ));
     source.push_str(&format!(
