@@ -730,7 +730,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let mut numbers = StationNumbers::slots(np);
     let j = emit_group(spec, &laws, &stations[0], "jacobian_station", true, &mut numbers);
     assert_eq!(numbers.values, table[0], "{spec}: Jacobian and table disagree on the station numbers");
-    let jacobian_body = if j.ops.flops() <= STATION_FLOPS || spec.column.is_some() {
+    let jacobian_body = if j.ops.flops() <= STATION_FLOPS {
         ops_jacobian += times(j.ops, n_stations);
         lets += j.lets;
         functions.push(j.source);
@@ -740,6 +740,33 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
                 jacobian_station(e, &ps, q, &mut upper);
             }
         }
+    } else if spec.column.is_some() {
+        // A C0 column station too long for one function: each layer is its own element (moments, contraction
+        // and T-transform), so chunks of whole layers are natural parts; each runs over all stations before the
+        // next.
+        let first = &stations[0];
+        let per_layer = j.ops.flops() / spec.layers as u64;
+        let per_chunk = (STATION_FLOPS / per_layer.max(1)).max(1) as usize;
+        let layers: Vec<usize> = (0..spec.layers).collect();
+        let mut parts = Vec::new();
+        for (c, chunk) in layers.chunks(per_chunk).enumerate() {
+            let name = format!("jacobian_layers_{c}");
+            let pts: Vec<Point> = first.iter().filter(|p| chunk.contains(&p.layer)).copied().collect();
+            let mut numbers = StationNumbers::slots(np);
+            let f = emit_group(spec, &laws, &pts, &name, true, &mut numbers);
+            assert_eq!(numbers.values, table[0], "{spec}: layer chunk and table disagree on the station numbers");
+            ops_jacobian += times(f.ops, n_stations);
+            lets += f.lets;
+            functions.push(f.source);
+            let ident = Ident::new(&name, Span::call_site());
+            parts.push(quote! {
+                for row in STATIONS.iter() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(e, &ps, q, &mut upper);
+                }
+            });
+        }
+        quote! { #(#parts)* }
     } else {
         // Too long for one function: the station's points in chunks of whole layers, each adding into the
         // station's moments, then the contraction in blocks of rows; each part runs over all stations before
