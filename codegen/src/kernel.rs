@@ -657,7 +657,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let n_upper = n * (n + 1) / 2;
     let pts = points(spec);
     // Points of one ξ station share everything that does not depend on the thickness coordinate (r_y, the
-    // ξ-parts of r_x, parameter products): one graph and one function per station keeps that shared.
+    // ξ-parts of r_x, parameter products): one graph per station keeps that shared.
     let mut stations: Vec<Vec<Point>> = Vec::new();
     for pt in &pts {
         match stations.last_mut() {
