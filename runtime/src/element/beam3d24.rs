@@ -212,7 +212,7 @@ pub fn upper21(c: &[[f64; 6]; 6]) -> [f64; 21] {
 /// Gauss orders: ρ Sₐ S_b is degree 6 in ξ (4 points, exact to degree 7), degree ≤ 2 in y (S3, S7 are linear
 /// in y; 2 points per layer, exact to degree 3) and degree ≤ 2 in z (2 points). ρ is constant per layer, so the
 /// mass matrix, gravity force and their first moments are integrated exactly.
-fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64, f64)) {
+pub(crate) fn for_mass_points(l: f64, width: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64, f64)) {
     let rx = GaussRule::legendre_on(4, 0.0, 1.0);
     let ry = GaussRule::legendre(2);
     let rz = GaussRule::legendre_on(2, -0.5 * width, 0.5 * width);

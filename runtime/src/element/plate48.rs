@@ -327,7 +327,7 @@ fn mass_rules() -> (GaussRule, GaussRule) {
 }
 
 /// Calls `f(ξ, η, z, w)` at every point of the exact mass rule, w = ρ · a b w_ξ w_η · (h/2) w_ζ.
-fn for_mass_points(a: f64, b: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64, f64)) {
+pub(crate) fn for_mass_points(a: f64, b: f64, layers: &[(f64, f64, f64)], mut f: impl FnMut(f64, f64, f64, f64)) {
     let (r, rz) = mass_rules();
     for (&xi, &wx) in r.points.iter().zip(&r.weights) {
         for (&eta, &wy) in r.points.iter().zip(&r.weights) {

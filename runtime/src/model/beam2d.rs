@@ -41,6 +41,7 @@ use crate::kernel::{ElementKernel, Geometry, MaterialKind};
 
 use super::c0_column::ColumnLayerShape;
 use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
+use super::reference_line::ReferenceLine;
 use super::{ElementInstance, Model};
 use crate::kernel::generic::column::{column_coords, layer_maps};
 
@@ -228,41 +229,6 @@ pub struct Beam2dMesh {
 
 const COORD_NAMES: [&str; 6] = ["r.x", "r.y", "r_x.x", "r_x.y", "r_y.x", "r_y.y"];
 
-/// The body's reference line (its laminate mid-surface y = 0) in the stress-free configuration.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ReferenceLine {
-    /// Straight along +x from the origin: material point (x, y) at (x, y).
-    Straight,
-    /// Circular arc of radius `radius` (m) in the x–y plane, starting at the origin along +x and bending towards
-    /// +y (centre (0, R)). The body's x is the arc length s; the material point (s, y) sits at
-    /// c(s) + y n(s) with θ = s/R, c = (R sin θ, R(1 − cos θ)), tangent t = (cos θ, sin θ) and normal
-    /// n = (−sin θ, cos θ) (pointing to the centre; the straight line's +y). A node's reference block is
-    /// r = c + y n, r_x = ∂r/∂s = (1 − y/R) t, r_y = n. The elements interpolate these nodal values with their
-    /// cubic Hermite shape functions, so the element's reference is that interpolated curve (a circle to
-    /// O((l_e/R)⁴) in position), which is also the stress-free state. Its normal r_y is linear between the unit
-    /// nodal normals, so mid-element it is shorter, cos(θ_e/2) with θ_e = l_e/R: the reference section is up to
-    /// θ_e²/8 thinner there (1% at 18° per element, 2e-4 at 2.25°), which the volume, mass and stiffness follow.
-    Arc {
-        /// Radius R > 0 (m).
-        radius: f64,
-    },
-}
-
-impl ReferenceLine {
-    /// Nodal reference block [r, r_x, r_y] of the material point at (s, y).
-    pub fn node_reference(&self, s: f64, y: f64) -> [f64; 6] {
-        match *self {
-            ReferenceLine::Straight => [s, y, 1.0, 0.0, 0.0, 1.0],
-            ReferenceLine::Arc { radius } => {
-                let (sin, cos) = (s / radius).sin_cos();
-                let (t, n) = ([cos, sin], [-sin, cos]);
-                let stretch = 1.0 - y / radius;
-                [radius * sin + y * n[0], radius * (1.0 - cos) + y * n[1], stretch * t[0], stretch * t[1], n[0], n[1]]
-            }
-        }
-    }
-}
-
 impl Beam2dMesh {
     /// Mesh `body` with `kernel` for every element; its key must have
     /// [`kernel_layers`](Beam2dBody::kernel_layers) layers and [`material_kind`](Beam2dBody::material_kind)
@@ -282,20 +248,14 @@ impl Beam2dMesh {
         kernel: Arc<dyn ElementKernel>,
         line: ReferenceLine,
     ) -> Result<Self, String> {
-        if let ReferenceLine::Arc { radius } = line {
-            if !(radius.is_finite() && radius > 0.0) {
-                return Err(format!("the arc radius must be positive and finite, got {radius}"));
-            }
-            if matches!(body.layout, Beam2dLayout::Layers { connection: Connection::Type2, .. })
-                && body.layers.len() > 1
-            {
-                return Err("a curved laminate takes connection \"type1\" (connection \"type2\" with more than one \
-                            layer is not available curved)"
-                    .to_string());
-            }
-            if kernel.key().geometry != Geometry::General {
-                return Err(format!("a curved beam needs a general-geometry kernel, got {}", kernel.key()));
-            }
+        line.check(kernel.key().geometry)?;
+        if line.is_curved()
+            && matches!(body.layout, Beam2dLayout::Layers { connection: Connection::Type2, .. })
+            && body.layers.len() > 1
+        {
+            return Err("a curved laminate takes connection \"type1\" (connection \"type2\" with more than one \
+                        layer is not available curved)"
+                .to_string());
         }
         Ok(Self::build(body, kernel, line))
     }

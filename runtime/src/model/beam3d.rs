@@ -43,6 +43,7 @@ use crate::material::poisson_split;
 
 use super::laminate::{Beam3d24Shape, Derivative};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::reference_line::{self, ArcPlane, CURVED_SPATIAL_LAYOUT, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of a layer in element axes (x along the beam, y the stacking direction, z across the width).
@@ -275,6 +276,8 @@ pub struct Beam3dMesh {
     pub model: Model,
     /// Separate layer elements (`None`: the multi-layer element).
     layered: Option<LayeredMesh<Beam3d24Shape>>,
+    /// The reference line the nodes were placed on.
+    line: ReferenceLine,
 }
 
 /// An element's 24 coordinates from a slice (missing entries NaN: never a panic).
@@ -286,22 +289,53 @@ impl Beam3dMesh {
     /// Mesh `body` with `kernel` for every element (its key should be [`Beam3dBody::kernel_key`]; a mismatch
     /// is reported by the assembly as an inconsistent model).
     pub fn new(body: Beam3dBody, kernel: Arc<dyn ElementKernel>) -> Self {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) on the reference line `line`. A curved line ([`ReferenceLine::Arc`],
+    /// in the x–y plane, r_y its normal, r_z = ẑ the width: [`ReferenceLine::spatial_node`]) needs a
+    /// [`Geometry::General`] kernel (each element's parameters get its 24 reference coordinates appended) and is
+    /// available on the combined multi-layer element only: separate layer elements would need every layer's
+    /// reference to be the mid-surface field shifted along the normal, which [`LayeredMesh`] does not build
+    /// (it places straight layers). Material points are then (s, y, z): arc length, normal offset, width offset.
+    pub fn with_reference_line(
+        body: Beam3dBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, String> {
+        if !line.is_curved() {
+            return Ok(Self::with_layout(body, layout, support_layers, kernel));
+        }
+        line.check(kernel.key().geometry)?;
+        if layout != LayerLayout::MultiLayerElement {
+            return Err(CURVED_SPATIAL_LAYOUT.to_string());
+        }
+        Ok(Self::build(body, kernel, line))
+    }
+
+    fn build(body: Beam3dBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Self {
         let elements = body.elements.max(1);
         let le = body.length / elements as f64;
         let nodes = elements + 1;
         let n_coords = beam3d24::NODE_COORDS * nodes;
         let mut reference = vec![0.0; n_coords];
         for i in 0..nodes {
-            let node = beam3d24::straight_reference([i as f64 * le, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.0);
-            reference[12 * i..12 * i + 12].copy_from_slice(&node[..12]);
+            let node = line.spatial_node(ArcPlane::XY, i as f64 * le, 0.0);
+            reference[12 * i..12 * i + 12].copy_from_slice(&node);
         }
         let params = body.params(le);
+        let general = kernel.key().geometry == Geometry::General;
         let elements = (0..elements)
-            .map(|j| ElementInstance {
-                dofs: (12 * j..12 * j + 24).collect(),
-                params: params.clone(),
-                kernel: kernel.clone(),
-                label: format!("element {j}"),
+            .map(|j| {
+                let dofs: Vec<usize> = (12 * j..12 * j + 24).collect();
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if general {
+                    params.extend(dofs.iter().map(|&i| reference.get(i).copied().unwrap_or(f64::NAN)));
+                }
+                ElementInstance { dofs, params, kernel: kernel.clone(), label: format!("element {j}") }
             })
             .collect();
         let model = Model {
@@ -311,7 +345,7 @@ impl Beam3dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Beam3dMesh { body, model, layered: None }
+        Beam3dMesh { body, model, layered: None, line }
     }
 
     /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements take
@@ -344,7 +378,7 @@ impl Beam3dMesh {
             (connection, continuity),
             support_layers,
         );
-        Beam3dMesh { body, model, layered: Some(mesh) }
+        Beam3dMesh { body, model, layered: Some(mesh), line: ReferenceLine::Straight }
     }
 
     /// The layout of the mesh.
@@ -446,8 +480,27 @@ impl Beam3dMesh {
             }
             return;
         }
+        if self.line.is_curved() {
+            return self.gravity_on_reference(g);
+        }
         let q = beam3d24::gravity_force(self.element_length(), self.body.width, &self.mass_layers(), g);
         for j in 0..self.columns() {
+            self.add_element_force(j, &q);
+        }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a curved line: the fibres towards
+    /// the centre are shorter), at every point of the exact mass rule.
+    fn gravity_on_reference(&mut self, g: [f64; 3]) {
+        let (le, layers) = (self.element_length(), self.mass_layers());
+        for j in 0..self.columns() {
+            let e0 = Self::element_coords(&self.model.reference, j);
+            let mut q = [0.0; 24];
+            beam3d24::for_mass_points(le, self.body.width, &layers, |xi, y, z, w| {
+                let ds = [beam3d24::shape_dx(xi, y, z, le), beam3d24::shape_dy(xi), beam3d24::shape_dz(xi)];
+                let s = beam3d24::shape(xi, y, z, le);
+                reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+            });
             self.add_element_force(j, &q);
         }
     }

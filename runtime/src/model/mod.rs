@@ -14,11 +14,10 @@ mod c0_column;
 pub mod laminate;
 mod layered;
 mod plate;
+mod reference_line;
 
 pub use assembly::ReducedModel;
-pub use beam2d::{
-    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine, SupportLayers,
-};
+pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
 pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
 pub use c0_column::ColumnLayerShape;
 pub use laminate::{
@@ -26,6 +25,8 @@ pub use laminate::{
 };
 pub use layered::{LayerLayout, LayeredMesh};
 pub use plate::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
+pub(crate) use reference_line::CURVED_SPATIAL_LAYOUT;
+pub use reference_line::{ArcPlane, ReferenceLine};
 
 use std::sync::Arc;
 

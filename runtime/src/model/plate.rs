@@ -38,6 +38,7 @@ use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey
 
 use super::laminate::{Derivative, Plate48Shape};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::reference_line::{self, ArcPlane, CURVED_SPATIAL_LAYOUT, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of one plate layer.
@@ -250,6 +251,8 @@ pub struct PlateMesh {
     pub model: Model,
     /// Separate layer elements (`None`: the multi-layer element).
     layered: Option<LayeredMesh<Plate48Shape>>,
+    /// The reference line of the x-direction lines.
+    line: ReferenceLine,
 }
 
 impl PlateMesh {
@@ -257,12 +260,42 @@ impl PlateMesh {
     /// layout is the one [`PlateBody::element_params`] writes); otherwise, or for an empty mesh or layup,
     /// [`Error::InvalidModel`].
     pub fn new(body: PlateBody, kernel: Arc<dyn ElementKernel>) -> Result<Self, Error> {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) on the reference line `line` of the x-direction lines: a curved line
+    /// ([`ReferenceLine::Arc`]) makes the plate a cylindrical panel, every x-line an arc of radius R in the x–z
+    /// plane bending towards +z (centre (·, ·, R)), straight along y, r_z the unit surface normal
+    /// ([`ReferenceLine::spatial_node`]); `length` is the arc length. It needs a [`Geometry::General`] kernel
+    /// (each element's parameters get its 48 reference coordinates appended) and the combined multi-layer
+    /// element (separate layers are not built curved, as for [`super::Beam3dMesh::with_reference_line`]).
+    /// Material points are (s, y, z): arc length along x, y, offset along the normal.
+    pub fn with_reference_line(
+        body: PlateBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, Error> {
+        if !line.is_curved() {
+            return Self::with_layout(body, layout, support_layers, kernel);
+        }
+        let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
+        line.check(kernel.key().geometry).map_err(invalid)?;
+        if layout != LayerLayout::MultiLayerElement {
+            return Err(invalid(CURVED_SPATIAL_LAYOUT.to_string()));
+        }
+        Self::build(body, kernel, line)
+    }
+
+    fn build(body: PlateBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Result<Self, Error> {
         let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
         let [nx, ny] = body.elements;
         if nx == 0 || ny == 0 || body.layers.is_empty() {
             return Err(invalid(format!("needs nx, ny ≥ 1 and a layer (got [{nx}, {ny}], {})", body.layers.len())));
         }
-        let key = body.kernel_key();
+        let geometry = if line.is_curved() { Geometry::General } else { Geometry::Prismatic };
+        let key = KernelKey { geometry, ..body.kernel_key() };
         if kernel.key() != key {
             return Err(invalid(format!("kernel {} given, the body needs {key}", kernel.key())));
         }
@@ -273,8 +306,8 @@ impl PlateMesh {
         for j in 0..=ny {
             for i in 0..=nx {
                 let n = j * (nx + 1) + i;
-                let node = plate48::flat_reference([i as f64 * a, j as f64 * b, 0.0], a, b);
-                reference[12 * n..12 * n + 12].copy_from_slice(&node[..12]);
+                let node = line.spatial_node(ArcPlane::XZ, i as f64 * a, j as f64 * b);
+                reference[12 * n..12 * n + 12].copy_from_slice(&node);
             }
         }
         let params = body.element_params();
@@ -286,9 +319,15 @@ impl PlateMesh {
                     let n = cj * (nx + 1) + ci;
                     12 * n..12 * n + 12
                 });
+                let dofs: Vec<usize> = dofs.collect();
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if geometry == Geometry::General {
+                    params.extend(dofs.iter().map(|&d| reference.get(d).copied().unwrap_or(f64::NAN)));
+                }
                 elements.push(ElementInstance {
-                    dofs: dofs.collect(),
-                    params: params.clone(),
+                    dofs,
+                    params,
                     kernel: kernel.clone(),
                     label: format!("element ({i}, {j})"),
                 });
@@ -301,7 +340,7 @@ impl PlateMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Ok(PlateMesh { body, model, layered: None })
+        Ok(PlateMesh { body, model, layered: None, line })
     }
 
     /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements need
@@ -347,7 +386,7 @@ impl PlateMesh {
             (connection, continuity),
             support_layers,
         );
-        Ok(PlateMesh { body, model, layered: Some(mesh) })
+        Ok(PlateMesh { body, model, layered: Some(mesh), line: ReferenceLine::Straight })
     }
 
     /// The layout of the mesh.
@@ -489,8 +528,31 @@ impl PlateMesh {
             return;
         }
         let layers = self.density_bounds();
+        if self.line.is_curved() {
+            return self.gravity_on_reference(&layers, g);
+        }
         let q = plate48::gravity_force(a, b, &layers, g);
         for el in 0..self.model.elements.len() {
+            self.add_element_force(el, &q);
+        }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a cylindrical panel: the fibres
+    /// towards the centre are shorter), at every point of the exact mass rule.
+    fn gravity_on_reference(&mut self, layers: &[(f64, f64, f64)], g: [f64; 3]) {
+        let (a, b) = self.body.element_size();
+        for el in 0..self.model.elements.len() {
+            let e0: Vec<f64> = self.model.elements[el].dofs.iter().map(|&d| self.model.reference[d]).collect();
+            let mut q = [0.0; 48];
+            plate48::for_mass_points(a, b, layers, |xi, eta, z, w| {
+                let ds = [
+                    plate48::shape_dx(xi, eta, z, a, b),
+                    plate48::shape_dy(xi, eta, z, a, b),
+                    plate48::shape_dz(xi, eta),
+                ];
+                let s = plate48::shape(xi, eta, z, a, b);
+                reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+            });
             self.add_element_force(el, &q);
         }
     }

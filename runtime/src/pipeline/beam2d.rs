@@ -84,10 +84,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Some(r) => format!("{key}-c0r{r}"),
         None => key.to_string(),
     };
-    let line = match body.radius {
-        Some(radius) => ReferenceLine::Arc { radius },
-        None => ReferenceLine::Straight,
-    };
+    let line = ReferenceLine::from_radius(body.radius);
     let mut mesh =
         Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
 

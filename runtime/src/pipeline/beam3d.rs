@@ -13,13 +13,22 @@
 //! [fx, fy, fz]), `gravity` ([gx, gy, gz]) and `moment` (at "x=0"/"x=L", [mx, my, mz] N·m, the constant
 //! generalized force of [`crate::element::beam3d24::moment_force`]); probes report 3-component displacements and
 //! the cross-section's small-rotation vector ([`crate::element::beam3d24::rotation`]).
+//!
+//! `body.radius` makes the reference line the circular arc of curved beam2d bodies, in the x–y plane (layers
+//! still stack along the normal y, the width along ẑ): [`crate::model::Beam3dMesh::with_reference_line`], on the
+//! general-geometry kernel (there are no generated ones), combined multi-layer element only. Points `at` are then
+//! [s, y, z] (arc length, normal offset, width offset); moments and rotation probes use the section's reference
+//! frame at s, so they follow the arc.
 
 use std::rc::Rc;
 
 use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, spatial_layer_layout, value_error};
 use crate::error::Result;
-use crate::kernel::{self, Integration};
-use crate::model::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling};
+use crate::kernel::{self, Geometry, Integration, KernelKey};
+use crate::model::CURVED_SPATIAL_LAYOUT;
+use crate::model::{
+    Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling, ReferenceLine,
+};
 use crate::scene::{Boundary, IntegrationKind, LoadSpec, Scene, SupportKind, parse_boundary};
 
 /// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
@@ -83,11 +92,17 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         poisson_sampling: PoissonSampling::NeutralAxis,
     };
     let (layout, support_layers) = spatial_layer_layout(file, body)?;
+    let line = ReferenceLine::from_radius(body.radius);
+    if line.is_curved() && layout != LayerLayout::MultiLayerElement {
+        return Err(value_error(file, "body.radius", CURVED_SPATIAL_LAYOUT));
+    }
     let key = if layout == LayerLayout::MultiLayerElement { beam.kernel_key() } else { beam.layer_kernel_key() };
+    let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
     let (kernel, notice) =
         kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let mut mesh = Beam3dMesh::with_layout(beam, layout, support_layers, kernel);
+    let mut mesh = Beam3dMesh::with_reference_line(beam, layout, support_layers, kernel, line)
+        .map_err(|m| value_error(file, "body.radius", m))?;
 
     for (i, support) in scene.supports.iter().enumerate() {
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);

@@ -11,14 +11,21 @@
 //! remedy ([`crate::element::plate48::plane_stress_split`]). Supports act on whole edges (see
 //! [`crate::model::PlateMesh`] for the coordinates each kind holds); loads: `point` (at [x, y, z], force
 //! [fx, fy, fz]) and `gravity` (acceleration [gx, gy, gz]); probes report 3-component displacements.
+//!
+//! `body.radius` makes the plate a cylindrical panel curved along x ([`crate::model::PlateMesh::with_reference_line`]:
+//! the x-lines are arcs in the x–z plane bending towards +z, `length` their arc length), on the general-geometry
+//! kernel, combined multi-layer element only; points `at` are [s, y, z] (z along the surface normal) and
+//! `simply_supported` edges are refused (their held components are a flat plate's transverse ones).
 
 use std::rc::Rc;
 
 use super::{BuiltModel, ProbeEvaluator, kernel_choice, spatial_layer_layout, value_error};
 use crate::error::Result;
-use crate::kernel;
+use crate::kernel::{self, Geometry, KernelKey};
+use crate::model::CURVED_SPATIAL_LAYOUT;
 use crate::model::{
     LayerLayout, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport,
+    ReferenceLine,
 };
 use crate::scene::{Boundary, Elements, IntegrationKind, LoadSpec, Scene, SupportKind};
 
@@ -69,11 +76,16 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     };
     let plate = PlateBody { length: body.length, width: body.width, elements, layers, integration };
     let (layout, support_layers) = spatial_layer_layout(file, body)?;
+    let line = ReferenceLine::from_radius(body.radius);
+    if line.is_curved() && layout != LayerLayout::MultiLayerElement {
+        return Err(value_error(file, "body.radius", CURVED_SPATIAL_LAYOUT));
+    }
     let key = if layout == LayerLayout::MultiLayerElement { plate.kernel_key() } else { plate.layer_kernel_key() };
+    let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
     let (kernel, notice) =
         kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let mut mesh = PlateMesh::with_layout(plate, layout, support_layers, kernel)?;
+    let mut mesh = PlateMesh::with_reference_line(plate, layout, support_layers, kernel, line)?;
 
     for (i, support) in scene.supports.iter().enumerate() {
         let boundary = support
@@ -88,6 +100,14 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         let kind = match support.kind {
             SupportKind::Clamped => PlateSupport::Clamped,
             SupportKind::Pinned => PlateSupport::Pinned,
+            // Its held components (r.z, r_y.z, …) are the transverse ones of a flat plate only.
+            SupportKind::SimplySupported if line.is_curved() => {
+                return Err(value_error(
+                    file,
+                    &format!("supports[{i}].kind"),
+                    "\"simply_supported\" is not available on a curved plate (body.radius): use \"clamped\" or \"pinned\"",
+                ));
+            }
             SupportKind::SimplySupported => PlateSupport::SimplySupported,
         };
         mesh.support(edge, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));

@@ -91,12 +91,13 @@ pub struct Body {
     pub element: ElementType,
     /// `length`: size along x, m (> 0); for a curved beam (`radius`) the arc length of its reference line.
     pub length: f64,
-    /// `radius`: m (> 0, larger than half the laminate thickness), beam2d only; absent = straight. The
+    /// `radius`: m (> 0, larger than half the laminate thickness); absent = straight. beam2d and beam3d: the
     /// reference line (laminate mid-surface) is then a circular arc of this radius in the x–y plane, starting at
     /// the origin along +x and bending towards +y (centre (0, R)); material points (loads' and probes' `at`) are
-    /// [s, y] with s the arc length from the start and y the offset along the normal towards the centre, and
-    /// supports `x=0` / `x=L` hold the arc's start and end. Connection type1 (any continuity and layer
-    /// elements), or a single layer.
+    /// [s, y] (beam3d [s, y, z]) with s the arc length from the start and y the offset along the normal towards
+    /// the centre, and supports `x=0` / `x=L` hold the arc's start and end. plate: a cylindrical panel, every
+    /// x-line an arc in the x–z plane bending towards +z, straight along y. beam2d: connection type1 (any
+    /// continuity and layer elements), or a single layer; beam3d and plate: the combined multi-layer element.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// `width`: m (> 0). Beams: out-of-plane size (z); plates: size along y.

@@ -1,0 +1,127 @@
+//! The stress-free reference line of a beam body, and of the x-direction lines of a cylindrical plate panel: a
+//! straight line or a circular arc, written once for Beam2D12 (x–y plane), Beam3D24 (the arc in the x–y plane,
+//! width along z) and Plate48 (the arc in the x–z plane, straight along y). Every curved body runs on the
+//! general-geometry kernels, whose parameters end with the element's reference coordinates e0: these nodal
+//! blocks are that e0, and [`add_reference_gravity`] is the self-weight on its volume measure det J0.
+
+use crate::kernel::Geometry;
+
+/// The body's reference line (its laminate mid-surface y = 0) in the stress-free configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferenceLine {
+    /// Straight along +x from the origin: material point (x, y) at (x, y).
+    Straight,
+    /// Circular arc of radius `radius` (m) in the x–y plane, starting at the origin along +x and bending towards
+    /// +y (centre (0, R)). The body's x is the arc length s; the material point (s, y) sits at
+    /// c(s) + y n(s) with θ = s/R, c = (R sin θ, R(1 − cos θ)), tangent t = (cos θ, sin θ) and normal
+    /// n = (−sin θ, cos θ) (pointing to the centre; the straight line's +y). A node's reference block is
+    /// r = c + y n, r_x = ∂r/∂s = (1 − y/R) t, r_y = n. The elements interpolate these nodal values with their
+    /// cubic Hermite shape functions, so the element's reference is that interpolated curve (a circle to
+    /// O((l_e/R)⁴) in position), which is also the stress-free state. Its normal r_y is linear between the unit
+    /// nodal normals, so mid-element it is shorter, cos(θ_e/2) with θ_e = l_e/R: the reference section is up to
+    /// θ_e²/8 thinner there (1% at 18° per element, 2e-4 at 2.25°), which the volume, mass and stiffness follow.
+    ///
+    /// The spatial elements use the same arc in their own plane: Beam3D24 in the x–y plane with r_z = ẑ (the
+    /// width), Plate48 in the x–z plane (bending towards +z, r_y = ŷ along the straight generator, r_z = the
+    /// surface normal) — see [`spatial_node`](Self::spatial_node).
+    Arc {
+        /// Radius R > 0 (m).
+        radius: f64,
+    },
+}
+
+/// Why a curved Beam3D24 or Plate48 body takes the combined multi-layer element only: separate layer elements
+/// would need every layer's reference to be the mid-surface field shifted along the normal (as curved beam2d
+/// bodies build them), and the spatial layered mesh places straight, flat layers.
+pub(crate) const CURVED_SPATIAL_LAYOUT: &str = "a curved beam3d or plate body runs the combined multi-layer \
+    element only (connection \"type1\", continuity \"C1\", layer_elements \"auto\" or \"combined\"); separate \
+    layer elements are not available curved for the spatial elements";
+
+/// The plane a spatial element's reference line lies in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ArcPlane {
+    /// Beam3D24: the arc in the x–y plane (normal r_y in it), r_z = ẑ.
+    XY,
+    /// Plate48: the arc in the x–z plane (normal r_z in it), r_y = ŷ.
+    XZ,
+}
+
+impl ReferenceLine {
+    /// The line given by an optional radius (a scene's `body.radius`): `None` is straight.
+    pub fn from_radius(radius: Option<f64>) -> Self {
+        radius.map_or(ReferenceLine::Straight, |radius| ReferenceLine::Arc { radius })
+    }
+
+    /// Whether the line is curved (needs a general-geometry kernel).
+    pub fn is_curved(&self) -> bool {
+        matches!(self, ReferenceLine::Arc { .. })
+    }
+
+    /// An error message when a body cannot be built on this line with a kernel of reference geometry
+    /// `geometry`: a non-positive or non-finite radius, or a curved line with a prismatic kernel (which would
+    /// take the curved reference for a straight one and report stresses in the stress-free state).
+    pub fn check(&self, geometry: Geometry) -> Result<(), String> {
+        match *self {
+            ReferenceLine::Arc { radius } if !(radius.is_finite() && radius > 0.0) => {
+                Err(format!("the arc radius must be positive and finite, got {radius}"))
+            }
+            ReferenceLine::Arc { .. } if geometry != Geometry::General => {
+                Err(format!("a curved body needs a general-geometry kernel, got a {geometry:?} one"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Nodal reference block [r, r_x, r_y] of the material point at (s, y).
+    pub fn node_reference(&self, s: f64, y: f64) -> [f64; 6] {
+        match *self {
+            ReferenceLine::Straight => [s, y, 1.0, 0.0, 0.0, 1.0],
+            ReferenceLine::Arc { radius } => {
+                let (sin, cos) = (s / radius).sin_cos();
+                let (t, n) = ([cos, sin], [-sin, cos]);
+                let stretch = 1.0 - y / radius;
+                [radius * sin + y * n[0], radius * (1.0 - cos) + y * n[1], stretch * t[0], stretch * t[1], n[0], n[1]]
+            }
+        }
+    }
+
+    /// Nodal reference block [r, r_x, r_y, r_z] ∈ R¹² of a Beam3D24 or Plate48 node on the line at arc length
+    /// `s` (normal offset 0), with `across` its coordinate along the straight direction (beam: 0, the width
+    /// centre; plate: y). The planar block [c, t, n] of [`node_reference`](Self::node_reference) is placed in
+    /// `plane`; the triad (t, n, ẑ) resp. (t, ŷ, n) is right-handed and orthonormal.
+    pub fn spatial_node(&self, plane: ArcPlane, s: f64, across: f64) -> [f64; 12] {
+        let [cx, cy, tx, ty, nx, ny] = self.node_reference(s, 0.0);
+        match plane {
+            ArcPlane::XY => [cx, cy, across, tx, ty, 0.0, nx, ny, 0.0, 0.0, 0.0, 1.0],
+            ArcPlane::XZ => [cx, across, cy, tx, 0.0, ty, 0.0, 1.0, 0.0, nx, 0.0, ny],
+        }
+    }
+}
+
+/// Adds the virtual work of ρ g at one mass point with the reference volume measure, w · det J0 · Sᵀ g, to the
+/// element force `q` (3 components per shape function). `e0` is the element's reference (3-vectors per shape
+/// function, element order), `s` the shape function values at the point and `ds` their derivatives along the
+/// element's parametric x, y, z, so J0 = [Σ ds_a,k e0_k]. On a straight reference det J0 = 1 and this is the
+/// prismatic gravity; on a curved one the fibres towards the centre are shorter, which the weight must follow.
+pub(crate) fn add_reference_gravity(q: &mut [f64], e0: &[f64], s: &[f64], ds: [&[f64]; 3], w: f64, g: [f64; 3]) {
+    let column = |d: &[f64]| -> [f64; 3] {
+        let mut c = [0.0; 3];
+        for (k, dk) in d.iter().enumerate() {
+            for (i, ci) in c.iter_mut().enumerate() {
+                *ci += dk * e0.get(3 * k + i).copied().unwrap_or(f64::NAN);
+            }
+        }
+        c
+    };
+    let [a, b, c] = ds.map(column);
+    let det = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+        + a[2] * (b[0] * c[1] - b[1] * c[0]))
+        .abs();
+    for (k, sk) in s.iter().enumerate() {
+        for (i, gi) in g.iter().enumerate() {
+            if let Some(v) = q.get_mut(3 * k + i) {
+                *v += w * det * sk * gi;
+            }
+        }
+    }
+}

@@ -1,0 +1,510 @@
+//! Curved spatial bodies (`body.radius` on beam3d and plate): the quarter-circle cantilever of
+//! tests/curved_validation.rs on BE24 in and out of its plane, a cylindrical Plate48 strip against the curved
+//! beam2d, the stress-free reference and the self-weight of the curved body. Each test states its reference,
+//! source and tolerance; the numbers are printed (`cargo test --release --test curved_3d -- --nocapture`).
+
+mod common;
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use common::rectangle_torsion_constant;
+use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
+use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::model::{
+    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Beam3dBody, Beam3dLayer, Beam3dMesh,
+    Beam3dStiffness, Beam3dSupport, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh,
+    PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
+};
+use laminate_ancf::report::Report;
+use laminate_ancf::solver::{StaticOptions, solve_static};
+use laminate_ancf::{run_scene, scene};
+
+const E: f64 = 2.07e11;
+const R: f64 = 0.5;
+const H: f64 = 0.01;
+const W: f64 = 0.01;
+
+/// Arc length of the quarter circle.
+fn quarter() -> f64 {
+    0.5 * PI * R
+}
+
+/// A quarter-circle cantilever scene (R = 0.5, clamped at the arc's start, ν = 0 steel) of `element` with
+/// `elements`, the `[[body.layers]]` tables `layers` (materials "steel" and "alu"), `loads` (TOML) in `steps`
+/// load steps and a probe at the tip's reference line.
+fn quarter_circle(element: &str, elements: &str, steps: usize, layers: &str, loads: &str) -> Report {
+    let l = quarter();
+    // `element` may name the integration of a spatial element after a colon (default "full").
+    let (element, rule) = element.split_once(':').unwrap_or((element, "full"));
+    let integration = format!("integration = \"{rule}\"");
+    let (integration, tip) = match element {
+        "beam2d" => (String::new(), format!("[{l}, 0.0]")),
+        "plate" => (integration, format!("[{l}, {}, 0.0]", 0.5 * W)),
+        _ => (integration, format!("[{l}, 0.0, 0.0]")),
+    };
+    let plane = if element == "beam2d" { "plane = \"stress\"" } else { "" };
+    let text = format!(
+        r#"
+[analysis]
+kind = "static"
+load_steps = {steps}
+
+[body]
+element = "{element}"
+length = {l}
+radius = {R}
+width = {W}
+elements = {elements}
+{integration}
+
+{layers}
+
+[materials.steel]
+model = "svk"
+youngs_modulus = {E}
+poisson_ratio = 0.0
+density = 7800.0
+{plane}
+
+[materials.alu]
+model = "svk"
+youngs_modulus = 7.0e10
+poisson_ratio = 0.0
+density = 2700.0
+{plane}
+
+[[supports]]
+at = "x=0"
+kind = "clamped"
+
+{loads}
+
+[[probes]]
+name = "tip"
+at = {tip}
+"#
+    );
+    let scene = scene::load_str(&text, "curved_3d.toml").expect("valid scene");
+    run_scene(&scene, "curved_3d.toml").expect("solves")
+}
+
+const ONE_LAYER: &str = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"";
+const TWO_LAYERS: &str =
+    "[[body.layers]]\nthickness = 0.006\nmaterial = \"steel\"\n[[body.layers]]\nthickness = 0.004\nmaterial = \"alu\"";
+
+/// In-plane tip force on the curved beam3d vs the curved beam2d (same quarter circle, 16 elements, ν = 0, full
+/// integration, plane stress beam2d; one steel layer and a steel/aluminium laminate on the combined element),
+/// for a linear load (F R²/EI = 1e-4, tip ≈ 1e-4 R) and a large one (F R²/EI = 1, tip ≈ 0.5 R, 10 steps).
+/// Reference: BE24 restricted to the x–y plane is Beam2D12's kinematics (r_z stays ẑ, E13 = E23 = E33 = 0 at
+/// ν = 0), and the general kernels use the same Gram–Schmidt frame. The scenes run each element's own "full"
+/// rule — BE24 Chrono's 3 × 2 × 2, Beam2D12 5 × 3 — which are both exact for a prismatic element in the linear
+/// range but not on a curved reference (det J0 and J0⁻¹ make the integrand rational): the scenes agree to
+/// 1e-4 of |δ| (measured 2.3e-5 at 16 elements); [`matched_rule_beam3d_and_plate_equal_beam2d`] removes the rule
+/// difference and agrees to 1e-6.
+#[test]
+fn curved_beam3d_in_plane_equals_curved_beam2d() {
+    let ei = E * W * H.powi(3) / 12.0;
+    for (layers, name) in [(ONE_LAYER, "steel"), (TWO_LAYERS, "steel/alu")] {
+        for (scale, steps) in [(1e-4, 1), (1.0, 10)] {
+            let p = scale * ei / (R * R);
+            let at = quarter();
+            let load2 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0]\nforce = [{p}, {p}]");
+            let load3 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [{p}, {p}, 0.0]");
+            let planar = quarter_circle("beam2d", "16", steps, layers, &load2);
+            let spatial = quarter_circle("beam3d", "16", steps, layers, &load3);
+            assert!(spatial.kernel_name.ends_with("-general"), "{}", spatial.kernel_name);
+            assert!(spatial.notices.iter().any(|n| n.contains("generic")), "{:?}", spatial.notices);
+            let (d2, d3) = (&planar.probes[0].displacement, &spatial.probes[0].displacement);
+            let size = d2[0].hypot(d2[1]);
+            let err = (d3[0] - d2[0]).hypot(d3[1] - d2[1]).hypot(d3[2]) / size;
+            println!(
+                "{name}, F R²/EI = {scale:e}: beam2d [{:.9e}, {:.9e}], beam3d [{:.9e}, {:.9e}, {:.1e}], rel {err:.2e}",
+                d2[0], d2[1], d3[0], d3[1], d3[2]
+            );
+            assert!(err < 1e-4, "{name}, scale {scale}: rel {err:e}");
+        }
+    }
+}
+
+/// Tip displacement along z of the quarter-circle cantilever (clamped at θ = 0, tip at φ = π/2) under an
+/// out-of-plane tip force P ẑ, by Castigliano's theorem for a thin curved bar (Timoshenko, *Strength of
+/// Materials*, Part I, "Deflection of curved bars", out-of-plane loading; Roark ch. 9): at θ the arm to the tip
+/// is d = R (sin φ − sin θ, cos θ − cos φ, 0), the moment d × P ẑ splits into torsion T = M·t and bending
+/// M_b = M·n about the in-plane normal n, the shear is P: δ = ∫ (T²/GJ + M_b²/EI_n + P²/κGA) R dθ / P.
+/// Composite Simpson, 2000 intervals.
+fn out_of_plane_tip(p: f64, gj: f64, ei_n: f64, kga: f64) -> f64 {
+    let (n, phi) = (2000, 0.5 * PI);
+    let h = phi / n as f64;
+    let mut d = 0.0;
+    for i in 0..=n {
+        let th = i as f64 * h;
+        let w = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let arm = [R * (phi.sin() - th.sin()), R * (th.cos() - phi.cos())];
+        let m = [arm[1] * p, -arm[0] * p];
+        let (t, nn) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+        let torsion = m[0] * t[0] + m[1] * t[1];
+        let bending = m[0] * nn[0] + m[1] * nn[1];
+        d += w * (torsion * torsion / gj + bending * bending / ei_n + p * p / kga) * R;
+    }
+    d * h / 3.0 / p
+}
+
+/// Out-of-plane tip force on the curved beam3d (quarter circle, square 10 mm section, R/h = 50, ν = 0, full
+/// integration, tip ≈ 1e-4 R: linear range). Reference: Castigliano ([`out_of_plane_tip`]) with EI_n = E h⁴/12,
+/// shear GA (κ = 1: the full BE24 continuum has no shear correction; the term is ~1e-4 of the others) and two
+/// torsion constants: Saint-Venant's J = 0.1406 h⁴ ([`rectangle_torsion_constant`]) and the polar moment
+/// I_p = h⁴/6 that BE24 carries — its cross-section cannot warp (r_y, r_z are constant over the section), so its
+/// torsional stiffness is G I_p, 18.6% above Saint-Venant's for a square. Tolerances: within 1% of the G I_p
+/// reference at 32 elements, and stiffer than the Saint-Venant reference by 3–12% (the known BE24 torsion error,
+/// diluted by the bending share of the energy).
+#[test]
+fn curved_beam3d_out_of_plane_matches_castigliano_with_the_be24_torsion_constant() {
+    let g = 0.5 * E;
+    let (ei, ip, j) = (E * H.powi(4) / 12.0, H.powi(4) / 6.0, rectangle_torsion_constant(H, H));
+    let p = 1e-4 * ei / (R * R);
+    let saint_venant = out_of_plane_tip(p, g * j, ei, g * H * H);
+    let polar = out_of_plane_tip(p, g * ip, ei, g * H * H);
+    println!(
+        "Castigliano tip δz: Saint-Venant J {saint_venant:.6e}, BE24 polar I_p {polar:.6e} (J/I_p = {:.4})",
+        j / ip
+    );
+    let at = quarter();
+    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [0.0, 0.0, {p}]");
+    let mut last = (0.0, 0.0);
+    for n in [8, 16, 32] {
+        let report = quarter_circle("beam3d", &n.to_string(), 1, ONE_LAYER, &loads);
+        let d = &report.probes[0].displacement;
+        let rotation = report.probes[0].rotation.clone().unwrap_or_default();
+        let (vs_polar, vs_sv) = (d[2] / polar - 1.0, d[2] / saint_venant - 1.0);
+        println!(
+            "  elements {n:2}: tip δz {:.6e} (in-plane {:.1e}, {:.1e}), rotation {rotation:?}: vs G I_p {vs_polar:+.3e}, vs \
+             Saint-Venant {vs_sv:+.3e}",
+            d[2], d[0], d[1]
+        );
+        last = (vs_polar, vs_sv);
+    }
+    assert!(last.0.abs() < 1e-2, "vs G I_p: {:e}", last.0);
+    assert!(-0.12 < last.1 && last.1 < -0.03, "vs Saint-Venant: {:e}", last.1);
+}
+
+/// Static solve of a model with its rigid modes; returns the raw coordinates at equilibrium.
+fn solve(model: &Model, rigid: &[(String, Vec<f64>)], steps: usize) -> Vec<f64> {
+    check_supported(model.n_coords, &model.constraints, rigid).expect("supported");
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
+    let reduced = ReducedModel::new(model, &reduction);
+    let options = StaticOptions { load_steps: steps, max_iterations: 30, ..StaticOptions::default() };
+    let solution = solve_static(&reduced, &options).expect("converges");
+    reduced.raw_coordinates(&solution.q)
+}
+
+/// A cylindrical Plate48 panel (the quarter circle along x in the x–z plane, width W along y) of `layers`,
+/// nx × ny elements, ν = 0, full integration, on the generic general kernel.
+fn panel(layers: Vec<PlateLayer>, nx: usize, ny: usize) -> PlateMesh {
+    let body =
+        PlateBody { length: quarter(), width: W, elements: [nx, ny], layers, integration: PlateIntegration::Full };
+    let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
+    let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general plate kernel");
+    let support_layers = SupportLayers::Reference;
+    PlateMesh::with_reference_line(
+        body,
+        LayerLayout::MultiLayerElement,
+        support_layers,
+        kernel,
+        ReferenceLine::Arc { radius: R },
+    )
+    .expect("curved plate")
+}
+
+fn steel_plate(thickness: f64, density: f64) -> PlateLayer {
+    PlateLayer { thickness, stiffness: PlateStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E }, density }
+}
+
+/// Cylindrical plate strip (width W = 10 mm ≪ R = 0.5, ν = 0, full, 16 × 1 elements) clamped at x = 0 with a
+/// line load f (N/m, in the x–z plane, F R²/EI = 1e-4 per unit width) on the free curved end, vs the curved
+/// beam2d of the same section (plane stress, width W, 16 elements, tip force f W with (x, z) → (x, y)).
+/// Reference: with ν = 0 and r_y = ŷ the plate's y-uniform fields are Beam2D12's (E22 = E12 = E23 = 0), and a
+/// y-uniform load keeps them so. Each element on its own full rule (Plate48 4 × 4 × 2, Beam2D12 5 × 3: see
+/// [`curved_beam3d_in_plane_equals_curved_beam2d`] for why they differ on a curved reference): tolerance 1e-4
+/// of |δ| (measured 2.6e-5), both load directions; on the matched rule 1e-6 (below).
+#[test]
+fn cylindrical_plate_strip_equals_curved_beam2d() {
+    let ei = E * W * H.powi(3) / 12.0;
+    let p = 1e-4 * ei / (R * R);
+    for dir in [[1.0, 0.0], [0.0, 1.0]] {
+        let mut m = panel(vec![steel_plate(H, 7800.0)], 16, 1);
+        m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+        m.edge_load(PlateEdge::XEnd, [dir[0] * p / W, 0.0, dir[1] * p / W]);
+        let e = solve(&m.model, &m.rigid_body_modes(), 1);
+        let dp = m.displacement(&e, quarter(), 0.5 * W, 0.0);
+        let loads =
+            format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", quarter(), dir[0] * p, dir[1] * p);
+        let beam = quarter_circle("beam2d", "16", 1, ONE_LAYER, &loads);
+        let db = &beam.probes[0].displacement;
+        let size = db[0].hypot(db[1]);
+        let err = (dp[0] - db[0]).hypot(dp[2] - db[1]).hypot(dp[1]) / size;
+        println!(
+            "load {dir:?}: plate [{:.9e}, {:.1e}, {:.9e}], beam2d [{:.9e}, {:.9e}], rel {err:.2e}",
+            dp[0], dp[1], dp[2], db[0], db[1]
+        );
+        assert!(err < 1e-4, "{dir:?}: rel {err:e}");
+    }
+}
+
+/// The curved references are stress-free: with a zero load the beam3d (one and two layers, 8 elements) and the
+/// cylindrical plate (8 × 2) scenes return zero displacement, on `full` and (two layers) `poisson_split` — whose
+/// beam3d kernel has the extra neutral-axis region. Tolerance: 1e-12 R.
+#[test]
+fn curved_spatial_references_are_stress_free() {
+    let at = quarter();
+    let zero3 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [0.0, 0.0, 0.0]");
+    for (element, elements, layers) in [
+        ("beam3d", "8", ONE_LAYER),
+        ("beam3d", "8", TWO_LAYERS),
+        ("plate", "[8, 2]", ONE_LAYER),
+        ("plate", "[8, 2]", TWO_LAYERS),
+        ("beam3d:poisson_split", "8", TWO_LAYERS),
+        ("plate:poisson_split", "[8, 2]", TWO_LAYERS),
+    ] {
+        let report = quarter_circle(element, elements, 1, layers, &zero3);
+        let d = &report.probes[0].displacement;
+        println!("{element} {elements}: {} on {}, tip {d:?}", report.kernel_name, report.dofs);
+        assert!(report.kernel_name.ends_with("-general"), "{}", report.kernel_name);
+        assert!(d.iter().all(|v| v.abs() <= 1e-12 * R), "{element}: {d:?}");
+    }
+}
+
+/// Densities and thicknesses of the asymmetric laminate of the weight test (bottom to top).
+const LAMINATE: [(f64, f64); 3] = [(0.01, 1000.0), (0.004, 7800.0), (0.02, 2700.0)];
+
+/// Weight of the curved laminate: Σ ρ_k g W L (h_k − (t_k² − b_k²)/(2R)) (∫ (1 − y/R) dy over each layer, the
+/// normal coordinate y towards the centre), and the straight body's Σ ρ_k g W L h_k.
+fn curved_weight(g: f64) -> (f64, f64) {
+    let total: f64 = LAMINATE.iter().map(|l| l.0).sum();
+    let mut bottom = -0.5 * total;
+    let (mut curved, mut straight) = (0.0, 0.0);
+    for (h, rho) in LAMINATE {
+        let top = bottom + h;
+        curved += rho * g * W * quarter() * (h - (top * top - bottom * bottom) / (2.0 * R));
+        straight += rho * g * W * quarter() * h;
+        bottom = top;
+    }
+    (curved, straight)
+}
+
+/// Self-weight of the curved bodies (asymmetric 3-layer laminate, 40 elements along the quarter circle: 2.25°
+/// each): the virtual work of the translation along the gravity direction equals the weight of the curved body
+/// ([`curved_weight`], exact for the arc). Tolerance: 2e-4 relative — the interpolated reference is thinner than
+/// the arc mid-element by θ_e²/8 = 1.9e-4 (see `ReferenceLine::Arc`); the straight measure (no det J0) is off by
+/// more than 1e-3, which the test checks it sees.
+#[test]
+fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
+    let g = -9.81;
+    let (weight, straight) = curved_weight(g);
+    assert!((straight - weight).abs() > 1e-3 * weight.abs());
+    let work = |mode: &[f64], force: &[f64]| -> f64 { mode.iter().zip(force).map(|(a, b)| a * b).sum() };
+
+    let layers = LAMINATE
+        .iter()
+        .map(|&(thickness, density)| Beam3dLayer {
+            thickness,
+            stiffness: Beam3dStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E },
+            density,
+            shear_correction: 1.0,
+        })
+        .collect();
+    let body = Beam3dBody {
+        length: quarter(),
+        width: W,
+        elements: 40,
+        layers,
+        integration: Integration::Full,
+        poisson_sampling: PoissonSampling::NeutralAxis,
+    };
+    let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
+    let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general BE24 kernel");
+    let layout = LayerLayout::MultiLayerElement;
+    let line = ReferenceLine::Arc { radius: R };
+    let mut beam = Beam3dMesh::with_reference_line(body, layout, SupportLayers::Reference, kernel, line).expect("beam");
+    beam.gravity([0.0, g, 0.0]);
+    let w_beam = work(&beam.rigid_body_modes()[1].1, &beam.model.external_force);
+    println!("beam3d 40 el: weight {w_beam:.8} vs curved body {weight:.8}, rel {:.2e}", w_beam / weight - 1.0);
+    assert!((w_beam / weight - 1.0).abs() < 2e-4);
+
+    let mut plate = panel(LAMINATE.iter().map(|&(h, rho)| steel_plate(h, rho)).collect(), 40, 2);
+    plate.gravity([0.0, 0.0, g]);
+    let w_plate = work(&plate.rigid_body_modes()[2].1, &plate.model.external_force);
+    println!("plate 40×2: weight {w_plate:.8} vs curved body {weight:.8}, rel {:.2e}", w_plate / weight - 1.0);
+    assert!((w_plate / weight - 1.0).abs() < 2e-4);
+}
+
+/// Bad input on curved spatial bodies: separate layer elements (beam3d and plate) and a radius inside the half
+/// thickness are errors naming `body.radius`; a generated kernel is an error naming `body.kernel`; a simply
+/// supported curved plate edge names `supports[0].kind`; moments and rotation probes work (no error).
+#[test]
+fn curved_spatial_bad_input_names_the_key() {
+    let base = |element: &str, extra: &str, support: &str| {
+        format!(
+            r#"
+[analysis]
+kind = "static"
+[body]
+element = "{element}"
+length = 1.0
+width = 0.1
+elements = {}
+radius = 1.0
+{extra}
+[[body.layers]]
+thickness = 0.01
+material = "steel"
+[[body.layers]]
+thickness = 0.01
+material = "steel"
+[materials.steel]
+model = "svk"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.0
+density = 7800.0
+[[supports]]
+at = "x=0"
+kind = "{support}"
+"#,
+            if element == "plate" { "[2, 1]" } else { "4" }
+        )
+    };
+    for element in ["beam3d", "plate"] {
+        for extra in
+            ["layer_elements = \"separate\"", "continuity = \"C0\"", "connection = \"type2\"", "radius = 0.005"]
+        {
+            let text = base(element, extra, "clamped").replace("radius = 1.0\nradius = 0.005", "radius = 0.005");
+            let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
+            assert!(err.to_string().contains("body.radius"), "{element} {extra}: {err}");
+        }
+        let text = base(element, "kernel = \"generated\"", "clamped");
+        let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
+        let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
+        assert!(err.to_string().contains("body.kernel"), "{err}");
+    }
+    let text = base("plate", "", "simply_supported");
+    let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
+    let err = run_scene(&scene, "bad.toml").err().expect("no simply supported curved edge");
+    assert!(err.to_string().contains("supports[0].kind"), "{err}");
+    // a tip moment about the tangent and a rotation probe on the curved beam3d
+    let text = format!(
+        "{}\n[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [0.0, 0.0, 1.0e-3]\n[[probes]]\nname = \"tip\"\nat = [1.0, 0.0, 0.0]\n",
+        base("beam3d", "", "clamped")
+    );
+    let scene = scene::load_str(&text, "moment.toml").expect("valid scene");
+    let report = run_scene(&scene, "moment.toml").expect("solves");
+    let rotation = report.probes[0].rotation.clone().expect("rotation probe");
+    println!("curved beam3d tip moment: rotation {rotation:?}");
+    assert!(rotation[2] > 0.0 && rotation.iter().all(|v| v.is_finite()));
+}
+
+/// Tip displacement of the quarter-circle cantilever (16 elements, one ν = 0 steel layer, clamped at the start)
+/// under the in-plane tip force `f` in `steps` load steps, for `element` (beam2d: Beam2D12 5 × 3; beam3d: BE24
+/// on the matched 5 × 3 × 2 rule; plate: a 16 × 1 Plate48 strip of width W on 5 × 5 × 3, the force as an edge
+/// line load, (x, z) → (x, y)); every one the generic general-geometry kernel.
+fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
+    let (l, n) = (quarter(), 16);
+    let line = ReferenceLine::Arc { radius: R };
+    let iso = |g: Geometry| KernelKey {
+        element: ElementKind::Beam2D12,
+        material: MaterialKind::SvkIsotropic,
+        integration: Integration::Full,
+        layers: 1,
+        geometry: g,
+    };
+    match element {
+        "beam2d" => {
+            let body = Beam2dBody {
+                length: l,
+                width: W,
+                elements: n,
+                layers: vec![Beam2dLayer::isotropic(H, 0.0, 0.5 * E, 7800.0)],
+                layout: Beam2dLayout::MultiLayerElement,
+                support_layers: SupportLayers::Reference,
+            };
+            let (kernel, _) = select(iso(Geometry::General), KernelChoice::Generic).expect("beam2d kernel");
+            let mut m = Beam2dMesh::with_reference_line(body, kernel, line).expect("curved beam2d");
+            m.support(0, Beam2dSupport::Clamped, "clamp");
+            m.point_load(l, 0.0, f);
+            let e = solve(&m.model, &m.rigid_body_modes(), steps);
+            let d = m.displacement(&e, l, 0.0);
+            [d[0], d[1], 0.0]
+        }
+        "beam3d" => {
+            let layer = Beam3dLayer {
+                thickness: H,
+                stiffness: Beam3dStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E },
+                density: 7800.0,
+                shear_correction: 1.0,
+            };
+            let body = Beam3dBody {
+                length: l,
+                width: W,
+                elements: n,
+                layers: vec![layer],
+                integration: Integration::Full,
+                poisson_sampling: PoissonSampling::NeutralAxis,
+            };
+            let kernel =
+                GenericBeam3D24Svk::with_rule(1, Beam3dLayout::Isotropic, 5, 3, 2).with_geometry(Geometry::General);
+            let layout = LayerLayout::MultiLayerElement;
+            let mut m = Beam3dMesh::with_reference_line(body, layout, SupportLayers::Reference, Arc::new(kernel), line)
+                .expect("curved beam3d");
+            m.support(0, Beam3dSupport::Clamped, "clamp");
+            m.point_load(l, 0.0, 0.0, [f[0], f[1], 0.0]);
+            let e = solve(&m.model, &m.rigid_body_modes(), steps);
+            let d = m.displacement(&e, l, 0.0, 0.0);
+            [d[0], d[1], d[2]]
+        }
+        _ => {
+            let layers = vec![steel_plate(H, 7800.0)];
+            let body = PlateBody { length: l, width: W, elements: [n, 1], layers, integration: PlateIntegration::Full };
+            let kernel = GenericPlate48Svk::with_rule(1, MaterialKind::SvkIsotropic, Integration::Full, 5, 3)
+                .with_geometry(Geometry::General);
+            let layout = LayerLayout::MultiLayerElement;
+            let mut m = PlateMesh::with_reference_line(body, layout, SupportLayers::Reference, Arc::new(kernel), line)
+                .expect("curved plate");
+            m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+            m.edge_load(PlateEdge::XEnd, [f[0] / W, 0.0, f[1] / W]);
+            let e = solve(&m.model, &m.rigid_body_modes(), steps);
+            let d = m.displacement(&e, l, 0.5 * W, 0.0);
+            [d[0], d[2], d[1]]
+        }
+    }
+}
+
+/// The in-plane comparisons of [`curved_beam3d_in_plane_equals_curved_beam2d`] and
+/// [`cylindrical_plate_strip_equals_curved_beam2d`] on one quadrature rule (5 points along x, 3 through the
+/// thickness; BE24 5 × 3 × 2, Plate48 5 × 5 × 3, Beam2D12 5 × 3), linear (F R²/EI = 1e-4) and large (F R²/EI =
+/// 1, 10 steps) tip forces at 45°. Reference: the curved Beam2D12. Tolerance: 1e-6 of |δ| (the kinematics are
+/// the same: the remaining difference is round-off and the Newton tolerance).
+#[test]
+fn matched_rule_beam3d_and_plate_equal_beam2d() {
+    let ei = E * W * H.powi(3) / 12.0;
+    for (scale, steps) in [(1e-4, 1), (1.0, 10)] {
+        let p = scale * ei / (R * R);
+        let f = [p, p];
+        let planar = matched_rule_tip("beam2d", f, steps);
+        let size = planar[0].hypot(planar[1]);
+        for element in ["beam3d", "plate"] {
+            let d = matched_rule_tip(element, f, steps);
+            let err = (d[0] - planar[0]).hypot(d[1] - planar[1]).hypot(d[2]) / size;
+            println!(
+                "F R²/EI = {scale:e}: beam2d [{:.10e}, {:.10e}], {element} [{:.10e}, {:.10e}, {:.1e}], rel {err:.2e}",
+                planar[0], planar[1], d[0], d[1], d[2]
+            );
+            assert!(err < 1e-6, "{element}, scale {scale}: rel {err:e}");
+        }
+    }
+}
