@@ -14,8 +14,8 @@ use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPl
 use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
 use laminate_ancf::model::{
     Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Beam3dBody, Beam3dLayer, Beam3dMesh,
-    Beam3dStiffness, Beam3dSupport, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh,
-    PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
+    Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration,
+    PlateLayer, PlateMesh, PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
 };
 use laminate_ancf::report::Report;
 use laminate_ancf::solver::{StaticOptions, solve_static};
@@ -36,9 +36,13 @@ fn quarter() -> f64 {
 /// load steps and a probe at the tip's reference line.
 fn quarter_circle(element: &str, elements: &str, steps: usize, layers: &str, loads: &str) -> Report {
     let l = quarter();
-    // `element` may name the integration of a spatial element after a colon (default "full").
-    let (element, rule) = element.split_once(':').unwrap_or((element, "full"));
-    let integration = format!("integration = \"{rule}\"");
+    // `element` may name the integration of a spatial element after a `|` (default "full"), then extra
+    // `[body]` lines, each after a `|`.
+    let mut parts = element.split('|');
+    let element = parts.next().unwrap_or_default();
+    let rule = parts.next().unwrap_or("full");
+    let extra: Vec<&str> = parts.collect();
+    let integration = format!("integration = \"{rule}\"\n{}", extra.join("\n"));
     let (integration, tip) = match element {
         "beam2d" => (String::new(), format!("[{l}, 0.0]")),
         "plate" => (integration, format!("[{l}, {}, 0.0]", 0.5 * W)),
@@ -260,7 +264,9 @@ fn cylindrical_plate_strip_equals_curved_beam2d() {
 
 /// The curved references are stress-free: with a zero load the beam3d (one and two layers, 8 elements) and the
 /// cylindrical plate (8 × 2) scenes return zero displacement, on `full` and (two layers) `poisson_split` — whose
-/// beam3d kernel has the extra neutral-axis region. Tolerance: 1e-12 R.
+/// beam3d kernel has the extra neutral-axis region — on the combined element and on separate layer elements
+/// (C1 and C0, whose references are the mid-surface field shifted along the normal; a single-layer type 2).
+/// Tolerance: 1e-12 R.
 #[test]
 fn curved_spatial_references_are_stress_free() {
     let at = quarter();
@@ -270,8 +276,13 @@ fn curved_spatial_references_are_stress_free() {
         ("beam3d", "8", TWO_LAYERS),
         ("plate", "[8, 2]", ONE_LAYER),
         ("plate", "[8, 2]", TWO_LAYERS),
-        ("beam3d:poisson_split", "8", TWO_LAYERS),
-        ("plate:poisson_split", "[8, 2]", TWO_LAYERS),
+        ("beam3d|poisson_split", "8", TWO_LAYERS),
+        ("plate|poisson_split", "[8, 2]", TWO_LAYERS),
+        ("beam3d|full|layer_elements = \"separate\"", "8", TWO_LAYERS),
+        ("beam3d|full|continuity = \"C0\"", "8", TWO_LAYERS),
+        ("plate|poisson_split|layer_elements = \"separate\"", "[8, 2]", TWO_LAYERS),
+        ("plate|full|continuity = \"C0\"", "[8, 2]", TWO_LAYERS),
+        ("beam3d|full|connection = \"type2\"", "8", ONE_LAYER),
     ] {
         let report = quarter_circle(element, elements, 1, layers, &zero3);
         let d = &report.probes[0].displacement;
@@ -300,7 +311,7 @@ fn curved_weight(g: f64) -> (f64, f64) {
 }
 
 /// Self-weight of the curved bodies (asymmetric 3-layer laminate, 40 elements along the quarter circle: 2.25°
-/// each): the virtual work of the translation along the gravity direction equals the weight of the curved body
+/// each; the combined element and separate type 1 C0 layer elements): the virtual work of the translation along the gravity direction equals the weight of the curved body
 /// ([`curved_weight`], exact for the arc). Tolerance: 2e-4 relative — the interpolated reference is thinner than
 /// the arc mid-element by θ_e²/8 = 1.9e-4 (see `ReferenceLine::Arc`); the straight measure (no det J0) is off by
 /// more than 1e-3, which the test checks it sees.
@@ -328,24 +339,41 @@ fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
         integration: Integration::Full,
         poisson_sampling: PoissonSampling::NeutralAxis,
     };
-    let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
-    let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general BE24 kernel");
-    let layout = LayerLayout::MultiLayerElement;
     let line = ReferenceLine::Arc { radius: R };
-    let mut beam = Beam3dMesh::with_reference_line(body, layout, SupportLayers::Reference, kernel, line).expect("beam");
-    beam.gravity([0.0, g, 0.0]);
-    let w_beam = work(&beam.rigid_body_modes()[1].1, &beam.model.external_force);
-    println!("beam3d 40 el: weight {w_beam:.8} vs curved body {weight:.8}, rel {:.2e}", w_beam / weight - 1.0);
-    assert!((w_beam / weight - 1.0).abs() < 2e-4);
+    let separate = LayerLayout::Layers { connection: Connection::Type1, continuity: Continuity::C0 };
+    for layout in [LayerLayout::MultiLayerElement, separate] {
+        let key = if layout == separate { body.layer_kernel_key() } else { body.kernel_key() };
+        let key = KernelKey { geometry: Geometry::General, ..key };
+        let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general BE24 kernel");
+        let mut beam = Beam3dMesh::with_reference_line(body.clone(), layout, SupportLayers::Reference, kernel, line)
+            .expect("beam");
+        beam.gravity([0.0, g, 0.0]);
+        let w_beam = work(&beam.rigid_body_modes()[1].1, &beam.model.external_force);
+        println!(
+            "beam3d 40 el {layout:?}: weight {w_beam:.8} vs curved body {weight:.8}, rel {:.2e}",
+            w_beam / weight - 1.0
+        );
+        assert!((w_beam / weight - 1.0).abs() < 2e-4, "{layout:?}");
 
-    let mut plate = panel(LAMINATE.iter().map(|&(h, rho)| steel_plate(h, rho)).collect(), 40, 2);
-    plate.gravity([0.0, 0.0, g]);
-    let w_plate = work(&plate.rigid_body_modes()[2].1, &plate.model.external_force);
-    println!("plate 40×2: weight {w_plate:.8} vs curved body {weight:.8}, rel {:.2e}", w_plate / weight - 1.0);
-    assert!((w_plate / weight - 1.0).abs() < 2e-4);
+        let layers: Vec<PlateLayer> = LAMINATE.iter().map(|&(h, rho)| steel_plate(h, rho)).collect();
+        let plate_body =
+            PlateBody { length: quarter(), width: W, elements: [40, 2], layers, integration: PlateIntegration::Full };
+        let key = if layout == separate { plate_body.layer_kernel_key() } else { plate_body.kernel_key() };
+        let key = KernelKey { geometry: Geometry::General, ..key };
+        let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general plate kernel");
+        let mut plate = PlateMesh::with_reference_line(plate_body, layout, SupportLayers::Reference, kernel, line)
+            .expect("curved plate");
+        plate.gravity([0.0, 0.0, g]);
+        let w_plate = work(&plate.rigid_body_modes()[2].1, &plate.model.external_force);
+        println!(
+            "plate 40×2 {layout:?}: weight {w_plate:.8} vs curved body {weight:.8}, rel {:.2e}",
+            w_plate / weight - 1.0
+        );
+        assert!((w_plate / weight - 1.0).abs() < 2e-4, "{layout:?}");
+    }
 }
 
-/// Bad input on curved spatial bodies: separate layer elements (beam3d and plate) and a radius inside the half
+/// Bad input on curved spatial bodies: a type 2 laminate (beam3d and plate) and a radius inside the half
 /// thickness are errors naming `body.radius`; a generated kernel is an error naming `body.kernel`; a simply
 /// supported curved plate edge names `supports[0].kind`; moments and rotation probes work (no error).
 #[test]
@@ -381,9 +409,7 @@ kind = "{support}"
         )
     };
     for element in ["beam3d", "plate"] {
-        for extra in
-            ["layer_elements = \"separate\"", "continuity = \"C0\"", "connection = \"type2\"", "radius = 0.005"]
-        {
+        for extra in ["connection = \"type2\"", "radius = 0.005"] {
             let text = base(element, extra, "clamped").replace("radius = 1.0\nradius = 0.005", "radius = 0.005");
             let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
             assert!(err.to_string().contains("body.radius"), "{element} {extra}: {err}");
@@ -505,6 +531,38 @@ fn matched_rule_beam3d_and_plate_equal_beam2d() {
                 planar[0], planar[1], d[0], d[1], d[2]
             );
             assert!(err < 1e-6, "{element}, scale {scale}: rel {err:e}");
+        }
+    }
+}
+
+/// Separate layer elements on the curved bodies: the steel/aluminium laminate of
+/// [`curved_beam3d_in_plane_equals_curved_beam2d`] (linear in-plane tip force, 16 elements; the plate as a
+/// 16 × 1 cylindrical strip under a tip point force at mid-width) with `layer_elements = "separate"` (type 1,
+/// C1) vs the combined multi-layer element. Reference: with C1 both are the same kinematics (design §4: "both
+/// routes must agree to round-off"); tolerance 1e-9 of |δ|. Type 1 C0 (a zig-zag, more DOFs) is printed and must
+/// be within 1% (at this slenderness the layers' own normal gradients barely matter).
+#[test]
+fn curved_separate_layers_equal_the_combined_element() {
+    let ei = E * W * H.powi(3) / 12.0;
+    let p = 1e-4 * ei / (R * R);
+    let at = quarter();
+    for (element, elements, tip, force) in
+        [("beam3d", "16", "0.0, 0.0", [p, p, 0.0]), ("plate", "[16, 1]", "0.005, 0.0", [p, 0.0, p])]
+    {
+        let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, {tip}]\nforce = {force:?}");
+        let combined = quarter_circle(element, elements, 1, TWO_LAYERS, &loads);
+        let dc = &combined.probes[0].displacement;
+        let size = dc.iter().map(|v| v * v).sum::<f64>().sqrt();
+        for (extra, tol) in [("layer_elements = \"separate\"", 1e-9), ("continuity = \"C0\"", 1e-2)] {
+            let name = format!("{element}|full|{extra}");
+            let separate = quarter_circle(&name, elements, 1, TWO_LAYERS, &loads);
+            let ds = &separate.probes[0].displacement;
+            let err = dc.iter().zip(ds).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / size;
+            println!(
+                "{element} {extra}: {} DOFs vs combined {}: tip {ds:?} vs {dc:?}, rel {err:.2e}",
+                separate.dofs, combined.dofs
+            );
+            assert!(err < tol, "{element} {extra}: rel {err:e}");
         }
     }
 }

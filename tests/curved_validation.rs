@@ -169,7 +169,7 @@ fn curved_reference_is_stress_free() {
     }
 }
 
-/// Bad input: a curved plate or beam3d with separate layer elements, a radius inside the half thickness, and a type 2 laminate are rejected with errors
+/// Bad input: a curved type 2 plate or beam3d laminate, a radius inside the half thickness, and a type 2 laminate are rejected with errors
 /// naming `body.radius`; a generated kernel for a curved beam is an error naming `body.kernel`.
 #[test]
 fn curved_bad_input_names_the_key() {
@@ -197,8 +197,8 @@ density = 7800.0
     let one = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"";
     let two = format!("{one}\n{one}");
     let cases = [
-        (base("radius = 1.0\nlayer_elements = \"separate\"", "plate", one), "body.radius"),
-        (base("radius = 1.0\ncontinuity = \"C0\"", "beam3d", &two), "body.radius"),
+        (base("radius = 1.0\nconnection = \"type2\"", "plate", &two), "body.radius"),
+        (base("radius = 1.0\nconnection = \"type2\"", "beam3d", &two), "body.radius"),
         (base("radius = 0.004", "beam2d", one), "body.radius"),
         (base("radius = -1.0", "beam2d", one), "body.radius"),
         (base("radius = 1.0\nconnection = \"type2\"", "beam2d", &two), "body.radius"),

@@ -41,7 +41,7 @@ use crate::kernel::{ElementKernel, Geometry, MaterialKind};
 
 use super::c0_column::ColumnLayerShape;
 use super::laminate::{self, Beam2d12Shape, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
-use super::reference_line::ReferenceLine;
+use super::reference_line::{CURVED_TYPE2, ReferenceLine};
 use super::{ElementInstance, Model};
 use crate::kernel::generic::column::{column_coords, layer_maps};
 
@@ -253,9 +253,7 @@ impl Beam2dMesh {
             && matches!(body.layout, Beam2dLayout::Layers { connection: Connection::Type2, .. })
             && body.layers.len() > 1
         {
-            return Err("a curved laminate takes connection \"type1\" (connection \"type2\" with more than one \
-                        layer is not available curved)"
-                .to_string());
+            return Err(CURVED_TYPE2.to_string());
         }
         Ok(Self::build(body, kernel, line))
     }

@@ -41,9 +41,9 @@ use crate::element::beam3d24::{self, upper21};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 use crate::material::poisson_split;
 
-use super::laminate::{Beam3d24Shape, Derivative};
+use super::laminate::{Beam3d24Shape, Connection, Derivative};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
-use super::reference_line::{self, ArcPlane, CURVED_SPATIAL_LAYOUT, ReferenceLine};
+use super::reference_line::{self, ArcPlane, CURVED_TYPE2, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of a layer in element axes (x along the beam, y the stacking direction, z across the width).
@@ -294,10 +294,12 @@ impl Beam3dMesh {
 
     /// [`with_layout`](Self::with_layout) on the reference line `line`. A curved line ([`ReferenceLine::Arc`],
     /// in the x–y plane, r_y its normal, r_z = ẑ the width: [`ReferenceLine::spatial_node`]) needs a
-    /// [`Geometry::General`] kernel (each element's parameters get its 24 reference coordinates appended) and is
-    /// available on the combined multi-layer element only: separate layer elements would need every layer's
-    /// reference to be the mid-surface field shifted along the normal, which [`LayeredMesh`] does not build
-    /// (it places straight layers). Material points are then (s, y, z): arc length, normal offset, width offset.
+    /// [`Geometry::General`] kernel (each element's parameters get its 24 reference coordinates appended).
+    /// Every connection type 1 layout is available curved: separate layers' references are the mid-surface
+    /// field shifted along the normal ([`LayeredMesh`]), so ties and joins hold exactly in the reference.
+    /// Connection type 2 with more than one layer is an error: its layers share nodes along offset lines, whose
+    /// gradients cannot match the neighbouring elements' shifted fields on an interpolated arc (as for beam2d).
+    /// Material points are (s, y, z): arc length, normal offset, width offset.
     pub fn with_reference_line(
         body: Beam3dBody,
         layout: LayerLayout,
@@ -309,10 +311,10 @@ impl Beam3dMesh {
             return Ok(Self::with_layout(body, layout, support_layers, kernel));
         }
         line.check(kernel.key().geometry)?;
-        if layout != LayerLayout::MultiLayerElement {
-            return Err(CURVED_SPATIAL_LAYOUT.to_string());
+        if matches!(layout, LayerLayout::Layers { connection: Connection::Type2, .. }) && body.layers.len() > 1 {
+            return Err(CURVED_TYPE2.to_string());
         }
-        Ok(Self::build(body, kernel, line))
+        Ok(Self::layered(body, layout, support_layers, kernel, line))
     }
 
     fn build(body: Beam3dBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Self {
@@ -357,14 +359,29 @@ impl Beam3dMesh {
         support_layers: SupportLayers,
         kernel: Arc<dyn ElementKernel>,
     ) -> Self {
-        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        Self::layered(body, layout, support_layers, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) with the mid-surface nodes on `line` (separate layers: each layer's
+    /// reference is the mid-surface field shifted along the normal, see [`LayeredMesh`]).
+    fn layered(
+        body: Beam3dBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Self {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::build(body, kernel, line) };
         let n = body.elements.max(1);
         let le = body.length / n as f64;
+        let curved =
+            line.is_curved().then(|| (0..=n).flat_map(|i| line.spatial_node(ArcPlane::XY, i as f64 * le, 0.0)));
         let surface = SurfaceMesh {
             nodes: (0..=n).map(|i| [i as f64 * le, 0.0, 0.0]).collect(),
             cells: (0..n).map(|j| vec![j, j + 1]).collect(),
             corners: vec![[0.0; 3], [1.0, 0.0, 0.0]],
             labels: (0..n).map(|j| format!("element {j}")).collect(),
+            reference: curved.map(Iterator::collect),
         };
         let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|b| b.params(le)).collect();
         let shape = Beam3d24Shape { length: le };
@@ -378,7 +395,7 @@ impl Beam3dMesh {
             (connection, continuity),
             support_layers,
         );
-        Beam3dMesh { body, model, layered: Some(mesh), line: ReferenceLine::Straight }
+        Beam3dMesh { body, model, layered: Some(mesh), line }
     }
 
     /// The layout of the mesh.
@@ -471,6 +488,9 @@ impl Beam3dMesh {
 
     /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
     pub fn gravity(&mut self, g: [f64; 3]) {
+        if self.line.is_curved() {
+            return self.gravity_on_reference(g);
+        }
         if let Some(layers) = &self.layered {
             for (k, layer) in self.body.layers.iter().enumerate() {
                 let half = 0.5 * layer.thickness;
@@ -480,9 +500,6 @@ impl Beam3dMesh {
             }
             return;
         }
-        if self.line.is_curved() {
-            return self.gravity_on_reference(g);
-        }
         let q = beam3d24::gravity_force(self.element_length(), self.body.width, &self.mass_layers(), g);
         for j in 0..self.columns() {
             self.add_element_force(j, &q);
@@ -491,17 +508,33 @@ impl Beam3dMesh {
 
     /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a curved line: the fibres towards
     /// the centre are shorter), at every point of the exact mass rule.
+    /// Separate layers: every layer element over its own slab (local y ∈ [−h_k/2, h_k/2]).
     fn gravity_on_reference(&mut self, g: [f64; 3]) {
-        let (le, layers) = (self.element_length(), self.mass_layers());
-        for j in 0..self.columns() {
-            let e0 = Self::element_coords(&self.model.reference, j);
-            let mut q = [0.0; 24];
-            beam3d24::for_mass_points(le, self.body.width, &layers, |xi, y, z, w| {
-                let ds = [beam3d24::shape_dx(xi, y, z, le), beam3d24::shape_dy(xi), beam3d24::shape_dz(xi)];
-                let s = beam3d24::shape(xi, y, z, le);
-                reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
-            });
-            self.add_element_force(j, &q);
+        let le = self.element_length();
+        // (layer element, its mass layers): the multi-layer element is one "layer" holding every layer.
+        let slabs: Vec<(usize, Vec<(f64, f64, f64)>)> = match &self.layered {
+            None => vec![(0, self.mass_layers())],
+            Some(_) => (self.body.layers.iter().enumerate())
+                .map(|(k, l)| (k, vec![(-0.5 * l.thickness, 0.5 * l.thickness, l.density)]))
+                .collect(),
+        };
+        for (k, layers) in slabs {
+            for j in 0..self.columns() {
+                let e0 = match &self.layered {
+                    Some(mesh) => mesh.element_coords(&self.model.reference, k, j),
+                    None => Self::element_coords(&self.model.reference, j).to_vec(),
+                };
+                let mut q = [0.0; 24];
+                beam3d24::for_mass_points(le, self.body.width, &layers, |xi, y, z, w| {
+                    let ds = [beam3d24::shape_dx(xi, y, z, le), beam3d24::shape_dy(xi), beam3d24::shape_dz(xi)];
+                    let s = beam3d24::shape(xi, y, z, le);
+                    reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+                });
+                match &self.layered {
+                    Some(mesh) => mesh.add_element_force(&mut self.model, k, j, &q),
+                    None => self.add_element_force(j, &q),
+                }
+            }
         }
     }
 

@@ -33,7 +33,7 @@
 use std::sync::Arc;
 
 use crate::constraints::ConstraintRow;
-use crate::kernel::ElementKernel;
+use crate::kernel::{ElementKernel, Geometry};
 
 use super::laminate::{self, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
 use super::{ElementInstance, Model, SupportLayers};
@@ -67,6 +67,9 @@ pub(crate) const CLAMPED: [(Derivative, [bool; 3]); 4] = [
     (Derivative::Dz, [true; 3]),
 ];
 
+/// Every nodal vector of a node block, in block order.
+const ALL: [Derivative; 4] = [Derivative::Value, Derivative::Dx, Derivative::Dy, Derivative::Dz];
+
 /// What a pinned cross-section or edge node holds: r.
 pub(crate) const PINNED: [(Derivative, [bool; 3]); 1] = [(Derivative::Value, [true; 3])];
 
@@ -80,6 +83,9 @@ pub(crate) struct SurfaceMesh {
     pub corners: Vec<[f64; 3]>,
     /// Label of each cell, e.g. `element 3` or `element (1, 2)`.
     pub labels: Vec<String>,
+    /// Mid-surface reference blocks [r, r_x, r_y, r_z] of every node (a curved body); `None`: flat, the
+    /// nodes' positions with unit gradients.
+    pub reference: Option<Vec<f64>>,
 }
 
 /// One layer's elements.
@@ -165,13 +171,36 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
                 })
                 .collect();
             for (cell, d) in surface.cells.iter().zip(&dofs) {
-                for (a, &n) in cell.iter().enumerate() {
-                    let mut p = surface.nodes[n];
-                    p[normal_axis] += offset;
+                let Some(mid) = &surface.reference else {
+                    for (a, &n) in cell.iter().enumerate() {
+                        let mut p = surface.nodes[n];
+                        p[normal_axis] += offset;
+                        let base = d[NODE_COORDS * a];
+                        reference[base..base + 3].copy_from_slice(&p);
+                        for v in 0..3 {
+                            reference[base + 3 * (v + 1) + v] = 1.0;
+                        }
+                    }
+                    continue;
+                };
+                // The layer element's nodal blocks are the mid-surface element's field and gradients at the
+                // corners shifted by `offset` along the normal: its field is then exactly that field shifted (the
+                // normal gradient is linear along the beam / bilinear over the plate cell, which the position
+                // shape functions reproduce), so ties and joins hold exactly in the reference, also curved.
+                let mid_element: Vec<f64> = cell
+                    .iter()
+                    .flat_map(|&n| (0..NODE_COORDS).map(move |c| NODE_COORDS * n + c))
+                    .map(|i| mid.get(i).copied().unwrap_or(f64::NAN))
+                    .collect();
+                let local: Vec<usize> = (0..per_element).collect();
+                for (a, corner) in surface.corners.iter().enumerate() {
+                    let mut point = *corner;
+                    point[normal_axis] = offset;
+                    let at = ElementPoint { shape: &shape, dofs: &local, point: &point };
                     let base = d[NODE_COORDS * a];
-                    reference[base..base + 3].copy_from_slice(&p);
-                    for v in 0..3 {
-                        reference[base + 3 * (v + 1) + v] = 1.0;
+                    for (v, derivative) in ALL.into_iter().enumerate() {
+                        let value = laminate::evaluate(&at, derivative, &mid_element);
+                        reference[base + 3 * v..base + 3 * v + 3].copy_from_slice(&value[..3]);
                     }
                 }
             }
@@ -183,12 +212,18 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
                 home[n] = (c, a);
             }
         }
+        let general = kernel.key().geometry == Geometry::General;
         let mut elements = Vec::with_capacity(l_count * surface.cells.len());
         for (k, slab) in slabs.iter().enumerate() {
             for (d, label) in slab.dofs.iter().zip(&surface.labels) {
+                let mut params = params.get(k).cloned().unwrap_or_default();
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                if general {
+                    params.extend(d.iter().map(|&i| reference.get(i).copied().unwrap_or(f64::NAN)));
+                }
                 elements.push(ElementInstance {
                     dofs: d.clone(),
-                    params: params.get(k).cloned().unwrap_or_default(),
+                    params,
                     kernel: kernel.clone(),
                     label: format!("layer {k}, {label}"),
                 });
@@ -308,7 +343,7 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
                     }
                 }
                 let rho = self.reference_layer;
-                let all = [Derivative::Value, Derivative::Dx, Derivative::Dy, Derivative::Dz];
+                let all = ALL;
                 for c in 0..self.cells() {
                     for corner in 0..self.corners.len() {
                         let Some(&n) = self.node_of(c, corner) else { continue };

@@ -25,7 +25,6 @@ pub use laminate::{
 };
 pub use layered::{LayerLayout, LayeredMesh};
 pub use plate::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
-pub(crate) use reference_line::CURVED_SPATIAL_LAYOUT;
 pub use reference_line::{ArcPlane, ReferenceLine};
 
 use std::sync::Arc;

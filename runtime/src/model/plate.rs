@@ -36,9 +36,9 @@ use crate::element::plate48::{self, Edge};
 use crate::error::Error;
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 
-use super::laminate::{Derivative, Plate48Shape};
+use super::laminate::{Connection, Derivative, Plate48Shape};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
-use super::reference_line::{self, ArcPlane, CURVED_SPATIAL_LAYOUT, ReferenceLine};
+use super::reference_line::{self, ArcPlane, CURVED_TYPE2, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of one plate layer.
@@ -267,9 +267,10 @@ impl PlateMesh {
     /// ([`ReferenceLine::Arc`]) makes the plate a cylindrical panel, every x-line an arc of radius R in the x–z
     /// plane bending towards +z (centre (·, ·, R)), straight along y, r_z the unit surface normal
     /// ([`ReferenceLine::spatial_node`]); `length` is the arc length. It needs a [`Geometry::General`] kernel
-    /// (each element's parameters get its 48 reference coordinates appended) and the combined multi-layer
-    /// element (separate layers are not built curved, as for [`super::Beam3dMesh::with_reference_line`]).
-    /// Material points are (s, y, z): arc length along x, y, offset along the normal.
+    /// (each element's parameters get its 48 reference coordinates appended). Every connection type 1 layout is
+    /// available curved (separate layers' references are the mid-surface field shifted along the normal);
+    /// type 2 with more than one layer is an error (as [`super::Beam3dMesh::with_reference_line`]). Material
+    /// points are (s, y, z): arc length along x, y, offset along the normal.
     pub fn with_reference_line(
         body: PlateBody,
         layout: LayerLayout,
@@ -282,10 +283,10 @@ impl PlateMesh {
         }
         let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
         line.check(kernel.key().geometry).map_err(invalid)?;
-        if layout != LayerLayout::MultiLayerElement {
-            return Err(invalid(CURVED_SPATIAL_LAYOUT.to_string()));
+        if matches!(layout, LayerLayout::Layers { connection: Connection::Type2, .. }) && body.layers.len() > 1 {
+            return Err(invalid(CURVED_TYPE2.to_string()));
         }
-        Self::build(body, kernel, line)
+        Self::layered(body, layout, support_layers, kernel, line)
     }
 
     fn build(body: PlateBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Result<Self, Error> {
@@ -353,13 +354,26 @@ impl PlateMesh {
         support_layers: SupportLayers,
         kernel: Arc<dyn ElementKernel>,
     ) -> Result<Self, Error> {
-        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        Self::layered(body, layout, support_layers, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) with the mid-surface nodes on `line` (separate layers: each layer's
+    /// reference is the mid-surface field shifted along the normal, see [`LayeredMesh`]).
+    fn layered(
+        body: PlateBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, Error> {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::build(body, kernel, line) };
         let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
         let [nx, ny] = body.elements;
         if nx == 0 || ny == 0 || body.layers.is_empty() {
             return Err(invalid(format!("needs nx, ny ≥ 1 and a layer (got [{nx}, {ny}], {})", body.layers.len())));
         }
-        let key = body.layer_kernel_key();
+        let geometry = if line.is_curved() { Geometry::General } else { Geometry::Prismatic };
+        let key = KernelKey { geometry, ..body.layer_kernel_key() };
         if kernel.key() != key {
             return Err(invalid(format!("kernel {} given, the layer elements need {key}", kernel.key())));
         }
@@ -374,6 +388,13 @@ impl PlateMesh {
                 .collect(),
             corners: plate48::NODE_CORNERS.iter().map(|&(xi, eta)| [xi, eta, 0.0]).collect(),
             labels: cells.iter().map(|(i, j)| format!("element ({i}, {j})")).collect(),
+            reference: line.is_curved().then(|| {
+                (0..=ny)
+                    .flat_map(|j| {
+                        (0..=nx).flat_map(move |i| line.spatial_node(ArcPlane::XZ, i as f64 * a, j as f64 * b))
+                    })
+                    .collect()
+            }),
         };
         let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|l| l.element_params()).collect();
         let (mesh, model) = LayeredMesh::build(
@@ -386,7 +407,7 @@ impl PlateMesh {
             (connection, continuity),
             support_layers,
         );
-        Ok(PlateMesh { body, model, layered: Some(mesh), line: ReferenceLine::Straight })
+        Ok(PlateMesh { body, model, layered: Some(mesh), line })
     }
 
     /// The layout of the mesh.
@@ -519,6 +540,9 @@ impl PlateMesh {
     /// Self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element, exact).
     pub fn gravity(&mut self, g: [f64; 3]) {
         let (a, b) = self.body.element_size();
+        if self.line.is_curved() {
+            return self.gravity_on_reference(g);
+        }
         if let Some(layers) = &self.layered {
             for (k, layer) in self.body.layers.iter().enumerate() {
                 let half = 0.5 * layer.thickness;
@@ -528,9 +552,6 @@ impl PlateMesh {
             return;
         }
         let layers = self.density_bounds();
-        if self.line.is_curved() {
-            return self.gravity_on_reference(&layers, g);
-        }
         let q = plate48::gravity_force(a, b, &layers, g);
         for el in 0..self.model.elements.len() {
             self.add_element_force(el, &q);
@@ -539,21 +560,38 @@ impl PlateMesh {
 
     /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a cylindrical panel: the fibres
     /// towards the centre are shorter), at every point of the exact mass rule.
-    fn gravity_on_reference(&mut self, layers: &[(f64, f64, f64)], g: [f64; 3]) {
+    /// Separate layers: every layer element over its own slab (local z ∈ [−h_k/2, h_k/2]).
+    fn gravity_on_reference(&mut self, g: [f64; 3]) {
         let (a, b) = self.body.element_size();
-        for el in 0..self.model.elements.len() {
-            let e0: Vec<f64> = self.model.elements[el].dofs.iter().map(|&d| self.model.reference[d]).collect();
-            let mut q = [0.0; 48];
-            plate48::for_mass_points(a, b, layers, |xi, eta, z, w| {
-                let ds = [
-                    plate48::shape_dx(xi, eta, z, a, b),
-                    plate48::shape_dy(xi, eta, z, a, b),
-                    plate48::shape_dz(xi, eta),
-                ];
-                let s = plate48::shape(xi, eta, z, a, b);
-                reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
-            });
-            self.add_element_force(el, &q);
+        // (layer element, its mass layers): the multi-layer element is one "layer" holding every layer.
+        let slabs: Vec<(usize, Vec<(f64, f64, f64)>)> = match &self.layered {
+            None => vec![(0, self.density_bounds())],
+            Some(_) => (self.body.layers.iter().enumerate())
+                .map(|(k, l)| (k, vec![(-0.5 * l.thickness, 0.5 * l.thickness, l.density)]))
+                .collect(),
+        };
+        let [nx, ny] = self.body.elements;
+        for (k, layers) in slabs {
+            for el in 0..nx * ny {
+                let e0: Vec<f64> = match &self.layered {
+                    Some(mesh) => mesh.element_coords(&self.model.reference, k, el),
+                    None => self.model.elements[el].dofs.iter().map(|&d| self.model.reference[d]).collect(),
+                };
+                let mut q = [0.0; 48];
+                plate48::for_mass_points(a, b, &layers, |xi, eta, z, w| {
+                    let ds = [
+                        plate48::shape_dx(xi, eta, z, a, b),
+                        plate48::shape_dy(xi, eta, z, a, b),
+                        plate48::shape_dz(xi, eta),
+                    ];
+                    let s = plate48::shape(xi, eta, z, a, b);
+                    reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+                });
+                match &self.layered {
+                    Some(mesh) => mesh.add_element_force(&mut self.model, k, el, &q),
+                    None => self.add_element_force(el, &q),
+                }
+            }
         }
     }
 

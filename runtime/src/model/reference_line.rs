@@ -30,12 +30,11 @@ pub enum ReferenceLine {
     },
 }
 
-/// Why a curved Beam3D24 or Plate48 body takes the combined multi-layer element only: separate layer elements
-/// would need every layer's reference to be the mid-surface field shifted along the normal (as curved beam2d
-/// bodies build them), and the spatial layered mesh places straight, flat layers.
-pub(crate) const CURVED_SPATIAL_LAYOUT: &str = "a curved beam3d or plate body runs the combined multi-layer \
-    element only (connection \"type1\", continuity \"C1\", layer_elements \"auto\" or \"combined\"); separate \
-    layer elements are not available curved for the spatial elements";
+/// Why a curved laminate (any element) cannot be connection type 2: its layers share nodes along offset
+/// surfaces, whose gradients cannot match the neighbouring elements' shifted fields and the interface ties at
+/// once on an interpolated arc (the same limit as curved beam2d bodies).
+pub(crate) const CURVED_TYPE2: &str = "a curved laminate takes connection \"type1\" (any continuity and \
+    layer_elements); connection \"type2\" with more than one layer is not available curved";
 
 /// The plane a spatial element's reference line lies in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

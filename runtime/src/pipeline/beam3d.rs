@@ -16,7 +16,7 @@
 //!
 //! `body.radius` makes the reference line the circular arc of curved beam2d bodies, in the x–y plane (layers
 //! still stack along the normal y, the width along ẑ): [`crate::model::Beam3dMesh::with_reference_line`], on the
-//! general-geometry kernel (there are no generated ones), combined multi-layer element only. Points `at` are then
+//! general-geometry kernel (there are no generated ones), any connection type 1 layout (type 2 with one layer). Points `at` are then
 //! [s, y, z] (arc length, normal offset, width offset); moments and rotation probes use the section's reference
 //! frame at s, so they follow the arc.
 
@@ -25,7 +25,6 @@ use std::rc::Rc;
 use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, spatial_layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, Integration, KernelKey};
-use crate::model::CURVED_SPATIAL_LAYOUT;
 use crate::model::{
     Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling, ReferenceLine,
 };
@@ -93,9 +92,6 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     };
     let (layout, support_layers) = spatial_layer_layout(file, body)?;
     let line = ReferenceLine::from_radius(body.radius);
-    if line.is_curved() && layout != LayerLayout::MultiLayerElement {
-        return Err(value_error(file, "body.radius", CURVED_SPATIAL_LAYOUT));
-    }
     let key = if layout == LayerLayout::MultiLayerElement { beam.kernel_key() } else { beam.layer_kernel_key() };
     let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
     let (kernel, notice) =

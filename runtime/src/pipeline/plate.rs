@@ -14,7 +14,7 @@
 //!
 //! `body.radius` makes the plate a cylindrical panel curved along x ([`crate::model::PlateMesh::with_reference_line`]:
 //! the x-lines are arcs in the x–z plane bending towards +z, `length` their arc length), on the general-geometry
-//! kernel, combined multi-layer element only; points `at` are [s, y, z] (z along the surface normal) and
+//! kernel, any connection type 1 layout (type 2 with one layer); points `at` are [s, y, z] (z along the surface normal) and
 //! `simply_supported` edges are refused (their held components are a flat plate's transverse ones).
 
 use std::rc::Rc;
@@ -22,7 +22,6 @@ use std::rc::Rc;
 use super::{BuiltModel, ProbeEvaluator, kernel_choice, spatial_layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, KernelKey};
-use crate::model::CURVED_SPATIAL_LAYOUT;
 use crate::model::{
     LayerLayout, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport,
     ReferenceLine,
@@ -77,9 +76,6 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let plate = PlateBody { length: body.length, width: body.width, elements, layers, integration };
     let (layout, support_layers) = spatial_layer_layout(file, body)?;
     let line = ReferenceLine::from_radius(body.radius);
-    if line.is_curved() && layout != LayerLayout::MultiLayerElement {
-        return Err(value_error(file, "body.radius", CURVED_SPATIAL_LAYOUT));
-    }
     let key = if layout == LayerLayout::MultiLayerElement { plate.kernel_key() } else { plate.layer_kernel_key() };
     let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
     let (kernel, notice) =

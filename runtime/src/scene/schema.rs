@@ -96,8 +96,8 @@ pub struct Body {
     /// the origin along +x and bending towards +y (centre (0, R)); material points (loads' and probes' `at`) are
     /// [s, y] (beam3d [s, y, z]) with s the arc length from the start and y the offset along the normal towards
     /// the centre, and supports `x=0` / `x=L` hold the arc's start and end. plate: a cylindrical panel, every
-    /// x-line an arc in the x–z plane bending towards +z, straight along y. beam2d: connection type1 (any
-    /// continuity and layer elements), or a single layer; beam3d and plate: the combined multi-layer element.
+    /// x-line an arc in the x–z plane bending towards +z, straight along y. Every element: connection type1 (any
+    /// continuity and layer elements), or a single layer.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// `width`: m (> 0). Beams: out-of-plane size (z); plates: size along y.

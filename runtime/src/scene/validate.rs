@@ -149,8 +149,7 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
 }
 
 /// A curved body (`body.radius`, every element family): R > H/2 (the inner face keeps a positive reference
-/// volume), and a single layer or connection type 1 (type 2 laminates are not available curved). Which type 1
-/// layouts a curved beam3d or plate takes (the combined element only) is checked when the model is built.
+/// volume), and a single layer or connection type 1 (type 2 laminates are not available curved).
 fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
     positive(file, "body.radius", radius)?;
     let h = b.total_thickness();
@@ -160,14 +159,6 @@ fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
             "body.radius",
             format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
         ));
-    }
-    // The spatial elements are curved on the combined multi-layer element only (the layout that type 1 with C1,
-    // or a single layer, runs unless `layer_elements = "separate"`).
-    let combined = b.connection == Connection::Type1
-        && b.layer_elements != LayerElements::Separate
-        && (b.continuity == Continuity::C1 || b.layers.len() == 1);
-    if b.element != ElementType::Beam2d && !combined {
-        return Err(value_error(file, "body.radius", crate::model::CURVED_SPATIAL_LAYOUT));
     }
     if b.layers.len() > 1 && b.connection == Connection::Type2 {
         return Err(value_error(
