@@ -511,14 +511,7 @@ impl Beam3dMesh {
     /// Separate layers: every layer element over its own slab (local y ∈ [−h_k/2, h_k/2]).
     fn gravity_on_reference(&mut self, g: [f64; 3]) {
         let le = self.element_length();
-        // (layer element, its mass layers): the multi-layer element is one "layer" holding every layer.
-        let slabs: Vec<(usize, Vec<(f64, f64, f64)>)> = match &self.layered {
-            None => vec![(0, self.mass_layers())],
-            Some(_) => (self.body.layers.iter().enumerate())
-                .map(|(k, l)| (k, vec![(-0.5 * l.thickness, 0.5 * l.thickness, l.density)]))
-                .collect(),
-        };
-        for (k, layers) in slabs {
+        for (k, layers) in reference_line::gravity_slabs(self.layered.is_some(), self.mass_layers()) {
             for j in 0..self.columns() {
                 let e0 = match &self.layered {
                     Some(mesh) => mesh.element_coords(&self.model.reference, k, j),

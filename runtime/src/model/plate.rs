@@ -563,15 +563,8 @@ impl PlateMesh {
     /// Separate layers: every layer element over its own slab (local z ∈ [−h_k/2, h_k/2]).
     fn gravity_on_reference(&mut self, g: [f64; 3]) {
         let (a, b) = self.body.element_size();
-        // (layer element, its mass layers): the multi-layer element is one "layer" holding every layer.
-        let slabs: Vec<(usize, Vec<(f64, f64, f64)>)> = match &self.layered {
-            None => vec![(0, self.density_bounds())],
-            Some(_) => (self.body.layers.iter().enumerate())
-                .map(|(k, l)| (k, vec![(-0.5 * l.thickness, 0.5 * l.thickness, l.density)]))
-                .collect(),
-        };
         let [nx, ny] = self.body.elements;
-        for (k, layers) in slabs {
+        for (k, layers) in reference_line::gravity_slabs(self.layered.is_some(), self.density_bounds()) {
             for el in 0..nx * ny {
                 let e0: Vec<f64> = match &self.layered {
                     Some(mesh) => mesh.element_coords(&self.model.reference, k, el),

@@ -97,6 +97,18 @@ impl ReferenceLine {
     }
 }
 
+/// The elements a curved self-weight integrates, as (layer element index, its layers (bottom, top, ρ) in the
+/// element's local normal coordinate), from the laminate's `layers` (bounds about the mid-surface): the
+/// multi-layer element is element 0 holding every layer; separate layer elements each hold their own layer,
+/// about its own mid-height.
+pub(crate) fn gravity_slabs(separate: bool, layers: Vec<(f64, f64, f64)>) -> Vec<(usize, Vec<(f64, f64, f64)>)> {
+    if !separate {
+        return vec![(0, layers)];
+    }
+    let own = |(b, t, rho): (f64, f64, f64)| vec![(-0.5 * (t - b), 0.5 * (t - b), rho)];
+    layers.into_iter().map(own).enumerate().collect()
+}
+
 /// Adds the virtual work of ρ g at one mass point with the reference volume measure, w · det J0 · Sᵀ g, to the
 /// element force `q` (3 components per shape function). `e0` is the element's reference (3-vectors per shape
 /// function, element order), `s` the shape function values at the point and `ds` their derivatives along the
