@@ -11,6 +11,11 @@
 //!   columns joined at y = 0 through the reference layer's r, r_x, r_y, r_z and, for C0, every other layer's
 //!   r_y). DOF count before supports, N columns: C1 → 12(N+1), C0 → (12 + 3(L−1))(N+1).
 //!
+//! The reference line is straight along x or the circular arc of curved beam2d bodies in the x–y plane
+//! ([`Beam3dMesh::with_reference_line`], [`ReferenceLine::spatial_node`]): material points are then (s, y, z) with
+//! s the arc length, and the elements run on the general-geometry kernel (parameters followed by each element's
+//! e0; the material frame is the Gram–Schmidt frame of J0, first axis the local tangent).
+//!
 //! Supports act on the end cross-sections at the reference surface (separate layers: by
 //! [`SupportLayers`]); loads, gravity and displacement probes act on the layer element
 //! containing the material point; a moment and the rotation probe use the reference layer's cross-section

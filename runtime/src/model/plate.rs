@@ -18,6 +18,10 @@
 //! Cell (i, j) has nodes (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1) (counter-clockwise, the element's
 //! nodes 1–4).
 //!
+//! A curved plate ([`PlateMesh::with_reference_line`]) is a cylindrical panel: node (i, j) sits at arc length
+//! i·a along the x-direction arc (x–z plane, bending towards +z) and at y = j·b, with r_z the unit surface
+//! normal; the elements run on the general-geometry kernel.
+//!
 //! Supports hold coordinates of every node on an edge at their reference values:
 //!
 //! - `Clamped`: all 12 coordinates (r, r_x, r_y, r_z);
