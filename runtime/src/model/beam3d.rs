@@ -11,6 +11,11 @@
 //!   columns joined at y = 0 through the reference layer's r, r_x, r_y, r_z and, for C0, every other layer's
 //!   r_y). DOF count before supports, N columns: C1 → 12(N+1), C0 → (12 + 3(L−1))(N+1).
 //!
+//! The reference line is straight along x or the circular arc of curved beam2d bodies in the x–y plane
+//! ([`Beam3dMesh::with_reference_line`], [`ReferenceLine::spatial_node`]): material points are then (s, y, z) with
+//! s the arc length, and the elements run on the general-geometry kernel (parameters followed by each element's
+//! e0; the material frame is the Gram–Schmidt frame of J0, first axis the local tangent).
+//!
 //! Supports act on the end cross-sections at the reference surface (separate layers: by
 //! [`SupportLayers`]); loads, gravity and displacement probes act on the layer element
 //! containing the material point; a moment and the rotation probe use the reference layer's cross-section
@@ -41,8 +46,9 @@ use crate::element::beam3d24::{self, upper21};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 use crate::material::poisson_split;
 
-use super::laminate::{Beam3d24Shape, Derivative};
+use super::laminate::{Beam3d24Shape, Connection, Derivative};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::reference_line::{self, ArcPlane, CURVED_TYPE2, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of a layer in element axes (x along the beam, y the stacking direction, z across the width).
@@ -275,6 +281,8 @@ pub struct Beam3dMesh {
     pub model: Model,
     /// Separate layer elements (`None`: the multi-layer element).
     layered: Option<LayeredMesh<Beam3d24Shape>>,
+    /// The reference line the nodes were placed on.
+    line: ReferenceLine,
 }
 
 /// An element's 24 coordinates from a slice (missing entries NaN: never a panic).
@@ -286,22 +294,55 @@ impl Beam3dMesh {
     /// Mesh `body` with `kernel` for every element (its key should be [`Beam3dBody::kernel_key`]; a mismatch
     /// is reported by the assembly as an inconsistent model).
     pub fn new(body: Beam3dBody, kernel: Arc<dyn ElementKernel>) -> Self {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) on the reference line `line`. A curved line ([`ReferenceLine::Arc`],
+    /// in the x–y plane, r_y its normal, r_z = ẑ the width: [`ReferenceLine::spatial_node`]) needs a
+    /// [`Geometry::General`] kernel (each element's parameters get its 24 reference coordinates appended).
+    /// Every connection type 1 layout is available curved: separate layers' references are the mid-surface
+    /// field shifted along the normal ([`LayeredMesh`]), so ties and joins hold exactly in the reference.
+    /// Connection type 2 with more than one layer is an error: its layers share nodes along offset lines, whose
+    /// gradients cannot match the neighbouring elements' shifted fields on an interpolated arc (as for beam2d).
+    /// Material points are (s, y, z): arc length, normal offset, width offset.
+    pub fn with_reference_line(
+        body: Beam3dBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, String> {
+        if !line.is_curved() {
+            return Ok(Self::with_layout(body, layout, support_layers, kernel));
+        }
+        line.check(kernel.key().geometry)?;
+        if matches!(layout, LayerLayout::Layers { connection: Connection::Type2, .. }) && body.layers.len() > 1 {
+            return Err(CURVED_TYPE2.to_string());
+        }
+        Ok(Self::layered(body, layout, support_layers, kernel, line))
+    }
+
+    fn build(body: Beam3dBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Self {
         let elements = body.elements.max(1);
         let le = body.length / elements as f64;
         let nodes = elements + 1;
         let n_coords = beam3d24::NODE_COORDS * nodes;
         let mut reference = vec![0.0; n_coords];
         for i in 0..nodes {
-            let node = beam3d24::straight_reference([i as f64 * le, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.0);
-            reference[12 * i..12 * i + 12].copy_from_slice(&node[..12]);
+            let node = line.spatial_node(ArcPlane::XY, i as f64 * le, 0.0);
+            reference[12 * i..12 * i + 12].copy_from_slice(&node);
         }
         let params = body.params(le);
+        let general = kernel.key().geometry == Geometry::General;
         let elements = (0..elements)
-            .map(|j| ElementInstance {
-                dofs: (12 * j..12 * j + 24).collect(),
-                params: params.clone(),
-                kernel: kernel.clone(),
-                label: format!("element {j}"),
+            .map(|j| {
+                let dofs: Vec<usize> = (12 * j..12 * j + 24).collect();
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if general {
+                    params.extend(dofs.iter().map(|&i| reference.get(i).copied().unwrap_or(f64::NAN)));
+                }
+                ElementInstance { dofs, params, kernel: kernel.clone(), label: format!("element {j}") }
             })
             .collect();
         let model = Model {
@@ -311,7 +352,7 @@ impl Beam3dMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Beam3dMesh { body, model, layered: None }
+        Beam3dMesh { body, model, layered: None, line }
     }
 
     /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements take
@@ -323,14 +364,29 @@ impl Beam3dMesh {
         support_layers: SupportLayers,
         kernel: Arc<dyn ElementKernel>,
     ) -> Self {
-        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        Self::layered(body, layout, support_layers, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) with the mid-surface nodes on `line` (separate layers: each layer's
+    /// reference is the mid-surface field shifted along the normal, see [`LayeredMesh`]).
+    fn layered(
+        body: Beam3dBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Self {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::build(body, kernel, line) };
         let n = body.elements.max(1);
         let le = body.length / n as f64;
+        let curved =
+            line.is_curved().then(|| (0..=n).flat_map(|i| line.spatial_node(ArcPlane::XY, i as f64 * le, 0.0)));
         let surface = SurfaceMesh {
             nodes: (0..=n).map(|i| [i as f64 * le, 0.0, 0.0]).collect(),
             cells: (0..n).map(|j| vec![j, j + 1]).collect(),
             corners: vec![[0.0; 3], [1.0, 0.0, 0.0]],
             labels: (0..n).map(|j| format!("element {j}")).collect(),
+            reference: curved.map(Iterator::collect),
         };
         let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|b| b.params(le)).collect();
         let shape = Beam3d24Shape { length: le };
@@ -344,7 +400,7 @@ impl Beam3dMesh {
             (connection, continuity),
             support_layers,
         );
-        Beam3dMesh { body, model, layered: Some(mesh) }
+        Beam3dMesh { body, model, layered: Some(mesh), line }
     }
 
     /// The layout of the mesh.
@@ -437,6 +493,9 @@ impl Beam3dMesh {
 
     /// Add the self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element).
     pub fn gravity(&mut self, g: [f64; 3]) {
+        if self.line.is_curved() {
+            return self.gravity_on_reference(g);
+        }
         if let Some(layers) = &self.layered {
             for (k, layer) in self.body.layers.iter().enumerate() {
                 let half = 0.5 * layer.thickness;
@@ -449,6 +508,31 @@ impl Beam3dMesh {
         let q = beam3d24::gravity_force(self.element_length(), self.body.width, &self.mass_layers(), g);
         for j in 0..self.columns() {
             self.add_element_force(j, &q);
+        }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a curved line: the fibres towards
+    /// the centre are shorter), at every point of the exact mass rule.
+    /// Separate layers: every layer element over its own slab (local y ∈ [−h_k/2, h_k/2]).
+    fn gravity_on_reference(&mut self, g: [f64; 3]) {
+        let le = self.element_length();
+        for (k, layers) in reference_line::gravity_slabs(self.layered.is_some(), self.mass_layers()) {
+            for j in 0..self.columns() {
+                let e0 = match &self.layered {
+                    Some(mesh) => mesh.element_coords(&self.model.reference, k, j),
+                    None => Self::element_coords(&self.model.reference, j).to_vec(),
+                };
+                let mut q = [0.0; 24];
+                beam3d24::for_mass_points(le, self.body.width, &layers, |xi, y, z, w| {
+                    let ds = [beam3d24::shape_dx(xi, y, z, le), beam3d24::shape_dy(xi), beam3d24::shape_dz(xi)];
+                    let s = beam3d24::shape(xi, y, z, le);
+                    reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+                });
+                match &self.layered {
+                    Some(mesh) => mesh.add_element_force(&mut self.model, k, j, &q),
+                    None => self.add_element_force(j, &q),
+                }
+            }
         }
     }
 

@@ -18,6 +18,10 @@
 //! Cell (i, j) has nodes (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1) (counter-clockwise, the element's
 //! nodes 1–4).
 //!
+//! A curved plate ([`PlateMesh::with_reference_line`]) is a cylindrical panel: node (i, j) sits at arc length
+//! i·a along the x-direction arc (x–z plane, bending towards +z) and at y = j·b, with r_z the unit surface
+//! normal; the elements run on the general-geometry kernel.
+//!
 //! Supports hold coordinates of every node on an edge at their reference values:
 //!
 //! - `Clamped`: all 12 coordinates (r, r_x, r_y, r_z);
@@ -36,8 +40,9 @@ use crate::element::plate48::{self, Edge};
 use crate::error::Error;
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind};
 
-use super::laminate::{Derivative, Plate48Shape};
+use super::laminate::{Connection, Derivative, Plate48Shape};
 use super::layered::{self, COORD_NAMES, LayerLayout, LayeredMesh, SurfaceMesh};
+use super::reference_line::{self, ArcPlane, CURVED_TYPE2, ReferenceLine};
 use super::{ElementInstance, Model, SupportLayers};
 
 /// Stiffness of one plate layer.
@@ -250,6 +255,8 @@ pub struct PlateMesh {
     pub model: Model,
     /// Separate layer elements (`None`: the multi-layer element).
     layered: Option<LayeredMesh<Plate48Shape>>,
+    /// The reference line of the x-direction lines.
+    line: ReferenceLine,
 }
 
 impl PlateMesh {
@@ -257,12 +264,43 @@ impl PlateMesh {
     /// layout is the one [`PlateBody::element_params`] writes); otherwise, or for an empty mesh or layup,
     /// [`Error::InvalidModel`].
     pub fn new(body: PlateBody, kernel: Arc<dyn ElementKernel>) -> Result<Self, Error> {
+        Self::build(body, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) on the reference line `line` of the x-direction lines: a curved line
+    /// ([`ReferenceLine::Arc`]) makes the plate a cylindrical panel, every x-line an arc of radius R in the x–z
+    /// plane bending towards +z (centre (·, ·, R)), straight along y, r_z the unit surface normal
+    /// ([`ReferenceLine::spatial_node`]); `length` is the arc length. It needs a [`Geometry::General`] kernel
+    /// (each element's parameters get its 48 reference coordinates appended). Every connection type 1 layout is
+    /// available curved (separate layers' references are the mid-surface field shifted along the normal);
+    /// type 2 with more than one layer is an error (as [`super::Beam3dMesh::with_reference_line`]). Material
+    /// points are (s, y, z): arc length along x, y, offset along the normal.
+    pub fn with_reference_line(
+        body: PlateBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, Error> {
+        if !line.is_curved() {
+            return Self::with_layout(body, layout, support_layers, kernel);
+        }
+        let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
+        line.check(kernel.key().geometry).map_err(invalid)?;
+        if matches!(layout, LayerLayout::Layers { connection: Connection::Type2, .. }) && body.layers.len() > 1 {
+            return Err(invalid(CURVED_TYPE2.to_string()));
+        }
+        Self::layered(body, layout, support_layers, kernel, line)
+    }
+
+    fn build(body: PlateBody, kernel: Arc<dyn ElementKernel>, line: ReferenceLine) -> Result<Self, Error> {
         let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
         let [nx, ny] = body.elements;
         if nx == 0 || ny == 0 || body.layers.is_empty() {
             return Err(invalid(format!("needs nx, ny ≥ 1 and a layer (got [{nx}, {ny}], {})", body.layers.len())));
         }
-        let key = body.kernel_key();
+        let geometry = if line.is_curved() { Geometry::General } else { Geometry::Prismatic };
+        let key = KernelKey { geometry, ..body.kernel_key() };
         if kernel.key() != key {
             return Err(invalid(format!("kernel {} given, the body needs {key}", kernel.key())));
         }
@@ -273,8 +311,8 @@ impl PlateMesh {
         for j in 0..=ny {
             for i in 0..=nx {
                 let n = j * (nx + 1) + i;
-                let node = plate48::flat_reference([i as f64 * a, j as f64 * b, 0.0], a, b);
-                reference[12 * n..12 * n + 12].copy_from_slice(&node[..12]);
+                let node = line.spatial_node(ArcPlane::XZ, i as f64 * a, j as f64 * b);
+                reference[12 * n..12 * n + 12].copy_from_slice(&node);
             }
         }
         let params = body.element_params();
@@ -286,9 +324,15 @@ impl PlateMesh {
                     let n = cj * (nx + 1) + ci;
                     12 * n..12 * n + 12
                 });
+                let dofs: Vec<usize> = dofs.collect();
+                // A general-geometry kernel reads the element's reference coordinates after its parameters.
+                let mut params = params.clone();
+                if geometry == Geometry::General {
+                    params.extend(dofs.iter().map(|&d| reference.get(d).copied().unwrap_or(f64::NAN)));
+                }
                 elements.push(ElementInstance {
-                    dofs: dofs.collect(),
-                    params: params.clone(),
+                    dofs,
+                    params,
                     kernel: kernel.clone(),
                     label: format!("element ({i}, {j})"),
                 });
@@ -301,7 +345,7 @@ impl PlateMesh {
             constraints: LinearConstraints::default(),
             external_force: vec![0.0; n_coords],
         };
-        Ok(PlateMesh { body, model, layered: None })
+        Ok(PlateMesh { body, model, layered: None, line })
     }
 
     /// Mesh `body` in `layout`. The multi-layer element is [`new`](Self::new); separate layer elements need
@@ -314,13 +358,26 @@ impl PlateMesh {
         support_layers: SupportLayers,
         kernel: Arc<dyn ElementKernel>,
     ) -> Result<Self, Error> {
-        let LayerLayout::Layers { connection, continuity } = layout else { return Self::new(body, kernel) };
+        Self::layered(body, layout, support_layers, kernel, ReferenceLine::Straight)
+    }
+
+    /// [`with_layout`](Self::with_layout) with the mid-surface nodes on `line` (separate layers: each layer's
+    /// reference is the mid-surface field shifted along the normal, see [`LayeredMesh`]).
+    fn layered(
+        body: PlateBody,
+        layout: LayerLayout,
+        support_layers: SupportLayers,
+        kernel: Arc<dyn ElementKernel>,
+        line: ReferenceLine,
+    ) -> Result<Self, Error> {
+        let LayerLayout::Layers { connection, continuity } = layout else { return Self::build(body, kernel, line) };
         let invalid = |message: String| Error::InvalidModel { place: "plate body".into(), message };
         let [nx, ny] = body.elements;
         if nx == 0 || ny == 0 || body.layers.is_empty() {
             return Err(invalid(format!("needs nx, ny ≥ 1 and a layer (got [{nx}, {ny}], {})", body.layers.len())));
         }
-        let key = body.layer_kernel_key();
+        let geometry = if line.is_curved() { Geometry::General } else { Geometry::Prismatic };
+        let key = KernelKey { geometry, ..body.layer_kernel_key() };
         if kernel.key() != key {
             return Err(invalid(format!("kernel {} given, the layer elements need {key}", kernel.key())));
         }
@@ -335,6 +392,13 @@ impl PlateMesh {
                 .collect(),
             corners: plate48::NODE_CORNERS.iter().map(|&(xi, eta)| [xi, eta, 0.0]).collect(),
             labels: cells.iter().map(|(i, j)| format!("element ({i}, {j})")).collect(),
+            reference: line.is_curved().then(|| {
+                (0..=ny)
+                    .flat_map(|j| {
+                        (0..=nx).flat_map(move |i| line.spatial_node(ArcPlane::XZ, i as f64 * a, j as f64 * b))
+                    })
+                    .collect()
+            }),
         };
         let params = (0..body.layers.len()).filter_map(|k| body.layer_body(k)).map(|l| l.element_params()).collect();
         let (mesh, model) = LayeredMesh::build(
@@ -347,7 +411,7 @@ impl PlateMesh {
             (connection, continuity),
             support_layers,
         );
-        Ok(PlateMesh { body, model, layered: Some(mesh) })
+        Ok(PlateMesh { body, model, layered: Some(mesh), line })
     }
 
     /// The layout of the mesh.
@@ -480,6 +544,9 @@ impl PlateMesh {
     /// Self-weight under acceleration `g` (∫ ρ Sᵀ g dV0 per element, exact).
     pub fn gravity(&mut self, g: [f64; 3]) {
         let (a, b) = self.body.element_size();
+        if self.line.is_curved() {
+            return self.gravity_on_reference(g);
+        }
         if let Some(layers) = &self.layered {
             for (k, layer) in self.body.layers.iter().enumerate() {
                 let half = 0.5 * layer.thickness;
@@ -492,6 +559,36 @@ impl PlateMesh {
         let q = plate48::gravity_force(a, b, &layers, g);
         for el in 0..self.model.elements.len() {
             self.add_element_force(el, &q);
+        }
+    }
+
+    /// [`gravity`](Self::gravity) with the reference's volume measure det J0 (a cylindrical panel: the fibres
+    /// towards the centre are shorter), at every point of the exact mass rule.
+    /// Separate layers: every layer element over its own slab (local z ∈ [−h_k/2, h_k/2]).
+    fn gravity_on_reference(&mut self, g: [f64; 3]) {
+        let (a, b) = self.body.element_size();
+        let [nx, ny] = self.body.elements;
+        for (k, layers) in reference_line::gravity_slabs(self.layered.is_some(), self.density_bounds()) {
+            for el in 0..nx * ny {
+                let e0: Vec<f64> = match &self.layered {
+                    Some(mesh) => mesh.element_coords(&self.model.reference, k, el),
+                    None => self.model.elements[el].dofs.iter().map(|&d| self.model.reference[d]).collect(),
+                };
+                let mut q = [0.0; 48];
+                plate48::for_mass_points(a, b, &layers, |xi, eta, z, w| {
+                    let ds = [
+                        plate48::shape_dx(xi, eta, z, a, b),
+                        plate48::shape_dy(xi, eta, z, a, b),
+                        plate48::shape_dz(xi, eta),
+                    ];
+                    let s = plate48::shape(xi, eta, z, a, b);
+                    reference_line::add_reference_gravity(&mut q, &e0, &s, [&ds[0], &ds[1], &ds[2]], w, g);
+                });
+                match &self.layered {
+                    Some(mesh) => mesh.add_element_force(&mut self.model, k, el, &q),
+                    None => self.add_element_force(el, &q),
+                }
+            }
         }
     }
 

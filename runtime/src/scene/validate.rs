@@ -148,18 +148,10 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
     Ok(())
 }
 
-/// A curved beam (`body.radius`): beam2d, R > H/2 (the inner face keeps a positive reference volume), and a
-/// single layer or connection type 1 (type 2 laminates are not available curved).
+/// A curved body (`body.radius`, every element family): R > H/2 (the inner face keeps a positive reference
+/// volume), and a single layer or connection type 1 (type 2 laminates are not available curved).
 fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
     positive(file, "body.radius", radius)?;
-    if b.element != ElementType::Beam2d {
-        return Err(not_available(
-            file,
-            "body.radius",
-            &format!("a curved reference for {}", b.element.name()),
-            "\"beam2d\" (curved beam3d and plate bodies exist at the kernel level only)",
-        ));
-    }
     let h = b.total_thickness();
     if radius <= 0.5 * h {
         return Err(value_error(
