@@ -708,9 +708,13 @@ impl Beam2dMesh {
         self.model.external_force.iter_mut().zip(&force).for_each(|(f, add)| *f += add);
     }
 
-    /// Total mass of the body.
+    /// Total mass of the body (of the true arc when curved: [`ReferenceLine::slab_volume_factor`]).
     pub fn mass(&self) -> f64 {
-        self.body.layers.iter().map(|l| l.density * l.thickness).sum::<f64>() * self.body.width * self.body.length
+        let bounds = layer_bounds(&self.body.layers);
+        let slabs = bounds.iter().zip(&self.body.layers);
+        slabs.map(|(&(b, t), l)| l.density * self.line.slab_volume_factor(b, t)).sum::<f64>()
+            * self.body.width
+            * self.body.length
     }
 
     /// Displacement of the material point (x, y) for raw coordinates `e`.
@@ -852,7 +856,11 @@ mod tests {
                 .map(|(&(b, t), r)| r * m.body.width * m.body.length * ((t - b) - (t * t - b * b) / (2.0 * radius)))
                 .sum::<f64>()
                 * -10.0;
-            let straight = -10.0 * m.mass();
+            assert!((-10.0 * m.mass() - weight).abs() < 1e-12 * weight.abs(), "{layout:?}: mass() is the arc's");
+            let straight = -10.0
+                * m.body.layers.iter().map(|l| l.density * l.thickness).sum::<f64>()
+                * m.body.width
+                * m.body.length;
             println!("{layout:?}: weight {work:.6} vs {weight:.6}, rel {:.2e}", (work - weight) / weight);
             assert!((work - weight).abs() < 2e-4 * weight.abs(), "{layout:?}: {work} vs {weight}");
             assert!((straight - weight).abs() > 1e-3 * weight.abs(), "{layout:?}: the test does not see det J0");

@@ -552,9 +552,12 @@ impl Beam3dMesh {
         self.add_element_force(j, &q);
     }
 
-    /// Total mass of the body.
+    /// Total mass of the body (of the true arc when curved: [`ReferenceLine::slab_volume_factor`]).
     pub fn mass(&self) -> f64 {
-        self.mass_layers().iter().map(|(b, t, rho)| rho * (t - b)).sum::<f64>() * self.body.width * self.body.length
+        let layers = self.mass_layers();
+        layers.iter().map(|&(b, t, rho)| rho * self.line.slab_volume_factor(b, t)).sum::<f64>()
+            * self.body.width
+            * self.body.length
     }
 
     /// Displacement of the material point (x, y, z) for raw coordinates `e`.

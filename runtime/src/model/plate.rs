@@ -616,9 +616,13 @@ impl PlateMesh {
         self.body.layer_bounds().iter().zip(&self.body.layers).map(|(&(b, t), l)| (b, t, l.density)).collect()
     }
 
-    /// Total mass.
+    /// Total mass of the body (of the true cylindrical panel when curved: [`ReferenceLine::slab_volume_factor`]).
     pub fn mass(&self) -> f64 {
-        self.body.layers.iter().map(|l| l.density * l.thickness).sum::<f64>() * self.body.length * self.body.width
+        let bounds = self.body.layer_bounds();
+        let slabs = bounds.iter().zip(&self.body.layers);
+        slabs.map(|(&(b, t), l)| l.density * self.line.slab_volume_factor(b, t)).sum::<f64>()
+            * self.body.length
+            * self.body.width
     }
 
     /// Displacement of the material point (x, y, z) for raw coordinates `e`.

@@ -46,6 +46,16 @@ pub enum ArcPlane {
 }
 
 impl ReferenceLine {
+    /// Volume per unit arc length and width of the slab between normal offsets `bottom` and `top` of the true
+    /// body: t − b straight, ∫ (1 − y/R) dy = (t − b) − (t² − b²)/(2R) on an arc (y towards the centre). The
+    /// elements' interpolated reference is up to θ_e²/8 thinner mid-element (see [`ReferenceLine::Arc`]).
+    pub fn slab_volume_factor(&self, bottom: f64, top: f64) -> f64 {
+        match *self {
+            ReferenceLine::Straight => top - bottom,
+            ReferenceLine::Arc { radius } => (top - bottom) - (top * top - bottom * bottom) / (2.0 * radius),
+        }
+    }
+
     /// The line given by an optional radius (a scene's `body.radius`): `None` is straight.
     pub fn from_radius(radius: Option<f64>) -> Self {
         radius.map_or(ReferenceLine::Straight, |radius| ReferenceLine::Arc { radius })
@@ -134,5 +144,21 @@ pub(crate) fn add_reference_gravity(q: &mut [f64], e0: &[f64], s: &[f64], ds: [&
                 *v += w * det * sk * gi;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The slab volume of an arc is the annular sector's: between radii R − t and R − b (y towards the centre),
+    /// area per unit angle ((R − b)² − (R − t)²)/2, per unit arc length of the reference line divided by R.
+    #[test]
+    fn slab_volume_is_the_annular_sector() {
+        let (r, b, t) = (0.5, -0.012, 0.02);
+        let sector = ((r - b) * (r - b) - (r - t) * (r - t)) / (2.0 * r);
+        let arc = ReferenceLine::Arc { radius: r }.slab_volume_factor(b, t);
+        assert!((arc - sector).abs() < 1e-15, "{arc} vs {sector}");
+        assert_eq!(ReferenceLine::Straight.slab_volume_factor(b, t), t - b);
     }
 }
