@@ -14,7 +14,10 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, SceneLayout, beam_support_end, kernel_choice, layer_layout, value_error};
+use super::{
+    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, kernel_choice, layer_layout, scene_layers,
+    singular_ply, value_error,
+};
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
@@ -25,30 +28,20 @@ use crate::scene::{LoadSpec, Scene, SupportKind};
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let body = &scene.body;
     let mut layers = Vec::with_capacity(body.layers.len());
-    for (i, layer) in body.layers.iter().enumerate() {
-        let key = format!("body.layers[{i}].material");
-        let material = scene
-            .materials
-            .get(&layer.material)
-            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
-        if let Some(iso) = material.isotropic_svk() {
-            let (lambda, mu) = iso.planar_lame();
-            layers.push(Beam2dLayer::isotropic(layer.thickness, lambda, mu, iso.density));
-        } else if let Some(ply) = material.orthotropic_ply() {
-            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
-            let plane: Plane = material.plane.unwrap_or_default().into();
-            // Beams stack along y: the ply normal is element axis 1, the fibre turns about it.
-            let c = planar_stiffness(&ply.element_stiffness(1, layer.angle), plane);
-            if c.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
+    for layer in scene_layers(scene, file, 1)? {
+        match layer.law {
+            LayerLaw::Isotropic(iso) => {
+                let (lambda, mu) = iso.planar_lame();
+                layers.push(Beam2dLayer::isotropic(layer.thickness, lambda, mu, iso.density));
             }
-            layers.push(Beam2dLayer {
-                thickness: layer.thickness,
-                stiffness: Beam2dStiffness::Voigt(c),
-                density: ply.density,
-            });
-        } else {
-            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
+            LayerLaw::Ply { stiffness, density } => {
+                let plane: Plane = layer.material.plane.unwrap_or_default().into();
+                let c = planar_stiffness(&stiffness, plane);
+                if c.iter().flatten().any(|v| !v.is_finite()) {
+                    return Err(singular_ply(file, &layer.key, layer.name));
+                }
+                layers.push(Beam2dLayer { thickness: layer.thickness, stiffness: Beam2dStiffness::Voigt(c), density });
+            }
         }
     }
     let (layout, support_layers) = layer_layout(file, body, true)?;

@@ -22,7 +22,10 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, beam_support_end, kernel_choice, spatial_layer_layout, value_error};
+use super::{
+    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, kernel_choice, scene_layers, spatial_layer_layout,
+    value_error,
+};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, Integration, KernelKey};
 use crate::model::{
@@ -36,38 +39,26 @@ const PLY_SHEAR_CORRECTION: f64 = 5.0 / 6.0;
 /// Build the model of a validated beam3d scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let body = &scene.body;
-    let mut layers = Vec::with_capacity(body.layers.len());
-    for (i, layer) in body.layers.iter().enumerate() {
-        let key = format!("body.layers[{i}].material");
-        let material = scene
-            .materials
-            .get(&layer.material)
-            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
-        if let Some(iso) = material.isotropic_svk() {
-            let (lambda, mu) = iso.lame();
-            layers.push(Beam3dLayer {
-                thickness: layer.thickness,
-                stiffness: Beam3dStiffness::Isotropic { lambda, mu },
-                density: iso.density,
-                shear_correction: Beam3dLayer::cowper(iso.poisson_ratio),
-            });
-        } else if let Some(ply) = material.orthotropic_ply() {
-            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
-            // Beams stack along y: the ply normal is element axis 1, the fibre turns about it.
-            let c = ply.element_stiffness(1, layer.angle);
-            if c.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
+    let layers: Vec<Beam3dLayer> = scene_layers(scene, file, 1)?
+        .into_iter()
+        .map(|layer| match layer.law {
+            LayerLaw::Isotropic(iso) => {
+                let (lambda, mu) = iso.lame();
+                Beam3dLayer {
+                    thickness: layer.thickness,
+                    stiffness: Beam3dStiffness::Isotropic { lambda, mu },
+                    density: iso.density,
+                    shear_correction: Beam3dLayer::cowper(iso.poisson_ratio),
+                }
             }
-            layers.push(Beam3dLayer {
+            LayerLaw::Ply { stiffness, density } => Beam3dLayer {
                 thickness: layer.thickness,
-                stiffness: Beam3dStiffness::Voigt(c),
-                density: ply.density,
+                stiffness: Beam3dStiffness::Voigt(stiffness),
+                density,
                 shear_correction: PLY_SHEAR_CORRECTION,
-            });
-        } else {
-            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
-        }
-    }
+            },
+        })
+        .collect();
     let integration = match body.integration_kind() {
         IntegrationKind::Full => Integration::Full,
         IntegrationKind::PoissonSplit => Integration::PoissonSplit,

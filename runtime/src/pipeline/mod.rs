@@ -10,6 +10,7 @@ use std::time::Instant;
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use crate::error::{Error, Result};
 use crate::kernel::{KernelChoice, KernelOrigin};
+use crate::material::IsotropicSvk;
 use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
 use crate::scene::{self, ElementType, Scene};
@@ -145,6 +146,65 @@ pub(crate) fn spatial_layer_layout(file: &str, body: &scene::Body) -> Result<(La
         }
     };
     Ok((layout, support_layers))
+}
+
+/// A layer's constitutive law as the scene gives it, checked.
+pub(crate) enum LayerLaw {
+    /// Isotropic St. Venant–Kirchhoff.
+    Isotropic(IsotropicSvk),
+    /// Orthotropic ply: its 6 × 6 stiffness in element axes (fibre turned by the layer's `angle` about the
+    /// stacking axis) and density.
+    Ply {
+        /// Voigt stiffness in element axes.
+        stiffness: [[f64; 6]; 6],
+        /// ρ.
+        density: f64,
+    },
+}
+
+/// One layer of a scene: thickness, its `[materials.NAME]` table, its checked law, and the key naming it.
+pub(crate) struct SceneLayer<'a> {
+    /// Thickness, m.
+    pub thickness: f64,
+    /// The material's name and table.
+    pub name: &'a str,
+    pub material: &'a scene::Material,
+    /// Its checked law.
+    pub law: LayerLaw,
+    /// `body.layers[i].material`.
+    pub key: String,
+}
+
+/// Every layer of the scene, bottom to top, its law resolved once for all elements: an unknown material, an
+/// invalid ply or a singular ply stiffness is an error naming `body.layers[i].material`. Plies turn about element
+/// axis `normal`, the stacking direction (beams: 1 = y, plates: 2 = z).
+pub(crate) fn scene_layers<'a>(scene: &'a Scene, file: &str, normal: usize) -> Result<Vec<SceneLayer<'a>>> {
+    let mut out = Vec::with_capacity(scene.body.layers.len());
+    for (i, layer) in scene.body.layers.iter().enumerate() {
+        let key = format!("body.layers[{i}].material");
+        let name = &layer.material;
+        let material =
+            scene.materials.get(name).ok_or_else(|| value_error(file, &key, format!("no material `{name}`")))?;
+        let law = if let Some(iso) = material.isotropic_svk() {
+            LayerLaw::Isotropic(iso)
+        } else if let Some(ply) = material.orthotropic_ply() {
+            ply.check().map_err(|m| value_error(file, &key, format!("`{name}`: {m}")))?;
+            let stiffness = ply.element_stiffness(normal, layer.angle);
+            if stiffness.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(singular_ply(file, &key, name));
+            }
+            LayerLaw::Ply { stiffness, density: ply.density }
+        } else {
+            return Err(value_error(file, &key, format!("`{name}` is not an svk or orthotropic material")));
+        };
+        out.push(SceneLayer { thickness: layer.thickness, name, material, law, key });
+    }
+    Ok(out)
+}
+
+/// The error of a ply whose stiffness (or its planar condensation) is singular.
+pub(crate) fn singular_ply(file: &str, key: &str, name: &str) -> Error {
+    value_error(file, key, format!("`{name}`: the ply stiffness is singular"))
 }
 
 /// The scene's kernel choice in the runtime's terms.

@@ -19,7 +19,7 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, ProbeEvaluator, kernel_choice, spatial_layer_layout, value_error};
+use super::{BuiltModel, LayerLaw, ProbeEvaluator, kernel_choice, scene_layers, spatial_layer_layout, value_error};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, KernelKey};
 use crate::model::{
@@ -31,30 +31,19 @@ use crate::scene::{Boundary, Elements, IntegrationKind, LoadSpec, Scene, Support
 /// Build the model of a validated plate scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let body = &scene.body;
-    let mut layers = Vec::with_capacity(body.layers.len());
-    for (i, layer) in body.layers.iter().enumerate() {
-        let key = format!("body.layers[{i}].material");
-        let material = scene
-            .materials
-            .get(&layer.material)
-            .ok_or_else(|| value_error(file, &key, format!("no material `{}`", layer.material)))?;
-        if let Some(iso) = material.isotropic_svk() {
-            let (lambda, mu) = iso.lame();
-            let stiffness = PlateStiffness::Isotropic { lambda, mu };
-            layers.push(PlateLayer { thickness: layer.thickness, stiffness, density: iso.density });
-        } else if let Some(ply) = material.orthotropic_ply() {
-            ply.check().map_err(|m| value_error(file, &key, format!("`{}`: {m}", layer.material)))?;
-            // Plates stack along z: the ply normal is element axis 2, the fibre turns about it.
-            let c = ply.element_stiffness(2, layer.angle);
-            if c.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(value_error(file, &key, format!("`{}`: the ply stiffness is singular", layer.material)));
-            }
-            let stiffness = PlateStiffness::Anisotropic(c);
-            layers.push(PlateLayer { thickness: layer.thickness, stiffness, density: ply.density });
-        } else {
-            return Err(value_error(file, &key, format!("`{}` is not an svk or orthotropic material", layer.material)));
-        }
-    }
+    let layers: Vec<PlateLayer> = scene_layers(scene, file, 2)?
+        .into_iter()
+        .map(|layer| {
+            let (stiffness, density) = match layer.law {
+                LayerLaw::Isotropic(iso) => {
+                    let (lambda, mu) = iso.lame();
+                    (PlateStiffness::Isotropic { lambda, mu }, iso.density)
+                }
+                LayerLaw::Ply { stiffness, density } => (PlateStiffness::Anisotropic(stiffness), density),
+            };
+            PlateLayer { thickness: layer.thickness, stiffness, density }
+        })
+        .collect();
     let elements = match body.elements {
         Elements::Grid(g) => g,
         Elements::Count(_) => return Err(value_error(file, "body.elements", "a plate takes [nx, ny]")),
