@@ -73,17 +73,7 @@ pub fn shape_gradients(
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
-    let (y_bot, y_top) = (g.param(layer_base), g.param(layer_base + 1));
-    let height = g.sub(y_top, y_bot);
-    let half_height = g.scale(0.5, height);
-    let mid = {
-        let s = g.add(y_bot, y_top);
-        g.scale(0.5, s)
-    };
-    let y = {
-        let t = g.scale(pt.t, half_height);
-        g.add(mid, t)
-    };
+    let (y, half_height) = super::layer_coordinate(g, pt.t, layer_base);
     let weight = {
         let w = g.product(&[l, half_height, width]);
         g.scale(pt.thickness_weight, w)

@@ -261,3 +261,17 @@ mod tests {
         }
     }
 }
+
+/// The stacking coordinate mid + t·h/2 of a point at normalised thickness `t` ∈ [−1, 1] in the layer whose bounds
+/// are the parameters at `layer_base`, `layer_base + 1`, and the layer's half height h/2 (its dt Jacobian).
+pub fn layer_coordinate(g: &mut Graph, t: f64, layer_base: usize) -> (ExprId, ExprId) {
+    let (bottom, top) = (g.param(layer_base), g.param(layer_base + 1));
+    let height = g.sub(top, bottom);
+    let half_height = g.scale(0.5, height);
+    let mid = {
+        let s = g.add(bottom, top);
+        g.scale(0.5, s)
+    };
+    let offset = g.scale(t, half_height);
+    (g.add(mid, offset), half_height)
+}

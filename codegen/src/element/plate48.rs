@@ -62,19 +62,10 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
 /// without the station weight dξ dη.
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let (a, b) = (g.param(0), g.param(1));
-    let (z_bot, z_top) = (g.param(layer_base), g.param(layer_base + 1));
-    let height = g.sub(z_top, z_bot);
-    let half_height = g.scale(0.5, height);
+    let (z, half_height) = super::layer_coordinate(g, pt.t, layer_base);
     // The Poisson part of the split sits on the element's mid-surface z = 0 for every layer: at a layer's own
     // mid-thickness the outer layers would see bending strain and lock again (measured by the runtime's tests).
-    let z = if pt.part == LawPart::Poisson {
-        g.zero()
-    } else {
-        let mid = g.add(z_bot, z_top);
-        let mid = g.scale(0.5, mid);
-        let t = g.scale(pt.t, half_height);
-        g.add(mid, t)
-    };
+    let z = if pt.part == LawPart::Poisson { g.zero() } else { z };
     let weight = {
         let w = g.product(&[a, b, half_height]);
         g.scale(pt.thickness_weight, w)
