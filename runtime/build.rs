@@ -58,7 +58,8 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     };
     let geometry = match entry.geometry.as_str() {
         "prismatic" => Geometry::Prismatic,
-        other => fail(format!("{}: unknown geometry `{other}` (expected prismatic)", place("geometry"))),
+        "general" => Geometry::General,
+        other => fail(format!("{}: unknown geometry `{other}` (expected prismatic | general)", place("geometry"))),
     };
     if entry.c0_columns && element != Element::Beam2D12 {
         fail(format!("{}: C0 column kernels exist for beam2d12 only", place("c0_columns")));
@@ -99,6 +100,7 @@ fn runtime_key(spec: &KernelSpec) -> String {
     };
     let geometry = match spec.geometry {
         Geometry::Prismatic => "Prismatic",
+        Geometry::General => "General",
     };
     format!(
         "KernelKey {{ element: ElementKind::{element}, material: MaterialKind::{material}, \

@@ -54,6 +54,7 @@ fn generated_equals_generic() {
         let reference = reference_kernel(entry);
         let n = entry.n_coords;
         let mut rng = SampleRng::new(0x9e37_79b9_7f4a_7c15);
+        let mut worst = (0.0f64, 0.0f64);
         for _ in 0..20 {
             let (e, p) = case(entry, &mut rng, 0.05);
             let (mut q1, mut k1) = (vec![0.0; n], vec![0.0; n * n]);
@@ -70,7 +71,10 @@ fn generated_equals_generic() {
             for i in 0..n * n {
                 assert!((k1[i] - k2[i]).abs() <= 1e-12 * sk, "{}: K[{i}] {} vs {}", entry.name, k1[i], k2[i]);
             }
+            let rel = |a: &[f64], b: &[f64], s: f64| a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / s;
+            worst = (worst.0.max(rel(&q1, &q2, sq)), worst.1.max(rel(&k1, &k2, sk)));
         }
+        println!("{}: generated vs generic, max rel difference Q {:.1e}, K {:.1e}", entry.name, worst.0, worst.1);
     }
 }
 

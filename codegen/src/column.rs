@@ -21,12 +21,19 @@ pub fn column_coords(spec: &KernelSpec) -> usize {
     2 * (6 + 2 * (spec.layers - 1))
 }
 
-/// Each layer's element coordinates (in the laminate's y) as linear expressions of the column inputs.
-pub fn layer_coordinates(g: &mut Graph, spec: &KernelSpec, reference: usize) -> Vec<Vec<ExprId>> {
+/// Each layer's element coordinates (in the laminate's y) as linear expressions of the column coordinates
+/// `leaf(g, i)`: the kernel inputs, or (general geometry) the column's reference coordinates among the
+/// parameters, which map to each layer's reference the same way.
+pub fn layer_coordinates(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    reference: usize,
+    leaf: &dyn Fn(&mut Graph, usize) -> ExprId,
+) -> Vec<Vec<ExprId>> {
     assert_eq!(spec.element, Element::Beam2D12, "C0 column kernels exist for Beam2D12 only (the catalogue checks)");
     let layers = spec.layers;
     let per_node = 6 + 2 * (layers - 1);
-    let input = |g: &mut Graph, node: usize, slot: usize, c: usize| g.input(node * per_node + 2 * slot + c);
+    let input = |g: &mut Graph, node: usize, slot: usize, c: usize| leaf(g, node * per_node + 2 * slot + c);
     let inv_l = {
         let l = g.param(0);
         g.powi(l, -1)

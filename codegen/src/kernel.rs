@@ -17,8 +17,9 @@ use crate::element::{LawPart, Point, StationNumbers, points, station_geometry, t
 use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::{ExprId, Graph};
 use crate::material::{Law, law, voigt_pairs};
+use crate::reference::{local_frame, pull_back, to_local};
 use crate::schedule::OpCount;
-use crate::spec::{HEAD_PARAMS, KernelSpec};
+use crate::spec::{Geometry, HEAD_PARAMS, KernelSpec};
 use std::ops::Range;
 
 /// The generated module of one kernel and what it costs.
@@ -217,10 +218,11 @@ fn station_kernel(
     laws: &[[Law; 3]],
     pts: &[&Point],
     coords: &[ExprId],
+    reference: Option<&[ExprId]>,
     jacobian: bool,
     numbers: &mut StationNumbers,
 ) -> PointKernel {
-    let m = station_moments(g, spec, laws, pts, coords, jacobian, numbers);
+    let m = station_moments(g, spec, laws, pts, coords, reference, jacobian, numbers);
     let shapes = m.ext.len();
     contract(g, spec.dim(), &m.ext, &m.p_hat, jacobian.then_some(&m.a_hat), 0..shapes)
 }
@@ -259,13 +261,17 @@ fn extended(g: &mut Graph, station: &crate::element::StationGeometry) -> (Vec<Ve
     (ext, active)
 }
 
-/// See [`station_kernel`]: the moments P̂ and Â of `pts`.
+/// See [`station_kernel`]: the moments P̂ and Â of `pts`. With `reference` (general geometry: the element's
+/// reference coordinates e0) each point's response is formed in its local frame and pulled back to the
+/// parametric gradients ([`crate::reference`]), so the moments contract exactly as on a prismatic element.
+#[allow(clippy::too_many_arguments)]
 fn station_moments(
     g: &mut Graph,
     spec: &KernelSpec,
     laws: &[[Law; 3]],
     pts: &[&Point],
     coords: &[ExprId],
+    reference: Option<&[ExprId]>,
     jacobian: bool,
     numbers: &mut StationNumbers,
 ) -> Moments {
@@ -278,6 +284,9 @@ fn station_moments(
     let one = g.one();
     let fm: Vec<Vec<Vec<ExprId>>> =
         station.basis.iter().map(|basis| deformation_gradient(g, d, basis, coords)).collect();
+    // J0 = Σ_m t_m J0m over the station, like F.
+    let j0m: Option<Vec<Vec<Vec<ExprId>>>> =
+        reference.map(|e0| station.basis.iter().map(|basis| deformation_gradient(g, d, basis, e0)).collect());
     let n_hat = slots * d;
     // Running sums over the points (each point's terms are consumed where they are computed).
     let mut p_hat: Vec<Vec<ExprId>> = vec![vec![zero; slots]; d];
@@ -288,17 +297,20 @@ fn station_moments(
         let (t, volume) = thickness(g, spec, pt, layer_base);
         let weight = g.mul(station_weight, volume);
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
-        let f: Vec<Vec<ExprId>> = (0..d)
-            .map(|c| {
-                (0..d)
-                    .map(|beta| {
-                        let terms: Vec<ExprId> = (0..nm).map(|m| g.mul(tt[m], fm[m][c][beta])).collect();
-                        g.sum(&terms)
-                    })
-                    .collect()
-            })
-            .collect();
-        let r = response(g, d, &laws[pt.layer][pt.part as usize], &f, weight, jacobian);
+        let f = at_thickness(g, &tt, &fm);
+        let law = &laws[pt.layer][pt.part as usize];
+        let r = match &j0m {
+            None => response(g, d, law, &f, weight, jacobian),
+            Some(j0m) => {
+                let j0 = at_thickness(g, &tt, j0m);
+                let (a, det) = local_frame(g, &j0);
+                let f_local = to_local(g, &f, &a);
+                let weight = g.mul(weight, det);
+                let r = response(g, d, law, &f_local, weight, jacobian);
+                let (p, a_tilde) = pull_back(g, &a, &r.p, &r.a_tilde);
+                Response { p, a_tilde }
+            }
+        };
         for (c, row) in p_hat.iter_mut().enumerate() {
             for j in (0..slots).filter(|&j| active[j]) {
                 let (m, alpha) = (j / d, j % d);
@@ -327,6 +339,42 @@ fn station_moments(
     Moments { ext, p_hat, a_hat }
 }
 
+/// `Σ_m tt[m] fm[m]` of d × d tables.
+fn at_thickness(g: &mut Graph, tt: &[ExprId], fm: &[Vec<Vec<ExprId>>]) -> Vec<Vec<ExprId>> {
+    let d = fm[0].len();
+    (0..d)
+        .map(|c| {
+            (0..d)
+                .map(|beta| {
+                    let terms: Vec<ExprId> = (0..tt.len()).map(|m| g.mul(tt[m], fm[m][c][beta])).collect();
+                    g.sum(&terms)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Each region's element coordinates (`coords`) and, on a general geometry, its reference coordinates e0
+/// (`Param(prismatic_params + i)` in the inputs' layout, mapped like the inputs for a C0 column).
+fn region_coordinates(g: &mut Graph, spec: &KernelSpec) -> (Vec<Vec<ExprId>>, Option<Vec<Vec<ExprId>>>) {
+    let n = spec.n_coords();
+    let base = spec.prismatic_params();
+    let input = |g: &mut Graph, i: usize| g.input(i);
+    let reference = move |g: &mut Graph, i: usize| g.param(base + i);
+    let map = |g: &mut Graph, leaf: &dyn Fn(&mut Graph, usize) -> ExprId| -> Vec<Vec<ExprId>> {
+        match spec.column {
+            None => {
+                let e: Vec<ExprId> = (0..n).map(|i| leaf(g, i)).collect();
+                vec![e; spec.layers]
+            }
+            Some(r) => layer_coordinates(g, spec, r, leaf),
+        }
+    };
+    let coords = map(g, &input);
+    let e0 = (spec.geometry == Geometry::General).then(|| map(g, &reference));
+    (coords, e0)
+}
+
 /// Index of K[i][j] (j ≥ i) in the packed upper triangle, row-major: Σ_{r<i} (n − r) + (j − i).
 fn packed_upper(n: usize, i: usize, j: usize) -> usize {
     i * n - i * i.saturating_sub(1) / 2 + (j - i)
@@ -345,13 +393,7 @@ fn emit_group(
     let n_element = spec.element_coords();
     let mut g = Graph::new();
     // Element coordinates of each layer: the kernel inputs, or (C0 column) linear in them.
-    let layer_coords: Vec<Vec<ExprId>> = match spec.column {
-        None => {
-            let e: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
-            vec![e; spec.layers]
-        }
-        Some(reference) => layer_coordinates(&mut g, spec, reference),
-    };
+    let (layer_coords, layer_reference) = region_coordinates(&mut g, spec);
     let zero = g.zero();
     let mut force = vec![zero; n];
     let mut upper = vec![zero; n * (n + 1) / 2];
@@ -375,7 +417,8 @@ fn emit_group(
             }
         };
         for station in stations(&pts) {
-            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[layer], jacobian, numbers);
+            let reference = layer_reference.as_ref().map(|r| r[layer].as_slice());
+            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[layer], reference, jacobian, numbers);
             add(&mut g, c);
         }
         for i in 0..n_element {
@@ -513,10 +556,12 @@ fn emit_station_points(
 ) -> crate::emit::EmittedFunction {
     let n = spec.n_coords();
     let mut g = Graph::new();
-    let e: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+    assert!(spec.column.is_none(), "{spec}: column stations split by layers, not into moments");
+    let (coords, reference) = region_coordinates(&mut g, spec);
     let mut numbers = StationNumbers::slots(spec.n_params());
     let refs: Vec<&Point> = pts.iter().collect();
-    let m = station_moments(&mut g, spec, laws, &refs, &e, true, &mut numbers);
+    let reference = reference.as_ref().map(|r| r[0].as_slice());
+    let m = station_moments(&mut g, spec, laws, &refs, &coords[0], reference, true, &mut numbers);
     let stores = layout
         .iter()
         .enumerate()

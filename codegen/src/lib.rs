@@ -16,4 +16,5 @@ pub mod element;
 pub mod kernel;
 pub mod material;
 pub mod quadrature;
+pub mod reference;
 pub mod spec;

@@ -40,6 +40,9 @@ pub enum Integration {
 pub enum Geometry {
     /// Straight, gradients orthonormal in the reference state: F = ∂r/∂X directly.
     Prismatic,
+    /// Any stress-free reference given by its coordinates e0, which follow the prismatic parameters: the law
+    /// acts in the local orthonormal frame of the reference gradients (see [`crate::reference`]).
+    General,
 }
 
 /// Parameters before the per-layer blocks: the element's two sizes (beam: length and width).
@@ -107,9 +110,19 @@ impl KernelSpec {
         }
     }
 
-    /// Number of runtime parameters: `[l, width, (bottom, top, material constants…) per layer]`.
-    pub fn n_params(&self) -> usize {
+    /// Parameters of the prismatic layout: `[l, width, (bottom, top, material constants…) per layer]`.
+    pub fn prismatic_params(&self) -> usize {
         HEAD_PARAMS + self.layers * self.layer_params()
+    }
+
+    /// Number of runtime parameters: the prismatic layout, then (general geometry) the reference coordinates e0
+    /// in the layout of the inputs.
+    pub fn n_params(&self) -> usize {
+        self.prismatic_params()
+            + match self.geometry {
+                Geometry::Prismatic => 0,
+                Geometry::General => self.n_coords(),
+            }
     }
 
     /// Identifier used for the generated module, e.g. `beam2d12_svk_full_l1_prismatic`.
@@ -135,6 +148,7 @@ impl fmt::Display for KernelSpec {
         };
         let geometry = match self.geometry {
             Geometry::Prismatic => "prismatic",
+            Geometry::General => "general",
         };
         write!(f, "{element}-{material}-{integration}-L{}-{geometry}", self.layers)?;
         match self.column {

@@ -18,6 +18,24 @@ fn generation_is_deterministic() {
         spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 3),
         KernelSpec { column: Some(2), ..spec(Element::Beam2D12, Material::SvkAnisotropic, Integration::Full, 4) },
         spec(Element::Plate48, Material::SvkIsotropic, Integration::Full, 1),
+        // General (curved) references: the per-point local frame, in one station, in parts, and in a column.
+        KernelSpec {
+            geometry: Geometry::General,
+            ..spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 1)
+        },
+        KernelSpec {
+            geometry: Geometry::General,
+            column: Some(1),
+            ..spec(Element::Beam2D12, Material::SvkAnisotropic, Integration::Full, 2)
+        },
+        KernelSpec {
+            geometry: Geometry::General,
+            ..spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 1)
+        },
+        KernelSpec {
+            geometry: Geometry::General,
+            ..spec(Element::Plate48, Material::SvkAnisotropic, Integration::PoissonSplit, 1)
+        },
     ];
     for s in specs {
         let (a, b) = (generate(&s), generate(&s));

@@ -44,8 +44,8 @@ pub enum Geometry {
     /// Any stress-free reference (curved, tapered, skewed): the kernel parameters are the prismatic layout of
     /// the same element, material, integration and layer count, followed by the element's reference
     /// coordinates e0 (`n_coords` values, element order). The material law acts in the local orthonormal frame
-    /// of the reference gradients (see [`generic::general`](crate::kernel::generic::general)). Only the generic
-    /// kernels evaluate it; the generator emits prismatic kernels only.
+    /// of the reference gradients (see [`generic::general`](crate::kernel::generic::general)); generated
+    /// kernels form the same frame at every quadrature point (`ancf_codegen::reference`).
     General,
 }
 

@@ -2,7 +2,7 @@
 //! a deformed configuration near a rigidly placed reference. Shared by the kernel tests and the benches so both
 //! exercise exactly the same inputs.
 
-use super::{ElementKind, KernelKey, MaterialKind};
+use super::{ElementKind, Geometry, KernelKey, MaterialKind};
 use crate::element::beam2d12;
 use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
 
@@ -27,7 +27,60 @@ impl SampleRng {
 
 /// A sample (coordinates, parameters) for `key`: the reference rotated by a random angle, then every coordinate
 /// perturbed by `amplitude` × U(−1, 1). `None` if no sample is defined for the combination.
+///
+/// On [`Geometry::General`] the reference is that straight sample bent by [`curved_reference`], the parameters
+/// are the prismatic ones followed by it, and the perturbation is applied to it; at `amplitude` 0 the
+/// coordinates are the (stress-free) reference itself.
 pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    match key.geometry {
+        Geometry::Prismatic => prismatic_sample(key, rng, amplitude),
+        Geometry::General => {
+            let (straight, p) = prismatic_sample(&KernelKey { geometry: Geometry::Prismatic, ..*key }, rng, 0.0)?;
+            let e0 = curved_reference(key.element, &straight);
+            let e = e0.iter().map(|v| v + amplitude * rng.next()).collect();
+            Some((e, p.into_iter().chain(e0).collect()))
+        }
+    }
+}
+
+/// A curved, non-orthonormal reference: the straight element `e0` bent by X ↦ X + c (X₀², X₀X₁, ½X₀X₂ [3D]),
+/// c = 0.8 (a smooth non-affine map, applied to the positions and, through its Jacobian, to the gradients), so
+/// J0 varies over the element and is neither orthonormal nor constant.
+pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
+    let (d, per_node) = match element {
+        ElementKind::Beam2D12 => (2, 3),
+        ElementKind::Beam3D24 | ElementKind::Plate48 => (3, 4),
+    };
+    let c = 0.8;
+    let mut out = e0.to_vec();
+    for node in out.chunks_mut(d * per_node) {
+        let x = [node[0], node[1], if d == 3 { node[2] } else { 0.0 }];
+        // ∂φ/∂X of φ(X) = X + c (X₀², X₀ X₁, ½ X₀ X₂).
+        let mut m = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        m[0][0] += 2.0 * c * x[0];
+        m[1][0] += c * x[1];
+        m[1][1] += c * x[0];
+        if d == 3 {
+            m[2][0] += 0.5 * c * x[2];
+            m[2][2] += 0.5 * c * x[0];
+        }
+        node[0] += c * x[0] * x[0];
+        node[1] += c * x[0] * x[1];
+        if d == 3 {
+            node[2] += 0.5 * c * x[0] * x[2];
+        }
+        for v in 1..per_node {
+            let g: Vec<f64> = (0..d).map(|i| node[d * v + i]).collect();
+            for i in 0..d {
+                node[d * v + i] = (0..d).map(|j| m[i][j] * g[j]).sum();
+            }
+        }
+    }
+    out
+}
+
+/// [`sample`] on the prismatic reference.
+fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     match (key.element, key.material) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic) => {
             let l = 0.3 + 0.05 * rng.next();
@@ -193,17 +246,32 @@ fn random_lame(rng: &mut SampleRng, bottom: f64, top: f64) -> (f64, f64, f64, f6
 
 /// A sample for a C0 column kernel of `key` (any reference layer): the column coordinates of a perturbed
 /// element (per node r, r_x, r_y, then each other layer's r_y, perturbed independently) and the layer
-/// parameters of [`sample`].
+/// parameters of [`sample`]. On [`Geometry::General`] the column's reference is made the same way from the
+/// curved sample reference, with every other layer's r_y turned off the reference layer's by up to 0.02 (so
+/// the layers' references differ), and follows the prismatic parameters.
 pub fn sample_column(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    let (e, p) = sample(key, rng, amplitude)?;
     let ElementKind::Beam2D12 = key.element else { return None };
-    let mut q = Vec::with_capacity(2 * (6 + 2 * (key.layers - 1)));
-    for node in 0..2 {
-        q.extend_from_slice(&e[6 * node..6 * node + 6]);
-        for _ in 1..key.layers {
-            q.push(e[6 * node + 4] + amplitude * rng.next());
-            q.push(e[6 * node + 5] + amplitude * rng.next());
+    let column = |e: &[f64], rng: &mut SampleRng, amplitude: f64| {
+        let mut q = Vec::with_capacity(2 * (6 + 2 * (key.layers - 1)));
+        for node in 0..2 {
+            q.extend_from_slice(&e[6 * node..6 * node + 6]);
+            for _ in 1..key.layers {
+                q.push(e[6 * node + 4] + amplitude * rng.next());
+                q.push(e[6 * node + 5] + amplitude * rng.next());
+            }
+        }
+        q
+    };
+    match key.geometry {
+        Geometry::Prismatic => {
+            let (e, p) = sample(key, rng, amplitude)?;
+            Some((column(&e, rng, amplitude), p))
+        }
+        Geometry::General => {
+            let (straight, p) = prismatic_sample(&KernelKey { geometry: Geometry::Prismatic, ..*key }, rng, 0.0)?;
+            let q0 = column(&curved_reference(key.element, &straight), rng, 0.02);
+            let q = q0.iter().map(|v| v + amplitude * rng.next()).collect();
+            Some((q, p.into_iter().chain(q0).collect()))
         }
     }
-    Some((q, p))
 }

@@ -58,9 +58,6 @@ pub fn select_column(
 
 /// How to generate the C0 column kernel for `key` and `reference`, or why the catalogue cannot.
 fn column_hint(key: &KernelKey, reference: usize) -> String {
-    if key.geometry == Geometry::General {
-        return catalogue_hint(key);
-    }
     let generated_reference = key.layers / 2;
     if reference != generated_reference {
         format!(
@@ -111,13 +108,8 @@ fn no_kernel(key: &KernelKey) -> String {
     format!("no kernel implements {key}")
 }
 
-/// How to generate `key`: the catalogue entry to add (or, for a general geometry, why none can be).
+/// How to generate `key`: the catalogue entry to add.
 pub fn catalogue_hint(key: &KernelKey) -> String {
-    if key.geometry == Geometry::General {
-        return "the generator emits prismatic kernels only: general (curved) references run on the generic kernel \
-                (kernel = \"generic\" or \"auto\")"
-            .to_string();
-    }
     let text = key.to_string();
     let parts: Vec<&str> = text.split('-').collect();
     match parts.as_slice() {

@@ -195,46 +195,14 @@ mod tests {
         out
     }
 
-    /// A curved, non-orthonormal reference: the straight sample reference bent by X ↦ X + c (x₁², x₁x₂, …)
-    /// (a smooth non-affine map, applied to positions and, through its Jacobian, to the gradients), so J0 varies
-    /// over the element and is neither orthonormal nor constant.
+    /// The shared curved sample reference ([`crate::kernel::samples::curved_reference`]).
     fn curved(key: &KernelKey, e0: &[f64]) -> Vec<f64> {
-        let d = dim(key);
-        let c = 0.8;
-        let jac = |x: &[f64]| -> Matrix3<f64> {
-            // φ(X) = X + c (X₀², X₀ X₁, 0.5 X₀ X₂[3D]) → ∂φ/∂X
-            let mut m = Matrix3::identity();
-            m[(0, 0)] += 2.0 * c * x[0];
-            m[(1, 0)] += c * x[1];
-            m[(1, 1)] += c * x[0];
-            if d == 3 {
-                m[(2, 0)] += 0.5 * c * x[2];
-                m[(2, 2)] += 0.5 * c * x[0];
-            }
-            m
-        };
-        let per_node = match key.element {
-            ElementKind::Beam2D12 => 3,
-            _ => 4,
-        };
-        let mut out = e0.to_vec();
-        for node in out.chunks_mut(d * per_node) {
-            let x: Vec<f64> = node[..d].to_vec();
-            let m = jac(&x);
-            node[0] += c * x[0] * x[0];
-            node[1] += c * x[0] * x[1];
-            if d == 3 {
-                node[2] += 0.5 * c * x[0] * x[2];
-            }
-            for v in 1..per_node {
-                let g = Vector3::new(node[d * v], node[d * v + 1], if d == 3 { node[d * v + 2] } else { 0.0 });
-                let w = m * g;
-                for i in 0..d {
-                    node[d * v + i] = w[i];
-                }
-            }
-        }
-        out
+        crate::kernel::samples::curved_reference(key.element, e0)
+    }
+
+    /// The prismatic twin of a general key (its samples are the straight references).
+    fn prismatic_key(key: &KernelKey) -> KernelKey {
+        KernelKey { geometry: Geometry::Prismatic, ..*key }
     }
 
     /// Prismatic parameters followed by e0.
@@ -269,7 +237,7 @@ mod tests {
             let (general, prismatic) = kernels(&key);
             let mut worst = (0.0f64, 0.0f64);
             for _ in 0..4 {
-                let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
+                let (e0, p) = sample(&prismatic_key(&key), &mut rng, 0.0).expect("sample");
                 let e: Vec<f64> = e0.iter().map(|v| v + 0.05 * rng.next()).collect();
                 let pg = with_reference(&p, &e0);
                 let (q1, k1) = eval(prismatic.as_ref(), &e, &p);
@@ -291,7 +259,7 @@ mod tests {
         let mut fd = Rng(0x9E37_79B9_7F4A_7C15);
         for key in keys() {
             let (general, _) = kernels(&key);
-            let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
+            let (e0, p) = sample(&prismatic_key(&key), &mut rng, 0.0).expect("sample");
             let e0 = curved(&key, &e0);
             let pg = with_reference(&p, &e0);
             let label = format!("{key} (curved)");
@@ -311,7 +279,7 @@ mod tests {
         let mut rng = SampleRng::new(0x7777_1234_5678_9abc);
         for key in keys() {
             let (general, _) = kernels(&key);
-            let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
+            let (e0, p) = sample(&prismatic_key(&key), &mut rng, 0.0).expect("sample");
             let e0 = curved(&key, &e0);
             let pg = with_reference(&p, &e0);
             let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
