@@ -148,29 +148,32 @@ fn curved_reference_is_stress_free() {
             layers: layers.len(),
             geometry: Geometry::General,
         };
-        let (kernel, notice) = select(key, KernelChoice::Auto).expect("generic general kernel");
-        assert!(notice.is_some_and(|n| n.contains("generic")));
-        let mesh = Beam2dMesh::with_reference_line(body, kernel.clone(), ReferenceLine::Arc { radius: R })
-            .expect("curved mesh");
-        let model = &mesh.model;
-        for el in &model.elements {
-            let e0: Vec<f64> = el.dofs.iter().map(|&i| model.reference[i]).collect();
-            let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
-            let (mut q, mut q_ref) = (vec![0.0; 12], vec![0.0; 12]);
-            el.kernel.force(&e0, &el.params, &mut q);
-            el.kernel.force(&stretched, &el.params, &mut q_ref);
-            let scale = q_ref.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let worst = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            assert!(worst <= 1e-12 * scale, "{}: |Q(e0)| = {worst:e} vs {scale:e}", el.label);
+        // The catalogued (generated) kernel where there is one, and the generic reference.
+        for choice in [KernelChoice::Auto, KernelChoice::Generic] {
+            let (kernel, _) = select(key, choice).expect("a general kernel");
+            let mesh = Beam2dMesh::with_reference_line(body.clone(), kernel.clone(), ReferenceLine::Arc { radius: R })
+                .expect("curved mesh");
+            let model = &mesh.model;
+            for el in &model.elements {
+                let e0: Vec<f64> = el.dofs.iter().map(|&i| model.reference[i]).collect();
+                let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
+                let (mut q, mut q_ref) = (vec![0.0; 12], vec![0.0; 12]);
+                el.kernel.force(&e0, &el.params, &mut q);
+                el.kernel.force(&stretched, &el.params, &mut q_ref);
+                let scale = q_ref.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let worst = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                assert!(worst <= 1e-12 * scale, "{} ({choice:?}): |Q(e0)| = {worst:e} vs {scale:e}", el.label);
+            }
+            // The arc's end is where the circle puts it (nodes sit exactly on the arc).
+            let end = &model.reference[6 * 6..6 * 6 + 6];
+            assert!((end[0] - R).abs() < 1e-14 && (end[1] - R).abs() < 1e-14 && end[2].abs() < 1e-15);
         }
-        // The arc's end is where the circle puts it (nodes sit exactly on the arc).
-        let end = &model.reference[6 * 6..6 * 6 + 6];
-        assert!((end[0] - R).abs() < 1e-14 && (end[1] - R).abs() < 1e-14 && end[2].abs() < 1e-15);
     }
 }
 
 /// Bad input: a curved type 2 plate or beam3d laminate, a radius inside the half thickness, and a type 2 laminate are rejected with errors
-/// naming `body.radius`; a generated kernel for a curved beam is an error naming `body.kernel`.
+/// naming `body.radius`; a generated kernel for a curved beam the catalogue lacks (4 isotropic layers) is an error
+/// naming `body.kernel`.
 #[test]
 fn curved_bad_input_names_the_key() {
     let base = |extra: &str, element: &str, layers: &str| {
@@ -207,7 +210,8 @@ density = 7800.0
         let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
         assert!(err.to_string().contains(key), "{err}");
     }
-    let text = base("radius = 1.0\nkernel = \"generated\"", "beam2d", one);
+    let four = format!("{two}\n{two}");
+    let text = base("radius = 1.0\nkernel = \"generated\"", "beam2d", &four);
     let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
     let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
     assert!(err.to_string().contains("body.kernel") && err.to_string().contains("general"), "{err}");
@@ -237,14 +241,14 @@ fn quarter_circle_large_deflection_matches_the_curved_elastica() {
 }
 
 /// The example scene scenes/curved_cantilever.toml (the large-deflection case above with 10 load steps) loads,
-/// runs on the generic general kernel with a one-line notice, and matches the curved elastica to 0.1% of |δ|.
+/// runs on the generated general kernel (no notice), and matches the curved elastica to 0.1% of |δ|.
 #[test]
 fn example_scene_runs() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/curved_cantilever.toml");
     let scene = scene::load_file(std::path::Path::new(path)).expect("valid example scene");
     let report = run_scene(&scene, path).expect("solves");
     assert_eq!(report.kernel_name, "beam2d12-svk-full-L1-general");
-    assert_eq!(report.notices.len(), 1, "{:?}", report.notices);
+    assert!(report.notices.is_empty(), "{:?}", report.notices);
     let ei = E * W * H.powi(3) / 12.0;
     let (x, y) = common::curved_elastica_tip(0.5 * PI * R, 1.0 / R, ei, [2.0 * ei / (R * R), 0.0]);
     let d = &report.probes[0].displacement;
