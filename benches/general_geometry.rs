@@ -1,7 +1,7 @@
-//! Generic kernels on a general (curved) reference vs the same generic kernels on the prismatic reference: what
-//! the per-point reference map (J0 from e0, Gram–Schmidt, G U⁻¹, det) costs. 1024 distinct deformed elements per
-//! key, one thread, force and force + Jacobian; a closing table prints ns per element and the ratio measured in
-//! this run.
+//! Kernels on a general (curved) reference vs the same kernels on the prismatic reference: what the per-point
+//! reference map (J0 from e0, Gram–Schmidt, G U⁻¹, det) costs, in the generic kernels and (where the catalogue
+//! has both geometries) in the generated ones. 1024 distinct deformed elements per key, one thread, force and
+//! force + Jacobian; a closing table prints ns per element and the ratios measured in this run.
 //!
 //! `cargo bench --bench general_geometry` (add `-- --quick` for a fast pass).
 
@@ -9,6 +9,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput};
+use laminate_ancf::kernel::generated::find;
 use laminate_ancf::kernel::samples::{SampleRng, sample};
 use laminate_ancf::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind, generic};
 
@@ -62,6 +63,7 @@ fn main() {
         (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::Full, 3),
         (ElementKind::Beam3D24, MaterialKind::SvkAnisotropic, Integration::PoissonSplit, 1),
         (ElementKind::Plate48, MaterialKind::SvkIsotropic, Integration::Full, 1),
+        (ElementKind::Plate48, MaterialKind::SvkAnisotropic, Integration::PoissonSplit, 1),
         (ElementKind::Plate48, MaterialKind::SvkAnisotropic, Integration::PoissonSplit, 4),
     ];
     let mut rows = Vec::new();
@@ -78,12 +80,31 @@ fn main() {
             group.finish();
             let t_p = time_per_element(prismatic.as_ref(), &cases_p, jacobian);
             let t_g = time_per_element(general.as_ref(), &cases_g, jacobian);
-            rows.push((general_key.to_string(), mode, t_p, t_g));
+            // The generated pair, when both geometries are catalogued.
+            let generated = match (find(&key), find(&general_key)) {
+                (Some(p), Some(g)) => Some((
+                    time_per_element(&p, &cases_p, jacobian),
+                    time_per_element(&g, &cases_g, jacobian),
+                    if jacobian { g.flops_jacobian } else { g.flops_force },
+                )),
+                _ => None,
+            };
+            rows.push((general_key.to_string(), mode, t_p, t_g, generated));
         }
     }
     criterion.final_summary();
-    println!("\n{:<44} {:<15} {:>13} {:>11} {:>8}", "kernel", "mode", "prismatic ns", "general ns", "ratio");
-    for (name, mode, t_p, t_g) in rows {
-        println!("{name:<44} {mode:<15} {t_p:>13.1} {t_g:>11.1} {:>7.2}x", t_g / t_p);
+    println!(
+        "\n{:<44} {:<15} {:>11} {:>11} {:>6} {:>11} {:>11} {:>6} {:>8} {:>8}",
+        "kernel", "mode", "generic P", "generic G", "G/P", "generated P", "generated G", "G/P", "speedup", "GFLOP/s"
+    );
+    for (name, mode, t_p, t_g, generated) in rows {
+        let tail = match generated {
+            Some((gp, gg, flops)) => {
+                format!("{gp:>11.1} {gg:>11.1} {:>5.2}x {:>7.2}x {:>8.2}", gg / gp, t_g / gg, flops as f64 / gg)
+            }
+            None => format!("{:>11} {:>11}", "-", "-"),
+        };
+        println!("{name:<44} {mode:<15} {t_p:>11.1} {t_g:>11.1} {:>5.2}x {tail}", t_g / t_p);
     }
+    println!("(ns per element; G/P = general over prismatic; speedup = generic general over generated general)");
 }

@@ -17,7 +17,7 @@ use laminate_ancf::model::{
     Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration,
     PlateLayer, PlateMesh, PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
 };
-use laminate_ancf::report::Report;
+use laminate_ancf::report::{KernelUsed, Report};
 use laminate_ancf::solver::{StaticOptions, solve_static};
 use laminate_ancf::{run_scene, scene};
 
@@ -36,15 +36,15 @@ fn quarter() -> f64 {
 /// load steps and a probe at the tip's reference line.
 fn quarter_circle(element: &str, elements: &str, steps: usize, layers: &str, loads: &str) -> Report {
     let l = quarter();
-    // `element` may name the integration of a spatial element after a `|` (default "full"), then extra
-    // `[body]` lines, each after a `|`.
+    // `element` may name the integration of a spatial element after a `|` (default "full"; ignored for beam2d),
+    // then extra `[body]` lines, each after a `|`.
     let mut parts = element.split('|');
     let element = parts.next().unwrap_or_default();
     let rule = parts.next().unwrap_or("full");
     let extra: Vec<&str> = parts.collect();
     let integration = format!("integration = \"{rule}\"\n{}", extra.join("\n"));
     let (integration, tip) = match element {
-        "beam2d" => (String::new(), format!("[{l}, 0.0]")),
+        "beam2d" => (extra.join("\n"), format!("[{l}, 0.0]")),
         "plate" => (integration, format!("[{l}, {}, 0.0]", 0.5 * W)),
         _ => (integration, format!("[{l}, 0.0, 0.0]")),
     };
@@ -564,5 +564,43 @@ fn curved_separate_layers_equal_the_combined_element() {
             );
             assert!(err < tol, "{element} {extra}: rel {err:e}");
         }
+    }
+}
+
+/// Generated vs generic kernels on curved bodies, end to end: the quarter circle under a large tip force
+/// (F R²/EI = 1 along x and y in the arc's plane, tip ≈ 0.13 R, 10 load steps) on every curved kernel of the default catalogue — beam2d
+/// with one layer, a steel/alu laminate on the combined element and a steel/alu/steel laminate as C0 columns,
+/// beam3d and the 16 × 1 cylindrical plate strip with the Poisson split (their defaults). Reference: the
+/// generic general kernels (generated == generic to 1e-12 per element, tests/kernels.rs); the converged tips
+/// agree to 1e-9 of |δ| (the Newton tolerance's scale; measured 1e-14 … 7e-14).
+#[test]
+fn curved_bodies_solve_the_same_on_generated_and_generic_kernels() {
+    const THREE_LAYERS: &str = "[[body.layers]]\nthickness = 0.003\nmaterial = \"steel\"\n[[body.layers]]\nthickness = 0.004\n\
+                                material = \"alu\"\n[[body.layers]]\nthickness = 0.003\nmaterial = \"steel\"";
+    let ei = E * W * H.powi(3) / 12.0;
+    let p = ei / (R * R);
+    let at = quarter();
+    let cases = [
+        ("beam2d|full", "16", ONE_LAYER, "0.0", format!("[{p}, {p}]")),
+        ("beam2d|full", "16", TWO_LAYERS, "0.0", format!("[{p}, {p}]")),
+        ("beam2d|full|continuity = \"C0\"", "16", THREE_LAYERS, "0.0", format!("[{p}, {p}]")),
+        ("beam3d|poisson_split", "16", ONE_LAYER, "0.0, 0.0", format!("[{p}, {p}, 0.0]")),
+        ("plate|poisson_split", "[16, 1]", ONE_LAYER, "0.005, 0.0", format!("[{p}, 0.0, {p}]")),
+    ];
+    for (element, elements, layers, tip, force) in cases {
+        let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, {tip}]\nforce = {force}");
+        let generated = quarter_circle(&format!("{element}|kernel = \"generated\""), elements, 10, layers, &loads);
+        let generic = quarter_circle(&format!("{element}|kernel = \"generic\""), elements, 10, layers, &loads);
+        assert_eq!(generated.kernel, KernelUsed::Generated, "{element}: {}", generated.kernel_name);
+        assert_eq!(generic.kernel, KernelUsed::Generic);
+        assert!(generated.kernel_name.contains("general"), "{}", generated.kernel_name);
+        let (dg, dr) = (&generated.probes[0].displacement, &generic.probes[0].displacement);
+        let size = dr.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let err = dg.iter().zip(dr).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / size;
+        println!(
+            "{element}, {} layers ({}): tip {dg:?}, generated vs generic rel {err:.1e}, solve {:.3} s vs {:.3} s",
+            generated.layers, generated.kernel_name, generated.wall_time_s, generic.wall_time_s
+        );
+        assert!(err < 1e-9, "{element}: rel {err:e}");
     }
 }
