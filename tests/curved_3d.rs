@@ -374,7 +374,7 @@ fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
 }
 
 /// Bad input on curved spatial bodies: a type 2 laminate (beam3d and plate) and a radius inside the half
-/// thickness are errors naming `body.radius`; a generated kernel is an error naming `body.kernel`; a simply
+/// thickness are errors naming `body.radius`; an uncatalogued generated kernel is an error naming `body.kernel`; a simply
 /// supported curved plate edge names `supports[0].kind`; moments and rotation probes work (no error).
 #[test]
 fn curved_spatial_bad_input_names_the_key() {
@@ -414,7 +414,8 @@ kind = "{support}"
             let err = scene::load_str(&text, "bad.toml").expect_err("rejected");
             assert!(err.to_string().contains("body.radius"), "{element} {extra}: {err}");
         }
-        let text = base(element, "kernel = \"generated\"", "clamped");
+        // `full` isotropic curved kernels are not in the default catalogue (the curved 3D defaults use the split).
+        let text = base(element, "kernel = \"generated\"\nintegration = \"full\"", "clamped");
         let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
         let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
         assert!(err.to_string().contains("body.kernel"), "{err}");
@@ -570,7 +571,8 @@ fn curved_separate_layers_equal_the_combined_element() {
 /// Generated vs generic kernels on curved bodies, end to end: the quarter circle under a large tip force
 /// (F R²/EI = 1 along x and y in the arc's plane, tip ≈ 0.13 R, 10 load steps) on every curved kernel of the default catalogue — beam2d
 /// with one layer, a steel/alu laminate on the combined element and a steel/alu/steel laminate as C0 columns,
-/// beam3d and the 16 × 1 cylindrical plate strip with the Poisson split (their defaults). Reference: the
+/// beam3d and the 16 × 1 cylindrical plate strip with the Poisson split (their defaults; the plate also as the
+/// steel/alu laminate on the combined element). Reference: the
 /// generic general kernels (generated == generic to 1e-12 per element, tests/kernels.rs); the converged tips
 /// agree to 1e-9 of |δ| (the Newton tolerance's scale; measured 1e-14 … 7e-14).
 #[test]
@@ -586,6 +588,7 @@ fn curved_bodies_solve_the_same_on_generated_and_generic_kernels() {
         ("beam2d|full|continuity = \"C0\"", "16", THREE_LAYERS, "0.0", format!("[{p}, {p}]")),
         ("beam3d|poisson_split", "16", ONE_LAYER, "0.0, 0.0", format!("[{p}, {p}, 0.0]")),
         ("plate|poisson_split", "[16, 1]", ONE_LAYER, "0.005, 0.0", format!("[{p}, 0.0, {p}]")),
+        ("plate|poisson_split", "[16, 1]", TWO_LAYERS, "0.005, 0.0", format!("[{p}, 0.0, {p}]")),
     ];
     for (element, elements, layers, tip, force) in cases {
         let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, {tip}]\nforce = {force}");
