@@ -10,7 +10,7 @@
 //! whose rows that repeat the ties are reported as redundant — and `reference` for type 1).
 //!
 //! `body.radius` makes the reference line a circular arc ([`ReferenceLine::Arc`]): the elements run on the
-//! general-geometry kernel (there are no generated ones), material points are (arc length, normal offset).
+//! general-geometry kernel (generated where the catalogue has it), material points are (arc length, normal offset).
 
 use std::rc::Rc;
 
