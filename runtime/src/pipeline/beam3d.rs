@@ -17,9 +17,8 @@
 //! `body.radius` makes the reference line the circular arc of curved beam2d bodies, in the x–y plane (layers
 //! still stack along the normal y, the width along ẑ): [`crate::model::Beam3dMesh::with_reference_line`], on the
 //! general-geometry kernel (generated where the catalogue has it), any connection type 1 layout (type 2 with one
-//! layer). Points `at` are then
-//! [s, y, z] (arc length, normal offset, width offset); moments and rotation probes use the section's reference
-//! frame at s, so they follow the arc.
+//! layer). Points `at` are then [s, y, z] (arc length, normal offset, width offset); moments and rotation probes
+//! use the section's reference frame at s, so they follow the arc.
 
 use std::rc::Rc;
 
