@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use common::rectangle_torsion_constant;
-use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
 use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
 use laminate_ancf::model::{
@@ -374,8 +374,8 @@ fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
 }
 
 /// Bad input on curved spatial bodies: a type 2 laminate (beam3d and plate) and a radius inside the half
-/// thickness are errors naming `body.radius`; an uncatalogued generated kernel is an error naming `body.kernel`; a simply
-/// supported curved plate edge names `supports[0].kind`; moments and rotation probes work (no error).
+/// thickness are errors naming `body.radius`; an uncatalogued generated kernel is an error naming `body.kernel`; moments
+/// and rotation probes work (no error). (Simply supported curved plate edges: the Scordelis–Lo roof test.)
 #[test]
 fn curved_spatial_bad_input_names_the_key() {
     let base = |element: &str, extra: &str, support: &str| {
@@ -420,10 +420,6 @@ kind = "{support}"
         let err = run_scene(&scene, "bad.toml").err().expect("no generated general kernel");
         assert!(err.to_string().contains("body.kernel"), "{err}");
     }
-    let text = base("plate", "", "simply_supported");
-    let scene = scene::load_str(&text, "bad.toml").expect("valid scene");
-    let err = run_scene(&scene, "bad.toml").err().expect("no simply supported curved edge");
-    assert!(err.to_string().contains("supports[0].kind"), "{err}");
     // a tip moment about the tangent and a rotation probe on the curved beam3d
     let text = format!(
         "{}\n[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [0.0, 0.0, 1.0e-3]\n[[probes]]\nname = \"tip\"\nat = [1.0, 0.0, 0.0]\n",
@@ -606,4 +602,79 @@ fn curved_bodies_solve_the_same_on_generated_and_generic_kernels() {
         );
         assert!(err < 1e-9, "{element}: rel {err:e}");
     }
+}
+
+/// The Scordelis–Lo roof (MacNeal & Harder 1985, "A proposed standard set of problems to test finite element
+/// accuracy", Finite Elem. Anal. Des. 1, 3–20): a cylindrical concrete roof, R = 25, length 50 along its straight
+/// generator (our y), an 80° arc (our x, arc length 25·4π/9), thickness 0.25, E = 4.32e8, ν = 0, under its
+/// self-weight of 90 per unit area, supported at both curved ends by diaphragms rigid in their own plane
+/// (`simply_supported` on the arc edges y = 0 and y = W: n·u, t·u and n·r_x held, u_y free) and free along the
+/// straight edges. Reference: the vertical deflection at the midpoint of a free edge, 0.3024 (the value
+/// MacNeal & Harder list; deep-shell solutions quote up to 0.3086). The full roof is modelled, u_y is held at the
+/// crown's centre node to remove the one rigid motion the diaphragms leave (the symmetric solution has u_y = 0
+/// there), and the load is scaled by 1e-4 for the linear response. Our arc starts tangent to +x and bends
+/// towards +z, so the roof's crown is at s = L/2 and "down" is the direction from the crown to the centre of
+/// curvature, (−sin 40°, 0, cos 40°). Tolerance: 1.5% at 32 × 32 elements (measured −0.67%; 24 × 24 gives
+/// −1.0%, so the mesh limit is ≈ 0.301, inside the 0.3006–0.3086 of shell theories; HEX20 solids reach 1.043
+/// and QUAD4 shells 1.013 of 0.3024 at 10 × 10 in the same benchmark). The ANCF plate **locks in membrane** on
+/// this shell: 0.18 / 0.70 / 0.970 of the reference at 4 / 8 / 16 elements per side, asserted to rise
+/// monotonically.
+#[test]
+fn scordelis_lo_roof_matches_macneal_harder() {
+    let (radius, span, width, thickness, youngs) = (25.0, 80f64.to_radians(), 50.0, 0.25, 4.32e8);
+    let length = radius * span;
+    let down = [-(0.5 * span).sin(), 0.0, (0.5 * span).cos()];
+    let scale = 1e-4;
+    // ρ h |g| = 90 per unit area: ρ = 360, |g| = scale.
+    let g = down.map(|c| scale * c);
+    let reference = 0.3024;
+    let mut last = f64::NAN;
+    let mut previous = 0.0;
+    for n in [4, 8, 16, 32] {
+        let body = PlateBody {
+            length,
+            width,
+            elements: [n, n],
+            layers: vec![PlateLayer {
+                thickness,
+                stiffness: PlateStiffness::Isotropic { lambda: 0.0, mu: 0.5 * youngs },
+                density: 360.0,
+            }],
+            integration: PlateIntegration::PoissonSplit,
+        };
+        let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
+        let (kernel, notice) = select(key, KernelChoice::Auto).expect("a general plate kernel");
+        let mut m = PlateMesh::with_reference_line(
+            body,
+            LayerLayout::MultiLayerElement,
+            SupportLayers::Reference,
+            kernel,
+            ReferenceLine::Arc { radius },
+        )
+        .expect("curved plate");
+        m.support(PlateEdge::YStart, PlateSupport::SimplySupported, "diaphragm y = 0");
+        m.support(PlateEdge::YEnd, PlateSupport::SimplySupported, "diaphragm y = W");
+        let crown = 12 * m.node(n / 2, n / 2) + 1;
+        let rhs = m.model.reference[crown];
+        m.model.constraints.push(ConstraintRow { terms: vec![(crown, 1.0)], rhs, label: "crown u_y".into() });
+        m.gravity(g);
+        let e = solve(&m.model, &m.rigid_body_modes(), 1);
+        let d = m.displacement(&e, 0.0, 0.5 * width, 0.0);
+        let other = m.displacement(&e, length, 0.5 * width, 0.0);
+        let (w, w_other) = (
+            (0..3).map(|c| d[c] * down[c]).sum::<f64>() / scale,
+            (0..3).map(|c| other[c] * down[c]).sum::<f64>() / scale,
+        );
+        println!(
+            "{n:2} × {n:2}: free-edge midpoint deflection {w:.5} (other edge {w_other:.5}), {:.4} of 0.3024{}",
+            w / reference,
+            notice.map(|s| format!(" ({s})")).unwrap_or_default()
+        );
+        assert!((w - w_other).abs() <= 1e-6 * w.abs(), "symmetry: {w} vs {w_other}");
+        // Membrane locking: coarse meshes are far too stiff and converge from below.
+        assert!(w > previous, "{n} × {n}: {w} not above the coarser mesh's {previous}");
+        previous = w;
+        last = w;
+    }
+    assert!((last / reference - 1.0).abs() < 0.015, "32 × 32: {last} vs {reference}");
 }

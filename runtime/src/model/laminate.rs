@@ -259,6 +259,43 @@ pub fn hold(p: &ElementPoint<'_>, derivative: Derivative, value: &[f64], label: 
         .collect()
 }
 
+/// Rows d·r_β(p) = d·value for each unit direction d in `directions` (a support along directions that are not
+/// the global axes, e.g. a curved plate edge's normal). An axis direction gives exactly [`hold`]'s row of that
+/// component.
+pub fn hold_along(
+    p: &ElementPoint<'_>,
+    derivative: Derivative,
+    value: &[f64],
+    directions: &[[f64; 3]],
+    label: &str,
+) -> Vec<ConstraintRow> {
+    let rows = p.rows(derivative);
+    let component = |c: usize| value.get(c).copied().unwrap_or(0.0);
+    directions
+        .iter()
+        .map(|d| {
+            let axis = (0..rows.len()).find(|&c| d[c] == 1.0 && (0..3).all(|k| k == c || d[k] == 0.0));
+            match axis {
+                Some(c) => ConstraintRow {
+                    terms: canonical_terms(rows[c].clone()),
+                    rhs: component(c),
+                    label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]),
+                },
+                None => ConstraintRow {
+                    terms: canonical_terms(
+                        rows.iter()
+                            .enumerate()
+                            .flat_map(|(c, row)| row.iter().map(move |&(i, v)| (i, d[c] * v)))
+                            .collect(),
+                    ),
+                    rhs: (0..rows.len()).map(|c| d[c] * component(c)).sum(),
+                    label: format!("{label}, [{:.6}, {:.6}, {:.6}]·{}", d[0], d[1], d[2], derivative.name()),
+                },
+            }
+        })
+        .collect()
+}
+
 /// r_β(p) for raw coordinates `e` (indices out of range count as 0).
 pub fn evaluate(p: &ElementPoint<'_>, derivative: Derivative, e: &[f64]) -> Vec<f64> {
     p.rows(derivative).iter().map(|row| row.iter().map(|&(i, v)| v * e.get(i).copied().unwrap_or(0.0)).sum()).collect()

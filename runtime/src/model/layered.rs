@@ -32,7 +32,6 @@
 
 use std::sync::Arc;
 
-use crate::constraints::ConstraintRow;
 use crate::kernel::{ElementKernel, Geometry};
 
 use super::laminate::{self, Connection, Continuity, Derivative, ElementPoint, ShapeEvaluator};
@@ -312,11 +311,10 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     }
 
     /// Rows r_β(p) = r_β,reference(p) for the components in `mask`.
-    fn hold(&self, model: &mut Model, p: LayerPoint, d: Derivative, mask: [bool; 3], label: &str) {
+    fn hold(&self, model: &mut Model, p: LayerPoint, d: Derivative, directions: &[[f64; 3]], label: &str) {
         let point = self.element_point(&p);
         let value = laminate::evaluate(&point, d, &model.reference);
-        let rows: Vec<ConstraintRow> = laminate::hold(&point, d, &value, label);
-        for (row, _) in rows.into_iter().zip(mask).filter(|(_, keep)| *keep) {
+        for row in laminate::hold_along(&point, d, &value, directions, label) {
             model.constraints.push(row);
         }
     }
@@ -409,6 +407,16 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     /// * `EveryCoordinate`: every held quantity of every layer at its own node (over-constrains through the
     ///   tangent ties; kept to show the failure).
     pub fn support(&self, model: &mut Model, node: usize, held: &[(Derivative, [bool; 3])], place: &str) {
+        let axes = |mask: [bool; 3]| -> Vec<[f64; 3]> {
+            (0..self.shape.dim()).filter(|&c| mask[c]).map(|c| std::array::from_fn(|k| f64::from(k == c))).collect()
+        };
+        let held: Vec<(Derivative, Vec<[f64; 3]>)> = held.iter().map(|&(d, mask)| (d, axes(mask))).collect();
+        self.support_along(model, node, &held, place);
+    }
+
+    /// [`support`](Self::support) holding the components of each derivative along the given unit directions
+    /// (e.g. a curved plate edge's normal and tangent), in that order.
+    pub fn support_along(&self, model: &mut Model, node: usize, held: &[(Derivative, Vec<[f64; 3]>)], place: &str) {
         let rho = self.reference_layer;
         let normal = self.shape.normal();
         let axis = ["x", "y", "z"][self.normal_axis];
@@ -416,7 +424,8 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
         let layer_label = |k: usize| format!("{place}: layer {k}, node {node}");
         let at_reference = self.node_point(rho, node, self.reference_local);
         let whole_section = held.iter().any(|&(d, _)| d == normal);
-        for &(d, mask) in held {
+        for (d, directions) in held {
+            let d = *d;
             let every_layer = match self.support_layers {
                 SupportLayers::Reference => false,
                 SupportLayers::EveryLayer => whole_section && (d == Derivative::Value || d == normal),
@@ -424,14 +433,14 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
             };
             if every_layer {
                 for k in 0..self.slabs.len() {
-                    self.hold(model, self.node_point(k, node, 0.0), d, mask, &layer_label(k));
+                    self.hold(model, self.node_point(k, node, 0.0), d, directions, &layer_label(k));
                 }
                 continue;
             }
-            self.hold(model, at_reference, d, mask, &reference_label);
+            self.hold(model, at_reference, d, directions, &reference_label);
             if d == normal && self.continuity == Continuity::C0 {
                 for k in (0..self.slabs.len()).filter(|&k| k != rho) {
-                    self.hold(model, self.node_point(k, node, 0.0), d, mask, &layer_label(k));
+                    self.hold(model, self.node_point(k, node, 0.0), d, directions, &layer_label(k));
                 }
             }
         }

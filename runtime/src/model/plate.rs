@@ -31,7 +31,9 @@
 //!   along the whole edge, not only at the nodes); on y = 0 or y = W (along x): r.z, r.x and r_x.z. The
 //!   rotation about the edge (r_x, r_z in the normal plane) and the in-plane motion normal to the edge stay
 //!   free. Holding the along-edge displacement removes the in-plane rigid-body motions of a plate supported
-//!   only by simply supported edges; it does not change the linear bending solution.
+//!   only by simply supported edges; it does not change the linear bending solution. On a cylindrical panel
+//!   the transverse and along-edge directions are the reference surface's normal and the edge's tangent at
+//!   each node (see [`PlateMesh::support`]).
 
 use std::sync::Arc;
 
@@ -455,20 +457,19 @@ impl PlateMesh {
     }
 
     /// Hold the coordinates of `kind` at every node of `edge` at their reference values; `place` starts each
-    /// row label.
+    /// row label. A simply supported edge holds, at each node, the displacement along the reference surface
+    /// normal n and along the edge direction t, and n·(the edge tangent gradient) — on a flat plate n = ẑ and t
+    /// the edge's axis, i.e. exactly the coordinates of [`supported_coordinates`](Self::supported_coordinates);
+    /// on a cylindrical panel n and t follow the arc (an arc edge y = 0 | W: n(s), t(s) in the x–z plane, so the
+    /// edge is held in that plane like a diaphragm, free along y).
     pub fn support(&mut self, edge: PlateEdge, kind: PlateSupport, place: &str) {
+        if kind == PlateSupport::SimplySupported {
+            return self.simply_support(edge, place);
+        }
         if let Some(layers) = &self.layered {
-            let along_y = matches!(edge, PlateEdge::XStart | PlateEdge::XEnd);
             let held: &[(Derivative, [bool; 3])] = match kind {
                 PlateSupport::Clamped => &layered::CLAMPED,
-                PlateSupport::Pinned => &layered::PINNED,
-                // the coordinates of `supported_coordinates`, at z = 0: r.z, r.y, r_y.z / r.z, r.x, r_x.z
-                PlateSupport::SimplySupported if along_y => {
-                    &[(Derivative::Value, [false, true, true]), (Derivative::Dy, [false, false, true])]
-                }
-                PlateSupport::SimplySupported => {
-                    &[(Derivative::Value, [true, false, true]), (Derivative::Dx, [false, false, true])]
-                }
+                _ => &layered::PINNED,
             };
             for n in self.edge_nodes(edge) {
                 layers.support(&mut self.model, n, held, place);
@@ -485,6 +486,51 @@ impl PlateMesh {
                     label: format!("{place}: node {n} {}", COORD_NAMES[c]),
                 });
             }
+        }
+    }
+
+    /// See [`support`](Self::support): per node, n·r, t·r and n·r_t (r_t = r_y on an edge along y, r_x on an
+    /// edge along x), with n = r_z and t = r_t / |r_t| of the reference surface at the node.
+    fn simply_support(&mut self, edge: PlateEdge, place: &str) {
+        let along_y = matches!(edge, PlateEdge::XStart | PlateEdge::XEnd);
+        let (a, b) = self.body.element_size();
+        let nx = self.body.elements[0];
+        for n in self.edge_nodes(edge) {
+            let (i, j) = (n % (nx + 1), n / (nx + 1));
+            let block = self.line.spatial_node(ArcPlane::XZ, i as f64 * a, j as f64 * b);
+            let normal = [block[9], block[10], block[11]];
+            let (tangent, tangent_block) = if along_y { (Derivative::Dy, 6) } else { (Derivative::Dx, 3) };
+            let t = &block[tangent_block..tangent_block + 3];
+            let length = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+            let along: [f64; 3] = std::array::from_fn(|c| t[c] / length);
+            if let Some(layers) = &self.layered {
+                // Component order of the flat plate's rows: the edge direction before the normal.
+                let held = [(Derivative::Value, vec![along, normal]), (tangent, vec![normal])];
+                layers.support_along(&mut self.model, n, &held, place);
+                continue;
+            }
+            for (base, direction) in [(0, normal), (0, along), (tangent_block, normal)] {
+                self.model.constraints.push(self.projected_row(n, base, direction, place));
+            }
+        }
+    }
+
+    /// The row d·(block at `base` of node n) = its reference value; an axis direction is the single
+    /// coordinate's row, labelled by the coordinate.
+    fn projected_row(&self, n: usize, base: usize, d: [f64; 3], place: &str) -> ConstraintRow {
+        let index = |c: usize| 12 * n + base + c;
+        if let Some(c) = (0..3).find(|&c| d[c] == 1.0 && (0..3).all(|k| k == c || d[k] == 0.0)) {
+            return ConstraintRow {
+                terms: vec![(index(c), 1.0)],
+                rhs: self.model.reference[index(c)],
+                label: format!("{place}: node {n} {}", COORD_NAMES[base + c]),
+            };
+        }
+        let block = COORD_NAMES[base].split('.').next().unwrap_or("r");
+        ConstraintRow {
+            terms: (0..3).filter(|&c| d[c] != 0.0).map(|c| (index(c), d[c])).collect(),
+            rhs: (0..3).map(|c| d[c] * self.model.reference[index(c)]).sum(),
+            label: format!("{place}: node {n} [{:.6}, {:.6}, {:.6}]·{block}", d[0], d[1], d[2]),
         }
     }
 

@@ -85,14 +85,6 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         let kind = match support.kind {
             SupportKind::Clamped => PlateSupport::Clamped,
             SupportKind::Pinned => PlateSupport::Pinned,
-            // Its held components (r.z, r_y.z, …) are the transverse ones of a flat plate only.
-            SupportKind::SimplySupported if line.is_curved() => {
-                return Err(value_error(
-                    file,
-                    &format!("supports[{i}].kind"),
-                    "\"simply_supported\" is not available on a curved plate (body.radius): use \"clamped\" or \"pinned\"",
-                ));
-            }
             SupportKind::SimplySupported => PlateSupport::SimplySupported,
         };
         mesh.support(edge, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
