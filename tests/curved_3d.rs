@@ -678,3 +678,77 @@ fn scordelis_lo_roof_matches_macneal_harder() {
     }
     assert!((last / reference - 1.0).abs() < 0.015, "32 × 32: {last} vs {reference}");
 }
+
+/// Simply supported edges on a curved plate through the scene file: a cylindrical panel (the quarter circle of
+/// R = 0.5 along x, 0.3 wide, steel/aluminium laminate, ν = 0.3) simply supported on all four edges under its
+/// self-weight solves, with the combined element and with separate layer elements (type 1, C1: the supports then
+/// go through the layer machinery's direction rows). Reference: on the `full` rule both routes are the same
+/// kinematics and quadrature, so they agree to 1e-9 of |δ| at the panel centre (with `poisson_split` the
+/// separate layers sample their Poisson parts off the neutral axis and differ by 3%, see README).
+#[test]
+fn curved_plate_simply_supported_on_all_edges() {
+    let run = |extra: &str| {
+        let text = format!(
+            r#"
+[analysis]
+kind = "static"
+[body]
+element = "plate"
+length = {l}
+width = 0.3
+radius = {R}
+elements = [8, 4]
+integration = "full"
+{extra}
+[[body.layers]]
+thickness = 0.006
+material = "steel"
+[[body.layers]]
+thickness = 0.004
+material = "alu"
+[materials.steel]
+model = "svk"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.3
+density = 7800.0
+[materials.alu]
+model = "svk"
+youngs_modulus = 7.0e10
+poisson_ratio = 0.3
+density = 2700.0
+[[supports]]
+at = "x=0"
+kind = "simply_supported"
+[[supports]]
+at = "x=L"
+kind = "simply_supported"
+[[supports]]
+at = "y=0"
+kind = "simply_supported"
+[[supports]]
+at = "y=W"
+kind = "simply_supported"
+[[loads]]
+kind = "gravity"
+acceleration = [0.0, 0.0, -9.81]
+[[probes]]
+name = "centre"
+at = [{c}, 0.15, 0.0]
+"#,
+            l = quarter(),
+            c = 0.5 * quarter()
+        );
+        let scene = scene::load_str(&text, "ss_panel.toml").expect("valid scene");
+        run_scene(&scene, "ss_panel.toml").expect("solves")
+    };
+    let combined = run("");
+    let separate = run("layer_elements = \"separate\"");
+    let (dc, ds) = (&combined.probes[0].displacement, &separate.probes[0].displacement);
+    let size = dc.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let err = dc.iter().zip(ds).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / size;
+    println!(
+        "centre {dc:?} (combined, {}, {} dofs) vs {ds:?} (separate, {} dofs): rel {err:.1e}",
+        combined.kernel_name, combined.dofs, separate.dofs
+    );
+    assert!(size > 0.0 && err < 1e-9, "rel {err:e}");
+}
