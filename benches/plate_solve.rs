@@ -6,9 +6,9 @@
 //! for generated kernels (which carry flop counts), the achieved GFLOP/s.
 //!
 //! Layups: four 0.5 mm T300/5208-like plies [0/90/90/0] and one 2 mm ply [0], each with
-//! `integration = "poisson_split"` and `"full"`. Plate48 runs on the generic kernel: the generated Plate48
-//! kernels are not in the default catalogue (runtime/kernels.toml; minutes of compile time per kernel); a build
-//! whose catalogue has them gets a "generated" row as well.
+//! `integration = "poisson_split"` and `"full"`, on the generated kernel (where catalogued) and the generic one.
+//! The generated kernel also runs with the assembly split between the machine's threads (colour groups: the
+//! results are bit-identical, see `model/assembly.rs`); every other row assembles on one thread.
 //!
 //! `cargo bench --bench plate_solve` (about a minute). Each case is solved `ANCF_PLATE_REPEATS` times (default 3)
 //! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32); `ANCF_PLATE_EVALUATE=N`
@@ -58,6 +58,7 @@ fn body(angles: &[f64], integration: PlateIntegration, n: usize) -> PlateBody {
 struct Row {
     case: String,
     kernel: &'static str,
+    threads: usize,
     elements: usize,
     dofs: usize,
     nnz: usize,
@@ -68,14 +69,21 @@ struct Row {
 }
 
 /// Fastest of `repeats` solves of the clamped, self-weighted plate.
-fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'static str, repeats: usize) -> Row {
+fn run(
+    case: &str,
+    body: PlateBody,
+    kernel: Arc<dyn ElementKernel>,
+    label: &'static str,
+    threads: usize,
+    repeats: usize,
+) -> Row {
     let flops_jacobian = find(&body.kernel_key()).filter(|_| label == "generated").map(|e| e.flops_jacobian);
     let mut mesh = PlateMesh::new(body, kernel).expect("valid plate");
     mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
     mesh.gravity([0.0, 0.0, -9.81]);
     let model = &mesh.model;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
-    let reduced = ReducedModel::new(model, &reduction);
+    let reduced = ReducedModel::new(model, &reduction).with_threads(threads);
     let options = StaticOptions { load_steps: 1, max_iterations: 30, ..StaticOptions::default() };
     let mut best: Option<(SolveTiming, Vec<f64>)> = None;
     for _ in 0..repeats.max(1) {
@@ -108,6 +116,7 @@ fn run(case: &str, body: PlateBody, kernel: Arc<dyn ElementKernel>, label: &'sta
     Row {
         case: case.to_string(),
         kernel: label,
+        threads,
         elements: model.elements.len(),
         dofs: reduced.n(),
         nnz: reduced.tangent_nnz(),
@@ -140,6 +149,7 @@ fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     let n = env_usize("ANCF_PLATE_N", 32);
     let repeats = env_usize("ANCF_PLATE_REPEATS", 3);
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
     let cases: [(&str, &[f64], PlateIntegration); 4] = [
         ("[0/90/90/0] poisson_split", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::PoissonSplit),
         ("[0/90/90/0] full", &[0.0, 90.0, 90.0, 0.0], PlateIntegration::Full),
@@ -151,13 +161,16 @@ fn main() {
         let b = body(angles, integration, n);
         let key = b.kernel_key();
         if let Some(entry) = find(&key) {
-            rows.push(run(case, b.clone(), Arc::new(entry), "generated", repeats));
+            rows.push(run(case, b.clone(), Arc::new(entry), "generated", 1, repeats));
+            if cores > 1 {
+                rows.push(run(case, b.clone(), Arc::new(entry), "generated", cores, repeats));
+            }
         }
         let Some(kernel) = generic(key) else {
             eprintln!("{case}: no generic kernel for {key}");
             continue;
         };
-        rows.push(run(case, b, kernel, "generic", repeats));
+        rows.push(run(case, b, kernel, "generic", 1, repeats));
     }
     println!(
         "\n{n} × {n} Plate48 elements, 1 m × 1 m × {} mm carbon/epoxy, clamped at x = 0, self-weight, 1 load step;",
@@ -165,9 +178,10 @@ fn main() {
     );
     println!("fastest of {repeats} solves, faer single-threaded; ms per Newton iteration (phase total / iterations)\n");
     println!(
-        "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
+        "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
         "case",
         "kernel",
+        "thr",
         "dofs",
         "nnz",
         "it",
@@ -189,9 +203,10 @@ fn main() {
         let gflops =
             r.flops_jacobian.map_or("–".to_string(), |f| format!("{:.2}", f as f64 * calls / t.kernel_s / 1e9));
         println!(
-            "{:<27} {:<9} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
+            "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
             r.case,
             r.kernel,
+            r.threads,
             r.dofs,
             r.nnz,
             t.newton_iterations,
@@ -210,6 +225,7 @@ fn main() {
         "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
          first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
          alone µs: the same kernel, best of 20 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
-         (the generic kernel has no flop count)."
+         (the generic kernel has no flop count). thr: assembly threads (with more than one, the kernel and assembly\n\
+         columns split each colour group's wall time as the threads' own times were split)."
     );
 }

@@ -126,3 +126,9 @@ fn usage_error_exits_with_2() {
     let out = Command::new(env!("CARGO_BIN_EXE_ancf")).arg("--no-such-flag").output().expect("run ancf");
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn zero_threads_is_named() {
+    let err = fails("zero-threads", &with("[analysis]\n", "[analysis]\nthreads = 0\n"));
+    assert!(err.contains("analysis.threads"), "{err}");
+}

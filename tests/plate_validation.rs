@@ -353,3 +353,47 @@ fn plate_scene_errors_name_the_key() {
     println!("no supports: {err}");
     assert!(err.to_string().contains("rotation") || err.to_string().contains("translation"), "{err}");
 }
+
+/// The assembly's threads do not change results: a simply supported [0/90/0] carbon plate under self-weight
+/// (8 × 8, large enough that each colour group is split; separate layer elements, so the reduction's maps are
+/// dense) with `analysis.threads` 1, 2 and 3 gives bit-identical probe displacements, DOFs and iteration counts.
+/// Reference: the assembly adds each entry's contributions in colour-group order whatever the thread count
+/// (`model/assembly.rs`), so the equality is exact, not a tolerance.
+#[test]
+fn assembly_threads_do_not_change_results() {
+    let layers = "[[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 0.0\n\
+                  [[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 90.0\n\
+                  [[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 0.0";
+    let mut extra = String::new();
+    for edge in ["x=0", "x=L", "y=0", "y=W"] {
+        extra += &format!("[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n\n");
+    }
+    extra += "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n\n";
+    extra += "[[probes]]\nname = \"centre\"\nat = [0.37, 0.41, 0.0]\n";
+    let body = "[body]\nlayer_elements = \"separate\"\n";
+    let reports: Vec<_> = [1, 2, 3]
+        .iter()
+        .map(|threads| {
+            let text = plate_scene(1.0, 1.0, [8, 8], "poisson_split", layers, &extra, 1)
+                .replace("[analysis]\n", &format!("[analysis]\nthreads = {threads}\n"))
+                .replace("[body]\n", body);
+            let s = scene::load_str(&text, "threads.toml").expect("valid scene");
+            run_scene(&s, "threads.toml").expect("solves")
+        })
+        .collect();
+    let bits = |r: &laminate_ancf::report::Report| -> Vec<u64> {
+        r.probes[0].displacement.iter().map(|v| v.to_bits()).collect()
+    };
+    println!(
+        "centre {:?}, {} dofs, {} iterations, threads {:?}",
+        reports[0].probes[0].displacement,
+        reports[0].dofs,
+        reports[0].newton_iterations,
+        reports.iter().map(|r| r.timing.threads).collect::<Vec<_>>()
+    );
+    for r in &reports[1..] {
+        assert_eq!(bits(r), bits(&reports[0]), "threads {}", r.timing.threads);
+        assert_eq!((r.dofs, r.newton_iterations), (reports[0].dofs, reports[0].newton_iterations));
+    }
+    assert_eq!(reports.iter().map(|r| r.timing.threads).collect::<Vec<_>>(), vec![1, 2, 3]);
+}

@@ -10,14 +10,19 @@
 //! Elements are processed in batches: gather the coordinates of a batch, call the kernels of the whole batch,
 //! then scatter the batch. That keeps the element results in cache (a batch is a few hundred KiB) and lets
 //! [`ReducedModel::evaluate_timed`] time the kernel calls apart from the assembly with two clock reads per batch
-//! instead of per element (a kernel call takes 0.5–50 µs, a clock read ~25 ns). Contributions are added in
-//! element order, as an element-by-element loop would, so the results do not depend on the batch size.
+//! instead of per element (a kernel call takes 0.5–50 µs, a clock read ~25 ns).
+//!
+//! Elements are grouped by [`colour_elements`] so that no two of a group share a reduced dof; the groups are
+//! assembled one after another, each split between [`ReducedModel::with_threads`] threads. Contributions reach
+//! each entry in (group, element) order whatever the thread count or batch size, so results are bit-identical
+//! for any number of threads.
 
 use std::time::Instant;
 
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 use super::Model;
+use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
 
@@ -25,6 +30,8 @@ use crate::error::Error;
 const BATCH_VALUES: usize = 32 * 1024;
 /// At least this many elements per batch, so the clock reads stay negligible for large elements.
 const MIN_BATCH: usize = 16;
+/// At least this many elements per thread of a colour group (a thread costs ~20 µs to start).
+const MIN_PER_THREAD: usize = 16;
 
 /// How an element's local coordinates map to its reduced dofs.
 enum LocalMap {
@@ -68,8 +75,60 @@ pub struct ReducedModel<'a> {
     reference_q: Vec<f64>,
     max_n: usize,
     max_m: usize,
+    /// Element indices in groups without shared dofs, assembled group after group.
+    groups: Vec<Vec<usize>>,
+    /// Threads each group is split between (≥ 1).
+    threads: usize,
     /// Inconsistency found while building (reported by `evaluate`, since `new` cannot fail).
     invalid: Option<(String, String)>,
+}
+
+/// The force vector and tangent values, added into by several threads at once.
+///
+/// Safety: threads add only the contributions of elements of one colour group at a time, whose reduced dofs —
+/// hence force entries and tangent positions — are disjoint, so no entry is written by two threads; the
+/// buffers outlive the scoped threads.
+#[derive(Clone, Copy)]
+struct Accumulator {
+    force: *mut f64,
+    n_force: usize,
+    values: *mut f64,
+    n_values: usize,
+}
+
+// SAFETY: see the type's docs; the raw pointers are only dereferenced within the bounds checked in `add_*`.
+unsafe impl Send for Accumulator {}
+// SAFETY: as above.
+unsafe impl Sync for Accumulator {}
+
+impl Accumulator {
+    fn new(force: &mut [f64], values: &mut [f64]) -> Self {
+        Accumulator {
+            force: force.as_mut_ptr(),
+            n_force: force.len(),
+            values: values.as_mut_ptr(),
+            n_values: values.len(),
+        }
+    }
+
+    fn add_force(&self, i: usize, v: f64) {
+        assert!(i < self.n_force, "assembly map out of range (checked at construction)");
+        // SAFETY: in bounds; no other thread writes entry i (disjoint colour group).
+        unsafe { *self.force.add(i) += v }
+    }
+
+    fn add_value(&self, i: usize, v: f64) {
+        assert!(i < self.n_values, "assembly map out of range (checked at construction)");
+        // SAFETY: in bounds; no other thread writes entry i (disjoint colour group).
+        unsafe { *self.values.add(i) += v }
+    }
+}
+
+/// What one thread's share of a group cost, and the first (lowest-index) element that failed.
+struct Share {
+    kernel_s: f64,
+    busy_s: f64,
+    error: Option<(usize, Error)>,
 }
 
 impl<'a> ReducedModel<'a> {
@@ -144,7 +203,26 @@ impl<'a> ReducedModel<'a> {
         } else {
             (vec![0.0; n], vec![0.0; n])
         };
-        Self { model, reduction, elements, pattern, external, reference_q, max_n, max_m, invalid }
+        let groups = colour_elements(elements.iter().map(|el| el.dofs.as_slice()), n);
+        let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+        Self { model, reduction, elements, pattern, external, reference_q, max_n, max_m, groups, threads, invalid }
+    }
+
+    /// Split each colour group between `threads` threads (default: the machine's available parallelism; 0 is
+    /// taken as 1). Results do not depend on it.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = threads.max(1);
+        self
+    }
+
+    /// Threads the assembly uses.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Number of colour groups (elements sharing no reduced dof), assembled one after another.
+    pub fn colour_groups(&self) -> usize {
+        self.groups.len()
     }
 
     /// Number of reduced coordinates (length of q).
@@ -222,9 +300,55 @@ impl<'a> ReducedModel<'a> {
         let e_raw = self.reduction.expand(q);
         let mut force = vec![0.0; self.n()];
         let mut values = if want_tangent { vec![0.0; self.tangent_nnz()] } else { Vec::new() };
+        let acc = Accumulator::new(&mut force, &mut values);
+        for group in &self.groups {
+            let workers = self.threads.min(group.len().div_ceil(MIN_PER_THREAD)).max(1);
+            if workers == 1 {
+                let share = self.assemble(group, &e_raw, want_tangent, acc);
+                *kernel_s += share.kernel_s;
+                if let Some((_, error)) = share.error {
+                    return Err(error);
+                }
+                continue;
+            }
+            let start = Instant::now();
+            let chunk = group.len().div_ceil(workers);
+            let e_raw = e_raw.as_slice();
+            let shares: Vec<Share> = std::thread::scope(|scope| {
+                let handles: Vec<_> = group
+                    .chunks(chunk)
+                    .map(|part| scope.spawn(move || self.assemble(part, e_raw, want_tangent, acc)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| {
+                        h.join().unwrap_or_else(|_| Share {
+                            kernel_s: 0.0,
+                            busy_s: 0.0,
+                            error: Some((usize::MAX, Error::NonFinite { place: "assembly thread panicked".into() })),
+                        })
+                    })
+                    .collect()
+            });
+            // The group's wall time, split between kernels and assembly as the threads' own times were.
+            let (kernel, busy) = shares.iter().fold((0.0, 0.0), |(k, b), s| (k + s.kernel_s, b + s.busy_s));
+            *kernel_s += start.elapsed().as_secs_f64() * if busy > 0.0 { kernel / busy } else { 0.0 };
+            if let Some((_, error)) = shares.into_iter().filter_map(|s| s.error).min_by_key(|(idx, _)| *idx) {
+                return Err(error);
+            }
+        }
+        let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), values)) } else { None };
+        Ok((force, tangent))
+    }
+
+    /// Evaluates and adds the elements `indices` (of one colour group, in increasing order) in batches; stops
+    /// at the first element whose results are not finite.
+    fn assemble(&self, indices: &[usize], e_raw: &[f64], want_tangent: bool, acc: Accumulator) -> Share {
+        let start = Instant::now();
+        let mut share = Share { kernel_s: 0.0, busy_s: 0.0, error: None };
         let n_max = self.max_n;
         let k_len = if want_tangent { n_max * n_max } else { 0 };
-        let batch_len = (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH).min(self.elements.len().max(1));
+        let batch_len = (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH).min(indices.len().max(1));
         let mut batch =
             Batch { e: vec![0.0; batch_len * n_max], f: vec![0.0; batch_len * n_max], k: vec![0.0; batch_len * k_len] };
         let mut s = Scratch {
@@ -232,23 +356,16 @@ impl<'a> ReducedModel<'a> {
             fr: vec![0.0; self.max_m],
             kr: vec![0.0; self.max_m * self.max_m],
         };
-        // Sequential for now; a parallel version hands batches to threads, each with its own force and value
-        // accumulators, summed afterwards (in batch order, for determinism).
-        let n_elements = self.elements.len();
-        for first in (0..n_elements).step_by(batch_len) {
-            let indices = first..(first + batch_len).min(n_elements);
-            for (slot, idx) in indices.clone().enumerate() {
+        'batches: for part in indices.chunks(batch_len) {
+            for (slot, &idx) in part.iter().enumerate() {
                 let dofs = &self.model.elements[idx].dofs;
                 for (x, &d) in batch.e[slot * n_max..].iter_mut().zip(dofs) {
                     *x = e_raw[d];
                 }
             }
             let kernels = Instant::now();
-            for (slot, idx) in indices.clone().enumerate() {
+            for (slot, &idx) in part.iter().enumerate() {
                 let elem = &self.model.elements[idx];
-                if self.elements[idx].dofs.is_empty() {
-                    continue; // fully prescribed element: contributes nothing to the reduced system
-                }
                 let n = elem.dofs.len();
                 let e = &batch.e[slot * n_max..slot * n_max + n];
                 let f = &mut batch.f[slot * n_max..slot * n_max + n];
@@ -259,29 +376,24 @@ impl<'a> ReducedModel<'a> {
                     elem.kernel.force(e, &elem.params, f);
                 }
             }
-            *kernel_s += kernels.elapsed().as_secs_f64();
-            for (slot, idx) in indices.enumerate() {
+            share.kernel_s += kernels.elapsed().as_secs_f64();
+            for (slot, &idx) in part.iter().enumerate() {
                 let n = self.model.elements[idx].dofs.len();
                 let f = &batch.f[slot * n_max..slot * n_max + n];
                 let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + n * n] } else { &[][..] };
-                self.add_element(idx, f, k, &mut s, &mut force, &mut values)?;
+                if let Err(error) = self.add_element(idx, f, k, &mut s, acc) {
+                    share.error = Some((idx, error));
+                    break 'batches;
+                }
             }
         }
-        let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), values)) } else { None };
-        Ok((force, tangent))
+        share.busy_s = start.elapsed().as_secs_f64();
+        share
     }
 
     /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted) — and adds
     /// its reduced force (and tangent values).
-    fn add_element(
-        &self,
-        idx: usize,
-        f: &[f64],
-        k: &[f64],
-        s: &mut Scratch,
-        force: &mut [f64],
-        values: &mut [f64],
-    ) -> Result<(), Error> {
+    fn add_element(&self, idx: usize, f: &[f64], k: &[f64], s: &mut Scratch, acc: Accumulator) -> Result<(), Error> {
         let elem = &self.model.elements[idx];
         let map = &self.elements[idx];
         let (n, m) = (elem.dofs.len(), map.dofs.len());
@@ -299,11 +411,11 @@ impl<'a> ReducedModel<'a> {
             LocalMap::Selection(slot) => {
                 for (a, sa) in slot.iter().enumerate() {
                     let Some(sa) = *sa else { continue };
-                    force[map.dofs[sa]] += f[a];
+                    acc.add_force(map.dofs[sa], f[a]);
                     if want_tangent {
                         for (b, sb) in slot.iter().enumerate() {
                             if let Some(sb) = *sb {
-                                values[map.positions[sa * m + sb]] += k[a * n + b];
+                                acc.add_value(map.positions[sa * m + sb], k[a * n + b]);
                             }
                         }
                     }
@@ -322,7 +434,7 @@ impl<'a> ReducedModel<'a> {
                     }
                 }
                 for (j, &x) in fr.iter().enumerate() {
-                    force[map.dofs[j]] += x;
+                    acc.add_force(map.dofs[j], x);
                 }
                 if want_tangent {
                     // W = K_e T_e (n × m), then K_r = T_eᵀ W (m × m).
@@ -353,7 +465,7 @@ impl<'a> ReducedModel<'a> {
                         }
                     }
                     for (pos, &v) in map.positions.iter().zip(kr.iter()) {
-                        values[*pos] += v;
+                        acc.add_value(*pos, v);
                     }
                 }
             }
@@ -494,6 +606,45 @@ mod tests {
         let mut model = chain(6);
         model.constraints.fix(0, 0.0, "support");
         check_against_dense(&model);
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        // 300 springs (colour groups of ~75–150, split between up to 7 threads) with ties that make maps dense.
+        let mut model = chain(300);
+        model.constraints.fix(0, 0.0, "support");
+        for i in (10..290).step_by(37) {
+            model.constraints.push(ConstraintRow {
+                terms: vec![(i, 1.0), (i + 3, -0.5), (i + 7, -0.5)],
+                rhs: 0.1,
+                label: format!("tie {i}"),
+            });
+        }
+        let red = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let q: Vec<f64> = {
+            let rm = ReducedModel::new(&model, &red);
+            rm.reference_q().iter().enumerate().map(|(j, x)| x + 0.1 * (j as f64).sin()).collect()
+        };
+        let run = |threads: usize| {
+            let rm = ReducedModel::new(&model, &red).with_threads(threads);
+            assert!(rm.colour_groups() >= 2, "{} groups", rm.colour_groups());
+            let (f, k) = rm.evaluate(&q, true).unwrap();
+            (f, k.unwrap().val().to_vec())
+        };
+        let one = run(1);
+        for threads in [2, 3, 7] {
+            let many = run(threads);
+            assert!(one.0.iter().zip(&many.0).all(|(a, b)| a.to_bits() == b.to_bits()), "{threads} threads: force");
+            assert!(one.1.iter().zip(&many.1).all(|(a, b)| a.to_bits() == b.to_bits()), "{threads} threads: tangent");
+        }
+        // A non-finite element is reported the same way whatever the thread count.
+        model.elements[201].params[1] = f64::NAN;
+        model.elements[57].params[1] = f64::NAN;
+        let errors: Vec<String> = [1, 2, 7]
+            .iter()
+            .map(|&t| ReducedModel::new(&model, &red).with_threads(t).evaluate(&q, true).unwrap_err().to_string())
+            .collect();
+        assert!(errors.iter().all(|e| e == &errors[0] && e.contains("spring 57")), "{errors:?}");
     }
 
     #[test]

@@ -11,6 +11,7 @@ mod assembly;
 mod beam2d;
 mod beam3d;
 mod c0_column;
+mod colouring;
 pub mod laminate;
 mod layered;
 mod plate;

@@ -240,7 +240,10 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
             reduction.rows()
         ));
     }
-    let reduced = ReducedModel::new(&model, &reduction);
+    let mut reduced = ReducedModel::new(&model, &reduction);
+    if let Some(threads) = scene.analysis.threads {
+        reduced = reduced.with_threads(threads);
+    }
     let mut options = StaticOptions {
         load_steps: scene.analysis.load_steps,
         max_iterations: scene.analysis.max_iterations,

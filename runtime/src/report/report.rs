@@ -91,10 +91,11 @@ impl Report {
     /// The JSON form: `analysis`, `dofs`, `converged`, `kernel`, `newton_iterations`, `wall_time_s`,
     /// `probes.NAME.{displacement, position}`, `constraints.{rows, redundant}`, plus `scene`, `element`,
     /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`, and
-    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations}`.
+    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`.
     ///
-    /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene;
-    /// everything else is bit-identical (faer runs single-threaded in the CLI). Compare results without them.
+    /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene
+    /// (and `timing.threads` from machine to machine); everything else is bit-identical (faer runs
+    /// single-threaded in the CLI, the assembly's sums do not depend on its threads). Compare results without them.
     pub fn to_json(&self) -> Value {
         let mut probes = Map::new();
         for p in &self.probes {
@@ -134,6 +135,7 @@ impl Report {
                 "total_s": number(self.timing.total_s),
                 "newton_iterations": self.timing.newton_iterations,
                 "evaluations": self.timing.evaluations,
+                "threads": self.timing.threads,
             },
             "probes": probes,
             "notices": self.notices,
@@ -246,6 +248,7 @@ mod tests {
                 total_s: 0.012,
                 newton_iterations: 42,
                 evaluations: 52,
+                threads: 2,
             },
             probes: vec![ProbeResult {
                 name: "tip".into(),
@@ -268,6 +271,7 @@ mod tests {
         assert_eq!(j["kernel"], "generated");
         assert_eq!(j["timing"]["newton_iterations"], 42);
         assert_eq!(j["timing"]["factorisation_s"], 0.005);
+        assert_eq!(j["timing"]["threads"], 2);
         let s = report().summary();
         assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
     }

@@ -50,6 +50,10 @@ pub struct Analysis {
     /// `tolerance`: relative Newton convergence tolerance (0 < tol < 1); `None` uses the solver's default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// `threads`: threads the element assembly is split between (≥ 1; default: the machine's available
+    /// parallelism). Results are bit-identical for any value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threads: Option<usize>,
 }
 
 fn default_load_steps() -> usize {

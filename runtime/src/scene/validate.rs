@@ -45,6 +45,9 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
     }
     count_in(file, "analysis.load_steps", a.load_steps, 1, MAX_COUNT)?;
     count_in(file, "analysis.max_iterations", a.max_iterations, 1, MAX_COUNT)?;
+    if let Some(threads) = a.threads {
+        count_in(file, "analysis.threads", threads, 1, 1024)?;
+    }
     if let Some(tol) = a.tolerance
         && !(tol.is_finite() && tol > 0.0 && tol < 1.0)
     {

@@ -71,6 +71,8 @@ pub struct SolveTiming {
     /// Assemblies (force + tangent): one per Newton iteration plus one at the start of every attempt (a load
     /// step or a retry after a cut).
     pub evaluations: usize,
+    /// Threads the element assembly was split between (results do not depend on it).
+    pub threads: usize,
 }
 
 /// Result of [`solve_static`].
@@ -208,6 +210,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         total_s: total_s.max(timed),
         newton_iterations: solution.newton_iterations,
         evaluations: clock.evaluations,
+        threads: model.threads(),
     };
     Ok(solution)
 }
