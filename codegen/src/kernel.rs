@@ -212,6 +212,7 @@ fn deformation_gradient(g: &mut Graph, d: usize, grads: &[Vec<ExprId>], coords: 
 /// Flops of force + Jacobian against contracting every point (the previous generator): Beam2D12 L1 5870 →
 /// 3703, L4 22925 → 10423, its C0 column L2 14154 → 9625; BE24 18568 → 10327, BE24 Poisson split L1
 /// 23054 → 12500, L3 68498 → 30194; Plate48 L1 263182 → 160286. No element is cheaper per point.
+#[allow(clippy::too_many_arguments)]
 fn station_kernel(
     g: &mut Graph,
     spec: &KernelSpec,

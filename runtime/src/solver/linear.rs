@@ -1,10 +1,14 @@
-//! Sparse linear solves with a fixed pattern: Cholesky first (symbolic factorisation computed once and reused),
-//! sparse LU when Cholesky fails (indefinite tangent after buckling), with an accuracy check of every solve.
+//! Sparse linear solves with a fixed pattern: Cholesky first (symbolic factorisation computed once and reused,
+//! and so are the storage of L and the scratch), sparse LU when Cholesky fails (indefinite tangent after
+//! buckling), with an accuracy check of every solve.
 
-use faer::Side;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::prelude::*;
 use faer::sparse::SparseColMat;
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::{Conj, Side};
 
 /// Why a solve failed.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,7 +20,7 @@ pub(crate) enum SolveFailure {
 /// Reusable solver for a sequence of matrices with one sparsity pattern (Newton iterations).
 #[derive(Default)]
 pub(crate) struct TangentSolver {
-    llt: Option<SymbolicLlt<usize>>,
+    llt: Option<CholeskyWorkspace>,
     lu: Option<SymbolicLu<usize>>,
     /// Set when Cholesky failed on this pattern's current stretch; cleared by `reset_preference`.
     prefer_lu: bool,
@@ -43,8 +47,8 @@ impl TangentSolver {
         }
         if !self.prefer_lu {
             if let Some(llt) = self.factor_llt(k) {
-                let solve = |r: &[f64]| solve_with(&llt, r);
-                if let Some(x) = refine_and_check(k, b, solve(b), norm_k, |r| Some(solve(r))) {
+                let x = llt.solve(b);
+                if let Some(x) = refine_and_check(k, b, x, norm_k, |r| Some(llt.solve(r))) {
                     return Ok(x);
                 }
             }
@@ -56,11 +60,14 @@ impl TangentSolver {
             .ok_or_else(|| SolveFailure::Singular("the LU solution does not satisfy the system".into()))
     }
 
-    fn factor_llt(&mut self, k: &SparseColMat<usize, f64>) -> Option<Llt<usize, f64>> {
+    /// The Cholesky factor of `k` in the reused workspace, or `None` if `k` is not (numerically) positive
+    /// definite.
+    fn factor_llt(&mut self, k: &SparseColMat<usize, f64>) -> Option<&mut CholeskyWorkspace> {
         if self.llt.is_none() {
-            self.llt = Some(SymbolicLlt::try_new(k.symbolic(), Side::Lower).ok()?);
+            self.llt = Some(CholeskyWorkspace::new(k)?);
         }
-        let llt = Llt::try_new_with_symbolic(self.llt.clone()?, k.as_ref(), Side::Lower).ok()?;
+        let llt = self.llt.as_mut()?;
+        llt.factor(k)?;
         self.factorisations.0 += 1;
         Some(llt)
     }
@@ -72,6 +79,62 @@ impl TangentSolver {
         let lu = Lu::try_new_with_symbolic(self.lu.clone()?, k.as_ref()).ok()?;
         self.factorisations.1 += 1;
         Some(lu)
+    }
+}
+
+/// Sparse Cholesky storage for one pattern, kept across Newton iterations: the symbolic analysis (AMD ordering,
+/// elimination tree, supernodes), the values of L and the scratch of the numeric factorisation and the solves.
+/// Allocating L anew each iteration (faer's `Llt`) cost 52–60 ms per factorisation of a 32 × 32 plate tangent
+/// (3.4 M entries in L) against 42–44 ms for the numeric factorisation into reused storage.
+struct CholeskyWorkspace {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    scratch: MemBuffer,
+    par: Par,
+}
+
+impl CholeskyWorkspace {
+    /// The symbolic analysis of `k`'s pattern (lower triangle) and storage for its factor.
+    fn new(k: &SparseColMat<usize, f64>) -> Option<Self> {
+        let symbolic =
+            factorize_symbolic_cholesky(k.symbolic(), Side::Lower, SymmetricOrdering::Amd, Default::default()).ok()?;
+        let par = faer::get_global_parallelism();
+        let scratch = MemBuffer::try_new(StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, par),
+        ]))
+        .ok()?;
+        let values = vec![0.0; symbolic.len_val()];
+        Some(CholeskyWorkspace { symbolic, values, scratch, par })
+    }
+
+    /// L Lᵀ = k (same pattern as at `new`); `None` on a non-positive pivot.
+    fn factor(&mut self, k: &SparseColMat<usize, f64>) -> Option<()> {
+        self.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.values,
+                k.as_ref(),
+                Side::Lower,
+                LltRegularization::default(),
+                self.par,
+                MemStack::new(&mut self.scratch),
+                Default::default(),
+            )
+            .ok()
+            .map(|_| ())
+    }
+
+    /// x with L Lᵀ x = b.
+    fn solve(&mut self, b: &[f64]) -> Vec<f64> {
+        let mut x = b.to_vec();
+        let n = x.len();
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut x, n, 1),
+            self.par,
+            MemStack::new(&mut self.scratch),
+        );
+        x
     }
 }
 
