@@ -37,8 +37,10 @@ const MIN_PER_THREAD: usize = 16;
 enum LocalMap {
     /// T_e is a selection: local coordinate a ↦ local reduced slot (None: fully prescribed coordinate).
     Selection(Vec<Option<usize>>),
-    /// Dense T_e, n_e × m_e row-major.
-    Dense(Vec<f64>),
+    /// General T_e, n_e × m_e, by rows: `rows[a]` = the (local reduced slot, value) pairs of row a in increasing
+    /// slot order. Tie rows leave most rows with one entry, so the products cost O(n_e · nnz(T_e)) instead of
+    /// the dense O(n_e² m_e), with the same sums in the same order.
+    Sparse(Vec<Vec<(usize, f64)>>),
 }
 
 /// Precomputed per-element data.
@@ -159,13 +161,24 @@ impl<'a> ReducedModel<'a> {
                         elem.dofs.iter().map(|&d| reduction.raw_row(d).first().map(|&(j, _)| slot(j))).collect(),
                     )
                 } else {
-                    let mut t = vec![0.0; elem.dofs.len() * m];
-                    for (a, &d) in elem.dofs.iter().enumerate() {
-                        for &(j, v) in reduction.raw_row(d) {
-                            t[a * m + slot(j)] += v;
-                        }
-                    }
-                    LocalMap::Dense(t)
+                    LocalMap::Sparse(
+                        elem.dofs
+                            .iter()
+                            .map(|&d| {
+                                let mut row: Vec<(usize, f64)> =
+                                    reduction.raw_row(d).iter().map(|&(j, v)| (slot(j), v)).collect();
+                                row.sort_by_key(|&(j, _)| j);
+                                row.dedup_by(|b, a| {
+                                    let same = a.0 == b.0;
+                                    if same {
+                                        a.1 += b.1;
+                                    }
+                                    same
+                                });
+                                row
+                            })
+                            .collect(),
+                    )
                 };
                 for &i in &dofs {
                     for &j in &dofs {
@@ -421,15 +434,15 @@ impl<'a> ReducedModel<'a> {
                     }
                 }
             }
-            LocalMap::Dense(t) => {
+            LocalMap::Sparse(t) => {
                 // f_r = T_eᵀ f
                 let fr = &mut s.fr[..m];
                 fr.iter_mut().for_each(|x| *x = 0.0);
-                for a in 0..n {
+                for (a, row) in t.iter().enumerate() {
                     let fa = f[a];
                     if fa != 0.0 {
-                        for (x, &tv) in fr.iter_mut().zip(&t[a * m..(a + 1) * m]) {
-                            *x += tv * fa;
+                        for &(j, tv) in row {
+                            fr[j] += tv * fa;
                         }
                     }
                 }
@@ -442,21 +455,20 @@ impl<'a> ReducedModel<'a> {
                     w.iter_mut().for_each(|x| *x = 0.0);
                     for a in 0..n {
                         let wa = &mut w[a * m..(a + 1) * m];
-                        for c in 0..n {
+                        for (c, row) in t.iter().enumerate() {
                             let kac = k[a * n + c];
                             if kac != 0.0 {
-                                for (x, &tv) in wa.iter_mut().zip(&t[c * m..(c + 1) * m]) {
-                                    *x += kac * tv;
+                                for &(j, tv) in row {
+                                    wa[j] += kac * tv;
                                 }
                             }
                         }
                     }
                     let kr = &mut s.kr[..m * m];
                     kr.iter_mut().for_each(|x| *x = 0.0);
-                    for a in 0..n {
-                        let ta = &t[a * m..(a + 1) * m];
+                    for (a, row) in t.iter().enumerate() {
                         let wa = &w[a * m..(a + 1) * m];
-                        for (i, &tai) in ta.iter().enumerate() {
+                        for &(i, tai) in row {
                             if tai != 0.0 {
                                 for (x, &wv) in kr[i * m..(i + 1) * m].iter_mut().zip(wa) {
                                     *x += tai * wv;
