@@ -145,3 +145,63 @@ fn generic_and_auto_kernels_agree_on_a_solve() {
     let (ta, tb) = (tip(&a), tip(&b));
     assert!(rel(tb[1], ta[1]) < 1e-8 && rel(tb[0], ta[0]) < 1e-8, "{ta:?} vs {tb:?}");
 }
+
+/// A point support as a roller: a slender beam (L/h = 100, ν = 0) pinned at x = 0 and held only vertically at
+/// its other end's reference line (`at = [L, 0]`, `kind = "pinned"`, `components = ["y"]`), with a small
+/// midspan load P. Reference: the simply supported Timoshenko beam, w = PL³/48EI + PL/(4κGA) with κ = 5/6
+/// (Cowper 1966); tolerance 0.5% at 16 elements (measured −0.39%: each half is the 8-element cantilever of
+/// [`small_tip_load_matches_timoshenko_and_converges`]). The roller holds u_y(L) exactly and leaves u_x(L) free.
+#[test]
+fn point_support_roller_makes_a_simply_supported_beam() {
+    let (l, h, w): (f64, f64, f64) = (1.0, 0.01, 0.01);
+    let i = w * h.powi(3) / 12.0;
+    let p = 48.0 * E * i * 1e-4 / l.powi(3);
+    let reference = p * l.powi(3) / (48.0 * E * i) + p * l / (4.0 * (5.0 / 6.0) * (E / 2.0) * w * h);
+    let text = format!(
+        r#"
+[analysis]
+kind = "static"
+load_steps = 1
+[body]
+element = "beam2d"
+length = {l}
+width = {w}
+elements = 16
+[[body.layers]]
+thickness = {h}
+material = "steel"
+[materials.steel]
+model = "svk"
+youngs_modulus = {E}
+poisson_ratio = 0.0
+density = {RHO}
+plane = "stress"
+[[supports]]
+at = "x=0"
+kind = "pinned"
+[[supports]]
+at = [{l}, 0.0]
+kind = "pinned"
+components = ["y"]
+[[loads]]
+kind = "point"
+at = [{m}, 0.0]
+force = [0.0, {f}]
+[[probes]]
+name = "mid"
+at = [{m}, 0.0]
+[[probes]]
+name = "end"
+at = [{l}, 0.0]
+"#,
+        m = 0.5 * l,
+        f = -p
+    );
+    let scene = scene::load_str(&text, "roller.toml").expect("valid scene");
+    let report = run_scene(&scene, "roller.toml").expect("solves");
+    let (mid, end) = (&report.probes[0].displacement, &report.probes[1].displacement);
+    let err = rel(-mid[1], reference);
+    println!("midspan {:.6e} vs {reference:.6e} (error {err:.3e}); end u = {end:?}", -mid[1]);
+    assert!(err < 5e-3, "error {err:.3e}");
+    assert!(end[1].abs() <= 1e-12 * reference, "the roller holds u_y: {end:?}");
+}

@@ -752,3 +752,28 @@ at = [{c}, 0.15, 0.0]
     );
     assert!(size > 0.0 && err < 1e-9, "rel {err:e}");
 }
+
+/// The Scordelis–Lo roof as a scene (`scenes/scordelis_lo.toml`): the same model as
+/// [`scordelis_lo_roof_matches_macneal_harder`] at 32 × 32, written with scene keys only — the crown's u_y held by
+/// a point support (`at = [L/2, W/2, 0]`, `kind = "pinned"`, `components = ["y"]`). Reference: MacNeal & Harder's
+/// 0.3024; tolerance 1.5% (measured −0.67%), and the scene must reproduce the in-code model's 0.300383 to 1e-5
+/// (its crown row holds the node's r.y, which is the point support's row at a node).
+#[test]
+fn scordelis_lo_example_scene() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/scordelis_lo.toml");
+    let scene = scene::load_file(std::path::Path::new(path)).expect("valid example scene");
+    let report = run_scene(&scene, path).expect("solves");
+    let span = 80f64.to_radians();
+    let down = [-(0.5 * span).sin(), 0.0, (0.5 * span).cos()];
+    let d = &report.probes[0].displacement;
+    let w = (0..3).map(|c| d[c] * down[c]).sum::<f64>() / 1e-4;
+    println!(
+        "{}: w = {w:.5} ({:.4} of 0.3024), {} dofs, {:?}",
+        report.kernel_name,
+        w / 0.3024,
+        report.dofs,
+        report.notices
+    );
+    assert!((w / 0.3024 - 1.0).abs() < 0.015, "w = {w}");
+    assert!((w - 0.300383).abs() < 1e-5, "the in-code 32 × 32 model gives 0.300383: {w}");
+}

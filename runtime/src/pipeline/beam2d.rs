@@ -15,8 +15,8 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, kernel_choice, layer_layout, scene_layers,
-    singular_ply, value_error,
+    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, kernel_choice, layer_layout,
+    scene_layers, singular_ply, value_error,
 };
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
@@ -82,6 +82,14 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
 
     for (i, support) in scene.supports.iter().enumerate() {
+        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
+        if let Some(at) = support.point() {
+            let (x, y) = (at[0], at[1]);
+            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
+            let load = |m: &mut Beam2dMesh, c: usize| m.point_load(x, y, unit(c));
+            hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(2), &label);
+            continue;
+        }
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);
         let kind = if support.kind == SupportKind::Clamped { Beam2dSupport::Clamped } else { Beam2dSupport::Pinned };
         mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));

@@ -23,8 +23,8 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, kernel_choice, scene_layers, spatial_layer_layout,
-    value_error,
+    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, hold_point, kernel_choice, scene_layers,
+    spatial_layer_layout, value_error,
 };
 use crate::error::Result;
 use crate::kernel::{self, Geometry, Integration, KernelKey};
@@ -92,6 +92,14 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         .map_err(|m| value_error(file, "body.radius", m))?;
 
     for (i, support) in scene.supports.iter().enumerate() {
+        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
+        if let Some(at) = support.point() {
+            let (x, y, z) = (at[0], at[1], at[2]);
+            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
+            let load = |m: &mut Beam3dMesh, c: usize| m.point_load(x, y, z, unit(c));
+            hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
+            continue;
+        }
         let node = mesh.end_node(beam_support_end(file, body, i, support)?);
         let kind = if support.kind == SupportKind::Clamped { Beam3dSupport::Clamped } else { Beam3dSupport::Pinned };
         mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));

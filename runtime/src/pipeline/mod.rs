@@ -68,6 +68,35 @@ pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support
     Ok(at_end)
 }
 
+/// Hold the displacement components `components` (axis indices) of a material point at their reference values,
+/// one constraint row each. The row of r_c(P) is ∂r_c(P)/∂e, which is the generalized force of a unit force
+/// along c at P (its virtual work is δr_c(P)): `unit_load(model_of(mesh), c)` applies that force through the
+/// mesh's own point load, so the rows are right for every element and layout the point load handles (the layer
+/// holding the point, C0 column coordinates, curved references). `model_of` gives the mesh's model.
+pub(crate) fn hold_point<M>(
+    mesh: &mut M,
+    model_of: impl Fn(&mut M) -> &mut crate::model::Model,
+    mut unit_load: impl FnMut(&mut M, usize),
+    components: &[usize],
+    label: &str,
+) {
+    for &c in components {
+        let n = model_of(mesh).n_coords;
+        let saved = std::mem::replace(&mut model_of(mesh).external_force, vec![0.0; n]);
+        unit_load(mesh, c);
+        let model = model_of(mesh);
+        let row = std::mem::replace(&mut model.external_force, saved);
+        let terms: Vec<(usize, f64)> =
+            row.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, &v)| (i, v)).collect();
+        let rhs = terms.iter().map(|&(i, v)| v * model.reference[i]).sum();
+        model.constraints.push(crate::constraints::ConstraintRow {
+            terms,
+            rhs,
+            label: format!("{label}, u.{}", ["x", "y", "z"][c]),
+        });
+    }
+}
+
 /// How a scene's layers become elements, before an element kind builds them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum SceneLayout {

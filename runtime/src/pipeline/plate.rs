@@ -19,7 +19,9 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, LayerLaw, ProbeEvaluator, kernel_choice, scene_layers, spatial_layer_layout, value_error};
+use super::{
+    BuiltModel, LayerLaw, ProbeEvaluator, hold_point, kernel_choice, scene_layers, spatial_layer_layout, value_error,
+};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, KernelKey};
 use crate::model::{
@@ -73,6 +75,14 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let mut mesh = PlateMesh::with_reference_line(plate, layout, support_layers, kernel, line)?;
 
     for (i, support) in scene.supports.iter().enumerate() {
+        if let Some(at) = support.point() {
+            let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
+            let (x, y, z) = (at[0], at[1], at[2]);
+            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
+            let load = |m: &mut PlateMesh, c: usize| m.point_load(x, y, z, unit(c));
+            hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
+            continue;
+        }
         let boundary = support
             .boundary(body)
             .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;

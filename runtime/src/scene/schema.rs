@@ -413,17 +413,41 @@ impl From<Plane> for MaterialPlane {
 #[serde(deny_unknown_fields)]
 pub struct Support {
     /// `at`: "x=0" | "x=L" | "x=<number>" (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
-    /// plates (not available yet). Parsed by [`Support::boundary`].
-    pub at: String,
+    /// plates (parsed by [`Support::boundary`]); or, with `kind = "pinned"`, a material point `[x, y]` /
+    /// `[x, y, z]` whose displacement is held ([`Support::point`]).
+    pub at: LoadAt,
     /// `kind`: clamped | pinned | simply_supported.
     pub kind: SupportKind,
+    /// `components`: a point support's held global displacement components, e.g. `["y"]` (default: all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub components: Option<Vec<String>>,
 }
 
 impl Support {
-    /// The boundary this support acts on, resolved against the body's size; `None` if `at` is invalid (cannot
-    /// happen for a validated scene).
+    /// The boundary this support acts on, resolved against the body's size; `None` for a point support or an
+    /// invalid `at` (which cannot happen for a validated scene).
     pub fn boundary(&self, body: &Body) -> Option<Boundary> {
-        super::boundary::parse_boundary(&self.at, body.length, body.width).ok()
+        match &self.at {
+            LoadAt::Boundary(at) => super::boundary::parse_boundary(at, body.length, body.width).ok(),
+            LoadAt::Point(_) => None,
+        }
+    }
+
+    /// The material point of a point support.
+    pub fn point(&self) -> Option<&[f64]> {
+        match &self.at {
+            LoadAt::Point(at) => Some(at),
+            LoadAt::Boundary(_) => None,
+        }
+    }
+
+    /// The held components of a point support as axis indices (x = 0, y = 1, z = 2), in the order given; all
+    /// `dim` of them by default. Unknown names are skipped (validation rejects them).
+    pub fn held_components(&self, dim: usize) -> Vec<usize> {
+        match &self.components {
+            None => (0..dim).collect(),
+            Some(names) => names.iter().filter_map(|c| ["x", "y", "z"][..dim].iter().position(|n| n == c)).collect(),
+        }
     }
 }
 

@@ -103,6 +103,11 @@ fn announced_features_parse_then_are_rejected() {
     assert_eq!(k, "body.layer_supports");
 }
 
+/// The default scene with its support turned into `kind = "pinned"` at `at` (TOML, may add keys after it).
+fn pinned_at(at: &str) -> String {
+    with("at = \"x=0\"", &format!("at = {at}")).replacen("kind = \"clamped\"", "kind = \"pinned\"", 1)
+}
+
 #[test]
 fn bad_values_name_their_key() {
     let cases = [
@@ -124,6 +129,13 @@ fn bad_values_name_their_key() {
         (with("at = \"x=0\"", "at = \"x=0.5\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"y=0\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"left\""), "supports[0].at"),
+        // point supports: pinned only, inside the body, known distinct components; components need a point
+        (with("at = \"x=0\"", "at = [0.0, 0.0]"), "supports[0].kind"),
+        (pinned_at("[2.5, 0.0]"), "supports[0].at"),
+        (pinned_at("[1.0, 0.0]\ncomponents = [\"z\"]"), "supports[0].components[0]"),
+        (pinned_at("[1.0, 0.0]\ncomponents = [\"y\", \"y\"]"), "supports[0].components[1]"),
+        (pinned_at("[1.0, 0.0]\ncomponents = []"), "supports[0].components"),
+        (pinned_at("\"x=0\"\ncomponents = [\"y\"]"), "supports[0].components"),
         (DEFAULT.replace("[[body.layers]]", "[[body.layers]]\nthickness = 0.1\nmaterial = \"steel\"\n[[body.layers]]")
             .replacen("thickness = 0.1 ", "thickness = -0.002 ", 1), "body.layers[1].thickness"),
         (format!("{DEFAULT}\n[[probes]]\nname = \"tip\"\nat = [0.0, 0.0]\n"), "probes[1].name"),

@@ -270,16 +270,24 @@ fn poisson(nu: f64, key: &str, file: &str) -> Result<(), Error> {
 }
 
 fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error> {
-    let at = parse_boundary(&s.at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?;
+    let at = match &s.at {
+        LoadAt::Point(point) => return point_support(s, point, key, body, file),
+        LoadAt::Boundary(at) => at,
+    };
+    if s.components.is_some() {
+        return Err(value_error(
+            file,
+            &format!("{key}.components"),
+            "is for point supports (at = a material point); a boundary support holds its kind's coordinates",
+        ));
+    }
+    let name = at;
+    let at = parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?;
     if matches!(at, Boundary::YStart | Boundary::YEnd) && body.element != ElementType::Plate {
         return Err(value_error(
             file,
             &format!("{key}.at"),
-            format!(
-                "{:?} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
-                s.at,
-                body.element.name()
-            ),
+            format!("{name:?} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"", body.element.name()),
         ));
     }
     if s.kind == SupportKind::SimplySupported && body.element != ElementType::Plate {
@@ -289,6 +297,42 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             "support \"simply_supported\"",
             "\"clamped\", \"pinned\"",
         ));
+    }
+    Ok(())
+}
+
+/// A point support: `pinned` only, a finite material point inside the body, and distinct known components.
+fn point_support(s: &Support, point: &[f64], key: &str, body: &Body, file: &str) -> Result<(), Error> {
+    let dim = body.dimension();
+    if s.kind != SupportKind::Pinned {
+        return Err(value_error(
+            file,
+            &format!("{key}.kind"),
+            format!(
+                "a support at a material point holds its displacement: use \"pinned\" (\"{}\" acts on a boundary such as \"x=0\")",
+                s.kind.name()
+            ),
+        ));
+    }
+    let what = names(dim, "(x, y)", "(x, y, z)");
+    finite_vector(file, &format!("{key}.at"), point, dim, what, body.element.name())?;
+    inside(point, &format!("{key}.at"), &format!("point support {key}"), body, file)?;
+    if let Some(components) = &s.components {
+        let axes = &["x", "y", "z"][..dim];
+        let mut seen = Vec::new();
+        for (j, c) in components.iter().enumerate() {
+            if !axes.contains(&c.as_str()) || seen.contains(&c) {
+                return Err(value_error(
+                    file,
+                    &format!("{key}.components[{j}]"),
+                    format!("{c:?} is not one of {axes:?} or is repeated"),
+                ));
+            }
+            seen.push(c);
+        }
+        if components.is_empty() {
+            return Err(value_error(file, &format!("{key}.components"), format!("hold at least one of {axes:?}")));
+        }
     }
     Ok(())
 }

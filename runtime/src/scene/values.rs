@@ -141,6 +141,19 @@ impl<'de> Deserialize<'de> for LoadAt {
     }
 }
 
+impl fmt::Display for LoadAt {
+    /// As written in a scene: `[x, y]` or `x=L`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LoadAt::Point(p) => {
+                let parts: Vec<String> = p.iter().map(|v| v.to_string()).collect();
+                write!(f, "[{}]", parts.join(", "))
+            }
+            LoadAt::Boundary(b) => f.write_str(b),
+        }
+    }
+}
+
 impl Serialize for LoadAt {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
