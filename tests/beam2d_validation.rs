@@ -9,8 +9,18 @@ use laminate_ancf::{run_scene, scene};
 const E: f64 = 2.07e11;
 const RHO: f64 = 7800.0;
 
-/// A clamped planar cantilever of length `l`, thickness `h`, width `w` with the given extra TOML (loads).
+/// A clamped planar cantilever of length `l`, thickness `h`, width `w` with the given extra TOML (loads) and a
+/// probe "tip" at (l, 0).
 fn cantilever(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: &str, loads: &str) -> Report {
+    let extra = format!(
+        "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n{loads}\n\n[[probes]]\nname = \"tip\"\nat = [{l}, 0.0]"
+    );
+    planar_beam(l, h, w, elements, steps, kernel, &extra)
+}
+
+/// A planar steel beam (ν = 0, plane stress) of length `l`, thickness `h`, width `w`; `extra` holds its supports,
+/// loads and probes (TOML).
+fn planar_beam(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: &str, extra: &str) -> Report {
     let text = format!(
         r#"
 [analysis]
@@ -35,19 +45,11 @@ poisson_ratio = 0.0
 density = {RHO}
 plane = "stress"
 
-[[supports]]
-at = "x=0"
-kind = "clamped"
-
-{loads}
-
-[[probes]]
-name = "tip"
-at = [{l}, 0.0]
+{extra}
 "#
     );
-    let scene = scene::load_str(&text, "cantilever.toml").expect("valid scene");
-    run_scene(&scene, "cantilever.toml").expect("solves")
+    let scene = scene::load_str(&text, "beam.toml").expect("valid scene");
+    run_scene(&scene, "beam.toml").expect("solves")
 }
 
 fn tip(report: &Report) -> [f64; 2] {
@@ -157,48 +159,15 @@ fn point_support_roller_makes_a_simply_supported_beam() {
     let i = w * h.powi(3) / 12.0;
     let p = 48.0 * E * i * 1e-4 / l.powi(3);
     let reference = p * l.powi(3) / (48.0 * E * i) + p * l / (4.0 * (5.0 / 6.0) * (E / 2.0) * w * h);
-    let text = format!(
-        r#"
-[analysis]
-kind = "static"
-load_steps = 1
-[body]
-element = "beam2d"
-length = {l}
-width = {w}
-elements = 16
-[[body.layers]]
-thickness = {h}
-material = "steel"
-[materials.steel]
-model = "svk"
-youngs_modulus = {E}
-poisson_ratio = 0.0
-density = {RHO}
-plane = "stress"
-[[supports]]
-at = "x=0"
-kind = "pinned"
-[[supports]]
-at = [{l}, 0.0]
-kind = "pinned"
-components = ["y"]
-[[loads]]
-kind = "point"
-at = [{m}, 0.0]
-force = [0.0, {f}]
-[[probes]]
-name = "mid"
-at = [{m}, 0.0]
-[[probes]]
-name = "end"
-at = [{l}, 0.0]
-"#,
+    let extra = format!(
+        "[[supports]]\nat = \"x=0\"\nkind = \"pinned\"\n\
+         [[supports]]\nat = [{l}, 0.0]\nkind = \"pinned\"\ncomponents = [\"y\"]\n\
+         [[loads]]\nkind = \"point\"\nat = [{m}, 0.0]\nforce = [0.0, {f}]\n\
+         [[probes]]\nname = \"mid\"\nat = [{m}, 0.0]\n[[probes]]\nname = \"end\"\nat = [{l}, 0.0]",
         m = 0.5 * l,
         f = -p
     );
-    let scene = scene::load_str(&text, "roller.toml").expect("valid scene");
-    let report = run_scene(&scene, "roller.toml").expect("solves");
+    let report = planar_beam(l, h, w, 16, 1, "auto", &extra);
     let (mid, end) = (&report.probes[0].displacement, &report.probes[1].displacement);
     let err = rel(-mid[1], reference);
     println!("midspan {:.6e} vs {reference:.6e} (error {err:.3e}); end u = {end:?}", -mid[1]);
