@@ -259,6 +259,16 @@ pub fn hold(p: &ElementPoint<'_>, derivative: Derivative, value: &[f64], label: 
         .collect()
 }
 
+/// The unit vector along axis `c` (0 = x, 1 = y, 2 = z).
+pub fn axis_unit<const N: usize>(c: usize) -> [f64; N] {
+    std::array::from_fn(|k| f64::from(k == c))
+}
+
+/// The axis `d` lies along if it is exactly a unit axis vector ([`axis_unit`]), else `None`.
+pub fn axis_of(d: &[f64; 3]) -> Option<usize> {
+    (0..3).find(|&c| *d == axis_unit::<3>(c))
+}
+
 /// Rows d·r_β(p) = d·value for each unit direction d in `directions` (a support along directions that are not
 /// the global axes, e.g. a curved plate edge's normal). An axis direction gives exactly [`hold`]'s row of that
 /// component.
@@ -273,25 +283,19 @@ pub fn hold_along(
     let component = |c: usize| value.get(c).copied().unwrap_or(0.0);
     directions
         .iter()
-        .map(|d| {
-            let axis = (0..rows.len()).find(|&c| d[c] == 1.0 && (0..3).all(|k| k == c || d[k] == 0.0));
-            match axis {
-                Some(c) => ConstraintRow {
-                    terms: canonical_terms(rows[c].clone()),
-                    rhs: component(c),
-                    label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]),
-                },
-                None => ConstraintRow {
-                    terms: canonical_terms(
-                        rows.iter()
-                            .enumerate()
-                            .flat_map(|(c, row)| row.iter().map(move |&(i, v)| (i, d[c] * v)))
-                            .collect(),
-                    ),
-                    rhs: (0..rows.len()).map(|c| d[c] * component(c)).sum(),
-                    label: format!("{label}, [{:.6}, {:.6}, {:.6}]·{}", d[0], d[1], d[2], derivative.name()),
-                },
-            }
+        .map(|d| match axis_of(d).filter(|&c| c < rows.len()) {
+            Some(c) => ConstraintRow {
+                terms: canonical_terms(rows[c].clone()),
+                rhs: component(c),
+                label: format!("{label}, {}.{}", derivative.name(), COMPONENTS[c]),
+            },
+            None => ConstraintRow {
+                terms: canonical_terms(
+                    rows.iter().enumerate().flat_map(|(c, row)| row.iter().map(move |&(i, v)| (i, d[c] * v))).collect(),
+                ),
+                rhs: (0..rows.len()).map(|c| d[c] * component(c)).sum(),
+                label: format!("{label}, [{:.6}, {:.6}, {:.6}]·{}", d[0], d[1], d[2], derivative.name()),
+            },
         })
         .collect()
 }

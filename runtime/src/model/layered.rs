@@ -408,7 +408,7 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
     ///   tangent ties; kept to show the failure).
     pub fn support(&self, model: &mut Model, node: usize, held: &[(Derivative, [bool; 3])], place: &str) {
         let axes = |mask: [bool; 3]| -> Vec<[f64; 3]> {
-            (0..self.shape.dim()).filter(|&c| mask[c]).map(|c| std::array::from_fn(|k| f64::from(k == c))).collect()
+            (0..self.shape.dim()).filter(|&c| mask[c]).map(laminate::axis_unit::<3>).collect()
         };
         let held: Vec<(Derivative, Vec<[f64; 3]>)> = held.iter().map(|&(d, mask)| (d, axes(mask))).collect();
         self.support_along(model, node, &held, place);

@@ -519,7 +519,7 @@ impl PlateMesh {
     /// coordinate's row, labelled by the coordinate.
     fn projected_row(&self, n: usize, base: usize, d: [f64; 3], place: &str) -> ConstraintRow {
         let index = |c: usize| 12 * n + base + c;
-        if let Some(c) = (0..3).find(|&c| d[c] == 1.0 && (0..3).all(|k| k == c || d[k] == 0.0)) {
+        if let Some(c) = super::laminate::axis_of(&d) {
             return ConstraintRow {
                 terms: vec![(index(c), 1.0)],
                 rhs: self.model.reference[index(c)],

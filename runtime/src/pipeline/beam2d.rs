@@ -21,6 +21,7 @@ use super::{
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
+use crate::model::laminate::axis_unit;
 use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine};
 use crate::scene::{LoadSpec, Scene, SupportKind};
 
@@ -85,8 +86,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
         if let Some(at) = support.point() {
             let (x, y) = (at[0], at[1]);
-            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
-            let load = |m: &mut Beam2dMesh, c: usize| m.point_load(x, y, unit(c));
+            let load = |m: &mut Beam2dMesh, c: usize| m.point_load(x, y, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(2), &label);
             continue;
         }

@@ -28,6 +28,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::kernel::{self, Geometry, Integration, KernelKey};
+use crate::model::laminate::axis_unit;
 use crate::model::{
     Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling, ReferenceLine,
 };
@@ -95,8 +96,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
         if let Some(at) = support.point() {
             let (x, y, z) = (at[0], at[1], at[2]);
-            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
-            let load = |m: &mut Beam3dMesh, c: usize| m.point_load(x, y, z, unit(c));
+            let load = |m: &mut Beam3dMesh, c: usize| m.point_load(x, y, z, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
             continue;
         }

@@ -24,6 +24,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::kernel::{self, Geometry, KernelKey};
+use crate::model::laminate::axis_unit;
 use crate::model::{
     LayerLayout, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport,
     ReferenceLine,
@@ -78,8 +79,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         if let Some(at) = support.point() {
             let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
             let (x, y, z) = (at[0], at[1], at[2]);
-            let unit = |c: usize| std::array::from_fn(|k| f64::from(k == c));
-            let load = |m: &mut PlateMesh, c: usize| m.point_load(x, y, z, unit(c));
+            let load = |m: &mut PlateMesh, c: usize| m.point_load(x, y, z, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
             continue;
         }
