@@ -68,7 +68,7 @@ fn main() {
     ];
     let mut rows = Vec::new();
     for (element, material, integration, layers) in keys {
-        let key = KernelKey { element, material, integration, layers, geometry: Geometry::Prismatic };
+        let key = KernelKey { element, material, integration, layers, geometry: Geometry::Prismatic, column: None };
         let general_key = KernelKey { geometry: Geometry::General, ..key };
         let (Some(prismatic), Some(general)) = (generic(key), generic(general_key)) else { continue };
         let (cases_p, cases_g) = inputs(&key);

@@ -22,7 +22,7 @@ const ELEMENTS: usize = 1024;
 fn inputs(entry: &GeneratedEntry) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = SampleRng::new(0x5eed_1234_abcd_ef01);
     (0..ELEMENTS)
-        .filter_map(|_| match entry.column {
+        .filter_map(|_| match entry.key.column {
             None => sample(&entry.key, &mut rng, 0.01),
             Some(_) => sample_column(&entry.key, &mut rng, 0.01),
         })
@@ -67,15 +67,15 @@ fn main() {
             continue;
         }
         // Columns compare against L single-layer generic kernels plus the T-transform.
-        let reference = match entry.column {
+        let reference = match entry.key.column {
             None => generic(entry.key),
             Some(r) => generic_column(entry.key, r),
         };
         let Some(generic_kernel) = reference else { continue };
         // Columns also against L *generated* single-layer kernels plus the same T-transform: what a runtime
         // without layer-count kernels would do with the best element kernel it has.
-        let layered: Option<Arc<dyn ElementKernel>> = entry.column.and_then(|r| {
-            let layer_key = KernelKey { layers: 1, ..entry.key };
+        let layered: Option<Arc<dyn ElementKernel>> = entry.key.column.and_then(|r| {
+            let layer_key = KernelKey { layers: 1, column: None, ..entry.key };
             let layer = find(&layer_key)?;
             // A general layer kernel's parameters end with its reference coordinates.
             let layer_reference = if entry.key.geometry == Geometry::General { layer.n_coords } else { 0 };

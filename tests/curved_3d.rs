@@ -445,6 +445,7 @@ fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
         integration: Integration::Full,
         layers: 1,
         geometry: g,
+        column: None,
     };
     match element {
         "beam2d" => {

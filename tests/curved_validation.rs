@@ -147,6 +147,7 @@ fn curved_reference_is_stress_free() {
             integration: Integration::Full,
             layers: layers.len(),
             geometry: Geometry::General,
+            column: None,
         };
         // The catalogued (generated) kernel where there is one, and the generic reference.
         for choice in [KernelChoice::Auto, KernelChoice::Generic] {

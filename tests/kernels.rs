@@ -8,7 +8,7 @@ use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
 use laminate_ancf::kernel::{ElementKernel, ElementKind, generic, generic_column};
 
 fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
-    let state = match entry.column {
+    let state = match entry.key.column {
         None => sample(&entry.key, rng, amplitude),
         Some(_) => sample_column(&entry.key, rng, amplitude),
     };
@@ -17,7 +17,7 @@ fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64
 
 /// The generic kernel the generated `entry` must reproduce.
 fn reference_kernel(entry: &GeneratedEntry) -> Arc<dyn ElementKernel> {
-    let kernel = match entry.column {
+    let kernel = match entry.key.column {
         None => generic(entry.key),
         Some(reference) => generic_column(entry.key, reference),
     };

@@ -418,6 +418,7 @@ fn library_mesh_n(layout: Beam2dLayout, support_layers: SupportLayers, elements:
         integration: Integration::Full,
         layers: body.kernel_layers(),
         geometry: Geometry::Prismatic,
+        column: None,
     };
     let (kernel, _) = kernel::select(key, KernelChoice::Generic).expect("generic kernel");
     Beam2dMesh::new(body, kernel)

@@ -18,7 +18,7 @@ use crate::spec::{Element, HEAD_PARAMS, KernelSpec};
 /// Independent coordinates of a C0 column.
 pub fn column_coords(spec: &KernelSpec) -> usize {
     assert_eq!(spec.element, Element::Beam2D12, "C0 column kernels exist for Beam2D12 only (the catalogue checks)");
-    2 * (6 + 2 * (spec.layers - 1))
+    ancf_spec::column_coords(spec.layers)
 }
 
 /// Each layer's element coordinates (in the laminate's y) as linear expressions of the column coordinates

@@ -11,6 +11,7 @@ pub mod emit;
 pub mod expr;
 pub mod schedule;
 
+pub mod catalogue;
 pub mod column;
 pub mod element;
 pub mod kernel;

@@ -35,32 +35,10 @@ pub fn voigt_pairs(dim: usize) -> Vec<(usize, usize)> {
 
 /// Parameters per layer of a material model (after the layer's two thickness bounds).
 pub fn params_per_layer(material: Material, dim: usize) -> usize {
-    match material {
-        // λ, μ (a beam2d layer passes the plane-stress or plane-strain λ).
-        Material::SvkIsotropic => 2,
-        // Upper triangle of the Voigt stiffness, row-major.
-        Material::SvkAnisotropic => voigt_size(dim) * (voigt_size(dim) + 1) / 2,
-    }
+    ancf_spec::ParamLayout::law_params(material, dim)
 }
 
-/// How the two halves of the Poisson split are stored in a layer's material block.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SplitLayout {
-    /// [D0 diagonal (6), Dv upper triangle (21)] — Chrono's ν = 0 split (beams).
-    Diagonal,
-    /// [D0 upper triangle (21), Dv upper triangle (21)] — a full D0 (plates: the plane-stress part).
-    Full,
-}
-
-impl SplitLayout {
-    /// Material parameters per layer.
-    pub fn params(self) -> usize {
-        match self {
-            SplitLayout::Diagonal => 6 + 21,
-            SplitLayout::Full => 21 + 21,
-        }
-    }
-}
+pub use ancf_spec::SplitLayout;
 
 /// The law of `material` in `dim` dimensions with its constants at `Param(base..)`; for a part of the
 /// Poisson split the block follows `split` whatever the material.

@@ -47,6 +47,6 @@ pub trait ElementKernel: Send + Sync {
     /// `Some(R)` for a connection-type-1, C0 column kernel (inputs: the column's independent coordinates with
     /// reference layer R); `None` for an ordinary (possibly multi-layer) element.
     fn column_reference(&self) -> Option<usize> {
-        None
+        self.key().column
     }
 }

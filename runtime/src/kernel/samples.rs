@@ -251,6 +251,7 @@ fn random_lame(rng: &mut SampleRng, bottom: f64, top: f64) -> (f64, f64, f64, f6
 /// the layers' references differ), and follows the prismatic parameters.
 pub fn sample_column(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     let ElementKind::Beam2D12 = key.element else { return None };
+    let key = &KernelKey { column: None, ..*key };
     let column = |e: &[f64], rng: &mut SampleRng, amplitude: f64| {
         let mut q = Vec::with_capacity(2 * (6 + 2 * (key.layers - 1)));
         for node in 0..2 {

@@ -41,7 +41,8 @@ pub fn select_column(
     reference: usize,
     choice: KernelChoice,
 ) -> Result<(Arc<dyn ElementKernel>, Option<String>), String> {
-    let generated = || generated::find_column(&key, reference).map(|entry| Arc::new(entry) as Arc<dyn ElementKernel>);
+    let column_key = KernelKey { column: Some(reference), ..key };
+    let generated = || generated::find(&column_key).map(|entry| Arc::new(entry) as Arc<dyn ElementKernel>);
     let generic = || generic_column(key, reference).ok_or_else(|| no_kernel(&key));
     let hint = || column_hint(&key, reference);
     match choice {
@@ -75,6 +76,9 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
     if key.layers == 0 {
         return None;
     }
+    if let Some(reference) = key.column {
+        return generic_column(key, reference);
+    }
     match (key.element, key.material, key.integration) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {
             Some(Arc::new(GenericBeam2D12Svk::full(key.layers).with_geometry(key.geometry)))
@@ -97,7 +101,7 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
 /// plus the transform to the column's coordinates (on a general geometry each layer's reference is the column
 /// reference mapped by its T_k).
 pub fn generic_column(key: KernelKey, reference: usize) -> Option<Arc<dyn ElementKernel>> {
-    let layer_key = KernelKey { layers: 1, ..key };
+    let layer_key = KernelKey { layers: 1, column: None, ..key };
     let layer_kernel = generic(layer_key)?;
     let layer_reference = if key.geometry == Geometry::General { layer_kernel.n_coords() } else { 0 };
     let layer_params = layer_kernel.n_params() - 2 - layer_reference;

@@ -15,6 +15,7 @@ impl ElementKernel for Spring {
             integration: Integration::Full,
             layers: 1,
             geometry: Geometry::Prismatic,
+            column: None,
         }
     }
     fn origin(&self) -> KernelOrigin {

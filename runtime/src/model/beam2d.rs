@@ -804,6 +804,7 @@ mod tests {
             integration: Integration::Full,
             layers: body.kernel_layers(),
             geometry: Geometry::Prismatic,
+            column: None,
         };
         let kernel = match layout {
             Beam2dLayout::C0Column => generic_column(key, body.reference_layer()).expect("generic column"),
@@ -824,6 +825,7 @@ mod tests {
             integration: Integration::Full,
             layers: body.kernel_layers(),
             geometry: Geometry::General,
+            column: None,
         };
         let kernel = match layout {
             Beam2dLayout::C0Column => generic_column(key, body.reference_layer()).expect("generic column"),

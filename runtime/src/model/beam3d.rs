@@ -173,6 +173,7 @@ impl Beam3dBody {
             integration: self.integration,
             layers: self.kernel_layers(),
             geometry: Geometry::Prismatic,
+            column: None,
         }
     }
 

@@ -139,6 +139,7 @@ impl PlateBody {
             integration,
             layers: self.layers.len(),
             geometry: Geometry::Prismatic,
+            column: None,
         }
     }
 

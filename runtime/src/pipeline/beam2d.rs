@@ -65,6 +65,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         integration: Integration::Full,
         layers: beam.kernel_layers(),
         geometry: if body.radius.is_some() { Geometry::General } else { Geometry::Prismatic },
+        column: None,
     };
     let choice = kernel_choice(body.kernel);
     let (kernel, notice) = match layout {

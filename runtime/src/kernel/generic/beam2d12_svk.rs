@@ -390,6 +390,7 @@ impl ElementKernel for GenericBeam2D12Svk {
             integration: self.integration,
             layers: self.layers,
             geometry: self.geometry,
+            column: None,
         }
     }
 

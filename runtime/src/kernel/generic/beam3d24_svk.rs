@@ -549,6 +549,7 @@ impl ElementKernel for GenericBeam3D24Svk {
             integration,
             layers: self.layers,
             geometry: self.geometry,
+            column: None,
         }
     }
 

@@ -141,7 +141,7 @@ impl GenericColumn {
     /// (a one-layer kernel taking `[l, width, y_bot, y_top, material…]`, `layer_params` values per layer, and for
     /// a general `key` the layer's 12 reference coordinates after them).
     pub fn new(key: KernelKey, layer_kernel: Arc<dyn ElementKernel>, layer_params: usize, reference: usize) -> Self {
-        GenericColumn { key, layer_kernel, layer_params, reference }
+        GenericColumn { key: KernelKey { column: Some(reference), ..key }, layer_kernel, layer_params, reference }
     }
 
     /// The reference layer R.

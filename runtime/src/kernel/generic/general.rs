@@ -154,7 +154,7 @@ mod tests {
                 (ElementKind::Plate48, MaterialKind::SvkAnisotropic, Integration::Full),
                 (ElementKind::Plate48, MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
             ] {
-                v.push(KernelKey { element, material, integration, layers, geometry: Geometry::General });
+                v.push(KernelKey { element, material, integration, layers, geometry: Geometry::General, column: None });
             }
         }
         v

@@ -423,6 +423,7 @@ impl ElementKernel for GenericPlate48Svk {
             integration: self.integration,
             layers: self.layers,
             geometry: self.geometry,
+            column: None,
         }
     }
 

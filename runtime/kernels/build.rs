@@ -1,0 +1,94 @@
+//! Runs the kernel generator over the catalogue (`runtime/kernels.toml`, or the file named by `ANCF_KERNELS`)
+//! and writes the generated modules plus the registry table to `$OUT_DIR/generated_kernels.rs`, which
+//! `src/lib.rs` includes. Set `ANCF_DUMP_KERNELS=<dir>` to also write each module there for review.
+
+use std::path::PathBuf;
+
+use ancf_codegen::catalogue::render;
+use ancf_codegen::kernel::generate;
+use ancf_codegen::spec::{Element, Geometry, Integration, KernelSpec, Material};
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Catalogue {
+    #[serde(default)]
+    kernel: Vec<Entry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entry {
+    element: String,
+    material: String,
+    integration: String,
+    geometry: String,
+    layers: Vec<usize>,
+    /// Also generate the connection-type-1, C0 column kernels (reference layer ⌊L/2⌋) for L ≥ 2.
+    #[serde(default)]
+    c0_columns: bool,
+}
+
+fn fail(message: String) -> ! {
+    eprintln!("error: {message}");
+    std::process::exit(1);
+}
+
+fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
+    let place = |key: &str| format!("{file}: kernel[{index}].{key}");
+    let element = Element::from_name(&entry.element).unwrap_or_else(|e| fail(format!("{}: {e}", place("element"))));
+    let material =
+        Material::from_name(&entry.material).unwrap_or_else(|e| fail(format!("{}: {e}", place("material"))));
+    let integration = Integration::from_name(&entry.integration)
+        .unwrap_or_else(|e| fail(format!("{}: {e}", place("integration"))));
+    let geometry =
+        Geometry::from_name(&entry.geometry).unwrap_or_else(|e| fail(format!("{}: {e}", place("geometry"))));
+    if entry.c0_columns && !element.has_c0_columns() {
+        fail(format!("{}: C0 column kernels exist for beam2d12 only", place("c0_columns")));
+    }
+    if integration == Integration::PoissonSplit && material != Material::SvkAnisotropic {
+        fail(format!(
+            "{}: poisson_split kernels take the split stiffness blocks: use material = \"svk_aniso\"",
+            place("material")
+        ));
+    }
+    let mut specs = Vec::new();
+    for &layers in &entry.layers {
+        if !(1..=16).contains(&layers) {
+            fail(format!("{}: layer count {layers} outside 1..=16", place("layers")));
+        }
+        specs.push(KernelSpec { element, material, integration, layers, geometry, column: None });
+        if entry.c0_columns && layers >= 2 {
+            specs.push(KernelSpec { element, material, integration, layers, geometry, column: Some(layers / 2) });
+        }
+    }
+    specs
+}
+
+fn main() {
+    println!("cargo:rerun-if-env-changed=ANCF_KERNELS");
+    println!("cargo:rerun-if-env-changed=ANCF_DUMP_KERNELS");
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()));
+    let path =
+        std::env::var("ANCF_KERNELS").map(PathBuf::from).unwrap_or_else(|_| manifest.join("../kernels.toml"));
+    println!("cargo:rerun-if-changed={}", path.display());
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("{file}: {e}")));
+    let catalogue: Catalogue = toml::from_str(&text).unwrap_or_else(|e| fail(format!("{file}: {e}")));
+    let mut specs: Vec<KernelSpec> =
+        catalogue.kernel.iter().enumerate().flat_map(|(i, entry)| parse_entry(&file, i, entry)).collect();
+    specs.sort();
+    specs.dedup();
+
+    let dump = std::env::var("ANCF_DUMP_KERNELS").ok().map(PathBuf::from);
+    let kernels: Vec<_> = specs.iter().map(generate).collect();
+    if let Some(dir) = &dump {
+        let _ = std::fs::create_dir_all(dir);
+        for kernel in &kernels {
+            let _ = std::fs::write(dir.join(format!("{}.rs", kernel.module)), &kernel.source);
+        }
+    }
+    let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap_or_else(|_| fail("OUT_DIR is not set".into())));
+    std::fs::write(out_dir.join("generated_kernels.rs"), render(&kernels))
+        .unwrap_or_else(|e| fail(format!("writing generated kernels: {e}")));
+}
