@@ -81,6 +81,8 @@ pub struct Reduction {
     n_raw: usize,
     rows: usize,
     redundant_labels: Vec<String>,
+    /// Input indices of the redundant rows (increasing), parallel to `redundant_labels`.
+    redundant_rows: Vec<usize>,
     /// Raw index of each reduced coordinate q_j (increasing).
     independent: Vec<usize>,
     /// CSR of T by raw row: row i has entries `row_ptr[i]..row_ptr[i+1]`, columns sorted.
@@ -113,6 +115,14 @@ impl Reduction {
     /// Labels of the redundant rows, in input order (to tell the user which conditions were superfluous).
     pub fn redundant_labels(&self) -> &[String] {
         &self.redundant_labels
+    }
+
+    /// Indices (into the rows given to [`eliminate`], increasing) of the redundant rows, parallel to
+    /// [`redundant_labels`](Self::redundant_labels). The other rows are linearly independent (they have full rank
+    /// `rows() − redundant()`), and their matrix restricted to the dependent (non-independent) raw coordinates is
+    /// square and nonsingular: the elimination made one pivot per independent row.
+    pub fn redundant_rows(&self) -> &[usize] {
+        &self.redundant_rows
     }
 
     /// Raw index of each reduced coordinate: q_j is the raw coordinate `independent()[j]`.
@@ -462,7 +472,8 @@ pub fn eliminate(n_raw: usize, constraints: &LinearConstraints, tol: f64) -> Res
     }
     el.total.clone_from(&el.future);
     let mut redundant_labels = Vec::new();
-    for row in &constraints.rows {
+    let mut redundant_rows = Vec::new();
+    for (index, row) in constraints.rows.iter().enumerate() {
         for &(k, _) in &row.terms {
             if let Some(f) = el.future.get_mut(k) {
                 *f = f.saturating_sub(1);
@@ -470,6 +481,7 @@ pub fn eliminate(n_raw: usize, constraints: &LinearConstraints, tol: f64) -> Res
         }
         if !el.add_row(row, n_raw, tol)? {
             redundant_labels.push(row.label.clone());
+            redundant_rows.push(index);
         }
     }
     // Final back substitution: bring every dependent expression up to date.
@@ -500,7 +512,16 @@ pub fn eliminate(n_raw: usize, constraints: &LinearConstraints, tol: f64) -> Res
         }
         row_ptr.push(entries.len());
     }
-    Ok(Reduction { n_raw, rows: constraints.rows.len(), redundant_labels, independent, row_ptr, entries, particular })
+    Ok(Reduction {
+        n_raw,
+        rows: constraints.rows.len(),
+        redundant_labels,
+        redundant_rows,
+        independent,
+        row_ptr,
+        entries,
+        particular,
+    })
 }
 
 #[cfg(test)]

@@ -486,6 +486,52 @@ impl<'a> ReducedModel<'a> {
     }
 }
 
+/// The elastic force Q(e) = Σ_elements Q_el(e) in raw coordinates (no reduction, no external force): every
+/// element's kernel force added at its raw coordinates, in element order (one thread; the cost of one force-only
+/// assembly). For the constraint forces at a converged state: Q(e) − F_ext = Cᵀλ
+/// ([`crate::solver::constraint_multipliers`]).
+///
+/// Errors: [`Error::InvalidModel`] for inconsistent sizes, [`Error::NonFinite`] naming the element whose force is
+/// not finite.
+pub fn raw_internal_force(model: &Model, e: &[f64]) -> Result<Vec<f64>, Error> {
+    let n = model.n_coords;
+    if e.len() != n {
+        return Err(Error::InvalidModel {
+            place: "raw force assembly".into(),
+            message: format!("e has {} entries, the model {n} coordinates", e.len()),
+        });
+    }
+    let mut force = vec![0.0; n];
+    let (mut local, mut f) = (Vec::new(), Vec::new());
+    for elem in &model.elements {
+        let m = elem.dofs.len();
+        if m != elem.kernel.n_coords() || elem.params.len() != elem.kernel.n_params() {
+            return Err(Error::InvalidModel {
+                place: elem.label.clone(),
+                message: format!("kernel {} does not match the element's coordinates or parameters", elem.kernel.key()),
+            });
+        }
+        local.clear();
+        for &d in &elem.dofs {
+            let v = e.get(d).copied().ok_or_else(|| Error::InvalidModel {
+                place: elem.label.clone(),
+                message: format!("coordinate {d} out of range (model has {n})"),
+            })?;
+            local.push(v);
+        }
+        f.clear();
+        f.resize(m, 0.0);
+        elem.kernel.force(&local, &elem.params, &mut f);
+        if f.iter().any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { place: format!("elastic force in {}", elem.label) });
+        }
+        for (&d, &v) in elem.dofs.iter().zip(&f) {
+            force[d] += v;
+        }
+    }
+    Ok(force)
+}
+
 /// Size checks between model and reduction; Some((place, message)) on the first problem.
 fn check_consistency(model: &Model, reduction: &Reduction) -> Option<(String, String)> {
     let n = model.n_coords;

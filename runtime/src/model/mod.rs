@@ -17,7 +17,7 @@ mod layered;
 mod plate;
 mod reference_line;
 
-pub use assembly::ReducedModel;
+pub use assembly::{ReducedModel, raw_internal_force};
 pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
 pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
 pub use c0_column::ColumnLayerShape;

@@ -4,6 +4,7 @@
 mod beam2d;
 mod beam3d;
 mod plate;
+mod results;
 
 use std::time::Instant;
 
@@ -284,6 +285,7 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
     let solution = solve_static(&reduced, &options)?;
     let wall_time_s = start.elapsed().as_secs_f64();
     let e = reduced.raw_coordinates(&solution.q);
+    let (reactions, applied_load) = results::support_reactions(&model, &reduction, &rigid_modes, &scene.supports, &e)?;
     let probes = probes
         .iter()
         .map(|p| ProbeResult {
@@ -314,6 +316,8 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
         wall_time_s,
         timing: solution.timing,
         probes,
+        reactions,
+        applied_load,
         notices,
     })
 }

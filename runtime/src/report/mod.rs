@@ -4,4 +4,6 @@
 #[allow(clippy::module_inception)]
 mod report;
 
-pub use report::{ConstraintCounts, KernelUsed, ProbeResult, Report, failure_json};
+pub use report::{
+    ConstraintCounts, KernelUsed, ProbeResult, ReactionResult, Report, SupportAt, failure_json, total_reaction,
+};

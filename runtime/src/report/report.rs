@@ -45,6 +45,25 @@ pub struct ProbeResult {
     pub rotation: Option<Vec<f64>>,
 }
 
+/// Where a support acts, as the scene's `supports[i].at` gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SupportAt {
+    /// A boundary, e.g. `"x=0"` (the string as written in the scene).
+    Boundary(String),
+    /// A material point `[x, y(, z)]` in the reference configuration.
+    Point(Vec<f64>),
+}
+
+/// The reaction of one support at the converged state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReactionResult {
+    /// The support's `at`, as in the scene.
+    pub at: SupportAt,
+    /// Resultant force the support exerts on the body (global x, y(, z) components), N: the constraint forces
+    /// of its rows along the rigid translations.
+    pub force: Vec<f64>,
+}
+
 /// Everything a run reports. Fill it in the solver driver; render it with [`to_json`](Self::to_json) and
 /// [`summary`](Self::summary).
 #[derive(Clone, Debug, PartialEq)]
@@ -83,6 +102,11 @@ pub struct Report {
     pub timing: SolveTiming,
     /// Probe results, in scene order.
     pub probes: Vec<ProbeResult>,
+    /// Support reactions, in scene order (`supports[i]`).
+    pub reactions: Vec<ReactionResult>,
+    /// Total applied load: the resultant of the external forces (point loads, gravity) at load factor 1, the
+    /// external generalized force's work along each rigid translation (global x, y(, z)), N.
+    pub applied_load: Vec<f64>,
     /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
     pub notices: Vec<String>,
 }
@@ -138,6 +162,8 @@ impl Report {
                 "threads": self.timing.threads,
             },
             "probes": probes,
+            "reactions": self.reactions.iter().map(ReactionResult::to_json).collect::<Vec<_>>(),
+            "applied_load": numbers(&self.applied_load),
             "notices": self.notices,
         })
     }
@@ -182,11 +208,70 @@ impl Report {
                 p.displacement.iter().zip(names).map(|(u, n)| format!("{n} = {u:+.6e} m")).collect();
             s += &format!("probe {:<6} at {}: {}\n", p.name, point(&p.position), parts.join(", "));
         }
+        for r in &self.reactions {
+            s += &format!("reaction     at {}: {}\n", r.at.text(), forces(&r.force));
+        }
+        if !self.reactions.is_empty() || self.applied_load.iter().any(|f| *f != 0.0) {
+            s += &equilibrium_line(&self.applied_load, &self.reactions);
+        }
         for n in &self.notices {
             s += &format!("notice: {n}\n");
         }
         s
     }
+}
+
+impl SupportAt {
+    /// The JSON value: the boundary string or the point's numbers.
+    pub fn to_json(&self) -> Value {
+        match self {
+            SupportAt::Boundary(at) => Value::String(at.clone()),
+            SupportAt::Point(at) => numbers(at),
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            SupportAt::Boundary(at) => at.clone(),
+            SupportAt::Point(at) => point(at),
+        }
+    }
+}
+
+impl ReactionResult {
+    /// `{"at": …, "force": [fx, fy(, fz)]}`.
+    pub fn to_json(&self) -> Value {
+        json!({ "at": self.at.to_json(), "force": numbers(&self.force) })
+    }
+}
+
+/// Total reaction (the sum over supports) of `reactions`, `dim` components.
+pub fn total_reaction(reactions: &[ReactionResult], dim: usize) -> Vec<f64> {
+    let mut total = vec![0.0; dim];
+    for r in reactions {
+        total.iter_mut().zip(&r.force).for_each(|(t, f)| *t += f);
+    }
+    total
+}
+
+/// `load         applied (…) N, reactions (…) N, sum (…) N (relative 1.2e-12)`: the equilibrium check. The
+/// relative residual is |applied + reactions| / |applied| (absolute when nothing is applied).
+fn equilibrium_line(applied: &[f64], reactions: &[ReactionResult]) -> String {
+    let total = total_reaction(reactions, applied.len());
+    let sum: Vec<f64> = applied.iter().zip(&total).map(|(a, r)| a + r).collect();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let relative = if norm(applied) > 0.0 { norm(&sum) / norm(applied) } else { norm(&sum) };
+    format!(
+        "load         applied {}, reactions {}, sum {} (relative {relative:.1e})\n",
+        forces(applied),
+        forces(&total),
+        forces(&sum)
+    )
+}
+
+fn forces(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:+.6e}")).collect();
+    format!("({}) N", parts.join(", "))
 }
 
 /// The JSON of a failed run: `{"analysis": …, "converged": false, "error": "<message>", "scene": …}`.
@@ -256,6 +341,8 @@ mod tests {
                 displacement: vec![-0.1, -0.5],
                 rotation: None,
             }],
+            reactions: vec![ReactionResult { at: SupportAt::Boundary("x=0".into()), force: vec![0.0, 0.5] }],
+            applied_load: vec![0.0, -0.5],
             notices: vec!["hello".into()],
         }
     }
@@ -272,8 +359,12 @@ mod tests {
         assert_eq!(j["timing"]["newton_iterations"], 42);
         assert_eq!(j["timing"]["factorisation_s"], 0.005);
         assert_eq!(j["timing"]["threads"], 2);
+        assert_eq!(j["reactions"][0]["at"], "x=0");
+        assert_eq!(j["reactions"][0]["force"][1], 0.5);
+        assert_eq!(j["applied_load"][1], -0.5);
         let s = report().summary();
         assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
+        assert!(s.contains("reaction     at x=0") && s.contains("(relative 0.0e0)"), "{s}");
     }
 
     #[test]
