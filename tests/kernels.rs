@@ -82,6 +82,7 @@ fn generated_equals_generic() {
 /// tolerance 1e-6 of the largest entry: the truncation error of the central difference is O(h²)).
 #[test]
 fn jacobian_equals_finite_differences() {
+    assert!(!CATALOGUE.is_empty(), "the catalogue generated no kernel");
     for entry in CATALOGUE {
         let n = entry.n_coords;
         let mut rng = SampleRng::new(0x2545_f491_4f6c_dd1d);
@@ -116,6 +117,7 @@ fn jacobian_equals_finite_differences() {
 /// 1% stretch, tolerance 1e-10).
 #[test]
 fn rigid_body_motion_gives_zero_force() {
+    assert!(!CATALOGUE.is_empty(), "the catalogue generated no kernel");
     for entry in CATALOGUE {
         let n = entry.n_coords;
         let mut rng = SampleRng::new(0x1234_5678_9abc_def1);
