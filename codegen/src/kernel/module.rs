@@ -1,0 +1,180 @@
+//! Module assembly: the kernel's parts ([`super::partition`]) behind two entry functions, `force` and
+//! `force_jacobian`, that run them over the `STATIONS` table and mirror the packed upper triangle of K into
+//! the full matrix; a header names the spec and its flop counts.
+
+use super::continuum::packed_upper;
+use super::partition::{Call, Part, partition};
+use crate::schedule::OpCount;
+use crate::spec::KernelSpec;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+/// The generated module of one kernel and what it costs.
+#[derive(Clone, Debug)]
+pub struct GeneratedKernel {
+    /// The combination.
+    pub spec: KernelSpec,
+    /// Rust module name (`beam2d12_svk_full_l1_prismatic`).
+    pub module: String,
+    /// The module's source, starting with a header naming the spec and its flop counts.
+    pub source: String,
+    /// Floating-point operations of one force evaluation.
+    pub flops_force: u64,
+    /// Floating-point operations of one force + Jacobian evaluation.
+    pub flops_jacobian: u64,
+    /// Quadrature points (one function pair each).
+    pub points: usize,
+    /// `let` statements in the module (a proxy for its compile time).
+    pub lets: usize,
+}
+
+/// `ops` run `n` times.
+fn times(ops: OpCount, n: u64) -> OpCount {
+    OpCount { adds: ops.adds * n, muls: ops.muls * n, divs: ops.divs * n, special: ops.special * n }
+}
+
+/// What `parts` cost per element evaluation: a [`Call::Once`] part runs once, the others once per station.
+fn cost(parts: &[Part], stations: u64) -> OpCount {
+    let mut ops = OpCount::default();
+    for part in parts {
+        ops += if part.call == Call::Once { part.function.ops } else { times(part.function.ops, stations) };
+    }
+    ops
+}
+
+/// The statements calling `parts` (`jacobian`: the force + Jacobian entry) after `ps` holds the parameters.
+fn calls(parts: &[Part], np: usize, jacobian: bool) -> TokenStream {
+    let calls = parts.iter().map(|part| {
+        let ident = Ident::new(&part.name, Span::call_site());
+        match (part.call, jacobian) {
+            (Call::Once, _) => quote! { #ident(e, p, q); },
+            (Call::Station, false) => quote! {
+                for row in STATIONS.iter() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(e, &ps, q);
+                }
+            },
+            (Call::Station, true) => quote! {
+                for row in STATIONS.iter() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(e, &ps, q, &mut upper);
+                }
+            },
+            (Call::Moments, _) => quote! {
+                for (s, row) in STATIONS.iter().enumerate() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(e, &ps, &mut m[s]);
+                }
+            },
+            (Call::Rows, _) => quote! {
+                for (s, row) in STATIONS.iter().enumerate() {
+                    ps[#np..].copy_from_slice(row);
+                    #ident(&m[s], &ps, q, &mut upper);
+                }
+            },
+        }
+    });
+    quote! { #(#calls)* }
+}
+
+/// Generate the module for `spec`.
+pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
+    let n = spec.n_coords();
+    let np = spec.n_params();
+    let n_upper = n * (n + 1) / 2;
+    let parts = partition(spec);
+    let n_rows = parts.stations.len();
+    let points: usize = parts.stations.iter().map(Vec::len).sum();
+    let slots = parts.table[0].len();
+    let np_station = np + slots;
+    let rows: Vec<TokenStream> = parts
+        .table
+        .iter()
+        .map(|row| {
+            let v = row.iter().map(|&x| quote! { #x });
+            quote! { [#(#v),*] }
+        })
+        .collect();
+    let ops_force = cost(&parts.force, n_rows as u64);
+    let ops_jacobian = cost(&parts.jacobian, n_rows as u64);
+    let lets = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
+    let force_calls = calls(&parts.force, np, false);
+    let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
+        force_calls
+    } else {
+        quote! {
+            let mut ps = [0.0f64; #np_station];
+            ps[..#np].copy_from_slice(p);
+            #force_calls
+        }
+    };
+    let jacobian_calls = calls(&parts.jacobian, np, true);
+    let jacobian_body = match parts.moments {
+        None => jacobian_calls,
+        Some(n_moments) => quote! {
+            let mut m = [[0.0f64; #n_moments]; #n_rows];
+            #jacobian_calls
+        },
+    };
+    // Mirroring the packed triangle into the full matrix costs no flops.
+    let mut mirror = Vec::new();
+    for i in 0..n {
+        for j in i..n {
+            let idx = packed_upper(n, i, j);
+            let ij = i * n + j;
+            let ji = j * n + i;
+            if i == j {
+                mirror.push(quote! { k[#ij] = upper[#idx]; });
+            } else {
+                mirror.push(quote! { k[#ij] = upper[#idx]; k[#ji] = upper[#idx]; });
+            }
+        }
+    }
+    let flops_force = ops_force.flops();
+    let flops_jacobian = ops_jacobian.flops();
+    let entry: TokenStream = quote! {
+        /// Number of element coordinates.
+        pub const N_COORDS: usize = #n;
+        /// Number of runtime parameters.
+        pub const N_PARAMS: usize = #np;
+        /// Floating-point operations of [`force`].
+        pub const FLOPS_FORCE: u64 = #flops_force;
+        /// Floating-point operations of [`force_jacobian`].
+        pub const FLOPS_JACOBIAN: u64 = #flops_jacobian;
+        /// The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), read by the
+        /// station functions after the parameters.
+        const STATIONS: [[f64; #slots]; #n_rows] = [#(#rows),*];
+        /// Elastic force `q = Q(e)`.
+        pub fn force(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n]) {
+            *q = [0.0; #n];
+            #force_body
+        }
+        /// Elastic force `q = Q(e)` and Jacobian `k = ∂Q/∂e` (row-major, symmetric).
+        pub fn force_jacobian(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n], k: &mut [f64; #n * #n]) {
+            *q = [0.0; #n];
+            let mut upper = [0.0f64; #n_upper];
+            let mut ps = [0.0f64; #np_station];
+            ps[..#np].copy_from_slice(p);
+            #jacobian_body
+            #(#mirror)*
+        }
+    };
+    let module = spec.module_name();
+    let mut source = String::new();
+    source.push_str(&format!(
+        "// @generated by ancf-codegen — do not edit.\n// spec: {spec}\n// quadrature points: {points}\n\
+         // flops per element evaluation: force {flops_force} ({ops_force:?}), force + Jacobian {flops_jacobian} ({ops_jacobian:?})\n\
+         // let statements: {lets}\n// stations: {n_rows} (the station functions run once per station, its numbers from STATIONS)\n",
+    ));
+    source.push_str(&format!(
+        "/// Generated kernel `{spec}`.\n#[allow(clippy::all, unused_parens, non_snake_case)]\npub mod {module} {{\n"
+    ));
+    source.push_str(&entry.to_string());
+    source.push('\n');
+    for f in parts.force.iter().chain(&parts.jacobian) {
+        source.push_str(&f.function.source);
+        source.push('\n');
+    }
+    source.push_str("}\n");
+    GeneratedKernel { spec: *spec, module, source, flops_force, flops_jacobian, points, lets }
+}

@@ -1,0 +1,196 @@
+//! Thickness moments: the points of one ξ station summed through the thickness before the element-sized work.
+//!
+//! Over a station the gradients are affine in the thickness coordinates t_m (t_0 ≡ 1,
+//! [`crate::element::station_geometry`]): ∇S_a,α(p) = Σ_m t_m(p) Gm_aα. So F(p) = Σ_m t_m(p) Fm, and the
+//! points' weighted stresses and tangents enter the contraction only through the moments
+//! P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα and Â_(m,α,c),(n,δ,dd) = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd), contracted
+//! once per station with the extended gradients Gm ([`station_kernel`]).
+
+use super::continuum::{PointKernel, Response, contract, deformation_gradient, response};
+use crate::element::{Point, StationGeometry, StationNumbers, station_geometry, thickness};
+use crate::expr::{ExprId, Graph};
+use crate::material::Law;
+use crate::reference::{local_frame, pull_back, to_local};
+use crate::spec::{HEAD_PARAMS, KernelSpec};
+
+/// The points of one station (same ξ, any layers and law parts) with the thickness summed first.
+///
+/// With ∇S_a,α(p) = Σ_m t_m(p) Gm_aα (t_0 ≡ 1, [`station_geometry`]): F(p) = Σ_m t_m(p) Fm with
+/// Fm = Σ_k e_k ⊗ Gm_k, and
+/// Q_(a,c) = Σ_(m,α) Gm_aα P̂_c,(m,α),       P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα,
+/// K_(a,c),(b,dd) = Σ_(m,α),(n,δ) Gm_aα Gn_bδ Â_(m,α,c),(n,δ,dd),  Â = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd),
+/// i.e. [`contract`] over the extended gradient slots (m, α), once per station instead of once per point.
+/// Slots whose G column is zero for every shape (most Gm columns) are never formed.
+///
+/// Flops of force + Jacobian against contracting every point (the previous generator): Beam2D12 L1 5870 →
+/// 3703, L4 22925 → 10423, its C0 column L2 14154 → 9625; BE24 18568 → 10327, BE24 Poisson split L1
+/// 23054 → 12500, L3 68498 → 30194; Plate48 L1 263182 → 160286. No element is cheaper per point.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn station_kernel(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[Point],
+    coords: &[ExprId],
+    reference: Option<&[ExprId]>,
+    jacobian: bool,
+    numbers: &mut StationNumbers,
+) -> PointKernel {
+    let m = station_moments(g, spec, laws, pts, coords, reference, jacobian, numbers);
+    let shapes = m.ext.len();
+    contract(g, spec.dim(), &m.ext, &m.p_hat, jacobian.then_some(&m.a_hat), 0..shapes)
+}
+
+/// The thickness moments of some points of one station, and the extended gradients they contract with.
+pub(super) struct Moments {
+    /// `ext[k][(m, α)]` = Gm_kα.
+    pub(super) ext: Vec<Vec<ExprId>>,
+    /// P̂_c,(m,α).
+    pub(super) p_hat: Vec<Vec<ExprId>>,
+    /// Â, symmetric (empty for the force alone).
+    pub(super) a_hat: Vec<Vec<ExprId>>,
+}
+
+/// The station's gradient basis and its Gauss weight (the number after the gradients' numbers).
+pub(super) fn station_with_weight(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    pt: &Point,
+    numbers: &mut StationNumbers,
+) -> (StationGeometry, ExprId) {
+    let station = station_geometry(g, spec, pt.xi, numbers);
+    let weight = numbers.number(g, pt.station_weight);
+    (station, weight)
+}
+
+/// The extended gradients `ext[k][(m, α)]` = Gm_kα and which slots are not zero for every shape.
+pub(super) fn extended(g: &mut Graph, station: &StationGeometry) -> (Vec<Vec<ExprId>>, Vec<bool>) {
+    let nm = station.basis.len();
+    let shapes = station.basis[0].len();
+    let ext: Vec<Vec<ExprId>> =
+        (0..shapes).map(|k| (0..nm).flat_map(|m| station.basis[m][k].iter().copied()).collect()).collect();
+    let zero = g.zero();
+    let slots = ext[0].len();
+    let active = (0..slots).map(|j| ext.iter().any(|row| row[j] != zero)).collect();
+    (ext, active)
+}
+
+/// See [`station_kernel`]: the moments P̂ and Â of `pts`. With `reference` (general geometry: the element's
+/// reference coordinates e0) each point's response is formed in its local frame and pulled back to the
+/// parametric gradients ([`crate::reference`]), so the moments contract exactly as on a prismatic element.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn station_moments(
+    g: &mut Graph,
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[Point],
+    coords: &[ExprId],
+    reference: Option<&[ExprId]>,
+    jacobian: bool,
+    numbers: &mut StationNumbers,
+) -> Moments {
+    let d = spec.dim();
+    let (station, station_weight) = station_with_weight(g, spec, &pts[0], numbers);
+    let nm = station.basis.len();
+    let slots = nm * d;
+    let (ext, active) = extended(g, &station);
+    let zero = g.zero();
+    let one = g.one();
+    let fm: Vec<Vec<Vec<ExprId>>> =
+        station.basis.iter().map(|basis| deformation_gradient(g, d, basis, coords)).collect();
+    // J0 = Σ_m t_m J0m over the station, like F.
+    let j0m: Option<Vec<Vec<Vec<ExprId>>>> =
+        reference.map(|e0| station.basis.iter().map(|basis| deformation_gradient(g, d, basis, e0)).collect());
+    let n_hat = slots * d;
+    // Running sums over the points (each point's terms are consumed where they are computed).
+    let mut p_hat: Vec<Vec<ExprId>> = vec![vec![zero; slots]; d];
+    let mut a_hat: Vec<Vec<ExprId>> = vec![vec![zero; n_hat]; if jacobian { n_hat } else { 0 }];
+    for pt in pts {
+        let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
+        debug_assert_eq!(pt.station_weight.to_bits(), pts[0].station_weight.to_bits());
+        let (t, volume) = thickness(g, spec, pt, layer_base);
+        let weight = g.mul(station_weight, volume);
+        let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
+        let f = at_thickness(g, &tt, &fm);
+        let law = &laws[pt.layer][pt.part as usize];
+        let r = match &j0m {
+            None => response(g, d, law, &f, weight, jacobian),
+            Some(j0m) => {
+                let j0 = at_thickness(g, &tt, j0m);
+                let (a, det) = local_frame(g, &j0);
+                let f_local = to_local(g, &f, &a);
+                let weight = g.mul(weight, det);
+                let r = response(g, d, law, &f_local, weight, jacobian);
+                let (p, a_tilde) = pull_back(g, &a, &r.p, &r.a_tilde);
+                Response { p, a_tilde }
+            }
+        };
+        for (c, row) in p_hat.iter_mut().enumerate() {
+            for j in (0..slots).filter(|&j| active[j]) {
+                let (m, alpha) = (j / d, j % d);
+                let term = g.mul(tt[m], r.p[c][alpha]);
+                row[j] = g.accumulate(row[j], term);
+            }
+        }
+        if !jacobian {
+            continue;
+        }
+        for i in (0..n_hat).filter(|&i| active[i / d]) {
+            let (m, alpha, c) = (i / (d * d), (i / d) % d, i % d);
+            for j in (i..n_hat).filter(|&j| active[j / d]) {
+                let (n, delta, dd) = (j / (d * d), (j / d) % d, j % d);
+                let s = g.mul(tt[m], tt[n]);
+                let term = g.mul(s, r.a_tilde[alpha * d + c][delta * d + dd]);
+                a_hat[i][j] = g.accumulate(a_hat[i][j], term);
+            }
+        }
+    }
+    for i in 0..a_hat.len() {
+        for j in 0..i {
+            a_hat[i][j] = a_hat[j][i];
+        }
+    }
+    Moments { ext, p_hat, a_hat }
+}
+
+/// `Σ_m tt[m] fm[m]` of d × d tables.
+pub(super) fn at_thickness(g: &mut Graph, tt: &[ExprId], fm: &[Vec<Vec<ExprId>>]) -> Vec<Vec<ExprId>> {
+    let d = fm[0].len();
+    (0..d)
+        .map(|c| {
+            (0..d)
+                .map(|beta| {
+                    let terms: Vec<ExprId> = (0..tt.len()).map(|m| g.mul(tt[m], fm[m][c][beta])).collect();
+                    g.sum(&terms)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// An entry of the moments array of a split station: P̂_c,j, or Â_i,j (i ≤ j).
+#[derive(Clone, Copy)]
+pub(super) enum MomentEntry {
+    /// P̂_c,j.
+    P(usize, usize),
+    /// Â_i,j, i ≤ j.
+    A(usize, usize),
+}
+
+/// The non-zero moments of a station, in a fixed order.
+pub(super) fn moment_layout(spec: &KernelSpec, pt: &Point) -> Vec<MomentEntry> {
+    let d = spec.dim();
+    let mut g = Graph::new();
+    let (station, _) = station_with_weight(&mut g, spec, pt, &mut StationNumbers::slots(spec.n_params()));
+    let (_, active) = extended(&mut g, &station);
+    let slots = active.len();
+    let mut layout = Vec::new();
+    for c in 0..d {
+        layout.extend((0..slots).filter(|&j| active[j]).map(|j| MomentEntry::P(c, j)));
+    }
+    let n_hat = slots * d;
+    for i in (0..n_hat).filter(|&i| active[i / d]) {
+        layout.extend((i..n_hat).filter(|&j| active[j / d]).map(|j| MomentEntry::A(i, j)));
+    }
+    layout
+}

@@ -1,0 +1,410 @@
+//! Instruction-cache partitioning: which functions a kernel consists of, and what each of them computes.
+//!
+//! Every ξ station runs the same code: the numbers that depend on ξ (shape-function polynomials, the ξ
+//! weight) are read from a table after the parameters instead of being baked in, so one station function
+//! serves all stations. Baked per-station functions were as many flops but 2–3× slower once their code
+//! outgrew the instruction cache (measured: Beam2D12 L3, BE24, C0 columns at ~4 GFLOP/s). A station function
+//! longer than [`STATION_FLOPS`] is split into parts of about [`PART_FLOPS`] that each run over all stations
+//! before the next, so only one part's code is hot at a time: chunks of whole layers (a C0 column's layers
+//! are elements of their own), or chunks of layers adding into the station's thickness moments followed by
+//! blocks of rows of the contraction. Every function stays below [`MAX_LETS`] `let`s.
+
+use super::column::{add_region, region_coordinates, regions};
+use super::continuum::{PointKernel, contract, layer_laws, packed_upper};
+use super::moments::{MomentEntry, extended, moment_layout, station_kernel, station_moments, station_with_weight};
+use crate::element::{Point, StationNumbers, points, station_geometry};
+use crate::emit::{EmittedFunction, FunctionSpec, OutputArray, Store, StoreMode, emit_function};
+use crate::expr::Graph;
+use crate::material::Law;
+use crate::spec::KernelSpec;
+use std::ops::Range;
+
+/// Flops above which one station function's code outgrows the instruction cache: measured here (64 KiB
+/// L1i), station functions of ≤ 4.9k flops ran at 9–10 GFLOP/s and of 9–10k flops at ~2 GFLOP/s.
+pub(super) const STATION_FLOPS: u64 = 5000;
+
+/// Flops of each part of a station too long for one function ([`STATION_FLOPS`]): chunks of layers adding
+/// into the station's moments, then blocks of rows of the contraction. Plate48 L1 force + Jacobian: 72 µs as
+/// one station function, 22 µs in parts of ≤ 5000 flops, 17 µs of ≤ 2500 (single runs on a shared machine).
+pub(super) const PART_FLOPS: u64 = 2500;
+
+/// `let`s from which one function crashes rustc under full debuginfo (a stack overflow in LLVM, see
+/// rust-lang/rust#93908): the flop budgets above keep every function well below it, and [`partition`]
+/// checks that they do.
+pub(super) const MAX_LETS: usize = 3000;
+
+/// How the entry functions call a part.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Call {
+    /// Once per element, every number baked in: `name(e, p, q)`.
+    Once,
+    /// Once per station with the station's numbers after the parameters: `name(e, &ps, q)` (force) or
+    /// `name(e, &ps, q, &mut upper)` (force + Jacobian).
+    Station,
+    /// Once per station, adding into that station's moments: `name(e, &ps, &mut m[s])`.
+    Moments,
+    /// Once per station, contracting that station's moments: `name(&m[s], &ps, q, &mut upper)`.
+    Rows,
+}
+
+/// One emitted function of a kernel.
+pub(super) struct Part {
+    /// Its name.
+    pub(super) name: String,
+    /// How it is called.
+    pub(super) call: Call,
+    /// The quadrature points it integrates: every point ([`Call::Once`]) or those of the first station (the
+    /// same points at every station); empty for [`Call::Rows`]. Read by the tests (coverage).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(super) points: Vec<Point>,
+    /// The shapes whose rows of Q and K it forms ([`Call::Rows`]). Read by the tests (coverage).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(super) rows: Option<Range<usize>>,
+    /// The function.
+    pub(super) function: EmittedFunction,
+}
+
+/// The functions of one kernel.
+pub(super) struct Partition {
+    /// The stations: points grouped by ξ ([`stations`]).
+    pub(super) stations: Vec<Vec<Point>>,
+    /// Each station's numbers, read by the station functions after the parameters (`STATIONS`).
+    pub(super) table: Vec<Vec<f64>>,
+    /// The force's parts, in call order.
+    pub(super) force: Vec<Part>,
+    /// The force + Jacobian's parts, in call order.
+    pub(super) jacobian: Vec<Part>,
+    /// Length of a station's moments array when the Jacobian is split into moments and rows.
+    pub(super) moments: Option<usize>,
+}
+
+/// `pts` grouped by station (equal ξ), in order of first appearance. Points of one station share
+/// everything that does not depend on the thickness coordinate (r_y, the ξ-parts of r_x, parameter
+/// products): one graph per station keeps that shared.
+pub(super) fn stations(pts: &[Point]) -> Vec<Vec<Point>> {
+    let mut out: Vec<Vec<Point>> = Vec::new();
+    for &pt in pts {
+        match out.iter_mut().find(|s| s[0].xi == pt.xi) {
+            Some(station) => station.push(pt),
+            None => out.push(vec![pt]),
+        }
+    }
+    out
+}
+
+/// How many units of `unit_flops` fit into `budget` (at least one).
+pub(super) fn per_chunk(budget: u64, unit_flops: u64) -> usize {
+    (budget / unit_flops.max(1)).max(1) as usize
+}
+
+/// `blocks` (at most) contiguous blocks of the shapes 0..`shapes` with about equal work: a shape's rows of
+/// the upper triangle of K (n = `shapes`·`d` columns) plus its share `n_moments` of V.
+pub(super) fn row_blocks(shapes: usize, d: usize, n_moments: usize, blocks: usize) -> Vec<Range<usize>> {
+    let n = shapes * d;
+    let work: Vec<usize> = (0..shapes).map(|a| (0..d).map(|c| n - (a * d + c)).sum::<usize>() + n_moments).collect();
+    let total: usize = work.iter().sum();
+    let mut bounds = vec![0];
+    let mut acc = 0;
+    for (a, w) in work.iter().enumerate() {
+        acc += w;
+        if bounds.len() < blocks && acc * blocks >= total * bounds.len() && a + 1 < shapes {
+            bounds.push(a + 1);
+        }
+    }
+    bounds.push(shapes);
+    bounds.windows(2).map(|b| b[0]..b[1]).collect()
+}
+
+/// The functions of `spec`'s kernel.
+pub(super) fn partition(spec: &KernelSpec) -> Partition {
+    let np = spec.n_params();
+    let pts = points(spec);
+    let stations = stations(&pts);
+    let laws = layer_laws(spec);
+    let table: Vec<Vec<f64>> = stations.iter().map(|station| station_numbers(spec, station)).collect();
+    let slots = table[0].len();
+    assert!(table.iter().all(|t| t.len() == slots), "{spec}: stations ask for different numbers");
+    for station in &stations[1..] {
+        let same = station.len() == stations[0].len()
+            && station.iter().zip(&stations[0]).all(|(a, b)| {
+                (a.layer, a.part, a.t.to_bits(), a.s.to_bits(), a.thickness_weight.to_bits())
+                    == (b.layer, b.part, b.t.to_bits(), b.s.to_bits(), b.thickness_weight.to_bits())
+            });
+        assert!(same, "{spec}: stations with different thickness points cannot share code");
+    }
+    let first = &stations[0];
+    // A part integrating `pts` at every station, its numbers checked against the table.
+    let station_part = |name: &str, pts: Vec<Point>, jacobian: bool| {
+        let mut numbers = StationNumbers::slots(np);
+        let function = emit_group(spec, &laws, &pts, name, jacobian, &mut numbers);
+        assert_eq!(numbers.values, table[0], "{spec}: {name} and the table disagree on the station numbers");
+        Part { name: name.into(), call: Call::Station, points: pts, rows: None, function }
+    };
+
+    // The force alone: one function for the whole element with every number baked in, unless that gets long.
+    let whole_force = (pts.len() <= 48)
+        .then(|| emit_group(spec, &laws, &pts, "force_part_0", false, &mut StationNumbers::baked()))
+        .filter(|f| f.ops.flops() <= STATION_FLOPS);
+    let force = vec![match whole_force {
+        Some(function) => {
+            Part { name: "force_part_0".into(), call: Call::Once, points: pts.clone(), rows: None, function }
+        }
+        None => station_part("force_station", first.clone(), false),
+    }];
+
+    let whole = station_part("jacobian_station", first.clone(), true);
+    let mut moments = None;
+    let jacobian = if whole.function.ops.flops() <= STATION_FLOPS {
+        vec![whole]
+    } else if spec.column.is_some() {
+        // A C0 column station too long for one function: each layer is its own element (moments, contraction
+        // and T-transform), so chunks of whole layers are natural parts.
+        let per_layer = whole.function.ops.flops() / spec.layers as u64;
+        let layers: Vec<usize> = (0..spec.layers).collect();
+        layers
+            .chunks(per_chunk(STATION_FLOPS, per_layer))
+            .enumerate()
+            .map(|(c, chunk)| {
+                let pts = first.iter().filter(|p| chunk.contains(&p.layer)).copied().collect();
+                station_part(&format!("jacobian_layers_{c}"), pts, true)
+            })
+            .collect()
+    } else {
+        // The station's points in chunks of whole layers, each adding into the station's moments, then the
+        // contraction in blocks of rows.
+        let layout = moment_layout(spec, &first[0]);
+        moments = Some(layout.len());
+        let by_layer: Vec<Vec<Point>> =
+            (0..spec.layers).map(|layer| first.iter().filter(|p| p.layer == layer).copied().collect()).collect();
+        let one_layer = emit_station_points(spec, &laws, &by_layer[0], "station_points_0", &layout);
+        let mut parts: Vec<Part> = by_layer
+            .chunks(per_chunk(PART_FLOPS, one_layer.ops.flops()))
+            .enumerate()
+            .map(|(c, chunk)| {
+                let name = format!("station_points_{c}");
+                let pts: Vec<Point> = chunk.iter().flatten().copied().collect();
+                let function = emit_station_points(spec, &laws, &pts, &name, &layout);
+                Part { name, call: Call::Moments, points: pts, rows: None, function }
+            })
+            .collect();
+        let shapes = crate::element::shapes(spec.element);
+        let all_rows = emit_station_rows(spec, &first[0], "station_rows_0", &layout, 0..shapes);
+        let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
+        for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
+            let name = format!("station_rows_{b}");
+            let function = emit_station_rows(spec, &first[0], &name, &layout, range.clone());
+            parts.push(Part { name, call: Call::Rows, points: Vec::new(), rows: Some(range), function });
+        }
+        parts
+    };
+    for part in force.iter().chain(&jacobian) {
+        let lets = part.function.lets;
+        assert!(lets < MAX_LETS, "{spec}: {} has {lets} lets (rustc's limit under debuginfo: {MAX_LETS})", part.name);
+    }
+    Partition { stations, table, force, jacobian, moments }
+}
+
+/// The numbers of one station, in slot order: what its station function reads after the parameters.
+fn station_numbers(spec: &KernelSpec, station: &[Point]) -> Vec<f64> {
+    let mut g = Graph::new();
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    station_geometry(&mut g, spec, station[0].xi, &mut numbers);
+    numbers.number(&mut g, station[0].station_weight);
+    numbers.values
+}
+
+/// One emitted function: the sum of the contributions of `group`, stored into `q` (and `k`).
+fn emit_group(
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    group: &[Point],
+    name: &str,
+    jacobian: bool,
+    numbers: &mut StationNumbers,
+) -> EmittedFunction {
+    let n = spec.n_coords();
+    let n_element = spec.element_coords();
+    let mut g = Graph::new();
+    // Element coordinates of each region: the kernel inputs, or (C0 column) linear in them.
+    let (layer_coords, layer_reference) = region_coordinates(&mut g, spec);
+    let zero = g.zero();
+    let mut force = vec![zero; n];
+    let mut upper = vec![zero; n * (n + 1) / 2];
+    for (region, pts) in regions(spec, group) {
+        // Sum over the region's stations in its element coordinates first, then map once to the inputs;
+        // running sums, so each contribution is consumed where it is computed.
+        let mut q_e = vec![zero; n_element];
+        let mut k_e = vec![vec![zero; n_element]; n_element];
+        let mut add = |g: &mut Graph, c: PointKernel| {
+            for (i, &v) in c.force.iter().enumerate() {
+                q_e[i] = g.accumulate(q_e[i], v);
+            }
+            for &(i, j, v) in &c.upper {
+                k_e[i][j] = g.accumulate(k_e[i][j], v);
+            }
+        };
+        for station in stations(&pts) {
+            let reference = layer_reference.as_ref().map(|r| r[region].as_slice());
+            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[region], reference, jacobian, numbers);
+            add(&mut g, c);
+        }
+        for i in 0..n_element {
+            for j in 0..i {
+                k_e[i][j] = k_e[j][i];
+            }
+        }
+        add_region(&mut g, spec, &layer_coords[region], &q_e, &k_e, jacobian, &mut force, &mut upper);
+    }
+    let mut stores: Vec<Store> = force
+        .iter()
+        .enumerate()
+        .map(|(i, &value)| Store { output: 0, index: i, value, mode: StoreMode::Accumulate })
+        .collect();
+    let mut outputs = vec![OutputArray { name: "q".into(), len: n }];
+    if jacobian {
+        for (index, &value) in upper.iter().enumerate() {
+            stores.push(Store { output: 1, index, value, mode: StoreMode::Accumulate });
+        }
+        outputs.push(OutputArray { name: "k".into(), len: n * (n + 1) / 2 });
+    }
+    let slots = numbers.values.len();
+    let (listed, doc) = if slots == 0 {
+        (group.to_vec(), "")
+    } else {
+        let first: Vec<Point> = group.iter().filter(|p| p.xi == group[0].xi).copied().collect();
+        (first, " Run once per station: `p` is the parameters followed by the station's numbers.")
+    };
+    let layers: Vec<String> = listed
+        .iter()
+        .map(|p| {
+            let xi = if slots == 0 { format!("ξ {:?}, ", p.xi) } else { String::new() };
+            format!("({xi}layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)
+        })
+        .collect();
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "))),
+            inputs: ("e".into(), n),
+            params: ("p".into(), spec.n_params() + slots),
+            outputs,
+            stores,
+        },
+    )
+}
+
+/// A split station, first part: one function adding the moments of `pts` (some points of one station) into
+/// `m` (layout [`moment_layout`]).
+fn emit_station_points(
+    spec: &KernelSpec,
+    laws: &[[Law; 3]],
+    pts: &[Point],
+    name: &str,
+    layout: &[MomentEntry],
+) -> EmittedFunction {
+    let n = spec.n_coords();
+    let mut g = Graph::new();
+    assert!(spec.column.is_none(), "{spec}: column stations split by layers, not into moments");
+    let (coords, reference) = region_coordinates(&mut g, spec);
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    let reference = reference.as_ref().map(|r| r[0].as_slice());
+    let m = station_moments(&mut g, spec, laws, pts, &coords[0], reference, true, &mut numbers);
+    let stores = layout
+        .iter()
+        .enumerate()
+        .map(|(index, entry)| {
+            let value = match *entry {
+                MomentEntry::P(c, j) => m.p_hat[c][j],
+                MomentEntry::A(i, j) => m.a_hat[i][j],
+            };
+            Store { output: 0, index, value, mode: StoreMode::Accumulate }
+        })
+        .collect();
+    let listed: Vec<String> =
+        pts.iter().map(|p| format!("(layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)).collect();
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!(
+                "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the \
+                 parameters followed by the station's numbers.",
+                pts.len(),
+                listed.join(", ")
+            )),
+            inputs: ("e".into(), n),
+            params: ("p".into(), spec.n_params() + numbers.values.len()),
+            outputs: vec![OutputArray { name: "m".into(), len: layout.len() }],
+            stores,
+        },
+    )
+}
+
+/// A split station, second part: one function contracting the moments `m` with the gradients for the rows
+/// of the shapes `rows` of Q and of the upper triangle of K.
+fn emit_station_rows(
+    spec: &KernelSpec,
+    pt: &Point,
+    name: &str,
+    layout: &[MomentEntry],
+    rows: Range<usize>,
+) -> EmittedFunction {
+    let n = spec.n_coords();
+    let d = spec.dim();
+    let mut g = Graph::new();
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    let (station, _) = station_with_weight(&mut g, spec, pt, &mut numbers);
+    let (ext, _) = extended(&mut g, &station);
+    let slots = ext[0].len();
+    let zero = g.zero();
+    let mut p_hat = vec![vec![zero; slots]; d];
+    let mut a_hat = vec![vec![zero; slots * d]; slots * d];
+    for (k, entry) in layout.iter().enumerate() {
+        let v = g.input(k);
+        match *entry {
+            MomentEntry::P(c, j) => p_hat[c][j] = v,
+            MomentEntry::A(i, j) => {
+                a_hat[i][j] = v;
+                a_hat[j][i] = v;
+            }
+        }
+    }
+    let first = rows.start * d;
+    let pk = contract(&mut g, d, &ext, &p_hat, Some(&a_hat), rows.clone());
+    let mut stores: Vec<Store> = pk
+        .force
+        .iter()
+        .enumerate()
+        .map(|(k, &value)| Store { output: 0, index: first + k, value, mode: StoreMode::Accumulate })
+        .collect();
+    stores.extend(pk.upper.iter().map(|&(i, j, value)| Store {
+        output: 1,
+        index: packed_upper(n, i, j),
+        value,
+        mode: StoreMode::Accumulate,
+    }));
+    emit_function(
+        &g,
+        &FunctionSpec {
+            name: name.into(),
+            public: false,
+            inline_never: true,
+            doc: Some(format!(
+                "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
+                rows.start, rows.end
+            )),
+            inputs: ("m".into(), layout.len()),
+            params: ("p".into(), spec.n_params() + numbers.values.len()),
+            outputs: vec![
+                OutputArray { name: "q".into(), len: n },
+                OutputArray { name: "k".into(), len: n * (n + 1) / 2 },
+            ],
+            stores,
+        },
+    )
+}
