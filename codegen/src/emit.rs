@@ -1,5 +1,5 @@
 //! Rust emitter: one straight-line function per [`FunctionSpec`], as tokens (proc-macro2 + quote) and as
-//! readable source text.
+//! readable source text ([`crate::render`]).
 //!
 //! The function reads each used input and parameter once into a `let`, computes every planned node in its
 //! own `let tN: f64 = …;` (the arithmetic form and the op count come from [`crate::schedule`]), and writes
@@ -13,7 +13,6 @@ use crate::expr::{ExprId, Graph, Node};
 use crate::schedule::{Form, Monomial, OpCount, plan};
 use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
-use std::fmt::Write as _;
 
 /// An output argument `name: &mut [f64; len]`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -103,10 +102,10 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
         assert!((i as usize) < f.params.1, "{}: reads {}[{i}] beyond length {}", f.name, f.params.0, f.params.1);
     }
 
-    // Statements are written into one token buffer for the whole body and rendered to text as they are
-    // completed, so each token is built once and never copied between intermediate streams.
+    // Statements are written into one token buffer for the whole body, so each token is built once and never
+    // copied between intermediate streams; the text is rendered from the finished tokens ([`crate::render`]).
     let w = Writer { g, input: &f.inputs.0, param: &f.params.0 };
-    let mut body = Body { tokens: Vec::new(), stmt_start: 0, text: String::new(), statements: 0 };
+    let mut body = Body { tokens: Vec::new(), stmt_start: 0, statements: 0 };
     for (array, indices, var) in [(&f.inputs.0, &plan.inputs, w.input), (&f.params.0, &plan.params, w.param)] {
         for &i in indices {
             let t = body.begin_let(leaf_var(var, i));
@@ -188,20 +187,7 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
         #signature #block
     };
 
-    let mut source = String::with_capacity(body.text.len() + 256);
-    for l in &doc_lines {
-        source.push_str("///");
-        source.push_str(l);
-        source.push('\n');
-    }
-    if f.inline_never {
-        source.push_str("#[inline(never)]\n");
-    }
-    let signature: Vec<TokenTree> = signature.into_iter().collect();
-    render(&signature, &mut source);
-    source.push_str(" {\n");
-    source.push_str(&body.text);
-    source.push_str("}\n");
+    let source = crate::render::source(&tokens);
 
     EmittedFunction { tokens, source, ops, lets }
 }
@@ -225,11 +211,10 @@ fn check_names(f: &FunctionSpec) {
     }
 }
 
-/// The function body under construction: its tokens, and its text one statement per line.
+/// The function body under construction: its tokens, and how many `let`s it has.
 struct Body {
     tokens: Vec<TokenTree>,
     stmt_start: usize,
-    text: String,
     statements: usize,
 }
 
@@ -245,14 +230,11 @@ impl Body {
         &mut self.tokens
     }
 
-    /// Ends the current statement with `;`, renders it as one line, and counts it when it is a `let`.
+    /// Ends the current statement with `;`, and counts it when it is a `let`.
     fn end(&mut self) {
         self.tokens.push(Punct::new(';', Spacing::Alone).into());
         let stmt = &self.tokens[self.stmt_start..];
         self.statements += usize::from(matches!(&stmt[0], TokenTree::Ident(i) if i == "let"));
-        self.text.push_str("    ");
-        render(stmt, &mut self.text);
-        self.text.push('\n');
         self.stmt_start = self.tokens.len();
     }
 }
@@ -465,71 +447,6 @@ impl Writer<'_> {
             match *f {
                 ChainFactor::Base => self.value(t, base),
                 ChainFactor::Square(p) => t.push(format_ident!("t{}p{}", id.0, p).into()),
-            }
-        }
-    }
-}
-
-/// What the previous token was, for spacing decisions.
-#[derive(Clone, Copy)]
-enum Prev {
-    Start,
-    Word,
-    Mut,
-    Punct { ch: char, joint: bool, unary: bool },
-    Close,
-}
-
-/// Renders tokens as conventionally spaced Rust (`let t5: f64 = -2f64 * e_0 / (t3 * t3);`). Covers the
-/// token shapes this emitter produces; groups nest only a few levels, so recursion depth is trivial.
-fn render(tokens: &[TokenTree], out: &mut String) {
-    let mut prev = Prev::Start;
-    render_into(tokens, out, &mut prev);
-}
-
-fn render_into(tokens: &[TokenTree], out: &mut String, prev: &mut Prev) {
-    for tt in tokens {
-        // No space after an opening delimiter, a joint or unary punctuation, `.` or `#`.
-        let after_tight = match *prev {
-            Prev::Start => true,
-            Prev::Punct { ch, joint, unary } => joint || unary || ch == '.' || ch == '#',
-            Prev::Word | Prev::Mut | Prev::Close => false,
-        };
-        match tt {
-            TokenTree::Group(group) => {
-                let (open, close) = match group.delimiter() {
-                    Delimiter::Parenthesis => ("(", ")"),
-                    Delimiter::Bracket => ("[", "]"),
-                    Delimiter::Brace => ("{ ", " }"),
-                    Delimiter::None => ("", ""),
-                };
-                // Calls and indexing hug their callee: `x.sqrt()`, `e[3]`, `f(a)`.
-                if !after_tight && !matches!(*prev, Prev::Word) {
-                    out.push(' ');
-                }
-                out.push_str(open);
-                let inner: Vec<TokenTree> = group.stream().into_iter().collect();
-                render_into(&inner, out, &mut Prev::Start);
-                out.push_str(close);
-                *prev = Prev::Close;
-            }
-            TokenTree::Ident(_) | TokenTree::Literal(_) => {
-                if !after_tight {
-                    out.push(' ');
-                }
-                let start = out.len();
-                // Writing into the String directly avoids one allocation per token.
-                let _ = write!(out, "{tt}");
-                *prev = if &out[start..] == "mut" { Prev::Mut } else { Prev::Word };
-            }
-            TokenTree::Punct(p) => {
-                let ch = p.as_char();
-                if !after_tight && !matches!(ch, ';' | ',' | ':' | '.') {
-                    out.push(' ');
-                }
-                out.push(ch);
-                let unary = matches!(ch, '-' | '&' | '!') && matches!(*prev, Prev::Start | Prev::Punct { .. });
-                *prev = Prev::Punct { ch, joint: p.spacing() == Spacing::Joint, unary };
             }
         }
     }

@@ -2,13 +2,14 @@
 //!
 //! The symbolic engine is a hash-consed expression DAG that simplifies on insertion ([`expr`]), symbolic
 //! differentiation on it ([`diff`]), dead-code elimination, ordering and honest operation counts
-//! ([`schedule`]), and a Rust emitter on proc-macro2 + quote ([`emit`]). Elements, materials, quadrature
+//! ([`schedule`]), and a Rust emitter on proc-macro2 + quote ([`emit`], rendered to text by [`render`]). Elements, materials, quadrature
 //! and kernel specifications are built on top of it.
 #![warn(missing_docs)]
 
 pub mod diff;
 pub mod emit;
 pub mod expr;
+pub mod render;
 pub mod schedule;
 
 pub mod column;
