@@ -198,3 +198,156 @@ pub(super) fn layer_laws(spec: &KernelSpec) -> Vec<[Law; 3]> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::SplitLayout;
+    use crate::spec::Material;
+
+    /// Deterministic numbers in [−1, 1).
+    fn numbers(seed: u64, n: usize) -> Vec<f64> {
+        let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+        (0..n)
+            .map(|_| {
+                x ^= x >> 12;
+                x ^= x << 25;
+                x ^= x >> 27;
+                (x.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// F as `Input(c d + β)`.
+    fn gradient_inputs(g: &mut Graph, d: usize) -> Vec<Vec<ExprId>> {
+        (0..d).map(|c| (0..d).map(|beta| g.input(c * d + beta)).collect()).collect()
+    }
+
+    fn close(a: f64, b: f64, scale: f64) -> bool {
+        (a - b).abs() <= 1e-12 * scale.max(1.0)
+    }
+
+    /// A homogeneous deformation: P = w F S with E = ½(FᵀF − I), S = λ tr(E) I + 2μ E (SVK), by hand.
+    #[test]
+    fn homogeneous_deformation_gives_the_svk_stress() {
+        for d in [2, 3] {
+            let mut g = Graph::new();
+            let f = gradient_inputs(&mut g, d);
+            let law = law(Material::SvkIsotropic, d, 0, LawPart::Whole, SplitLayout::Diagonal);
+            let weight = g.param(2);
+            let r = response(&mut g, d, &law, &f, weight, false);
+            assert!(r.a_tilde.is_empty(), "the force alone forms no tangent");
+            let fv: Vec<f64> = numbers(d as u64, d * d)
+                .iter()
+                .enumerate()
+                .map(|(i, x)| 0.2 * x + f64::from(i % (d + 1) == 0))
+                .collect();
+            let (lambda, mu, w) = (1.7, 0.9, 0.3);
+            let fm = |c: usize, b: usize| fv[c * d + b];
+            let e = |a: usize, b: usize| 0.5 * ((0..d).map(|c| fm(c, a) * fm(c, b)).sum::<f64>() - f64::from(a == b));
+            let trace: f64 = (0..d).map(|a| e(a, a)).sum();
+            let s = |a: usize, b: usize| lambda * trace * f64::from(a == b) + 2.0 * mu * e(a, b);
+            let roots: Vec<ExprId> = r.p.iter().flatten().copied().collect();
+            let got = g.eval(&roots, &fv, &[lambda, mu, w]);
+            for c in 0..d {
+                for alpha in 0..d {
+                    let want = w * (0..d).map(|b| fm(c, b) * s(b, alpha)).sum::<f64>();
+                    assert!(
+                        close(got[c * d + alpha], want, want.abs()),
+                        "d {d}: P[{c}][{alpha}] {} vs {want}",
+                        got[c * d + alpha]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The tangent Ã_(α,c),(δ,dd) is ∂P_cα/∂F_ddδ (differentiated on the DAG), for both laws.
+    #[test]
+    fn tangent_is_the_derivative_of_the_stress() {
+        for (d, material) in [(2, Material::SvkIsotropic), (3, Material::SvkIsotropic), (3, Material::SvkAnisotropic)] {
+            let mut g = Graph::new();
+            let f = gradient_inputs(&mut g, d);
+            let law = law(material, d, 1, LawPart::Whole, SplitLayout::Diagonal);
+            let weight = g.param(0);
+            let r = response(&mut g, d, &law, &f, weight, true);
+            let p: Vec<ExprId> =
+                (0..d).flat_map(|alpha| (0..d).map(move |c| (alpha, c))).map(|(alpha, c)| r.p[c][alpha]).collect();
+            let fv: Vec<f64> = numbers(7 + d as u64, d * d)
+                .iter()
+                .enumerate()
+                .map(|(i, x)| 0.3 * x + f64::from(i % (d + 1) == 0))
+                .collect();
+            let params: Vec<f64> = std::iter::once(0.7).chain(numbers(3, 21).iter().map(|x| 2.0 + x)).collect();
+            for (j, &(delta, dd)) in
+                (0..d).flat_map(|delta| (0..d).map(move |dd| (delta, dd))).collect::<Vec<_>>().iter().enumerate()
+            {
+                let dp = crate::diff::derivative(&mut g, &p, dd * d + delta);
+                let want = g.eval(&dp, &fv, &params);
+                let column: Vec<ExprId> = (0..d * d).map(|i| r.a_tilde[i][j]).collect();
+                let got = g.eval(&column, &fv, &params);
+                for i in 0..d * d {
+                    assert!(
+                        close(got[i], want[i], want[i].abs()),
+                        "d {d} {material:?}: Ã[{i}][{j}] {} vs {}",
+                        got[i],
+                        want[i]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Q from the contraction, and K = ∂Q/∂e differentiated on the DAG equals the contracted tangent; a
+    /// range of rows gives exactly those rows.
+    #[test]
+    fn contraction_gives_the_force_and_its_jacobian() {
+        let (d, shapes) = (2, 4);
+        let n = shapes * d;
+        let mut g = Graph::new();
+        let mut values = numbers(11, shapes * d).into_iter();
+        // Gradients with a zero entry, as on a real element.
+        let grads: Vec<Vec<ExprId>> = (0..shapes)
+            .map(|a| {
+                (0..d)
+                    .map(|alpha| if (a, alpha) == (1, 1) { g.zero() } else { g.constant(values.next().unwrap()) })
+                    .collect()
+            })
+            .collect();
+        let coords: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+        let f = deformation_gradient(&mut g, d, &grads, &coords);
+        let law = law(Material::SvkAnisotropic, d, 0, LawPart::Whole, SplitLayout::Diagonal);
+        let one = g.one();
+        let r = response(&mut g, d, &law, &f, one, true);
+        let all = contract(&mut g, d, &grads, &r.p, Some(&r.a_tilde), 0..shapes);
+        let some = contract(&mut g, d, &grads, &r.p, Some(&r.a_tilde), 1..3);
+        let e: Vec<f64> = numbers(5, n).iter().map(|x| 1.0 + 0.3 * x).collect();
+        let params: Vec<f64> = numbers(6, 6).iter().map(|x| 2.0 + x).collect();
+        let k = crate::diff::jacobian(&mut g, &all.force, n);
+        assert_eq!(all.force.len(), n);
+        assert_eq!(all.upper.len(), n * (n + 1) / 2);
+        for &(i, j, v) in &all.upper {
+            let (got, want) = (g.eval(&[v], &e, &params)[0], g.eval(&[k[i][j]], &e, &params)[0]);
+            assert!(close(got, want, want.abs()), "K[{i}][{j}] {got} vs ∂Q/∂e {want}");
+            let sym = g.eval(&[k[j][i]], &e, &params)[0];
+            assert!(close(sym, want, want.abs()), "∂Q/∂e not symmetric at ({i}, {j})");
+        }
+        assert_eq!(some.force, all.force[d..3 * d]);
+        let rows: Vec<_> = all.upper.iter().filter(|&&(i, _, _)| (d..3 * d).contains(&i)).copied().collect();
+        assert_eq!(some.upper, rows);
+    }
+
+    #[test]
+    fn packed_upper_numbers_the_upper_triangle_row_major() {
+        for n in [1, 2, 5, 12] {
+            let mut next = 0;
+            for i in 0..n {
+                for j in i..n {
+                    assert_eq!(packed_upper(n, i, j), next, "n {n}: ({i}, {j})");
+                    next += 1;
+                }
+            }
+            assert_eq!(next, n * (n + 1) / 2);
+        }
+    }
+}

@@ -194,3 +194,147 @@ pub(super) fn moment_layout(spec: &KernelSpec, pt: &Point) -> Vec<MomentEntry> {
     }
     layout
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::point_geometry;
+    use crate::kernel::continuum::layer_laws;
+    use crate::kernel::partition::stations;
+    use crate::spec::{Element, Geometry, Integration, Material};
+
+    fn spec(element: Element, material: Material, integration: Integration, layers: usize) -> KernelSpec {
+        KernelSpec { element, material, integration, layers, geometry: Geometry::Prismatic, column: None }
+    }
+
+    /// Parameters of `spec` (stacked layers, stiff-ish constants) and, on a general geometry, a slightly
+    /// curved Beam2D12 reference.
+    fn parameters(spec: &KernelSpec) -> Vec<f64> {
+        let mut p = vec![1.3, 0.4];
+        let h = 0.07;
+        for layer in 0..spec.layers {
+            let bottom = -0.5 * h * spec.layers as f64 + h * layer as f64;
+            p.extend([bottom, bottom + h]);
+            p.extend((0..spec.layer_params() - 2).map(|k| 1.0 + 0.37 * ((k * 7 + layer * 3) % 5) as f64));
+        }
+        if spec.geometry == Geometry::General {
+            assert_eq!(spec.element, Element::Beam2D12, "the test has a reference for Beam2D12 only");
+            p.extend([0.0, 0.0, 1.0, 0.1, -0.05, 1.0, 1.3, 0.08, 0.98, -0.12, 0.04, 1.0]);
+        }
+        p
+    }
+
+    /// One station's force and Jacobian through the thickness moments ([`station_kernel`]) against the
+    /// same station contracted point by point, with each point's own gradients (the generator before the
+    /// moments), evaluated numerically.
+    #[test]
+    fn thickness_moments_equal_point_by_point_summation() {
+        let specs = [
+            spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 2),
+            spec(Element::Beam2D12, Material::SvkAnisotropic, Integration::Full, 3),
+            spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 1),
+            spec(Element::Plate48, Material::SvkIsotropic, Integration::Full, 1),
+            KernelSpec {
+                geometry: Geometry::General,
+                ..spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 2)
+            },
+        ];
+        for spec in specs {
+            let (n, d) = (spec.n_coords(), spec.dim());
+            let shapes = crate::element::shapes(spec.element);
+            let laws = layer_laws(&spec);
+            let station = &stations(&crate::element::points(&spec))[1];
+            let mut g = Graph::new();
+            let coords: Vec<ExprId> = (0..n).map(|i| g.input(i)).collect();
+            let base = spec.prismatic_params();
+            let e0: Option<Vec<ExprId>> =
+                (spec.geometry == Geometry::General).then(|| (0..n).map(|i| g.param(base + i)).collect());
+            let moments = station_kernel(
+                &mut g,
+                &spec,
+                &laws,
+                station,
+                &coords,
+                e0.as_deref(),
+                true,
+                &mut StationNumbers::baked(),
+            );
+            let zero = g.zero();
+            let mut force = vec![zero; n];
+            let mut upper = vec![vec![zero; n]; n];
+            for pt in station {
+                let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
+                let geo = point_geometry(&mut g, &spec, pt, layer_base);
+                let f = deformation_gradient(&mut g, d, &geo.grads, &coords);
+                let law = &laws[pt.layer][pt.part as usize];
+                let r = match &e0 {
+                    None => response(&mut g, d, law, &f, geo.weight, true),
+                    Some(e0) => {
+                        let j0 = deformation_gradient(&mut g, d, &geo.grads, e0);
+                        let (a, det) = local_frame(&mut g, &j0);
+                        let f_local = to_local(&mut g, &f, &a);
+                        let weight = g.mul(geo.weight, det);
+                        let r = response(&mut g, d, law, &f_local, weight, true);
+                        let (p, a_tilde) = pull_back(&mut g, &a, &r.p, &r.a_tilde);
+                        Response { p, a_tilde }
+                    }
+                };
+                let c = contract(&mut g, d, &geo.grads, &r.p, Some(&r.a_tilde), 0..shapes);
+                for (i, v) in c.force.into_iter().enumerate() {
+                    force[i] = g.add(force[i], v);
+                }
+                for (i, j, v) in c.upper {
+                    upper[i][j] = g.add(upper[i][j], v);
+                }
+            }
+            let params = parameters(&spec);
+            let e: Vec<f64> =
+                (0..n).map(|i| params.get(base + i).copied().unwrap_or(0.0) + 0.01 * ((i * 37) % 11) as f64).collect();
+            let q_moments = g.eval(&moments.force, &e, &params);
+            let q_points = g.eval(&force, &e, &params);
+            let scale = q_points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(scale > 0.0, "{spec}: a vanishing force tests nothing");
+            for i in 0..n {
+                assert!(
+                    (q_moments[i] - q_points[i]).abs() <= 1e-12 * scale,
+                    "{spec}: Q[{i}] {} vs {}",
+                    q_moments[i],
+                    q_points[i]
+                );
+            }
+            assert_eq!(moments.upper.len(), n * (n + 1) / 2, "{spec}: the upper triangle");
+            let k_points: Vec<ExprId> = moments.upper.iter().map(|&(i, j, _)| upper[i][j]).collect();
+            let k_moments: Vec<ExprId> = moments.upper.iter().map(|&(_, _, v)| v).collect();
+            let (a, b) = (g.eval(&k_moments, &e, &params), g.eval(&k_points, &e, &params));
+            let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, &(i, j, _)) in moments.upper.iter().enumerate() {
+                assert!((a[k] - b[k]).abs() <= 1e-12 * scale, "{spec}: K[{i}][{j}] {} vs {}", a[k], b[k]);
+            }
+        }
+    }
+
+    /// The layout of a split station's moments lists every moment the contraction reads exactly once.
+    #[test]
+    fn moment_layout_lists_each_active_moment_once() {
+        let spec = spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 3);
+        let pt = crate::element::points(&spec)[0];
+        let layout = moment_layout(&spec, &pt);
+        let mut seen = std::collections::BTreeSet::new();
+        for entry in &layout {
+            let key = match *entry {
+                MomentEntry::P(c, j) => (0, c, j),
+                MomentEntry::A(i, j) => {
+                    assert!(i <= j, "Â entries are of the upper triangle");
+                    (1, i, j)
+                }
+            };
+            assert!(seen.insert(key), "moment {key:?} listed twice");
+        }
+        let mut g = Graph::new();
+        let (station, _) = station_with_weight(&mut g, &spec, &pt, &mut StationNumbers::baked());
+        let (_, active) = extended(&mut g, &station);
+        let m = active.iter().filter(|&&a| a).count();
+        let d = spec.dim();
+        assert_eq!(layout.len(), d * m + (d * m) * (d * m + 1) / 2);
+    }
+}

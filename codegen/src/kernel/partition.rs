@@ -408,3 +408,114 @@ fn emit_station_rows(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{Element, Geometry, Integration, Material};
+
+    fn spec(element: Element, material: Material, integration: Integration, layers: usize) -> KernelSpec {
+        KernelSpec { element, material, integration, layers, geometry: Geometry::Prismatic, column: None }
+    }
+
+    /// What identifies a point within its station.
+    fn key(p: &Point) -> (usize, u64, u64, u64, u64) {
+        (p.layer, p.part as u64, p.t.to_bits(), p.s.to_bits(), p.thickness_weight.to_bits())
+    }
+
+    #[test]
+    fn stations_group_every_point_once_by_xi() {
+        for spec in [
+            spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 3),
+            spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 2),
+            spec(Element::Plate48, Material::SvkAnisotropic, Integration::PoissonSplit, 1),
+        ] {
+            let pts = points(&spec);
+            let groups = stations(&pts);
+            assert_eq!(groups.iter().map(Vec::len).sum::<usize>(), pts.len(), "{spec}: every point once");
+            for (s, group) in groups.iter().enumerate() {
+                assert!(group.iter().all(|p| p.xi == group[0].xi), "{spec}: station {s} mixes ξ");
+                assert!(groups[..s].iter().all(|other| other[0].xi != group[0].xi), "{spec}: ξ split over stations");
+            }
+        }
+        // Order of first appearance, not of consecutive runs.
+        let mut pts = points(&spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 1));
+        pts.swap(0, 3);
+        let groups = stations(&pts);
+        assert_eq!(groups[0][0].xi, pts[0].xi);
+        assert_eq!(groups.len(), 5);
+    }
+
+    #[test]
+    fn row_blocks_cover_the_shapes_once() {
+        for shapes in [1, 4, 6, 16] {
+            for blocks in 1..=7 {
+                let b = row_blocks(shapes, 3, 135, blocks);
+                assert!(!b.is_empty() && b.len() <= blocks.min(shapes), "{shapes} shapes, {blocks} blocks: {b:?}");
+                assert_eq!(b[0].start, 0);
+                assert_eq!(b.last().unwrap().end, shapes);
+                assert!(b.windows(2).all(|w| w[0].end == w[1].start), "{b:?} not contiguous");
+                assert!(b.iter().all(|r| !r.is_empty()), "{b:?} has an empty block");
+            }
+        }
+        // Earlier shapes have longer rows of the upper triangle: the first block is the shortest.
+        let b = row_blocks(16, 3, 0, 4);
+        assert_eq!(b.len(), 4);
+        assert!(b[0].len() < b[3].len(), "{b:?} not balanced by work");
+    }
+
+    /// Every part stays below the let bound and the parts integrate each point of a station exactly once
+    /// (and, split into rows, form each row once), whichever way the station is partitioned.
+    #[test]
+    fn partition_respects_the_let_bound_and_covers_every_station_once() {
+        let column = |layers, r| KernelSpec {
+            column: Some(r),
+            ..spec(Element::Beam2D12, Material::SvkAnisotropic, Integration::Full, layers)
+        };
+        let cases = [
+            // (spec, expected jacobian kinds)
+            (spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 1), vec![Call::Station]),
+            (column(4, 2), vec![Call::Station; 2]),
+            (
+                spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 3),
+                vec![Call::Moments, Call::Moments, Call::Moments, Call::Rows],
+            ),
+            (spec(Element::Plate48, Material::SvkIsotropic, Integration::Full, 1), vec![]),
+        ];
+        for (spec, kinds) in cases {
+            let p = partition(&spec);
+            let all = points(&spec);
+            assert_eq!(p.table.len(), p.stations.len(), "{spec}: one table row per station");
+            for part in p.force.iter().chain(&p.jacobian) {
+                assert!(part.function.lets < MAX_LETS, "{spec}: {} has {} lets", part.name, part.function.lets);
+                assert!(part.function.source.contains(&format!("fn {}(", part.name)), "{spec}: {} misnamed", part.name);
+            }
+            if !kinds.is_empty() {
+                assert_eq!(p.jacobian.iter().map(|q| q.call).collect::<Vec<_>>(), kinds, "{spec}");
+            }
+            let mut expected: Vec<_> = p.stations[0].iter().map(key).collect();
+            expected.sort();
+            for (what, parts) in [("force", &p.force), ("jacobian", &p.jacobian)] {
+                let mut covered: Vec<_> = parts.iter().flat_map(|q| q.points.iter().map(key)).collect();
+                covered.sort();
+                if parts.iter().all(|q| q.call == Call::Once) {
+                    assert_eq!(covered.len(), all.len(), "{spec}: {what} covers every point once");
+                } else {
+                    assert!(parts.iter().all(|q| q.call != Call::Once), "{spec}: {what} mixes baked and station parts");
+                    assert_eq!(covered, expected, "{spec}: {what} covers the station's points once");
+                }
+                let rows: Vec<_> = parts.iter().filter_map(|q| q.rows.clone()).collect();
+                if !rows.is_empty() {
+                    assert_eq!(rows[0].start, 0);
+                    assert_eq!(
+                        rows.last().unwrap().end,
+                        crate::element::shapes(spec.element),
+                        "{spec}: rows cover the shapes"
+                    );
+                    assert!(rows.windows(2).all(|w| w[0].end == w[1].start), "{spec}: rows once each");
+                    assert!(p.moments.is_some(), "{spec}: rows contract the moments");
+                }
+            }
+        }
+    }
+}
