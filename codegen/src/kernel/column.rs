@@ -103,3 +103,81 @@ pub(super) fn add_region(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{Element, Integration, Material};
+
+    fn beam(layers: usize, column: Option<usize>) -> KernelSpec {
+        KernelSpec {
+            element: Element::Beam2D12,
+            material: Material::SvkIsotropic,
+            integration: Integration::Full,
+            layers,
+            geometry: Geometry::Prismatic,
+            column,
+        }
+    }
+
+    #[test]
+    fn regions_are_the_element_or_each_layer() {
+        let pts = crate::element::points(&beam(3, None));
+        let whole = regions(&beam(3, None), &pts);
+        assert_eq!(whole.len(), 1);
+        assert_eq!((whole[0].0, whole[0].1.len()), (0, pts.len()));
+        let layers = regions(&beam(3, Some(1)), &pts);
+        assert_eq!(layers.iter().map(|(r, _)| *r).collect::<Vec<_>>(), [0, 1, 2]);
+        assert!(layers.iter().all(|(r, pts)| pts.iter().all(|p| p.layer == *r)));
+        assert_eq!(layers.iter().map(|(_, p)| p.len()).sum::<usize>(), pts.len());
+        // Layers without points are no regions.
+        let top: Vec<Point> = pts.iter().filter(|p| p.layer == 2).copied().collect();
+        assert_eq!(regions(&beam(3, Some(1)), &top).len(), 1);
+    }
+
+    /// With ê = T q the mapped force and tangent are the q-derivatives of W = Q_e·ê + ½ êᵀ K_e ê at ê = 0:
+    /// Tᵀ Q_e and Tᵀ K_e T, checked against differentiation on the DAG; without a column, Q_e and K_e.
+    #[test]
+    fn mapped_force_and_tangent_are_the_chain_rule() {
+        for spec in [beam(2, None), beam(3, Some(1)), beam(4, Some(2))] {
+            let (n, ne) = (spec.n_coords(), spec.element_coords());
+            let mut g = Graph::new();
+            let (coords, e0) = region_coordinates(&mut g, &spec);
+            assert!(e0.is_none());
+            let layer = spec.layers - 1;
+            let q_e: Vec<ExprId> = (0..ne).map(|i| g.constant(0.3 + i as f64)).collect();
+            let k_e: Vec<Vec<ExprId>> =
+                (0..ne).map(|i| (0..ne).map(|j| g.constant(1.0 / (1 + i + j) as f64)).collect()).collect();
+            let zero = g.zero();
+            let (mut force, mut upper) = (vec![zero; n], vec![zero; n * (n + 1) / 2]);
+            add_region(&mut g, &spec, &coords[layer], &q_e, &k_e, true, &mut force, &mut upper);
+            let ke: Vec<ExprId> = (0..ne).map(|i| g.dot(&k_e[i], &coords[layer])).collect();
+            let quadratic = g.dot(&coords[layer], &ke);
+            let half = g.scale(0.5, quadratic);
+            let linear = g.dot(&q_e, &coords[layer]);
+            let w = g.add(linear, half);
+            let dw = crate::diff::jacobian(&mut g, &[w], n).remove(0);
+            let hessian = crate::diff::jacobian(&mut g, &dw, n);
+            let params: Vec<f64> = (0..spec.n_params()).map(|i| 0.1 + 0.05 * i as f64).collect();
+            let zeros = vec![0.0; n];
+            let (got, want) = (g.eval(&force, &zeros, &params), g.eval(&dw, &zeros, &params));
+            for m in 0..n {
+                assert!(
+                    (got[m] - want[m]).abs() <= 1e-12 * (1.0 + want[m].abs()),
+                    "{spec}: Q[{m}] {} vs {}",
+                    got[m],
+                    want[m]
+                );
+            }
+            for m in 0..n {
+                for mm in m..n {
+                    let (a, b) = (
+                        g.eval(&[upper[packed_upper(n, m, mm)]], &zeros, &params)[0],
+                        g.eval(&[hessian[m][mm]], &zeros, &params)[0],
+                    );
+                    assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{spec}: K[{m}][{mm}] {a} vs {b}");
+                }
+            }
+        }
+    }
+}
