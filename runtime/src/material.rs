@@ -178,7 +178,7 @@ impl OrthotropicPly {
 
 /// Columns of the returned matrix are the ply's material axes m1, m2, m3 in element components (see
 /// [`OrthotropicPly::element_stiffness`]): `r[i][a]` = e_i · m_a.
-fn ply_axes(normal: usize, angle_deg: f64) -> [[f64; 3]; 3] {
+pub fn ply_axes(normal: usize, angle_deg: f64) -> [[f64; 3]; 3] {
     let n_axis = normal.min(2);
     let mut n = [0.0; 3];
     n[n_axis] = 1.0;

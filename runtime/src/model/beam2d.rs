@@ -728,6 +728,19 @@ impl Beam2dMesh {
         [r[0] - r0[0], r[1] - r0[1]]
     }
 
+    /// Gradient vectors [r_x, r_y] of the material point (x, y) for raw coordinates `e` (as for
+    /// [`displacement`](Self::displacement); the reference's: `e` = the reference).
+    pub fn gradients(&self, e: &[f64], x: f64, y: f64) -> [[f64; 2]; 2] {
+        let (j, xi) = self.locate(x);
+        let s = self.slab_at(y);
+        let at = self.point(s, j, xi, y - self.slabs[s].y_ref);
+        let point = at.get();
+        [Derivative::Dx, Derivative::Dy].map(|d| {
+            let g = laminate::evaluate(&point, d, e);
+            [g[0], g[1]]
+        })
+    }
+
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x and y
     /// (positions move, gradients do not) and the rotation about z (δv = ẑ × v for every nodal vector). Every
     /// layout stores nodes as contiguous blocks of vectors whose first is a position ([r, r_x, r_y], and in a

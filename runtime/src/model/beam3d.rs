@@ -573,6 +573,16 @@ impl Beam3dMesh {
         [r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]]
     }
 
+    /// Gradient vectors [r_x, r_y, r_z] of the material point (x, y, z) for raw coordinates `e` (as for
+    /// [`displacement`](Self::displacement); the reference's: `e` = the reference).
+    pub fn gradients(&self, e: &[f64], x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
+        let (j, xi) = self.locate(x);
+        if let Some(layers) = &self.layered {
+            return layers.gradients(e, j, [xi, y, z]);
+        }
+        beam3d24::gradients(&Self::element_coords(e, j), xi, y, z, self.element_length())
+    }
+
     /// Small-rotation vector (about x, y, z, radians) of the cross-section at x ([`beam3d24::rotation`]).
     pub fn rotation(&self, e: &[f64], x: f64) -> [f64; 3] {
         let (j, xi) = self.locate(x);

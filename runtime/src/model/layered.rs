@@ -501,6 +501,17 @@ impl<S: ShapeEvaluator> LayeredMesh<S> {
         std::array::from_fn(|c| r.get(c).copied().unwrap_or(f64::NAN) - r0.get(c).copied().unwrap_or(0.0))
     }
 
+    /// Gradient vectors [r_x, r_y, r_z] at the material point `point` of cell `cell` (as for
+    /// [`displacement`](Self::displacement)) for raw coordinates `e` (the reference's: `e` = the reference).
+    pub fn gradients(&self, e: &[f64], cell: usize, point: [f64; 3]) -> [[f64; 3]; 3] {
+        let p = self.material_point(cell, point);
+        let point = self.element_point(&p);
+        [Derivative::Dx, Derivative::Dy, Derivative::Dz].map(|d| {
+            let g = laminate::evaluate(&point, d, e);
+            std::array::from_fn(|c| g.get(c).copied().unwrap_or(f64::NAN))
+        })
+    }
+
     /// The coordinates of layer `layer`'s element in cell `cell` read from the raw vector `v` (missing: NaN).
     pub fn element_coords(&self, v: &[f64], layer: usize, cell: usize) -> Vec<f64> {
         let dofs = self.slabs.get(layer).and_then(|s| s.dofs.get(cell)).map(Vec::as_slice).unwrap_or_default();

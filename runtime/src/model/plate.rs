@@ -687,6 +687,19 @@ impl PlateMesh {
         [r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]]
     }
 
+    /// Gradient vectors [r_x, r_y, r_z] of the material point (x, y, z) for raw coordinates `e` (as for
+    /// [`displacement`](Self::displacement); the reference's: `e` = the reference).
+    pub fn gradients(&self, e: &[f64], x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
+        let (el, xi, eta) = self.locate(x, y);
+        if let Some(layers) = &self.layered {
+            return layers.gradients(e, el, [xi, eta, z]);
+        }
+        let (a, b) = self.body.element_size();
+        let dofs = &self.model.elements[el].dofs;
+        let current: Vec<f64> = dofs.iter().map(|&d| e.get(d).copied().unwrap_or(f64::NAN)).collect();
+        plate48::gradients(&current, xi, eta, z, a, b)
+    }
+
     /// Infinitesimal rigid-body modes of the reference state as raw vectors: translations along x, y, z
     /// (positions move, gradients do not) and rotations about x, y, z (δv = ω × v for every nodal vector). Every
     /// layout stores nodes as [r, r_x, r_y, r_z] blocks of 12.

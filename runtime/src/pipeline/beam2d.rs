@@ -111,11 +111,13 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         .iter()
         .map(|p| {
             let (mesh, at) = (mesh.clone(), p.at.clone());
+            let (m2, (x, y)) = (mesh.clone(), (at[0], at[1]));
             ProbeEvaluator {
                 name: p.name.clone(),
                 position: p.at.clone(),
                 displacement: Box::new(move |e: &[f64]| mesh.displacement(e, at[0], at[1]).to_vec()),
                 rotation: None,
+                gradients: Box::new(move |e: &[f64]| m2.gradients(e, x, y).iter().map(|g| g.to_vec()).collect()),
             }
         })
         .collect();

@@ -138,12 +138,13 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         .map(|p| {
             let c = |i: usize| p.at.get(i).copied().unwrap_or(0.0);
             let (x, y, z) = (c(0), c(1), c(2));
-            let (m1, m2) = (mesh.clone(), mesh.clone());
+            let (m1, m2, m3) = (mesh.clone(), mesh.clone(), mesh.clone());
             ProbeEvaluator {
                 name: p.name.clone(),
                 position: p.at.clone(),
                 displacement: Box::new(move |e: &[f64]| m1.displacement(e, x, y, z).to_vec()),
                 rotation: Some(Box::new(move |e: &[f64]| m2.rotation(e, x).to_vec())),
+                gradients: Box::new(move |e: &[f64]| m3.gradients(e, x, y, z).iter().map(|g| g.to_vec()).collect()),
             }
         })
         .collect();

@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::kernel::{KernelChoice, KernelOrigin};
 use crate::material::IsotropicSvk;
 use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
-use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
+use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::scene::{self, ElementType, Scene};
 use crate::solver::{StaticOptions, solve_static};
 
@@ -27,6 +27,9 @@ pub struct ProbeEvaluator {
     pub displacement: Box<dyn Fn(&[f64]) -> Vec<f64>>,
     /// Beams: cross-section rotation (about x, y, z) at raw coordinates `e`.
     pub rotation: Option<Box<dyn Fn(&[f64]) -> Vec<f64>>>,
+    /// Gradient vectors [r_x, r_y(, r_z)] (each 2 or 3 components) at the point for raw coordinates `e`; with
+    /// the reference coordinates, the reference's (for strains and stresses).
+    pub gradients: Box<dyn Fn(&[f64]) -> Vec<Vec<f64>>>,
 }
 
 /// What an element family's builder hands to the shared solve.
@@ -286,15 +289,7 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
     let wall_time_s = start.elapsed().as_secs_f64();
     let e = reduced.raw_coordinates(&solution.q);
     let (reactions, applied_load) = results::support_reactions(&model, &reduction, &rigid_modes, &scene.supports, &e)?;
-    let probes = probes
-        .iter()
-        .map(|p| ProbeResult {
-            name: p.name.clone(),
-            position: p.position.clone(),
-            displacement: (p.displacement)(&e),
-            rotation: p.rotation.as_ref().map(|r| r(&e)),
-        })
-        .collect();
+    let probes = results::probe_results(scene, file, &probes, &e, &model.reference)?;
     Ok(Report {
         scene: file.to_string(),
         analysis: scene.analysis.kind.name().to_string(),

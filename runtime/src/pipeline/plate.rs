@@ -125,11 +125,13 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             let (mesh, at) = (mesh.clone(), p.at.clone());
             let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
             let (x, y, z) = (c(0), c(1), c(2));
+            let m2 = mesh.clone();
             ProbeEvaluator {
                 name: p.name.clone(),
                 position: p.at.clone(),
                 displacement: Box::new(move |e: &[f64]| mesh.displacement(e, x, y, z).to_vec()),
                 rotation: None,
+                gradients: Box::new(move |e: &[f64]| m2.gradients(e, x, y, z).iter().map(|g| g.to_vec()).collect()),
             }
         })
         .collect();

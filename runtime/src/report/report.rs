@@ -43,6 +43,13 @@ pub struct ProbeResult {
     pub displacement: Vec<f64>,
     /// Beams: small-rotation measure of the cross-section about x, y, z (radians), from the gradient vectors.
     pub rotation: Option<Vec<f64>>,
+    /// On request (`quantities` has `"strain"`): Green–Lagrange strain at the point in the layer's material frame,
+    /// Voigt order [11, 22, 33, 23, 13, 12] with engineering shear strains γ_ij = 2E_ij.
+    pub strain: Option<Vec<f64>>,
+    /// On request (`"stress"`): second Piola–Kirchhoff stress S = C : E in the same frame and order, Pa.
+    pub stress: Option<Vec<f64>>,
+    /// With strain or stress: index of the layer holding the point (bottom 0; an interface: the lower layer).
+    pub layer: Option<usize>,
 }
 
 /// Where a support acts, as the scene's `supports[i].at` gives it.
@@ -113,8 +120,11 @@ pub struct Report {
 
 impl Report {
     /// The JSON form: `analysis`, `dofs`, `converged`, `kernel`, `newton_iterations`, `wall_time_s`,
-    /// `probes.NAME.{displacement, position}`, `constraints.{rows, redundant}`, plus `scene`, `element`,
-    /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`, and
+    /// `probes.NAME.{displacement, position}` (position: the probe's material point in the reference
+    /// configuration; plus `rotation` for beam3d and, on request, `strain`, `stress` and `layer`),
+    /// `reactions: [{at, force}]` (per support, scene order), `applied_load`, `constraints.{rows, redundant}`,
+    /// plus `scene`, `element`, `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`,
+    /// `notices`, and
     /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`.
     ///
     /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene
@@ -123,17 +133,22 @@ impl Report {
     pub fn to_json(&self) -> Value {
         let mut probes = Map::new();
         for p in &self.probes {
-            probes.insert(
-                p.name.clone(),
-                match &p.rotation {
-                    Some(rotation) => json!({
-                        "displacement": numbers(&p.displacement),
-                        "position": numbers(&p.position),
-                        "rotation": numbers(rotation),
-                    }),
-                    None => json!({ "displacement": numbers(&p.displacement), "position": numbers(&p.position) }),
-                },
-            );
+            let mut probe = Map::new();
+            probe.insert("displacement".into(), numbers(&p.displacement));
+            probe.insert("position".into(), numbers(&p.position));
+            if let Some(rotation) = &p.rotation {
+                probe.insert("rotation".into(), numbers(rotation));
+            }
+            if let Some(strain) = &p.strain {
+                probe.insert("strain".into(), numbers(strain));
+            }
+            if let Some(stress) = &p.stress {
+                probe.insert("stress".into(), numbers(stress));
+            }
+            if let Some(layer) = p.layer {
+                probe.insert("layer".into(), layer.into());
+            }
+            probes.insert(p.name.clone(), Value::Object(probe));
         }
         json!({
             "scene": self.scene,
@@ -207,6 +222,17 @@ impl Report {
             let parts: Vec<String> =
                 p.displacement.iter().zip(names).map(|(u, n)| format!("{n} = {u:+.6e} m")).collect();
             s += &format!("probe {:<6} at {}: {}\n", p.name, point(&p.position), parts.join(", "));
+            let voigt = |v: &[f64]| -> String {
+                let parts: Vec<String> = v.iter().map(|x| format!("{x:+.4e}")).collect();
+                parts.join(", ")
+            };
+            let layer = p.layer.map_or(String::new(), |k| format!(" (layer {k})"));
+            if let Some(strain) = &p.strain {
+                s += &format!("      strain{layer} [11, 22, 33, 23, 13, 12]: {}\n", voigt(strain));
+            }
+            if let Some(stress) = &p.stress {
+                s += &format!("      stress{layer} [11, 22, 33, 23, 13, 12]: {} Pa\n", voigt(stress));
+            }
         }
         for r in &self.reactions {
             s += &format!("reaction     at {}: {}\n", r.at.text(), forces(&r.force));
@@ -340,6 +366,9 @@ mod tests {
                 position: vec![2.0, 0.0],
                 displacement: vec![-0.1, -0.5],
                 rotation: None,
+                strain: Some(vec![1e-3, 0.0, 0.0, 0.0, 0.0, 2e-4]),
+                stress: None,
+                layer: Some(0),
             }],
             reactions: vec![ReactionResult { at: SupportAt::Boundary("x=0".into()), force: vec![0.0, 0.5] }],
             applied_load: vec![0.0, -0.5],
@@ -359,6 +388,9 @@ mod tests {
         assert_eq!(j["timing"]["newton_iterations"], 42);
         assert_eq!(j["timing"]["factorisation_s"], 0.005);
         assert_eq!(j["timing"]["threads"], 2);
+        assert_eq!(j["probes"]["tip"]["strain"].as_array().map(Vec::len), Some(6));
+        assert_eq!(j["probes"]["tip"]["layer"], 0);
+        assert!(j["probes"]["tip"].get("stress").is_none() && j["probes"]["tip"].get("rotation").is_none());
         assert_eq!(j["reactions"][0]["at"], "x=0");
         assert_eq!(j["reactions"][0]["force"][1], 0.5);
         assert_eq!(j["applied_load"][1], -0.5);

@@ -16,8 +16,8 @@ pub use boundary::{BOUNDARY_TOLERANCE, parse_boundary};
 pub use load::{load_file, load_str};
 pub use schema::{
     Analysis, AnalysisKind, Body, Boundary, Connection, Continuity, ElementType, IntegrationKind, KernelChoice, Layer,
-    LayerElements, LayerSupports, Load, LoadKind, LoadSpec, Material, MaterialModel, Plane, Probe, Scene, Support,
-    SupportKind,
+    LayerElements, LayerSupports, Load, LoadKind, LoadSpec, Material, MaterialModel, PROBE_QUANTITIES, Plane, Probe,
+    Scene, Support, SupportKind,
 };
 pub use validate::{INSIDE_TOLERANCE, MAX_COUNT, validate};
 pub use values::{Constants, Elements, LoadAt};

@@ -579,4 +579,19 @@ pub struct Probe {
     pub name: String,
     /// `at`: material point in the reference configuration, m (2 components for beam2d).
     pub at: Vec<f64>,
+    /// `quantities`: what to report at the point, from [`PROBE_QUANTITIES`] (default `["displacement"]`;
+    /// `displacement` — and for beam3d `rotation` — is always reported).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantities: Option<Vec<String>>,
+}
+
+/// The names `probes[i].quantities` accepts: `displacement`, `rotation` (beam3d), `strain` (Green–Lagrange) and
+/// `stress` (second Piola–Kirchhoff), both in the layer's material frame.
+pub const PROBE_QUANTITIES: [&str; 4] = ["displacement", "rotation", "strain", "stress"];
+
+impl Probe {
+    /// Whether `quantities` asks for `name`.
+    pub fn wants(&self, name: &str) -> bool {
+        self.quantities.as_ref().is_some_and(|q| q.iter().any(|n| n == name))
+    }
 }

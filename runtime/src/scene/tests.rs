@@ -126,6 +126,8 @@ fn bad_values_name_their_key() {
         (with("force = [0.0, -155250.0]", ""), "loads[0].force"),
         (with("acceleration = [0.0, -9.81]", "acceleration = [0.0, -9.81]\nat = [1.0, 0.0]"), "loads[1].at"),
         (with("name = \"tip\"", "name = \"\""), "probes[0].name"),
+        (with("name = \"tip\"", "name = \"tip\"\nquantities = [\"strain\", \"stres\"]"), "probes[0].quantities[1]"),
+        (with("name = \"tip\"", "name = \"tip\"\nquantities = [\"rotation\"]"), "probes[0].quantities[0]"),
         (with("at = \"x=0\"", "at = \"x=0.5\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"y=0\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"left\""), "supports[0].at"),
@@ -148,6 +150,9 @@ fn bad_values_name_their_key() {
     // numeric boundaries equal to 0 or L are accepted
     let s = load_str(&with("at = \"x=0\"", "at = \"x=2.0\""), "a").unwrap();
     assert_eq!(s.supports[0].boundary(&s.body), Some(Boundary::XEnd));
+    // probe quantities: optional, known names
+    let s = load_str(&with("name = \"tip\"", "name = \"tip\"\nquantities = [\"stress\", \"strain\"]"), "a").unwrap();
+    assert!(s.probes[0].wants("strain") && s.probes[0].wants("stress") && !s.probes[0].wants("rotation"));
     // a probe on the top surface, within slack
     load_str(&with("name = \"tip\"\nat = [2.0, 0.0]", "name = \"tip\"\nat = [2.0, 0.05]"), "a").unwrap();
 }

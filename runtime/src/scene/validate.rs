@@ -402,6 +402,21 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
         let what = names(body.dimension(), "(x, y)", "(x, y, z)");
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.element.name())?;
         inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
+        for (j, q) in p.quantities.iter().flatten().enumerate() {
+            let known = super::schema::PROBE_QUANTITIES.contains(&q.as_str());
+            if !known || (q == "rotation" && body.element != ElementType::Beam3d) {
+                let accepted = if body.element == ElementType::Beam3d {
+                    "\"displacement\", \"rotation\", \"strain\", \"stress\""
+                } else {
+                    "\"displacement\", \"strain\", \"stress\" (\"rotation\": beam3d)"
+                };
+                return Err(value_error(
+                    file,
+                    &format!("{key}.quantities[{j}]"),
+                    format!("unknown probe quantity {q:?} (accepted: {accepted})"),
+                ));
+            }
+        }
     }
     Ok(())
 }
