@@ -85,3 +85,9 @@ pub enum Error {
 
 /// Result with the runtime's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// An [`Error::SceneValue`] for `key` in `file` (a scene file, or [`crate::problem::CODE_SOURCE`]): the one
+/// constructor of value errors, used by the problem's validation, the scene lowering and the pipeline.
+pub(crate) fn value_error(file: &str, key: &str, message: impl Into<String>) -> Error {
+    Error::SceneValue { file: file.to_owned(), key: key.to_owned(), message: message.into() }
+}

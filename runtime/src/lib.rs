@@ -11,6 +11,7 @@ pub mod kernel;
 pub mod material;
 pub mod model;
 mod pipeline;
+pub mod problem;
 pub mod quadrature;
 pub mod report;
 pub mod scene;

@@ -1,0 +1,384 @@
+//! The problem's validation: ranges, points inside the body, and choices one element family or layout does
+//! not take. The first problem found is returned as [`Error::SceneValue`] naming its scene key
+//! (`body.layers[1].thickness`); the scene lowering reports the shapes the types cannot hold (a number where an
+//! array is needed, an unknown material name) and then runs this.
+
+use std::collections::BTreeSet;
+
+use super::checks::{
+    bad_component, count_in, finite, finite_vector, names, non_negative, not_available, point, positive,
+    unavailable_integration, value_error,
+};
+use super::{
+    Analysis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration, LayerElements, Load, Material,
+    MaterialLaw, Probe, Problem, Support, SupportAt, SupportKind,
+};
+use crate::error::Error;
+
+/// Largest accepted element count along one direction (and load steps, iterations).
+pub const MAX_COUNT: usize = 1_000_000;
+
+/// Relative slack (to the body's size) when checking that probes, point loads and point supports lie inside
+/// the body.
+pub const INSIDE_TOLERANCE: f64 = 1e-9;
+
+/// Checks a problem; `file` names it in errors.
+pub(crate) fn problem(p: &Problem, file: &str) -> Result<(), Error> {
+    analysis(&p.analysis, file)?;
+    body(&p.body, file)?;
+    let mut seen = BTreeSet::new();
+    for layer in &p.body.layup.layers {
+        if seen.insert(layer.material.name.as_str()) {
+            material(&layer.material, p.body.kind, file)?;
+        }
+    }
+    for (i, s) in p.supports.iter().enumerate() {
+        support(s, &format!("supports[{i}]"), &p.body, file)?;
+    }
+    for (i, l) in p.loads.iter().enumerate() {
+        load(l, &format!("loads[{i}]"), &p.body, file)?;
+    }
+    probes(&p.probes, &p.body, file)
+}
+
+fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
+    count_in(file, "analysis.load_steps", a.load_steps, 1, MAX_COUNT)?;
+    count_in(file, "analysis.max_iterations", a.max_iterations, 1, MAX_COUNT)?;
+    if let Some(threads) = a.threads {
+        count_in(file, "analysis.threads", threads, 1, 1024)?;
+    }
+    if let Some(tol) = a.tolerance
+        && !(tol.is_finite() && tol > 0.0 && tol < 1.0)
+    {
+        return Err(value_error(
+            file,
+            "analysis.tolerance",
+            format!("must be a number between 0 and 1 (exclusive), got {tol}"),
+        ));
+    }
+    Ok(())
+}
+
+fn body(b: &Body, file: &str) -> Result<(), Error> {
+    positive(file, "body.length", b.length)?;
+    positive(file, "body.width", b.width)?;
+    match b.elements {
+        Elements::Grid([nx, ny]) if b.kind == BodyKind::Plate => {
+            count_in(file, "body.elements[0]", nx, 1, MAX_COUNT)?;
+            count_in(file, "body.elements[1]", ny, 1, MAX_COUNT)?;
+        }
+        Elements::Count(_) if b.kind == BodyKind::Plate => {
+            return Err(value_error(file, "body.elements", "a plate takes a grid [nx, ny] (elements along x and y)"));
+        }
+        Elements::Count(n) => count_in(file, "body.elements", n, 1, MAX_COUNT)?,
+        Elements::Grid(_) => {
+            return Err(value_error(
+                file,
+                "body.elements",
+                "a grid [nx, ny] is for plates; a beam takes one element count along x",
+            ));
+        }
+    }
+    if b.kind == BodyKind::Beam2d && b.integration_kind() != Integration::Full {
+        return Err(unavailable_integration(file, b.integration_kind().name(), b.kind.name(), false));
+    }
+    // One element per column (the multi-layer element for C1, the C0 column kernel for C0) is connection type 1.
+    let combined_possible = b.connection == Connection::Type1;
+    if b.layer_elements == LayerElements::Combined && !combined_possible {
+        return Err(value_error(
+            file,
+            "body.layer_elements",
+            "\"combined\" (one element per column: the multi-layer element for C1, the C0 column for C0) is \
+             connection \"type1\" only; use \"separate\" or \"auto\"",
+        ));
+    }
+    if b.layer_elements == LayerElements::Combined
+        && b.continuity == Continuity::C0
+        && b.kind != BodyKind::Beam2d
+        && b.layup.len() > 1
+    {
+        return Err(value_error(
+            file,
+            "body.layer_elements",
+            format!(
+                "\"combined\" with continuity \"C0\" is the C0 column kernel, which exists for beam2d only; a {} C0 \
+                 laminate uses \"separate\" (or \"auto\") layer elements",
+                b.kind.name()
+            ),
+        ));
+    }
+    // Layers keep their own fields unless they are one multi-layer (C1) element.
+    let own_fields =
+        b.layer_elements == LayerElements::Separate || !combined_possible || b.continuity == Continuity::C0;
+    if b.layer_supports.is_some() && !own_fields {
+        return Err(value_error(
+            file,
+            "body.layer_supports",
+            "applies to layers with their own fields (layer_elements = \"separate\", connection \"type2\" or \
+             continuity \"C0\"); a combined multi-layer element has one node per cross-section",
+        ));
+    }
+    if b.layup.is_empty() {
+        return Err(value_error(
+            file,
+            "body.layers",
+            "at least one layer is needed: add a [[body.layers]] table with thickness and material",
+        ));
+    }
+    for (i, layer) in b.layup.layers.iter().enumerate() {
+        positive(file, &format!("body.layers[{i}].thickness"), layer.thickness)?;
+        finite(file, &format!("body.layers[{i}].angle"), layer.angle_deg)?;
+    }
+    if let Some(radius) = b.radius {
+        curved_body(b, radius, file)?;
+    }
+    Ok(())
+}
+
+/// A curved body (`body.radius`, every element family): R > H/2 (the inner face keeps a positive reference
+/// volume), and a single layer or connection type 1 (type 2 laminates are not available curved).
+fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
+    positive(file, "body.radius", radius)?;
+    let h = b.total_thickness();
+    if radius <= 0.5 * h {
+        return Err(value_error(
+            file,
+            "body.radius",
+            format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
+        ));
+    }
+    if b.layup.len() > 1 && b.connection == Connection::Type2 {
+        return Err(value_error(
+            file,
+            "body.radius",
+            "a curved laminate takes connection \"type1\" (any continuity and layer_elements); connection \
+             \"type2\" with more than one layer is not available curved",
+        ));
+    }
+    Ok(())
+}
+
+const SVK_KEYS: &str = "model, youngs_modulus, poisson_ratio, density, plane (beam2d only)";
+const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, density, plane (beam2d only)";
+
+/// The checks of one material (`materials.NAME`) used by a body of `kind`.
+pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), Error> {
+    let key = format!("materials.{}", m.name);
+    non_negative(file, &format!("{key}.density"), m.density())?;
+    let unused_plane = |keys: &str| {
+        value_error(file, &format!("{key}.plane"), format!("is not used with a 3D element (keys: {keys})"))
+    };
+    match m.law {
+        MaterialLaw::Svk { youngs_modulus, poisson_ratio, plane, .. } => {
+            positive(file, &format!("{key}.youngs_modulus"), youngs_modulus)?;
+            poisson(poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
+            if plane.is_some() && kind != BodyKind::Beam2d {
+                return Err(unused_plane(SVK_KEYS));
+            }
+            Ok(())
+        }
+        MaterialLaw::Orthotropic { youngs_modulus, poisson_ratio, shear_modulus, plane, .. } => {
+            for (name, v) in [("youngs_modulus", youngs_modulus), ("shear_modulus", shear_modulus)] {
+                for (i, x) in v.iter().enumerate() {
+                    positive(file, &format!("{key}.{name}[{i}]"), *x)?;
+                }
+            }
+            for (i, x) in poisson_ratio.iter().enumerate() {
+                finite(file, &format!("{key}.poisson_ratio[{i}]"), *x)?;
+            }
+            if plane.is_some() && kind != BodyKind::Beam2d {
+                return Err(unused_plane(ORTHO_KEYS));
+            }
+            match m.orthotropic_ply().map(|ply| ply.check()) {
+                Some(Err(message)) => Err(value_error(file, &format!("{key}.poisson_ratio"), message)),
+                _ => Ok(()),
+            }
+        }
+    }
+}
+
+fn poisson(nu: f64, key: &str, file: &str) -> Result<(), Error> {
+    if nu.is_finite() && nu > -1.0 && nu < 0.5 {
+        Ok(())
+    } else {
+        Err(value_error(file, key, format!("must satisfy −1 < ν < 0.5, got {nu}")))
+    }
+}
+
+fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error> {
+    let at = match &s.at {
+        SupportAt::Point(point) => return point_support(s, point, key, body, file),
+        SupportAt::Boundary(at) => *at,
+    };
+    if s.components.is_some() {
+        return Err(value_error(
+            file,
+            &format!("{key}.components"),
+            "is for point supports (at = a material point); a boundary support holds its kind's coordinates",
+        ));
+    }
+    if matches!(at, Boundary::YStart | Boundary::YEnd) && body.kind != BodyKind::Plate {
+        return Err(value_error(
+            file,
+            &format!("{key}.at"),
+            format!(
+                "{:?} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
+                at.to_string(),
+                body.kind.name()
+            ),
+        ));
+    }
+    if s.kind == SupportKind::SimplySupported && body.kind != BodyKind::Plate {
+        return Err(not_available(
+            file,
+            &format!("{key}.kind"),
+            "support \"simply_supported\"",
+            "\"clamped\", \"pinned\"",
+        ));
+    }
+    Ok(())
+}
+
+/// A point support: `pinned` only, a finite material point inside the body, and distinct known components.
+fn point_support(s: &Support, point: &[f64], key: &str, body: &Body, file: &str) -> Result<(), Error> {
+    let dim = body.dimension();
+    if s.kind != SupportKind::Pinned {
+        return Err(value_error(
+            file,
+            &format!("{key}.kind"),
+            format!(
+                "a support at a material point holds its displacement: use \"pinned\" (\"{}\" acts on a boundary such as \"x=0\")",
+                s.kind.name()
+            ),
+        ));
+    }
+    let what = names(dim, "(x, y)", "(x, y, z)");
+    finite_vector(file, &format!("{key}.at"), point, dim, what, body.kind.name())?;
+    inside(point, &format!("{key}.at"), &format!("point support {key}"), body, file)?;
+    if let Some(components) = &s.components {
+        let mut seen = Vec::new();
+        for (j, c) in components.iter().enumerate() {
+            if c.index() >= dim || seen.contains(c) {
+                return Err(bad_component(file, key, j, c.name(), dim));
+            }
+            seen.push(*c);
+        }
+        if components.is_empty() {
+            let axes = &["x", "y", "z"][..dim];
+            return Err(value_error(file, &format!("{key}.components"), format!("hold at least one of {axes:?}")));
+        }
+    }
+    Ok(())
+}
+
+fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
+    let dim = body.dimension();
+    let element = body.kind.name();
+    match l {
+        Load::Point { at, force } => {
+            finite_vector(file, &format!("{key}.at"), at, dim, names(dim, "(x, y)", "(x, y, z)"), element)?;
+            finite_vector(file, &format!("{key}.force"), force, dim, names(dim, "(fx, fy)", "(fx, fy, fz)"), element)?;
+            inside(at, &format!("{key}.at"), &format!("point load {key}"), body, file)
+        }
+        Load::Gravity { acceleration } => finite_vector(
+            file,
+            &format!("{key}.acceleration"),
+            acceleration,
+            dim,
+            names(dim, "(gx, gy)", "(gx, gy, gz)"),
+            element,
+        ),
+        Load::Moment { at, moment } if body.kind == BodyKind::Beam3d => {
+            if !matches!(at, Boundary::XStart | Boundary::XEnd) {
+                return Err(value_error(
+                    file,
+                    &format!("{key}.at"),
+                    format!("{:?}: a beam moment acts at \"x=0\" or \"x=L\"", at.to_string()),
+                ));
+            }
+            finite_vector(file, &format!("{key}.moment"), moment, 3, "(mx, my, mz)", "beam3d")
+        }
+        Load::Moment { .. } => Err(not_available(
+            file,
+            &format!("{key}.kind"),
+            &format!("load \"moment\" for {element}"),
+            "\"point\", \"gravity\" (moments: beam3d)",
+        )),
+    }
+}
+
+fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
+    let mut seen: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
+    for (i, p) in probes.iter().enumerate() {
+        let key = format!("probes[{i}]");
+        if p.name.trim().is_empty() {
+            return Err(value_error(file, &format!("{key}.name"), "a probe needs a non-empty name"));
+        }
+        if let Some(j) = seen.insert(&p.name, i) {
+            return Err(value_error(
+                file,
+                &format!("{key}.name"),
+                format!("duplicate probe name {:?} (also probes[{j}])", p.name),
+            ));
+        }
+        let what = names(body.dimension(), "(x, y)", "(x, y, z)");
+        finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
+        inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
+    }
+    Ok(())
+}
+
+/// A material point must lie inside the body (with [`INSIDE_TOLERANCE`] relative slack): beam2d 0 ≤ x ≤ L,
+/// −H/2 ≤ y ≤ H/2; beam3d also −W/2 ≤ z ≤ W/2; plate 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2.
+fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<(), Error> {
+    let (l, w, h) = (body.length, body.width, body.total_thickness());
+    let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
+    let tol = INSIDE_TOLERANCE;
+    let (ok, spans) = match body.kind {
+        BodyKind::Beam2d => {
+            let (x, y) = (c(0), c(1));
+            let (sx, sy) = (tol * l, tol * h);
+            (
+                x >= -sx && x <= l + sx && y.abs() <= 0.5 * h + sy,
+                format!(
+                    "the body, which spans 0 ≤ x ≤ {l} and {} ≤ y ≤ {} (y = 0 is the mid-surface)",
+                    -0.5 * h,
+                    0.5 * h
+                ),
+            )
+        }
+        BodyKind::Plate => {
+            let (x, y, z) = (c(0), c(1), c(2));
+            (
+                x >= -tol * l
+                    && x <= l * (1.0 + tol)
+                    && y >= -tol * w
+                    && y <= w * (1.0 + tol)
+                    && z.abs() <= 0.5 * h * (1.0 + tol),
+                format!(
+                    "the plate, which spans 0 ≤ x ≤ {l}, 0 ≤ y ≤ {w} and {} ≤ z ≤ {} (z = 0 is the mid-surface)",
+                    -0.5 * h,
+                    0.5 * h
+                ),
+            )
+        }
+        BodyKind::Beam3d => {
+            let (x, y, z) = (c(0), c(1), c(2));
+            (
+                x >= -tol * l
+                    && x <= l * (1.0 + tol)
+                    && y.abs() <= 0.5 * h * (1.0 + tol)
+                    && z.abs() <= 0.5 * w * (1.0 + tol),
+                format!(
+                    "the beam, which spans 0 ≤ x ≤ {l}, {} ≤ y ≤ {} and {} ≤ z ≤ {} (y = 0 is the laminate \
+                     mid-surface, z = 0 the width centre)",
+                    -0.5 * h,
+                    0.5 * h,
+                    -0.5 * w,
+                    0.5 * w
+                ),
+            )
+        }
+    };
+    if ok { Ok(()) } else { Err(value_error(file, key, format!("{what} at {} is outside {spans}", point(at)))) }
+}
