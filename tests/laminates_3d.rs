@@ -506,10 +506,10 @@ fn unsupported_3d_combinations_name_the_key() {
                 Ok(_) => panic!("{}: `{extra}` should be rejected", body.element),
             }
         }
-        // a scene edited in code after validation: the pipeline names the key too
+        // a problem edited in code after lowering: the run validates it and names the key too
         let mut s = scene::load_str(&body.text(), "ok.toml").expect("valid scene");
-        s.body.continuity = scene::Continuity::C0;
-        s.body.layer_elements = scene::LayerElements::Combined;
+        s.body.continuity = laminate_ancf::problem::Continuity::C0;
+        s.body.layer_elements = laminate_ancf::problem::LayerElements::Combined;
         match run_scene(&s, "edited.toml") {
             Err(Error::SceneValue { key, .. }) => assert_eq!(key, "body.layer_elements"),
             other => panic!("expected a SceneValue error, got {:?}", other.map(|r| r.dofs)),

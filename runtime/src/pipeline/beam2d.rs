@@ -1,5 +1,5 @@
 //! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
-//! probes of a scene on a [`Beam2dMesh`].
+//! probes of a problem on a [`Beam2dMesh`].
 //!
 //! Layout from the scene ([`super::layer_layout`], shared with beam3d and plate): connection type 1 runs one
 //! element per column by default (`layer_elements = "auto"` or `"combined"`): with `continuity = "C1"` the
@@ -15,28 +15,28 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, kernel_choice, layer_layout,
-    scene_layers, singular_ply, value_error,
+    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, layer_layout, scene_layers,
+    singular_ply, value_error,
 };
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
 use crate::model::laminate::axis_unit;
 use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine};
-use crate::scene::{LoadSpec, Scene, SupportKind};
+use crate::problem::{Load, Problem, SupportAt, SupportKind};
 
-/// Build the model of a validated beam2d scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let mut layers = Vec::with_capacity(body.layers.len());
-    for layer in scene_layers(scene, file, 1)? {
+/// Build the model of a validated beam2d problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let mut layers = Vec::with_capacity(body.layup.len());
+    for layer in scene_layers(problem, file, 1)? {
         match layer.law {
             LayerLaw::Isotropic(iso) => {
                 let (lambda, mu) = iso.planar_lame();
                 layers.push(Beam2dLayer::isotropic(layer.thickness, lambda, mu, iso.density));
             }
             LayerLaw::Ply { stiffness, density } => {
-                let plane: Plane = layer.material.plane.unwrap_or_default().into();
+                let plane: Plane = layer.material.plane();
                 let c = planar_stiffness(&stiffness, plane);
                 if c.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(singular_ply(file, &layer.key, layer.name));
@@ -67,7 +67,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         geometry: if body.radius.is_some() { Geometry::General } else { Geometry::Prismatic },
         column: None,
     };
-    let choice = kernel_choice(body.kernel);
+    let choice = body.kernel;
     let (kernel, notice) = match layout {
         Beam2dLayout::C0Column => kernel::select_column(key, beam.reference_layer(), choice),
         _ => kernel::select(key, choice),
@@ -83,22 +83,22 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let mut mesh =
         Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
 
-    for (i, support) in scene.supports.iter().enumerate() {
-        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
-        if let Some(at) = support.point() {
+    for (i, support) in problem.supports.iter().enumerate() {
+        let label = support.label(i);
+        if let SupportAt::Point(at) = &support.at {
             let (x, y) = (at[0], at[1]);
             let load = |m: &mut Beam2dMesh, c: usize| m.point_load(x, y, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(2), &label);
             continue;
         }
-        let node = mesh.end_node(beam_support_end(file, body, i, support)?);
+        let node = mesh.end_node(beam_support_end(file, i, support)?);
         let kind = if support.kind == SupportKind::Clamped { Beam2dSupport::Clamped } else { Beam2dSupport::Pinned };
-        mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
+        mesh.support(node, kind, &label);
     }
-    for (i, load) in scene.loads.iter().enumerate() {
-        match load.spec() {
-            Some(LoadSpec::Point { at, force }) => mesh.point_load(at[0], at[1], [force[0], force[1]]),
-            Some(LoadSpec::Gravity { acceleration }) => mesh.gravity([acceleration[0], acceleration[1]]),
+    for (i, load) in problem.loads.iter().enumerate() {
+        match load {
+            Load::Point { at, force } => mesh.point_load(at[0], at[1], [force[0], force[1]]),
+            Load::Gravity { acceleration } => mesh.gravity([acceleration[0], acceleration[1]]),
             _ => return Err(value_error(file, &format!("loads[{i}]"), "this load is not available for beam2d yet")),
         }
     }
@@ -106,7 +106,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let rigid_modes = mesh.rigid_body_modes();
     let columns = mesh.body.elements;
     let mesh = Rc::new(mesh);
-    let probes = scene
+    let probes = problem
         .probes
         .iter()
         .map(|p| {

@@ -1,5 +1,5 @@
 //! Spatial laminated beams (beam3d): layers, layout (connection, continuity, layer elements), supports, loads and
-//! probes of a scene on a [`Beam3dMesh`].
+//! probes of a problem on a [`Beam3dMesh`].
 //!
 //! Layers stack along y (bottom first, y = 0 the laminate mid-surface), the width runs along z. Layout as for
 //! beam2d ([`super::spatial_layer_layout`]): `connection = "type1"` + `continuity = "C1"` runs one combined multi-layer
@@ -23,24 +23,23 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, hold_point, kernel_choice, scene_layers,
-    spatial_layer_layout, value_error,
+    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, hold_point, scene_layers, spatial_layer_layout, value_error,
 };
 use crate::error::Result;
-use crate::kernel::{self, Geometry, Integration, KernelKey};
+use crate::kernel::{self, Geometry, KernelKey};
 use crate::model::laminate::axis_unit;
 use crate::model::{
     Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, LayerLayout, PoissonSampling, ReferenceLine,
 };
-use crate::scene::{Boundary, IntegrationKind, LoadSpec, Scene, SupportKind, parse_boundary};
+use crate::problem::{Boundary, Load, Problem, SupportAt, SupportKind};
 
 /// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
 const PLY_SHEAR_CORRECTION: f64 = 5.0 / 6.0;
 
-/// Build the model of a validated beam3d scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let layers: Vec<Beam3dLayer> = scene_layers(scene, file, 1)?
+/// Build the model of a validated beam3d problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let layers: Vec<Beam3dLayer> = scene_layers(problem, file, 1)?
         .into_iter()
         .map(|layer| match layer.law {
             LayerLaw::Isotropic(iso) => {
@@ -60,20 +59,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             },
         })
         .collect();
-    let integration = match body.integration_kind() {
-        IntegrationKind::Full => Integration::Full,
-        IntegrationKind::PoissonSplit => Integration::PoissonSplit,
-        other => {
-            return Err(value_error(
-                file,
-                "body.integration",
-                format!(
-                    "integration {:?} is not available for beam3d (available: \"full\", \"poisson_split\")",
-                    other.name()
-                ),
-            ));
-        }
-    };
+    let integration = body.integration_kind();
     let beam = Beam3dBody {
         length: body.length,
         width: body.width,
@@ -86,45 +72,43 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let line = ReferenceLine::from_radius(body.radius);
     let key = if layout == LayerLayout::MultiLayerElement { beam.kernel_key() } else { beam.layer_kernel_key() };
     let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
-    let (kernel, notice) =
-        kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
+    let (kernel, notice) = kernel::select(key, body.kernel).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
     let mut mesh = Beam3dMesh::with_reference_line(beam, layout, support_layers, kernel, line)
         .map_err(|m| value_error(file, "body.radius", m))?;
 
-    for (i, support) in scene.supports.iter().enumerate() {
-        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
-        if let Some(at) = support.point() {
+    for (i, support) in problem.supports.iter().enumerate() {
+        let label = support.label(i);
+        if let SupportAt::Point(at) = &support.at {
             let (x, y, z) = (at[0], at[1], at[2]);
             let load = |m: &mut Beam3dMesh, c: usize| m.point_load(x, y, z, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
             continue;
         }
-        let node = mesh.end_node(beam_support_end(file, body, i, support)?);
+        let node = mesh.end_node(beam_support_end(file, i, support)?);
         let kind = if support.kind == SupportKind::Clamped { Beam3dSupport::Clamped } else { Beam3dSupport::Pinned };
-        mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
+        mesh.support(node, kind, &label);
     }
-    for (i, load) in scene.loads.iter().enumerate() {
+    for (i, load) in problem.loads.iter().enumerate() {
         let place = format!("loads[{i}]");
         let v3 = |v: &[f64]| match v {
             [a, b, c] => Ok([*a, *b, *c]),
             _ => Err(value_error(file, &place, "a beam3d load needs 3 components")),
         };
-        match load.spec() {
-            Some(LoadSpec::Point { at, force }) => {
+        match load {
+            Load::Point { at, force } => {
                 let [x, y, z] = v3(at)?;
                 mesh.point_load(x, y, z, v3(force)?);
             }
-            Some(LoadSpec::Gravity { acceleration }) => mesh.gravity(v3(acceleration)?),
-            Some(LoadSpec::Moment { at, moment }) => {
-                let x = match parse_boundary(at, body.length, body.width) {
-                    Ok(Boundary::XStart) => 0.0,
-                    Ok(Boundary::XEnd) => body.length,
+            Load::Gravity { acceleration } => mesh.gravity(v3(acceleration)?),
+            Load::Moment { at, moment } => {
+                let x = match at {
+                    Boundary::XStart => 0.0,
+                    Boundary::XEnd => body.length,
                     _ => return Err(value_error(file, &format!("{place}.at"), "a moment acts at x=0 or x=L")),
                 };
                 mesh.moment(x, v3(moment)?);
             }
-            None => return Err(value_error(file, &place, "invalid load")),
         }
     }
 
@@ -132,7 +116,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let columns = mesh.columns();
     let model = mesh.model.clone();
     let mesh = Rc::new(mesh);
-    let probes = scene
+    let probes = problem
         .probes
         .iter()
         .map(|p| {

@@ -1,5 +1,7 @@
-//! The one-way pipeline of a scene: scene → model → constraint elimination → kernels → reduced assembly →
+//! The one-way pipeline of a problem: problem → model → constraint elimination → kernels → reduced assembly →
 //! solver → results. Each element family builds its model in its own file; solving and reporting are shared.
+//! The pipeline reads the typed [`Problem`] only (a scene file is lowered into one first), after one
+//! [`Problem::validate_in`].
 
 mod beam2d;
 mod beam3d;
@@ -8,12 +10,13 @@ mod plate;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+pub(crate) use crate::error::value_error;
 use crate::error::{Error, Result};
-use crate::kernel::{KernelChoice, KernelOrigin};
+use crate::kernel::KernelOrigin;
 use crate::material::IsotropicSvk;
 use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
+use crate::problem::{self, BodyKind, Boundary, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
-use crate::scene::{self, ElementType, Scene};
 use crate::solver::{StaticOptions, solve_static};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
@@ -46,23 +49,15 @@ pub struct BuiltModel {
     pub probes: Vec<ProbeEvaluator>,
 }
 
-/// A `SceneValue` error.
-pub(crate) fn value_error(file: &str, key: &str, message: impl Into<String>) -> Error {
-    Error::SceneValue { file: file.into(), key: key.into(), message: message.into() }
-}
-
-/// A beam support's cross-section end (`true` for x = L), checked: beams hold whole cross-sections at x = 0 or
-/// x = L, clamped or pinned. Shared by the beam2d and beam3d builders.
-pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support: &scene::Support) -> Result<bool> {
-    let boundary = support
-        .boundary(body)
-        .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
-    let at_end = match boundary {
-        scene::Boundary::XStart => false,
-        scene::Boundary::XEnd => true,
+/// A beam support's cross-section end (`true` for x = L): beams hold whole cross-sections at x = 0 or x = L,
+/// clamped or pinned (validated; the errors only keep the match total). Shared by the beam2d and beam3d builders.
+pub(crate) fn beam_support_end(file: &str, i: usize, support: &problem::Support) -> Result<bool> {
+    let at_end = match support.at {
+        SupportAt::Boundary(Boundary::XStart) => false,
+        SupportAt::Boundary(Boundary::XEnd) => true,
         _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
     };
-    if support.kind == scene::SupportKind::SimplySupported {
+    if support.kind == problem::SupportKind::SimplySupported {
         return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
     }
     Ok(at_end)
@@ -119,17 +114,10 @@ pub(crate) enum SceneLayout {
 /// body is the single-layer element. Type 2 is always separate layer elements. Supports of layers with their
 /// own fields follow `layer_supports` (default `every_layer` for type 2, `reference` for type 1). A combination
 /// no layout serves is an error naming its key (validation rejects it first; this guards scenes built in code).
-pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> Result<(SceneLayout, SupportLayers)> {
-    let connection = match body.connection {
-        scene::Connection::Type1 => Connection::Type1,
-        scene::Connection::Type2 => Connection::Type2,
-    };
-    let continuity = match body.continuity {
-        scene::Continuity::C0 => Continuity::C0,
-        scene::Continuity::C1 => Continuity::C1,
-    };
+pub(crate) fn layer_layout(file: &str, body: &problem::Body, c0_columns: bool) -> Result<(SceneLayout, SupportLayers)> {
+    let (connection, continuity) = (body.connection, body.continuity);
     let type1 = connection == Connection::Type1;
-    let single = body.layers.len() == 1;
+    let single = body.layup.len() == 1;
     let layers = SceneLayout::Layers { connection, continuity };
     let one_per_column = match continuity {
         Continuity::C1 => SceneLayout::MultiLayerElement,
@@ -138,10 +126,10 @@ pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> 
         Continuity::C0 => layers,
     };
     let layout = match body.layer_elements {
-        scene::LayerElements::Auto if type1 => one_per_column,
-        scene::LayerElements::Auto | scene::LayerElements::Separate => layers,
-        scene::LayerElements::Combined if type1 && one_per_column != layers => one_per_column,
-        scene::LayerElements::Combined => {
+        problem::LayerElements::Auto if type1 => one_per_column,
+        problem::LayerElements::Auto | problem::LayerElements::Separate => layers,
+        problem::LayerElements::Combined if type1 && one_per_column != layers => one_per_column,
+        problem::LayerElements::Combined => {
             return Err(value_error(
                 file,
                 "body.layer_elements",
@@ -158,14 +146,15 @@ pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> 
         ));
     }
     let support_layers = match (body.layer_supports, connection) {
-        (Some(scene::LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
-        (Some(scene::LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
+        (Some(layers), _) => layers,
+        (None, Connection::Type2) => SupportLayers::EveryLayer,
+        (None, Connection::Type1) => SupportLayers::Reference,
     };
     Ok((layout, support_layers))
 }
 
 /// [`layer_layout`] for the 3D elements, which have no C0 column kernels: the model's [`LayerLayout`].
-pub(crate) fn spatial_layer_layout(file: &str, body: &scene::Body) -> Result<(LayerLayout, SupportLayers)> {
+pub(crate) fn spatial_layer_layout(file: &str, body: &problem::Body) -> Result<(LayerLayout, SupportLayers)> {
     let (layout, support_layers) = layer_layout(file, body, false)?;
     let layout = match layout {
         SceneLayout::MultiLayerElement => LayerLayout::MultiLayerElement,
@@ -177,7 +166,7 @@ pub(crate) fn spatial_layer_layout(file: &str, body: &scene::Body) -> Result<(La
     Ok((layout, support_layers))
 }
 
-/// A layer's constitutive law as the scene gives it, checked.
+/// A layer's constitutive law, resolved for the elements.
 pub(crate) enum LayerLaw {
     /// Isotropic St. Venant–Kirchhoff.
     Isotropic(IsotropicSvk),
@@ -191,40 +180,40 @@ pub(crate) enum LayerLaw {
     },
 }
 
-/// One layer of a scene: thickness, its `[materials.NAME]` table, its checked law, and the key naming it.
+/// One layer of a problem: thickness, its material, its resolved law, and the key naming it.
 pub(crate) struct SceneLayer<'a> {
     /// Thickness, m.
     pub thickness: f64,
-    /// The material's name and table.
+    /// The material's name and constants.
     pub name: &'a str,
-    pub material: &'a scene::Material,
-    /// Its checked law.
+    pub material: &'a problem::Material,
+    /// Its resolved law.
     pub law: LayerLaw,
     /// `body.layers[i].material`.
     pub key: String,
 }
 
-/// Every layer of the scene, bottom to top, its law resolved once for all elements: an unknown material, an
-/// invalid ply or a singular ply stiffness is an error naming `body.layers[i].material`. Plies turn about element
-/// axis `normal`, the stacking direction (beams: 1 = y, plates: 2 = z).
-pub(crate) fn scene_layers<'a>(scene: &'a Scene, file: &str, normal: usize) -> Result<Vec<SceneLayer<'a>>> {
-    let mut out = Vec::with_capacity(scene.body.layers.len());
-    for (i, layer) in scene.body.layers.iter().enumerate() {
+/// Every layer of the problem, bottom to top, its law resolved once for all elements: a singular ply stiffness
+/// is an error naming `body.layers[i].material`. Plies turn about element axis `normal`, the stacking direction
+/// (beams: 1 = y, plates: 2 = z).
+pub(crate) fn scene_layers<'a>(problem: &'a Problem, file: &str, normal: usize) -> Result<Vec<SceneLayer<'a>>> {
+    let mut out = Vec::with_capacity(problem.body.layup.len());
+    for (i, layer) in problem.body.layup.layers.iter().enumerate() {
         let key = format!("body.layers[{i}].material");
-        let name = &layer.material;
-        let material =
-            scene.materials.get(name).ok_or_else(|| value_error(file, &key, format!("no material `{name}`")))?;
-        let law = if let Some(iso) = material.isotropic_svk() {
-            LayerLaw::Isotropic(iso)
-        } else if let Some(ply) = material.orthotropic_ply() {
-            ply.check().map_err(|m| value_error(file, &key, format!("`{name}`: {m}")))?;
-            let stiffness = ply.element_stiffness(normal, layer.angle);
-            if stiffness.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(singular_ply(file, &key, name));
+        let material = &layer.material;
+        let name = material.name.as_str();
+        let law = match (material.isotropic_svk(), material.orthotropic_ply()) {
+            (Some(iso), _) => LayerLaw::Isotropic(iso),
+            (None, Some(ply)) => {
+                let stiffness = ply.element_stiffness(normal, layer.angle_deg);
+                if stiffness.iter().flatten().any(|v| !v.is_finite()) {
+                    return Err(singular_ply(file, &key, name));
+                }
+                LayerLaw::Ply { stiffness, density: ply.density }
             }
-            LayerLaw::Ply { stiffness, density: ply.density }
-        } else {
-            return Err(value_error(file, &key, format!("`{name}` is not an svk or orthotropic material")));
+            (None, None) => {
+                return Err(value_error(file, &key, format!("`{name}` is not an svk or orthotropic material")));
+            }
         };
         out.push(SceneLayer { thickness: layer.thickness, name, material, law, key });
     }
@@ -236,27 +225,39 @@ pub(crate) fn singular_ply(file: &str, key: &str, name: &str) -> Error {
     value_error(file, key, format!("`{name}`: the ply stiffness is singular"))
 }
 
-/// The scene's kernel choice in the runtime's terms.
-pub(crate) fn kernel_choice(choice: scene::KernelChoice) -> KernelChoice {
-    match choice {
-        scene::KernelChoice::Auto => KernelChoice::Auto,
-        scene::KernelChoice::Generated => KernelChoice::Generated,
-        scene::KernelChoice::Generic => KernelChoice::Generic,
-    }
+/// Validate and run `problem` (built in code, or lowered from a scene by [`crate::scene::load_str`] /
+/// [`crate::scene::load_file`]) and report its results; `source` names it in errors and the report (a scene's
+/// file name, or [`problem::CODE_SOURCE`]).
+pub fn run(problem: &Problem, source: &str) -> Result<Report> {
+    run_built(problem, source).map(|(report, _)| report)
 }
 
-/// Run a validated scene (from [`scene::load_str`] / [`scene::load_file`]) and report its results.
-pub fn run_scene(scene: &Scene, file: &str) -> Result<Report> {
-    let built = match scene.body.element {
-        ElementType::Beam2d => beam2d::build(scene, file)?,
-        ElementType::Beam3d => beam3d::build(scene, file)?,
-        ElementType::Plate => plate::build(scene, file)?,
+/// [`run`] under the name the command line and the tests use for scenes.
+pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
+    run(problem, file)
+}
+
+/// [`run`], also handing back the solved state and the evaluator of material points.
+pub(crate) fn run_built(problem: &Problem, source: &str) -> Result<(Report, SolvedState)> {
+    problem.validate_in(source)?;
+    let built = match problem.body.kind {
+        BodyKind::Beam2d => beam2d::build(problem, source)?,
+        BodyKind::Beam3d => beam3d::build(problem, source)?,
+        BodyKind::Plate => plate::build(problem, source)?,
     };
-    solve(scene, file, built)
+    solve(problem, source, built)
+}
+
+/// The solved nodal state of a run: raw coordinates e (current) and e0 (reference).
+pub struct SolvedState {
+    /// Current raw coordinates e.
+    pub coordinates: Vec<f64>,
+    /// Reference raw coordinates e0.
+    pub reference: Vec<f64>,
 }
 
 /// Support check, elimination, static solve and report — shared by every element family.
-fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
+fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
     let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
@@ -270,15 +271,15 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
         ));
     }
     let mut reduced = ReducedModel::new(&model, &reduction);
-    if let Some(threads) = scene.analysis.threads {
+    if let Some(threads) = problem.analysis.threads {
         reduced = reduced.with_threads(threads);
     }
     let mut options = StaticOptions {
-        load_steps: scene.analysis.load_steps,
-        max_iterations: scene.analysis.max_iterations,
+        load_steps: problem.analysis.load_steps,
+        max_iterations: problem.analysis.max_iterations,
         ..StaticOptions::default()
     };
-    if let Some(tol) = scene.analysis.tolerance {
+    if let Some(tol) = problem.analysis.tolerance {
         options.residual_tolerance = tol;
     }
     let solution = solve_static(&reduced, &options)?;
@@ -293,12 +294,12 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
             rotation: p.rotation.as_ref().map(|r| r(&e)),
         })
         .collect();
-    Ok(Report {
+    let report = Report {
         scene: file.to_string(),
-        analysis: scene.analysis.kind.name().to_string(),
-        element: scene.body.element.name().to_string(),
+        analysis: problem.analysis.kind.name().to_string(),
+        element: problem.body.kind.name().to_string(),
         elements: columns,
-        layers: scene.body.layers.len(),
+        layers: problem.body.layup.len(),
         raw_coordinates: model.n_coords,
         constraints: ConstraintCounts { rows: reduction.rows(), redundant: reduction.redundant() },
         dofs: reduction.n_reduced(),
@@ -315,5 +316,6 @@ fn solve(scene: &Scene, file: &str, built: BuiltModel) -> Result<Report> {
         timing: solution.timing,
         probes,
         notices,
-    })
+    };
+    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone() }))
 }

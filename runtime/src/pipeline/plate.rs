@@ -1,5 +1,5 @@
 //! Rectangular laminated plates (plate): layers, layout (connection, continuity, layer elements), supports, loads
-//! and probes of a scene on a [`PlateMesh`].
+//! and probes of a problem on a [`PlateMesh`].
 //!
 //! Layers stack along z (bottom first, z = 0 the laminate mid-surface). Layout as for beam2d
 //! ([`super::spatial_layer_layout`]): `connection = "type1"` + `continuity = "C1"` integrates every layer inside one
@@ -19,22 +19,20 @@
 
 use std::rc::Rc;
 
-use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, hold_point, kernel_choice, scene_layers, spatial_layer_layout, value_error,
-};
+use super::{BuiltModel, LayerLaw, ProbeEvaluator, hold_point, scene_layers, spatial_layer_layout, value_error};
 use crate::error::Result;
-use crate::kernel::{self, Geometry, KernelKey};
+use crate::kernel::{self, Geometry, Integration, KernelKey};
 use crate::model::laminate::axis_unit;
 use crate::model::{
     LayerLayout, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport,
     ReferenceLine,
 };
-use crate::scene::{Boundary, Elements, IntegrationKind, LoadSpec, Scene, SupportKind};
+use crate::problem::{Boundary, Elements, Load, Problem, SupportAt, SupportKind};
 
-/// Build the model of a validated plate scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let layers: Vec<PlateLayer> = scene_layers(scene, file, 2)?
+/// Build the model of a validated plate problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let layers: Vec<PlateLayer> = scene_layers(problem, file, 2)?
         .into_iter()
         .map(|layer| {
             let (stiffness, density) = match layer.law {
@@ -52,40 +50,27 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Elements::Count(_) => return Err(value_error(file, "body.elements", "a plate takes [nx, ny]")),
     };
     let integration = match body.integration_kind() {
-        IntegrationKind::Full => PlateIntegration::Full,
-        IntegrationKind::PoissonSplit => PlateIntegration::PoissonSplit,
-        other => {
-            return Err(value_error(
-                file,
-                "body.integration",
-                format!(
-                    "integration {:?} is not available for plates (available: \"full\", \"poisson_split\")",
-                    other.name()
-                ),
-            ));
-        }
+        Integration::Full => PlateIntegration::Full,
+        Integration::PoissonSplit => PlateIntegration::PoissonSplit,
     };
     let plate = PlateBody { length: body.length, width: body.width, elements, layers, integration };
     let (layout, support_layers) = spatial_layer_layout(file, body)?;
     let line = ReferenceLine::from_radius(body.radius);
     let key = if layout == LayerLayout::MultiLayerElement { plate.kernel_key() } else { plate.layer_kernel_key() };
     let key = KernelKey { geometry: if line.is_curved() { Geometry::General } else { Geometry::Prismatic }, ..key };
-    let (kernel, notice) =
-        kernel::select(key, kernel_choice(body.kernel)).map_err(|m| value_error(file, "body.kernel", m))?;
+    let (kernel, notice) = kernel::select(key, body.kernel).map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
     let mut mesh = PlateMesh::with_reference_line(plate, layout, support_layers, kernel, line)?;
 
-    for (i, support) in scene.supports.iter().enumerate() {
-        if let Some(at) = support.point() {
-            let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
+    for (i, support) in problem.supports.iter().enumerate() {
+        let label = support.label(i);
+        if let SupportAt::Point(at) = &support.at {
             let (x, y, z) = (at[0], at[1], at[2]);
             let load = |m: &mut PlateMesh, c: usize| m.point_load(x, y, z, axis_unit(c));
             hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(3), &label);
             continue;
         }
-        let boundary = support
-            .boundary(body)
-            .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
+        let SupportAt::Boundary(boundary) = support.at else { continue };
         let edge = match boundary {
             Boundary::XStart => PlateEdge::XStart,
             Boundary::XEnd => PlateEdge::XEnd,
@@ -97,16 +82,16 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             SupportKind::Pinned => PlateSupport::Pinned,
             SupportKind::SimplySupported => PlateSupport::SimplySupported,
         };
-        mesh.support(edge, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
+        mesh.support(edge, kind, &label);
     }
-    for (i, load) in scene.loads.iter().enumerate() {
+    for (i, load) in problem.loads.iter().enumerate() {
         let v3 = |v: &[f64]| [v.first().copied(), v.get(1).copied(), v.get(2).copied()];
-        match load.spec() {
-            Some(LoadSpec::Point { at, force }) => match (v3(at), v3(force)) {
+        match load {
+            Load::Point { at, force } => match (v3(at), v3(force)) {
                 ([Some(x), Some(y), Some(z)], [Some(fx), Some(fy), Some(fz)]) => mesh.point_load(x, y, z, [fx, fy, fz]),
                 _ => return Err(value_error(file, &format!("loads[{i}]"), "a plate point load needs 3 components")),
             },
-            Some(LoadSpec::Gravity { acceleration }) => match v3(acceleration) {
+            Load::Gravity { acceleration } => match v3(acceleration) {
                 [Some(gx), Some(gy), Some(gz)] => mesh.gravity([gx, gy, gz]),
                 _ => return Err(value_error(file, &format!("loads[{i}]"), "plate gravity needs 3 components")),
             },
@@ -118,7 +103,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
     let columns = mesh.body.elements[0] * mesh.body.elements[1];
     let model = mesh.model.clone();
     let mesh = Rc::new(mesh);
-    let probes = scene
+    let probes = problem
         .probes
         .iter()
         .map(|p| {

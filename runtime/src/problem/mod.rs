@@ -23,6 +23,7 @@ pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
 pub use probe::Probe;
 pub use support::{Axis, Boundary, Support, SupportAt, SupportKind};
+pub(crate) use validate::material as validate_material;
 pub use validate::{INSIDE_TOLERANCE, MAX_COUNT};
 
 pub use crate::kernel::{Integration, KernelChoice};

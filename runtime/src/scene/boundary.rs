@@ -1,6 +1,6 @@
 //! Boundary names in scene files: `"x=0"`, `"x=L"`, `"x=<number>"`, `"y=0"`, `"y=W"`, `"y=<number>"`.
 
-use super::schema::Boundary;
+use crate::problem::Boundary;
 
 /// Relative tolerance (to the body's size along that axis) for a numeric boundary position.
 pub const BOUNDARY_TOLERANCE: f64 = 1e-12;

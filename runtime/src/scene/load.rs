@@ -1,24 +1,29 @@
-//! Reading a scene: TOML text → [`Scene`] (schema errors with line and column) → validation.
+//! Reading a scene: TOML text → [`Scene`] (schema errors with line and column) → [`lower`] → [`Problem`].
 
 use std::path::Path;
 
+use super::lower::lower;
 use super::schema::Scene;
-use super::validate::validate;
 use crate::error::Error;
+use crate::problem::Problem;
 
-/// Parses and validates a scene from TOML text. `file` names the source in error messages.
-///
-/// Syntax and schema errors (bad TOML, unknown keys, wrong types, missing keys) are [`Error::SceneSyntax`] with
-/// line and column; out-of-range or inconsistent values are [`Error::SceneValue`] with the dotted key path.
-pub fn load_str(text: &str, file: &str) -> Result<Scene, Error> {
-    let scene: Scene = toml::from_str(text)
-        .map_err(|e| Error::SceneSyntax { file: file.to_owned(), message: syntax_message(text, &e) })?;
-    validate(&scene, file)?;
-    Ok(scene)
+/// Parses a scene from TOML text without lowering it: syntax and schema errors (bad TOML, unknown keys, wrong
+/// types, missing keys) are [`Error::SceneSyntax`] with line and column. `file` names the source in errors.
+pub fn parse_str(text: &str, file: &str) -> Result<Scene, Error> {
+    toml::from_str(text).map_err(|e| Error::SceneSyntax { file: file.to_owned(), message: syntax_message(text, &e) })
 }
 
-/// Reads, parses and validates a scene file (see [`load_str`]); the path as given names it in errors.
-pub fn load_file(path: &Path) -> Result<Scene, Error> {
+/// Parses a scene from TOML text and lowers it into a validated [`Problem`]. `file` names the source in error
+/// messages.
+///
+/// Syntax and schema errors are [`Error::SceneSyntax`] with line and column ([`parse_str`]); out-of-range or
+/// inconsistent values are [`Error::SceneValue`] with the dotted key path ([`lower`]).
+pub fn load_str(text: &str, file: &str) -> Result<Problem, Error> {
+    lower(&parse_str(text, file)?, file)
+}
+
+/// Reads, parses and lowers a scene file (see [`load_str`]); the path as given names it in errors.
+pub fn load_file(path: &Path) -> Result<Problem, Error> {
     let text =
         std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
     load_str(&text, &path.display().to_string())

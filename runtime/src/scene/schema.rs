@@ -2,16 +2,16 @@
 //!
 //! Every table rejects unknown keys. Tables whose keys depend on a `model = …` or `kind = …` selector (materials,
 //! loads) are flat structs holding every announced key as an `Option`, so that a misspelt key is reported by the
-//! parser with its line and column; which keys a selector accepts is checked by [`validate`](super::validate).
-//! A [`Scene`] returned by [`load_str`](super::load_str) / [`load_file`](super::load_file) has been validated:
-//! the accessors below (`Body::total_thickness`, `Material::isotropic_svk`, `Load::spec`, …) can rely on that.
+//! parser with its line and column; which keys a selector accepts is checked when the scene is lowered
+//! ([`lower`](super::lower)) into the typed [`Problem`](crate::problem::Problem), the only form the pipeline
+//! reads. A `Scene` is the file as written: nothing here is validated.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use super::values::{Constants, Elements, LoadAt};
-use crate::material::{IsotropicSvk, OrthotropicPly, Plane as MaterialPlane};
+use crate::material::Plane as MaterialPlane;
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -110,7 +110,7 @@ pub struct Body {
     pub elements: Elements,
     /// `integration`: full | reduced | sri | fbar | poisson_split. Beam2d takes full; beam3d and plate take full
     /// and poisson_split (with separate layer elements every layer element is its own one-layer split). When
-    /// absent, [`Body::integration_kind`] picks the element's default.
+    /// absent, the element's default (full for beam2d, poisson_split otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
@@ -137,52 +137,6 @@ pub struct Body {
     /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
     #[serde(default)]
     pub layers: Vec<Layer>,
-}
-
-impl Body {
-    /// The integration the body runs: `integration` if given, else the element's default chosen by measurement
-    /// (README, "Poisson locking"): `full` for beam2d (its rule is exact, and a planar element has no thickness
-    /// locking to remedy), `poisson_split` for beam3d and plate, where `full` is 18–26% too stiff in bending at
-    /// ν = 0.3 and the split within 0.2% at the same cost.
-    pub fn integration_kind(&self) -> IntegrationKind {
-        self.integration.unwrap_or(match self.element {
-            ElementType::Beam2d => IntegrationKind::Full,
-            ElementType::Beam3d | ElementType::Plate => IntegrationKind::PoissonSplit,
-        })
-    }
-
-    /// Total laminate thickness H = Σ h_k, m.
-    pub fn total_thickness(&self) -> f64 {
-        self.layers.iter().map(|l| l.thickness).sum()
-    }
-
-    /// Element count along x (for a plate, nx).
-    pub fn elements_along_x(&self) -> usize {
-        match self.elements {
-            Elements::Count(n) => n,
-            Elements::Grid([nx, _]) => nx,
-        }
-    }
-
-    /// y coordinates of the layer interfaces, bottom to top (`layers.len() + 1` values from −H/2 to H/2).
-    pub fn interfaces(&self) -> Vec<f64> {
-        let mut y = -0.5 * self.total_thickness();
-        let mut out = Vec::with_capacity(self.layers.len() + 1);
-        out.push(y);
-        for layer in &self.layers {
-            y += layer.thickness;
-            out.push(y);
-        }
-        out
-    }
-
-    /// Number of components of points and vectors in this body's scene (2 for beam2d, 3 otherwise).
-    pub fn dimension(&self) -> usize {
-        match self.element {
-            ElementType::Beam2d => 2,
-            ElementType::Beam3d | ElementType::Plate => 3,
-        }
-    }
 }
 
 /// `body.element`.
@@ -335,39 +289,6 @@ pub struct Material {
     pub plane: Option<Plane>,
 }
 
-impl Material {
-    /// The isotropic St. Venant–Kirchhoff constants, if this is a (validated) `svk` material.
-    pub fn isotropic_svk(&self) -> Option<IsotropicSvk> {
-        match (self.model, &self.youngs_modulus, &self.poisson_ratio) {
-            (MaterialModel::Svk, Constants::Scalar(e), Constants::Scalar(nu)) => Some(IsotropicSvk {
-                youngs_modulus: *e,
-                poisson_ratio: *nu,
-                density: self.density,
-                plane: self.plane.unwrap_or_default().into(),
-            }),
-            _ => None,
-        }
-    }
-
-    /// The orthotropic ply constants, if this is an `orthotropic` material with three-component constants (not
-    /// checked for stability: see [`OrthotropicPly::check`]).
-    pub fn orthotropic_ply(&self) -> Option<OrthotropicPly> {
-        let triple = |c: &Constants| match c {
-            Constants::Vector(v) if v.len() == 3 => Some([v[0], v[1], v[2]]),
-            _ => None,
-        };
-        if self.model != MaterialModel::Orthotropic {
-            return None;
-        }
-        Some(OrthotropicPly {
-            youngs_modulus: triple(&self.youngs_modulus)?,
-            poisson_ratio: triple(&self.poisson_ratio)?,
-            shear_modulus: triple(self.shear_modulus.as_ref()?)?,
-            density: self.density,
-        })
-    }
-}
-
 /// `materials.NAME.model`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -413,55 +334,14 @@ impl From<Plane> for MaterialPlane {
 #[serde(deny_unknown_fields)]
 pub struct Support {
     /// `at`: "x=0" | "x=L" | "x=<number>" (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
-    /// plates (parsed by [`Support::boundary`]); or, with `kind = "pinned"`, a material point `[x, y]` /
-    /// `[x, y, z]` whose displacement is held ([`Support::point`]).
+    /// plates (parsed by [`parse_boundary`](super::parse_boundary)); or, with `kind = "pinned"`, a material point `[x, y]` /
+    /// `[x, y, z]` whose displacement is held.
     pub at: LoadAt,
     /// `kind`: clamped | pinned | simply_supported.
     pub kind: SupportKind,
     /// `components`: a point support's held global displacement components, e.g. `["y"]` (default: all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub components: Option<Vec<String>>,
-}
-
-impl Support {
-    /// The boundary this support acts on, resolved against the body's size; `None` for a point support or an
-    /// invalid `at` (which cannot happen for a validated scene).
-    pub fn boundary(&self, body: &Body) -> Option<Boundary> {
-        match &self.at {
-            LoadAt::Boundary(at) => super::boundary::parse_boundary(at, body.length, body.width).ok(),
-            LoadAt::Point(_) => None,
-        }
-    }
-
-    /// The material point of a point support.
-    pub fn point(&self) -> Option<&[f64]> {
-        match &self.at {
-            LoadAt::Point(at) => Some(at),
-            LoadAt::Boundary(_) => None,
-        }
-    }
-
-    /// The held components of a point support as axis indices (x = 0, y = 1, z = 2), in the order given; all
-    /// `dim` of them by default. Unknown names are skipped (validation rejects them).
-    pub fn held_components(&self, dim: usize) -> Vec<usize> {
-        match &self.components {
-            None => (0..dim).collect(),
-            Some(names) => names.iter().filter_map(|c| ["x", "y", "z"][..dim].iter().position(|n| n == c)).collect(),
-        }
-    }
-}
-
-/// A boundary of the body, as named by `supports[i].at` or `loads[i].at`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Boundary {
-    /// x = 0.
-    XStart,
-    /// x = L.
-    XEnd,
-    /// y = 0 (plates).
-    YStart,
-    /// y = W (plates).
-    YEnd,
 }
 
 /// `supports[i].kind`.
@@ -529,44 +409,6 @@ impl LoadKind {
             LoadKind::Point => "point",
             LoadKind::Gravity => "gravity",
             LoadKind::Moment => "moment",
-        }
-    }
-}
-
-/// A validated load in typed form (see [`Load::spec`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LoadSpec<'a> {
-    /// Force `force` (N) at material point `at` (m, reference configuration).
-    Point {
-        /// Material point.
-        at: &'a [f64],
-        /// Force vector, fixed direction.
-        force: &'a [f64],
-    },
-    /// Gravity acceleration (m/s²).
-    Gravity {
-        /// Acceleration vector.
-        acceleration: &'a [f64],
-    },
-    /// Moment (N·m) on a boundary.
-    Moment {
-        /// The boundary as written (`"x=L"`).
-        at: &'a str,
-        /// Moment vector.
-        moment: &'a [f64],
-    },
-}
-
-impl Load {
-    /// This load in typed form; `None` if the keys do not match `kind` (cannot happen for a validated scene).
-    pub fn spec(&self) -> Option<LoadSpec<'_>> {
-        match (self.kind, &self.at) {
-            (LoadKind::Point, Some(LoadAt::Point(at))) => Some(LoadSpec::Point { at, force: self.force.as_deref()? }),
-            (LoadKind::Gravity, None) => Some(LoadSpec::Gravity { acceleration: self.acceleration.as_deref()? }),
-            (LoadKind::Moment, Some(LoadAt::Boundary(at))) => {
-                Some(LoadSpec::Moment { at, moment: self.moment.as_deref()? })
-            }
-            _ => None,
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::error::Error;
+use crate::problem::{self, BodyKind, Integration, Load, SupportAt};
 
 const DEFAULT: &str = include_str!("../../../scenes/cantilever.toml");
 
@@ -23,20 +24,20 @@ fn failure(text: &str) -> (String, String) {
 #[test]
 fn default_scene_parses_with_defaults() {
     let s = load_str(DEFAULT, "d").unwrap();
-    assert_eq!(s.analysis.kind, AnalysisKind::Static);
+    assert_eq!(s.analysis.kind, problem::AnalysisKind::Static);
     assert_eq!(s.analysis.load_steps, 10);
     assert_eq!(s.analysis.max_iterations, 25);
     assert_eq!(s.body.elements, Elements::Count(16));
-    assert_eq!(s.body.connection, Connection::Type1);
-    assert_eq!(s.body.continuity, Continuity::C1);
-    assert_eq!(s.body.layers[0].angle, 0.0);
+    assert_eq!(s.body.connection, problem::Connection::Type1);
+    assert_eq!(s.body.continuity, problem::Continuity::C1);
+    assert_eq!(s.body.layup.layers[0].angle_deg, 0.0);
     assert_eq!(s.body.total_thickness(), 0.1);
-    assert_eq!(s.body.interfaces(), vec![-0.05, 0.05]);
-    let steel = s.materials["steel"].isotropic_svk().unwrap();
+    assert_eq!(s.body.layup.interfaces(), vec![-0.05, 0.05]);
+    let steel = s.body.layup.layers[0].material.isotropic_svk().unwrap();
     assert_eq!(steel.youngs_modulus, 2.07e11);
-    assert_eq!(s.supports[0].boundary(&s.body), Some(Boundary::XStart));
-    assert_eq!(s.loads[0].spec(), Some(LoadSpec::Point { at: &[2.0, 0.0], force: &[0.0, -155250.0] }));
-    assert_eq!(s.loads[1].spec(), Some(LoadSpec::Gravity { acceleration: &[0.0, -9.81] }));
+    assert_eq!(s.supports[0].at, SupportAt::Boundary(Boundary::XStart));
+    assert_eq!(s.loads[0], Load::Point { at: vec![2.0, 0.0], force: vec![0.0, -155250.0] });
+    assert_eq!(s.loads[1], Load::Gravity { acceleration: vec![0.0, -9.81] });
     assert_eq!(s.probes[0].name, "tip");
 }
 
@@ -45,16 +46,19 @@ fn minimal_scene_uses_defaults() {
     let text = "[analysis]\nkind = \"static\"\n[body]\nelement = \"beam2d\"\nlength = 1\nwidth = 1\nelements = 2\n\
                 [[body.layers]]\nthickness = 0.1\nmaterial = \"m\"\n\
                 [materials.m]\nmodel = \"svk\"\nyoungs_modulus = 1e9\npoisson_ratio = 0.3\ndensity = 0\n";
-    let s = load_str(text, "m").unwrap();
+    let scene = parse_str(text, "m").unwrap();
+    assert_eq!(scene.materials["m"].plane, None);
+    assert_eq!(scene.body.integration, None);
+    let s = lower(&scene, "m").unwrap();
     assert_eq!(s.body.integration, None);
-    assert_eq!(s.body.integration_kind(), IntegrationKind::Full);
+    assert_eq!(s.body.integration_kind(), Integration::Full);
     // beam3d and plate default to the Poisson-locking remedy (chosen by measurement, README)
-    for element in [ElementType::Beam3d, ElementType::Plate] {
-        let body = Body { element, ..s.body.clone() };
-        assert_eq!(body.integration_kind(), IntegrationKind::PoissonSplit, "{element:?}");
+    for kind in [BodyKind::Beam3d, BodyKind::Plate] {
+        let body = problem::Body { kind, ..s.body.clone() };
+        assert_eq!(body.integration_kind(), Integration::PoissonSplit, "{kind:?}");
     }
-    assert_eq!(s.body.kernel, KernelChoice::Auto);
-    assert_eq!(s.materials["m"].plane, None);
+    assert_eq!(s.body.kernel, problem::KernelChoice::Auto);
+    assert_eq!(s.body.layup.layers[0].material.plane(), problem::Plane::Stress);
     assert!(s.supports.is_empty() && s.loads.is_empty() && s.probes.is_empty());
     assert_eq!(s.analysis.tolerance, None);
 }
@@ -147,7 +151,7 @@ fn bad_values_name_their_key() {
     }
     // numeric boundaries equal to 0 or L are accepted
     let s = load_str(&with("at = \"x=0\"", "at = \"x=2.0\""), "a").unwrap();
-    assert_eq!(s.supports[0].boundary(&s.body), Some(Boundary::XEnd));
+    assert_eq!(s.supports[0].at, SupportAt::Boundary(Boundary::XEnd));
     // a probe on the top surface, within slack
     load_str(&with("name = \"tip\"\nat = [2.0, 0.0]", "name = \"tip\"\nat = [2.0, 0.05]"), "a").unwrap();
 }

@@ -8,14 +8,7 @@ use std::fmt;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
-/// `body.elements`: an element count along x, or `[nx, ny]` for plates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Elements {
-    /// `elements = n`.
-    Count(usize),
-    /// `elements = [nx, ny]`.
-    Grid([usize; 2]),
-}
+pub use crate::problem::Elements;
 
 /// A material constant: one number (isotropic) or an array (orthotropic: `[E1, E2, E3]`, …).
 #[derive(Clone, Debug, PartialEq)]

@@ -1,0 +1,258 @@
+//! The one lowering step: a parsed [`Scene`] (the serde schema, strings and all) becomes a validated
+//! [`Problem`]. This is the only place scene strings become types: material names are resolved into the layers
+//! that name them, boundary names (`"x=L"`) and component names (`"y"`) are parsed, the selector-dependent keys
+//! of materials and loads are checked against their `model`/`kind`, and announced-but-unavailable values are
+//! rejected. The typed checks then run once, in [`Problem::validate_in`]; nothing downstream re-checks.
+
+use std::collections::BTreeMap;
+
+use super::boundary::parse_boundary;
+use super::schema::{self, Scene};
+use super::values::{Constants, LoadAt};
+use crate::error::Error;
+use crate::problem::checks::{bad_component, not_available, unavailable_integration, value_error};
+use crate::problem::{
+    self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
+    LayerElements, Layup, Load, Material, MaterialLaw, Probe, Problem, Support, SupportAt, SupportKind, SupportLayers,
+};
+
+/// Lowers and validates `scene`; `file` names it in errors (every error is [`Error::SceneValue`] with the key).
+pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
+    let analysis = analysis(&scene.analysis, file)?;
+    let kind = body_kind(scene.body.element);
+    let mut materials = BTreeMap::new();
+    for (name, m) in &scene.materials {
+        materials.insert(name.as_str(), material(name, m, file)?);
+    }
+    let body = body(&scene.body, kind, &materials, file)?;
+    let supports = scene
+        .supports
+        .iter()
+        .enumerate()
+        .map(|(i, s)| support(s, &format!("supports[{i}]"), &scene.body, file))
+        .collect::<Result<_, _>>()?;
+    let loads = scene
+        .loads
+        .iter()
+        .enumerate()
+        .map(|(i, l)| load(l, &format!("loads[{i}]"), &scene.body, file))
+        .collect::<Result<_, _>>()?;
+    let probes = scene.probes.iter().map(|p| Probe { name: p.name.clone(), at: p.at.clone() }).collect();
+    let problem = Problem { body, supports, loads, probes, analysis };
+    problem.validate_in(file)?;
+    // Tables no layer names are checked too (the problem holds only the materials its layers use).
+    for m in materials.values() {
+        if !problem.body.layup.layers.iter().any(|l| l.material.name == m.name) {
+            problem::validate_material(m, kind, file)?;
+        }
+    }
+    Ok(problem)
+}
+
+fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
+    let kind = match a.kind {
+        schema::AnalysisKind::Static => AnalysisKind::Static,
+        other @ (schema::AnalysisKind::Modal | schema::AnalysisKind::Dynamic) => {
+            return Err(not_available(file, "analysis.kind", &format!("analysis {:?}", other.name()), "\"static\""));
+        }
+    };
+    Ok(Analysis {
+        kind,
+        load_steps: a.load_steps,
+        max_iterations: a.max_iterations,
+        tolerance: a.tolerance,
+        threads: a.threads,
+    })
+}
+
+fn body_kind(element: schema::ElementType) -> BodyKind {
+    match element {
+        schema::ElementType::Beam2d => BodyKind::Beam2d,
+        schema::ElementType::Beam3d => BodyKind::Beam3d,
+        schema::ElementType::Plate => BodyKind::Plate,
+    }
+}
+
+fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, file: &str) -> Result<Body, Error> {
+    let integration = match b.integration {
+        None => None,
+        Some(schema::IntegrationKind::Full) => Some(Integration::Full),
+        Some(schema::IntegrationKind::PoissonSplit) => Some(Integration::PoissonSplit),
+        Some(
+            other @ (schema::IntegrationKind::Reduced | schema::IntegrationKind::Sri | schema::IntegrationKind::Fbar),
+        ) => {
+            return Err(unavailable_integration(file, other.name(), kind.name(), kind != BodyKind::Beam2d));
+        }
+    };
+    let mut layers = Vec::with_capacity(b.layers.len());
+    for (i, layer) in b.layers.iter().enumerate() {
+        let Some(material) = materials.get(layer.material.as_str()) else {
+            let defined: Vec<String> = materials.keys().map(|k| format!("{k:?}")).collect();
+            let defined = if defined.is_empty() {
+                "no [materials.NAME] table is defined".to_owned()
+            } else {
+                format!("defined: {}", defined.join(", "))
+            };
+            return Err(value_error(
+                file,
+                &format!("body.layers[{i}].material"),
+                format!("no material {:?} in [materials] ({defined})", layer.material),
+            ));
+        };
+        layers.push(Layer { thickness: layer.thickness, material: material.clone(), angle_deg: layer.angle });
+    }
+    Ok(Body {
+        kind,
+        length: b.length,
+        width: b.width,
+        radius: b.radius,
+        elements: b.elements,
+        integration,
+        kernel: match b.kernel {
+            schema::KernelChoice::Auto => KernelChoice::Auto,
+            schema::KernelChoice::Generated => KernelChoice::Generated,
+            schema::KernelChoice::Generic => KernelChoice::Generic,
+        },
+        connection: match b.connection {
+            schema::Connection::Type1 => Connection::Type1,
+            schema::Connection::Type2 => Connection::Type2,
+        },
+        continuity: match b.continuity {
+            schema::Continuity::C0 => Continuity::C0,
+            schema::Continuity::C1 => Continuity::C1,
+        },
+        layer_elements: match b.layer_elements {
+            schema::LayerElements::Auto => LayerElements::Auto,
+            schema::LayerElements::Combined => LayerElements::Combined,
+            schema::LayerElements::Separate => LayerElements::Separate,
+        },
+        layer_supports: b.layer_supports.map(|s| match s {
+            schema::LayerSupports::EveryLayer => SupportLayers::EveryLayer,
+            schema::LayerSupports::Reference => SupportLayers::Reference,
+        }),
+        layup: Layup { layers },
+    })
+}
+
+const SVK_KEYS: &str = "model, youngs_modulus, poisson_ratio, density, plane (beam2d only)";
+
+/// `[materials.NAME]`: the constants' shapes for `model` (one number, or 3-vectors for orthotropic plies).
+fn material(name: &str, m: &schema::Material, file: &str) -> Result<Material, Error> {
+    let key = format!("materials.{name}");
+    let plane = m.plane.map(Into::into);
+    let law = match m.model {
+        schema::MaterialModel::Svk => {
+            let youngs_modulus = scalar(&m.youngs_modulus, &format!("{key}.youngs_modulus"), file)?;
+            let poisson_ratio = scalar(&m.poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
+            if m.shear_modulus.is_some() {
+                return Err(value_error(
+                    file,
+                    &format!("{key}.shear_modulus"),
+                    format!("is not used with model = \"svk\" (keys: {SVK_KEYS})"),
+                ));
+            }
+            MaterialLaw::Svk { youngs_modulus, poisson_ratio, density: m.density, plane }
+        }
+        schema::MaterialModel::Orthotropic => {
+            let youngs_modulus = triple(&m.youngs_modulus, &format!("{key}.youngs_modulus"), file)?;
+            let k = format!("{key}.shear_modulus");
+            let Some(g) = &m.shear_modulus else {
+                return Err(value_error(file, &k, "missing: an orthotropic material needs [G12, G13, G23] (Pa)"));
+            };
+            let shear_modulus = triple(g, &k, file)?;
+            let poisson_ratio = triple(&m.poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
+            MaterialLaw::Orthotropic { youngs_modulus, poisson_ratio, shear_modulus, density: m.density, plane }
+        }
+    };
+    Ok(Material { name: name.to_owned(), law })
+}
+
+fn scalar(c: &Constants, key: &str, file: &str) -> Result<f64, Error> {
+    match c {
+        Constants::Scalar(v) => Ok(*v),
+        Constants::Vector(_) => Err(value_error(
+            file,
+            key,
+            "an isotropic material takes one number; arrays are for model = \"orthotropic\"",
+        )),
+    }
+}
+
+fn triple(c: &Constants, key: &str, file: &str) -> Result<[f64; 3], Error> {
+    match c {
+        Constants::Vector(v) if v.len() == 3 => Ok([v[0], v[1], v[2]]),
+        _ => Err(value_error(file, key, "an orthotropic material takes an array of 3 numbers here")),
+    }
+}
+
+fn support(s: &schema::Support, key: &str, body: &schema::Body, file: &str) -> Result<Support, Error> {
+    let at = match &s.at {
+        LoadAt::Point(p) => SupportAt::Point(p.clone()),
+        LoadAt::Boundary(at) => SupportAt::Boundary(
+            parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?,
+        ),
+    };
+    let kind = match s.kind {
+        schema::SupportKind::Clamped => SupportKind::Clamped,
+        schema::SupportKind::Pinned => SupportKind::Pinned,
+        schema::SupportKind::SimplySupported => SupportKind::SimplySupported,
+    };
+    let dim = body_kind(body.element).dimension();
+    let components = match &s.components {
+        None => None,
+        Some(names) => Some(
+            names
+                .iter()
+                .enumerate()
+                .map(|(j, c)| match c.as_str() {
+                    "x" => Ok(Axis::X),
+                    "y" => Ok(Axis::Y),
+                    "z" => Ok(Axis::Z),
+                    other => Err(bad_component(file, key, j, other, dim)),
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+    };
+    Ok(Support { at, kind, components })
+}
+
+fn load(l: &schema::Load, key: &str, body: &schema::Body, file: &str) -> Result<Load, Error> {
+    use schema::LoadKind;
+    let (allowed, keys): (&[&str], &str) = match l.kind {
+        LoadKind::Point => (&["at", "force"], "kind, at = [x, y], force = [fx, fy]"),
+        LoadKind::Gravity => (&["acceleration"], "kind, acceleration = [gx, gy]"),
+        LoadKind::Moment => (&["at", "moment"], "kind, at = \"x=L\", moment = [mx, my, mz]"),
+    };
+    let present = [
+        ("at", l.at.is_some()),
+        ("force", l.force.is_some()),
+        ("acceleration", l.acceleration.is_some()),
+        ("moment", l.moment.is_some()),
+    ];
+    for (name, is_set) in present {
+        let k = format!("{key}.{name}");
+        let wanted = allowed.contains(&name);
+        if is_set && !wanted {
+            return Err(value_error(file, &k, format!("is not used by a {} load (keys: {keys})", l.kind.name())));
+        }
+        if !is_set && wanted {
+            return Err(value_error(file, &k, format!("missing: a {} load needs {keys}", l.kind.name())));
+        }
+    }
+    let vector = |v: &Option<Vec<f64>>| v.clone().unwrap_or_default();
+    match (l.kind, &l.at) {
+        (LoadKind::Point, Some(LoadAt::Point(at))) => Ok(Load::Point { at: at.clone(), force: vector(&l.force) }),
+        (LoadKind::Point, _) => {
+            Err(value_error(file, &format!("{key}.at"), "a point load takes a material point [x, y]"))
+        }
+        (LoadKind::Gravity, _) => Ok(Load::Gravity { acceleration: vector(&l.acceleration) }),
+        (LoadKind::Moment, Some(LoadAt::Boundary(at))) => {
+            let at =
+                parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?;
+            Ok(Load::Moment { at, moment: vector(&l.moment) })
+        }
+        (LoadKind::Moment, _) => {
+            Err(value_error(file, &format!("{key}.at"), "a moment acts on a cross-section: at = \"x=0\" or \"x=L\""))
+        }
+    }
+}
