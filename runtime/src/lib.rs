@@ -18,4 +18,4 @@ pub mod scene;
 pub mod solver;
 
 pub use error::Error;
-pub use pipeline::{run, run_scene};
+pub use pipeline::{DisplacementField, SolvedState, run, run_scene, run_with_state};

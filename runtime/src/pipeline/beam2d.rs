@@ -15,8 +15,8 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, layer_layout, scene_layers,
-    singular_ply, value_error,
+    BuiltModel, DisplacementField, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, layer_layout,
+    scene_layers, singular_ply, value_error,
 };
 use crate::error::Result;
 use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
@@ -106,6 +106,9 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let rigid_modes = mesh.rigid_body_modes();
     let columns = mesh.body.elements;
     let mesh = Rc::new(mesh);
+    let field_mesh = mesh.clone();
+    let field: DisplacementField =
+        Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at[0], at[1]).to_vec());
     let probes = problem
         .probes
         .iter()
@@ -128,5 +131,6 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
         kernel_name,
         notices: notice.into_iter().collect(),
         probes,
+        field,
     })
 }

@@ -23,7 +23,8 @@
 use std::rc::Rc;
 
 use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, beam_support_end, hold_point, scene_layers, spatial_layer_layout, value_error,
+    BuiltModel, DisplacementField, LayerLaw, ProbeEvaluator, beam_support_end, hold_point, scene_layers,
+    spatial_layer_layout, value_error,
 };
 use crate::error::Result;
 use crate::kernel::{self, Geometry, KernelKey};
@@ -116,6 +117,9 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let columns = mesh.columns();
     let model = mesh.model.clone();
     let mesh = Rc::new(mesh);
+    let field_mesh = mesh.clone();
+    let field: DisplacementField =
+        Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at[0], at[1], at[2]).to_vec());
     let probes = problem
         .probes
         .iter()
@@ -139,5 +143,6 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
         kernel_name: key.to_string(),
         notices: notice.into_iter().collect(),
         probes,
+        field,
     })
 }

@@ -7,6 +7,7 @@ mod beam2d;
 mod beam3d;
 mod plate;
 
+use std::rc::Rc;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
@@ -47,7 +48,13 @@ pub struct BuiltModel {
     pub notices: Vec<String>,
     /// Probes.
     pub probes: Vec<ProbeEvaluator>,
+    /// Displacement of any material point (reference coordinates as in the problem) at raw coordinates `e`.
+    pub field: DisplacementField,
 }
+
+/// Displacement `u(e, at)` of material point `at` (the problem's coordinates: [x, y] for beam2d, [x, y, z]
+/// otherwise; curved bodies arc length first) at raw coordinates `e`. The point must lie inside the body.
+pub type DisplacementField = Rc<dyn Fn(&[f64], &[f64]) -> Vec<f64>>;
 
 /// A beam support's cross-section end (`true` for x = L): beams hold whole cross-sections at x = 0 or x = L,
 /// clamped or pinned (validated; the errors only keep the match total). Shared by the beam2d and beam3d builders.
@@ -229,7 +236,7 @@ pub(crate) fn singular_ply(file: &str, key: &str, name: &str) -> Error {
 /// [`crate::scene::load_file`]) and report its results; `source` names it in errors and the report (a scene's
 /// file name, or [`problem::CODE_SOURCE`]).
 pub fn run(problem: &Problem, source: &str) -> Result<Report> {
-    run_built(problem, source).map(|(report, _)| report)
+    run_with_state(problem, source).map(|(report, _)| report)
 }
 
 /// [`run`] under the name the command line and the tests use for scenes.
@@ -237,8 +244,8 @@ pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
     run(problem, file)
 }
 
-/// [`run`], also handing back the solved state and the evaluator of material points.
-pub(crate) fn run_built(problem: &Problem, source: &str) -> Result<(Report, SolvedState)> {
+/// [`run`], also handing back the solved state and the displacement field of any material point.
+pub fn run_with_state(problem: &Problem, source: &str) -> Result<(Report, SolvedState)> {
     problem.validate_in(source)?;
     let built = match problem.body.kind {
         BodyKind::Beam2d => beam2d::build(problem, source)?,
@@ -248,17 +255,19 @@ pub(crate) fn run_built(problem: &Problem, source: &str) -> Result<(Report, Solv
     solve(problem, source, built)
 }
 
-/// The solved nodal state of a run: raw coordinates e (current) and e0 (reference).
+/// The solved nodal state of a run: raw coordinates e (current) and e0 (reference), and the displacement field.
 pub struct SolvedState {
     /// Current raw coordinates e.
     pub coordinates: Vec<f64>,
     /// Reference raw coordinates e0.
     pub reference: Vec<f64>,
+    /// Displacement of any material point at raw coordinates e.
+    pub field: DisplacementField,
 }
 
 /// Support check, elimination, static solve and report — shared by every element family.
 fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
-    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes } = built;
+    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
@@ -317,5 +326,5 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         probes,
         notices,
     };
-    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone() }))
+    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field }))
 }

@@ -19,7 +19,10 @@
 
 use std::rc::Rc;
 
-use super::{BuiltModel, LayerLaw, ProbeEvaluator, hold_point, scene_layers, spatial_layer_layout, value_error};
+use super::{
+    BuiltModel, DisplacementField, LayerLaw, ProbeEvaluator, hold_point, scene_layers, spatial_layer_layout,
+    value_error,
+};
 use crate::error::Result;
 use crate::kernel::{self, Geometry, Integration, KernelKey};
 use crate::model::laminate::axis_unit;
@@ -103,6 +106,9 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let columns = mesh.body.elements[0] * mesh.body.elements[1];
     let model = mesh.model.clone();
     let mesh = Rc::new(mesh);
+    let field_mesh = mesh.clone();
+    let field: DisplacementField =
+        Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at[0], at[1], at[2]).to_vec());
     let probes = problem
         .probes
         .iter()
@@ -126,5 +132,6 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
         kernel_name: key.to_string(),
         notices: notice.into_iter().collect(),
         probes,
+        field,
     })
 }

@@ -10,6 +10,7 @@
 
 mod analysis;
 mod body;
+mod build;
 pub(crate) mod checks;
 mod layup;
 mod load;

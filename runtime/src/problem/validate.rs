@@ -22,6 +22,16 @@ pub const MAX_COUNT: usize = 1_000_000;
 /// the body.
 pub const INSIDE_TOLERANCE: f64 = 1e-9;
 
+impl Body {
+    /// Checks that `at` is a material point of this body: [x, y] for beam2d, [x, y, z] otherwise, finite and
+    /// inside (with [`INSIDE_TOLERANCE`] relative slack). Errors name `key` (e.g. `point`).
+    pub fn check_point(&self, at: &[f64], key: &str) -> Result<(), Error> {
+        let dim = self.dimension();
+        finite_vector(super::CODE_SOURCE, key, at, dim, names(dim, "(x, y)", "(x, y, z)"), self.kind.name())?;
+        inside(at, key, "the point", self, super::CODE_SOURCE)
+    }
+}
+
 /// Checks a problem; `file` names it in errors.
 pub(crate) fn problem(p: &Problem, file: &str) -> Result<(), Error> {
     analysis(&p.analysis, file)?;
