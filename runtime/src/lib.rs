@@ -11,10 +11,11 @@ pub mod kernel;
 pub mod material;
 pub mod model;
 mod pipeline;
+pub mod problem;
 pub mod quadrature;
 pub mod report;
 pub mod scene;
 pub mod solver;
 
 pub use error::Error;
-pub use pipeline::run_scene;
+pub use pipeline::{DisplacementField, SolvedState, run, run_scene, run_with_state};

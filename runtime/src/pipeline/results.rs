@@ -8,8 +8,8 @@ use crate::constraints::Reduction;
 use crate::error::Result;
 use crate::material::{Plane, ply_axes};
 use crate::model::{Model, raw_internal_force};
+use crate::problem::{self, BodyKind, ProbeQuantity, Problem, Support};
 use crate::report::{ProbeResult, ReactionResult, SupportAt};
-use crate::scene::{ElementType, LoadAt, Scene, Support};
 use crate::solver::{constraint_multipliers, resultant};
 
 /// The label prefix of every constraint row support `i` adds (the builders label them
@@ -53,8 +53,8 @@ pub(crate) fn support_reactions(
             let prefix = support_prefix(i);
             let mine = (0..rows.len()).filter(|&k| rows[k].label.starts_with(&prefix));
             let at = match &support.at {
-                LoadAt::Boundary(at) => SupportAt::Boundary(at.clone()),
-                LoadAt::Point(at) => SupportAt::Point(at.clone()),
+                problem::SupportAt::Boundary(at) => SupportAt::Boundary(at.to_string()),
+                problem::SupportAt::Point(at) => SupportAt::Point(at.clone()),
             };
             ReactionResult { at, force: resultant(&model.constraints, &lambda, mine, &translations) }
         })
@@ -66,22 +66,22 @@ pub(crate) fn support_reactions(
 /// displacement (and rotation) always; strain, stress and the layer index when `probes[i].quantities` asks for
 /// them ([`strain_stress`]).
 pub(crate) fn probe_results(
-    scene: &Scene,
+    problem: &Problem,
     file: &str,
     probes: &[ProbeEvaluator],
     e: &[f64],
     reference: &[f64],
 ) -> Result<Vec<ProbeResult>> {
-    let wants = |i: usize, q: &str| scene.probes.get(i).is_some_and(|p| p.wants(q));
-    let any = (0..probes.len()).any(|i| wants(i, "strain") || wants(i, "stress"));
-    let laws = if any { probe_laws(scene, file)? } else { Vec::new() };
-    let normal = if scene.body.element == ElementType::Plate { 2 } else { 1 };
-    let thicknesses: Vec<f64> = scene.body.layers.iter().map(|l| l.thickness).collect();
+    let wants = |i: usize, q: ProbeQuantity| problem.probes.get(i).is_some_and(|p| p.wants(q));
+    let any = (0..probes.len()).any(|i| wants(i, ProbeQuantity::Strain) || wants(i, ProbeQuantity::Stress));
+    let laws = if any { probe_laws(problem, file)? } else { Vec::new() };
+    let normal = if problem.body.kind == BodyKind::Plate { 2 } else { 1 };
+    let thicknesses: Vec<f64> = problem.body.layup.layers.iter().map(|l| l.thickness).collect();
     Ok(probes
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let (want_strain, want_stress) = (wants(i, "strain"), wants(i, "stress"));
+            let (want_strain, want_stress) = (wants(i, ProbeQuantity::Strain), wants(i, ProbeQuantity::Stress));
             let mut result = ProbeResult {
                 name: p.name.clone(),
                 position: p.position.clone(),
@@ -151,12 +151,12 @@ const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.
 /// Every layer's [`ProbeLaw`], bottom to top: plies turned by their `angle` about the stacking axis (beams y,
 /// plates z: [`ply_axes`]), isotropic layers in element axes; beam2d layers with the planar assumption of their
 /// material's `plane`.
-pub(crate) fn probe_laws(scene: &Scene, file: &str) -> Result<Vec<ProbeLaw>> {
-    let planar = scene.body.element == ElementType::Beam2d;
-    let normal = if scene.body.element == ElementType::Plate { 2 } else { 1 };
-    Ok(scene_layers(scene, file, normal)?
+pub(crate) fn probe_laws(problem: &Problem, file: &str) -> Result<Vec<ProbeLaw>> {
+    let planar = problem.body.kind == BodyKind::Beam2d;
+    let normal = if problem.body.kind == BodyKind::Plate { 2 } else { 1 };
+    Ok(scene_layers(problem, file, normal)?
         .into_iter()
-        .zip(&scene.body.layers)
+        .zip(&problem.body.layup.layers)
         .map(|(layer, spec)| match layer.law {
             LayerLaw::Isotropic(iso) if planar => {
                 let (lambda, mu) = iso.planar_lame();
@@ -167,9 +167,9 @@ pub(crate) fn probe_laws(scene: &Scene, file: &str) -> Result<Vec<ProbeLaw>> {
                 ProbeLaw { law: Law::Isotropic { lambda, mu }, axes: IDENTITY }
             }
             LayerLaw::Ply { stiffness, .. } => {
-                let axes = ply_axes(normal, spec.angle);
+                let axes = ply_axes(normal, spec.angle_deg);
                 let law = if planar {
-                    Law::PlanarVoigt { c: stiffness, plane: layer.material.plane.unwrap_or_default().into() }
+                    Law::PlanarVoigt { c: stiffness, plane: layer.material.plane() }
                 } else {
                     Law::Voigt(stiffness)
                 };
