@@ -20,7 +20,7 @@ use crate::model::ReducedModel;
 /// Options of [`solve_static`].
 #[derive(Clone, Debug)]
 pub struct StaticOptions {
-    /// Number of equal load increments from λ = 0 to 1 (≥ 1).
+    /// Number of equal load increments from λ = 0 to 1 (≥ 1; default 10, as `analysis.load_steps` in scenes).
     pub load_steps: usize,
     /// Newton iterations allowed per increment before it counts as diverged (default 25).
     pub max_iterations: usize,
@@ -34,7 +34,7 @@ pub struct StaticOptions {
 
 impl Default for StaticOptions {
     fn default() -> Self {
-        Self { load_steps: 1, max_iterations: 25, residual_tolerance: 1e-9, increment_tolerance: 1e-10, max_cuts: 8 }
+        Self { load_steps: 10, max_iterations: 25, residual_tolerance: 1e-9, increment_tolerance: 1e-10, max_cuts: 8 }
     }
 }
 
