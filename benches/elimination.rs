@@ -3,7 +3,7 @@
 //! Needs `[[bench]] name = "elimination" harness = false` in Cargo.toml.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use laminate_ancf::constraints::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, eliminate};
+use laminate_ancf::runtime::constraints::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, eliminate};
 
 fn laminate_type1(columns: usize) -> (usize, LinearConstraints) {
     let h2 = 0.05;

@@ -8,13 +8,13 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput};
-use laminate_ancf::kernel::generated::CATALOGUE;
+use laminate_ancf::runtime::kernel::generated::CATALOGUE;
 use std::sync::Arc;
 
-use laminate_ancf::kernel::generated::{GeneratedEntry, find};
-use laminate_ancf::kernel::generic::GenericColumn;
-use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
-use laminate_ancf::kernel::{ElementKernel, Geometry, KernelKey, generic, generic_column};
+use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
+use laminate_ancf::runtime::kernel::generic::GenericColumn;
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::{ElementKernel, Geometry, KernelKey, generic, generic_column};
 
 const ELEMENTS: usize = 1024;
 

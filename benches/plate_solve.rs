@@ -18,14 +18,14 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
 
-use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-use laminate_ancf::kernel::generated::find;
-use laminate_ancf::kernel::{ElementKernel, generic};
-use laminate_ancf::material::OrthotropicPly;
-use laminate_ancf::model::{
+use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
+use laminate_ancf::runtime::kernel::generated::find;
+use laminate_ancf::runtime::kernel::{ElementKernel, generic};
+use laminate_ancf::runtime::material::OrthotropicPly;
+use laminate_ancf::runtime::model::{
     Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
 };
-use laminate_ancf::solver::{SolveTiming, StaticOptions, solve_static};
+use laminate_ancf::runtime::solver::{SolveTiming, StaticOptions, solve_static};
 
 /// A T300/5208-like carbon/epoxy ply (as in tests/plate_validation.rs), transversely isotropic in 2–3.
 const CARBON: OrthotropicPly = OrthotropicPly {

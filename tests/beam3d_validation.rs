@@ -370,13 +370,13 @@ fn beam3d_scene_contract() {
 /// (error below −15% for L ≥ 2: measured −20.7%, −23.6%, −24.6% for L = 2, 3, 4 against −25.8% fully locked).
 #[test]
 fn poisson_split_with_more_layers() {
-    use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-    use laminate_ancf::kernel::Integration;
-    use laminate_ancf::kernel::generic;
-    use laminate_ancf::model::{
+    use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
+    use laminate_ancf::runtime::kernel::Integration;
+    use laminate_ancf::runtime::kernel::generic;
+    use laminate_ancf::runtime::model::{
         Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling, ReducedModel,
     };
-    use laminate_ancf::solver::{StaticOptions, solve_static};
+    use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
 
     let (l, h, b): (f64, f64, f64) = (1.0, 0.02, 0.03);
     let i = b * h.powi(3) / 12.0;

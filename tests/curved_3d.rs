@@ -9,16 +9,16 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use common::rectangle_torsion_constant;
-use laminate_ancf::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
-use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
-use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
-use laminate_ancf::model::{
+use laminate_ancf::runtime::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::runtime::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
+use laminate_ancf::runtime::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::runtime::model::{
     Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Beam3dBody, Beam3dLayer, Beam3dMesh,
     Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration,
     PlateLayer, PlateMesh, PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
 };
 use laminate_ancf::report::{KernelUsed, Report};
-use laminate_ancf::solver::{StaticOptions, solve_static};
+use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
 use laminate_ancf::{run_scene, scene};
 
 const E: f64 = 2.07e11;

@@ -6,8 +6,8 @@ mod common;
 use std::f64::consts::PI;
 
 use common::curved_cantilever_tip;
-use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
-use laminate_ancf::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, ReferenceLine, SupportLayers};
+use laminate_ancf::runtime::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::runtime::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, ReferenceLine, SupportLayers};
 use laminate_ancf::report::Report;
 use laminate_ancf::{run_scene, scene};
 

@@ -1,11 +1,11 @@
 //! Every generated kernel of the catalogue against the generic reference kernel, finite differences and
 //! rigid-body invariance.
 
-use laminate_ancf::kernel::generated::{CATALOGUE, GeneratedEntry};
+use laminate_ancf::runtime::kernel::generated::{CATALOGUE, GeneratedEntry};
 use std::sync::Arc;
 
-use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
-use laminate_ancf::kernel::{ElementKernel, ElementKind, generic, generic_column};
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::{ElementKernel, ElementKind, generic, generic_column};
 
 fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
     let state = match entry.key.column {

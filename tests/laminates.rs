@@ -4,9 +4,9 @@
 mod common;
 
 use common::{clt_abd, clt_narrow_beam, clt_q, clt_qbar, ply_beam_moduli, rel, transformed_section_ei};
-use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-use laminate_ancf::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
-use laminate_ancf::model::{
+use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
+use laminate_ancf::runtime::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
+use laminate_ancf::runtime::model::{
     Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Connection, Continuity, Derivative, SupportLayers,
 };
 use laminate_ancf::report::Report;

@@ -637,13 +637,13 @@ fn free_torsion_of_a_tied_laminate_is_reported() {
 /// tests/beam3d_validation.rs).
 #[test]
 fn poisson_split_separate_layers_equal_layer_centre_sampling() {
-    use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-    use laminate_ancf::kernel::{Integration, generic};
-    use laminate_ancf::model::{
+    use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
+    use laminate_ancf::runtime::kernel::{Integration, generic};
+    use laminate_ancf::runtime::model::{
         Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout,
         PoissonSampling, ReducedModel, SupportLayers,
     };
-    use laminate_ancf::solver::{StaticOptions, solve_static};
+    use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
     let (e, nu): (f64, f64) = (2.0e11, 0.3);
     let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
     let p = 3.0 * e * 0.03 * 0.02f64.powi(3) / 12.0 * 1e-4;

@@ -9,13 +9,13 @@
 mod common;
 
 use common::{clt_abd, clt_q, clt_qbar, navier_uniform_load, plate_rigidity, rel};
-use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
-use laminate_ancf::kernel::{self, KernelChoice};
-use laminate_ancf::material::OrthotropicPly;
-use laminate_ancf::model::{
+use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::runtime::kernel::{self, KernelChoice};
+use laminate_ancf::runtime::material::OrthotropicPly;
+use laminate_ancf::runtime::model::{
     PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
 };
-use laminate_ancf::solver::{StaticOptions, solve_static};
+use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
 use laminate_ancf::{run_scene, scene};
 
 const E: f64 = 2.1e11;
