@@ -4,52 +4,34 @@ mod common;
 
 use common::{elastica_tip, euler_bernoulli_uniform_load, rel, timoshenko_tip_deflection};
 use laminate_ancf::report::Report;
-use laminate_ancf::{run_scene, scene};
+use laminate_ancf::{Axis, Boundary, KernelChoice, Load, Material, Plane, Problem, solve};
 
 const E: f64 = 2.07e11;
 const RHO: f64 = 7800.0;
 
-/// A clamped planar cantilever of length `l`, thickness `h`, width `w` with the given extra TOML (loads) and a
-/// probe "tip" at (l, 0).
-fn cantilever(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: &str, loads: &str) -> Report {
-    let extra = format!(
-        "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n{loads}\n\n[[probes]]\nname = \"tip\"\nat = [{l}, 0.0]"
-    );
-    planar_beam(l, h, w, elements, steps, kernel, &extra)
+/// A clamped planar cantilever of length `l`, thickness `h`, width `w` with `loads` and a probe "tip" at (l, 0).
+fn cantilever(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: KernelChoice, loads: Vec<Load>) -> Report {
+    let mut beam = planar_beam(l, h, w, elements, steps, kernel).clamp(Boundary::XStart);
+    beam.loads = loads;
+    run(&beam.probe("tip", [l, 0.0]))
 }
 
-/// A planar steel beam (ν = 0, plane stress) of length `l`, thickness `h`, width `w`; `extra` holds its supports,
-/// loads and probes (TOML).
-fn planar_beam(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: &str, extra: &str) -> Report {
-    let text = format!(
-        r#"
-[analysis]
-kind = "static"
-load_steps = {steps}
+/// A planar steel beam (ν = 0, plane stress) of length `l`, thickness `h`, width `w`, without supports, loads or
+/// probes.
+fn planar_beam(l: f64, h: f64, w: f64, elements: usize, steps: usize, kernel: KernelChoice) -> Problem {
+    Problem::beam2d(l, w, elements)
+        .kernel(kernel)
+        .layer(h, Material::svk("steel", E, 0.0, RHO).with_plane(Plane::Stress))
+        .load_steps(steps)
+}
 
-[body]
-element = "beam2d"
-length = {l}
-width = {w}
-elements = {elements}
-kernel = "{kernel}"
+fn run(problem: &Problem) -> Report {
+    solve(problem).expect("solves").into_report()
+}
 
-[[body.layers]]
-thickness = {h}
-material = "steel"
-
-[materials.steel]
-model = "svk"
-youngs_modulus = {E}
-poisson_ratio = 0.0
-density = {RHO}
-plane = "stress"
-
-{extra}
-"#
-    );
-    let scene = scene::load_str(&text, "beam.toml").expect("valid scene");
-    run_scene(&scene, "beam.toml").expect("solves")
+/// A point force `force` at (x, 0).
+fn point(x: f64, force: [f64; 2]) -> Vec<Load> {
+    vec![Load::Point { at: vec![x, 0.0], force: force.to_vec() }]
 }
 
 fn tip(report: &Report) -> [f64; 2] {
@@ -66,10 +48,9 @@ fn small_tip_load_matches_timoshenko_and_converges() {
     let i = w * h.powi(3) / 12.0;
     let p = 3.0 * E * i * 1e-4 / l.powi(3);
     let reference = timoshenko_tip_deflection(p, l, E, i, 5.0 / 6.0, E / 2.0, w * h);
-    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{l}, 0.0]\nforce = [0.0, {}]", -p);
     let mut errors = Vec::new();
     for n in [1, 2, 4, 8, 16] {
-        let report = cantilever(l, h, w, n, 1, "auto", &loads);
+        let report = cantilever(l, h, w, n, 1, KernelChoice::Auto, point(l, [0.0, -p]));
         let err = rel(-tip(&report)[1], reference);
         println!("elements {n:3}: tip deflection {:.6e}, reference {reference:.6e}, error {err:.3e}", -tip(&report)[1]);
         errors.push(err);
@@ -114,8 +95,7 @@ fn elastica_run(h: f64, elements: usize) -> (f64, f64) {
     let l = 1.0;
     let i = h * h.powi(3) / 12.0;
     let p = 10.0 * E * i / (l * l);
-    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{l}, 0.0]\nforce = [0.0, {}]", -p);
-    let report = cantilever(l, h, h, elements, 20, "auto", &loads);
+    let report = cantilever(l, h, h, elements, 20, KernelChoice::Auto, point(l, [0.0, -p]));
     let [ux, uy] = tip(&report);
     (-ux / l, -uy / l)
 }
@@ -129,8 +109,8 @@ fn gravity_load_matches_euler_bernoulli() {
     // g chosen so that δ/L ≈ 1e-4: linear range.
     let g = 8.0 * E * i * 1e-4 / (RHO * w * h * l.powi(3));
     let reference = euler_bernoulli_uniform_load(RHO * g * w * h, l, E, i);
-    let loads = format!("[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, {}]", -g);
-    let report = cantilever(l, h, w, 16, 1, "auto", &loads);
+    let loads = vec![Load::Gravity { acceleration: vec![0.0, -g] }];
+    let report = cantilever(l, h, w, 16, 1, KernelChoice::Auto, loads);
     let err = rel(-tip(&report)[1], reference);
     println!("gravity: tip {:.6e}, reference {reference:.6e}, error {err:.3e}", -tip(&report)[1]);
     assert!(err < 5e-3, "error {err:.3e}");
@@ -141,9 +121,8 @@ fn gravity_load_matches_euler_bernoulli() {
 #[test]
 fn generic_and_auto_kernels_agree_on_a_solve() {
     let (l, h, w): (f64, f64, f64) = (2.0, 0.1, 0.1);
-    let loads = "[[loads]]\nkind = \"point\"\nat = [2.0, 0.0]\nforce = [0.0, -155250.0]";
-    let a = cantilever(l, h, w, 16, 10, "generic", loads);
-    let b = cantilever(l, h, w, 16, 10, "auto", loads);
+    let a = cantilever(l, h, w, 16, 10, KernelChoice::Generic, point(2.0, [0.0, -155250.0]));
+    let b = cantilever(l, h, w, 16, 10, KernelChoice::Auto, point(2.0, [0.0, -155250.0]));
     let (ta, tb) = (tip(&a), tip(&b));
     assert!(rel(tb[1], ta[1]) < 1e-8 && rel(tb[0], ta[0]) < 1e-8, "{ta:?} vs {tb:?}");
 }
@@ -159,15 +138,13 @@ fn point_support_roller_makes_a_simply_supported_beam() {
     let i = w * h.powi(3) / 12.0;
     let p = 48.0 * E * i * 1e-4 / l.powi(3);
     let reference = p * l.powi(3) / (48.0 * E * i) + p * l / (4.0 * (5.0 / 6.0) * (E / 2.0) * w * h);
-    let extra = format!(
-        "[[supports]]\nat = \"x=0\"\nkind = \"pinned\"\n\
-         [[supports]]\nat = [{l}, 0.0]\nkind = \"pinned\"\ncomponents = [\"y\"]\n\
-         [[loads]]\nkind = \"point\"\nat = [{m}, 0.0]\nforce = [0.0, {f}]\n\
-         [[probes]]\nname = \"mid\"\nat = [{m}, 0.0]\n[[probes]]\nname = \"end\"\nat = [{l}, 0.0]",
-        m = 0.5 * l,
-        f = -p
-    );
-    let report = planar_beam(l, h, w, 16, 1, "auto", &extra);
+    let beam = planar_beam(l, h, w, 16, 1, KernelChoice::Auto)
+        .pin(Boundary::XStart)
+        .pin_point([l, 0.0], &[Axis::Y])
+        .point_load([0.5 * l, 0.0], [0.0, -p])
+        .probe("mid", [0.5 * l, 0.0])
+        .probe("end", [l, 0.0]);
+    let report = run(&beam);
     let (mid, end) = (&report.probes[0].displacement, &report.probes[1].displacement);
     let err = rel(-mid[1], reference);
     println!("midspan {:.6e} vs {reference:.6e} (error {err:.3e}); end u = {end:?}", -mid[1]);
