@@ -141,7 +141,7 @@ impl Solution {
     }
 
     /// Green–Lagrange strain E = ½ (Fᵀ F − I) at the material point `at`, in the global axes of the reference
-    /// configuration (beam2d: the in-plane 2 × 2 block; E[0][0] is the axial strain of a straight beam).
+    /// configuration (beam2d: the in-plane 2 × 2 block; `E[0][0]` is the axial strain of a straight beam).
     pub fn green_lagrange_strain_at(&self, at: &[f64]) -> Result<Vec<Vec<f64>>, Error> {
         let f = self.deformation_gradient_at(at)?;
         let n = f.len();

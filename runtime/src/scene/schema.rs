@@ -333,7 +333,7 @@ impl From<Plane> for MaterialPlane {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Support {
-    /// `at`: "x=0" | "x=L" | "x=<number>" (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
+    /// `at`: "x=0" | "x=L" | `"x=<number>"` (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
     /// plates (parsed by [`parse_boundary`](super::parse_boundary)); or, with `kind = "pinned"`, a material point `[x, y]` /
     /// `[x, y, z]` whose displacement is held.
     pub at: LoadAt,
