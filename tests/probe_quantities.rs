@@ -430,3 +430,25 @@ fn curved_beam_strain_is_in_the_local_frame() {
         assert!(top[1].abs() < 0.12 * top[0].abs(), "{element}: E22 {} vs E11 {}", top[1], top[0]);
     }
 }
+
+/// The library API: `Problem::probe_with` asks for the same quantities as a scene's `quantities`; the solution's
+/// report carries them and the reactions (a bar under an axial end force P: E11 = ½(λ² − 1), λ E E11 = P/A;
+/// reaction −P). Tolerance 1e-9.
+#[test]
+fn library_problem_reports_strain_stress_and_reactions() {
+    use laminate_ancf::problem::{Axis, Boundary, Material, ProbeQuantity, Problem, Support, SupportKind};
+    let (h, w) = (0.1, 0.1);
+    let p = 1e8;
+    let lambda = uniaxial_stretch(p / (h * w), E);
+    let e11 = 0.5 * (lambda * lambda - 1.0);
+    let problem = Problem::beam2d(1.0, w, 4)
+        .layer(h, Material::svk("steel", E, 0.0, 1000.0))
+        .support(Support::boundary(Boundary::XStart, SupportKind::Pinned))
+        .support(Support::point([1.0, 0.0], Some(vec![Axis::Y])))
+        .point_load([1.0, 0.0], [p, 0.0])
+        .probe_with("mid", [0.5, 0.0], [ProbeQuantity::Strain, ProbeQuantity::Stress]);
+    let report = run_scene(&problem, "api").expect("solves");
+    let mid = find(&report, "mid");
+    assert!(rel(strain(mid)[0], e11) < 1e-9 && rel(stress(mid)[0], E * e11) < 1e-9, "{:?}", mid.strain);
+    assert!(rel(report.reactions[0].force[0], -p) < 1e-9, "{:?}", report.reactions);
+}

@@ -143,6 +143,18 @@ impl Problem {
         self
     }
 
+    /// Adds a probe `name` at material point `at` that also reports `quantities` (strain, stress: see
+    /// [`ProbeQuantity`](super::ProbeQuantity)).
+    pub fn probe_with(
+        mut self,
+        name: impl Into<String>,
+        at: impl Into<Vec<f64>>,
+        quantities: impl Into<Vec<super::ProbeQuantity>>,
+    ) -> Self {
+        self.probes.push(Probe::new(name, at).with_quantities(quantities));
+        self
+    }
+
     /// Sets `analysis.load_steps`.
     pub fn load_steps(mut self, steps: usize) -> Self {
         self.analysis.load_steps = steps;
