@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::{LayerLaw, ProbeEvaluator, scene_layers};
 use crate::constraints::Reduction;
 use crate::error::Result;
+use crate::kernel::generic::general::gram_schmidt_upper;
 use crate::material::{Plane, ply_axes};
 use crate::model::{Model, raw_internal_force};
 use crate::problem::{self, BodyKind, ProbeQuantity, Problem, Support};
@@ -272,27 +273,4 @@ pub(crate) fn strain_stress(g: &[Vec<f64>], g0: &[Vec<f64>], law: &ProbeLaw) -> 
 
 fn voigt_product(c: &[[f64; 6]; 6], v: &[f64; 6]) -> [f64; 6] {
     std::array::from_fn(|a| (0..6).map(|b| c[a][b] * v[b]).sum())
-}
-
-/// U of the Gram–Schmidt factorisation J = R U (R orthonormal, U upper triangular with a positive diagonal), or
-/// `None` if a column is (numerically) dependent on the previous ones or not finite.
-fn gram_schmidt_upper(j: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let scale = j.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut q = Matrix3::<f64>::zeros();
-    let mut u = Matrix3::<f64>::zeros();
-    for c in 0..3 {
-        let mut v = j.column(c).into_owned();
-        for a in 0..c {
-            let r = q.column(a).dot(&v);
-            u[(a, c)] = r;
-            v -= q.column(a) * r;
-        }
-        let norm = v.norm();
-        if !(norm.is_finite() && norm > 1e-12 * scale) {
-            return None;
-        }
-        u[(c, c)] = norm;
-        q.set_column(c, &(v / norm));
-    }
-    Some(u)
 }

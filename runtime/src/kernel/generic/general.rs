@@ -90,9 +90,11 @@ impl<const D: usize, const NS: usize> PointMap<D, NS> for Curved<D, NS> {
     }
 }
 
-/// U⁻¹ and det U of the Gram–Schmidt factor J = R U (U upper triangular, positive diagonal), or `None` if a
-/// column of J is (numerically) dependent on the previous ones or not finite.
-fn upper_inverse<const D: usize>(j: &SMatrix<f64, D, D>) -> Option<(SMatrix<f64, D, D>, f64)> {
+/// U of the Gram–Schmidt factorisation J = R U (R orthonormal, U upper triangular with a positive diagonal), or
+/// `None` if a column of J is (numerically) dependent on the previous ones or not finite. U maps the reference's
+/// parametric gradients to its local orthonormal frame (first axis along the first column): the frame every
+/// general-geometry kernel and the probe strains use.
+pub(crate) fn gram_schmidt_upper<const D: usize>(j: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
     let scale = j.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut q = SMatrix::<f64, D, D>::zeros();
     let mut u = SMatrix::<f64, D, D>::zeros();
@@ -111,6 +113,12 @@ fn upper_inverse<const D: usize>(j: &SMatrix<f64, D, D>) -> Option<(SMatrix<f64,
         u[(c, c)] = norm;
         q.set_column(c, &(v / norm));
     }
+    Some(u)
+}
+
+/// U⁻¹ and det U of [`gram_schmidt_upper`]'s factor.
+fn upper_inverse<const D: usize>(j: &SMatrix<f64, D, D>) -> Option<(SMatrix<f64, D, D>, f64)> {
+    let u = gram_schmidt_upper(j)?;
     // Back substitution column by column: U X = I.
     let mut inv = SMatrix::<f64, D, D>::zeros();
     for c in 0..D {
