@@ -6,8 +6,8 @@
 use std::collections::BTreeSet;
 
 use super::checks::{
-    bad_component, count_in, finite, finite_vector, names, non_negative, not_available, point, positive,
-    unavailable_integration, value_error,
+    bad_component, clip, count_in, finite, finite_vector, names, non_negative, not_available, num, point, positive,
+    quoted, unavailable_integration, value_error,
 };
 use super::{
     Analysis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration, LayerElements, Load, Material,
@@ -63,7 +63,7 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
         return Err(value_error(
             file,
             "analysis.tolerance",
-            format!("must be a number between 0 and 1 (exclusive), got {tol}"),
+            format!("must be a number between 0 and 1 (exclusive), got {}", num(tol)),
         ));
     }
     Ok(())
@@ -154,7 +154,11 @@ fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
         return Err(value_error(
             file,
             "body.radius",
-            format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
+            format!(
+                "{} m must exceed half the laminate thickness ({} m): the inner face would fold",
+                num(radius),
+                num(0.5 * h)
+            ),
         ));
     }
     if b.layup.len() > 1 && b.connection == Connection::Type2 {
@@ -173,7 +177,7 @@ const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, d
 
 /// The checks of one material (`materials.NAME`) used by a body of `kind`.
 pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), Error> {
-    let key = format!("materials.{}", m.name);
+    let key = format!("materials.{}", clip(&m.name));
     non_negative(file, &format!("{key}.density"), m.density())?;
     let unused_plane = |keys: &str| {
         value_error(file, &format!("{key}.plane"), format!("is not used with a 3D element (keys: {keys})"))
@@ -211,7 +215,7 @@ fn poisson(nu: f64, key: &str, file: &str) -> Result<(), Error> {
     if nu.is_finite() && nu > -1.0 && nu < 0.5 {
         Ok(())
     } else {
-        Err(value_error(file, key, format!("must satisfy −1 < ν < 0.5, got {nu}")))
+        Err(value_error(file, key, format!("must satisfy −1 < ν < 0.5, got {}", num(nu))))
     }
 }
 
@@ -232,8 +236,8 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             file,
             &format!("{key}.at"),
             format!(
-                "{:?} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
-                at.to_string(),
+                "{} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
+                quoted(&at.to_string()),
                 body.kind.name()
             ),
         ));
@@ -303,7 +307,7 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
                 return Err(value_error(
                     file,
                     &format!("{key}.at"),
-                    format!("{:?}: a beam moment acts at \"x=0\" or \"x=L\"", at.to_string()),
+                    format!("{}: a beam moment acts at \"x=0\" or \"x=L\"", quoted(&at.to_string())),
                 ));
             }
             finite_vector(file, &format!("{key}.moment"), moment, 3, "(mx, my, mz)", "beam3d")
@@ -328,12 +332,12 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
             return Err(value_error(
                 file,
                 &format!("{key}.name"),
-                format!("duplicate probe name {:?} (also probes[{j}])", p.name),
+                format!("duplicate probe name {} (also probes[{j}])", quoted(&p.name)),
             ));
         }
         let what = names(body.dimension(), "(x, y)", "(x, y, z)");
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
-        inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
+        inside(&p.at, &format!("{key}.at"), &format!("probe {}", quoted(&p.name)), body, file)?;
     }
     Ok(())
 }
@@ -342,6 +346,7 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
 /// −H/2 ≤ y ≤ H/2; beam3d also −W/2 ≤ z ≤ W/2; plate 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2.
 fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<(), Error> {
     let (l, w, h) = (body.length, body.width, body.total_thickness());
+    let (ln, wn, lo, hi) = (num(l), num(w), num(-0.5 * h), num(0.5 * h));
     let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
     let tol = INSIDE_TOLERANCE;
     let (ok, spans) = match body.kind {
@@ -350,11 +355,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
             let (sx, sy) = (tol * l, tol * h);
             (
                 x >= -sx && x <= l + sx && y.abs() <= 0.5 * h + sy,
-                format!(
-                    "the body, which spans 0 ≤ x ≤ {l} and {} ≤ y ≤ {} (y = 0 is the mid-surface)",
-                    -0.5 * h,
-                    0.5 * h
-                ),
+                format!("the body, which spans 0 ≤ x ≤ {ln} and {lo} ≤ y ≤ {hi} (y = 0 is the mid-surface)"),
             )
         }
         BodyKind::Plate => {
@@ -366,9 +367,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                     && y <= w * (1.0 + tol)
                     && z.abs() <= 0.5 * h * (1.0 + tol),
                 format!(
-                    "the plate, which spans 0 ≤ x ≤ {l}, 0 ≤ y ≤ {w} and {} ≤ z ≤ {} (z = 0 is the mid-surface)",
-                    -0.5 * h,
-                    0.5 * h
+                    "the plate, which spans 0 ≤ x ≤ {ln}, 0 ≤ y ≤ {wn} and {lo} ≤ z ≤ {hi} (z = 0 is the mid-surface)"
                 ),
             )
         }
@@ -380,12 +379,10 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                     && y.abs() <= 0.5 * h * (1.0 + tol)
                     && z.abs() <= 0.5 * w * (1.0 + tol),
                 format!(
-                    "the beam, which spans 0 ≤ x ≤ {l}, {} ≤ y ≤ {} and {} ≤ z ≤ {} (y = 0 is the laminate \
+                    "the beam, which spans 0 ≤ x ≤ {ln}, {lo} ≤ y ≤ {hi} and {} ≤ z ≤ {} (y = 0 is the laminate \
                      mid-surface, z = 0 the width centre)",
-                    -0.5 * h,
-                    0.5 * h,
-                    -0.5 * w,
-                    0.5 * w
+                    num(-0.5 * w),
+                    num(0.5 * w)
                 ),
             )
         }

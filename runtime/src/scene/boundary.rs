@@ -1,6 +1,7 @@
 //! Boundary names in scene files: `"x=0"`, `"x=L"`, `"x=<number>"`, `"y=0"`, `"y=W"`, `"y=<number>"`.
 
 use crate::problem::Boundary;
+use crate::problem::checks::{num, quoted};
 
 /// Relative tolerance (to the body's size along that axis) for a numeric boundary position.
 pub const BOUNDARY_TOLERANCE: f64 = 1e-12;
@@ -11,18 +12,18 @@ pub fn parse_boundary(at: &str, length: f64, width: f64) -> Result<Boundary, Str
     let compact: String = at.chars().filter(|c| !c.is_whitespace()).collect();
     let expected = "expected \"x=0\", \"x=L\", \"y=0\" or \"y=W\" (or x=/y= followed by 0 or the body's size)";
     let Some((axis, value)) = compact.split_once('=') else {
-        return Err(format!("cannot read {at:?} as a boundary: {expected}"));
+        return Err(format!("cannot read {} as a boundary: {expected}", quoted(at)));
     };
     let (size, size_name, start, end) = match axis {
         "x" | "X" => (length, "L", Boundary::XStart, Boundary::XEnd),
         "y" | "Y" => (width, "W", Boundary::YStart, Boundary::YEnd),
-        _ => return Err(format!("cannot read {at:?} as a boundary: {expected}")),
+        _ => return Err(format!("cannot read {} as a boundary: {expected}", quoted(at))),
     };
     if value == size_name || value == size_name.to_lowercase() {
         return Ok(end);
     }
     let Ok(v) = value.parse::<f64>() else {
-        return Err(format!("cannot read {at:?} as a boundary: {expected}"));
+        return Err(format!("cannot read {} as a boundary: {expected}", quoted(at)));
     };
     let tol = BOUNDARY_TOLERANCE * size.abs();
     if v.abs() <= tol {
@@ -31,7 +32,9 @@ pub fn parse_boundary(at: &str, length: f64, width: f64) -> Result<Boundary, Str
         Ok(end)
     } else {
         Err(format!(
-            "{at:?} is not a boundary of the body: {axis} must be 0 or {size_name} = {size} (interior supports are not available)"
+            "{} is not a boundary of the body: {axis} must be 0 or {size_name} = {} (interior supports are not available)",
+            quoted(at),
+            num(size)
         ))
     }
 }

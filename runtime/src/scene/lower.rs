@@ -10,7 +10,7 @@ use super::boundary::parse_boundary;
 use super::schema::{self, Scene};
 use super::values::{Constants, LoadAt};
 use crate::error::Error;
-use crate::problem::checks::{bad_component, not_available, unavailable_integration, value_error};
+use crate::problem::checks::{bad_component, clip, not_available, quoted, unavailable_integration, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
     LayerElements, Layup, Load, Material, MaterialLaw, Probe, Problem, Support, SupportAt, SupportKind, SupportLayers,
@@ -87,7 +87,11 @@ fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, 
     let mut layers = Vec::with_capacity(b.layers.len());
     for (i, layer) in b.layers.iter().enumerate() {
         let Some(material) = materials.get(layer.material.as_str()) else {
-            let defined: Vec<String> = materials.keys().map(|k| format!("{k:?}")).collect();
+            const LISTED: usize = 10;
+            let mut defined: Vec<String> = materials.keys().take(LISTED).map(|k| quoted(k)).collect();
+            if materials.len() > LISTED {
+                defined.push(format!("and {} more", materials.len() - LISTED));
+            }
             let defined = if defined.is_empty() {
                 "no [materials.NAME] table is defined".to_owned()
             } else {
@@ -96,7 +100,7 @@ fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, 
             return Err(value_error(
                 file,
                 &format!("body.layers[{i}].material"),
-                format!("no material {:?} in [materials] ({defined})", layer.material),
+                format!("no material {} in [materials] ({defined})", quoted(&layer.material)),
             ));
         };
         layers.push(Layer { thickness: layer.thickness, material: material.clone(), angle_deg: layer.angle });
@@ -138,7 +142,7 @@ const SVK_KEYS: &str = "model, youngs_modulus, poisson_ratio, density, plane (be
 
 /// `[materials.NAME]`: the constants' shapes for `model` (one number, or 3-vectors for orthotropic plies).
 fn material(name: &str, m: &schema::Material, file: &str) -> Result<Material, Error> {
-    let key = format!("materials.{name}");
+    let key = format!("materials.{}", clip(name));
     let plane = m.plane.map(Into::into);
     let law = match m.model {
         schema::MaterialModel::Svk => {

@@ -8,10 +8,39 @@
 
 use std::collections::BTreeMap;
 
+use serde::de::{self, Deserializer, Visitor};
 use serde::{Deserialize, Serialize};
 
 use super::values::{Constants, Elements, LoadAt};
 use crate::material::Plane as MaterialPlane;
+
+/// `Deserialize` for a scene name (`kind = "static"`): the name (or an alias) as written, else an error listing
+/// the names, so that `kind = 3` reads "invalid type: integer `3`, expected one of "static", "modal",
+/// "dynamic"" rather than the parser's "wanted string or table". (`Serialize` is derived with the same names.)
+macro_rules! scene_names {
+    ($ty:ident { $($name:literal $(| $alias:literal)* => $variant:ident),+ $(,)? }) => {
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                const NAMES: &[&str] = &[$($name),+];
+                struct V;
+                impl<'de> Visitor<'de> for V {
+                    type Value = $ty;
+                    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                        let names: Vec<String> = NAMES.iter().map(|n| format!("{n:?}")).collect();
+                        write!(f, "one of {}", names.join(", "))
+                    }
+                    fn visit_str<E: de::Error>(self, v: &str) -> Result<$ty, E> {
+                        match v {
+                            $($name $(| $alias)* => Ok($ty::$variant),)+
+                            _ => Err(E::unknown_variant(v, NAMES)),
+                        }
+                    }
+                }
+                d.deserialize_str(V)
+            }
+        }
+    };
+}
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -65,7 +94,7 @@ fn default_max_iterations() -> usize {
 }
 
 /// `analysis.kind`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AnalysisKind {
     /// Nonlinear static equilibrium with load stepping.
@@ -140,7 +169,7 @@ pub struct Body {
 }
 
 /// `body.element`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ElementType {
     /// Planar fully parameterized beam, 12 coordinates.
@@ -163,7 +192,7 @@ impl ElementType {
 }
 
 /// `body.integration`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegrationKind {
     /// The plain continuum on the element's Gauss rule (exact for the Beam2D12 SVK element; the 3D elements'
@@ -194,7 +223,7 @@ impl IntegrationKind {
 }
 
 /// `body.kernel`: which element kernel evaluates forces and Jacobians.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KernelChoice {
     /// Generated if the combination is in the catalogue (runtime/kernels.toml), generic otherwise.
@@ -207,7 +236,7 @@ pub enum KernelChoice {
 }
 
 /// `body.connection`: how multi-layer elements form the body (paper's Fig. 2).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Connection {
     /// Multi-layer element columns joined at the reference surface.
@@ -218,7 +247,7 @@ pub enum Connection {
 }
 
 /// `body.layer_elements`: how layers become elements.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LayerElements {
     /// `combined` for connection type 1, `separate` for type 2.
@@ -232,7 +261,7 @@ pub enum LayerElements {
 }
 
 /// `body.layer_supports`: which layers a support holds when the layers are separate elements.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LayerSupports {
     /// Every layer's node (redundant rows against the ties are dropped and counted).
@@ -242,14 +271,14 @@ pub enum LayerSupports {
 }
 
 /// `body.continuity` between neighbouring layers.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub enum Continuity {
     /// Equal positions and interface-tangent gradients; each layer keeps its own normal gradient.
-    #[serde(rename = "C0", alias = "c0")]
+    #[serde(rename = "C0")]
     C0,
     /// C0 plus equal normal gradients: the laminate has the coordinates of one layer.
     #[default]
-    #[serde(rename = "C1", alias = "c1")]
+    #[serde(rename = "C1")]
     C1,
 }
 
@@ -290,7 +319,7 @@ pub struct Material {
 }
 
 /// `materials.NAME.model`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MaterialModel {
     /// Isotropic St. Venant–Kirchhoff.
@@ -310,7 +339,7 @@ impl MaterialModel {
 }
 
 /// `materials.NAME.plane`: planar assumption of a beam2d layer.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Plane {
     /// Plane stress (σ33 = 0): thin in z.
@@ -345,7 +374,7 @@ pub struct Support {
 }
 
 /// `supports[i].kind`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SupportKind {
     /// Position and all gradients fixed.
@@ -391,7 +420,7 @@ pub struct Load {
 }
 
 /// `loads[i].kind`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadKind {
     /// A force at a material point.
@@ -422,3 +451,16 @@ pub struct Probe {
     /// `at`: material point in the reference configuration, m (2 components for beam2d).
     pub at: Vec<f64>,
 }
+
+scene_names!(AnalysisKind { "static" => Static, "modal" => Modal, "dynamic" => Dynamic });
+scene_names!(ElementType { "beam2d" => Beam2d, "beam3d" => Beam3d, "plate" => Plate });
+scene_names!(IntegrationKind { "full" => Full, "reduced" => Reduced, "sri" => Sri, "fbar" => Fbar, "poisson_split" => PoissonSplit });
+scene_names!(KernelChoice { "auto" => Auto, "generated" => Generated, "generic" => Generic });
+scene_names!(Connection { "type1" => Type1, "type2" => Type2 });
+scene_names!(LayerElements { "auto" => Auto, "combined" => Combined, "separate" => Separate });
+scene_names!(LayerSupports { "every_layer" => EveryLayer, "reference" => Reference });
+scene_names!(Continuity { "C0" | "c0" => C0, "C1" | "c1" => C1 });
+scene_names!(MaterialModel { "svk" => Svk, "orthotropic" => Orthotropic });
+scene_names!(Plane { "stress" => Stress, "strain" => Strain });
+scene_names!(SupportKind { "clamped" => Clamped, "pinned" => Pinned, "simply_supported" => SimplySupported });
+scene_names!(LoadKind { "point" => Point, "gravity" => Gravity, "moment" => Moment });

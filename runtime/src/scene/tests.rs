@@ -181,5 +181,100 @@ fn syntax_errors_carry_line_and_column() {
     let (_, m) = failure(&with("length = 2.0", "length = 2.0.0"));
     assert!(m.starts_with("line 10, column"), "{m}");
     let (_, m) = failure(&with("length = 2.0", "length = \"long\""));
-    assert!(m.contains("line 10, column 10") && m.contains("expected f64"), "{m}");
+    assert!(m.contains("line 10, column 10") && m.contains("expected a number"), "{m}");
+}
+
+/// Parser messages in the scene's terms (issue #13): names listed for a non-name, `[[t]]` for `[t]` and back,
+/// a date-time where a number belongs, an element count beyond i64 with its own value.
+#[test]
+fn parser_messages_use_the_scenes_terms() {
+    let (_, m) = failure(&with("kind = \"static\"", "kind = 3"));
+    assert!(m.contains("integer `3`, expected one of \"static\", \"modal\", \"dynamic\""), "{m}");
+    assert!(!m.contains("wanted string or table"), "{m}");
+    let (_, m) = failure(&with("[analysis]", "[[analysis]]"));
+    assert!(
+        m.starts_with("line 4, column 1: [analysis] is one table") && m.contains("write the header [analysis]"),
+        "{m}"
+    );
+    let (_, m) = failure(&with("[[supports]]", "[supports]"));
+    assert!(m.contains("write each entry's header as [[supports]]"), "{m}");
+    let (_, m) = failure(&with("length = 2.0", "length = 1979-05-27T07:32:00Z"));
+    assert!(m.contains("invalid type: date-time 1979-05-27T07:32:00Z, expected a number"), "{m}");
+    let (_, m) = failure(&with("length = 2.0", "length = { value = 2.0 }"));
+    assert!(m.contains("invalid type: table, expected a number"), "{m}");
+    let (_, m) = failure(&with("kind = \"clamped\"", "kind = \"glued\""));
+    assert!(m.contains("unknown variant `glued`, expected one of `clamped`, `pinned`, `simply_supported`"), "{m}");
+    // 2^63 does not fit an i64: the message quotes it, not i64::MAX
+    let (k, m) = failure(&with("elements = 16", "elements = 9223372036854775808"));
+    assert_eq!(k, "body.elements");
+    assert!(m.contains("got 9223372036854775808"), "{m}");
+    let (_, m) = failure(&with("elements = 16", "elements = -3"));
+    assert!(m.contains("must be a positive integer, got -3"), "{m}");
+    // continuity takes its lower-case aliases still
+    load_str(&with("kernel = \"auto\"", "kernel = \"auto\"\ncontinuity = \"c0\""), "a").unwrap();
+}
+
+/// Every scene name deserializes from the name it serializes to (the names are hand-listed for the messages).
+#[test]
+fn scene_names_round_trip() {
+    fn round<T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug>(values: &[T]) {
+        for v in values {
+            let j = serde_json::to_value(v).unwrap();
+            assert!(j.is_string(), "{j}");
+            assert_eq!(&serde_json::from_value::<T>(j).unwrap(), v);
+        }
+    }
+    use schema::*;
+    round(&[AnalysisKind::Static, AnalysisKind::Modal, AnalysisKind::Dynamic]);
+    round(&[ElementType::Beam2d, ElementType::Beam3d, ElementType::Plate]);
+    use IntegrationKind as I;
+    round(&[I::Full, I::Reduced, I::Sri, I::Fbar, I::PoissonSplit]);
+    round(&[KernelChoice::Auto, KernelChoice::Generated, KernelChoice::Generic]);
+    round(&[Connection::Type1, Connection::Type2]);
+    round(&[LayerElements::Auto, LayerElements::Combined, LayerElements::Separate]);
+    round(&[LayerSupports::EveryLayer, LayerSupports::Reference]);
+    round(&[Continuity::C0, Continuity::C1]);
+    round(&[MaterialModel::Svk, MaterialModel::Orthotropic]);
+    round(&[Plane::Stress, Plane::Strain]);
+    round(&[SupportKind::Clamped, SupportKind::Pinned, SupportKind::SimplySupported]);
+    round(&[LoadKind::Point, LoadKind::Gravity, LoadKind::Moment]);
+}
+
+/// Huge names and values are cut in messages (80 characters, an ellipsis and the length), and numbers print
+/// short (issue #13).
+#[test]
+fn echoed_names_values_and_numbers_are_bounded() {
+    let n = 200_000;
+    let huge = "p".repeat(n);
+    let cut = format!("({n} characters)");
+    let probes = format!("{DEFAULT}\n[[probes]]\nname = \"{huge}\"\nat = [1.0, 0.0]\n");
+    for text in [
+        probes.clone() + &format!("[[probes]]\nname = \"{huge}\"\nat = [1.0, 0.0]\n"),
+        probes.replace("at = [1.0, 0.0]", "at = [3.0, 0.0]"),
+        with("material = \"steel\"", &format!("material = \"{huge}\"")),
+        with("at = \"x=0\"", &format!("at = \"x={huge}\"")),
+        with("length = 2.0", &format!("length = \"{huge}\"")),
+        with("length = 2.0", &format!("length = 2.0\n{huge} = 1")),
+        format!("length = 1\n[body]\nlength = \"{huge}\""),
+        DEFAULT
+            .replace("[materials.steel]", &format!("[materials.{huge}]"))
+            .replace("density = 7800.0", "density = -1"),
+    ] {
+        let e = load_str(&text, "t.toml").unwrap_err().to_string();
+        assert!(e.len() < 1000, "{} bytes: {}", e.len(), &e[..300]);
+        assert!(e.contains(&cut) || e.contains(&format!("({} characters)", n + 2)) || e.contains("…\n"), "{e}");
+    }
+    let (_, m) = failure(&with("thickness = 0.1 ", "thickness = -5e-324 "));
+    assert!(m.ends_with("got -5e-324"), "{m}");
+    let (_, m) = failure(&with("width = 0.1", "width = -1e308"));
+    assert!(m.ends_with("got -1e308"), "{m}");
+    let (_, m) = failure(&with("at = [2.0, 0.0]", "at = [1e300, 0.0]"));
+    assert!(m.contains("at (1e300, 0) is outside") && m.len() < 200, "{m}");
+    use crate::problem::checks::{clip, num, quoted};
+    assert_eq!(num(2.07e11), "2.07e11");
+    assert_eq!(num(-0.002), "-0.002");
+    assert_eq!(num(0.0), "0");
+    assert_eq!(clip("short"), "short");
+    assert_eq!(clip(&"é".repeat(81)), format!("{}… (81 characters)", "é".repeat(80)));
+    assert_eq!(quoted(&"a".repeat(90)), format!("\"{}…\" (90 characters)", "a".repeat(80)));
 }

@@ -28,8 +28,33 @@ pub enum LoadAt {
     Boundary(String),
 }
 
-fn count<E: de::Error>(v: i64) -> Result<usize, E> {
-    usize::try_from(v).map_err(|_| E::custom(format!("must be a positive integer, got {v}")))
+/// An element count as written: any TOML integer; negative ones (and, on a 32-bit machine, ones beyond
+/// `usize`) are an error quoting the value exactly, larger ones are range-checked with the key by the lowering.
+struct Count(usize);
+
+impl Count {
+    fn visit<E: de::Error>(v: i64) -> Result<usize, E> {
+        usize::try_from(v).map_err(|_| E::custom(format!("must be a positive integer, got {v}")))
+    }
+}
+
+impl<'de> Deserialize<'de> for Count {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Count;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a positive integer (an element count)")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Count, E> {
+                Count::visit(v).map(Count)
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Count, E> {
+                usize::try_from(v).map(Count).map_err(|_| E::custom(format!("must be at most {}, got {v}", usize::MAX)))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 impl<'de> Deserialize<'de> for Elements {
@@ -41,15 +66,17 @@ impl<'de> Deserialize<'de> for Elements {
                 f.write_str("a positive integer, or [nx, ny] for a plate")
             }
             fn visit_i64<E: de::Error>(self, v: i64) -> Result<Elements, E> {
-                count(v).map(Elements::Count)
+                Count::visit(v).map(Elements::Count)
             }
             fn visit_u64<E: de::Error>(self, v: u64) -> Result<Elements, E> {
-                count(i64::try_from(v).unwrap_or(i64::MAX)).map(Elements::Count)
+                usize::try_from(v)
+                    .map(Elements::Count)
+                    .map_err(|_| E::custom(format!("must be at most {}, got {v}", usize::MAX)))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Elements, A::Error> {
                 let mut out = Vec::new();
-                while let Some(v) = seq.next_element::<i64>()? {
-                    out.push(count::<A::Error>(v)?);
+                while let Some(Count(n)) = seq.next_element::<Count>()? {
+                    out.push(n);
                 }
                 match out[..] {
                     [nx, ny] => Ok(Elements::Grid([nx, ny])),
@@ -139,7 +166,7 @@ impl fmt::Display for LoadAt {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             LoadAt::Point(p) => {
-                let parts: Vec<String> = p.iter().map(|v| v.to_string()).collect();
+                let parts: Vec<String> = p.iter().map(|v| crate::problem::checks::num(*v)).collect();
                 write!(f, "[{}]", parts.join(", "))
             }
             LoadAt::Boundary(b) => f.write_str(b),
