@@ -25,7 +25,7 @@ pub use load::Load;
 pub use probe::Probe;
 pub use support::{Axis, Boundary, Support, SupportAt, SupportKind};
 pub(crate) use validate::material as validate_material;
-pub use validate::{INSIDE_TOLERANCE, MAX_COUNT};
+pub use validate::{INSIDE_TOLERANCE, MAX_COUNT, MAX_TOLERANCE, NEAR_SINGULAR_RATIO};
 
 pub use crate::kernel::{Integration, KernelChoice};
 pub use crate::material::Plane;
@@ -66,5 +66,13 @@ impl Problem {
     /// [`Problem::validate`] with `source` (a scene file name) naming the problem in errors.
     pub fn validate_in(&self, source: &str) -> Result<(), crate::Error> {
         validate::problem(self, source)
+    }
+
+    /// Notices about a valid problem that are not errors, one line each: isotropic SVK layers whose Poisson ratio
+    /// is so close to −1 or 0.5 that their stiffness is near-singular (ratio of stiffest to softest mode above
+    /// [`NEAR_SINGULAR_RATIO`]), naming the layers and `materials.NAME.poisson_ratio` and what to use instead.
+    /// The command line adds them to the report's `notices`.
+    pub fn notices(&self) -> Vec<String> {
+        validate::notices(self)
     }
 }

@@ -18,6 +18,11 @@ use crate::error::Error;
 /// Largest accepted element count along one direction (and load steps, iterations).
 pub const MAX_COUNT: usize = 1_000_000;
 
+/// Loosest accepted `analysis.tolerance`. Newton stops once the residual is below tolerance ×
+/// max(‖applied load‖, ‖elastic force‖) (reduced coordinates); a looser test accepts states visibly out of
+/// equilibrium (at 0.999999 a cantilever returns half its deflection), so larger values are an error.
+pub const MAX_TOLERANCE: f64 = 1e-3;
+
 /// Relative slack (to the body's size) when checking that probes, point loads and point supports lie inside
 /// the body.
 pub const INSIDE_TOLERANCE: f64 = 1e-9;
@@ -58,12 +63,18 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
         count_in(file, "analysis.threads", threads, 1, 1024)?;
     }
     if let Some(tol) = a.tolerance
-        && !(tol.is_finite() && tol > 0.0 && tol < 1.0)
+        && !(tol.is_finite() && tol > 0.0 && tol <= MAX_TOLERANCE)
     {
         return Err(value_error(
             file,
             "analysis.tolerance",
-            format!("must be a number between 0 and 1 (exclusive), got {}", num(tol)),
+            format!(
+                "must satisfy 0 < tolerance ≤ {}, got {}: Newton stops once the residual is below tolerance × \
+                 max(‖applied load‖, ‖elastic force‖), so a looser test returns a state that is not in equilibrium \
+                 (leave the key out for the default 1e-9)",
+                num(MAX_TOLERANCE),
+                num(tol)
+            ),
         ));
     }
     Ok(())
@@ -209,6 +220,57 @@ pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), E
             }
         }
     }
+}
+
+/// Ratio of an isotropic SVK layer's stiffest to softest constitutive mode above which a notice says it is
+/// near-singular: bulk over shear as ν → 0.5 (nearly incompressible), shear over bulk as ν → −1.
+pub const NEAR_SINGULAR_RATIO: f64 = 1e3;
+
+/// Notices (not errors) about a valid problem: isotropic SVK layers whose Poisson ratio is so close to −1 or 0.5
+/// that their stiffness is near-singular, naming the layers and the material key, and what to use instead.
+pub(crate) fn notices(p: &Problem) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut seen = BTreeSet::new();
+    for layer in &p.body.layup.layers {
+        let m = &layer.material;
+        let MaterialLaw::Svk { poisson_ratio: nu, .. } = m.law else { continue };
+        if !seen.insert(m.name.as_str()) {
+            continue;
+        }
+        let layers: Vec<String> = (p.body.layup.layers.iter().enumerate())
+            .filter(|(_, l)| l.material.name == m.name)
+            .map(|(i, _)| format!("body.layers[{i}]"))
+            .collect();
+        let place = format!("{} (materials.{}.poisson_ratio = {})", layers.join(", "), clip(&m.name), num(nu));
+        // Eigenvalues of the isotropic stiffness: 3K = E/(1−2ν) and 2G = E/(1+ν) in 3D (and plane strain); plane
+        // stress condenses σ33 = 0 to E/(1−ν) and E/(1+ν), which stays regular as ν → 0.5.
+        let plane_stress = p.body.kind == BodyKind::Beam2d && m.plane() == super::Plane::Stress;
+        let volumetric = if plane_stress { 1.0 - nu } else { 1.0 - 2.0 * nu };
+        let (bulk_over_shear, shear_over_bulk) = ((1.0 + nu) / volumetric, volumetric / (1.0 + nu));
+        let bulk_3d = (1.0 + nu) / (1.0 - 2.0 * nu);
+        if plane_stress && bulk_3d > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is nearly incompressible (3D bulk stiffness {bulk_3d:.1e} × its shear \
+                 stiffness); this plane-stress beam2d layer stays regular, but plane = \"strain\", beam3d and plate \
+                 would be near-singular and lock; use poisson_ratio ≤ 0.49 there — SVK is a compressible law"
+            ));
+        } else if bulk_over_shear > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is nearly incompressible (bulk stiffness {:.1e} × its shear stiffness), \
+                 so its tangent is near-singular and the elements lock (too stiff, or Newton stalls); use \
+                 poisson_ratio ≤ 0.49 — SVK is a compressible law",
+                bulk_over_shear
+            ));
+        } else if shear_over_bulk > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is near-singular as ν → −1 (shear stiffness {:.1e} × its bulk stiffness), \
+                 so Newton may stall or return round-off; check the value (most materials have 0 ≤ ν < 0.5) or \
+                 use poisson_ratio ≥ −0.99",
+                shear_over_bulk
+            ));
+        }
+    }
+    out
 }
 
 fn poisson(nu: f64, key: &str, file: &str) -> Result<(), Error> {

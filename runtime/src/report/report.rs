@@ -189,6 +189,29 @@ impl Report {
     }
 }
 
+/// The renderings with the Newton tolerance a run used (the command line's; the tolerance is the problem's
+/// `analysis.tolerance` or the solver's default, which the report itself does not hold).
+impl Report {
+    /// [`to_json`](Self::to_json) plus `"tolerance"`: the relative Newton residual tolerance the solve used.
+    pub fn to_json_with_tolerance(&self, tolerance: f64) -> Value {
+        let mut j = self.to_json();
+        if let Value::Object(map) = &mut j {
+            map.insert("tolerance".into(), number(tolerance));
+        }
+        j
+    }
+
+    /// [`summary`](Self::summary) with a `tolerance` line after the `solve` line.
+    pub fn summary_with_tolerance(&self, tolerance: f64) -> String {
+        let line =
+            format!("tolerance    {tolerance:e} (Newton: ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖))\n");
+        let mut s = self.summary();
+        let at = s.find("\nsolve ").and_then(|i| s[i + 1..].find('\n').map(|j| i + 1 + j + 1));
+        s.insert_str(at.unwrap_or(s.len()), &line);
+        s
+    }
+}
+
 /// The JSON of a failed run: `{"analysis": …, "converged": false, "error": "<message>", "scene": …}`.
 /// `analysis` is `null` when the scene could not be read.
 pub fn failure_json(analysis: Option<&str>, scene: &str, error: &str) -> Value {
@@ -274,6 +297,18 @@ mod tests {
         assert_eq!(j["timing"]["threads"], 2);
         let s = report().summary();
         assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
+    }
+
+    #[test]
+    fn tolerance_is_reported() {
+        let j = report().to_json_with_tolerance(1e-9);
+        assert_eq!(j["tolerance"], 1e-9);
+        assert_eq!(j["dofs"], 96);
+        let s = report().summary_with_tolerance(1e-9);
+        let lines: Vec<&str> = s.lines().collect();
+        let solve = lines.iter().position(|l| l.starts_with("solve ")).expect("solve line");
+        assert!(lines[solve + 1].starts_with("tolerance    1e-9 "), "{s}");
+        assert_eq!(s.replacen(lines[solve + 1], "", 1).replacen("\n\n", "\n", 1), report().summary());
     }
 
     #[test]

@@ -278,3 +278,44 @@ fn echoed_names_values_and_numbers_are_bounded() {
     assert_eq!(clip(&"é".repeat(81)), format!("{}… (81 characters)", "é".repeat(80)));
     assert_eq!(quoted(&"a".repeat(90)), format!("\"{}…\" (90 characters)", "a".repeat(80)));
 }
+
+/// `analysis.tolerance` is bounded by what can be trusted (0.999999 returned half the deflection).
+#[test]
+fn tolerance_is_bounded() {
+    for bad in ["0.999999", "0.01", "0", "-1e-9", "nan"] {
+        let (k, m) = failure(&with("[analysis]\n", &format!("[analysis]\ntolerance = {bad}\n")));
+        assert_eq!(k, "analysis.tolerance", "{m}");
+        assert!(m.contains("0 < tolerance ≤ 0.001") && m.contains("not in equilibrium"), "{m}");
+    }
+    for good in ["1e-3", "1e-6", "1e-12"] {
+        let s = load_str(&with("[analysis]\n", &format!("[analysis]\ntolerance = {good}\n")), "a").unwrap();
+        assert_eq!(s.analysis.tolerance, Some(good.parse().unwrap()));
+    }
+}
+
+/// Poisson ratios near −1 or 0.5 give a notice naming the layer and the material key, not an error.
+#[test]
+fn near_singular_poisson_ratio_is_noticed() {
+    let at = |nu: &str| load_str(&with("poisson_ratio = 0.0", &format!("poisson_ratio = {nu}")), "a").unwrap();
+    assert!(at("0.3").notices().is_empty() && at("0.49").notices().is_empty() && at("-0.9").notices().is_empty());
+    let n = at("-0.9999999").notices();
+    assert_eq!(n.len(), 1, "{n:?}");
+    assert!(
+        n[0].starts_with("body.layers[0] (materials.steel.poisson_ratio = -0.9999999): the SVK layer is near-singular"),
+        "{n:?}"
+    );
+    // plane stress (beam2d) stays regular as ν → 0.5 and says so; 3D bodies and plane strain are near-singular
+    let mut p = at("0.4999999");
+    let n = p.notices();
+    assert!(n.len() == 1 && n[0].contains("nearly incompressible") && n[0].contains("stays regular"), "{n:?}");
+    p.body.kind = BodyKind::Plate;
+    let n = p.notices();
+    assert!(n.len() == 1 && n[0].contains("near-singular and the elements lock") && n[0].contains("≤ 0.49"), "{n:?}");
+    let strain =
+        with("poisson_ratio = 0.0", "poisson_ratio = 0.4999999").replace("plane = \"stress\"", "plane = \"strain\"");
+    let n = load_str(&strain, "a").unwrap().notices();
+    assert!(
+        n.len() == 1 && n[0].contains("body.layers[0] (materials.steel.poisson_ratio") && n[0].contains("lock"),
+        "{n:?}"
+    );
+}
