@@ -1,15 +1,22 @@
 //! `ancf`: runs a laminate-ancf scene file and prints a summary (optionally writes JSON).
 //!
 //! `ancf` runs the embedded default scene (scenes/cantilever.toml); `ancf run SCENE.toml [--json OUT.json]` runs a
-//! scene file. Errors go to stderr as `error: <message>` with exit code 1 (usage errors: 2).
+//! scene file. Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
+//! scene file itself: 2). The JSON file is written first and atomically, then the summary; a closed stdout ends
+//! the summary without an error, and no failure to write stdout or stderr panics.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use laminate_ancf::report::failure_json;
+use laminate_ancf::runtime::solver::StaticOptions;
 use laminate_ancf::scene;
 use laminate_ancf::{Error, run_scene};
+use output::{Printed, print_stderr};
+use serde_json::Value;
+
+mod output;
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
 const DEFAULT_NAME: &str = "<embedded default: scenes/cantilever.toml>";
@@ -36,22 +43,49 @@ enum Command {
 fn main() -> ExitCode {
     // One thread for faer: the same scene gives bit-identical results on every run and machine load.
     faer::set_global_parallelism(faer::Par::Seq);
-    let (scene_path, json) = match Cli::parse().command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // help and version (exit 0) and usage errors (exit 2); a closed or full stream is not a panic
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
+    let (scene_path, json) = match cli.command {
         None => (None, None),
         Some(Command::Run { scene, json }) => (Some(scene), json),
     };
+    if let (Some(scene), Some(out)) = (&scene_path, &json)
+        && output::same_file(scene, out)
+    {
+        print_stderr(&format!(
+            "error: --json {} is the scene file {} itself (the same file): refusing to overwrite the scene; choose \
+             another output path",
+            out.display(),
+            scene.display()
+        ));
+        return ExitCode::from(2);
+    }
     let file = scene_path.as_ref().map_or_else(|| DEFAULT_NAME.to_owned(), |p| p.display().to_string());
     let scene = match &scene_path {
         None => scene::load_str(DEFAULT_SCENE, DEFAULT_NAME),
         Some(p) => scene::load_file(p),
     };
     let analysis = scene.as_ref().ok().map(|s| s.analysis.kind.name());
+    // What the run used and noticed, also when it fails: the Newton tolerance and the problem's notices.
+    let tolerance = scene
+        .as_ref()
+        .ok()
+        .map(|s| s.analysis.tolerance.unwrap_or_else(|| StaticOptions::default().residual_tolerance));
+    let notices = scene.as_ref().map(|s| s.notices()).unwrap_or_default();
     let result = scene.and_then(|s| run_scene(&s, &file));
     let mut code = ExitCode::SUCCESS;
-    let value = match &result {
-        Ok(report) => {
-            print!("{}", report.summary());
-            report.to_json()
+    // The JSON is written first: a closed stdout (`ancf run … | head`) must not lose it.
+    let (value, stdout_text, stderr_lines) = match result {
+        Ok(mut report) => {
+            report.notices.extend(notices);
+            let tolerance = tolerance.unwrap_or_else(|| StaticOptions::default().residual_tolerance);
+            (report.to_json_with_tolerance(tolerance), report.summary_with_tolerance(tolerance), Vec::new())
         }
         Err(e) => {
             // Scene and I/O errors name their file already; solver errors get it here.
@@ -59,22 +93,42 @@ fn main() -> ExitCode {
                 Error::SceneSyntax { .. } | Error::SceneValue { .. } | Error::Io { .. } => e.to_string(),
                 _ => format!("{file}: {e}"),
             };
-            eprintln!("error: {message}");
+            let message = output::bounded(&message);
             code = ExitCode::FAILURE;
-            failure_json(analysis, &file, &message)
+            let mut value = failure_json(analysis, &file, &message);
+            if let Value::Object(map) = &mut value {
+                if let Some(t) = tolerance {
+                    map.insert("tolerance".into(), t.into());
+                }
+                map.insert("notices".into(), notices.clone().into());
+            }
+            let mut lines = vec![format!("error: {message}")];
+            lines.extend(notices.iter().map(|n| format!("notice: {n}")));
+            (value, String::new(), lines)
         }
     };
     if let Some(out) = json
         && let Err(e) = write_json(&out, &value)
     {
-        eprintln!("error: {e}");
+        print_stderr(&format!("error: {e}"));
         code = ExitCode::FAILURE;
+    }
+    match output::print_stdout(&stdout_text) {
+        Ok(Printed::All | Printed::Closed) => {}
+        Err(e) => {
+            print_stderr(&format!("error: writing the summary to stdout: {e}"));
+            code = ExitCode::FAILURE;
+        }
+    }
+    for line in &stderr_lines {
+        print_stderr(line);
     }
     code
 }
 
-fn write_json(path: &Path, value: &serde_json::Value) -> Result<(), Error> {
+/// Writes `value` as pretty JSON to `path`, atomically ([`output::write_atomic`]).
+fn write_json(path: &Path, value: &Value) -> Result<(), Error> {
     let io = |source| Error::Io { path: path.display().to_string(), source };
     let text = serde_json::to_string_pretty(value).map_err(|e| io(e.into()))?;
-    std::fs::write(path, text + "\n").map_err(io)
+    output::write_atomic(path, (text + "\n").as_bytes()).map_err(io)
 }

@@ -132,3 +132,42 @@ fn zero_threads_is_named() {
     let err = fails("zero-threads", &with("[analysis]\n", "[analysis]\nthreads = 0\n"));
     assert!(err.contains("analysis.threads"), "{err}");
 }
+
+#[test]
+fn loose_tolerance_is_named() {
+    let err = fails("loose-tolerance", &with("[analysis]\n", "[analysis]\ntolerance = 0.999999\n"));
+    assert!(err.contains("analysis.tolerance") && err.contains("0.999999") && err.contains("≤ 0.001"), "{err}");
+}
+
+/// A 5 MB single-line value gives an error of a few hundred bytes, and so does the failure JSON.
+#[test]
+fn huge_scene_line_gives_a_short_error() {
+    let dir = temp_dir("huge-line");
+    let scene = with("length = 2.0", &format!("length = \"{}\"", "x".repeat(5_000_000)));
+    let out = run(&dir, &scene, &["--json", "out.json"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr.len() < 1000 && stderr.contains("(5000000 characters)"), "{} bytes", stderr.len());
+    let json = std::fs::read_to_string(dir.join("out.json")).expect("failure JSON");
+    assert!(json.len() < 1500, "{} bytes", json.len());
+}
+
+#[test]
+fn non_name_where_a_name_belongs_lists_the_names() {
+    let err = fails("kind-3", &with("kind = \"static\"", "kind = 3"));
+    assert!(err.contains("expected one of \"static\", \"modal\", \"dynamic\""), "{err}");
+}
+
+/// A near-singular Poisson ratio is a notice in the JSON (the run goes on), naming the layer and material key.
+#[test]
+fn near_singular_poisson_ratio_is_a_notice() {
+    let dir = temp_dir("poisson-notice");
+    let out = run(&dir, &with("poisson_ratio = 0.0", "poisson_ratio = -0.9999999"), &["--json", "out.json"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("notice: body.layers[0] (materials.steel.poisson_ratio = -0.9999999)"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out.json")).unwrap()).unwrap();
+    let notices = json["notices"].as_array().expect("notices");
+    assert!(notices.iter().any(|n| n.as_str().is_some_and(|n| n.contains("near-singular"))), "{json}");
+}

@@ -50,3 +50,159 @@ fn run_writes_json_with_every_contract_key() {
     assert!(j["constraints"]["rows"].as_u64().is_some(), "{j}");
     assert!(j["constraints"]["redundant"].as_u64().is_some(), "{j}");
 }
+
+/// The default scene in a fresh directory of its own (`scene.toml`), for the output tests.
+fn scene_in(test: &str) -> (PathBuf, PathBuf) {
+    let dir = temp_dir(test);
+    let scene = dir.join("scene.toml");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cantilever.toml"), &scene).expect("copy scene");
+    (dir, scene)
+}
+
+fn ancf() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ancf"))
+}
+
+/// The file names in `dir`, sorted.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("JSON written")).expect("valid JSON")
+}
+
+/// `ancf run S --json o.json | true`: the JSON is written first and a closed stdout ends the summary quietly.
+#[test]
+fn closed_stdout_still_writes_the_json() {
+    use std::process::Stdio;
+    let (dir, scene) = scene_in("closed-stdout");
+    let out = dir.join("o.json");
+    let mut child = ancf()
+        .arg("run")
+        .arg(&scene)
+        .arg("--json")
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn ancf");
+    drop(child.stdout.take()); // the reader goes away before the summary is printed
+    let result = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(0), "stderr:\n{stderr}");
+    assert!(!stderr.contains("panicked") && stderr.is_empty(), "stderr:\n{stderr}");
+    assert_eq!(json(&out)["converged"], true);
+}
+
+/// `ancf > /dev/full` and `2>/dev/full`: exit codes, never a panic (exit 101).
+#[cfg(target_os = "linux")]
+#[test]
+fn full_stdout_or_stderr_is_not_a_panic() {
+    use std::fs::OpenOptions;
+    let full = || OpenOptions::new().write(true).open("/dev/full").expect("open /dev/full");
+    let (dir, scene) = scene_in("dev-full");
+    let out = dir.join("o.json");
+    // a full stdout: the summary is lost, which is an error (exit 1); the JSON was written before it
+    let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).stdout(full()).output().expect("run");
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "stderr:\n{stderr}");
+    assert!(stderr.contains("stdout") && !stderr.contains("panicked"), "stderr:\n{stderr}");
+    assert_eq!(json(&out)["converged"], true);
+    let r = ancf().stdout(full()).output().expect("run");
+    assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
+    // a failing scene with a full stderr: exit 1 and the failure JSON
+    let bad = dir.join("bad.toml");
+    let text = std::fs::read_to_string(&scene).unwrap().replacen("thickness = 0.1 ", "thickness = -1 ", 1);
+    std::fs::write(&bad, text).unwrap();
+    std::fs::remove_file(&out).unwrap();
+    let r = ancf().arg("run").arg(&bad).arg("--json").arg(&out).stderr(full()).output().expect("run");
+    assert_eq!(r.status.code(), Some(1));
+    assert!(json(&out)["error"].as_str().is_some_and(|e| e.contains("body.layers[0].thickness")));
+    // help and usage errors to full streams
+    assert_eq!(ancf().arg("--help").stdout(full()).status().expect("run").code(), Some(0));
+    assert_eq!(ancf().arg("--no-such-flag").stderr(full()).status().expect("run").code(), Some(2));
+}
+
+/// `--json` naming the scene itself (the same path, another spelling, a symbolic or a hard link) is refused
+/// with exit code 2 before anything runs, and the scene is left as it was.
+#[test]
+fn json_path_equal_to_the_scene_is_refused() {
+    let (dir, scene) = scene_in("same-path");
+    let before = std::fs::read(&scene).unwrap();
+    let mut outputs = vec![scene.clone(), dir.join("sub").join("..").join("scene.toml")];
+    std::fs::create_dir(dir.join("sub")).unwrap();
+    std::fs::hard_link(&scene, dir.join("hard.toml")).unwrap();
+    outputs.push(dir.join("hard.toml"));
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(&scene, dir.join("link.toml")).unwrap();
+        outputs.push(dir.join("link.toml"));
+    }
+    for out in &outputs {
+        let r = ancf().arg("run").arg(&scene).arg("--json").arg(out).output().expect("run");
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{}: {stderr}", out.display());
+        assert!(stderr.starts_with("error: --json") && stderr.contains("refusing to overwrite"), "{stderr}");
+        assert!(r.stdout.is_empty());
+        assert_eq!(std::fs::read(&scene).unwrap(), before, "{} changed the scene", out.display());
+    }
+    // run from the scene's folder with a relative output path
+    let r = ancf().args(["run", "scene.toml", "--json", "./scene.toml"]).current_dir(&dir).output().expect("run");
+    assert_eq!(r.status.code(), Some(2));
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
+}
+
+/// The JSON replaces an old file atomically (a temporary file in the same folder, renamed): no temporary file
+/// is left, after a success or a failed write, and a symbolic link at the output is followed, not replaced.
+#[test]
+fn json_is_written_atomically() {
+    let (dir, scene) = scene_in("atomic");
+    let out = dir.join("out.json");
+    std::fs::write(&out, "old").unwrap();
+    for _ in 0..2 {
+        let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).output().expect("run");
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert_eq!(json(&out)["converged"], true);
+        assert_eq!(listing(&dir), ["out.json", "scene.toml"]);
+    }
+    // a folder that does not exist: exit 1, the path named, nothing left behind
+    let missing = dir.join("no-such-dir").join("out.json");
+    let r = ancf().arg("run").arg(&scene).arg("--json").arg(&missing).output().expect("run");
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no-such-dir") && !stderr.contains("panicked"), "{stderr}");
+    assert_eq!(listing(&dir), ["out.json", "scene.toml"]);
+    #[cfg(unix)]
+    {
+        let real = dir.join("real.json");
+        std::fs::remove_file(&out).unwrap();
+        std::fs::write(&real, "old").unwrap();
+        std::os::unix::fs::symlink(&real, &out).unwrap();
+        let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).output().expect("run");
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert!(std::fs::symlink_metadata(&out).unwrap().file_type().is_symlink());
+        assert_eq!(json(&real)["converged"], true);
+        assert_eq!(listing(&dir), ["out.json", "real.json", "scene.toml"]);
+    }
+}
+
+/// The Newton tolerance used is reported: `"tolerance"` in the JSON and a summary line (default 1e-9).
+#[test]
+fn tolerance_used_is_reported() {
+    let (dir, scene) = scene_in("tolerance");
+    let out = dir.join("out.json");
+    let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).output().expect("run");
+    assert!(String::from_utf8_lossy(&r.stdout).contains("\ntolerance    1e-9 "));
+    assert_eq!(json(&out)["tolerance"], 1e-9);
+    let text = std::fs::read_to_string(&scene).unwrap().replacen("[analysis]\n", "[analysis]\ntolerance = 1e-6\n", 1);
+    std::fs::write(&scene, text).unwrap();
+    let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).output().expect("run");
+    assert!(String::from_utf8_lossy(&r.stdout).contains("\ntolerance    1e-6 "));
+    assert_eq!(json(&out)["tolerance"], 1e-6);
+}
