@@ -6,8 +6,8 @@
 use std::collections::BTreeSet;
 
 use super::checks::{
-    bad_component, count_in, finite, finite_vector, names, non_negative, not_available, point, positive,
-    unavailable_integration, value_error,
+    bad_component, clip, count_in, finite, finite_vector, names, non_negative, not_available, num, point, positive,
+    quoted, unavailable_integration, value_error,
 };
 use super::{
     Analysis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration, LayerElements, Load, Material,
@@ -17,6 +17,11 @@ use crate::error::Error;
 
 /// Largest accepted element count along one direction (and load steps, iterations).
 pub const MAX_COUNT: usize = 1_000_000;
+
+/// Loosest accepted `analysis.tolerance`. Newton stops once the residual is below tolerance ×
+/// max(‖applied load‖, ‖elastic force‖) (reduced coordinates); a looser test accepts states visibly out of
+/// equilibrium (at 0.999999 a cantilever returns half its deflection), so larger values are an error.
+pub const MAX_TOLERANCE: f64 = 1e-3;
 
 /// Relative slack (to the body's size) when checking that probes, point loads and point supports lie inside
 /// the body.
@@ -58,12 +63,18 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
         count_in(file, "analysis.threads", threads, 1, 1024)?;
     }
     if let Some(tol) = a.tolerance
-        && !(tol.is_finite() && tol > 0.0 && tol < 1.0)
+        && !(tol.is_finite() && tol > 0.0 && tol <= MAX_TOLERANCE)
     {
         return Err(value_error(
             file,
             "analysis.tolerance",
-            format!("must be a number between 0 and 1 (exclusive), got {tol}"),
+            format!(
+                "must satisfy 0 < tolerance ≤ {}, got {}: Newton stops once the residual is below tolerance × \
+                 max(‖applied load‖, ‖elastic force‖), so a looser test returns a state that is not in equilibrium \
+                 (leave the key out for the default 1e-9)",
+                num(MAX_TOLERANCE),
+                num(tol)
+            ),
         ));
     }
     Ok(())
@@ -154,7 +165,11 @@ fn curved_body(b: &Body, radius: f64, file: &str) -> Result<(), Error> {
         return Err(value_error(
             file,
             "body.radius",
-            format!("{radius} m must exceed half the laminate thickness ({} m): the inner face would fold", 0.5 * h),
+            format!(
+                "{} m must exceed half the laminate thickness ({} m): the inner face would fold",
+                num(radius),
+                num(0.5 * h)
+            ),
         ));
     }
     if b.layup.len() > 1 && b.connection == Connection::Type2 {
@@ -173,7 +188,7 @@ const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, d
 
 /// The checks of one material (`materials.NAME`) used by a body of `kind`.
 pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), Error> {
-    let key = format!("materials.{}", m.name);
+    let key = format!("materials.{}", clip(&m.name));
     non_negative(file, &format!("{key}.density"), m.density())?;
     let unused_plane = |keys: &str| {
         value_error(file, &format!("{key}.plane"), format!("is not used with a 3D element (keys: {keys})"))
@@ -207,11 +222,62 @@ pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), E
     }
 }
 
+/// Ratio of an isotropic SVK layer's stiffest to softest constitutive mode above which a notice says it is
+/// near-singular: bulk over shear as ν → 0.5 (nearly incompressible), shear over bulk as ν → −1.
+pub const NEAR_SINGULAR_RATIO: f64 = 1e3;
+
+/// Notices (not errors) about a valid problem: isotropic SVK layers whose Poisson ratio is so close to −1 or 0.5
+/// that their stiffness is near-singular, naming the layers and the material key, and what to use instead.
+pub(crate) fn notices(p: &Problem) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut seen = BTreeSet::new();
+    for layer in &p.body.layup.layers {
+        let m = &layer.material;
+        let MaterialLaw::Svk { poisson_ratio: nu, .. } = m.law else { continue };
+        if !seen.insert(m.name.as_str()) {
+            continue;
+        }
+        let layers: Vec<String> = (p.body.layup.layers.iter().enumerate())
+            .filter(|(_, l)| l.material.name == m.name)
+            .map(|(i, _)| format!("body.layers[{i}]"))
+            .collect();
+        let place = format!("{} (materials.{}.poisson_ratio = {})", layers.join(", "), clip(&m.name), num(nu));
+        // Eigenvalues of the isotropic stiffness: 3K = E/(1−2ν) and 2G = E/(1+ν) in 3D (and plane strain); plane
+        // stress condenses σ33 = 0 to E/(1−ν) and E/(1+ν), which stays regular as ν → 0.5.
+        let plane_stress = p.body.kind == BodyKind::Beam2d && m.plane() == super::Plane::Stress;
+        let volumetric = if plane_stress { 1.0 - nu } else { 1.0 - 2.0 * nu };
+        let (bulk_over_shear, shear_over_bulk) = ((1.0 + nu) / volumetric, volumetric / (1.0 + nu));
+        let bulk_3d = (1.0 + nu) / (1.0 - 2.0 * nu);
+        if plane_stress && bulk_3d > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is nearly incompressible (3D bulk stiffness {bulk_3d:.1e} × its shear \
+                 stiffness); this plane-stress beam2d layer stays regular, but plane = \"strain\", beam3d and plate \
+                 would be near-singular and lock; use poisson_ratio ≤ 0.49 there — SVK is a compressible law"
+            ));
+        } else if bulk_over_shear > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is nearly incompressible (bulk stiffness {:.1e} × its shear stiffness), \
+                 so its tangent is near-singular and the elements lock (too stiff, or Newton stalls); use \
+                 poisson_ratio ≤ 0.49 — SVK is a compressible law",
+                bulk_over_shear
+            ));
+        } else if shear_over_bulk > NEAR_SINGULAR_RATIO {
+            out.push(format!(
+                "{place}: the SVK layer is near-singular as ν → −1 (shear stiffness {:.1e} × its bulk stiffness), \
+                 so Newton may stall or return round-off; check the value (most materials have 0 ≤ ν < 0.5) or \
+                 use poisson_ratio ≥ −0.99",
+                shear_over_bulk
+            ));
+        }
+    }
+    out
+}
+
 fn poisson(nu: f64, key: &str, file: &str) -> Result<(), Error> {
     if nu.is_finite() && nu > -1.0 && nu < 0.5 {
         Ok(())
     } else {
-        Err(value_error(file, key, format!("must satisfy −1 < ν < 0.5, got {nu}")))
+        Err(value_error(file, key, format!("must satisfy −1 < ν < 0.5, got {}", num(nu))))
     }
 }
 
@@ -232,8 +298,8 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             file,
             &format!("{key}.at"),
             format!(
-                "{:?} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
-                at.to_string(),
+                "{} is a plate edge; a {} is supported at its ends \"x=0\" or \"x=L\"",
+                quoted(&at.to_string()),
                 body.kind.name()
             ),
         ));
@@ -303,7 +369,7 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
                 return Err(value_error(
                     file,
                     &format!("{key}.at"),
-                    format!("{:?}: a beam moment acts at \"x=0\" or \"x=L\"", at.to_string()),
+                    format!("{}: a beam moment acts at \"x=0\" or \"x=L\"", quoted(&at.to_string())),
                 ));
             }
             finite_vector(file, &format!("{key}.moment"), moment, 3, "(mx, my, mz)", "beam3d")
@@ -328,12 +394,12 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
             return Err(value_error(
                 file,
                 &format!("{key}.name"),
-                format!("duplicate probe name {:?} (also probes[{j}])", p.name),
+                format!("duplicate probe name {} (also probes[{j}])", quoted(&p.name)),
             ));
         }
         let what = names(body.dimension(), "(x, y)", "(x, y, z)");
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
-        inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
+        inside(&p.at, &format!("{key}.at"), &format!("probe {}", quoted(&p.name)), body, file)?;
         for (j, q) in p.quantities.iter().enumerate() {
             if *q == super::ProbeQuantity::Rotation && body.kind != BodyKind::Beam3d {
                 return Err(value_error(
@@ -351,6 +417,7 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
 /// −H/2 ≤ y ≤ H/2; beam3d also −W/2 ≤ z ≤ W/2; plate 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2.
 fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<(), Error> {
     let (l, w, h) = (body.length, body.width, body.total_thickness());
+    let (ln, wn, lo, hi) = (num(l), num(w), num(-0.5 * h), num(0.5 * h));
     let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
     let tol = INSIDE_TOLERANCE;
     let (ok, spans) = match body.kind {
@@ -359,11 +426,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
             let (sx, sy) = (tol * l, tol * h);
             (
                 x >= -sx && x <= l + sx && y.abs() <= 0.5 * h + sy,
-                format!(
-                    "the body, which spans 0 ≤ x ≤ {l} and {} ≤ y ≤ {} (y = 0 is the mid-surface)",
-                    -0.5 * h,
-                    0.5 * h
-                ),
+                format!("the body, which spans 0 ≤ x ≤ {ln} and {lo} ≤ y ≤ {hi} (y = 0 is the mid-surface)"),
             )
         }
         BodyKind::Plate => {
@@ -375,9 +438,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                     && y <= w * (1.0 + tol)
                     && z.abs() <= 0.5 * h * (1.0 + tol),
                 format!(
-                    "the plate, which spans 0 ≤ x ≤ {l}, 0 ≤ y ≤ {w} and {} ≤ z ≤ {} (z = 0 is the mid-surface)",
-                    -0.5 * h,
-                    0.5 * h
+                    "the plate, which spans 0 ≤ x ≤ {ln}, 0 ≤ y ≤ {wn} and {lo} ≤ z ≤ {hi} (z = 0 is the mid-surface)"
                 ),
             )
         }
@@ -389,12 +450,10 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                     && y.abs() <= 0.5 * h * (1.0 + tol)
                     && z.abs() <= 0.5 * w * (1.0 + tol),
                 format!(
-                    "the beam, which spans 0 ≤ x ≤ {l}, {} ≤ y ≤ {} and {} ≤ z ≤ {} (y = 0 is the laminate \
+                    "the beam, which spans 0 ≤ x ≤ {ln}, {lo} ≤ y ≤ {hi} and {} ≤ z ≤ {} (y = 0 is the laminate \
                      mid-surface, z = 0 the width centre)",
-                    -0.5 * h,
-                    0.5 * h,
-                    -0.5 * w,
-                    0.5 * w
+                    num(-0.5 * w),
+                    num(0.5 * w)
                 ),
             )
         }
