@@ -72,7 +72,7 @@ fn main() -> ExitCode {
         Some(p) => scene::load_file(p),
     };
     let analysis = scene.as_ref().ok().map(|s| s.analysis.kind.name());
-    // What the run used and noticed, also when it fails: the Newton tolerance and the problem's notices.
+    // What a failed run used and noticed: the Newton tolerance and the problem's notices.
     let tolerance = scene
         .as_ref()
         .ok()
@@ -82,11 +82,8 @@ fn main() -> ExitCode {
     let mut code = ExitCode::SUCCESS;
     // The JSON is written first: a closed stdout (`ancf run … | head`) must not lose it.
     let (value, stdout_text, stderr_lines) = match result {
-        Ok(mut report) => {
-            report.notices.extend(notices);
-            let tolerance = tolerance.unwrap_or_else(|| StaticOptions::default().residual_tolerance);
-            (report.to_json_with_tolerance(tolerance), report.summary_with_tolerance(tolerance), Vec::new())
-        }
+        // The report carries the tolerance it used and the problem's notices.
+        Ok(report) => (report.to_json(), report.summary(), Vec::new()),
         Err(e) => {
             // Scene and I/O errors name their file already; solver errors get it here.
             let message = match e {

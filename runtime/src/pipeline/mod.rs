@@ -324,7 +324,8 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         probes,
         reactions,
         applied_load,
-        notices,
+        tolerance: options.residual_tolerance,
+        notices: notices.into_iter().chain(problem.notices()).collect(),
     };
     Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field }))
 }

@@ -114,6 +114,9 @@ pub struct Report {
     /// Total applied load: the resultant of the external forces (point loads, gravity) at load factor 1, the
     /// external generalized force's work along each rigid translation (global x, y(, z)), N.
     pub applied_load: Vec<f64>,
+    /// The relative Newton residual tolerance the solve used (`analysis.tolerance` or the solver's default):
+    /// ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖). JSON `tolerance`.
+    pub tolerance: f64,
     /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
     pub notices: Vec<String>,
 }
@@ -179,6 +182,7 @@ impl Report {
             "probes": probes,
             "reactions": self.reactions.iter().map(ReactionResult::to_json).collect::<Vec<_>>(),
             "applied_load": numbers(&self.applied_load),
+            "tolerance": number(self.tolerance),
             "notices": self.notices,
         })
     }
@@ -208,6 +212,10 @@ impl Report {
             self.newton_iterations,
             self.load_steps,
             duration(self.wall_time_s)
+        );
+        s += &format!(
+            "tolerance    {:e} (Newton: ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖))\n",
+            self.tolerance
         );
         let t = &self.timing;
         s += &format!(
@@ -300,29 +308,6 @@ fn forces(v: &[f64]) -> String {
     format!("({}) N", parts.join(", "))
 }
 
-/// The renderings with the Newton tolerance a run used (the command line's; the tolerance is the problem's
-/// `analysis.tolerance` or the solver's default, which the report itself does not hold).
-impl Report {
-    /// [`to_json`](Self::to_json) plus `"tolerance"`: the relative Newton residual tolerance the solve used.
-    pub fn to_json_with_tolerance(&self, tolerance: f64) -> Value {
-        let mut j = self.to_json();
-        if let Value::Object(map) = &mut j {
-            map.insert("tolerance".into(), number(tolerance));
-        }
-        j
-    }
-
-    /// [`summary`](Self::summary) with a `tolerance` line after the `solve` line.
-    pub fn summary_with_tolerance(&self, tolerance: f64) -> String {
-        let line =
-            format!("tolerance    {tolerance:e} (Newton: ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖))\n");
-        let mut s = self.summary();
-        let at = s.find("\nsolve ").and_then(|i| s[i + 1..].find('\n').map(|j| i + 1 + j + 1));
-        s.insert_str(at.unwrap_or(s.len()), &line);
-        s
-    }
-}
-
 /// The JSON of a failed run: `{"analysis": …, "converged": false, "error": "<message>", "scene": …}`.
 /// `analysis` is `null` when the scene could not be read.
 pub fn failure_json(analysis: Option<&str>, scene: &str, error: &str) -> Value {
@@ -395,6 +380,7 @@ mod tests {
             }],
             reactions: vec![ReactionResult { at: SupportAt::Boundary("x=0".into()), force: vec![0.0, 0.5] }],
             applied_load: vec![0.0, -0.5],
+            tolerance: 1e-9,
             notices: vec!["hello".into()],
         }
     }
@@ -424,14 +410,12 @@ mod tests {
 
     #[test]
     fn tolerance_is_reported() {
-        let j = report().to_json_with_tolerance(1e-9);
+        let j = report().to_json();
         assert_eq!(j["tolerance"], 1e-9);
-        assert_eq!(j["dofs"], 96);
-        let s = report().summary_with_tolerance(1e-9);
+        let s = report().summary();
         let lines: Vec<&str> = s.lines().collect();
         let solve = lines.iter().position(|l| l.starts_with("solve ")).expect("solve line");
         assert!(lines[solve + 1].starts_with("tolerance    1e-9 "), "{s}");
-        assert_eq!(s.replacen(lines[solve + 1], "", 1).replacen("\n\n", "\n", 1), report().summary());
     }
 
     #[test]
