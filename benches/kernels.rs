@@ -14,7 +14,7 @@ use std::sync::Arc;
 use laminate_ancf::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::kernel::generic::GenericColumn;
 use laminate_ancf::kernel::samples::{SampleRng, sample, sample_column};
-use laminate_ancf::kernel::{ElementKernel, Geometry, KernelKey, generic, generic_column};
+use laminate_ancf::kernel::{ElementKernel, KernelKey, generic, generic_column};
 
 const ELEMENTS: usize = 1024;
 
@@ -77,10 +77,7 @@ fn main() {
         let layered: Option<Arc<dyn ElementKernel>> = entry.key.column.and_then(|r| {
             let layer_key = KernelKey { layers: 1, column: None, ..entry.key };
             let layer = find(&layer_key)?;
-            // A general layer kernel's parameters end with its reference coordinates.
-            let layer_reference = if entry.key.geometry == Geometry::General { layer.n_coords } else { 0 };
-            let layer_params = layer.n_params - 2 - layer_reference;
-            Some(Arc::new(GenericColumn::new(entry.key, Arc::new(layer), layer_params, r)) as Arc<dyn ElementKernel>)
+            Some(Arc::new(GenericColumn::new(entry.key, Arc::new(layer), r)) as Arc<dyn ElementKernel>)
         });
         for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
             let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));

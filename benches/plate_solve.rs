@@ -21,9 +21,10 @@ use std::time::Instant;
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
 use laminate_ancf::kernel::generated::find;
 use laminate_ancf::kernel::{ElementKernel, generic};
+use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::material::OrthotropicPly;
 use laminate_ancf::model::{
-    Model, PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+    Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, Model, ReducedModel, Support as PlateSupport,
 };
 use laminate_ancf::solver::{SolveTiming, StaticOptions, solve_static};
 
@@ -42,16 +43,17 @@ fn env_usize(name: &str, default: usize) -> usize {
     std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
-fn body(angles: &[f64], integration: PlateIntegration, n: usize) -> PlateBody {
+fn body(angles: &[f64], integration: PlateIntegration, n: usize) -> Laminate<Plate48> {
     let layers = angles
         .iter()
-        .map(|&angle| PlateLayer {
+        .map(|&angle| Layer {
             thickness: THICKNESS / angles.len() as f64,
-            stiffness: PlateStiffness::Anisotropic(CARBON.element_stiffness(2, angle)),
+            material: LayerMaterial::Spatial(CARBON.element_stiffness(2, angle)),
             density: CARBON.density,
+            shear_correction: 1.0,
         })
         .collect();
-    PlateBody { length: 1.0, width: 1.0, elements: [n, n], layers, integration }
+    Laminate { options: integration, ..Laminate::new(1.0, 1.0, [n, n], layers, Layout::MultiLayerElement) }
 }
 
 /// One measured case.
@@ -71,16 +73,16 @@ struct Row {
 /// Fastest of `repeats` solves of the clamped, self-weighted plate.
 fn run(
     case: &str,
-    body: PlateBody,
+    body: Laminate<Plate48>,
     kernel: Arc<dyn ElementKernel>,
     label: &'static str,
     threads: usize,
     repeats: usize,
 ) -> Row {
-    let flops_jacobian = find(&body.kernel_key()).filter(|_| label == "generated").map(|e| e.flops_jacobian);
-    let mut mesh = PlateMesh::new(body, kernel).expect("valid plate");
+    let flops_jacobian = find(&body.kernel_key().expect("a plate key")).filter(|_| label == "generated").map(|e| e.flops_jacobian);
+    let mut mesh = Body::new(body, kernel).expect("valid plate");
     mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
-    mesh.gravity([0.0, 0.0, -9.81]);
+    mesh.gravity(&[0.0, 0.0, -9.81]);
     let model = &mesh.model;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
     let reduced = ReducedModel::new(model, &reduction).with_threads(threads);
@@ -111,7 +113,7 @@ fn run(
         );
     }
     let e = reduced.raw_coordinates(&q);
-    let [_, _, w] = mesh.displacement(&e, 1.0, 0.5, 0.0);
+    let w = mesh.displacement(&e, &[1.0, 0.5, 0.0])[2];
     let kernel_alone_us = kernel_alone(model, &e);
     Row {
         case: case.to_string(),
@@ -159,7 +161,7 @@ fn main() {
     let mut rows = Vec::new();
     for (case, angles, integration) in cases {
         let b = body(angles, integration, n);
-        let key = b.kernel_key();
+        let key = b.kernel_key().expect("a plate key");
         if let Some(entry) = find(&key) {
             rows.push(run(case, b.clone(), Arc::new(entry), "generated", 1, repeats));
             if cores > 1 {

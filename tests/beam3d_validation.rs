@@ -373,9 +373,8 @@ fn poisson_split_with_more_layers() {
     use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
     use laminate_ancf::kernel::Integration;
     use laminate_ancf::kernel::generic;
-    use laminate_ancf::model::{
-        Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling, ReducedModel,
-    };
+    use laminate_ancf::element::{Beam3d24, Beam3dOptions, PoissonSampling};
+    use laminate_ancf::model::{Body, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support};
     use laminate_ancf::solver::{StaticOptions, solve_static};
 
     let (l, h, b): (f64, f64, f64) = (1.0, 0.02, 0.03);
@@ -401,29 +400,28 @@ fn poisson_split_with_more_layers() {
         let d = -tip(&run_scene(&scene, "layers.toml").expect("solves"))[1];
         let err_na = (d - reference) / reference;
         // through the library with per-layer-centre sampling
-        let layer = Beam3dLayer {
+        let layer = Layer {
             thickness: h / layers as f64,
-            stiffness: Beam3dStiffness::Isotropic { lambda, mu },
+            material: LayerMaterial::Isotropic { lambda, mu },
             density: RHO,
             shear_correction: cowper(NU),
         };
-        let body = Beam3dBody {
-            length: l,
-            width: b,
-            elements: 16,
-            layers: vec![layer; layers],
-            integration: Integration::PoissonSplit,
-            poisson_sampling: PoissonSampling::LayerCentres,
+        let body = Laminate::<Beam3d24> {
+            options: Beam3dOptions {
+                integration: Integration::PoissonSplit,
+                poisson_sampling: PoissonSampling::LayerCentres,
+            },
+            ..Laminate::new(l, b, [16, 1], vec![layer; layers], Layout::MultiLayerElement)
         };
-        let kernel = generic(body.kernel_key()).expect("a generic kernel");
-        let mut mesh = Beam3dMesh::new(body, kernel);
-        mesh.support(0, Beam3dSupport::Clamped, "x=0");
-        mesh.point_load(l, 0.0, 0.0, [0.0, -p, 0.0]);
+        let kernel = generic(body.kernel_key().expect("a key")).expect("a generic kernel");
+        let mut mesh = Body::new(body, kernel).expect("valid body");
+        mesh.support_node(0, Support::Clamped, "x=0");
+        mesh.point_load(&[l, 0.0, 0.0], &[0.0, -p, 0.0]);
         let reduction = eliminate(mesh.model.n_coords, &mesh.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
         let reduced = ReducedModel::new(&mesh.model, &reduction);
         let solution =
             solve_static(&reduced, &StaticOptions { load_steps: 1, ..StaticOptions::default() }).expect("solves");
-        let dc = -mesh.displacement(&reduced.raw_coordinates(&solution.q), l, 0.0, 0.0)[1];
+        let dc = -mesh.displacement(&reduced.raw_coordinates(&solution.q), &[l, 0.0, 0.0])[1];
         let err_lc = (dc - reference) / reference;
         println!(
             "poisson_split, one section as {layers} layer(s): neutral-axis sampling {:+.3}%, layer-centre sampling {:+.3}%",

@@ -12,10 +12,10 @@ use common::rectangle_torsion_constant;
 use laminate_ancf::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
 use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::element::{Beam2d12, Beam3d24, Plate48, PlateIntegration};
 use laminate_ancf::model::{
-    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Beam3dBody, Beam3dLayer, Beam3dMesh,
-    Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout, Model, PlateBody, PlateEdge, PlateIntegration,
-    PlateLayer, PlateMesh, PlateStiffness, PlateSupport, PoissonSampling, ReducedModel, ReferenceLine, SupportLayers,
+    Body, Connection, Continuity, Edge as PlateEdge, Laminate, Layer, Layout as LayerLayout, Model,
+    ReducedModel, ReferenceLine, Support, Support as PlateSupport,
 };
 use laminate_ancf::report::{KernelUsed, Report};
 use laminate_ancf::solver::{StaticOptions, solve_static};
@@ -211,24 +211,18 @@ fn solve(model: &Model, rigid: &[(String, Vec<f64>)], steps: usize) -> Vec<f64> 
 
 /// A cylindrical Plate48 panel (the quarter circle along x in the x–z plane, width W along y) of `layers`,
 /// nx × ny elements, ν = 0, full integration, on the generic general kernel.
-fn panel(layers: Vec<PlateLayer>, nx: usize, ny: usize) -> PlateMesh {
-    let body =
-        PlateBody { length: quarter(), width: W, elements: [nx, ny], layers, integration: PlateIntegration::Full };
-    let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
+fn panel(layers: Vec<Layer>, nx: usize, ny: usize) -> Body<Plate48> {
+    let body = Laminate::<Plate48> {
+        line: ReferenceLine::Arc { radius: R },
+        ..Laminate::new(quarter(), W, [nx, ny], layers, LayerLayout::MultiLayerElement)
+    };
+    let key = body.kernel_key().expect("a plate key");
     let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general plate kernel");
-    let support_layers = SupportLayers::Reference;
-    PlateMesh::with_reference_line(
-        body,
-        LayerLayout::MultiLayerElement,
-        support_layers,
-        kernel,
-        ReferenceLine::Arc { radius: R },
-    )
-    .expect("curved plate")
+    Body::new(body, kernel).expect("curved plate")
 }
 
-fn steel_plate(thickness: f64, density: f64) -> PlateLayer {
-    PlateLayer { thickness, stiffness: PlateStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E }, density }
+fn steel_plate(thickness: f64, density: f64) -> Layer {
+    Layer::isotropic(thickness, 0.0, 0.5 * E, density)
 }
 
 /// Cylindrical plate strip (width W = 10 mm ≪ R = 0.5, ν = 0, full, 16 × 1 elements) clamped at x = 0 with a
@@ -247,7 +241,7 @@ fn cylindrical_plate_strip_equals_curved_beam2d() {
         m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
         m.edge_load(PlateEdge::XEnd, [dir[0] * p / W, 0.0, dir[1] * p / W]);
         let e = solve(&m.model, &m.rigid_body_modes(), 1);
-        let dp = m.displacement(&e, quarter(), 0.5 * W, 0.0);
+        let dp = m.displacement(&e, &[quarter(), 0.5 * W, 0.0]);
         let loads =
             format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", quarter(), dir[0] * p, dir[1] * p);
         let beam = quarter_circle("beam2d", "16", 1, ONE_LAYER, &loads);
@@ -324,30 +318,16 @@ fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
 
     let layers = LAMINATE
         .iter()
-        .map(|&(thickness, density)| Beam3dLayer {
-            thickness,
-            stiffness: Beam3dStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E },
-            density,
-            shear_correction: 1.0,
-        })
-        .collect();
-    let body = Beam3dBody {
-        length: quarter(),
-        width: W,
-        elements: 40,
-        layers,
-        integration: Integration::Full,
-        poisson_sampling: PoissonSampling::NeutralAxis,
-    };
+        .map(|&(thickness, density)| Layer::isotropic(thickness, 0.0, 0.5 * E, density))
+        .collect::<Vec<_>>();
     let line = ReferenceLine::Arc { radius: R };
     let separate = LayerLayout::Layers { connection: Connection::Type1, continuity: Continuity::C0 };
     for layout in [LayerLayout::MultiLayerElement, separate] {
-        let key = if layout == separate { body.layer_kernel_key() } else { body.kernel_key() };
-        let key = KernelKey { geometry: Geometry::General, ..key };
+        let body = Laminate::<Beam3d24> { line, ..Laminate::new(quarter(), W, [40, 1], layers.clone(), layout) };
+        let key = body.kernel_key().expect("a key");
         let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general BE24 kernel");
-        let mut beam = Beam3dMesh::with_reference_line(body.clone(), layout, SupportLayers::Reference, kernel, line)
-            .expect("beam");
-        beam.gravity([0.0, g, 0.0]);
+        let mut beam = Body::new(body, kernel).expect("beam");
+        beam.gravity(&[0.0, g, 0.0]);
         let w_beam = work(&beam.rigid_body_modes()[1].1, &beam.model.external_force);
         println!(
             "beam3d 40 el {layout:?}: weight {w_beam:.8} vs curved body {weight:.8}, rel {:.2e}",
@@ -355,15 +335,12 @@ fn curved_spatial_gravity_is_the_weight_of_the_curved_body() {
         );
         assert!((w_beam / weight - 1.0).abs() < 2e-4, "{layout:?}");
 
-        let layers: Vec<PlateLayer> = LAMINATE.iter().map(|&(h, rho)| steel_plate(h, rho)).collect();
-        let plate_body =
-            PlateBody { length: quarter(), width: W, elements: [40, 2], layers, integration: PlateIntegration::Full };
-        let key = if layout == separate { plate_body.layer_kernel_key() } else { plate_body.kernel_key() };
-        let key = KernelKey { geometry: Geometry::General, ..key };
+        let layers: Vec<Layer> = LAMINATE.iter().map(|&(h, rho)| steel_plate(h, rho)).collect();
+        let plate_body = Laminate::<Plate48> { line, ..Laminate::new(quarter(), W, [40, 2], layers, layout) };
+        let key = plate_body.kernel_key().expect("a key");
         let (kernel, _) = select(key, KernelChoice::Generic).expect("generic general plate kernel");
-        let mut plate = PlateMesh::with_reference_line(plate_body, layout, SupportLayers::Reference, kernel, line)
-            .expect("curved plate");
-        plate.gravity([0.0, 0.0, g]);
+        let mut plate = Body::new(plate_body, kernel).expect("curved plate");
+        plate.gravity(&[0.0, 0.0, g]);
         let w_plate = work(&plate.rigid_body_modes()[2].1, &plate.model.external_force);
         println!(
             "plate 40×2 {layout:?}: weight {w_plate:.8} vs curved body {weight:.8}, rel {:.2e}",
@@ -449,60 +426,38 @@ fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
     };
     match element {
         "beam2d" => {
-            let body = Beam2dBody {
-                length: l,
-                width: W,
-                elements: n,
-                layers: vec![Beam2dLayer::isotropic(H, 0.0, 0.5 * E, 7800.0)],
-                layout: Beam2dLayout::MultiLayerElement,
-                support_layers: SupportLayers::Reference,
-            };
+            let layers = vec![Layer::isotropic(H, 0.0, 0.5 * E, 7800.0)];
+            let body = Laminate::<Beam2d12> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let (kernel, _) = select(iso(Geometry::General), KernelChoice::Generic).expect("beam2d kernel");
-            let mut m = Beam2dMesh::with_reference_line(body, kernel, line).expect("curved beam2d");
-            m.support(0, Beam2dSupport::Clamped, "clamp");
-            m.point_load(l, 0.0, f);
+            let mut m = Body::new(body, kernel).expect("curved beam2d");
+            m.support_node(0, Support::Clamped, "clamp");
+            m.point_load(&[l, 0.0], &f);
             let e = solve(&m.model, &m.rigid_body_modes(), steps);
-            let d = m.displacement(&e, l, 0.0);
+            let d = m.displacement(&e, &[l, 0.0]);
             [d[0], d[1], 0.0]
         }
         "beam3d" => {
-            let layer = Beam3dLayer {
-                thickness: H,
-                stiffness: Beam3dStiffness::Isotropic { lambda: 0.0, mu: 0.5 * E },
-                density: 7800.0,
-                shear_correction: 1.0,
-            };
-            let body = Beam3dBody {
-                length: l,
-                width: W,
-                elements: n,
-                layers: vec![layer],
-                integration: Integration::Full,
-                poisson_sampling: PoissonSampling::NeutralAxis,
-            };
+            let layers = vec![Layer::isotropic(H, 0.0, 0.5 * E, 7800.0)];
+            let body = Laminate::<Beam3d24> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let kernel =
                 GenericBeam3D24Svk::with_rule(1, Beam3dLayout::Isotropic, 5, 3, 2).with_geometry(Geometry::General);
-            let layout = LayerLayout::MultiLayerElement;
-            let mut m = Beam3dMesh::with_reference_line(body, layout, SupportLayers::Reference, Arc::new(kernel), line)
-                .expect("curved beam3d");
-            m.support(0, Beam3dSupport::Clamped, "clamp");
-            m.point_load(l, 0.0, 0.0, [f[0], f[1], 0.0]);
+            let mut m = Body::new(body, Arc::new(kernel)).expect("curved beam3d");
+            m.support_node(0, Support::Clamped, "clamp");
+            m.point_load(&[l, 0.0, 0.0], &[f[0], f[1], 0.0]);
             let e = solve(&m.model, &m.rigid_body_modes(), steps);
-            let d = m.displacement(&e, l, 0.0, 0.0);
+            let d = m.displacement(&e, &[l, 0.0, 0.0]);
             [d[0], d[1], d[2]]
         }
         _ => {
             let layers = vec![steel_plate(H, 7800.0)];
-            let body = PlateBody { length: l, width: W, elements: [n, 1], layers, integration: PlateIntegration::Full };
+            let body = Laminate::<Plate48> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let kernel = GenericPlate48Svk::with_rule(1, MaterialKind::SvkIsotropic, Integration::Full, 5, 3)
                 .with_geometry(Geometry::General);
-            let layout = LayerLayout::MultiLayerElement;
-            let mut m = PlateMesh::with_reference_line(body, layout, SupportLayers::Reference, Arc::new(kernel), line)
-                .expect("curved plate");
+            let mut m = Body::new(body, Arc::new(kernel)).expect("curved plate");
             m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
             m.edge_load(PlateEdge::XEnd, [f[0] / W, 0.0, f[1] / W]);
             let e = solve(&m.model, &m.rigid_body_modes(), steps);
-            let d = m.displacement(&e, l, 0.5 * W, 0.0);
+            let d = m.displacement(&e, &[l, 0.5 * W, 0.0]);
             [d[0], d[2], d[1]]
         }
     }
@@ -632,36 +587,24 @@ fn scordelis_lo_roof_matches_macneal_harder() {
     let mut last = f64::NAN;
     let mut previous = 0.0;
     for n in [4, 8, 16, 32] {
-        let body = PlateBody {
-            length,
-            width,
-            elements: [n, n],
-            layers: vec![PlateLayer {
-                thickness,
-                stiffness: PlateStiffness::Isotropic { lambda: 0.0, mu: 0.5 * youngs },
-                density: 360.0,
-            }],
-            integration: PlateIntegration::PoissonSplit,
+        let layers = vec![Layer::isotropic(thickness, 0.0, 0.5 * youngs, 360.0)];
+        let body = Laminate::<Plate48> {
+            options: PlateIntegration::PoissonSplit,
+            line: ReferenceLine::Arc { radius },
+            ..Laminate::new(length, width, [n, n], layers, LayerLayout::MultiLayerElement)
         };
-        let key = KernelKey { geometry: Geometry::General, ..body.kernel_key() };
+        let key = body.kernel_key().expect("a key");
         let (kernel, notice) = select(key, KernelChoice::Auto).expect("a general plate kernel");
-        let mut m = PlateMesh::with_reference_line(
-            body,
-            LayerLayout::MultiLayerElement,
-            SupportLayers::Reference,
-            kernel,
-            ReferenceLine::Arc { radius },
-        )
-        .expect("curved plate");
+        let mut m = Body::new(body, kernel).expect("curved plate");
         m.support(PlateEdge::YStart, PlateSupport::SimplySupported, "diaphragm y = 0");
         m.support(PlateEdge::YEnd, PlateSupport::SimplySupported, "diaphragm y = W");
         let crown = 12 * m.node(n / 2, n / 2) + 1;
         let rhs = m.model.reference[crown];
         m.model.constraints.push(ConstraintRow { terms: vec![(crown, 1.0)], rhs, label: "crown u_y".into() });
-        m.gravity(g);
+        m.gravity(&g);
         let e = solve(&m.model, &m.rigid_body_modes(), 1);
-        let d = m.displacement(&e, 0.0, 0.5 * width, 0.0);
-        let other = m.displacement(&e, length, 0.5 * width, 0.0);
+        let d = m.displacement(&e, &[0.0, 0.5 * width, 0.0]);
+        let other = m.displacement(&e, &[length, 0.5 * width, 0.0]);
         let (w, w_other) = (
             (0..3).map(|c| d[c] * down[c]).sum::<f64>() / scale,
             (0..3).map(|c| other[c] * down[c]).sum::<f64>() / scale,

@@ -7,7 +7,8 @@ use std::f64::consts::PI;
 
 use common::curved_cantilever_tip;
 use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
-use laminate_ancf::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, ReferenceLine, SupportLayers};
+use laminate_ancf::element::Beam2d12;
+use laminate_ancf::model::{Body, Laminate, Layer, Layout, ReferenceLine};
 use laminate_ancf::report::Report;
 use laminate_ancf::{run_scene, scene};
 
@@ -133,13 +134,10 @@ fn curved_reference_is_stress_free() {
     assert!(d[0].abs() <= 1e-12 * R && d[1].abs() <= 1e-12 * R, "{d:?}");
 
     for layers in [vec![H], vec![0.3 * H, 0.5 * H, 0.2 * H]] {
-        let body = Beam2dBody {
-            length: 0.5 * PI * R,
-            width: W,
-            elements: 6,
-            layers: layers.iter().map(|&h| Beam2dLayer::isotropic(h, 0.0, 0.5 * E, 7800.0)).collect(),
-            layout: Beam2dLayout::MultiLayerElement,
-            support_layers: SupportLayers::Reference,
+        let layup = layers.iter().map(|&h| Layer::isotropic(h, 0.0, 0.5 * E, 7800.0)).collect();
+        let body = Laminate::<Beam2d12> {
+            line: ReferenceLine::Arc { radius: R },
+            ..Laminate::new(0.5 * PI * R, W, [6, 1], layup, Layout::MultiLayerElement)
         };
         let key = KernelKey {
             element: ElementKind::Beam2D12,
@@ -152,8 +150,7 @@ fn curved_reference_is_stress_free() {
         // The catalogued (generated) kernel where there is one, and the generic reference.
         for choice in [KernelChoice::Auto, KernelChoice::Generic] {
             let (kernel, _) = select(key, choice).expect("a general kernel");
-            let mesh = Beam2dMesh::with_reference_line(body.clone(), kernel.clone(), ReferenceLine::Arc { radius: R })
-                .expect("curved mesh");
+            let mesh = Body::new(body.clone(), kernel.clone()).expect("curved mesh");
             let model = &mesh.model;
             for el in &model.elements {
                 let e0: Vec<f64> = el.dofs.iter().map(|&i| model.reference[i]).collect();

@@ -6,8 +6,9 @@ mod common;
 use common::{clt_abd, clt_narrow_beam, clt_q, clt_qbar, ply_beam_moduli, rel, transformed_section_ei};
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
 use laminate_ancf::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
+use laminate_ancf::element::Beam2d12;
 use laminate_ancf::model::{
-    Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dSupport, Connection, Continuity, Derivative, SupportLayers,
+    Body, Connection, Continuity, Derivative, Laminate, Layer, Layout as Beam2dLayout, Support, SupportLayers,
 };
 use laminate_ancf::report::Report;
 use laminate_ancf::{Error, run_scene, scene};
@@ -401,17 +402,17 @@ fn type2_naive_supports_report_redundant_rows_and_solve() {
 }
 
 /// A planar beam mesh built through the library (for the cases a scene cannot express): the sandwich, 4 elements.
-fn library_mesh(layout: Beam2dLayout, support_layers: SupportLayers) -> Beam2dMesh {
+fn library_mesh(layout: Beam2dLayout, support_layers: SupportLayers) -> Body<Beam2d12> {
     library_mesh_n(layout, support_layers, 4)
 }
 
 /// The sandwich of [`library_mesh`] with `elements` elements.
-fn library_mesh_n(layout: Beam2dLayout, support_layers: SupportLayers, elements: usize) -> Beam2dMesh {
-    let layers: Vec<Beam2dLayer> = [(0.002, 7.0e10), (0.016, 7.0e7), (0.002, 7.0e10)]
+fn library_mesh_n(layout: Beam2dLayout, support_layers: SupportLayers, elements: usize) -> Body<Beam2d12> {
+    let layers: Vec<Layer> = [(0.002, 7.0e10), (0.016, 7.0e7), (0.002, 7.0e10)]
         .iter()
-        .map(|&(h, e)| Beam2dLayer::isotropic(h, 0.0, e / 2.0, 1000.0))
+        .map(|&(h, e)| Layer::isotropic(h, 0.0, e / 2.0, 1000.0))
         .collect();
-    let body = Beam2dBody { length: 0.3, width: 0.02, elements, layers, layout, support_layers };
+    let body = Laminate { support_layers, ..Laminate::new(0.3, 0.02, [elements, 1], layers, layout) };
     let key = KernelKey {
         element: ElementKind::Beam2D12,
         material: MaterialKind::SvkIsotropic,
@@ -421,7 +422,7 @@ fn library_mesh_n(layout: Beam2dLayout, support_layers: SupportLayers, elements:
         column: None,
     };
     let (kernel, _) = kernel::select(key, KernelChoice::Generic).expect("generic kernel");
-    Beam2dMesh::new(body, kernel)
+    Body::new(body, kernel).expect("valid body")
 }
 
 /// A truly conflicting tie set fails with Error::ConflictingConstraints naming the row: the clamp holds every
@@ -434,8 +435,8 @@ fn conflicting_supports_fail_with_the_row_named() {
     for continuity in [Continuity::C0, Continuity::C1] {
         let layout = Beam2dLayout::Layers { connection: Connection::Type2, continuity };
         let mut mesh = library_mesh(layout, SupportLayers::EveryLayer);
-        mesh.support(0, Beam2dSupport::Clamped, "supports[0] (clamped at x=0)");
-        mesh.prescribe_layer(2, 0, Derivative::Value, [0.0, 1e-3], "supports[1] (displaced)");
+        mesh.support_node(0, Support::Clamped, "supports[0] (clamped at x=0)");
+        mesh.prescribe_layer(2, 0, Derivative::Value, &[0.0, 1e-3], "supports[1] (displaced)");
         let c = &mesh.model.constraints;
         match eliminate(mesh.model.n_coords, c, DEFAULT_TOLERANCE) {
             Err(Error::ConflictingConstraints { row, residual }) => {
@@ -446,7 +447,7 @@ fn conflicting_supports_fail_with_the_row_named() {
         }
         let dofs = |support_layers| {
             let mut m = library_mesh(layout, support_layers);
-            m.support(0, Beam2dSupport::Clamped, "clamp");
+            m.support_node(0, Support::Clamped, "clamp");
             let red = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
             (red.n_reduced(), red.redundant(), red.rows())
         };
@@ -569,7 +570,7 @@ fn elimination_stays_sparse_for_every_layout() {
             let mut nnz = Vec::new();
             for n in [100, 1000] {
                 let mut m = library_mesh_n(layout, SupportLayers::EveryLayer, n);
-                m.support(0, Beam2dSupport::Clamped, "clamp");
+                m.support_node(0, Support::Clamped, "clamp");
                 let start = std::time::Instant::now();
                 let red = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
                 let t = start.elapsed().as_secs_f64();

@@ -639,44 +639,43 @@ fn free_torsion_of_a_tied_laminate_is_reported() {
 fn poisson_split_separate_layers_equal_layer_centre_sampling() {
     use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
     use laminate_ancf::kernel::{Integration, generic};
+    use laminate_ancf::element::{Beam3d24, Beam3dOptions, PoissonSampling, beam3d24};
     use laminate_ancf::model::{
-        Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, Connection, Continuity, LayerLayout,
-        PoissonSampling, ReducedModel, SupportLayers,
+        Body, Connection, Continuity, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support, SupportLayers,
     };
     use laminate_ancf::solver::{StaticOptions, solve_static};
     let (e, nu): (f64, f64) = (2.0e11, 0.3);
     let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
     let p = 3.0 * e * 0.03 * 0.02f64.powi(3) / 12.0 * 1e-4;
     let tip = |layers: usize, separate: bool| {
-        let layer = Beam3dLayer {
+        let layer = Layer {
             thickness: 0.02 / layers as f64,
-            stiffness: Beam3dStiffness::Isotropic { lambda, mu },
+            material: LayerMaterial::Isotropic { lambda, mu },
             density: 1.0,
-            shear_correction: Beam3dLayer::cowper(nu),
+            shear_correction: beam3d24::cowper(nu),
         };
-        let body = Beam3dBody {
-            length: 1.0,
-            width: 0.03,
-            elements: 16,
-            layers: vec![layer; layers],
-            integration: Integration::PoissonSplit,
-            poisson_sampling: PoissonSampling::LayerCentres,
-        };
-        let mut m = if separate {
-            let kernel = generic(body.layer_kernel_key()).expect("generic kernel");
-            let layout = LayerLayout::Layers { connection: Connection::Type1, continuity: Continuity::C1 };
-            Beam3dMesh::with_layout(body, layout, SupportLayers::Reference, kernel)
+        let layout = if separate {
+            Layout::Layers { connection: Connection::Type1, continuity: Continuity::C1 }
         } else {
-            let kernel = generic(body.kernel_key()).expect("generic kernel");
-            Beam3dMesh::new(body, kernel)
+            Layout::MultiLayerElement
         };
-        m.support(0, Beam3dSupport::Clamped, "clamp");
-        m.point_load(1.0, 0.0, 0.0, [0.0, -p, 0.0]);
+        let body = Laminate::<Beam3d24> {
+            options: Beam3dOptions {
+                integration: Integration::PoissonSplit,
+                poisson_sampling: PoissonSampling::LayerCentres,
+            },
+            support_layers: SupportLayers::Reference,
+            ..Laminate::new(1.0, 0.03, [16, 1], vec![layer; layers], layout)
+        };
+        let kernel = generic(body.kernel_key().expect("a key")).expect("generic kernel");
+        let mut m = Body::new(body, kernel).expect("valid body");
+        m.support_node(0, Support::Clamped, "clamp");
+        m.point_load(&[1.0, 0.0, 0.0], &[0.0, -p, 0.0]);
         let red = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
         let reduced = ReducedModel::new(&m.model, &red);
         let solution =
             solve_static(&reduced, &StaticOptions { load_steps: 1, ..StaticOptions::default() }).expect("solves");
-        m.displacement(&reduced.raw_coordinates(&solution.q), 1.0, 0.0, 0.0)[1]
+        m.displacement(&reduced.raw_coordinates(&solution.q), &[1.0, 0.0, 0.0])[1]
     };
     let one = tip(1, false);
     for layers in [2, 4] {

@@ -12,8 +12,9 @@ use common::{clt_abd, clt_q, clt_qbar, navier_uniform_load, plate_rigidity, rel}
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::kernel::{self, KernelChoice};
 use laminate_ancf::material::OrthotropicPly;
+use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::model::{
-    PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport, ReducedModel,
+    Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support as PlateSupport,
 };
 use laminate_ancf::solver::{StaticOptions, solve_static};
 use laminate_ancf::{run_scene, scene};
@@ -22,19 +23,20 @@ const E: f64 = 2.1e11;
 const NU: f64 = 0.3;
 const RHO: f64 = 7800.0;
 
-fn steel() -> PlateStiffness {
+fn steel() -> LayerMaterial {
     let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
-    PlateStiffness::Isotropic { lambda, mu: E / (2.0 * (1.0 + NU)) }
+    LayerMaterial::Isotropic { lambda, mu: E / (2.0 * (1.0 + NU)) }
 }
 
 /// Mesh a body with the generic kernel of its key.
-fn mesh(body: PlateBody) -> PlateMesh {
-    let (kernel, _) = kernel::select(body.kernel_key(), KernelChoice::Auto).expect("a kernel for every plate key");
-    PlateMesh::new(body, kernel).expect("valid plate")
+fn mesh(body: Laminate<Plate48>) -> Body<Plate48> {
+    let key = body.kernel_key().expect("a plate key");
+    let (kernel, _) = kernel::select(key, KernelChoice::Auto).expect("a kernel for every plate key");
+    Body::new(body, kernel).expect("valid plate")
 }
 
 /// Static solve of a mesh; returns the raw coordinates at equilibrium and the Newton iteration count.
-fn solve(mesh: &PlateMesh, load_steps: usize) -> (Vec<f64>, usize) {
+fn solve(mesh: &Body<Plate48>, load_steps: usize) -> (Vec<f64>, usize) {
     let model = &mesh.model;
     check_supported(model.n_coords, &model.constraints, &mesh.rigid_body_modes()).expect("supported");
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
@@ -44,11 +46,14 @@ fn solve(mesh: &PlateMesh, load_steps: usize) -> (Vec<f64>, usize) {
     (reduced.raw_coordinates(&solution.q), solution.newton_iterations)
 }
 
-/// A plate strip (cylindrical bending, [`PlateMesh::plate_strip`]) of span `l` along x and thickness `t`, one
+/// A plate strip (cylindrical bending, [`Body::plate_strip`]) of span `l` along x and thickness `t`, one
 /// element across its width, clamped at x = 0, with a tip line force `f` (N/m) or self-weight `g`; returns the
 /// tip deflection (−w at x = L, mid-surface).
-fn strip(layers: Vec<PlateLayer>, l: f64, nx: usize, integration: PlateIntegration, f: f64, g: f64) -> f64 {
-    let body = PlateBody { length: l, width: 0.1 * l, elements: [nx, 1], layers, integration };
+fn strip(layers: Vec<Layer>, l: f64, nx: usize, integration: PlateIntegration, f: f64, g: f64) -> f64 {
+    let body = Laminate {
+        options: integration,
+        ..Laminate::new(l, 0.1 * l, [nx, 1], layers, Layout::MultiLayerElement)
+    };
     let mut m = mesh(body);
     m.plate_strip();
     m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
@@ -56,14 +61,14 @@ fn strip(layers: Vec<PlateLayer>, l: f64, nx: usize, integration: PlateIntegrati
         m.edge_load(PlateEdge::XEnd, [0.0, 0.0, -f]);
     }
     if g != 0.0 {
-        m.gravity([0.0, 0.0, -g]);
+        m.gravity(&[0.0, 0.0, -g]);
     }
     let (e, _) = solve(&m, 1);
-    -m.displacement(&e, l, 0.05 * l, 0.0)[2]
+    -m.displacement(&e, &[l, 0.05 * l, 0.0])[2]
 }
 
-fn steel_layer(t: f64) -> Vec<PlateLayer> {
-    vec![PlateLayer { thickness: t, stiffness: steel(), density: RHO }]
+fn steel_layer(t: f64) -> Vec<Layer> {
+    vec![Layer { thickness: t, material: steel(), density: RHO, shear_correction: 1.0 }]
 }
 
 const INTEGRATIONS: [(PlateIntegration, &str); 3] = [
@@ -252,13 +257,14 @@ fn orthotropic_strip_matches_clt() {
             / 3.0;
         let f = 3.0 * d11 * 1e-4 / l.powi(3);
         let reference = f * l.powi(3) / (3.0 * d11) + f * l / (5.0 / 6.0 * g13 * t);
-        let layers = |integration| -> (PlateIntegration, Vec<PlateLayer>) {
+        let layers = |integration| -> (PlateIntegration, Vec<Layer>) {
             let ls = angles
                 .iter()
-                .map(|&th| PlateLayer {
+                .map(|&th| Layer {
                     thickness: t / 3.0,
-                    stiffness: PlateStiffness::Anisotropic(CARBON.element_stiffness(2, th)),
+                    material: LayerMaterial::Spatial(CARBON.element_stiffness(2, th)),
                     density: CARBON.density,
+                    shear_correction: 1.0,
                 })
                 .collect();
             (integration, ls)

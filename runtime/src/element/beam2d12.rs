@@ -16,6 +16,9 @@
 //! A general (e.g. curved) reference, key geometry `general`: either layout followed by the element's reference
 //! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
+use super::{Derivative, Element, Shape, law_block};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::model::{Layer, LayerMaterial, ReferenceLine, VectorMap};
 use crate::quadrature::GaussRule;
 
 /// Number of element coordinates.
@@ -24,8 +27,6 @@ pub const N_COORDS: usize = 12;
 pub const NODE_COORDS: usize = 6;
 /// Number of shape functions (one per 2-vector block of e).
 pub const N_SHAPE: usize = 6;
-/// Kernel parameters before the per-layer block: l, width.
-pub const HEAD_PARAMS: usize = 2;
 /// Kernel parameters per layer: y_bot, y_top, λ, μ.
 pub const LAYER_PARAMS: usize = 4;
 
@@ -44,6 +45,100 @@ pub fn shape(xi: f64, y: f64, l: f64) -> [f64; 6] {
 pub fn shape_dx(xi: f64, y: f64, l: f64) -> [f64; 6] {
     let a = 6.0 * (xi * xi - xi) / l;
     [a, 1.0 - 4.0 * xi + 3.0 * xi * xi, -y / l, -a, 3.0 * xi * xi - 2.0 * xi, y / l]
+}
+
+/// A Beam2D12 element of length `length` and out-of-plane width `width` (z); local point (ξ, y), y from the
+/// element's own reference line, layers stacked along y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beam2d12 {
+    /// Element length l.
+    pub length: f64,
+    /// Out-of-plane width.
+    pub width: f64,
+}
+
+impl Shape for Beam2d12 {
+    fn n_shape(&self) -> usize {
+        N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let xi = point.first().copied().unwrap_or(0.0);
+        let y = point.get(1).copied().unwrap_or(0.0);
+        let l = self.length;
+        match derivative {
+            Derivative::Value => shape(xi, y, l).to_vec(),
+            Derivative::Dx => shape_dx(xi, y, l).to_vec(),
+            Derivative::Dy => shape_dy(xi, y, l).to_vec(),
+            Derivative::Dz => vec![0.0; N_SHAPE], // a planar field does not vary along z
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dy
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx]
+    }
+}
+
+impl Element for Beam2d12 {
+    const KIND: ElementKind = ElementKind::Beam2D12;
+    const NORMAL_AXIS: usize = 1;
+    const SURFACE_DIMS: usize = 1;
+    const LAYER_MAJOR_SUPPORTS: bool = true;
+    type Options = ();
+
+    fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
+        Beam2d12 { length: length / cells[0] as f64, width }
+    }
+
+    fn corners(&self) -> &'static [[f64; 3]] {
+        &[[0.0; 3], [1.0, 0.0, 0.0]]
+    }
+
+    fn node_reference(line: &ReferenceLine, s: f64, _across: f64) -> Vec<f64> {
+        line.node_reference(s, 0.0).to_vec()
+    }
+
+    fn head(&self) -> [f64; HEAD_PARAMS] {
+        [self.length, self.width]
+    }
+
+    fn mass_points(&self, layers: &[(f64, f64, f64)], f: &mut dyn FnMut([f64; 3], f64)) {
+        for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
+    }
+
+    /// Anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter
+    /// through their Voigt matrix); the full rule only.
+    fn kernel_kind(layers: &[Layer], _: &()) -> Result<(MaterialKind, Integration), String> {
+        if layers.iter().any(|l| matches!(l.material, LayerMaterial::Spatial(_))) {
+            return Err("a beam2d layer takes a planar (3 × 3) stiffness".into());
+        }
+        let planar = layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_)));
+        Ok((if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic }, Integration::Full))
+    }
+
+    fn material_blocks(
+        layers: &[Layer],
+        bounds: &[(f64, f64)],
+        _: &(),
+        material: MaterialKind,
+    ) -> Vec<(f64, f64, Vec<f64>)> {
+        let block = |l: &Layer| law_block(l, material, 2).unwrap_or_default();
+        layers.iter().zip(bounds).map(|(l, &(b, t))| (b, t, block(l))).collect()
+    }
+
+    fn column_maps(&self, bounds: &[(f64, f64)], reference: usize) -> Option<Vec<VectorMap>> {
+        let vectors = crate::kernel::generic::column::column_coords(bounds.len()) / 2;
+        let maps = crate::kernel::generic::column::layer_maps(self.length, bounds, reference);
+        Some(maps.into_iter().map(|m| VectorMap { blocks: m.blocks.to_vec(), vectors }).collect())
+    }
 }
 
 /// ∂Sₖ/∂y at ξ (independent of y and l: the element is linear through the thickness).

@@ -27,6 +27,10 @@
 //! cross-section is the constant generalized force conjugate to the small-rotation measure [`rotation`]; see
 //! [`moment_force`] for the definition and its limits.
 
+use super::{Derivative, Element, Shape, law_block};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::material::poisson_split;
+use crate::model::{ArcPlane, Layer, LayerMaterial, ReferenceLine};
 use crate::quadrature::GaussRule;
 
 /// Number of element coordinates.
@@ -35,8 +39,6 @@ pub const N_COORDS: usize = 24;
 pub const NODE_COORDS: usize = 12;
 /// Number of shape functions (one per 3-vector block of e).
 pub const N_SHAPE: usize = 8;
-/// Kernel parameters before the per-layer blocks: l, width.
-pub const HEAD_PARAMS: usize = 2;
 /// Kernel parameters per layer, isotropic SVK: y_bot, y_top, λ, μ.
 pub const LAYER_PARAMS: usize = 4;
 /// Kernel parameters per layer, anisotropic SVK: y_bot, y_top, 21 stiffness entries.
@@ -88,6 +90,209 @@ pub fn shape_dy(xi: f64) -> [f64; 8] {
 /// ∂Sₖ/∂z at ξ.
 pub fn shape_dz(xi: f64) -> [f64; 8] {
     [0.0, 0.0, 0.0, 1.0 - xi, 0.0, 0.0, 0.0, xi]
+}
+
+/// Where a `PoissonSplit` body samples the Poisson coupling Dv (see [`Beam3dOptions`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PoissonSampling {
+    /// One point per ξ station on the section's neutral axis (one extra kernel region when L > 1). Default.
+    #[default]
+    NeutralAxis,
+    /// One point per ξ station at every layer's centre line (the kernel's own layers; locks again for L > 1).
+    LayerCentres,
+}
+
+/// Integration of a BE24 body ([`Integration`]): `Full` is the plain continuum on Chrono's 3 × 2 × 2 rule — it
+/// shows Poisson locking for ν ≠ 0 (the cross-section vectors r_y, r_z cannot vary over the section, so the
+/// transverse contraction that accompanies bending is suppressed and bending is too stiff by up to
+/// (1 − ν)/((1 + ν)(1 − 2ν)), 35% at ν = 0.3). `PoissonSplit` is the remedy of Chrono's ChMaterialBeamANCF:
+/// C = diag(D0) + Dv with D0 = diag(1/S_ii) (S = C⁻¹, the ν = 0 part) integrated fully and the Poisson coupling
+/// Dv at one point per layer and ξ station, and — as Chrono does — the transverse shear moduli in D0
+/// (Voigt 2E13, 2E12) multiplied by the layer's shear correction factor κ ([`Layer::shear_correction`]).
+///
+/// Where the Poisson coupling is sampled ([`PoissonSampling`]): the kernel samples each kernel layer's Dv at
+/// that layer's centre line. For one layer that is the neutral axis, where bending strains vanish — the point of
+/// the remedy. For several layers the centres lie off the neutral axis and the coupling locks again (measured:
+/// one steel section split into 2 equal layers is 20.7% too stiff, 4 layers 24.6%, against 25.8% fully locked).
+/// The default [`PoissonSampling::NeutralAxis`] therefore passes the kernel L + 1 integration regions: the L
+/// layers with their D0 and Dv = 0, plus one region centred on the section's neutral axis y_n (E_x-weighted
+/// centroid) with D0 = 0 and the thickness-weighted Poisson coupling Σ h_k Dv_k / (2d) (2d its height), whose
+/// single reduced point per ξ station sits at y_n. A uniform strain state still sees exactly Σ h_k C_k, and
+/// bending about either axis sees only D0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Beam3dOptions {
+    /// `Full` or `PoissonSplit`.
+    pub integration: Integration,
+    /// Where `PoissonSplit` samples the Poisson coupling (ignored by `Full`).
+    pub poisson_sampling: PoissonSampling,
+}
+
+impl Default for Beam3dOptions {
+    fn default() -> Self {
+        Beam3dOptions { integration: Integration::Full, poisson_sampling: PoissonSampling::NeutralAxis }
+    }
+}
+
+impl Beam3dOptions {
+    /// Whether a kernel of `layers` layers gets the extra neutral-axis region (PoissonSplit, NeutralAxis, L > 1).
+    fn neutral_axis_region(&self, layers: usize) -> bool {
+        self.integration == Integration::PoissonSplit
+            && self.poisson_sampling == PoissonSampling::NeutralAxis
+            && layers > 1
+    }
+}
+
+/// Cowper's (1966) shear correction of a rectangular section, κ = 10(1 + ν)/(12 + 11ν) (5/6 at ν = 0), the
+/// value Chrono's BE24 tests pass to ChMaterialBeamANCF as k1 = k2.
+pub fn cowper(nu: f64) -> f64 {
+    10.0 * (1.0 + nu) / (12.0 + 11.0 * nu)
+}
+
+/// A BE24 element of length `length` and width `width` (z ∈ [−width/2, width/2]); local point (ξ, y, z),
+/// layers stacked along y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beam3d24 {
+    /// Element length l.
+    pub length: f64,
+    /// Width along z.
+    pub width: f64,
+}
+
+impl Shape for Beam3d24 {
+    fn n_shape(&self) -> usize {
+        N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
+        let (xi, y, z, l) = (c(0), c(1), c(2), self.length);
+        match derivative {
+            Derivative::Value => shape(xi, y, z, l).to_vec(),
+            Derivative::Dx => shape_dx(xi, y, z, l).to_vec(),
+            Derivative::Dy => shape_dy(xi).to_vec(),
+            Derivative::Dz => shape_dz(xi).to_vec(),
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dy
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx, Derivative::Dz]
+    }
+}
+
+/// An element's 24 coordinates from a slice (missing entries NaN: never a panic).
+fn coords24(v: &[f64]) -> [f64; 24] {
+    std::array::from_fn(|i| v.get(i).copied().unwrap_or(f64::NAN))
+}
+
+impl Element for Beam3d24 {
+    const KIND: ElementKind = ElementKind::Beam3D24;
+    const NORMAL_AXIS: usize = 1;
+    const SURFACE_DIMS: usize = 1;
+    type Options = Beam3dOptions;
+
+    fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
+        Beam3d24 { length: length / cells[0].max(1) as f64, width }
+    }
+
+    fn corners(&self) -> &'static [[f64; 3]] {
+        &[[0.0; 3], [1.0, 0.0, 0.0]]
+    }
+
+    fn node_reference(line: &ReferenceLine, s: f64, _across: f64) -> Vec<f64> {
+        line.spatial_node(ArcPlane::XY, s, 0.0).to_vec()
+    }
+
+    fn head(&self) -> [f64; HEAD_PARAMS] {
+        [self.length, self.width]
+    }
+
+    fn mass_points(&self, layers: &[(f64, f64, f64)], f: &mut dyn FnMut([f64; 3], f64)) {
+        for_mass_points(self.length, self.width, layers, |xi, y, z, w| f([xi, y, z], w));
+    }
+
+    /// `Full` with isotropic layers only → (SvkIsotropic, Full); `Full` with any anisotropic layer →
+    /// (SvkAnisotropic, Full); `PoissonSplit` → (SvkAnisotropic, PoissonSplit) whatever the layers (the split
+    /// always carries a D0/Dv block per region).
+    fn kernel_kind(layers: &[Layer], options: &Beam3dOptions) -> Result<(MaterialKind, Integration), String> {
+        if layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_))) {
+            return Err("a beam3d layer takes a spatial (6 × 6) stiffness".into());
+        }
+        let all_isotropic = layers.iter().all(|l| matches!(l.material, LayerMaterial::Isotropic { .. }));
+        let material = match options.integration {
+            Integration::Full if all_isotropic => MaterialKind::SvkIsotropic,
+            _ => MaterialKind::SvkAnisotropic,
+        };
+        Ok((material, options.integration))
+    }
+
+    fn kernel_layers(layers: &[Layer], options: &Beam3dOptions) -> usize {
+        layers.len() + usize::from(options.neutral_axis_region(layers.len()))
+    }
+
+    fn material_blocks(
+        layers: &[Layer],
+        bounds: &[(f64, f64)],
+        options: &Beam3dOptions,
+        material: MaterialKind,
+    ) -> Vec<(f64, f64, Vec<f64>)> {
+        let zipped = layers.iter().zip(bounds);
+        if options.integration != Integration::PoissonSplit {
+            return zipped.map(|(l, &(b, t))| (b, t, law_block(l, material, 3).unwrap_or_default())).collect();
+        }
+        let nan = [[f64::NAN; 6]; 6];
+        let splits: Vec<_> = layers
+            .iter()
+            .map(|l| {
+                let (mut d0, dv) = poisson_split(&l.material.voigt6().unwrap_or(nan));
+                d0[4] *= l.shear_correction;
+                d0[5] *= l.shear_correction;
+                (d0, dv)
+            })
+            .collect();
+        let block = |d0: &[f64; 6], dv: &[[f64; 6]; 6]| [d0.as_slice(), &upper21(dv)].concat();
+        if !options.neutral_axis_region(layers.len()) {
+            return bounds.iter().zip(&splits).map(|(&(b, t), (d0, dv))| (b, t, block(d0, dv))).collect();
+        }
+        // L layers with Dv = 0, then the neutral-axis region with D0 = 0 and the summed coupling.
+        let mut out: Vec<_> =
+            bounds.iter().zip(&splits).map(|(&(b, t), (d0, _))| (b, t, block(d0, &[[0.0; 6]; 6]))).collect();
+        let (mut ea, mut eay) = (0.0, 0.0);
+        for (&(b, t), (d0, _)) in bounds.iter().zip(&splits) {
+            ea += d0[0] * (t - b);
+            eay += d0[0] * (t - b) * 0.5 * (b + t);
+        }
+        let half = 0.5 * layers.iter().map(|l| l.thickness).sum::<f64>();
+        let yn = if ea > 0.0 { (eay / ea).clamp(-half, half) } else { 0.0 };
+        let d = (half - yn.abs()).max(1e-6 * half);
+        let mut dv_sum = [[0.0; 6]; 6];
+        for (&(b, t), (_, dv)) in bounds.iter().zip(&splits) {
+            for i in 0..6 {
+                for j in 0..6 {
+                    dv_sum[i][j] += (t - b) * dv[i][j] / (2.0 * d);
+                }
+            }
+        }
+        out.push((yn - d, yn + d, block(&[0.0; 6], &dv_sum)));
+        out
+    }
+
+    /// [`moment_force`] on the cross-section at ξ = `point[0]`.
+    fn moment_force(&self, reference: &[f64], point: [f64; 3], moment: [f64; 3]) -> Option<Vec<f64>> {
+        Some(moment_force(&coords24(reference), point[0], self.length, moment).to_vec())
+    }
+
+    /// [`rotation`] of the cross-section at ξ = `point[0]`.
+    fn rotation(&self, e: &[f64], reference: &[f64], point: [f64; 3]) -> Option<[f64; 3]> {
+        Some(rotation(&coords24(e), &coords24(reference), point[0], self.length))
+    }
 }
 
 /// Σₖ sₖ eₖ for an 8-entry weight vector (shape values or their derivatives).

@@ -1,6 +1,243 @@
 //! Element formulations: shape functions, reference configurations, parameter layouts and the constant
 //! element matrices (mass, gravity, point loads). Elastic forces live in the kernels (`crate::kernel`).
+//!
+//! Every element is a field r(P) = Σ_k S_k(P) e_k over blocks e_k ∈ R^dim (one per shape function, node-major:
+//! node A's r, r_x, r_y(, r_z), then node B's …), evaluated at an element-local point P = (ξ, y, z) for beams
+//! (ξ = x/l, y and z from the element's own reference line) and (ξ, η, z) for plates. [`Shape`] is that field;
+//! [`Element`] adds what a laminated body needs to mesh, load and probe one: the node layout, the nodal reference
+//! blocks on a straight or curved reference ([`ReferenceLine`]), the kernel parameters (written through
+//! [`ParamLayout::write`], the one owner of their layout), the exact mass rule and with it the constant
+//! matrices
+//!
+//! M = ∫_V0 ρ SᵀS dV0,  Q_g = ∫_V0 ρ Sᵀ g dV0,  Q_f = S(P)ᵀ f,
+//!
+//! (prismatic reference: dV0 = dx dy dz; curved: × det J0), and the element-specific extras (a BE24
+//! cross-section moment and rotation, the C0 column maps of Beam2D12). A body over any `Element` is
+//! [`crate::model::Body`]; adding an element is one file here, its kernels, and catalogue lines.
 
 pub mod beam2d12;
 pub mod beam3d24;
 pub mod plate48;
+
+use std::fmt::Debug;
+
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
+use crate::model::{Layer, ReferenceLine, VectorMap};
+
+pub use beam2d12::Beam2d12;
+pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
+pub use plate48::{Plate48, PlateIntegration};
+
+/// Which quantity of the field r is evaluated at a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Derivative {
+    /// r itself.
+    Value,
+    /// ∂r/∂x.
+    Dx,
+    /// ∂r/∂y.
+    Dy,
+    /// ∂r/∂z.
+    Dz,
+}
+
+impl Derivative {
+    /// Every derivative, in nodal-vector order (r, r_x, r_y, r_z).
+    pub const ALL: [Derivative; 4] = [Derivative::Value, Derivative::Dx, Derivative::Dy, Derivative::Dz];
+
+    /// Name used in row labels: `r`, `r_x`, `r_y`, `r_z`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Derivative::Value => "r",
+            Derivative::Dx => "r_x",
+            Derivative::Dy => "r_y",
+            Derivative::Dz => "r_z",
+        }
+    }
+}
+
+/// Shape functions of a field, evaluated at local points: an element's own, or a layer of a C0 column in the
+/// column's coordinates ([`VectorMap::shape`]).
+pub trait Shape {
+    /// Number of shape functions (coordinate blocks).
+    fn n_shape(&self) -> usize;
+    /// Spatial dimension: components of r and of every coordinate block.
+    fn dim(&self) -> usize;
+    /// Values (or the requested derivative) of every shape function at the local `point` (its layout is the
+    /// element's: Beam2D12 takes (ξ, y)). Length [`n_shape`](Self::n_shape).
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64>;
+    /// The stacking direction of layers (beams: ∂y; plates: ∂z).
+    fn normal(&self) -> Derivative;
+    /// The gradients tangent to an interface (Beam2D12: ∂x; Beam3D24: ∂x, ∂z; Plate48: ∂x, ∂y).
+    fn tangents(&self) -> &'static [Derivative];
+}
+
+/// One element kind with its sizes: everything a laminated body needs beyond the kernel.
+///
+/// Nodes sit at [`corners`](Self::corners) of the element (normal coordinate 0) and carry
+/// `n_shape / corners` vectors each (r and its gradients), so an element's coordinates are its nodes' blocks of
+/// [`node_coords`](Self::node_coords) numbers in element node order. A body meshes its reference surface into
+/// a grid of `[nx, ny]` cells (beams: `[n, 1]`, nodes along x only, [`SURFACE_DIMS`](Self::SURFACE_DIMS) = 1).
+pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
+    /// The kernel element kind.
+    const KIND: ElementKind;
+    /// Index of the stacking direction in local points and in space (beams: 1 = y; plates: 2 = z).
+    const NORMAL_AXIS: usize;
+    /// Directions the cells of a body span (beams 1: x; plates 2: x, y).
+    const SURFACE_DIMS: usize;
+    /// Row order of the naive support rules ([`crate::model::SupportLayers::EveryLayer`], `EveryCoordinate`):
+    /// `true` holds layer by layer (every derivative of layer 0, then layer 1, …), `false` derivative by
+    /// derivative. Kept per element because elimination pivots depend on row order.
+    const LAYER_MAJOR_SUPPORTS: bool = false;
+    /// Element-specific choices of the kernel (integration variants).
+    type Options: Clone + Copy + Debug + Default + PartialEq;
+
+    /// The element of a body `length` × `width` meshed into `cells` (beams: `[n, 1]`).
+    fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self;
+
+    /// Element-local point of each node (normal entry 0), in element node order.
+    fn corners(&self) -> &'static [[f64; 3]];
+
+    /// Coordinates per node: dim × vectors per node.
+    fn node_coords(&self) -> usize {
+        self.dim() * self.n_shape() / self.corners().len()
+    }
+
+    /// Reference block [r, r_x, …] of the node at surface position (`s` along x — arc length on a curved line —
+    /// and `across`: the plate's y, 0 for beams) on `line`, normal offset 0.
+    fn node_reference(line: &ReferenceLine, s: f64, across: f64) -> Vec<f64>;
+
+    /// The kernel parameters' head: (l, width) for beams, (a, b) for plates.
+    fn head(&self) -> [f64; HEAD_PARAMS];
+
+    /// Calls `f(P, w)` at every point of the exact mass rule over `layers` = (bottom, top, ρ) in the element's
+    /// normal coordinate, w including ρ and the prismatic volume element.
+    fn mass_points(&self, layers: &[(f64, f64, f64)], f: &mut dyn FnMut([f64; 3], f64));
+
+    /// The kernel's material model and integration for a body with `layers` and `options`.
+    fn kernel_kind(layers: &[Layer], options: &Self::Options) -> Result<(MaterialKind, Integration), String>;
+
+    /// Integration regions one kernel of `layers` integrates (the layers, plus any extra region of `options`).
+    fn kernel_layers(layers: &[Layer], options: &Self::Options) -> usize {
+        let _ = options;
+        layers.len()
+    }
+
+    /// The per-region blocks (bottom, top in the element's normal coordinate, material constants) of a kernel
+    /// integrating `layers` at `bounds` with material model `material` (the body's: an isotropic layer of an
+    /// anisotropic body enters through its Voigt stiffness).
+    fn material_blocks(
+        layers: &[Layer],
+        bounds: &[(f64, f64)],
+        options: &Self::Options,
+        material: MaterialKind,
+    ) -> Vec<(f64, f64, Vec<f64>)>;
+
+    /// The kernel parameters of one element: `key`'s [`ParamLayout`](crate::kernel::ParamLayout) filled with
+    /// this element's head, the blocks of [`material_blocks`](Self::material_blocks) and, for a general
+    /// geometry, its reference coordinates `e0`.
+    fn params(&self, key: &KernelKey, blocks: &[(f64, f64, Vec<f64>)], e0: &[f64]) -> Vec<f64> {
+        let blocks: Vec<(f64, f64, &[f64])> = blocks.iter().map(|(b, t, m)| (*b, *t, m.as_slice())).collect();
+        key.params().write(self.head(), &blocks, e0)
+    }
+
+    /// Maps of a connection-type-1, C0 column onto its layers ([`VectorMap`] per layer, layer bounds in the
+    /// laminate's normal coordinate, reference layer `reference`), for elements with C0 column kernels.
+    fn column_maps(&self, bounds: &[(f64, f64)], reference: usize) -> Option<Vec<VectorMap>> {
+        let _ = (bounds, reference);
+        None
+    }
+
+    /// Generalized force of a moment (fixed in space) on the cross-section through `point`, for the reference
+    /// coordinates `reference`; `None` where the element defines none.
+    fn moment_force(&self, reference: &[f64], point: [f64; 3], moment: [f64; 3]) -> Option<Vec<f64>> {
+        let _ = (reference, point, moment);
+        None
+    }
+
+    /// Small-rotation vector of the cross-section through `point` for coordinates `e` against `reference`;
+    /// `None` where the element defines none.
+    fn rotation(&self, e: &[f64], reference: &[f64], point: [f64; 3]) -> Option<[f64; 3]> {
+        let _ = (e, reference, point);
+        None
+    }
+
+    /// Consistent mass matrix M = ∫ ρ SᵀS dV0 (row-major n × n, n = dim · n_shape) of a prismatic element with
+    /// `layers` = (bottom, top, ρ): the scalar matrix ∫ ρ S_a S_b dV0 expanded by ⊗ I_dim, on the exact mass rule.
+    fn mass_matrix(&self, layers: &[(f64, f64, f64)]) -> Vec<f64> {
+        let (ns, dim) = (self.n_shape(), self.dim());
+        let mut scalar = vec![0.0; ns * ns];
+        self.mass_points(layers, &mut |p, w| {
+            let s = self.shape(&p, Derivative::Value);
+            for a in 0..ns {
+                let wa = w * s[a];
+                for b in a..ns {
+                    scalar[a * ns + b] += wa * s[b];
+                }
+            }
+        });
+        let n = dim * ns;
+        let mut m = vec![0.0; n * n];
+        for a in 0..ns {
+            for b in 0..ns {
+                for c in 0..dim {
+                    m[(dim * a + c) * n + dim * b + c] = scalar[a.min(b) * ns + a.max(b)]; // upper triangle
+                }
+            }
+        }
+        m
+    }
+
+    /// Generalized self-weight ∫ ρ Sᵀ g dV0 of an element with reference coordinates `e0` (`None`: prismatic,
+    /// det J0 = 1; else dV0 = det J0 dV with J0 = [∂r0/∂x, ∂r0/∂y(, ∂r0/∂z)] — a curved reference's fibres
+    /// towards the centre are shorter) and `layers` = (bottom, top, ρ), on the exact mass rule.
+    fn gravity_force(&self, layers: &[(f64, f64, f64)], g: &[f64], e0: Option<&[f64]>) -> Vec<f64> {
+        let dim = self.dim();
+        let mut q = vec![0.0; dim * self.n_shape()];
+        self.mass_points(layers, &mut |p, w| {
+            let det = e0.map_or(1.0, |e0| reference_volume(self, e0, &p));
+            let s = self.shape(&p, Derivative::Value);
+            for (k, sk) in s.iter().enumerate() {
+                for c in 0..dim {
+                    let wd = if e0.is_some() { w * det } else { w };
+                    q[dim * k + c] += wd * sk * g.get(c).copied().unwrap_or(0.0);
+                }
+            }
+        });
+        q
+    }
+}
+
+/// det J0 at local point `p` of an element with reference coordinates `e0`: J0's columns are the reference
+/// gradients along the element's parametric axes.
+fn reference_volume<E: Element>(element: &E, e0: &[f64], p: &[f64; 3]) -> f64 {
+    let dim = element.dim();
+    let column = |d: Derivative| -> [f64; 3] {
+        let mut c = [0.0; 3];
+        for (k, dk) in element.shape(p, d).iter().enumerate() {
+            for (i, ci) in c.iter_mut().enumerate().take(dim) {
+                *ci += dk * e0.get(dim * k + i).copied().unwrap_or(f64::NAN);
+            }
+        }
+        c
+    };
+    let [a, b, c] = [column(Derivative::Dx), column(Derivative::Dy), column(Derivative::Dz)];
+    if dim == 2 {
+        return (a[0] * b[1] - a[1] * b[0]).abs();
+    }
+    (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])).abs()
+}
+
+/// The material constants of `layer` for a kernel of `material` in `dim` dimensions on the full rule: (λ, μ),
+/// or the upper triangle of its Voigt stiffness (an isotropic layer of an anisotropic kernel through its Voigt
+/// matrix); `None` when the layer's stiffness has the other dimension.
+pub(crate) fn law_block(layer: &Layer, material: MaterialKind, dim: usize) -> Option<Vec<f64>> {
+    use crate::material::voigt_upper;
+    use crate::model::LayerMaterial;
+    match (material, layer.material) {
+        (MaterialKind::SvkIsotropic, LayerMaterial::Isotropic { lambda, mu }) => Some(vec![lambda, mu]),
+        (MaterialKind::SvkIsotropic, _) => None,
+        (MaterialKind::SvkAnisotropic, m) if dim == 2 => m.voigt3().map(|c| voigt_upper(&c)),
+        (MaterialKind::SvkAnisotropic, m) => m.voigt6().map(|c| voigt_upper(&c)),
+    }
+}

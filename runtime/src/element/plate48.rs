@@ -68,7 +68,10 @@
 //! [0/0/0] carbon strip, −6% for [90/0/90], not converging with the mesh.) Order: in-plane point, layer, then
 //! the layer's 2 D0 points, then its Dv point.
 
+use super::{Derivative, Element, Shape, law_block};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
 use crate::material::{poisson_split, voigt_upper};
+use crate::model::{ArcPlane, Layer, LayerMaterial, ReferenceLine};
 use crate::quadrature::GaussRule;
 
 /// A 6×6 Voigt stiffness on [E11, E22, E33, 2E23, 2E13, 2E12].
@@ -80,8 +83,6 @@ pub const N_COORDS: usize = 48;
 pub const NODE_COORDS: usize = 12;
 /// Number of shape functions (one per 3-vector block of e).
 pub const N_SHAPE: usize = 16;
-/// Kernel parameters before the per-layer blocks: a, b.
-pub const HEAD_PARAMS: usize = 2;
 /// Per-layer parameters of `SvkIsotropic` / `Full`: z_bot, z_top, λ, μ.
 pub const ISO_LAYER_PARAMS: usize = 4;
 /// Per-layer parameters of `SvkAnisotropic` / `Full`: z_bot, z_top, 21 stiffness entries.
@@ -96,6 +97,118 @@ pub const THICKNESS_POINTS: usize = 2;
 
 /// Node corners (ξ, η) in node order 1..4.
 pub const NODE_CORNERS: [(f64, f64); 4] = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+
+/// Through-thickness treatment of a plate's elements.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlateIntegration {
+    /// 4 × 4 × 2 per layer with the full stiffness: Poisson/thickness locking when ν ≠ 0 (bending too stiff).
+    #[default]
+    Full,
+    /// The plane-stress split ([`plane_stress_split`]): D0 on 4 × 4 × 2 per layer, Dv at 4 × 4 × 1 (one point per
+    /// layer at the mid-surface z = 0, weight h_k). The remedy: `integration = "poisson_split"` in a scene.
+    PoissonSplit,
+    /// Chrono's diagonal split ([`diagonal_split`]) on the same points; bending stiffness E t³/12 instead of
+    /// E t³/(12(1 − ν²)). For comparison only.
+    PoissonSplitDiagonal,
+}
+
+/// A Plate48 element of size `a` × `b`; local point (ξ, η, z), z from the element's own mid-surface, layers
+/// stacked along z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plate48 {
+    /// Element size along x.
+    pub a: f64,
+    /// Element size along y.
+    pub b: f64,
+}
+
+impl Shape for Plate48 {
+    fn n_shape(&self) -> usize {
+        N_SHAPE
+    }
+
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
+        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
+        let (xi, eta, z, a, b) = (c(0), c(1), c(2), self.a, self.b);
+        match derivative {
+            Derivative::Value => shape(xi, eta, z, a, b).to_vec(),
+            Derivative::Dx => shape_dx(xi, eta, z, a, b).to_vec(),
+            Derivative::Dy => shape_dy(xi, eta, z, a, b).to_vec(),
+            Derivative::Dz => shape_dz(xi, eta).to_vec(),
+        }
+    }
+
+    fn normal(&self) -> Derivative {
+        Derivative::Dz
+    }
+
+    fn tangents(&self) -> &'static [Derivative] {
+        &[Derivative::Dx, Derivative::Dy]
+    }
+}
+
+impl Element for Plate48 {
+    const KIND: ElementKind = ElementKind::Plate48;
+    const NORMAL_AXIS: usize = 2;
+    const SURFACE_DIMS: usize = 2;
+    type Options = PlateIntegration;
+
+    fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
+        Plate48 { a: length / cells[0] as f64, b: width / cells[1] as f64 }
+    }
+
+    fn corners(&self) -> &'static [[f64; 3]] {
+        &[[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
+    }
+
+    fn node_reference(line: &ReferenceLine, s: f64, across: f64) -> Vec<f64> {
+        line.spatial_node(ArcPlane::XZ, s, across).to_vec()
+    }
+
+    fn head(&self) -> [f64; HEAD_PARAMS] {
+        [self.a, self.b]
+    }
+
+    fn mass_points(&self, layers: &[(f64, f64, f64)], f: &mut dyn FnMut([f64; 3], f64)) {
+        for_mass_points(self.a, self.b, layers, |xi, eta, z, w| f([xi, eta, z], w));
+    }
+
+    /// `SvkIsotropic`/`Full` when every layer is isotropic and the rule is full, `SvkAnisotropic`/`Full` with any
+    /// anisotropic layer, `SvkAnisotropic`/`PoissonSplit` for both splits.
+    fn kernel_kind(layers: &[Layer], options: &PlateIntegration) -> Result<(MaterialKind, Integration), String> {
+        if layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_))) {
+            return Err("a plate layer takes a spatial (6 × 6) stiffness".into());
+        }
+        let all_iso = layers.iter().all(|l| matches!(l.material, LayerMaterial::Isotropic { .. }));
+        Ok(match options {
+            PlateIntegration::Full if all_iso => (MaterialKind::SvkIsotropic, Integration::Full),
+            PlateIntegration::Full => (MaterialKind::SvkAnisotropic, Integration::Full),
+            _ => (MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
+        })
+    }
+
+    fn material_blocks(
+        layers: &[Layer],
+        bounds: &[(f64, f64)],
+        options: &PlateIntegration,
+        material: MaterialKind,
+    ) -> Vec<(f64, f64, Vec<f64>)> {
+        let block = |l: &Layer| match options {
+            PlateIntegration::Full => law_block(l, material, 3).unwrap_or_default(),
+            split => {
+                let c = l.material.voigt6().unwrap_or([[f64::NAN; 6]; 6]);
+                let (d0, dv) =
+                    if *split == PlateIntegration::PoissonSplitDiagonal { diagonal_split(&c) } else { plane_stress_split(&c) };
+                [voigt_upper(&d0), voigt_upper(&dv)].concat()
+            }
+        };
+        layers.iter().zip(bounds).map(|(l, &(b, t))| (b, t, block(l))).collect()
+    }
+}
 
 /// Node-local coordinates and signs (p, q, s_x, s_y) of node `i` at (ξ, η).
 #[inline(always)]

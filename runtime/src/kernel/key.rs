@@ -4,4 +4,4 @@
 //! gradients (see [`generic::general`](crate::kernel::generic::general)); generated kernels form the same frame
 //! at every quadrature point.
 
-pub use ancf_spec::{ElementKind, Geometry, Integration, KernelKey, MaterialKind, ParamLayout};
+pub use ancf_spec::{ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, MaterialKind, ParamLayout};

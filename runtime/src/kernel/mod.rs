@@ -11,5 +11,5 @@ mod select;
 pub(crate) mod test_spring;
 
 pub use element_kernel::{ElementKernel, KernelOrigin};
-pub use key::{ElementKind, Geometry, Integration, KernelKey, MaterialKind, ParamLayout};
+pub use key::{ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, MaterialKind, ParamLayout};
 pub use select::{KernelChoice, catalogue_hint, generic, generic_column, select, select_column};

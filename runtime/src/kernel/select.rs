@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn, GenericPlate48Svk};
-use super::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind, generated};
+use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
 
 /// What the scene asked for (`body.kernel`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -103,9 +103,7 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
 pub fn generic_column(key: KernelKey, reference: usize) -> Option<Arc<dyn ElementKernel>> {
     let layer_key = KernelKey { layers: 1, column: None, ..key };
     let layer_kernel = generic(layer_key)?;
-    let layer_reference = if key.geometry == Geometry::General { layer_kernel.n_coords() } else { 0 };
-    let layer_params = layer_kernel.n_params() - 2 - layer_reference;
-    Some(Arc::new(GenericColumn::new(key, layer_kernel, layer_params, reference)))
+    Some(Arc::new(GenericColumn::new(key, layer_kernel, reference)))
 }
 
 fn no_kernel(key: &KernelKey) -> String {

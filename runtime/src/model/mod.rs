@@ -1,32 +1,26 @@
 //! The model: raw nodal coordinates, elements with their kernels and parameters, linear constraints and
-//! constant external forces. Built from a scene; consumed by elimination, assembly and the solvers.
+//! constant external forces. Built from a laminated [`Body`] over any [`Element`](crate::element::Element);
+//! consumed by elimination, assembly and the solvers.
 //!
-//! Laminates (design §4) in every element family: the combined multi-layer element (type 1 + C1, one element per
-//! column integrating every layer) and separate layer elements tied by constraint rows — connection type 1 or 2,
-//! continuity C0 or C1 — for the planar beam ([`Beam2dMesh`]) and, through the shared [`LayeredMesh`], the spatial
-//! beam ([`Beam3dMesh`]) and the plate ([`PlateMesh`]). The tie rows are built by evaluating shape functions
-//! ([`laminate`]), one mechanism for every element kind.
+//! Laminates (design §4) in every element family and layout ([`Layout`]): the combined multi-layer element
+//! (type 1 + C1, one element per cell integrating every layer), the C0 column of elements that have one, and
+//! separate layer elements tied by constraint rows — connection type 1 or 2, continuity C0 or C1 — are one
+//! generic [`Body`]; the tie rows are built by evaluating shape functions ([`ties`]), one mechanism for every
+//! element kind.
 
 mod assembly;
-mod beam2d;
-mod beam3d;
-mod c0_column;
+mod body;
 mod colouring;
-pub mod laminate;
-mod layered;
-mod plate;
+mod layout;
 mod reference_line;
+pub mod ties;
 
+pub use crate::element::Derivative;
 pub use assembly::ReducedModel;
-pub use beam2d::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, SupportLayers};
-pub use beam3d::{Beam3dBody, Beam3dLayer, Beam3dMesh, Beam3dStiffness, Beam3dSupport, PoissonSampling};
-pub use c0_column::ColumnLayerShape;
-pub use laminate::{
-    Beam2d12Shape, Beam3d24Shape, Connection, Continuity, Derivative, ElementPoint, Plate48Shape, ShapeEvaluator,
-};
-pub use layered::{LayerLayout, LayeredMesh};
-pub use plate::{PlateBody, PlateEdge, PlateIntegration, PlateLayer, PlateMesh, PlateStiffness, PlateSupport};
+pub use body::{Body, Edge, Support};
+pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap};
 pub use reference_line::{ArcPlane, ReferenceLine};
+pub use ties::{Connection, Continuity, ElementPoint};
 
 use std::sync::Arc;
 

@@ -2,7 +2,8 @@
 //! straight line or a circular arc, written once for Beam2D12 (x–y plane), Beam3D24 (the arc in the x–y plane,
 //! width along z) and Plate48 (the arc in the x–z plane, straight along y). Every curved body runs on the
 //! general-geometry kernels, whose parameters end with the element's reference coordinates e0: these nodal
-//! blocks are that e0, and [`add_reference_gravity`] is the self-weight on its volume measure det J0.
+//! blocks are that e0, and [`Element::gravity_force`](crate::element::Element::gravity_force) weighs the
+//! self-weight with its volume measure det J0.
 
 use crate::kernel::Geometry;
 
@@ -103,46 +104,6 @@ impl ReferenceLine {
         match plane {
             ArcPlane::XY => [cx, cy, across, tx, ty, 0.0, nx, ny, 0.0, 0.0, 0.0, 1.0],
             ArcPlane::XZ => [cx, across, cy, tx, 0.0, ty, 0.0, 1.0, 0.0, nx, 0.0, ny],
-        }
-    }
-}
-
-/// The elements a curved self-weight integrates, as (layer element index, its layers (bottom, top, ρ) in the
-/// element's local normal coordinate), from the laminate's `layers` (bounds about the mid-surface): the
-/// multi-layer element is element 0 holding every layer; separate layer elements each hold their own layer,
-/// about its own mid-height.
-pub(crate) fn gravity_slabs(separate: bool, layers: Vec<(f64, f64, f64)>) -> Vec<(usize, Vec<(f64, f64, f64)>)> {
-    if !separate {
-        return vec![(0, layers)];
-    }
-    let own = |(b, t, rho): (f64, f64, f64)| vec![(-0.5 * (t - b), 0.5 * (t - b), rho)];
-    layers.into_iter().map(own).enumerate().collect()
-}
-
-/// Adds the virtual work of ρ g at one mass point with the reference volume measure, w · det J0 · Sᵀ g, to the
-/// element force `q` (3 components per shape function). `e0` is the element's reference (3-vectors per shape
-/// function, element order), `s` the shape function values at the point and `ds` their derivatives along the
-/// element's parametric x, y, z, so J0 = [Σ ds_a,k e0_k]. On a straight reference det J0 = 1 and this is the
-/// prismatic gravity; on a curved one the fibres towards the centre are shorter, which the weight must follow.
-pub(crate) fn add_reference_gravity(q: &mut [f64], e0: &[f64], s: &[f64], ds: [&[f64]; 3], w: f64, g: [f64; 3]) {
-    let column = |d: &[f64]| -> [f64; 3] {
-        let mut c = [0.0; 3];
-        for (k, dk) in d.iter().enumerate() {
-            for (i, ci) in c.iter_mut().enumerate() {
-                *ci += dk * e0.get(3 * k + i).copied().unwrap_or(f64::NAN);
-            }
-        }
-        c
-    };
-    let [a, b, c] = ds.map(column);
-    let det = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-        + a[2] * (b[0] * c[1] - b[1] * c[0]))
-        .abs();
-    for (k, sk) in s.iter().enumerate() {
-        for (i, gi) in g.iter().enumerate() {
-            if let Some(v) = q.get_mut(3 * k + i) {
-                *v += w * det * sk * gi;
-            }
         }
     }
 }

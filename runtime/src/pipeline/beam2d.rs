@@ -1,29 +1,20 @@
-//! Planar laminated beams (beam2d): layers, layout (connection, continuity, layer elements), supports, loads and
-//! probes of a scene on a [`Beam2dMesh`].
+//! Planar laminated beams (beam2d): the scene's layers as Beam2D12 layers (`svk` through its planar Lamé pair,
+//! `orthotropic` plies through their plane-stress or plane-strain condensation), then the shared
+//! [`super::build_body`].
 //!
-//! Layout from the scene ([`super::layer_layout`], shared with beam3d and plate): connection type 1 runs one
-//! element per column by default (`layer_elements = "auto"` or `"combined"`): with `continuity = "C1"` the
-//! multi-layer element, with `"C0"` the C0 column kernel on the column's own coordinates (no tie rows);
-//! `layer_elements = "separate"` builds the same body from separate layer elements tied by constraint rows and
-//! eliminated (the explicit route, equal to round-off). Type 2 always uses separate layer elements. Supports of
-//! layers with their own fields follow `layer_supports` (default `every_layer` for type 2 — the naive choice,
-//! whose rows that repeat the ties are reported as redundant — and `reference` for type 1).
-//!
-//! `body.radius` makes the reference line a circular arc ([`ReferenceLine::Arc`]): the elements run on the
-//! general-geometry kernel (generated where the catalogue has it), material points are (arc length, normal offset).
+//! Layout from the scene ([`super::layer_layout`]): connection type 1 runs one element per column by default
+//! (`layer_elements = "auto"` or `"combined"`): with `continuity = "C1"` the multi-layer element, with `"C0"` the
+//! C0 column kernel on the column's own coordinates (no tie rows); `layer_elements = "separate"` builds the same
+//! body from separate layer elements tied by constraint rows and eliminated (the explicit route, equal to
+//! round-off). Type 2 always uses separate layer elements. `body.radius` makes the reference line a circular arc
+//! ([`crate::model::ReferenceLine::Arc`]): material points are then (arc length, normal offset).
 
-use std::rc::Rc;
-
-use super::{
-    BuiltModel, LayerLaw, ProbeEvaluator, SceneLayout, beam_support_end, hold_point, kernel_choice, layer_layout,
-    scene_layers, singular_ply, value_error,
-};
+use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, singular_ply};
+use crate::element::Beam2d12;
 use crate::error::Result;
-use crate::kernel::{self, ElementKind, Geometry, Integration, KernelKey};
 use crate::material::{Plane, planar_stiffness};
-use crate::model::laminate::axis_unit;
-use crate::model::{Beam2dBody, Beam2dLayer, Beam2dLayout, Beam2dMesh, Beam2dStiffness, Beam2dSupport, ReferenceLine};
-use crate::scene::{LoadSpec, Scene, SupportKind};
+use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
+use crate::scene::Scene;
 
 /// Build the model of a validated beam2d scene.
 pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
@@ -33,7 +24,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         match layer.law {
             LayerLaw::Isotropic(iso) => {
                 let (lambda, mu) = iso.planar_lame();
-                layers.push(Beam2dLayer::isotropic(layer.thickness, lambda, mu, iso.density));
+                layers.push(Layer::isotropic(layer.thickness, lambda, mu, iso.density));
             }
             LayerLaw::Ply { stiffness, density } => {
                 let plane: Plane = layer.material.plane.unwrap_or_default().into();
@@ -41,92 +32,16 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
                 if c.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(singular_ply(file, &layer.key, layer.name));
                 }
-                layers.push(Beam2dLayer { thickness: layer.thickness, stiffness: Beam2dStiffness::Voigt(c), density });
+                let material = LayerMaterial::Planar(c);
+                layers.push(Layer { thickness: layer.thickness, material, density, shear_correction: 1.0 });
             }
         }
     }
     let (layout, support_layers) = layer_layout(file, body, true)?;
-    let layout = match layout {
-        SceneLayout::MultiLayerElement => Beam2dLayout::MultiLayerElement,
-        SceneLayout::C0Column => Beam2dLayout::C0Column,
-        SceneLayout::Layers { connection, continuity } => Beam2dLayout::Layers { connection, continuity },
-    };
-    let beam = Beam2dBody {
-        length: body.length,
-        width: body.width,
-        elements: body.elements_along_x(),
-        layers,
-        layout,
+    let laminate = Laminate::<Beam2d12> {
         support_layers,
+        line: ReferenceLine::from_radius(body.radius),
+        ..Laminate::new(body.length, body.width, [body.elements_along_x(), 1], layers, layout)
     };
-    let key = KernelKey {
-        element: ElementKind::Beam2D12,
-        material: beam.material_kind(),
-        integration: Integration::Full,
-        layers: beam.kernel_layers(),
-        geometry: if body.radius.is_some() { Geometry::General } else { Geometry::Prismatic },
-        column: None,
-    };
-    let choice = kernel_choice(body.kernel);
-    let (kernel, notice) = match layout {
-        Beam2dLayout::C0Column => kernel::select_column(key, beam.reference_layer(), choice),
-        _ => kernel::select(key, choice),
-    }
-    .map_err(|m| value_error(file, "body.kernel", m))?;
-    let origin = kernel.origin();
-    // The name the catalogue gives the kernel (a C0 column: `…-c0r{R}`, R its reference layer).
-    let kernel_name = match kernel.column_reference() {
-        Some(r) => format!("{key}-c0r{r}"),
-        None => key.to_string(),
-    };
-    let line = ReferenceLine::from_radius(body.radius);
-    let mut mesh =
-        Beam2dMesh::with_reference_line(beam, kernel, line).map_err(|m| value_error(file, "body.radius", m))?;
-
-    for (i, support) in scene.supports.iter().enumerate() {
-        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
-        if let Some(at) = support.point() {
-            let (x, y) = (at[0], at[1]);
-            let load = |m: &mut Beam2dMesh, c: usize| m.point_load(x, y, axis_unit(c));
-            hold_point(&mut mesh, |m| &mut m.model, load, &support.held_components(2), &label);
-            continue;
-        }
-        let node = mesh.end_node(beam_support_end(file, body, i, support)?);
-        let kind = if support.kind == SupportKind::Clamped { Beam2dSupport::Clamped } else { Beam2dSupport::Pinned };
-        mesh.support(node, kind, &format!("supports[{i}] ({} at {})", support.kind.name(), support.at));
-    }
-    for (i, load) in scene.loads.iter().enumerate() {
-        match load.spec() {
-            Some(LoadSpec::Point { at, force }) => mesh.point_load(at[0], at[1], [force[0], force[1]]),
-            Some(LoadSpec::Gravity { acceleration }) => mesh.gravity([acceleration[0], acceleration[1]]),
-            _ => return Err(value_error(file, &format!("loads[{i}]"), "this load is not available for beam2d yet")),
-        }
-    }
-
-    let rigid_modes = mesh.rigid_body_modes();
-    let columns = mesh.body.elements;
-    let mesh = Rc::new(mesh);
-    let probes = scene
-        .probes
-        .iter()
-        .map(|p| {
-            let (mesh, at) = (mesh.clone(), p.at.clone());
-            ProbeEvaluator {
-                name: p.name.clone(),
-                position: p.at.clone(),
-                displacement: Box::new(move |e: &[f64]| mesh.displacement(e, at[0], at[1]).to_vec()),
-                rotation: None,
-            }
-        })
-        .collect();
-    let model = mesh.model.clone();
-    Ok(BuiltModel {
-        model,
-        rigid_modes,
-        columns,
-        kernel: origin,
-        kernel_name,
-        notices: notice.into_iter().collect(),
-        probes,
-    })
+    build_body(scene, file, laminate)
 }

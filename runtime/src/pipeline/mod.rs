@@ -5,15 +5,17 @@ mod beam2d;
 mod beam3d;
 mod plate;
 
+use std::rc::Rc;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use crate::element::Element;
 use crate::error::{Error, Result};
-use crate::kernel::{KernelChoice, KernelOrigin};
+use crate::kernel::{self, KernelChoice, KernelKey, KernelOrigin};
 use crate::material::IsotropicSvk;
-use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
+use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers};
 use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
-use crate::scene::{self, ElementType, Scene};
+use crate::scene::{self, ElementType, LoadSpec, Scene};
 use crate::solver::{StaticOptions, solve_static};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
@@ -51,75 +53,13 @@ pub(crate) fn value_error(file: &str, key: &str, message: impl Into<String>) -> 
     Error::SceneValue { file: file.into(), key: key.into(), message: message.into() }
 }
 
-/// A beam support's cross-section end (`true` for x = L), checked: beams hold whole cross-sections at x = 0 or
-/// x = L, clamped or pinned. Shared by the beam2d and beam3d builders.
-pub(crate) fn beam_support_end(file: &str, body: &scene::Body, i: usize, support: &scene::Support) -> Result<bool> {
-    let boundary = support
-        .boundary(body)
-        .ok_or_else(|| value_error(file, &format!("supports[{i}].at"), format!("invalid `{}`", support.at)))?;
-    let at_end = match boundary {
-        scene::Boundary::XStart => false,
-        scene::Boundary::XEnd => true,
-        _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
-    };
-    if support.kind == scene::SupportKind::SimplySupported {
-        return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
-    }
-    Ok(at_end)
-}
-
-/// Hold the displacement components `components` (axis indices) of a material point at their reference values,
-/// one constraint row each. The row of r_c(P) is ∂r_c(P)/∂e, which is the generalized force of a unit force
-/// along c at P (its virtual work is δr_c(P)): `unit_load(model_of(mesh), c)` applies that force through the
-/// mesh's own point load, so the rows are right for every element and layout the point load handles (the layer
-/// holding the point, C0 column coordinates, curved references). `model_of` gives the mesh's model.
-pub(crate) fn hold_point<M>(
-    mesh: &mut M,
-    model_of: impl Fn(&mut M) -> &mut crate::model::Model,
-    mut unit_load: impl FnMut(&mut M, usize),
-    components: &[usize],
-    label: &str,
-) {
-    for &c in components {
-        let n = model_of(mesh).n_coords;
-        let saved = std::mem::replace(&mut model_of(mesh).external_force, vec![0.0; n]);
-        unit_load(mesh, c);
-        let model = model_of(mesh);
-        let row = std::mem::replace(&mut model.external_force, saved);
-        let terms: Vec<(usize, f64)> =
-            row.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, &v)| (i, v)).collect();
-        let rhs = terms.iter().map(|&(i, v)| v * model.reference[i]).sum();
-        model.constraints.push(crate::constraints::ConstraintRow {
-            terms,
-            rhs,
-            label: format!("{label}, u.{}", ["x", "y", "z"][c]),
-        });
-    }
-}
-
-/// How a scene's layers become elements, before an element kind builds them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum SceneLayout {
-    /// One multi-layer element per column integrating every layer (type 1 + C1).
-    MultiLayerElement,
-    /// One C0 column kernel per column on the column's own coordinates (type 1 + C0; beam2d only).
-    C0Column,
-    /// Separate layer elements tied by constraint rows.
-    Layers {
-        /// Connection type.
-        connection: Connection,
-        /// Continuity between neighbouring layers.
-        continuity: Continuity,
-    },
-}
-
 /// The layout of a scene's layers, the same for every element kind. Connection type 1 runs one element per
 /// column unless `layer_elements = "separate"`: for C1 the combined multi-layer element, for C0 the C0 column
 /// kernel where the element has one (`c0_columns`: beam2d), separate layer elements otherwise; a one-layer C0
 /// body is the single-layer element. Type 2 is always separate layer elements. Supports of layers with their
 /// own fields follow `layer_supports` (default `every_layer` for type 2, `reference` for type 1). A combination
 /// no layout serves is an error naming its key (validation rejects it first; this guards scenes built in code).
-pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> Result<(SceneLayout, SupportLayers)> {
+pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> Result<(Layout, SupportLayers)> {
     let connection = match body.connection {
         scene::Connection::Type1 => Connection::Type1,
         scene::Connection::Type2 => Connection::Type2,
@@ -130,11 +70,11 @@ pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> 
     };
     let type1 = connection == Connection::Type1;
     let single = body.layers.len() == 1;
-    let layers = SceneLayout::Layers { connection, continuity };
+    let layers = Layout::Layers { connection, continuity };
     let one_per_column = match continuity {
-        Continuity::C1 => SceneLayout::MultiLayerElement,
-        Continuity::C0 if single => SceneLayout::MultiLayerElement,
-        Continuity::C0 if c0_columns => SceneLayout::C0Column,
+        Continuity::C1 => Layout::MultiLayerElement,
+        Continuity::C0 if single => Layout::MultiLayerElement,
+        Continuity::C0 if c0_columns => Layout::C0Column,
         Continuity::C0 => layers,
     };
     let layout = match body.layer_elements {
@@ -150,7 +90,7 @@ pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> 
             ));
         }
     };
-    if layout == SceneLayout::MultiLayerElement && !single && body.layer_supports.is_some() {
+    if layout == Layout::MultiLayerElement && !single && body.layer_supports.is_some() {
         return Err(value_error(
             file,
             "body.layer_supports",
@@ -160,19 +100,6 @@ pub(crate) fn layer_layout(file: &str, body: &scene::Body, c0_columns: bool) -> 
     let support_layers = match (body.layer_supports, connection) {
         (Some(scene::LayerSupports::EveryLayer), _) | (None, Connection::Type2) => SupportLayers::EveryLayer,
         (Some(scene::LayerSupports::Reference), _) | (None, Connection::Type1) => SupportLayers::Reference,
-    };
-    Ok((layout, support_layers))
-}
-
-/// [`layer_layout`] for the 3D elements, which have no C0 column kernels: the model's [`LayerLayout`].
-pub(crate) fn spatial_layer_layout(file: &str, body: &scene::Body) -> Result<(LayerLayout, SupportLayers)> {
-    let (layout, support_layers) = layer_layout(file, body, false)?;
-    let layout = match layout {
-        SceneLayout::MultiLayerElement => LayerLayout::MultiLayerElement,
-        SceneLayout::Layers { connection, continuity } => LayerLayout::Layers { connection, continuity },
-        SceneLayout::C0Column => {
-            return Err(value_error(file, "body.layer_elements", "C0 column kernels exist for beam2d only"));
-        }
     };
     Ok((layout, support_layers))
 }
@@ -243,6 +170,114 @@ pub(crate) fn kernel_choice(choice: scene::KernelChoice) -> KernelChoice {
         scene::KernelChoice::Generated => KernelChoice::Generated,
         scene::KernelChoice::Generic => KernelChoice::Generic,
     }
+}
+
+/// Mesh a scene's `laminate` (its layers, layout and options already read by the element's builder) and apply
+/// the scene's supports, loads and probes — the one skeleton every element family shares: kernel selection
+/// (a C0 column's by its reference layer), the body, supports (material points; beams their end cross-sections,
+/// plates their edges), loads (point, gravity and — where the element defines one — moment), probes
+/// (displacement, and the cross-section rotation where the element defines one).
+pub(crate) fn build_body<E: Element>(scene: &Scene, file: &str, laminate: Laminate<E>) -> Result<BuiltModel> {
+    let body = &scene.body;
+    let (dim, element) = (E::KIND.dim(), body.element.name());
+    laminate.check_line().map_err(|m| value_error(file, "body.radius", m))?;
+    let key = laminate.kernel_key().map_err(|m| value_error(file, "body.layers", m))?;
+    let choice = kernel_choice(body.kernel);
+    let (kernel, notice) = match key.column {
+        Some(r) => kernel::select_column(KernelKey { column: None, ..key }, r, choice),
+        None => kernel::select(key, choice),
+    }
+    .map_err(|m| value_error(file, "body.kernel", m))?;
+    let origin = kernel.origin();
+    let mut mesh = Body::new(laminate, kernel)?;
+
+    for (i, support) in scene.supports.iter().enumerate() {
+        let label = format!("supports[{i}] ({} at {})", support.kind.name(), support.at);
+        if let Some(at) = support.point() {
+            mesh.hold_point(at, &support.held_components(dim), &label);
+            continue;
+        }
+        let at = format!("supports[{i}].at");
+        let boundary =
+            support.boundary(body).ok_or_else(|| value_error(file, &at, format!("invalid `{}`", support.at)))?;
+        let edge = match boundary {
+            scene::Boundary::XStart => Edge::XStart,
+            scene::Boundary::XEnd => Edge::XEnd,
+            _ if E::SURFACE_DIMS == 1 => return Err(value_error(file, &at, "a beam is supported at x=0 or x=L")),
+            scene::Boundary::YStart => Edge::YStart,
+            scene::Boundary::YEnd => Edge::YEnd,
+        };
+        let kind = match support.kind {
+            scene::SupportKind::Clamped => Support::Clamped,
+            scene::SupportKind::Pinned => Support::Pinned,
+            scene::SupportKind::SimplySupported if E::SURFACE_DIMS == 1 => {
+                return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
+            }
+            scene::SupportKind::SimplySupported => Support::SimplySupported,
+        };
+        mesh.support(edge, kind, &label);
+    }
+    for (i, load) in scene.loads.iter().enumerate() {
+        let place = format!("loads[{i}]");
+        let components = |v: &[f64]| {
+            (v.len() >= dim).then_some(()).ok_or_else(|| value_error(file, &place, format!("a {element} load needs {dim} components")))
+        };
+        match load.spec() {
+            Some(LoadSpec::Point { at, force }) => {
+                components(at)?;
+                components(force)?;
+                mesh.point_load(at, force);
+            }
+            Some(LoadSpec::Gravity { acceleration }) => {
+                components(acceleration)?;
+                mesh.gravity(acceleration);
+            }
+            Some(LoadSpec::Moment { at, moment }) => {
+                let x = match scene::parse_boundary(at, body.length, body.width) {
+                    Ok(scene::Boundary::XStart) => 0.0,
+                    Ok(scene::Boundary::XEnd) => body.length,
+                    _ => return Err(value_error(file, &format!("{place}.at"), "a moment acts at x=0 or x=L")),
+                };
+                components(moment)?;
+                if !mesh.moment(x, [moment[0], moment[1], moment.get(2).copied().unwrap_or(0.0)]) {
+                    return Err(value_error(file, &place, format!("this load is not available for {element} yet")));
+                }
+            }
+            None => return Err(value_error(file, &place, "invalid load")),
+        }
+    }
+
+    let rigid_modes = mesh.rigid_body_modes();
+    let columns = mesh.cells();
+    let model = mesh.model.clone();
+    let rotation = mesh.rotation(&model.reference, 0.0).is_some();
+    let mesh = Rc::new(mesh);
+    let probes = scene
+        .probes
+        .iter()
+        .map(|p| {
+            let (m1, m2, at) = (mesh.clone(), mesh.clone(), p.at.clone());
+            let x = at.first().copied().unwrap_or(0.0);
+            ProbeEvaluator {
+                name: p.name.clone(),
+                position: p.at.clone(),
+                displacement: Box::new(move |e: &[f64]| m1.displacement(e, &at)),
+                rotation: rotation.then(|| {
+                    Box::new(move |e: &[f64]| m2.rotation(e, x).unwrap_or_default().to_vec())
+                        as Box<dyn Fn(&[f64]) -> Vec<f64>>
+                }),
+            }
+        })
+        .collect();
+    Ok(BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel: origin,
+        kernel_name: key.to_string(),
+        notices: notice.into_iter().collect(),
+        probes,
+    })
 }
 
 /// Run a validated scene (from [`scene::load_str`] / [`scene::load_file`]) and report its results.

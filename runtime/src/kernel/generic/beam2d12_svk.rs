@@ -278,7 +278,7 @@ impl GenericBeam2D12Svk {
         let inv_l = 1.0 / l;
         let wl = width * l;
         for k in 0..self.layers {
-            let b = beam2d12::HEAD_PARAMS + M::LAYER_PARAMS * k;
+            let b = crate::kernel::HEAD_PARAMS + M::LAYER_PARAMS * k;
             let (yb, yt) = (par(b), par(b + 1));
             let law = M::read(par, b + 2);
             let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));

@@ -378,7 +378,7 @@ impl GenericBeam3D24Svk {
                 (g, det)
             };
             for k in 0..self.layers {
-                let b = beam3d24::HEAD_PARAMS + M::LAYER_PARAMS * k;
+                let b = crate::kernel::HEAD_PARAMS + M::LAYER_PARAMS * k;
                 let (yb, yt) = (par(b), par(b + 1));
                 let (law_full, law_reduced) = M::read(&par, b + 2);
                 let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));

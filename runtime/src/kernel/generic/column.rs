@@ -14,13 +14,14 @@
 //! ([`LayerMap`]), so the transform costs O(nnz) per layer instead of the dense 12 × n products.
 //!
 //! On a general (curved) reference (key geometry `general`) the parameters are followed by the column's reference
-//! coordinates q0, and layer k's general kernel gets its own reference T_k q0 after its layer block.
+//! coordinates q0, and layer k's general kernel gets its own reference T_k q0 after its layer block. Both
+//! parameter vectors follow [`ParamLayout`]: the column's is the column key's, each layer's is written by
+//! [`ParamLayout::write`] from the column's head, the layer's block and T_k q0.
 
 use std::sync::Arc;
 
 use crate::constraints::canonical_terms;
-use crate::element::beam2d12::N_COORDS;
-use crate::kernel::{ElementKernel, Geometry, KernelKey, KernelOrigin};
+use crate::kernel::{ElementKernel, Geometry, KernelKey, KernelOrigin, ParamLayout};
 
 /// Independent coordinates of a Beam2D12 C0 column with `layers` layers.
 pub fn column_coords(layers: usize) -> usize {
@@ -132,16 +133,15 @@ pub fn layer_maps(l: f64, bounds: &[(f64, f64)], reference: usize) -> Vec<LayerM
 pub struct GenericColumn {
     key: KernelKey,
     layer_kernel: Arc<dyn ElementKernel>,
-    layer_params: usize,
     reference: usize,
 }
 
 impl GenericColumn {
     /// A column of `key.layers` layers with reference layer `reference`, each layer evaluated by `layer_kernel`
-    /// (a one-layer kernel taking `[l, width, y_bot, y_top, material…]`, `layer_params` values per layer, and for
-    /// a general `key` the layer's 12 reference coordinates after them).
-    pub fn new(key: KernelKey, layer_kernel: Arc<dyn ElementKernel>, layer_params: usize, reference: usize) -> Self {
-        GenericColumn { key: KernelKey { column: Some(reference), ..key }, layer_kernel, layer_params, reference }
+    /// (a one-layer kernel of `key`'s material and geometry: its parameters are the column's head, one layer
+    /// block and, for a general `key`, the layer's 12 reference coordinates).
+    pub fn new(key: KernelKey, layer_kernel: Arc<dyn ElementKernel>, reference: usize) -> Self {
+        GenericColumn { key: KernelKey { column: Some(reference), ..key }, layer_kernel, reference }
     }
 
     /// The reference layer R.
@@ -155,19 +155,21 @@ impl GenericColumn {
         if let Some(k) = k.as_deref_mut() {
             k.iter_mut().for_each(|v| *v = 0.0);
         }
-        let lp = self.layer_params;
-        let bounds: Vec<(f64, f64)> = (0..self.key.layers).map(|k| (p[2 + k * lp], p[3 + k * lp])).collect();
+        let layout = ParamLayout::of(&self.key);
+        let layer_layout = self.layer_kernel.key().params();
+        let block = |k: usize| &p[layout.layer_start(k)..layout.layer_start(k + 1)];
+        let bounds: Vec<(f64, f64)> = (0..self.key.layers).map(|k| (block(k)[0], block(k)[1])).collect();
         let general = self.key.geometry == Geometry::General;
-        let column_reference = &p[2 + self.key.layers * lp..];
-        let mut pk = vec![0.0; 2 + lp + if general { N_COORDS } else { 0 }];
-        pk[..2].copy_from_slice(&p[..2]);
+        let column_reference = &p[layout.reference_start()..];
+        let head = [p[0], p[1]];
         let (mut ek, mut qk, mut kk, mut ek0) = ([0.0; 12], [0.0; 12], [0.0; 144], [0.0; 12]);
         for (layer, map) in layer_maps(p[0], &bounds, self.reference).iter().enumerate() {
-            pk[2..2 + lp].copy_from_slice(&p[2 + layer * lp..2 + (layer + 1) * lp]);
+            let b = block(layer);
             if general {
                 map.element_coordinates(column_reference, &mut ek0);
-                pk[2 + lp..].copy_from_slice(&ek0);
             }
+            let e0: &[f64] = if general { &ek0 } else { &[] };
+            let pk = layer_layout.write(head, &[(b[0], b[1], &b[2..])], e0);
             map.element_coordinates(e, &mut ek);
             match k.as_deref_mut() {
                 None => self.layer_kernel.force(&ek, &pk, &mut qk),
@@ -192,8 +194,7 @@ impl ElementKernel for GenericColumn {
         column_coords(self.key.layers)
     }
     fn n_params(&self) -> usize {
-        let reference = if self.key.geometry == Geometry::General { self.n_coords() } else { 0 };
-        2 + self.key.layers * self.layer_params + reference
+        self.key.n_params()
     }
     fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
         self.evaluate(e, p, q, None);

@@ -153,7 +153,7 @@ impl GenericPlate48Svk {
     /// Layer `k` from p; missing parameters read as NaN (never a panic).
     #[inline(always)]
     fn layer(&self, p: &[f64], k: usize) -> LayerData {
-        let base = plate48::HEAD_PARAMS + self.layer_params() * k;
+        let base = crate::kernel::HEAD_PARAMS + self.layer_params() * k;
         let par = |i: usize| p.get(base + i).copied().unwrap_or(f64::NAN);
         let (zb, zt) = (par(0), par(1));
         let tail = p.get(base + 2..).unwrap_or(&[]);

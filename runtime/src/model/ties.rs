@@ -2,45 +2,19 @@
 //! (design §4): every such equation is r_{i,β}(P) − r_{j,β}(P) = 0 (or r_{i,β}(P) = value for a support) with
 //! r_{α,β}(P) = S_{α,β}(P) e_α, β = value, ∂x, ∂y or ∂z.
 //!
-//! Nothing here knows a particular element: an element kind provides a [`ShapeEvaluator`] (number of shape
-//! functions, spatial dimension, shape values and derivatives at a local point) and the raw coordinate index of
-//! each of its coordinates; [`tie`], [`hold`] and [`evaluate`] do the rest. The element's coordinates are
+//! Nothing here knows a particular element: a field provides its [`Shape`] (number of shape functions, spatial
+//! dimension, shape values and derivatives at a local point) and the raw coordinate index of each of its
+//! coordinates; [`tie`], [`hold`] and [`evaluate`] do the rest. The element's coordinates are
 //! blocks of `dim` numbers per shape function, block k at local positions `dim·k .. dim·k + dim`
 //! (e.g. Beam2D12: 6 blocks r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B of 2 components).
 //!
 //! Which derivatives a tie equates is [`interface_derivatives`]: C0 = position and the interface-tangent
 //! gradients, C1 = C0 plus the normal (stacking-direction) gradient.
 //!
-//! Evaluators: [`Beam2d12Shape`] (local point (ξ, y), normal ∂y, tangent ∂x), [`Beam3d24Shape`] ((ξ, y, z),
-//! normal ∂y, tangents ∂x, ∂z) and [`Plate48Shape`] ((ξ, η, z), normal ∂z, tangents ∂x, ∂y).
+//! The body that places these rows for every layout is [`super::Body`].
 
 use crate::constraints::{ConstraintRow, canonical_terms};
-use crate::element::{beam2d12, beam3d24, plate48};
-
-/// Which quantity of the field r is evaluated at a point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Derivative {
-    /// r itself.
-    Value,
-    /// ∂r/∂x.
-    Dx,
-    /// ∂r/∂y.
-    Dy,
-    /// ∂r/∂z.
-    Dz,
-}
-
-impl Derivative {
-    /// Name used in row labels: `r`, `r_x`, `r_y`, `r_z`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Derivative::Value => "r",
-            Derivative::Dx => "r_x",
-            Derivative::Dy => "r_y",
-            Derivative::Dz => "r_z",
-        }
-    }
-}
+use crate::element::{Derivative, Shape};
 
 /// Continuity between neighbouring layers (design §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -60,138 +34,9 @@ pub enum Connection {
     Type2,
 }
 
-/// Shape functions of one element kind, evaluated at local points.
-pub trait ShapeEvaluator {
-    /// Number of shape functions (coordinate blocks).
-    fn n_shape(&self) -> usize;
-    /// Spatial dimension: components of r and of every coordinate block.
-    fn dim(&self) -> usize;
-    /// Values (or the requested derivative) of every shape function at the local `point` (its layout is the
-    /// element's: Beam2D12 takes (ξ, y)). Length [`n_shape`](Self::n_shape).
-    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64>;
-    /// The stacking direction of layers (beams: ∂y; plates: ∂z).
-    fn normal(&self) -> Derivative;
-    /// The gradients tangent to an interface (Beam2D12: ∂x; Beam3D24: ∂x, ∂z; Plate48: ∂x, ∂y).
-    fn tangents(&self) -> &'static [Derivative];
-}
-
-/// Beam2D12 shape functions for an element of length `length`; local point (ξ, y), y from the element's own
-/// reference line.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Beam2d12Shape {
-    /// Element length l.
-    pub length: f64,
-}
-
-impl ShapeEvaluator for Beam2d12Shape {
-    fn n_shape(&self) -> usize {
-        beam2d12::N_SHAPE
-    }
-
-    fn dim(&self) -> usize {
-        2
-    }
-
-    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
-        let xi = point.first().copied().unwrap_or(0.0);
-        let y = point.get(1).copied().unwrap_or(0.0);
-        let l = self.length;
-        match derivative {
-            Derivative::Value => beam2d12::shape(xi, y, l).to_vec(),
-            Derivative::Dx => beam2d12::shape_dx(xi, y, l).to_vec(),
-            Derivative::Dy => beam2d12::shape_dy(xi, y, l).to_vec(),
-            Derivative::Dz => vec![0.0; beam2d12::N_SHAPE], // a planar field does not vary along z
-        }
-    }
-
-    fn normal(&self) -> Derivative {
-        Derivative::Dy
-    }
-
-    fn tangents(&self) -> &'static [Derivative] {
-        &[Derivative::Dx]
-    }
-}
-
-/// Beam3D24 (BE24) shape functions for an element of length `length`; local point (ξ, y, z), y and z from the
-/// element's own reference line (layers stack along y, the width runs along z).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Beam3d24Shape {
-    /// Element length l.
-    pub length: f64,
-}
-
-impl ShapeEvaluator for Beam3d24Shape {
-    fn n_shape(&self) -> usize {
-        beam3d24::N_SHAPE
-    }
-
-    fn dim(&self) -> usize {
-        3
-    }
-
-    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
-        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
-        let (xi, y, z, l) = (c(0), c(1), c(2), self.length);
-        match derivative {
-            Derivative::Value => beam3d24::shape(xi, y, z, l).to_vec(),
-            Derivative::Dx => beam3d24::shape_dx(xi, y, z, l).to_vec(),
-            Derivative::Dy => beam3d24::shape_dy(xi).to_vec(),
-            Derivative::Dz => beam3d24::shape_dz(xi).to_vec(),
-        }
-    }
-
-    fn normal(&self) -> Derivative {
-        Derivative::Dy
-    }
-
-    fn tangents(&self) -> &'static [Derivative] {
-        &[Derivative::Dx, Derivative::Dz]
-    }
-}
-
-/// Plate48 shape functions for an `a` × `b` element; local point (ξ, η, z), z from the element's own mid-surface
-/// (layers stack along z).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Plate48Shape {
-    /// Element size along x.
-    pub a: f64,
-    /// Element size along y.
-    pub b: f64,
-}
-
-impl ShapeEvaluator for Plate48Shape {
-    fn n_shape(&self) -> usize {
-        plate48::N_SHAPE
-    }
-
-    fn dim(&self) -> usize {
-        3
-    }
-
-    fn shape(&self, point: &[f64], derivative: Derivative) -> Vec<f64> {
-        let c = |i: usize| point.get(i).copied().unwrap_or(0.0);
-        let (xi, eta, z, a, b) = (c(0), c(1), c(2), self.a, self.b);
-        match derivative {
-            Derivative::Value => plate48::shape(xi, eta, z, a, b).to_vec(),
-            Derivative::Dx => plate48::shape_dx(xi, eta, z, a, b).to_vec(),
-            Derivative::Dy => plate48::shape_dy(xi, eta, z, a, b).to_vec(),
-            Derivative::Dz => plate48::shape_dz(xi, eta).to_vec(),
-        }
-    }
-
-    fn normal(&self) -> Derivative {
-        Derivative::Dz
-    }
-
-    fn tangents(&self) -> &'static [Derivative] {
-        &[Derivative::Dx, Derivative::Dy]
-    }
-}
-
 /// The derivatives a layer tie equates for `continuity`: position, the interface tangents, and for C1 the
 /// normal gradient (Beam2D12: C0 = r, r_x; C1 = r, r_x, r_y).
-pub fn interface_derivatives(shape: &dyn ShapeEvaluator, continuity: Continuity) -> Vec<Derivative> {
+pub fn interface_derivatives(shape: &dyn Shape, continuity: Continuity) -> Vec<Derivative> {
     let mut d = vec![Derivative::Value];
     d.extend_from_slice(shape.tangents());
     if continuity == Continuity::C1 {
@@ -205,7 +50,7 @@ pub fn interface_derivatives(shape: &dyn ShapeEvaluator, continuity: Continuity)
 #[derive(Clone, Copy)]
 pub struct ElementPoint<'a> {
     /// Shape functions of the element.
-    pub shape: &'a dyn ShapeEvaluator,
+    pub shape: &'a dyn Shape,
     /// Raw coordinate index of each element coordinate.
     pub dofs: &'a [usize],
     /// Local point in the element's own coordinates.
@@ -308,11 +153,12 @@ pub fn evaluate(p: &ElementPoint<'_>, derivative: Derivative, e: &[f64]) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::element::{Beam2d12, Beam3d24, Plate48, beam2d12, beam3d24, plate48};
 
     #[test]
     fn rows_reproduce_the_element_field() {
         let l = 0.4;
-        let shape = Beam2d12Shape { length: l };
+        let shape = Beam2d12 { length: l, width: 1.0 };
         let e: Vec<f64> = (0..12).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut local = [0.0; 12];
         local.copy_from_slice(&e);
@@ -341,7 +187,7 @@ mod tests {
     #[test]
     fn beam3d24_rows_reproduce_the_element_field() {
         let l = 0.4;
-        let shape = Beam3d24Shape { length: l };
+        let shape = Beam3d24 { length: l, width: 1.0 };
         let e = deformed(24);
         let mut local = [0.0; 24];
         local.copy_from_slice(&e);
@@ -363,7 +209,7 @@ mod tests {
     #[test]
     fn plate48_rows_reproduce_the_element_field() {
         let (a, b) = (0.4, 0.25);
-        let shape = Plate48Shape { a, b };
+        let shape = Plate48 { a, b };
         let e = deformed(48);
         let dofs: Vec<usize> = (0..48).collect();
         let (xi, eta, z) = (0.3, 0.8, 0.004);
@@ -382,7 +228,7 @@ mod tests {
 
     #[test]
     fn tie_labels_and_shared_coordinates() {
-        let shape = Beam2d12Shape { length: 1.0 };
+        let shape = Beam2d12 { length: 1.0, width: 1.0 };
         let a: Vec<usize> = (0..12).collect();
         let b: Vec<usize> = (6..18).collect(); // shares node B of `a` as its node A
         let pa = ElementPoint { shape: &shape, dofs: &a, point: &[1.0, 0.0] };
