@@ -14,20 +14,20 @@ use crate::element::Beam2d12;
 use crate::error::Result;
 use crate::material::{Plane, planar_stiffness};
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
-use crate::scene::Scene;
+use crate::problem::Problem;
 
-/// Build the model of a validated beam2d scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let mut layers = Vec::with_capacity(body.layers.len());
-    for layer in scene_layers(scene, file, 1)? {
+/// Build the model of a validated beam2d problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let mut layers = Vec::with_capacity(body.layup.len());
+    for layer in scene_layers(problem, file, 1)? {
         match layer.law {
             LayerLaw::Isotropic(iso) => {
                 let (lambda, mu) = iso.planar_lame();
                 layers.push(Layer::isotropic(layer.thickness, lambda, mu, iso.density));
             }
             LayerLaw::Ply { stiffness, density } => {
-                let plane: Plane = layer.material.plane.unwrap_or_default().into();
+                let plane: Plane = layer.material.plane();
                 let c = planar_stiffness(&stiffness, plane);
                 if c.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(singular_ply(file, &layer.key, layer.name));
@@ -43,5 +43,5 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         line: ReferenceLine::from_radius(body.radius),
         ..Laminate::new(body.length, body.width, [body.elements_along_x(), 1], layers, layout)
     };
-    build_body(scene, file, laminate)
+    build_body(problem, file, laminate)
 }

@@ -14,20 +14,19 @@
 //! still stack along the normal y, the width along ẑ), on the general-geometry kernel; points `at` are then
 //! [s, y, z] (arc length, normal offset, width offset); moments and rotation probes follow the arc.
 
-use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, value_error};
+use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers};
 use crate::element::{Beam3d24, Beam3dOptions, PoissonSampling, beam3d24};
 use crate::error::Result;
-use crate::kernel::Integration;
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
-use crate::scene::{IntegrationKind, Scene};
+use crate::problem::Problem;
 
 /// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
 const PLY_SHEAR_CORRECTION: f64 = 5.0 / 6.0;
 
-/// Build the model of a validated beam3d scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let layers: Vec<Layer> = scene_layers(scene, file, 1)?
+/// Build the model of a validated beam3d problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let layers: Vec<Layer> = scene_layers(problem, file, 1)?
         .into_iter()
         .map(|layer| match layer.law {
             LayerLaw::Isotropic(iso) => {
@@ -43,20 +42,7 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
             },
         })
         .collect();
-    let integration = match body.integration_kind() {
-        IntegrationKind::Full => Integration::Full,
-        IntegrationKind::PoissonSplit => Integration::PoissonSplit,
-        other => {
-            return Err(value_error(
-                file,
-                "body.integration",
-                format!(
-                    "integration {:?} is not available for beam3d (available: \"full\", \"poisson_split\")",
-                    other.name()
-                ),
-            ));
-        }
-    };
+    let integration = body.integration_kind();
     let (layout, support_layers) = layer_layout(file, body, false)?;
     let laminate = Laminate::<Beam3d24> {
         options: Beam3dOptions { integration, poisson_sampling: PoissonSampling::NeutralAxis },
@@ -64,5 +50,5 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         line: ReferenceLine::from_radius(body.radius),
         ..Laminate::new(body.length, body.width, [body.elements_along_x(), 1], layers, layout)
     };
-    build_body(scene, file, laminate)
+    build_body(problem, file, laminate)
 }

@@ -14,14 +14,15 @@
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, value_error};
 use crate::element::{Plate48, PlateIntegration};
+use crate::kernel::Integration;
 use crate::error::Result;
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
-use crate::scene::{Elements, IntegrationKind, Scene};
+use crate::problem::{Elements, Problem};
 
-/// Build the model of a validated plate scene.
-pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
-    let body = &scene.body;
-    let layers: Vec<Layer> = scene_layers(scene, file, 2)?
+/// Build the model of a validated plate problem.
+pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let layers: Vec<Layer> = scene_layers(problem, file, 2)?
         .into_iter()
         .map(|layer| match layer.law {
             LayerLaw::Isotropic(iso) => {
@@ -41,18 +42,8 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         Elements::Count(_) => return Err(value_error(file, "body.elements", "a plate takes [nx, ny]")),
     };
     let integration = match body.integration_kind() {
-        IntegrationKind::Full => PlateIntegration::Full,
-        IntegrationKind::PoissonSplit => PlateIntegration::PoissonSplit,
-        other => {
-            return Err(value_error(
-                file,
-                "body.integration",
-                format!(
-                    "integration {:?} is not available for plates (available: \"full\", \"poisson_split\")",
-                    other.name()
-                ),
-            ));
-        }
+        Integration::Full => PlateIntegration::Full,
+        Integration::PoissonSplit => PlateIntegration::PoissonSplit,
     };
     let (layout, support_layers) = layer_layout(file, body, false)?;
     let laminate = Laminate::<Plate48> {
@@ -61,5 +52,5 @@ pub fn build(scene: &Scene, file: &str) -> Result<BuiltModel> {
         line: ReferenceLine::from_radius(body.radius),
         ..Laminate::new(body.length, body.width, elements, layers, layout)
     };
-    build_body(scene, file, laminate)
+    build_body(problem, file, laminate)
 }
