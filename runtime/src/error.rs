@@ -83,7 +83,7 @@ pub enum Error {
     },
 }
 
-/// Result with the runtime's [`Error`].
+/// Result with the runtime's [`Error`](enum@Error).
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// An [`Error::SceneValue`] for `key` in `file` (a scene file, or [`crate::problem::CODE_SOURCE`]): the one

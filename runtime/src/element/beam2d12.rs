@@ -1,7 +1,7 @@
 //! Beam2D12: planar fully parameterized ANCF beam (Omar & Shabana 2001).
 //!
 //! Two nodes A (ξ = 0) and B (ξ = 1), each with (r, r_x, r_y) ∈ R², so
-//! e = [r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B] and block k occupies e[2k], e[2k+1]. With ξ = x/l and y measured
+//! e = [r^A, r_x^A, r_y^A, r^B, r_x^B, r_y^B] and block k occupies e\[2k\], e\[2k+1\]. With ξ = x/l and y measured
 //! from the element's reference line (the laminate mid-surface for a multi-layer element):
 //!
 //! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ,

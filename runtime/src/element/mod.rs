@@ -6,7 +6,7 @@
 //! (ξ = x/l, y and z from the element's own reference line) and (ξ, η, z) for plates. [`Shape`] is that field;
 //! [`Element`] adds what a laminated body needs to mesh, load and probe one: the node layout, the nodal reference
 //! blocks on a straight or curved reference ([`ReferenceLine`]), the kernel parameters (written through
-//! [`ParamLayout::write`], the one owner of their layout), the exact mass rule and with it the constant
+//! [`ParamLayout::write`](crate::kernel::ParamLayout::write), the one owner of their layout), the exact mass rule and with it the constant
 //! matrices
 //!
 //! M = ∫_V0 ρ SᵀS dV0,  Q_g = ∫_V0 ρ Sᵀ g dV0,  Q_f = S(P)ᵀ f,
@@ -57,7 +57,7 @@ impl Derivative {
 }
 
 /// Shape functions of a field, evaluated at local points: an element's own, or a layer of a C0 column in the
-/// column's coordinates ([`VectorMap::shape`]).
+/// column's coordinates (composed with its [`VectorMap`]).
 pub trait Shape {
     /// Number of shape functions (coordinate blocks).
     fn n_shape(&self) -> usize;

@@ -43,7 +43,7 @@ pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(V
     }
 }
 
-/// A curved, non-orthonormal reference: the straight element `e0` bent by X ↦ X + c (X₀², X₀X₁, ½X₀X₂ [3D]),
+/// A curved, non-orthonormal reference: the straight element `e0` bent by X ↦ X + c (X₀², X₀X₁, ½X₀X₂ \[3D\]),
 /// c = 0.8 (a smooth non-affine map, applied to the positions and, through its Jacobian, to the gradients), so
 /// J0 varies over the element and is neither orthonormal nor constant.
 pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {

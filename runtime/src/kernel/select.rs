@@ -71,7 +71,7 @@ fn column_hint(key: &KernelKey, reference: usize) -> String {
 }
 
 /// The generic kernel serving `key`, if the runtime implements that combination. Every combination below exists
-/// on both reference geometries ([`Geometry::General`]: the prismatic layout followed by e0).
+/// on both reference geometries ([`Geometry::General`](crate::kernel::Geometry::General): the prismatic layout followed by e0).
 pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
     if key.layers == 0 {
         return None;

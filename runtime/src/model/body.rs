@@ -718,8 +718,9 @@ impl<E: Element> Body<E> {
                     let mut out = vec![0.0; nq * nq];
                     for j in 0..nq {
                         let column: Vec<f64> = columns.iter().map(|c| c[j]).collect();
-                        for (i, v) in map.transposed(&column, dim).into_iter().enumerate() {
-                            out[i * nq + j] = v;
+                        for (i, v) in map.transposed(&column, dim).into_iter().enumerate().take(j + 1) {
+                            out[i * nq + j] = v; // the upper triangle, mirrored: exactly symmetric
+                            out[j * nq + i] = v;
                         }
                     }
                     out
@@ -766,7 +767,11 @@ impl<E: Element> Body<E> {
             }
             modes.push((format!("translation along {name}"), t));
         }
-        let axes = if dim == 2 { 2..3 } else { 0..3 };
+        let axes = match dim {
+            1 => 0..0,
+            2 => 2..3,
+            _ => 0..3,
+        };
         for c in axes {
             let w: [f64; 3] = axis_unit(c);
             let mut r = vec![0.0; n];

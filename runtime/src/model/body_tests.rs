@@ -439,3 +439,44 @@ fn loads_and_probes_land_on_the_layer_elements() {
         }
     }
 }
+
+// ---- the constant mass matrix M = ∫ ρ SᵀS dV0 of every element and layout
+
+/// Σ_e u_eᵀ M_e u_e for a raw vector u.
+fn quadratic(mass: &[(Vec<usize>, Vec<f64>)], u: &[f64]) -> f64 {
+    mass.iter()
+        .map(|(dofs, m)| {
+            let n = dofs.len();
+            (0..n).map(|i| (0..n).map(|j| u[dofs[i]] * m[i * n + j] * u[dofs[j]]).sum::<f64>()).sum::<f64>()
+        })
+        .sum()
+}
+
+/// The translation modes' quadratic form of the assembled mass matrices is the body's mass (rigid translation
+/// at unit speed: kinetic energy ½ m), for every element and layout (C0 column: T_kᵀ M_k T_k), and each element
+/// matrix is symmetric. Reference: ∫ ρ dV0 = Σ ρ_k h_k × width × length; tolerance 1e-12 relative.
+#[test]
+fn mass_matrices_weigh_the_body_in_every_layout() {
+    let check = |mass: Vec<(Vec<usize>, Vec<f64>)>, modes: Vec<(String, Vec<f64>)>, total: f64, what: &str| {
+        for (dofs, m) in &mass {
+            let n = dofs.len();
+            assert!((0..n).all(|i| (0..n).all(|j| m[i * n + j] == m[j * n + i])), "{what}: M symmetric");
+        }
+        for (name, u) in modes.iter().filter(|(name, _)| name.starts_with("translation")) {
+            let got = quadratic(&mass, u);
+            assert!((got - total).abs() < 1e-12 * total, "{what} {name}: {got} vs {total}");
+        }
+    };
+    for layout in layouts() {
+        let m = mesh(&[0.01, 0.004, 0.02], layout, SupportLayers::Reference);
+        check(m.mass_matrices(), m.rigid_body_modes(), m.mass(), &format!("beam2d {layout:?}"));
+    }
+    for layout in separate_layouts() {
+        let b = beam(layout, SupportLayers::Reference);
+        check(b.mass_matrices(), b.rigid_body_modes(), b.mass(), &format!("beam3d {layout:?}"));
+        let p = plate(layout, SupportLayers::Reference);
+        check(p.mass_matrices(), p.rigid_body_modes(), p.mass(), &format!("plate {layout:?}"));
+    }
+    let p = plate_mesh(PlateIntegration::Full);
+    check(p.mass_matrices(), p.rigid_body_modes(), p.mass(), "plate multi-layer");
+}

@@ -238,7 +238,7 @@ impl<E: Element> Laminate<E> {
     }
 
     /// Why this laminate cannot be built on its reference line, if it cannot: a bad radius, or a curved
-    /// connection type 2 laminate of several layers ([`CURVED_TYPE2`]).
+    /// connection type 2 laminate of several layers.
     pub fn check_line(&self) -> Result<(), String> {
         let geometry = if self.line.is_curved() { Geometry::General } else { Geometry::Prismatic };
         self.line.check(geometry)?;
