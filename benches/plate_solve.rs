@@ -19,9 +19,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
+use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::kernel::generated::find;
 use laminate_ancf::kernel::{ElementKernel, generic};
-use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::material::OrthotropicPly;
 use laminate_ancf::model::{
     Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, Model, ReducedModel, Support as PlateSupport,
@@ -79,7 +79,8 @@ fn run(
     threads: usize,
     repeats: usize,
 ) -> Row {
-    let flops_jacobian = find(&body.kernel_key().expect("a plate key")).filter(|_| label == "generated").map(|e| e.flops_jacobian);
+    let flops_jacobian =
+        find(&body.kernel_key().expect("a plate key")).filter(|_| label == "generated").map(|e| e.flops_jacobian);
     let mut mesh = Body::new(body, kernel).expect("valid plate");
     mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
     mesh.gravity(&[0.0, 0.0, -9.81]);

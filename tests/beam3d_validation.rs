@@ -371,9 +371,9 @@ fn beam3d_scene_contract() {
 #[test]
 fn poisson_split_with_more_layers() {
     use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
+    use laminate_ancf::element::{Beam3d24, Beam3dOptions, PoissonSampling};
     use laminate_ancf::kernel::Integration;
     use laminate_ancf::kernel::generic;
-    use laminate_ancf::element::{Beam3d24, Beam3dOptions, PoissonSampling};
     use laminate_ancf::model::{Body, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support};
     use laminate_ancf::solver::{StaticOptions, solve_static};
 

@@ -10,12 +10,12 @@ use std::sync::Arc;
 
 use common::rectangle_torsion_constant;
 use laminate_ancf::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::element::{Beam2d12, Beam3d24, Plate48, PlateIntegration};
 use laminate_ancf::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
 use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
-use laminate_ancf::element::{Beam2d12, Beam3d24, Plate48, PlateIntegration};
 use laminate_ancf::model::{
-    Body, Connection, Continuity, Edge as PlateEdge, Laminate, Layer, Layout as LayerLayout, Model,
-    ReducedModel, ReferenceLine, Support, Support as PlateSupport,
+    Body, Connection, Continuity, Edge as PlateEdge, Laminate, Layer, Layout as LayerLayout, Model, ReducedModel,
+    ReferenceLine, Support, Support as PlateSupport,
 };
 use laminate_ancf::report::{KernelUsed, Report};
 use laminate_ancf::solver::{StaticOptions, solve_static};
@@ -427,7 +427,8 @@ fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
     match element {
         "beam2d" => {
             let layers = vec![Layer::isotropic(H, 0.0, 0.5 * E, 7800.0)];
-            let body = Laminate::<Beam2d12> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
+            let body =
+                Laminate::<Beam2d12> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let (kernel, _) = select(iso(Geometry::General), KernelChoice::Generic).expect("beam2d kernel");
             let mut m = Body::new(body, kernel).expect("curved beam2d");
             m.support_node(0, Support::Clamped, "clamp");
@@ -438,7 +439,8 @@ fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
         }
         "beam3d" => {
             let layers = vec![Layer::isotropic(H, 0.0, 0.5 * E, 7800.0)];
-            let body = Laminate::<Beam3d24> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
+            let body =
+                Laminate::<Beam3d24> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let kernel =
                 GenericBeam3D24Svk::with_rule(1, Beam3dLayout::Isotropic, 5, 3, 2).with_geometry(Geometry::General);
             let mut m = Body::new(body, Arc::new(kernel)).expect("curved beam3d");
@@ -450,7 +452,8 @@ fn matched_rule_tip(element: &str, f: [f64; 2], steps: usize) -> [f64; 3] {
         }
         _ => {
             let layers = vec![steel_plate(H, 7800.0)];
-            let body = Laminate::<Plate48> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
+            let body =
+                Laminate::<Plate48> { line, ..Laminate::new(l, W, [n, 1], layers, LayerLayout::MultiLayerElement) };
             let kernel = GenericPlate48Svk::with_rule(1, MaterialKind::SvkIsotropic, Integration::Full, 5, 3)
                 .with_geometry(Geometry::General);
             let mut m = Body::new(body, Arc::new(kernel)).expect("curved plate");

@@ -6,8 +6,8 @@ mod common;
 use std::f64::consts::PI;
 
 use common::curved_cantilever_tip;
-use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
 use laminate_ancf::element::Beam2d12;
+use laminate_ancf::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
 use laminate_ancf::model::{Body, Laminate, Layer, Layout, ReferenceLine};
 use laminate_ancf::report::Report;
 use laminate_ancf::{run_scene, scene};

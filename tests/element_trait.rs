@@ -15,7 +15,9 @@ use std::sync::Arc;
 use common::rel;
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::element::{Derivative, Element, Shape};
-use laminate_ancf::kernel::{ElementKernel, ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, KernelOrigin, MaterialKind};
+use laminate_ancf::kernel::{
+    ElementKernel, ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, KernelOrigin, MaterialKind,
+};
 use laminate_ancf::model::{Body, Edge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, ReferenceLine, Support};
 use laminate_ancf::solver::{StaticOptions, solve_static};
 

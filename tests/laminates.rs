@@ -5,8 +5,8 @@ mod common;
 
 use common::{clt_abd, clt_narrow_beam, clt_q, clt_qbar, ply_beam_moduli, rel, transformed_section_ei};
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-use laminate_ancf::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
 use laminate_ancf::element::Beam2d12;
+use laminate_ancf::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
 use laminate_ancf::model::{
     Body, Connection, Continuity, Derivative, Laminate, Layer, Layout as Beam2dLayout, Support, SupportLayers,
 };

@@ -638,8 +638,8 @@ fn free_torsion_of_a_tied_laminate_is_reported() {
 #[test]
 fn poisson_split_separate_layers_equal_layer_centre_sampling() {
     use laminate_ancf::constraints::{DEFAULT_TOLERANCE, eliminate};
-    use laminate_ancf::kernel::{Integration, generic};
     use laminate_ancf::element::{Beam3d24, Beam3dOptions, PoissonSampling, beam3d24};
+    use laminate_ancf::kernel::{Integration, generic};
     use laminate_ancf::model::{
         Body, Connection, Continuity, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support, SupportLayers,
     };

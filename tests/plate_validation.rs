@@ -10,9 +10,9 @@ mod common;
 
 use common::{clt_abd, clt_q, clt_qbar, navier_uniform_load, plate_rigidity, rel};
 use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::kernel::{self, KernelChoice};
 use laminate_ancf::material::OrthotropicPly;
-use laminate_ancf::element::{Plate48, PlateIntegration};
 use laminate_ancf::model::{
     Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support as PlateSupport,
 };
@@ -50,10 +50,8 @@ fn solve(mesh: &Body<Plate48>, load_steps: usize) -> (Vec<f64>, usize) {
 /// element across its width, clamped at x = 0, with a tip line force `f` (N/m) or self-weight `g`; returns the
 /// tip deflection (−w at x = L, mid-surface).
 fn strip(layers: Vec<Layer>, l: f64, nx: usize, integration: PlateIntegration, f: f64, g: f64) -> f64 {
-    let body = Laminate {
-        options: integration,
-        ..Laminate::new(l, 0.1 * l, [nx, 1], layers, Layout::MultiLayerElement)
-    };
+    let body =
+        Laminate { options: integration, ..Laminate::new(l, 0.1 * l, [nx, 1], layers, Layout::MultiLayerElement) };
     let mut m = mesh(body);
     m.plate_strip();
     m.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");

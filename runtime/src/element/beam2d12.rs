@@ -106,6 +106,20 @@ impl Element for Beam2d12 {
         line.node_reference(s, 0.0).to_vec()
     }
 
+    /// The closed form of the shifted element: r = r⁰ + y r_y⁰, r_x = r_x⁰ + y (r_y⁰,B − r_y⁰,A)/l, r_y = r_y⁰ per
+    /// node (the Hermite interpolant of a linear function is that function).
+    fn offset_reference(&self, mid: &[f64], y: f64) -> Vec<f64> {
+        let at = |i: usize| mid.get(i).copied().unwrap_or(f64::NAN);
+        let slope = [(at(10) - at(4)) / self.length, (at(11) - at(5)) / self.length];
+        let block = |n: usize| {
+            let b = 6 * n;
+            [at(b) + y * at(b + 4), at(b + 1) + y * at(b + 5), at(b + 2) + y * slope[0], at(b + 3) + y * slope[1]]
+                .into_iter()
+                .chain([at(b + 4), at(b + 5)])
+        };
+        block(0).chain(block(1)).collect()
+    }
+
     fn head(&self) -> [f64; HEAD_PARAMS] {
         [self.length, self.width]
     }

@@ -107,6 +107,26 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// and `across`: the plate's y, 0 for beams) on `line`, normal offset 0.
     fn node_reference(line: &ReferenceLine, s: f64, across: f64) -> Vec<f64>;
 
+    /// Reference coordinates of the element whose reference surface is this element's (reference coordinates
+    /// `mid`, a curved one) shifted by `offset` along the normal: the field and gradients of `mid` at each
+    /// corner at normal coordinate `offset`. Its field is then exactly `mid`'s shifted (the normal gradient is
+    /// linear along a beam / bilinear over a plate cell, which the position shape functions reproduce), so layer
+    /// ties and joins hold exactly in a curved reference.
+    fn offset_reference(&self, mid: &[f64], offset: f64) -> Vec<f64> {
+        let local: Vec<usize> = (0..mid.len()).collect();
+        let vectors = self.n_shape() / self.corners().len();
+        let mut out = Vec::with_capacity(mid.len());
+        for corner in self.corners() {
+            let mut point = *corner;
+            point[Self::NORMAL_AXIS] = offset;
+            let at = crate::model::ElementPoint { shape: self, dofs: &local, point: &point };
+            for d in Derivative::ALL.into_iter().take(vectors) {
+                out.extend(crate::model::ties::evaluate(&at, d, mid));
+            }
+        }
+        out
+    }
+
     /// The kernel parameters' head: (l, width) for beams, (a, b) for plates.
     fn head(&self) -> [f64; HEAD_PARAMS];
 

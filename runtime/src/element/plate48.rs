@@ -201,8 +201,11 @@ impl Element for Plate48 {
             PlateIntegration::Full => law_block(l, material, 3).unwrap_or_default(),
             split => {
                 let c = l.material.voigt6().unwrap_or([[f64::NAN; 6]; 6]);
-                let (d0, dv) =
-                    if *split == PlateIntegration::PoissonSplitDiagonal { diagonal_split(&c) } else { plane_stress_split(&c) };
+                let (d0, dv) = if *split == PlateIntegration::PoissonSplitDiagonal {
+                    diagonal_split(&c)
+                } else {
+                    plane_stress_split(&c)
+                };
                 [voigt_upper(&d0), voigt_upper(&dv)].concat()
             }
         };

@@ -53,8 +53,8 @@ use crate::element::{Derivative, Element, Shape};
 use crate::error::Error;
 use crate::kernel::{ElementKernel, Geometry, MaterialKind};
 
-use super::ties::{self as laminate, Connection, Continuity, ElementPoint, axis_unit};
 use super::layout::{FieldShape, Laminate, Layout, SupportLayers, VectorMap};
+use super::ties::{self as laminate, Connection, Continuity, ElementPoint, axis_unit};
 use super::{ElementInstance, Model};
 
 /// Support of a whole cross-section (beams) or edge (plates).
@@ -233,9 +233,9 @@ impl<E: Element> Body<E> {
                 for (k, &(bottom, top)) in bounds.iter().enumerate() {
                     let offset = 0.5 * (bottom + top);
                     let dofs: Vec<Vec<usize>> = match connection {
-                        Connection::Type1 => {
-                            (0..cells.len()).map(|c| (0..per_element).map(|i| per_element * (c * l_count + k) + i).collect()).collect()
-                        }
+                        Connection::Type1 => (0..cells.len())
+                            .map(|c| (0..per_element).map(|i| per_element * (c * l_count + k) + i).collect())
+                            .collect(),
                         Connection::Type2 => cells.iter().map(|c| node_dofs(c, block, block * n_nodes * k)).collect(),
                     };
                     for (cell, d) in cells.iter().zip(&dofs) {
@@ -259,7 +259,14 @@ impl<E: Element> Body<E> {
         };
         let mut elements = Vec::with_capacity(kernel_fields.len() * cells.len());
         for (layers, offset, dofs) in kernel_fields {
-            let local: Vec<(f64, f64)> = bounds[layers.clone()].iter().map(|&(b, t)| (b - offset, t - offset)).collect();
+            let local: Vec<(f64, f64)> = match laminate.layout {
+                // a layer element's own bounds, as the layer laminated alone: (−h/2, −h/2 + h)
+                Layout::Layers { .. } => laminate.layers[layers.clone()]
+                    .iter()
+                    .map(|l| (-0.5 * l.thickness, -0.5 * l.thickness + l.thickness))
+                    .collect(),
+                _ => bounds[layers.clone()].iter().map(|&(b, t)| (b - offset, t - offset)).collect(),
+            };
             let blocks = E::material_blocks(&laminate.layers[layers.clone()], &local, &laminate.options, material);
             for (d, label) in dofs.iter().zip(&labels) {
                 let e0: Vec<f64> = if general { d.iter().map(|&i| reference[i]).collect() } else { Vec::new() };
@@ -405,9 +412,8 @@ impl<E: Element> Body<E> {
         let derivatives = laminate::interface_derivatives(&self.element, continuity);
         let normal = self.element.normal();
         let interfaces = self.fields.len().saturating_sub(1);
-        let local_top = |f: &Field| f.top - f.offset;
-        let local_bottom = |f: &Field| f.bottom - f.offset;
-        let (top, bottom): (Vec<f64>, Vec<f64>) = self.fields.iter().map(|f| (local_top(f), local_bottom(f))).unzip();
+        let half: Vec<f64> = self.fields.iter().map(|f| 0.5 * (f.top - f.bottom)).collect();
+        let (top, bottom): (Vec<f64>, Vec<f64>) = half.iter().map(|&h| (h, -h)).unzip();
         let axis = COMPONENTS[E::NORMAL_AXIS];
         let corners = self.element.corners().len();
         match connection {
@@ -559,7 +565,8 @@ impl<E: Element> Body<E> {
             let dim = self.element.dim();
             let block = &self.nodes[n];
             let normal: [f64; 3] = std::array::from_fn(|c| block[dim * E::NORMAL_AXIS + dim + c]);
-            let (tangent, at) = if matches!(edge, Edge::XStart | Edge::XEnd) { (Derivative::Dy, 6) } else { (Derivative::Dx, 3) };
+            let (tangent, at) =
+                if matches!(edge, Edge::XStart | Edge::XEnd) { (Derivative::Dy, 6) } else { (Derivative::Dx, 3) };
             let t = &block[at..at + 3];
             let length = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
             let along: [f64; 3] = std::array::from_fn(|c| t[c] / length);
@@ -580,7 +587,8 @@ impl<E: Element> Body<E> {
         let reference = &self.model.reference;
         let rows = self.with_point(&p, |point| {
             let value = laminate::evaluate(point, derivative, reference);
-            let target: Vec<f64> = value.iter().enumerate().map(|(c, v)| v + offset.get(c).copied().unwrap_or(0.0)).collect();
+            let target: Vec<f64> =
+                value.iter().enumerate().map(|(c, v)| v + offset.get(c).copied().unwrap_or(0.0)).collect();
             laminate::hold(point, derivative, &target, &format!("{label}: layer {layer}, node {node}"))
         });
         self.model.constraints.rows.extend(rows);
@@ -630,7 +638,8 @@ impl<E: Element> Body<E> {
         let p = self.material_point(at);
         let dim = self.element.dim();
         let s = self.field_shape(p.0).shape(&p.2, Derivative::Value);
-        let q: Vec<f64> = s.iter().flat_map(|sk| (0..dim).map(move |c| sk * force.get(c).copied().unwrap_or(0.0))).collect();
+        let q: Vec<f64> =
+            s.iter().flat_map(|sk| (0..dim).map(move |c| sk * force.get(c).copied().unwrap_or(0.0))).collect();
         self.add_field_force(p.0, p.1, &q);
     }
 
@@ -654,12 +663,16 @@ impl<E: Element> Body<E> {
     pub fn gravity(&mut self, g: &[f64]) {
         let curved = self.laminate.line.is_curved();
         let dim = self.element.dim();
+        let separate = matches!(self.laminate.layout, Layout::Layers { .. });
         for f in 0..self.fields.len() {
             let field = &self.fields[f];
             let layers: Vec<(f64, f64, f64)> = self.laminate.layer_bounds()[field.layers.clone()]
                 .iter()
                 .zip(&self.laminate.layers[field.layers.clone()])
-                .map(|(&(b, t), l)| (b - field.offset, t - field.offset, l.density))
+                .map(|(&(b, t), l)| match separate {
+                    true => (-0.5 * l.thickness, 0.5 * l.thickness, l.density),
+                    false => (b - field.offset, t - field.offset, l.density),
+                })
                 .collect();
             let prismatic = (!curved).then(|| self.element.gravity_force(&layers, g, None));
             for c in 0..self.cells() {
@@ -789,7 +802,13 @@ impl<E: Element> Body<E> {
 /// The reference coordinates of the element of `cell` whose reference surface is the laminate's at normal
 /// offset `offset`: flat, the nodes' blocks with the position moved along the normal; curved, the mid-surface
 /// element's field and gradients at each corner, shifted (see the module documentation).
-fn shifted_blocks<E: Element>(element: &E, laminate: &Laminate<E>, nodes: &[Vec<f64>], cell: &[usize], offset: f64) -> Vec<f64> {
+fn shifted_blocks<E: Element>(
+    element: &E,
+    laminate: &Laminate<E>,
+    nodes: &[Vec<f64>],
+    cell: &[usize],
+    offset: f64,
+) -> Vec<f64> {
     let mid: Vec<f64> = cell.iter().flat_map(|&n| nodes[n].iter().copied()).collect();
     if !laminate.line.is_curved() {
         let block = element.node_coords();
@@ -799,18 +818,7 @@ fn shifted_blocks<E: Element>(element: &E, laminate: &Laminate<E>, nodes: &[Vec<
         }
         return out;
     }
-    let local: Vec<usize> = (0..mid.len()).collect();
-    let vectors = element.n_shape() / element.corners().len();
-    let mut out = Vec::with_capacity(mid.len());
-    for corner in element.corners() {
-        let mut point = *corner;
-        point[E::NORMAL_AXIS] = offset;
-        let at = ElementPoint { shape: element, dofs: &local, point: &point };
-        for d in Derivative::ALL.into_iter().take(vectors) {
-            out.extend(laminate::evaluate(&at, d, &mid));
-        }
-    }
-    out
+    element.offset_reference(&mid, offset)
 }
 
 impl<E: Element> Body<E> {

@@ -10,7 +10,6 @@ use crate::kernel::{ElementKind, Integration, KernelChoice, KernelKey, generic, 
 use crate::model::{Layer, ReducedModel, ReferenceLine};
 // ---- planar beams (Beam2D12): every layout
 
-
 fn mesh(thicknesses: &[f64], layout: Layout, support_layers: SupportLayers) -> Body<Beam2d12> {
     let layers = thicknesses.iter().map(|&h| Layer::isotropic(h, 1e9, 1e9, 1000.0 + h)).collect();
     let body = Laminate { support_layers, ..Laminate::new(0.7, 0.05, [3, 1], layers, layout) };
@@ -60,9 +59,7 @@ fn curved_gravity_is_the_weight_of_the_curved_body() {
     let h = [0.01, 0.004, 0.02];
     let rho = [1000.0, 7800.0, 2700.0];
     let radius = 0.5;
-    for layout in
-        layouts().into_iter().filter(|l| !matches!(l, Layout::Layers { connection: Connection::Type2, .. }))
-    {
+    for layout in layouts().into_iter().filter(|l| !matches!(l, Layout::Layers { connection: Connection::Type2, .. })) {
         let mut m = curved_mesh(&h, layout, 40).expect("curved mesh");
         m.laminate.layers.iter_mut().zip(rho).for_each(|(l, r)| l.density = r);
         m.gravity(&[0.0, -10.0]);
@@ -133,14 +130,11 @@ fn layouts() -> Vec<Layout> {
 fn reference_satisfies_every_row_and_dofs_follow_design() {
     let h = [0.01, 0.004, 0.02];
     for layout in layouts() {
-        for support_layers in [SupportLayers::Reference, SupportLayers::EveryLayer, SupportLayers::EveryCoordinate]
-        {
+        for support_layers in [SupportLayers::Reference, SupportLayers::EveryLayer, SupportLayers::EveryCoordinate] {
             let mut m = mesh(&h, layout, support_layers);
             let free = eliminate(m.model.n_coords, &m.model.constraints, DEFAULT_TOLERANCE).expect("consistent");
             let per_node = match layout {
-                Layout::Layers { continuity: Continuity::C0, .. } | Layout::C0Column => {
-                    6 + 2 * (h.len() - 1)
-                }
+                Layout::Layers { continuity: Continuity::C0, .. } | Layout::C0Column => 6 + 2 * (h.len() - 1),
                 _ => 6,
             };
             assert_eq!(free.n_reduced(), per_node * 4, "{layout:?}");
@@ -191,7 +185,6 @@ fn loads_and_gravity_land_on_the_layer_elements() {
 }
 
 // ---- spatial beams (BE24): keys, parameters, the multi-layer mesh
-
 
 fn body3(integration: Integration) -> Laminate<Beam3d24> {
     let iso = Layer { shear_correction: beam3d24::cowper(0.3), ..Layer::isotropic(0.01, 1.0e9, 0.8e9, 1000.0) };
@@ -260,7 +253,6 @@ fn keys_params_and_mesh() {
 }
 
 // ---- plates (Plate48): the multi-layer mesh, loads and supports
-
 
 fn plate_body(integration: PlateIntegration) -> Laminate<Plate48> {
     let layers = vec![Layer::isotropic(0.01, 1e9, 1e9, 1000.0), Layer::isotropic(0.02, 2e9, 1e9, 3000.0)];
@@ -333,7 +325,6 @@ fn supports_remove_rigid_body_modes() {
 }
 
 // ---- separate layer elements of the spatial elements
-
 
 const H: [f64; 3] = [0.01, 0.004, 0.02];
 
@@ -433,8 +424,11 @@ fn loads_and_probes_land_on_the_layer_elements() {
                     *x += 1e-3;
                 }
             }
-            let d =
-                if axis == 1 { b.displacement(&e, &[0.35, 0.017, 0.02]) } else { p.displacement(&e, &[0.5, 0.1, 0.017]) };
+            let d = if axis == 1 {
+                b.displacement(&e, &[0.35, 0.017, 0.02])
+            } else {
+                p.displacement(&e, &[0.5, 0.1, 0.017])
+            };
             assert!((d[axis] - 1e-3).abs() < 1e-15 && d[0].abs() < 1e-15, "{layout:?}: {d:?}");
         }
     }

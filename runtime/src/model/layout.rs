@@ -12,8 +12,8 @@ use std::marker::PhantomData;
 use crate::element::{Derivative, Element, Shape};
 use crate::kernel::{Geometry, KernelKey, MaterialKind};
 
-use super::ties::{Connection, Continuity};
 use super::reference_line::{CURVED_TYPE2, ReferenceLine};
+use super::ties::{Connection, Continuity};
 
 /// The constitutive law of one layer, in element axes (x along the element, the stacking direction the
 /// element's normal). A new law (e.g. a hyperelastic one) is a new variant here and a material block in each

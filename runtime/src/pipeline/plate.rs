@@ -14,8 +14,8 @@
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, value_error};
 use crate::element::{Plate48, PlateIntegration};
-use crate::kernel::Integration;
 use crate::error::Result;
+use crate::kernel::Integration;
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
 use crate::problem::{Elements, Problem};
 
