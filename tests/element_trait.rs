@@ -13,13 +13,13 @@ mod common;
 use std::sync::Arc;
 
 use common::rel;
-use laminate_ancf::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
-use laminate_ancf::element::{Derivative, Element, Shape};
-use laminate_ancf::kernel::{
+use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use laminate_ancf::runtime::element::{Derivative, Element, Shape};
+use laminate_ancf::runtime::kernel::{
     ElementKernel, ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, KernelOrigin, MaterialKind,
 };
-use laminate_ancf::model::{Body, Edge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, ReferenceLine, Support};
-use laminate_ancf::solver::{StaticOptions, solve_static};
+use laminate_ancf::runtime::model::{Body, Edge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, ReferenceLine, Support};
+use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
 
 /// A planar bar of length `length` and cross-section width `width`: nodes A (ξ = 0), B (ξ = 1) with r ∈ R²,
 /// r(ξ) = (1 − ξ) r^A + ξ r^B.

@@ -755,6 +755,15 @@ impl<E: Element> Body<E> {
         })
     }
 
+    /// Gradient vectors [r_x, r_y(, r_z)] (each `dim` components) of the material point `at` for raw coordinates
+    /// `e` (as for [`displacement`](Self::displacement); the reference's: `e` = the reference).
+    pub fn gradients(&self, e: &[f64], at: &[f64]) -> Vec<Vec<f64>> {
+        let p = self.material_point(at);
+        let dim = self.element.dim();
+        let derivatives = [Derivative::Dx, Derivative::Dy, Derivative::Dz];
+        self.with_point(&p, |point| derivatives[..dim].iter().map(|&d| laminate::evaluate(point, d, e)).collect())
+    }
+
     /// Small-rotation vector of the cross-section at x for raw coordinates `e` (elements that define one,
     /// BE24: [`Element::rotation`]), from the reference layer's element.
     pub fn rotation(&self, e: &[f64], x: f64) -> Option<[f64; 3]> {

@@ -16,7 +16,7 @@ mod reference_line;
 pub mod ties;
 
 pub use crate::element::Derivative;
-pub use assembly::ReducedModel;
+pub use assembly::{ReducedModel, raw_internal_force};
 pub use body::{Body, Edge, Support};
 pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap};
 pub use reference_line::{ArcPlane, ReferenceLine};

@@ -7,6 +7,7 @@
 mod beam2d;
 mod beam3d;
 mod plate;
+mod results;
 
 use std::rc::Rc;
 use std::time::Instant;
@@ -19,7 +20,7 @@ use crate::kernel::{self, KernelKey, KernelOrigin};
 use crate::material::IsotropicSvk;
 use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers};
 use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
-use crate::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
+use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
@@ -32,6 +33,9 @@ pub struct ProbeEvaluator {
     pub displacement: Box<dyn Fn(&[f64]) -> Vec<f64>>,
     /// Beams: cross-section rotation (about x, y, z) at raw coordinates `e`.
     pub rotation: Option<Box<dyn Fn(&[f64]) -> Vec<f64>>>,
+    /// Gradient vectors [r_x, r_y(, r_z)] (each 2 or 3 components) at the point for raw coordinates `e`; with
+    /// the reference coordinates, the reference's (for strains and stresses).
+    pub gradients: Box<dyn Fn(&[f64]) -> Vec<Vec<f64>>>,
 }
 
 /// What an element family's builder hands to the shared solve.
@@ -252,8 +256,9 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         .probes
         .iter()
         .map(|p| {
-            let (m1, m2, at) = (mesh.clone(), mesh.clone(), p.at.clone());
+            let (m1, m2, m3, at) = (mesh.clone(), mesh.clone(), mesh.clone(), p.at.clone());
             let x = at.first().copied().unwrap_or(0.0);
+            let point = at.clone();
             ProbeEvaluator {
                 name: p.name.clone(),
                 position: p.at.clone(),
@@ -262,6 +267,7 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
                     Box::new(move |e: &[f64]| m2.rotation(e, x).unwrap_or_default().to_vec())
                         as Box<dyn Fn(&[f64]) -> Vec<f64>>
                 }),
+                gradients: Box::new(move |e: &[f64]| m3.gradients(e, &point)),
             }
         })
         .collect();
@@ -339,15 +345,9 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let solution = solve_static(&reduced, &options)?;
     let wall_time_s = start.elapsed().as_secs_f64();
     let e = reduced.raw_coordinates(&solution.q);
-    let probes = probes
-        .iter()
-        .map(|p| ProbeResult {
-            name: p.name.clone(),
-            position: p.position.clone(),
-            displacement: (p.displacement)(&e),
-            rotation: p.rotation.as_ref().map(|r| r(&e)),
-        })
-        .collect();
+    let (reactions, applied_load) =
+        results::support_reactions(&model, &reduction, &rigid_modes, &problem.supports, &e)?;
+    let probes = results::probe_results(problem, file, &probes, &e, &model.reference)?;
     let report = Report {
         scene: file.to_string(),
         analysis: problem.analysis.kind.name().to_string(),
@@ -369,6 +369,8 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         wall_time_s,
         timing: solution.timing,
         probes,
+        reactions,
+        applied_load,
         notices,
     };
     Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field }))

@@ -22,7 +22,7 @@ pub use analysis::{Analysis, AnalysisKind};
 pub use body::{Body, BodyKind, Elements, LayerElements};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
-pub use probe::Probe;
+pub use probe::{Probe, ProbeQuantity};
 pub use support::{Axis, Boundary, Support, SupportAt, SupportKind};
 pub(crate) use validate::material as validate_material;
 pub use validate::{INSIDE_TOLERANCE, MAX_COUNT};

@@ -334,6 +334,15 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
         let what = names(body.dimension(), "(x, y)", "(x, y, z)");
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
         inside(&p.at, &format!("{key}.at"), &format!("probe {:?}", p.name), body, file)?;
+        for (j, q) in p.quantities.iter().enumerate() {
+            if *q == super::ProbeQuantity::Rotation && body.kind != BodyKind::Beam3d {
+                return Err(value_error(
+                    file,
+                    &format!("{key}.quantities[{j}]"),
+                    format!("\"rotation\" is a beam3d probe quantity, not one of {}", body.kind.name()),
+                ));
+            }
+        }
     }
     Ok(())
 }

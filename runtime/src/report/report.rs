@@ -43,6 +43,32 @@ pub struct ProbeResult {
     pub displacement: Vec<f64>,
     /// Beams: small-rotation measure of the cross-section about x, y, z (radians), from the gradient vectors.
     pub rotation: Option<Vec<f64>>,
+    /// On request (`quantities` has `"strain"`): Green–Lagrange strain at the point in the layer's material frame,
+    /// Voigt order [11, 22, 33, 23, 13, 12] with engineering shear strains γ_ij = 2E_ij.
+    pub strain: Option<Vec<f64>>,
+    /// On request (`"stress"`): second Piola–Kirchhoff stress S = C : E in the same frame and order, Pa.
+    pub stress: Option<Vec<f64>>,
+    /// With strain or stress: index of the layer holding the point (bottom 0; an interface: the lower layer).
+    pub layer: Option<usize>,
+}
+
+/// Where a support acts, as the scene's `supports[i].at` gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SupportAt {
+    /// A boundary, e.g. `"x=0"` (the string as written in the scene).
+    Boundary(String),
+    /// A material point `[x, y(, z)]` in the reference configuration.
+    Point(Vec<f64>),
+}
+
+/// The reaction of one support at the converged state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReactionResult {
+    /// The support's `at`, as in the scene.
+    pub at: SupportAt,
+    /// Resultant force the support exerts on the body (global x, y(, z) components), N: the constraint forces
+    /// of its rows along the rigid translations.
+    pub force: Vec<f64>,
 }
 
 /// Everything a run reports. Fill it in the solver driver; render it with [`to_json`](Self::to_json) and
@@ -83,14 +109,22 @@ pub struct Report {
     pub timing: SolveTiming,
     /// Probe results, in scene order.
     pub probes: Vec<ProbeResult>,
+    /// Support reactions, in scene order (`supports[i]`).
+    pub reactions: Vec<ReactionResult>,
+    /// Total applied load: the resultant of the external forces (point loads, gravity) at load factor 1, the
+    /// external generalized force's work along each rigid translation (global x, y(, z)), N.
+    pub applied_load: Vec<f64>,
     /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
     pub notices: Vec<String>,
 }
 
 impl Report {
     /// The JSON form: `analysis`, `dofs`, `converged`, `kernel`, `newton_iterations`, `wall_time_s`,
-    /// `probes.NAME.{displacement, position}`, `constraints.{rows, redundant}`, plus `scene`, `element`,
-    /// `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`, `notices`, and
+    /// `probes.NAME.{displacement, position}` (position: the probe's material point in the reference
+    /// configuration; plus `rotation` for beam3d and, on request, `strain`, `stress` and `layer`),
+    /// `reactions: [{at, force}]` (per support, scene order), `applied_load`, `constraints.{rows, redundant}`,
+    /// plus `scene`, `element`, `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`,
+    /// `notices`, and
     /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`.
     ///
     /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene
@@ -99,17 +133,22 @@ impl Report {
     pub fn to_json(&self) -> Value {
         let mut probes = Map::new();
         for p in &self.probes {
-            probes.insert(
-                p.name.clone(),
-                match &p.rotation {
-                    Some(rotation) => json!({
-                        "displacement": numbers(&p.displacement),
-                        "position": numbers(&p.position),
-                        "rotation": numbers(rotation),
-                    }),
-                    None => json!({ "displacement": numbers(&p.displacement), "position": numbers(&p.position) }),
-                },
-            );
+            let mut probe = Map::new();
+            probe.insert("displacement".into(), numbers(&p.displacement));
+            probe.insert("position".into(), numbers(&p.position));
+            if let Some(rotation) = &p.rotation {
+                probe.insert("rotation".into(), numbers(rotation));
+            }
+            if let Some(strain) = &p.strain {
+                probe.insert("strain".into(), numbers(strain));
+            }
+            if let Some(stress) = &p.stress {
+                probe.insert("stress".into(), numbers(stress));
+            }
+            if let Some(layer) = p.layer {
+                probe.insert("layer".into(), layer.into());
+            }
+            probes.insert(p.name.clone(), Value::Object(probe));
         }
         json!({
             "scene": self.scene,
@@ -138,6 +177,8 @@ impl Report {
                 "threads": self.timing.threads,
             },
             "probes": probes,
+            "reactions": self.reactions.iter().map(ReactionResult::to_json).collect::<Vec<_>>(),
+            "applied_load": numbers(&self.applied_load),
             "notices": self.notices,
         })
     }
@@ -181,12 +222,82 @@ impl Report {
             let parts: Vec<String> =
                 p.displacement.iter().zip(names).map(|(u, n)| format!("{n} = {u:+.6e} m")).collect();
             s += &format!("probe {:<6} at {}: {}\n", p.name, point(&p.position), parts.join(", "));
+            let voigt = |v: &[f64]| -> String {
+                let parts: Vec<String> = v.iter().map(|x| format!("{x:+.4e}")).collect();
+                parts.join(", ")
+            };
+            let layer = p.layer.map_or(String::new(), |k| format!(" (layer {k})"));
+            if let Some(strain) = &p.strain {
+                s += &format!("      strain{layer} [11, 22, 33, 23, 13, 12]: {}\n", voigt(strain));
+            }
+            if let Some(stress) = &p.stress {
+                s += &format!("      stress{layer} [11, 22, 33, 23, 13, 12]: {} Pa\n", voigt(stress));
+            }
+        }
+        for r in &self.reactions {
+            s += &format!("reaction     at {}: {}\n", r.at.text(), forces(&r.force));
+        }
+        if !self.reactions.is_empty() || self.applied_load.iter().any(|f| *f != 0.0) {
+            s += &equilibrium_line(&self.applied_load, &self.reactions);
         }
         for n in &self.notices {
             s += &format!("notice: {n}\n");
         }
         s
     }
+}
+
+impl SupportAt {
+    /// The JSON value: the boundary string or the point's numbers.
+    pub fn to_json(&self) -> Value {
+        match self {
+            SupportAt::Boundary(at) => Value::String(at.clone()),
+            SupportAt::Point(at) => numbers(at),
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            SupportAt::Boundary(at) => at.clone(),
+            SupportAt::Point(at) => point(at),
+        }
+    }
+}
+
+impl ReactionResult {
+    /// `{"at": …, "force": [fx, fy(, fz)]}`.
+    pub fn to_json(&self) -> Value {
+        json!({ "at": self.at.to_json(), "force": numbers(&self.force) })
+    }
+}
+
+/// Total reaction (the sum over supports) of `reactions`, `dim` components.
+pub fn total_reaction(reactions: &[ReactionResult], dim: usize) -> Vec<f64> {
+    let mut total = vec![0.0; dim];
+    for r in reactions {
+        total.iter_mut().zip(&r.force).for_each(|(t, f)| *t += f);
+    }
+    total
+}
+
+/// `load         applied (…) N, reactions (…) N, sum (…) N (relative 1.2e-12)`: the equilibrium check. The
+/// relative residual is |applied + reactions| / |applied| (absolute when nothing is applied).
+fn equilibrium_line(applied: &[f64], reactions: &[ReactionResult]) -> String {
+    let total = total_reaction(reactions, applied.len());
+    let sum: Vec<f64> = applied.iter().zip(&total).map(|(a, r)| a + r).collect();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let relative = if norm(applied) > 0.0 { norm(&sum) / norm(applied) } else { norm(&sum) };
+    format!(
+        "load         applied {}, reactions {}, sum {} (relative {relative:.1e})\n",
+        forces(applied),
+        forces(&total),
+        forces(&sum)
+    )
+}
+
+fn forces(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:+.6e}")).collect();
+    format!("({}) N", parts.join(", "))
 }
 
 /// The JSON of a failed run: `{"analysis": …, "converged": false, "error": "<message>", "scene": …}`.
@@ -255,7 +366,12 @@ mod tests {
                 position: vec![2.0, 0.0],
                 displacement: vec![-0.1, -0.5],
                 rotation: None,
+                strain: Some(vec![1e-3, 0.0, 0.0, 0.0, 0.0, 2e-4]),
+                stress: None,
+                layer: Some(0),
             }],
+            reactions: vec![ReactionResult { at: SupportAt::Boundary("x=0".into()), force: vec![0.0, 0.5] }],
+            applied_load: vec![0.0, -0.5],
             notices: vec!["hello".into()],
         }
     }
@@ -272,8 +388,15 @@ mod tests {
         assert_eq!(j["timing"]["newton_iterations"], 42);
         assert_eq!(j["timing"]["factorisation_s"], 0.005);
         assert_eq!(j["timing"]["threads"], 2);
+        assert_eq!(j["probes"]["tip"]["strain"].as_array().map(Vec::len), Some(6));
+        assert_eq!(j["probes"]["tip"]["layer"], 0);
+        assert!(j["probes"]["tip"].get("stress").is_none() && j["probes"]["tip"].get("rotation").is_none());
+        assert_eq!(j["reactions"][0]["at"], "x=0");
+        assert_eq!(j["reactions"][0]["force"][1], 0.5);
+        assert_eq!(j["applied_load"][1], -0.5);
         let s = report().summary();
         assert!(s.contains("tip") && s.contains("notice: hello") && s.contains("96 dofs"), "{s}");
+        assert!(s.contains("reaction     at x=0") && s.contains("(relative 0.0e0)"), "{s}");
     }
 
     #[test]

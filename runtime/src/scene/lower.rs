@@ -13,7 +13,8 @@ use crate::error::Error;
 use crate::problem::checks::{bad_component, not_available, unavailable_integration, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
-    LayerElements, Layup, Load, Material, MaterialLaw, Probe, Problem, Support, SupportAt, SupportKind, SupportLayers,
+    LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt, SupportKind,
+    SupportLayers,
 };
 
 /// Lowers and validates `scene`; `file` names it in errors (every error is [`Error::SceneValue`] with the key).
@@ -37,7 +38,7 @@ pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
         .enumerate()
         .map(|(i, l)| load(l, &format!("loads[{i}]"), &scene.body, file))
         .collect::<Result<_, _>>()?;
-    let probes = scene.probes.iter().map(|p| Probe { name: p.name.clone(), at: p.at.clone() }).collect();
+    let probes = scene.probes.iter().enumerate().map(|(i, p)| probe(p, i, file)).collect::<Result<_, _>>()?;
     let problem = Problem { body, supports, loads, probes, analysis };
     problem.validate_in(file)?;
     // Tables no layer names are checked too (the problem holds only the materials its layers use).
@@ -47,6 +48,23 @@ pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
         }
     }
     Ok(problem)
+}
+
+/// A probe, its `quantities` names parsed (an unknown name is an error naming `probes[i].quantities[j]`).
+fn probe(p: &schema::Probe, i: usize, file: &str) -> Result<Probe, Error> {
+    let mut quantities = Vec::new();
+    for (j, name) in p.quantities.iter().flatten().enumerate() {
+        let q = ProbeQuantity::from_name(name).ok_or_else(|| {
+            let accepted: Vec<String> = ProbeQuantity::ALL.iter().map(|q| format!("{:?}", q.name())).collect();
+            value_error(
+                file,
+                &format!("probes[{i}].quantities[{j}]"),
+                format!("unknown probe quantity {name:?} (accepted: {})", accepted.join(", ")),
+            )
+        })?;
+        quantities.push(q);
+    }
+    Ok(Probe::new(p.name.clone(), p.at.clone()).with_quantities(quantities))
 }
 
 fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {

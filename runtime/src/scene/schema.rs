@@ -333,7 +333,7 @@ impl From<Plane> for MaterialPlane {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Support {
-    /// `at`: "x=0" | "x=L" | "x=<number>" (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
+    /// `at`: "x=0" | "x=L" | `"x=<number>"` (0 or the length) — the whole cross-section there; "y=0" | "y=W" for
     /// plates (parsed by [`parse_boundary`](super::parse_boundary)); or, with `kind = "pinned"`, a material point `[x, y]` /
     /// `[x, y, z]` whose displacement is held.
     pub at: LoadAt,
@@ -421,4 +421,9 @@ pub struct Probe {
     pub name: String,
     /// `at`: material point in the reference configuration, m (2 components for beam2d).
     pub at: Vec<f64>,
+    /// `quantities`: what to report at the point: `displacement`, `rotation` (beam3d), `strain`, `stress`
+    /// ([`crate::problem::ProbeQuantity`]; default `["displacement"]`; displacement — and for beam3d rotation — is
+    /// always reported).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantities: Option<Vec<String>>,
 }

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::error::Error;
-use crate::problem::{self, BodyKind, Integration, Load, SupportAt};
+use crate::problem::{self, BodyKind, Integration, Load, ProbeQuantity, SupportAt};
 
 const DEFAULT: &str = include_str!("../../../scenes/cantilever.toml");
 
@@ -130,6 +130,8 @@ fn bad_values_name_their_key() {
         (with("force = [0.0, -155250.0]", ""), "loads[0].force"),
         (with("acceleration = [0.0, -9.81]", "acceleration = [0.0, -9.81]\nat = [1.0, 0.0]"), "loads[1].at"),
         (with("name = \"tip\"", "name = \"\""), "probes[0].name"),
+        (with("name = \"tip\"", "name = \"tip\"\nquantities = [\"strain\", \"stres\"]"), "probes[0].quantities[1]"),
+        (with("name = \"tip\"", "name = \"tip\"\nquantities = [\"rotation\"]"), "probes[0].quantities[0]"),
         (with("at = \"x=0\"", "at = \"x=0.5\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"y=0\""), "supports[0].at"),
         (with("at = \"x=0\"", "at = \"left\""), "supports[0].at"),
@@ -152,6 +154,10 @@ fn bad_values_name_their_key() {
     // numeric boundaries equal to 0 or L are accepted
     let s = load_str(&with("at = \"x=0\"", "at = \"x=2.0\""), "a").unwrap();
     assert_eq!(s.supports[0].at, SupportAt::Boundary(Boundary::XEnd));
+    // probe quantities: optional, known names
+    let s = load_str(&with("name = \"tip\"", "name = \"tip\"\nquantities = [\"stress\", \"strain\"]"), "a").unwrap();
+    let p = &s.probes[0];
+    assert!(p.wants(ProbeQuantity::Strain) && p.wants(ProbeQuantity::Stress) && !p.wants(ProbeQuantity::Rotation));
     // a probe on the top surface, within slack
     load_str(&with("name = \"tip\"\nat = [2.0, 0.0]", "name = \"tip\"\nat = [2.0, 0.05]"), "a").unwrap();
 }
