@@ -1,5 +1,6 @@
 //! The one-way pipeline of a problem: problem → model → constraint elimination → kernels → reduced assembly →
-//! solver → results. Each element family builds its model in its own file; solving and reporting are shared.
+//! solver → results. Each element family reads its layers and element options in its own file; the body, its
+//! supports, loads and probes ([`build_body`]), solving and reporting are shared.
 //! The pipeline reads the typed [`Problem`] only (a scene file is lowered into one first), after one
 //! [`Problem::validate_in`].
 
@@ -12,12 +13,13 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use crate::element::Element;
 pub(crate) use crate::error::value_error;
 use crate::error::{Error, Result};
-use crate::kernel::KernelOrigin;
+use crate::kernel::{self, KernelKey, KernelOrigin};
 use crate::material::IsotropicSvk;
-use crate::model::{Connection, Continuity, LayerLayout, Model, ReducedModel, SupportLayers};
-use crate::problem::{self, BodyKind, Boundary, Problem, SupportAt};
+use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers};
+use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static};
 
@@ -60,80 +62,21 @@ pub struct BuiltModel {
 /// otherwise; curved bodies arc length first) at raw coordinates `e`. The point must lie inside the body.
 pub type DisplacementField = Rc<dyn Fn(&[f64], &[f64]) -> Vec<f64>>;
 
-/// A beam support's cross-section end (`true` for x = L): beams hold whole cross-sections at x = 0 or x = L,
-/// clamped or pinned (validated; the errors only keep the match total). Shared by the beam2d and beam3d builders.
-pub(crate) fn beam_support_end(file: &str, i: usize, support: &problem::Support) -> Result<bool> {
-    let at_end = match support.at {
-        SupportAt::Boundary(Boundary::XStart) => false,
-        SupportAt::Boundary(Boundary::XEnd) => true,
-        _ => return Err(value_error(file, &format!("supports[{i}].at"), "a beam is supported at x=0 or x=L")),
-    };
-    if support.kind == problem::SupportKind::SimplySupported {
-        return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
-    }
-    Ok(at_end)
-}
-
-/// Hold the displacement components `components` (axis indices) of a material point at their reference values,
-/// one constraint row each. The row of r_c(P) is ∂r_c(P)/∂e, which is the generalized force of a unit force
-/// along c at P (its virtual work is δr_c(P)): `unit_load(model_of(mesh), c)` applies that force through the
-/// mesh's own point load, so the rows are right for every element and layout the point load handles (the layer
-/// holding the point, C0 column coordinates, curved references). `model_of` gives the mesh's model.
-pub(crate) fn hold_point<M>(
-    mesh: &mut M,
-    model_of: impl Fn(&mut M) -> &mut crate::model::Model,
-    mut unit_load: impl FnMut(&mut M, usize),
-    components: &[usize],
-    label: &str,
-) {
-    for &c in components {
-        let n = model_of(mesh).n_coords;
-        let saved = std::mem::replace(&mut model_of(mesh).external_force, vec![0.0; n]);
-        unit_load(mesh, c);
-        let model = model_of(mesh);
-        let row = std::mem::replace(&mut model.external_force, saved);
-        let terms: Vec<(usize, f64)> =
-            row.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, &v)| (i, v)).collect();
-        let rhs = terms.iter().map(|&(i, v)| v * model.reference[i]).sum();
-        model.constraints.push(crate::constraints::ConstraintRow {
-            terms,
-            rhs,
-            label: format!("{label}, u.{}", ["x", "y", "z"][c]),
-        });
-    }
-}
-
-/// How a scene's layers become elements, before an element kind builds them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum SceneLayout {
-    /// One multi-layer element per column integrating every layer (type 1 + C1).
-    MultiLayerElement,
-    /// One C0 column kernel per column on the column's own coordinates (type 1 + C0; beam2d only).
-    C0Column,
-    /// Separate layer elements tied by constraint rows.
-    Layers {
-        /// Connection type.
-        connection: Connection,
-        /// Continuity between neighbouring layers.
-        continuity: Continuity,
-    },
-}
-
 /// The layout of a scene's layers, the same for every element kind. Connection type 1 runs one element per
 /// column unless `layer_elements = "separate"`: for C1 the combined multi-layer element, for C0 the C0 column
 /// kernel where the element has one (`c0_columns`: beam2d), separate layer elements otherwise; a one-layer C0
 /// body is the single-layer element. Type 2 is always separate layer elements. Supports of layers with their
 /// own fields follow `layer_supports` (default `every_layer` for type 2, `reference` for type 1). A combination
 /// no layout serves is an error naming its key (validation rejects it first; this guards scenes built in code).
-pub(crate) fn layer_layout(file: &str, body: &problem::Body, c0_columns: bool) -> Result<(SceneLayout, SupportLayers)> {
+pub(crate) fn layer_layout(file: &str, body: &problem::Body, c0_columns: bool) -> Result<(Layout, SupportLayers)> {
     let (connection, continuity) = (body.connection, body.continuity);
     let type1 = connection == Connection::Type1;
     let single = body.layup.len() == 1;
-    let layers = SceneLayout::Layers { connection, continuity };
+    let layers = Layout::Layers { connection, continuity };
     let one_per_column = match continuity {
-        Continuity::C1 => SceneLayout::MultiLayerElement,
-        Continuity::C0 if single => SceneLayout::MultiLayerElement,
-        Continuity::C0 if c0_columns => SceneLayout::C0Column,
+        Continuity::C1 => Layout::MultiLayerElement,
+        Continuity::C0 if single => Layout::MultiLayerElement,
+        Continuity::C0 if c0_columns => Layout::C0Column,
         Continuity::C0 => layers,
     };
     let layout = match body.layer_elements {
@@ -149,7 +92,7 @@ pub(crate) fn layer_layout(file: &str, body: &problem::Body, c0_columns: bool) -
             ));
         }
     };
-    if layout == SceneLayout::MultiLayerElement && !single && body.layer_supports.is_some() {
+    if layout == Layout::MultiLayerElement && !single && body.layer_supports.is_some() {
         return Err(value_error(
             file,
             "body.layer_supports",
@@ -160,19 +103,6 @@ pub(crate) fn layer_layout(file: &str, body: &problem::Body, c0_columns: bool) -
         (Some(layers), _) => layers,
         (None, Connection::Type2) => SupportLayers::EveryLayer,
         (None, Connection::Type1) => SupportLayers::Reference,
-    };
-    Ok((layout, support_layers))
-}
-
-/// [`layer_layout`] for the 3D elements, which have no C0 column kernels: the model's [`LayerLayout`].
-pub(crate) fn spatial_layer_layout(file: &str, body: &problem::Body) -> Result<(LayerLayout, SupportLayers)> {
-    let (layout, support_layers) = layer_layout(file, body, false)?;
-    let layout = match layout {
-        SceneLayout::MultiLayerElement => LayerLayout::MultiLayerElement,
-        SceneLayout::Layers { connection, continuity } => LayerLayout::Layers { connection, continuity },
-        SceneLayout::C0Column => {
-            return Err(value_error(file, "body.layer_elements", "C0 column kernels exist for beam2d only"));
-        }
     };
     Ok((layout, support_layers))
 }
@@ -234,6 +164,123 @@ pub(crate) fn scene_layers<'a>(problem: &'a Problem, file: &str, normal: usize) 
 /// The error of a ply whose stiffness (or its planar condensation) is singular.
 pub(crate) fn singular_ply(file: &str, key: &str, name: &str) -> Error {
     value_error(file, key, format!("`{name}`: the ply stiffness is singular"))
+}
+
+/// Mesh a problem's `laminate` (its layers, layout and options already read by the element's builder) and apply
+/// the problem's supports, loads and probes — the one skeleton every element family shares: kernel selection
+/// (a C0 column's by its reference layer), the body, supports (material points; beams their end
+/// cross-sections, plates their edges), loads (point, gravity and — where the element defines one — moment),
+/// probes (displacement, and the cross-section rotation where the element defines one) and the displacement
+/// field.
+pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: Laminate<E>) -> Result<BuiltModel> {
+    let body = &problem.body;
+    let (dim, element) = (E::KIND.dim(), body.kind.name());
+    laminate.check_line().map_err(|m| value_error(file, "body.radius", m))?;
+    let key = laminate.kernel_key().map_err(|m| value_error(file, "body.layers", m))?;
+    let (kernel, notice) = match key.column {
+        Some(r) => kernel::select_column(KernelKey { column: None, ..key }, r, body.kernel),
+        None => kernel::select(key, body.kernel),
+    }
+    .map_err(|m| value_error(file, "body.kernel", m))?;
+    let origin = kernel.origin();
+    let mut mesh = Body::new(laminate, kernel)?;
+
+    for (i, support) in problem.supports.iter().enumerate() {
+        let label = support.label(i);
+        let boundary = match &support.at {
+            SupportAt::Point(at) => {
+                mesh.hold_point(at, &support.held_components(dim), &label);
+                continue;
+            }
+            SupportAt::Boundary(boundary) => *boundary,
+        };
+        let at = format!("supports[{i}].at");
+        let edge = match boundary {
+            Boundary::XStart => Edge::XStart,
+            Boundary::XEnd => Edge::XEnd,
+            _ if E::SURFACE_DIMS == 1 => return Err(value_error(file, &at, "a beam is supported at x=0 or x=L")),
+            Boundary::YStart => Edge::YStart,
+            Boundary::YEnd => Edge::YEnd,
+        };
+        let kind = match support.kind {
+            problem::SupportKind::Clamped => Support::Clamped,
+            problem::SupportKind::Pinned => Support::Pinned,
+            problem::SupportKind::SimplySupported if E::SURFACE_DIMS == 1 => {
+                return Err(value_error(file, &format!("supports[{i}].kind"), "simply_supported is for plate edges"));
+            }
+            problem::SupportKind::SimplySupported => Support::SimplySupported,
+        };
+        mesh.support(edge, kind, &label);
+    }
+    for (i, load) in problem.loads.iter().enumerate() {
+        let place = format!("loads[{i}]");
+        let components = |v: &[f64]| match v.len() == dim {
+            true => Ok(()),
+            false => Err(value_error(file, &place, format!("a {element} load needs {dim} components"))),
+        };
+        match load {
+            Load::Point { at, force } => {
+                components(at)?;
+                components(force)?;
+                mesh.point_load(at, force);
+            }
+            Load::Gravity { acceleration } => {
+                components(acceleration)?;
+                mesh.gravity(acceleration);
+            }
+            Load::Moment { at, moment } => {
+                let x = match at {
+                    Boundary::XStart => 0.0,
+                    Boundary::XEnd => body.length,
+                    _ => return Err(value_error(file, &format!("{place}.at"), "a moment acts at x=0 or x=L")),
+                };
+                let m = match moment.as_slice() {
+                    [a, b, c] => [*a, *b, *c],
+                    _ => return Err(value_error(file, &place, "a moment needs 3 components")),
+                };
+                if !mesh.moment(x, m) {
+                    return Err(value_error(file, &place, format!("this load is not available for {element} yet")));
+                }
+            }
+        }
+    }
+
+    let rigid_modes = mesh.rigid_body_modes();
+    let columns = mesh.cells();
+    let model = mesh.model.clone();
+    let rotation = mesh.rotation(&model.reference, 0.0).is_some();
+    let mesh = Rc::new(mesh);
+    let field_mesh = mesh.clone();
+    let field: DisplacementField = Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at));
+    let probes = problem
+        .probes
+        .iter()
+        .map(|p| {
+            let (m1, m2, m3, at) = (mesh.clone(), mesh.clone(), mesh.clone(), p.at.clone());
+            let x = at.first().copied().unwrap_or(0.0);
+            let point = at.clone();
+            ProbeEvaluator {
+                name: p.name.clone(),
+                position: p.at.clone(),
+                displacement: Box::new(move |e: &[f64]| m1.displacement(e, &at)),
+                rotation: rotation.then(|| {
+                    Box::new(move |e: &[f64]| m2.rotation(e, x).unwrap_or_default().to_vec())
+                        as Box<dyn Fn(&[f64]) -> Vec<f64>>
+                }),
+                gradients: Box::new(move |e: &[f64]| m3.gradients(e, &point)),
+            }
+        })
+        .collect();
+    Ok(BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel: origin,
+        kernel_name: key.to_string(),
+        notices: notice.into_iter().collect(),
+        probes,
+        field,
+    })
 }
 
 /// Validate and run `problem` (built in code, or lowered from a scene by [`crate::scene::load_str`] /
