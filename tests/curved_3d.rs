@@ -494,7 +494,7 @@ fn matched_rule_beam3d_and_plate_equal_beam2d() {
 /// Separate layer elements on the curved bodies: the steel/aluminium laminate of
 /// [`curved_beam3d_in_plane_equals_curved_beam2d`] (linear in-plane tip force, 16 elements; the plate as a
 /// 16 × 1 cylindrical strip under a tip point force at mid-width) with `layer_elements = "separate"` (type 1,
-/// C1) vs the combined multi-layer element. Reference: with C1 both are the same kinematics (design §4: "both
+/// C1) vs the combined multi-layer element. Reference: with C1 both are the same kinematics (ARCHITECTURE.md §7: "both
 /// routes must agree to round-off"); tolerance 1e-9 of |δ|. Type 1 C0 (a zig-zag, more DOFs) is printed and must
 /// be within 1% (at this slenderness the layers' own normal gradients barely matter).
 #[test]

@@ -293,7 +293,7 @@ fn orthotropic_fibre_follows_the_tangent() {
 /// Curved laminates on every connection type 1 layout: three layers of the same steel (0.3 h, 0.5 h, 0.2 h) under
 /// the small tip force of the Castigliano test, 32 elements. The multi-layer element (C1, combined) equals separate
 /// C1 layer elements, and the C0 column equals separate C0 layer elements, to 1e-9 of |δ| (the same kinematics;
-/// design §4); all four are within 1% of the homogeneous Castigliano tip (C0 adds zig-zag freedom, which a
+/// ARCHITECTURE.md §7); all four are within 1% of the homogeneous Castigliano tip (C0 adds zig-zag freedom, which a
 /// homogeneous section does not use).
 #[test]
 fn curved_laminate_layouts_agree() {

@@ -102,10 +102,10 @@ const TYPE2_C0: &str = "connection = \"type2\"\ncontinuity = \"C0\"";
 const SEPARATE_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"\nlayer_elements = \"separate\"";
 
 /// L identical layers (same material) are the single-layer body: type 1 + C1 with explicit layer elements vs the
-/// one-layer scene. Reference: the one-layer run (design §4: C1 ties leave exactly one layer's coordinates, and the
-/// full Gauss rule integrates each layer's slab exactly, so the sum over layers is the one-layer integral).
-/// Tolerance 1e-9 relative in the tip displacement, a moderately nonlinear load (δ/L ≈ 5%). DOF counts exact:
-/// C1 = 6(N+1) − 6 (the single layer's), C0 = (6 + 2(L−1))(N+1) − (6 + 2(L−1)).
+/// one-layer scene. Reference: the one-layer run (ARCHITECTURE.md §7.2: C1 ties leave exactly one layer's coordinates,
+/// and the full Gauss rule integrates each layer's slab exactly, so the sum over layers is the one-layer integral).
+/// Tolerance 1e-9 relative in the tip displacement, a moderately nonlinear load (δ/L ≈ 5%). DOF counts exact: C1 =
+/// 6(N+1) − 6 (the single layer's), C0 = (6 + 2(L−1))(N+1) − (6 + 2(L−1)).
 #[test]
 fn identical_layers_equal_the_single_layer() {
     let (l, h, w, n) = (1.0, 0.02, 0.02, 8);
@@ -148,9 +148,9 @@ fn identical_layers_equal_the_single_layer() {
 }
 
 /// Type 1 + C1 with explicit layer elements == the multi-layer material element (one element per column
-/// integrating each layer's slab with its own material). Reference: the multi-layer element run (design §4: the
-/// two are the same kinematics). Three different isotropic layers (ν ≠ 0), asymmetric, large deflection
-/// (δ/L ≈ 8%). Tolerance 1e-9 relative (round-off of the converged states).
+/// integrating each layer's slab with its own material). Reference: the multi-layer element run (ARCHITECTURE.md §7:
+/// the two are the same kinematics). Three different isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8%).
+/// Tolerance 1e-9 relative (round-off of the converged states).
 #[test]
 fn explicit_layer_elements_equal_the_multi_layer_element() {
     let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0) + &iso("c", 3.0e9, 0.4, 1200.0);
@@ -349,10 +349,10 @@ fn sandwich() -> Lam {
 }
 
 /// Connection type 1 vs type 2, both C0, on a sandwich cantilever (faces 1000× stiffer than the core, L/H = 15).
-/// Reference: each other (design §4: the two are not kinematically equivalent: type 1 joins columns only at the
-/// reference surface and by r_y, type 2 shares every layer's nodes), so on a coarse mesh their static stiffness
-/// differs visibly (> 1% at 2 elements), and the difference falls as the mesh is refined (both converge to the
-/// same zig-zag continuum): monotonically over 2…32 elements, to < 1/10 of the coarse difference.
+/// Reference: each other (ARCHITECTURE.md §7.3: the two are not kinematically equivalent: type 1 joins columns only at
+/// the reference surface and by r_y, type 2 shares every layer's nodes), so on a coarse mesh their static stiffness
+/// differs visibly (> 1% at 2 elements), and the difference falls as the mesh is refined (both converge to the same
+/// zig-zag continuum): monotonically over 2…32 elements, to < 1/10 of the coarse difference.
 #[test]
 fn type1_and_type2_differ_on_coarse_meshes_and_converge() {
     let base = sandwich();
@@ -465,7 +465,7 @@ fn conflicting_supports_fail_with_the_row_named() {
 }
 
 /// DOF / row / redundant counts of a 3-layer, 4-element clamped beam in each (connection, continuity), separate
-/// layer elements (and the C0 column), default supports. Reference: design §4 counting: raw type 1 = 12·L·N,
+/// layer elements (and the C0 column), default supports. Reference: ARCHITECTURE.md §7.6 counting: raw type 1 = 12·L·N,
 /// type 2 = 6·L·(N+1), C0 column (6 + 2(L−1))(N+1); C1 leaves 6(N+1) − 6, C0 leaves 10(N+1) − 10.
 #[test]
 fn dof_and_row_counts_of_a_three_layer_beam() {

@@ -161,12 +161,12 @@ const LAYOUTS: [(&str, &str); 4] =
     [("type1 C1", SEPARATE_C1), ("type1 C0", TYPE1_C0), ("type2 C1", TYPE2_C1), ("type2 C0", TYPE2_C0)];
 
 /// L identical layers (one steel, ν = 0.3) are the single-layer body: type 1 + C1 separate layer elements vs the
-/// one-layer scene, beam3d and plate, L = 2, 3. Reference: the one-layer run (design §4: C1 ties leave exactly one
-/// layer's coordinates, and the linear stiffness is integrated exactly per layer by the 2 Gauss points through
-/// each layer's thickness). Small load (δ/L ≈ 1e-4, the linear range: 2 points per layer integrate the linear
-/// terms exactly, not the y⁴ of the nonlinear ones, so a large load differs by the quadrature of those).
-/// Tolerance 1e-9 relative on the tip (beam) / corner (plate) displacement. DOF counts exact: C1 = the single
-/// layer's; C0 = + 3 (the extra layer's normal gradient) per extra layer per node.
+/// one-layer scene, beam3d and plate, L = 2, 3. Reference: the one-layer run (ARCHITECTURE.md §7.2: C1 ties leave
+/// exactly one layer's coordinates, and the linear stiffness is integrated exactly per layer by the 2 Gauss points
+/// through each layer's thickness). Small load (δ/L ≈ 1e-4, the linear range: 2 points per layer integrate the linear
+/// terms exactly, not the y⁴ of the nonlinear ones, so a large load differs by the quadrature of those). Tolerance 1e-9
+/// relative on the tip (beam) / corner (plate) displacement. DOF counts exact: C1 = the single layer's; C0 = + 3 (the
+/// extra layer's normal gradient) per extra layer per node.
 #[test]
 fn identical_layers_equal_the_single_layer() {
     let steel = iso("steel", 2.0e11, 0.3, 7800.0);
@@ -205,7 +205,7 @@ fn identical_layers_equal_the_single_layer() {
 }
 
 /// Type 1 + C1 separate layer elements == the combined multi-layer element (one element per column/cell
-/// integrating every layer's slab with its own material). Reference: the combined run (design §4: the same
+/// integrating every layer's slab with its own material). Reference: the combined run (ARCHITECTURE.md §7: the same
 /// kinematics; with `full` integration both sample each layer on the same Gauss points). Three different
 /// isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8% beam, plate corner ≈ 5% of the span); the
 /// beam also carries a tip torque (on the reference layer's cross-section vectors) and reports the tip rotation.
@@ -277,11 +277,11 @@ fn sandwich_plate(nx: usize) -> Body3 {
 }
 
 /// Connection type 1 vs type 2, both C0, on a sandwich cantilever (faces 1000× stiffer than the core, L/H = 15),
-/// beam3d and plate. Reference: each other (design §4: type 1 joins columns only at the reference surface and by
-/// the normal gradient, type 2 shares every layer's nodes; not kinematically equivalent, so on a coarse mesh their
-/// static stiffness differs visibly, > 1% at 2 elements, and the difference falls as the mesh is refined: both
-/// converge to the same zig-zag continuum). Asserted: monotone fall, beam3d over 2…32 elements to < 1/10 of the
-/// coarse difference (as tests/laminates.rs for beam2d), plate over 2, 4, 8 cells to < 1/3.
+/// beam3d and plate. Reference: each other (ARCHITECTURE.md §7.3: type 1 joins columns only at the reference surface
+/// and by the normal gradient, type 2 shares every layer's nodes; not kinematically equivalent, so on a coarse mesh
+/// their static stiffness differs visibly, > 1% at 2 elements, and the difference falls as the mesh is refined: both
+/// converge to the same zig-zag continuum). Asserted: monotone fall, beam3d over 2…32 elements to < 1/10 of the coarse
+/// difference (as tests/laminates.rs for beam2d), plate over 2, 4, 8 cells to < 1/3.
 #[test]
 fn type1_and_type2_differ_on_coarse_meshes_and_converge() {
     let cases: [(&str, Vec<usize>, f64, fn(usize) -> Body3, usize); 2] =
@@ -425,11 +425,11 @@ fn self_weight_plate_solves_with_every_layout_fine() {
 }
 
 /// DOF / row / redundant counts of a 3-layer clamped cantilever in each layout, beam3d (4 elements) and plate
-/// (2 × 1 cells), default supports. Reference: the counting of design §4 and `LayeredMesh`: raw type 1 = 12·n_e·L
-/// per cell, type 2 = 12·L per node; ties 3·(interface derivatives)·(L − 1) per interface point; type 1 joins
-/// 12 + 3(L − 1)·[C0] per shared node and cell; free DOFs C1 = 12 per free node, C0 = 12 + 3(L − 1). The naive
-/// type-2 clamp (every layer held, the scene default) repeats 6(L − 1) rows per clamped node with C1 and 3(L − 1)
-/// with C0: reported as redundant, same solution as `layer_supports = "reference"` (tolerance 1e-9 relative).
+/// (2 × 1 cells), default supports. Reference: the counting of ARCHITECTURE.md §7.6 and `LayeredMesh`: raw type 1 =
+/// 12·n_e·L per cell, type 2 = 12·L per node; ties 3·(interface derivatives)·(L − 1) per interface point; type 1 joins
+/// 12 + 3(L − 1)·[C0] per shared node and cell; free DOFs C1 = 12 per free node, C0 = 12 + 3(L − 1). The naive type-2
+/// clamp (every layer held, the scene default) repeats 6(L − 1) rows per clamped node with C1 and 3(L − 1) with C0:
+/// reported as redundant, same solution as `layer_supports = "reference"` (tolerance 1e-9 relative).
 #[test]
 fn dof_and_row_counts_and_naive_type2_supports() {
     let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
@@ -518,14 +518,13 @@ fn unsupported_3d_combinations_name_the_key() {
 }
 
 /// A simply supported square plate (all four edges `simply_supported`, two isotropic layers, self-weight,
-/// `full`, 4 × 4 cells): type 1 + C1 separate layer elements == the combined element (design §4, as above), and
-/// type 2 C1 with the naive `every_layer` supports == type 2 with `reference`; tolerance 1e-9 relative on the
-/// centre deflection, same DOFs. Type 2 vs the combined element differs by the connection (measured 3.7% on this
-/// coarse mesh; asserted < 10%). The corner nodes are held by two edges: r.z there is
-/// repeated, 4 redundant rows in every layout (as for the combined element). A simply supported edge leaves the
-/// cross-section free to rotate, so `every_layer` holds it on the reference layer only (holding every layer's
-/// position there would also fix the through-thickness fibre: measured 36 DOFs fewer and 9% stiffer before that
-/// rule).
+/// `full`, 4 × 4 cells): type 1 + C1 separate layer elements == the combined element (ARCHITECTURE.md §7, as above),
+/// and type 2 C1 with the naive `every_layer` supports == type 2 with `reference`; tolerance 1e-9 relative on the
+/// centre deflection, same DOFs. Type 2 vs the combined element differs by the connection (measured 3.7% on this coarse
+/// mesh; asserted < 10%). The corner nodes are held by two edges: r.z there is repeated, 4 redundant rows in every
+/// layout (as for the combined element). A simply supported edge leaves the cross-section free to rotate, so
+/// `every_layer` holds it on the reference layer only (holding every layer's position there would also fix the
+/// through-thickness fibre: measured 36 DOFs fewer and 9% stiffer before that rule).
 #[test]
 fn simply_supported_plate_layouts_agree() {
     let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0);

@@ -1,5 +1,5 @@
-//! One laminated body over any [`Element`] (design §4, the paper's Fig. 2): the mesh, every layout, the layer
-//! ties and assembly conditions, supports, loads, probes, mass and rigid-body modes — written once.
+//! One laminated body over any [`Element`] (ARCHITECTURE.md §7.3, the paper's Fig. 2): the mesh, every layout, the
+//! layer ties and assembly conditions, supports, loads, probes, mass and rigid-body modes — written once.
 //!
 //! The laminate's reference surface is meshed into a grid of *cells* (beams: N columns along x; plates:
 //! nx × ny) over shared *nodes* (beams: node i at x = i·l_e; plates: node (i, j) at (i·a, j·b), index

@@ -2,7 +2,7 @@
 //! constant external forces. Built from a laminated [`Body`] over any [`Element`](crate::element::Element);
 //! consumed by elimination, assembly and the solvers.
 //!
-//! Laminates (design §4) in every element family and layout ([`Layout`]): the combined multi-layer element
+//! Laminates (ARCHITECTURE.md §7.4) in every element family and layout ([`Layout`]): the combined multi-layer element
 //! (type 1 + C1, one element per cell integrating every layer), the C0 column of elements that have one, and
 //! separate layer elements tied by constraint rows — connection type 1 or 2, continuity C0 or C1 — are one
 //! generic [`Body`]; the tie rows are built by evaluating shape functions ([`ties`]), one mechanism for every

@@ -1,6 +1,6 @@
 //! Layer ties, assembly conditions and supports as linear constraint rows built by evaluating shape functions
-//! (design §4): every such equation is r_{i,β}(P) − r_{j,β}(P) = 0 (or r_{i,β}(P) = value for a support) with
-//! r_{α,β}(P) = S_{α,β}(P) e_α, β = value, ∂x, ∂y or ∂z.
+//! (ARCHITECTURE.md §7.1): every such equation is r_{i,β}(P) − r_{j,β}(P) = 0 (or r_{i,β}(P) = value for a support)
+//! with r_{α,β}(P) = S_{α,β}(P) e_α, β = value, ∂x, ∂y or ∂z.
 //!
 //! Nothing here knows a particular element: a field provides its [`Shape`] (number of shape functions, spatial
 //! dimension, shape values and derivatives at a local point) and the raw coordinate index of each of its
@@ -16,7 +16,7 @@
 use crate::constraints::{ConstraintRow, canonical_terms};
 use crate::element::{Derivative, Shape};
 
-/// Continuity between neighbouring layers (design §4).
+/// Continuity between neighbouring layers (ARCHITECTURE.md §7.2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Continuity {
     /// Equal position and interface-tangent gradients: no gap, each layer keeps its own normal gradient.

@@ -213,7 +213,7 @@ mod tests {
     use crate::element::beam2d12;
 
     /// The map satisfies the ties it encodes: equal r and r_x of neighbouring layers at each interface and both
-    /// ends, for random column coordinates (design §4, C0).
+    /// ends, for random column coordinates (ARCHITECTURE.md §7.4, C0).
     #[test]
     fn layer_fields_agree_at_every_interface() {
         let bounds = [(-0.03, -0.01), (-0.01, 0.004), (0.004, 0.02), (0.02, 0.025)];
