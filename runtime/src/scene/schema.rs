@@ -204,8 +204,9 @@ pub enum IntegrationKind {
     Sri,
     /// F-bar (not available yet).
     Fbar,
-    /// Poisson/thickness-locking remedy of the linear-through-thickness elements (plates): the stiffness split
-    /// into a part integrated with the full rule and a Poisson part at each layer's mid-thickness.
+    /// Poisson/thickness-locking remedy of the linear-through-thickness elements (beam3d, plate): the stiffness
+    /// split into a part integrated with the full rule and a Poisson part at reduced points (beam3d: the
+    /// section's neutral axis; plate: the mid-surface).
     PoissonSplit,
 }
 
@@ -381,7 +382,7 @@ pub enum SupportKind {
     Clamped,
     /// Position fixed, gradients free.
     Pinned,
-    /// Plate edge: transverse displacement fixed (not available yet).
+    /// Plate edge: transverse displacement fixed (plates; a simply supported beam end is held like a pin).
     SimplySupported,
 }
 
@@ -399,7 +400,7 @@ impl SupportKind {
 /// `[[loads]]`. Which keys apply depends on `kind`:
 /// - `point`: `at = [x, y]` (material point, reference configuration, m), `force = [fx, fy]` (N, fixed direction);
 /// - `gravity`: `acceleration = [gx, gy]` (m/s², applied to every layer's density);
-/// - `moment` (not available yet): `at = "x=L"`, `moment = [mx, my, mz]` (N·m).
+/// - `moment` (beam3d): `at = "x=L"`, `moment = [mx, my, mz]` (N·m).
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Load {
@@ -427,7 +428,7 @@ pub enum LoadKind {
     Point,
     /// Body force ρ g over every layer.
     Gravity,
-    /// A moment on a boundary (not available yet).
+    /// A moment on a boundary (beam3d).
     Moment,
 }
 
