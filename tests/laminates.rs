@@ -3,78 +3,69 @@
 
 mod common;
 
-use common::{clt_abd, clt_narrow_beam, clt_q, clt_qbar, ply_beam_moduli, rel, transformed_section_ei};
+use common::{
+    DEFAULT, Route, SEPARATE_C0, SEPARATE_C1, TYPE1_C0, TYPE2_C0, TYPE2_C1, clt_abd, clt_narrow_beam, clt_q, clt_qbar,
+    ply_beam_moduli, rel, transformed_section_ei,
+};
+use laminate_ancf::report::Report;
 use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
 use laminate_ancf::runtime::element::Beam2d12;
 use laminate_ancf::runtime::kernel::{self, ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind};
 use laminate_ancf::runtime::model::{
     Body, Connection, Continuity, Derivative, Laminate, Layer, Layout as Beam2dLayout, Support, SupportLayers,
 };
-use laminate_ancf::report::Report;
-use laminate_ancf::{Error, run_scene, scene};
+use laminate_ancf::{Boundary, Error, LayerElements, Material, Problem, run_scene, scene, solve_named};
 
-/// A laminated cantilever scene: clamped at x = 0, a point force at (L, 0), probe "tip" at (L, 0).
+/// A laminated cantilever: clamped at x = 0, a point force at (L, 0), probe "tip" at (L, 0).
 #[derive(Clone)]
 struct Lam {
     length: f64,
     width: f64,
     elements: usize,
-    /// (thickness, material name, angle in degrees), bottom to top.
-    layers: Vec<(f64, String, f64)>,
-    /// `[materials.NAME]` tables.
-    materials: String,
-    /// Extra `[body]` lines (connection, continuity, layer_elements, layer_supports).
-    body: String,
+    /// (thickness, material, angle in degrees), bottom to top.
+    layers: Vec<(f64, Material, f64)>,
+    route: Route,
     force: [f64; 2],
     steps: usize,
 }
 
 impl Lam {
-    fn new(length: f64, width: f64, elements: usize, layers: &[(f64, &str, f64)], materials: &str) -> Self {
+    fn new(length: f64, width: f64, elements: usize, layers: &[(f64, &Material, f64)]) -> Self {
         Lam {
             length,
             width,
             elements,
-            layers: layers.iter().map(|&(h, m, a)| (h, m.to_string(), a)).collect(),
-            materials: materials.to_string(),
-            body: String::new(),
+            layers: layers.iter().map(|&(h, m, a)| (h, m.clone(), a)).collect(),
+            route: DEFAULT,
             force: [0.0, 0.0],
             steps: 1,
         }
     }
 
-    fn with(&self, body: &str) -> Self {
-        Lam { body: body.to_string(), ..self.clone() }
+    fn with(&self, route: Route) -> Self {
+        Lam { route, ..self.clone() }
     }
 
     fn elements(&self, n: usize) -> Self {
         Lam { elements: n, ..self.clone() }
     }
 
-    fn text(&self) -> String {
-        let mut t = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = {}\ntolerance = 1e-12\n\n[body]\nelement = \"beam2d\"\n\
-             length = {}\nwidth = {}\nelements = {}\n{}\n",
-            self.steps, self.length, self.width, self.elements, self.body
-        );
+    fn problem(&self) -> Problem {
+        let mut problem = self.route.apply(Problem::beam2d(self.length, self.width, self.elements));
         for (h, m, a) in &self.layers {
-            t += &format!("\n[[body.layers]]\nthickness = {h}\nmaterial = \"{m}\"\nangle = {a}\n");
+            problem = problem.ply(*h, m.clone(), *a);
         }
-        t += &self.materials;
-        t += &format!(
-            "\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n[[loads]]\nkind = \"point\"\nat = [{l}, 0.0]\n\
-             force = [{}, {}]\n\n[[probes]]\nname = \"tip\"\nat = [{l}, 0.0]\n",
-            self.force[0],
-            self.force[1],
-            l = self.length
-        );
-        t
+        problem
+            .clamp(Boundary::XStart)
+            .point_load([self.length, 0.0], self.force)
+            .probe("tip", [self.length, 0.0])
+            .load_steps(self.steps)
+            .tolerance(1e-12)
     }
 
     fn run(&self) -> Report {
-        let text = self.text();
-        let scene = scene::load_str(&text, "laminate.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
-        run_scene(&scene, "laminate.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+        let problem = self.problem();
+        solve_named(&problem, "laminate.toml").unwrap_or_else(|e| panic!("{e}\n{problem:#?}")).into_report()
     }
 
     fn tip(&self) -> [f64; 2] {
@@ -83,23 +74,15 @@ impl Lam {
     }
 }
 
-fn iso(name: &str, e: f64, nu: f64, rho: f64) -> String {
-    format!("\n[materials.{name}]\nmodel = \"svk\"\nyoungs_modulus = {e:e}\npoisson_ratio = {nu}\ndensity = {rho}\n")
+fn iso(name: &str, e: f64, nu: f64, rho: f64) -> Material {
+    Material::svk(name, e, nu, rho)
 }
 
-fn ortho(name: &str, e: [f64; 3], nu: [f64; 3], g: [f64; 3]) -> String {
-    format!(
-        "\n[materials.{name}]\nmodel = \"orthotropic\"\nyoungs_modulus = [{:e}, {:e}, {:e}]\n\
-         poisson_ratio = [{}, {}, {}]\nshear_modulus = [{:e}, {:e}, {:e}]\ndensity = 1600.0\n",
-        e[0], e[1], e[2], nu[0], nu[1], nu[2], g[0], g[1], g[2]
-    )
+fn ortho(name: &str, e: [f64; 3], nu: [f64; 3], g: [f64; 3]) -> Material {
+    Material::orthotropic(name, e, nu, g, 1600.0)
 }
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/laminate_type2_c0.toml");
-const SEPARATE_C1: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"separate\"";
-const TYPE1_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"";
-const TYPE2_C0: &str = "connection = \"type2\"\ncontinuity = \"C0\"";
-const SEPARATE_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"\nlayer_elements = \"separate\"";
 
 /// L identical layers (same material) are the single-layer body: type 1 + C1 with explicit layer elements vs the
 /// one-layer scene. Reference: the one-layer run (ARCHITECTURE.md §7.2: C1 ties leave exactly one layer's coordinates,
@@ -112,7 +95,7 @@ fn identical_layers_equal_the_single_layer() {
     let steel = iso("steel", 2.0e11, 0.3, 7800.0);
     let i = w * h * h * h / 12.0;
     let p = 0.15 * 2.0e11 * i / (l * l);
-    let mut one = Lam::new(l, w, n, &[(h, "steel", 0.0)], &steel);
+    let mut one = Lam::new(l, w, n, &[(h, &steel, 0.0)]);
     one.force = [0.0, -p];
     one.steps = 2;
     let single = one.run();
@@ -120,8 +103,8 @@ fn identical_layers_equal_the_single_layer() {
     assert_eq!(single.dofs, 6 * (n + 1) - 6);
     println!("single layer: tip {tip1:?}, dofs {}", single.dofs);
     for layers in [2usize, 3, 4] {
-        let stack: Vec<(f64, &str, f64)> = (0..layers).map(|_| (h / layers as f64, "steel", 0.0)).collect();
-        let mut lam = Lam::new(l, w, n, &stack, &steel).with(SEPARATE_C1);
+        let stack: Vec<(f64, &Material, f64)> = (0..layers).map(|_| (h / layers as f64, &steel, 0.0)).collect();
+        let mut lam = Lam::new(l, w, n, &stack).with(SEPARATE_C1);
         lam.force = one.force;
         lam.steps = 2;
         let r = lam.run();
@@ -136,7 +119,7 @@ fn identical_layers_equal_the_single_layer() {
         assert_eq!(r.raw_coordinates, 12 * layers * n);
         assert_eq!(r.constraints.redundant, 0);
         // C0: each extra layer keeps its own r_y at every node (2 per extra layer per node).
-        let c0 = Lam::new(l, w, n, &stack, &steel).with(TYPE1_C0);
+        let c0 = Lam::new(l, w, n, &stack).with(TYPE1_C0);
         let mut c0 = c0;
         c0.force = one.force;
         c0.steps = 2;
@@ -153,9 +136,9 @@ fn identical_layers_equal_the_single_layer() {
 /// Tolerance 1e-9 relative (round-off of the converged states).
 #[test]
 fn explicit_layer_elements_equal_the_multi_layer_element() {
-    let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0) + &iso("c", 3.0e9, 0.4, 1200.0);
-    let base = Lam::new(1.0, 0.03, 6, &[(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)], &mats);
-    let mut combined = base.with("connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"combined\"");
+    let (a, b, c) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0), iso("c", 3.0e9, 0.4, 1200.0));
+    let base = Lam::new(1.0, 0.03, 6, &[(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)]);
+    let mut combined = base.with(common::COMBINED);
     combined.force = [0.0, -300.0];
     combined.steps = 4;
     let mut separate = combined.with(SEPARATE_C1);
@@ -181,24 +164,17 @@ fn explicit_layer_elements_equal_the_multi_layer_element() {
 /// Tolerance 1e-9 relative (round-off of the converged states); DOF counts equal.
 #[test]
 fn c0_column_equals_separate_layer_elements() {
-    let mats = iso("a", 7.0e10, 0.33, 2700.0)
-        + &iso("b", 2.1e11, 0.3, 7800.0)
-        + &iso("c", 3.0e9, 0.4, 1200.0)
-        + &ortho("ply", [181e9, 10.3e9, 10.3e9], [0.28, 0.28, 0.4], [7.17e9, 7.17e9, 3.68e9]);
-    let cases: [(&str, Vec<(f64, &str, f64)>, f64, &str); 5] = [
-        ("2 iso", vec![(0.006, "a", 0.0), (0.006, "b", 0.0)], -400.0, "generated"),
-        ("3 iso", vec![(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)], -200.0, "generated"),
-        (
-            "4 iso",
-            vec![(0.003, "b", 0.0), (0.004, "c", 0.0), (0.004, "c", 0.0), (0.003, "a", 0.0)],
-            -200.0,
-            "generated",
-        ),
-        ("3 iso, y = 0 in layer 0", vec![(0.012, "b", 0.0), (0.002, "c", 0.0), (0.003, "a", 0.0)], -600.0, "generic"),
-        ("[0/90] ply", vec![(0.004, "ply", 0.0), (0.004, "ply", 90.0)], -80.0, "generated"),
+    let (a, b, c) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0), iso("c", 3.0e9, 0.4, 1200.0));
+    let ply = ortho("ply", [181e9, 10.3e9, 10.3e9], [0.28, 0.28, 0.4], [7.17e9, 7.17e9, 3.68e9]);
+    let cases: [(&str, Vec<(f64, &Material, f64)>, f64, &str); 5] = [
+        ("2 iso", vec![(0.006, &a, 0.0), (0.006, &b, 0.0)], -400.0, "generated"),
+        ("3 iso", vec![(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)], -200.0, "generated"),
+        ("4 iso", vec![(0.003, &b, 0.0), (0.004, &c, 0.0), (0.004, &c, 0.0), (0.003, &a, 0.0)], -200.0, "generated"),
+        ("3 iso, y = 0 in layer 0", vec![(0.012, &b, 0.0), (0.002, &c, 0.0), (0.003, &a, 0.0)], -600.0, "generic"),
+        ("[0/90] ply", vec![(0.004, &ply, 0.0), (0.004, &ply, 90.0)], -80.0, "generated"),
     ];
     for (name, layers, force, expected_kernel) in cases {
-        let mut column = Lam::new(1.0, 0.03, 6, &layers, &mats).with(TYPE1_C0);
+        let mut column = Lam::new(1.0, 0.03, 6, &layers).with(TYPE1_C0);
         column.force = [0.0, force];
         column.steps = 4;
         let mut separate = column.with(SEPARATE_C0);
@@ -245,13 +221,13 @@ fn bimaterial_beam_matches_transformed_section() {
     let p = 3.0 * ei * 1e-4 / l.powi(3);
     let kga = 5.0 / 6.0 * (0.5 * e1 * h1 + 0.5 * e2 * h2) * w;
     let reference = p * l.powi(3) / (3.0 * ei) + p * l / kga;
-    let mats = iso("alu", e1, 0.0, 2700.0) + &iso("steel", e2, 0.0, 7800.0);
-    let base = Lam::new(l, w, 32, &[(h1, "alu", 0.0), (h2, "steel", 0.0)], &mats);
+    let (alu, steel) = (iso("alu", e1, 0.0, 2700.0), iso("steel", e2, 0.0, 7800.0));
+    let base = Lam::new(l, w, 32, &[(h1, &alu, 0.0), (h2, &steel, 0.0)]);
     println!("transformed section: EI = {ei:.6e} N m², neutral axis {ybar:.6e} m above the bottom face");
-    for body in ["", SEPARATE_C1] {
+    for (body, route) in [("", DEFAULT), ("type1 C1 separate", SEPARATE_C1)] {
         let mut errors = Vec::new();
         for n in [16, 32, 64] {
-            let mut lam = base.with(body).elements(n);
+            let mut lam = base.with(route).elements(n);
             lam.force = [0.0, -p];
             let tip = lam.tip();
             let err = rel(-tip[1], reference);
@@ -319,8 +295,9 @@ fn orthotropic_laminates_match_classical_laminate_theory() {
                 z0 = z1;
             }
             let kga = 5.0 / 6.0 * gh * w;
-            let plies_toml: Vec<(f64, &str, f64)> = angles.iter().map(|&a| (h, "ply", a)).collect();
-            let base = Lam::new(l, w, 32, &plies_toml, &ortho("ply", e, nu, g));
+            let ply = ortho("ply", e, nu, g);
+            let plies: Vec<(f64, &Material, f64)> = angles.iter().map(|&a| (h, &ply, a)).collect();
+            let base = Lam::new(l, w, 32, &plies);
             let p = 3.0 * ply_sum * 1e-4 / l.powi(3);
             let model = measured_ei(&base, p, kga);
             let model_sep = measured_ei(&base.with(SEPARATE_C1), p, kga);
@@ -342,8 +319,8 @@ fn orthotropic_laminates_match_classical_laminate_theory() {
 
 /// A sandwich (stiff faces, soft thick core) where zig-zag kinematics matter.
 fn sandwich() -> Lam {
-    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
-    let mut lam = Lam::new(0.3, 0.02, 2, &[(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)], &mats);
+    let (face, core) = (iso("face", 7.0e10, 0.0, 2700.0), iso("core", 7.0e7, 0.0, 100.0));
+    let mut lam = Lam::new(0.3, 0.02, 2, &[(0.002, &face, 0.0), (0.016, &core, 0.0), (0.002, &face, 0.0)]);
     lam.force = [0.0, -5.0];
     lam
 }
@@ -377,13 +354,12 @@ fn type1_and_type2_differ_on_coarse_meshes_and_converge() {
 #[test]
 fn type2_naive_supports_report_redundant_rows_and_solve() {
     let base = sandwich().elements(4);
-    for (continuity, expect) in [("C0", 4), ("C1", 8)] {
-        let naive = base.with(&format!("connection = \"type2\"\ncontinuity = \"{continuity}\""));
-        let careful = base
-            .with(&format!("connection = \"type2\"\ncontinuity = \"{continuity}\"\nlayer_supports = \"reference\""));
+    for (continuity, expect) in [(Continuity::C0, 4), (Continuity::C1, 8)] {
+        let naive = base.with(Route::new(Connection::Type2, continuity, LayerElements::Auto));
+        let careful = naive.with(naive.route.layer_supports(SupportLayers::Reference));
         let (rn, rc) = (naive.run(), careful.run());
         println!(
-            "type 2 {continuity}: naive rows {} redundant {} dofs {}; careful rows {} redundant {} dofs {}; notices {:?}",
+            "type 2 {continuity:?}: naive rows {} redundant {} dofs {}; careful rows {} redundant {} dofs {}; notices {:?}",
             rn.constraints.rows,
             rn.constraints.redundant,
             rn.dofs,
@@ -471,15 +447,15 @@ fn conflicting_supports_fail_with_the_row_named() {
 fn dof_and_row_counts_of_a_three_layer_beam() {
     let base = sandwich().elements(4);
     let cases = [
-        ("type1", "C1", SEPARATE_C1.to_string(), 144, 120, 0, 24),
-        ("type1", "C0", SEPARATE_C0.to_string(), 144, 104, 0, 40),
+        ("type1", "C1", SEPARATE_C1, 144, 120, 0, 24),
+        ("type1", "C0", SEPARATE_C0, 144, 104, 0, 40),
         // The C0 column on its own coordinates: 10 per node, only the clamp's 10 rows.
-        ("type1", "C0 column", TYPE1_C0.to_string(), 50, 10, 0, 40),
-        ("type2", "C1", "connection = \"type2\"\ncontinuity = \"C1\"".to_string(), 90, 74, 8, 24),
-        ("type2", "C0", TYPE2_C0.to_string(), 90, 54, 4, 40),
+        ("type1", "C0 column", TYPE1_C0, 50, 10, 0, 40),
+        ("type2", "C1", TYPE2_C1, 90, 74, 8, 24),
+        ("type2", "C0", TYPE2_C0, 90, 54, 4, 40),
     ];
     for (connection, continuity, body, raw, rows, redundant, dofs) in cases {
-        let r = base.with(&body).run();
+        let r = base.with(body).run();
         println!(
             "{connection} {continuity}: raw {} rows {} redundant {} dofs {}",
             r.raw_coordinates, r.constraints.rows, r.constraints.redundant, r.dofs

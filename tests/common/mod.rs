@@ -277,3 +277,59 @@ pub fn curved_elastica_tip(l: f64, kappa0: f64, ei: f64, f: [f64; 2]) -> (f64, f
     let (_, x, y) = integrate(k0);
     (x, y)
 }
+
+/// How the layers of a laminated body form it: the `[body]` connection, continuity, layer_elements and
+/// layer_supports, applied to a [`Problem`](laminate_ancf::Problem) by [`Route::apply`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Route {
+    pub connection: laminate_ancf::Connection,
+    pub continuity: laminate_ancf::Continuity,
+    pub layer_elements: laminate_ancf::LayerElements,
+    pub layer_supports: Option<laminate_ancf::SupportLayers>,
+}
+
+impl Route {
+    /// `connection`, `continuity` and `layer_elements`, default layer supports.
+    pub const fn new(
+        connection: laminate_ancf::Connection,
+        continuity: laminate_ancf::Continuity,
+        layer_elements: laminate_ancf::LayerElements,
+    ) -> Self {
+        Route { connection, continuity, layer_elements, layer_supports: None }
+    }
+
+    /// This route with `layer_supports`.
+    pub fn layer_supports(self, layer_supports: laminate_ancf::SupportLayers) -> Self {
+        Route { layer_supports: Some(layer_supports), ..self }
+    }
+
+    /// `problem` with this route's body settings (replacing any set before).
+    pub fn apply(self, problem: laminate_ancf::Problem) -> laminate_ancf::Problem {
+        let mut problem =
+            problem.connection(self.connection).continuity(self.continuity).layer_elements(self.layer_elements);
+        problem.body.layer_supports = self.layer_supports;
+        problem
+    }
+}
+
+/// The scene defaults: type 1, C1, layer elements auto (combined for type 1), default layer supports.
+pub const DEFAULT: Route =
+    Route::new(laminate_ancf::Connection::Type1, laminate_ancf::Continuity::C1, laminate_ancf::LayerElements::Auto);
+/// Type 1, C1, separate layer elements tied by constraint rows.
+pub const SEPARATE_C1: Route =
+    Route::new(laminate_ancf::Connection::Type1, laminate_ancf::Continuity::C1, laminate_ancf::LayerElements::Separate);
+/// Type 1, C1, the multi-layer element.
+pub const COMBINED: Route =
+    Route::new(laminate_ancf::Connection::Type1, laminate_ancf::Continuity::C1, laminate_ancf::LayerElements::Combined);
+/// Type 1, C0 (beam2d: the C0 column kernel; 3D: separate layer elements).
+pub const TYPE1_C0: Route =
+    Route::new(laminate_ancf::Connection::Type1, laminate_ancf::Continuity::C0, laminate_ancf::LayerElements::Auto);
+/// Type 1, C0, separate layer elements.
+pub const SEPARATE_C0: Route =
+    Route::new(laminate_ancf::Connection::Type1, laminate_ancf::Continuity::C0, laminate_ancf::LayerElements::Separate);
+/// Type 2, C1.
+pub const TYPE2_C1: Route =
+    Route::new(laminate_ancf::Connection::Type2, laminate_ancf::Continuity::C1, laminate_ancf::LayerElements::Auto);
+/// Type 2, C0.
+pub const TYPE2_C0: Route =
+    Route::new(laminate_ancf::Connection::Type2, laminate_ancf::Continuity::C0, laminate_ancf::LayerElements::Auto);
