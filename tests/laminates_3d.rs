@@ -1,143 +1,97 @@
 //! Laminates of the spatial elements (issue #4): Beam3D24 (layers along y) and Plate48 (layers along z) with
 //! separate layer elements — connection type 1 or 2, continuity C0 or C1 — against the single layer, the combined
-//! multi-layer element and the planar Beam2D12 laminate, run through scenes. Each test states its reference,
+//! multi-layer element and the planar Beam2D12 laminate, built through the Problem API. Each test states its reference,
 //! source and tolerance.
 
 mod common;
 
-use common::rel;
+use common::{COMBINED, DEFAULT, Route, SEPARATE_C1, TYPE1_C0, TYPE2_C0, TYPE2_C1, rel};
 use laminate_ancf::report::Report;
-use laminate_ancf::{Error, run_scene, scene};
+use laminate_ancf::{
+    Boundary, Connection, Continuity, Error, Integration, Layer, Layup, Material, Plane, Problem, SupportKind,
+    SupportLayers, run_scene, scene,
+};
 
-/// A laminated body scene: `element` "beam3d" or "plate", clamped at x = 0, with loads and probes in `extra`.
+/// A laminated body: `element` "beam3d" or "plate", clamped at x = 0, with its loads and probes.
 #[derive(Clone)]
 struct Body3 {
     element: &'static str,
-    length: f64,
-    width: f64,
-    /// `elements = …` value: "8" for a beam, "[4, 2]" for a plate.
-    elements: String,
-    integration: &'static str,
-    /// (thickness, material, angle in degrees), bottom to top.
-    layers: Vec<(f64, &'static str, f64)>,
-    materials: String,
-    /// Extra `[body]` lines (connection, continuity, layer_elements, layer_supports).
-    body: String,
-    /// Loads and probes.
-    extra: String,
-    steps: usize,
+    problem: Problem,
 }
 
 impl Body3 {
-    fn with(&self, body: &str) -> Self {
-        Body3 { body: body.to_string(), ..self.clone() }
+    fn with(&self, route: Route) -> Self {
+        Body3 { element: self.element, problem: route.apply(self.problem.clone()) }
     }
 
-    fn text(&self) -> String {
-        let mut t = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = {}\ntolerance = 1e-12\n\n[body]\nelement = \"{}\"\n\
-             length = {}\nwidth = {}\nelements = {}\nintegration = \"{}\"\n{}\n",
-            self.steps, self.element, self.length, self.width, self.elements, self.integration, self.body
-        );
-        for (h, m, a) in &self.layers {
-            t += &format!("\n[[body.layers]]\nthickness = {h}\nmaterial = \"{m}\"\nangle = {a}\n");
-        }
-        t += &self.materials;
-        t += "\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n";
-        t += &self.extra;
-        t
+    /// This body with `change` applied to its problem.
+    fn map(&self, change: impl FnOnce(Problem) -> Problem) -> Self {
+        Body3 { element: self.element, problem: change(self.problem.clone()) }
+    }
+
+    /// This body with the layers `layers` (thickness, material, angle in degrees), bottom to top.
+    fn layers(&self, layers: &[(f64, &Material, f64)]) -> Self {
+        let layers = layers.iter().map(|&(h, m, a)| Layer::new(h, m.clone()).at_angle(a)).collect();
+        let mut b = self.clone();
+        b.problem.body.layup = Layup::new(layers);
+        b
     }
 
     fn run(&self) -> Report {
-        let text = self.text();
-        let scene = scene::load_str(&text, "laminate3d.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
-        run_scene(&scene, "laminate3d.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+        run_scene(&self.problem, "laminate3d.toml").unwrap_or_else(|e| panic!("{e}\n{:#?}", self.problem))
     }
 }
 
-fn iso(name: &str, e: f64, nu: f64, rho: f64) -> String {
-    format!("\n[materials.{name}]\nmodel = \"svk\"\nyoungs_modulus = {e:e}\npoisson_ratio = {nu}\ndensity = {rho}\n")
+/// `problem` with the layers `layers`, the clamp at x = 0, full integration, one load step and tolerance 1e-12.
+fn laminated(problem: Problem, layers: &[(f64, &Material, f64)]) -> Problem {
+    let mut problem = problem.integration(Integration::Full).load_steps(1).tolerance(1e-12);
+    for &(h, m, a) in layers {
+        problem = problem.ply(h, m.clone(), a);
+    }
+    problem.clamp(Boundary::XStart)
+}
+
+fn iso(name: &str, e: f64, nu: f64, rho: f64) -> Material {
+    Material::svk(name, e, nu, rho)
 }
 
 /// A T300/5208-like carbon/epoxy ply (as in tests/plate_validation.rs), transversely isotropic in 2–3.
-fn carbon() -> String {
-    "\n[materials.carbon]\nmodel = \"orthotropic\"\nyoungs_modulus = [140e9, 10e9, 10e9]\n\
-     poisson_ratio = [0.3, 0.3, 0.45]\nshear_modulus = [5e9, 5e9, 3.4482758620689653e9]\ndensity = 1600.0\n"
-        .to_string()
+fn carbon() -> Material {
+    Material::orthotropic("carbon", [140e9, 10e9, 10e9], [0.3, 0.3, 0.45], [5e9, 5e9, 3.4482758620689653e9], 1600.0)
 }
 
-/// A beam3d cantilever: tip force `force` at (L, 0, 0), probe "tip" there and "top" at (L, H/2, W/2).
-fn beam(length: f64, width: f64, n: usize, layers: &[(f64, &'static str, f64)], materials: &str) -> Body3 {
+/// A beam3d cantilever: probe "tip" at (L, 0, 0) and "top" at (L, H/2, W/2).
+fn beam(length: f64, width: f64, n: usize, layers: &[(f64, &Material, f64)]) -> Body3 {
     let h: f64 = layers.iter().map(|l| l.0).sum();
-    Body3 {
-        element: "beam3d",
-        length,
-        width,
-        elements: n.to_string(),
-        integration: "full",
-        layers: layers.to_vec(),
-        materials: materials.to_string(),
-        body: String::new(),
-        extra: format!(
-            "\n[[probes]]\nname = \"tip\"\nat = [{length}, 0.0, 0.0]\n\n[[probes]]\nname = \"top\"\n\
-             at = [{length}, {}, {}]\n",
-            0.5 * h,
-            0.5 * width
-        ),
-        steps: 1,
-    }
+    let problem = laminated(Problem::beam3d(length, width, n), layers)
+        .probe("tip", [length, 0.0, 0.0])
+        .probe("top", [length, 0.5 * h, 0.5 * width]);
+    Body3 { element: "beam3d", problem }
 }
 
 fn with_tip_force(b: &Body3, force: [f64; 3]) -> Body3 {
-    let mut b = b.clone();
-    b.extra += &format!(
-        "\n[[loads]]\nkind = \"point\"\nat = [{}, 0.0, 0.0]\nforce = [{}, {}, {}]\n",
-        b.length, force[0], force[1], force[2]
-    );
-    b
+    let length = b.problem.body.length;
+    b.map(|p| p.point_load([length, 0.0, 0.0], force))
 }
 
 fn with_moment(b: &Body3, moment: [f64; 3]) -> Body3 {
-    let mut b = b.clone();
-    b.extra += &format!(
-        "\n[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [{}, {}, {}]\n",
-        moment[0], moment[1], moment[2]
-    );
-    b
+    b.map(|p| p.moment(Boundary::XEnd, moment))
 }
 
 /// A plate cantilever [0, L] × [0, W] clamped at x = 0: probes "corner" at (L, 0, 0) and "corner_top" at
 /// (L, W, H/2).
-fn plate(length: f64, width: f64, grid: [usize; 2], layers: &[(f64, &'static str, f64)], materials: &str) -> Body3 {
+fn plate(length: f64, width: f64, grid: [usize; 2], layers: &[(f64, &Material, f64)]) -> Body3 {
     let h: f64 = layers.iter().map(|l| l.0).sum();
-    Body3 {
-        element: "plate",
-        length,
-        width,
-        elements: format!("[{}, {}]", grid[0], grid[1]),
-        integration: "full",
-        layers: layers.to_vec(),
-        materials: materials.to_string(),
-        body: String::new(),
-        extra: format!(
-            "\n[[probes]]\nname = \"corner\"\nat = [{length}, 0.0, 0.0]\n\n[[probes]]\nname = \"corner_top\"\n\
-             at = [{length}, {width}, {}]\n",
-            0.5 * h
-        ),
-        steps: 1,
-    }
+    let problem = laminated(Problem::plate(length, width, grid), layers)
+        .probe("corner", [length, 0.0, 0.0])
+        .probe("corner_top", [length, width, 0.5 * h]);
+    Body3 { element: "plate", problem }
 }
 
 /// Two point forces f at the tip corners (L, 0, 0) and (L, W, 0) of a plate.
 fn with_corner_forces(p: &Body3, f: [f64; 3]) -> Body3 {
-    let mut p = p.clone();
-    for y in [0.0, p.width] {
-        p.extra += &format!(
-            "\n[[loads]]\nkind = \"point\"\nat = [{}, {y}, 0.0]\nforce = [{}, {}, {}]\n",
-            p.length, f[0], f[1], f[2]
-        );
-    }
-    p
+    let (length, width) = (p.problem.body.length, p.problem.body.width);
+    p.map(|p| p.point_load([length, 0.0, 0.0], f).point_load([length, width, 0.0], f))
 }
 
 fn probe(r: &Report, i: usize) -> Vec<f64> {
@@ -151,13 +105,8 @@ fn rel_vec(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / scale))
 }
 
-const SEPARATE_C1: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"separate\"";
-const COMBINED: &str = "connection = \"type1\"\ncontinuity = \"C1\"\nlayer_elements = \"combined\"";
-const TYPE1_C0: &str = "connection = \"type1\"\ncontinuity = \"C0\"";
-const TYPE2_C1: &str = "connection = \"type2\"\ncontinuity = \"C1\"";
-const TYPE2_C0: &str = "connection = \"type2\"\ncontinuity = \"C0\"";
 /// The four separate-layer layouts, named.
-const LAYOUTS: [(&str, &str); 4] =
+const LAYOUTS: [(&str, Route); 4] =
     [("type1 C1", SEPARATE_C1), ("type1 C0", TYPE1_C0), ("type2 C1", TYPE2_C1), ("type2 C0", TYPE2_C0)];
 
 /// L identical layers (one steel, ν = 0.3) are the single-layer body: type 1 + C1 separate layer elements vs the
@@ -175,8 +124,8 @@ fn identical_layers_equal_the_single_layer() {
     let n = 8;
     let cases = [
         // (name, one-layer scene, nodes, nodes on the clamped edge)
-        ("beam3d", with_tip_force(&beam(l, w, n, &[(h, "steel", 0.0)], &steel), [0.0, -p, 0.0]), n + 1, 1),
-        ("plate", with_corner_forces(&plate(l, 0.2, [4, 2], &[(h, "steel", 0.0)], &steel), [0.0, 0.0, -p]), 15, 3),
+        ("beam3d", with_tip_force(&beam(l, w, n, &[(h, &steel, 0.0)]), [0.0, -p, 0.0]), n + 1, 1),
+        ("plate", with_corner_forces(&plate(l, 0.2, [4, 2], &[(h, &steel, 0.0)]), [0.0, 0.0, -p]), 15, 3),
     ];
     for (what, one, nodes, support_nodes) in cases {
         let single = one.run();
@@ -184,8 +133,8 @@ fn identical_layers_equal_the_single_layer() {
         println!("{what} single layer: {d1:?}, dofs {}", single.dofs);
         assert_eq!(single.dofs, 12 * (nodes - support_nodes));
         for layers in [2usize, 3] {
-            let stack: Vec<(f64, &'static str, f64)> = (0..layers).map(|_| (h / layers as f64, "steel", 0.0)).collect();
-            let lam = Body3 { layers: stack, ..one.clone() }.with(SEPARATE_C1);
+            let stack: Vec<(f64, &Material, f64)> = (0..layers).map(|_| (h / layers as f64, &steel, 0.0)).collect();
+            let lam = one.layers(&stack).with(SEPARATE_C1);
             let r = lam.run();
             let d = probe(&r, 0);
             let err = rel_vec(&d, &d1);
@@ -219,18 +168,15 @@ fn identical_layers_equal_the_single_layer() {
 /// stiffer, by less than 60%.
 #[test]
 fn separate_layers_equal_the_multi_layer_element() {
-    let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0) + &iso("c", 3.0e9, 0.4, 1200.0);
-    let stack = [(0.004, "a", 0.0), (0.01, "c", 0.0), (0.003, "b", 0.0)];
+    let (a, b, c) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0), iso("c", 3.0e9, 0.4, 1200.0));
+    let stack = [(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)];
     let cases = [
-        (
-            "beam3d",
-            with_moment(&with_tip_force(&beam(1.0, 0.03, 6, &stack, &mats), [0.0, -300.0, 40.0]), [2.0, 0.0, 0.0]),
-        ),
-        ("plate", with_corner_forces(&plate(1.0, 0.3, [4, 2], &stack, &mats), [0.0, 0.0, -1000.0])),
+        ("beam3d", with_moment(&with_tip_force(&beam(1.0, 0.03, 6, &stack), [0.0, -300.0, 40.0]), [2.0, 0.0, 0.0])),
+        ("plate", with_corner_forces(&plate(1.0, 0.3, [4, 2], &stack), [0.0, 0.0, -1000.0])),
     ];
     for (what, base) in cases {
-        for integration in ["full", "poisson_split"] {
-            let combined = Body3 { integration, steps: 4, ..base.with(COMBINED) };
+        for (integration, kind) in [("full", Integration::Full), ("poisson_split", Integration::PoissonSplit)] {
+            let combined = base.with(COMBINED).map(|p| p.integration(kind).load_steps(4));
             let separate = combined.with(SEPARATE_C1);
             let (rc, rs) = (combined.run(), separate.run());
             let (dc, ds) = (probe(&rc, 0), probe(&rs, 0));
@@ -264,15 +210,15 @@ fn separate_layers_equal_the_multi_layer_element() {
 
 /// A sandwich (stiff faces, soft thick core, ν = 0) where zig-zag kinematics matter.
 fn sandwich_beam(n: usize) -> Body3 {
-    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
-    let b = beam(0.3, 0.02, n, &[(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)], &mats);
+    let (face, core) = (iso("face", 7.0e10, 0.0, 2700.0), iso("core", 7.0e7, 0.0, 100.0));
+    let b = beam(0.3, 0.02, n, &[(0.002, &face, 0.0), (0.016, &core, 0.0), (0.002, &face, 0.0)]);
     with_tip_force(&b, [0.0, -5.0, 0.0])
 }
 
 /// The sandwich as a plate strip 0.3 × 0.06 m, nx × 1 cells, a line of tip forces.
 fn sandwich_plate(nx: usize) -> Body3 {
-    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
-    let p = plate(0.3, 0.06, [nx, 1], &[(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)], &mats);
+    let (face, core) = (iso("face", 7.0e10, 0.0, 2700.0), iso("core", 7.0e7, 0.0, 100.0));
+    let p = plate(0.3, 0.06, [nx, 1], &[(0.002, &face, 0.0), (0.016, &core, 0.0), (0.002, &face, 0.0)]);
     with_corner_forces(&p, [0.0, 0.0, -7.5])
 }
 
@@ -316,46 +262,38 @@ fn beam3d_c0_laminate_equals_the_beam2d_c0_laminate() {
     let (h1, e1, h2, e2): (f64, f64, f64, f64) = (0.006, 7.0e10, 0.004, 2.1e11);
     let ei: f64 = 1.0e11 * b * (h1 + h2).powi(3) / 12.0;
     let p = 3.0 * ei * 1e-4 / l.powi(3);
-    let text = |element: &str, layout: &str| {
-        let mut s = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = 1\ntolerance = 1e-12\n[body]\nelement = \"{element}\"\n\
-             length = {l}\nwidth = {b}\nelements = 16\n{layout}\n\
-             [[body.layers]]\nthickness = {h1}\nmaterial = \"alu\"\n[[body.layers]]\nthickness = {h2}\nmaterial = \"steel\"\n"
-        );
+    let problem = |element: &str, route: Route| {
+        let mut problem = if element == "beam2d" { Problem::beam2d(l, b, 16) } else { Problem::beam3d(l, b, 16) };
         if element == "beam3d" {
-            s = s.replacen("[[body.layers]]", "integration = \"full\"\n[[body.layers]]", 1); // not the split's κ
+            problem = problem.integration(Integration::Full); // not the split's κ
         }
-        let plane = if element == "beam2d" { "plane = \"stress\"\n" } else { "" };
-        for (name, e) in [("alu", e1), ("steel", e2)] {
-            s += &format!(
-                "[materials.{name}]\nmodel = \"svk\"\nyoungs_modulus = {e}\npoisson_ratio = 0.0\ndensity = 1000.0\n{plane}"
-            );
+        for (h, name, e) in [(h1, "alu", e1), (h2, "steel", e2)] {
+            let material = Material::svk(name, e, 0.0, 1000.0);
+            problem = problem.layer(h, if element == "beam2d" { material.with_plane(Plane::Stress) } else { material });
         }
         let (at, top, force) = if element == "beam2d" {
-            (format!("[{l}, 0.0]"), format!("[{l}, {}]", 0.5 * (h1 + h2)), format!("[0.0, {}]", -p))
+            (vec![l, 0.0], vec![l, 0.5 * (h1 + h2)], vec![0.0, -p])
         } else {
-            (format!("[{l}, 0.0, 0.0]"), format!("[{l}, {}, 0.0]", 0.5 * (h1 + h2)), format!("[0.0, {}, 0.0]", -p))
+            (vec![l, 0.0, 0.0], vec![l, 0.5 * (h1 + h2), 0.0], vec![0.0, -p, 0.0])
         };
-        s += &format!(
-            "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n[[loads]]\nkind = \"point\"\nat = {at}\nforce = {force}\n\
-             [[probes]]\nname = \"tip\"\nat = {at}\n[[probes]]\nname = \"top\"\nat = {top}\n"
-        );
-        s
+        route
+            .apply(problem)
+            .clamp(Boundary::XStart)
+            .point_load(at.clone(), force)
+            .probe("tip", at)
+            .probe("top", top)
+            .load_steps(1)
+            .tolerance(1e-12)
     };
-    let run = |t: String| {
-        let scene = scene::load_str(&t, "same.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
-        run_scene(&scene, "same.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
-    };
-    for layout in [TYPE1_C0, TYPE2_C0] {
-        let (r2, r3) = (run(text("beam2d", layout)), run(text("beam3d", layout)));
+    let run = |p: Problem| run_scene(&p, "same.toml").unwrap_or_else(|e| panic!("{e}\n{p:#?}"));
+    for (layout, route) in [("type1 C0", TYPE1_C0), ("type2 C0", TYPE2_C0)] {
+        let (r2, r3) = (run(problem("beam2d", route)), run(problem("beam3d", route)));
         for i in 0..2 {
             let (d2, d3) = (probe(&r2, i), probe(&r3, i));
             let err = rel(d3[0], d2[0]).max(rel(d3[1], d2[1]));
             println!(
-                "{} probe {i}: beam2d {d2:?} ({} dofs), beam3d {d3:?} ({} dofs), rel. diff {err:.2e}",
-                layout.replace('\n', " "),
-                r2.dofs,
-                r3.dofs
+                "{layout} probe {i}: beam2d {d2:?} ({} dofs), beam3d {d3:?} ({} dofs), rel. diff {err:.2e}",
+                r2.dofs, r3.dofs
             );
             assert!(d3[2].abs() < 1e-12, "out-of-plane motion {}", d3[2]);
             assert!(err < 1e-6, "{layout}: {err:.2e}");
@@ -375,12 +313,14 @@ fn beam3d_c0_laminate_equals_the_beam2d_c0_laminate() {
 fn self_weight_plate_every_layout(grid: [usize; 2]) {
     let (l, w, ply): (f64, f64, f64) = (1.5, 0.3, 0.0005);
     for (name, angles) in [("[0/0/0/0]", [0.0; 4]), ("[0/90/90/0]", [0.0, 90.0, 90.0, 0.0])] {
-        let layers: Vec<(f64, &'static str, f64)> = angles.iter().map(|&a| (ply, "carbon", a)).collect();
-        let mut base = plate(l, w, grid, &layers, &carbon());
-        base.integration = "poisson_split";
-        base.steps = 10;
-        base.extra += "\n[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n";
-        base.extra += &format!("\n[[probes]]\nname = \"corner_yW\"\nat = [{l}, {w}, 0.0]\n");
+        let carbon = carbon();
+        let layers: Vec<(f64, &Material, f64)> = angles.iter().map(|&a| (ply, &carbon, a)).collect();
+        let base = plate(l, w, grid, &layers).map(|p| {
+            p.integration(Integration::PoissonSplit)
+                .load_steps(10)
+                .gravity([0.0, 0.0, -9.81])
+                .probe("corner_yW", [l, w, 0.0])
+        });
         let mut reference = None;
         let mut line = Vec::new();
         for (layout, body) in LAYOUTS.iter().copied().chain([("combined", COMBINED)]) {
@@ -432,10 +372,10 @@ fn self_weight_plate_solves_with_every_layout_fine() {
 /// reported as redundant, same solution as `layer_supports = "reference"` (tolerance 1e-9 relative).
 #[test]
 fn dof_and_row_counts_and_naive_type2_supports() {
-    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
-    let stack = [(0.002, "face", 0.0), (0.016, "core", 0.0), (0.002, "face", 0.0)];
-    let b = with_tip_force(&beam(0.3, 0.02, 4, &stack, &mats), [0.0, -5.0, 0.0]);
-    let p = with_corner_forces(&plate(0.3, 0.06, [2, 1], &stack, &mats), [0.0, 0.0, -7.5]);
+    let (face, core) = (iso("face", 7.0e10, 0.0, 2700.0), iso("core", 7.0e7, 0.0, 100.0));
+    let stack = [(0.002, &face, 0.0), (0.016, &core, 0.0), (0.002, &face, 0.0)];
+    let b = with_tip_force(&beam(0.3, 0.02, 4, &stack), [0.0, -5.0, 0.0]);
+    let p = with_corner_forces(&plate(0.3, 0.06, [2, 1], &stack), [0.0, 0.0, -7.5]);
     // (element, layout, raw, redundant, dofs): beam 5 nodes (1 clamped), plate 6 nodes (2 clamped)
     let cases = [
         (&b, "type1 C1", 24 * 3 * 4, 0, 12 * 4),
@@ -448,8 +388,8 @@ fn dof_and_row_counts_and_naive_type2_supports() {
         (&p, "type2 C0", 12 * 3 * 6, 2 * 3 * 2, 18 * 4),
     ];
     for (body, layout, raw, redundant, dofs) in cases {
-        let text = LAYOUTS.iter().find(|(n, _)| *n == layout).map(|l| l.1).unwrap_or_default();
-        let r = body.with(text).run();
+        let route = LAYOUTS.iter().find(|(n, _)| *n == layout).map_or(DEFAULT, |l| l.1);
+        let r = body.with(route).run();
         println!(
             "{} {layout}: raw {} rows {} redundant {} dofs {}; notices {:?}",
             body.element, r.raw_coordinates, r.constraints.rows, r.constraints.redundant, r.dofs, r.notices
@@ -462,7 +402,7 @@ fn dof_and_row_counts_and_naive_type2_supports() {
         );
         if redundant > 0 {
             assert!(r.notices.iter().any(|n| n.contains("redundant")), "{:?}", r.notices);
-            let careful = body.with(&format!("{text}\nlayer_supports = \"reference\"")).run();
+            let careful = body.with(route.layer_supports(SupportLayers::Reference)).run();
             assert_eq!((careful.constraints.redundant, careful.dofs), (0, r.dofs));
             let (dn, dc) = (probe(&r, 0), probe(&careful, 0));
             assert!(rel_vec(&dn, &dc) < 1e-9, "{dn:?} vs {dc:?}");
@@ -481,11 +421,33 @@ fn dof_and_row_counts_and_naive_type2_supports() {
 /// gets the same keys from the pipeline; a misspelt value is a parse error naming the key.
 #[test]
 fn unsupported_3d_combinations_name_the_key() {
-    let mats = iso("steel", 2.0e11, 0.3, 7800.0);
-    let b = with_tip_force(&beam(1.0, 0.02, 2, &[(0.01, "steel", 0.0), (0.01, "steel", 0.0)], &mats), [0.0, -1.0, 0.0]);
-    let two = [(0.005, "steel", 0.0), (0.005, "steel", 0.0)]; // one layer's C0 "combined" is the plain element
-    let p = with_corner_forces(&plate(1.0, 0.2, [2, 1], &two, &mats), [0.0, 0.0, -1.0]);
-    for body in [&b, &p] {
+    // Scene text on purpose: the keys are rejected while the scene is read. A two-layer steel beam3d and plate.
+    let text = |element: &str, extra: &str| {
+        let (size, layer, tail) = if element == "beam3d" {
+            (
+                "length = 1\nwidth = 0.02\nelements = 2",
+                "0.01",
+                "\n[[probes]]\nname = \"tip\"\nat = [1, 0.0, 0.0]\n\n[[probes]]\nname = \"top\"\nat = [1, 0.01, 0.01]\n\
+                 \n[[loads]]\nkind = \"point\"\nat = [1, 0.0, 0.0]\nforce = [0, -1, 0]\n",
+            )
+        } else {
+            (
+                "length = 1\nwidth = 0.2\nelements = [2, 1]",
+                "0.005", // one layer's C0 "combined" is the plain element
+                "\n[[probes]]\nname = \"corner\"\nat = [1, 0.0, 0.0]\n\n[[probes]]\nname = \"corner_top\"\n\
+                 at = [1, 0.2, 0.005]\n\n[[loads]]\nkind = \"point\"\nat = [1, 0, 0.0]\nforce = [0, 0, -1]\n\
+                 \n[[loads]]\nkind = \"point\"\nat = [1, 0.2, 0.0]\nforce = [0, 0, -1]\n",
+            )
+        };
+        let layer = format!("\n[[body.layers]]\nthickness = {layer}\nmaterial = \"steel\"\nangle = 0\n");
+        format!(
+            "[analysis]\nkind = \"static\"\nload_steps = 1\ntolerance = 1e-12\n\n[body]\nelement = \"{element}\"\n\
+             {size}\nintegration = \"full\"\n{extra}\n{layer}{layer}\n[materials.steel]\nmodel = \"svk\"\n\
+             youngs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\n\n[[supports]]\nat = \"x=0\"\n\
+             kind = \"clamped\"\n{tail}"
+        )
+    };
+    for element in ["beam3d", "plate"] {
         let cases = [
             ("connection = \"type2\"\nlayer_elements = \"combined\"", "body.layer_elements"),
             ("continuity = \"C0\"\nlayer_elements = \"combined\"", "body.layer_elements"),
@@ -493,21 +455,21 @@ fn unsupported_3d_combinations_name_the_key() {
             ("connection = \"type3\"", "body.connection"),
         ];
         for (extra, key) in cases {
-            let text = body.with(extra).text();
+            let text = text(element, extra);
             match scene::load_str(&text, "bad3d.toml") {
                 Err(Error::SceneValue { key: k, message, .. }) => {
-                    println!("{} {key}: {message}", body.element);
+                    println!("{element} {key}: {message}");
                     assert_eq!(k, key, "{message}");
                 }
                 Err(other) => {
-                    println!("{} {key}: {other}", body.element);
+                    println!("{element} {key}: {other}");
                     assert!(other.to_string().contains(key.rsplit('.').next().unwrap_or(key)), "{other}");
                 }
-                Ok(_) => panic!("{}: `{extra}` should be rejected", body.element),
+                Ok(_) => panic!("{element}: `{extra}` should be rejected"),
             }
         }
         // a problem edited in code after lowering: the run validates it and names the key too
-        let mut s = scene::load_str(&body.text(), "ok.toml").expect("valid scene");
+        let mut s = scene::load_str(&text(element, ""), "ok.toml").expect("valid scene");
         s.body.continuity = laminate_ancf::problem::Continuity::C0;
         s.body.layer_elements = laminate_ancf::problem::LayerElements::Combined;
         match run_scene(&s, "edited.toml") {
@@ -527,30 +489,31 @@ fn unsupported_3d_combinations_name_the_key() {
 /// through-thickness fibre: measured 36 DOFs fewer and 9% stiffer before that rule).
 #[test]
 fn simply_supported_plate_layouts_agree() {
-    let mats = iso("a", 7.0e10, 0.33, 2700.0) + &iso("b", 2.1e11, 0.3, 7800.0);
-    let mut p = plate(1.0, 1.0, [4, 4], &[(0.006, "a", 0.0), (0.004, "b", 0.0)], &mats);
-    p.extra = "\n[[probes]]\nname = \"centre\"\nat = [0.5, 0.5, 0.0]\n\n[[loads]]\nkind = \"gravity\"\n\
-               acceleration = [0.0, 0.0, -9.81]\n"
-        .to_string();
-    for edge in ["x=L", "y=0", "y=W"] {
-        p.extra += &format!("\n[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n");
+    let (a, b) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0));
+    let mut p = laminated(Problem::plate(1.0, 1.0, [4, 4]), &[(0.006, &a, 0.0), (0.004, &b, 0.0)])
+        .probe("centre", [0.5, 0.5, 0.0])
+        .gravity([0.0, 0.0, -9.81]);
+    p.supports[0].kind = SupportKind::SimplySupported;
+    for edge in [Boundary::XEnd, Boundary::YStart, Boundary::YEnd] {
+        p = p.simply_support(edge);
     }
-    let text = p.text().replace("kind = \"clamped\"", "kind = \"simply_supported\"");
-    let run = |body: &str| {
-        let t = text.replacen("integration = \"full\"\n", &format!("integration = \"full\"\n{body}\n"), 1);
-        let scene = scene::load_str(&t, "ss.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
-        run_scene(&scene, "ss.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
+    let run = |route: Route| {
+        let p = route.apply(p.clone());
+        run_scene(&p, "ss.toml").unwrap_or_else(|e| panic!("{e}\n{p:#?}"))
     };
     let combined = run(COMBINED);
-    let careful = run(&format!("{TYPE2_C1}\nlayer_supports = \"reference\""));
+    let careful = run(TYPE2_C1.layer_supports(SupportLayers::Reference));
     // (layout, its reference run, tolerance)
-    let cases = [(SEPARATE_C1, &combined, 1e-9), (TYPE2_C1, &careful, 1e-9), (TYPE2_C1, &combined, 0.1)];
-    for (body, reference, tol) in cases {
-        let r = run(body);
+    let cases = [
+        ("type1 C1 separate", SEPARATE_C1, &combined, 1e-9),
+        ("type2 C1", TYPE2_C1, &careful, 1e-9),
+        ("type2 C1", TYPE2_C1, &combined, 0.1),
+    ];
+    for (body, route, reference, tol) in cases {
+        let r = run(route);
         let (w, wr) = (probe(&r, 0)[2], probe(reference, 0)[2]);
         println!(
-            "SS plate {}: w_c = {w:.9e} (reference {wr:.9e}, rel. diff {:.2e}), {} dofs, {} rows, {} redundant",
-            body.replace('\n', " "),
+            "SS plate {body}: w_c = {w:.9e} (reference {wr:.9e}, rel. diff {:.2e}), {} dofs, {} rows, {} redundant",
             rel(w, wr),
             r.dofs,
             r.constraints.rows,
@@ -575,32 +538,37 @@ fn simply_supported_plate_layouts_agree() {
 /// before that rule.)
 #[test]
 fn naive_pinned_supports_leave_the_section_free() {
-    let mats = iso("face", 7.0e10, 0.0, 2700.0) + &iso("core", 7.0e7, 0.0, 100.0);
-    let layers = "[[body.layers]]\nthickness = 0.002\nmaterial = \"face\"\n[[body.layers]]\nthickness = 0.016\n\
-                  material = \"core\"\n[[body.layers]]\nthickness = 0.002\nmaterial = \"face\"\n";
+    let (face, core) = (iso("face", 7.0e10, 0.0, 2700.0), iso("core", 7.0e7, 0.0, 100.0));
     for (element, at, force) in
-        [("beam2d", "[0.15, 0.0]", "[0.0, -5.0]"), ("beam3d", "[0.15, 0.0, 0.0]", "[0.0, -5.0, 0.0]")]
+        [("beam2d", vec![0.15, 0.0], vec![0.0, -5.0]), ("beam3d", vec![0.15, 0.0, 0.0], vec![0.0, -5.0, 0.0])]
     {
-        for continuity in ["C1", "C0"] {
-            let run = |supports: &str| {
-                let t = format!(
-                    "[analysis]\nkind = \"static\"\nload_steps = 1\ntolerance = 1e-12\n[body]\nelement = \"{element}\"\n\
-                     length = 0.3\nwidth = 0.02\nelements = 8\nconnection = \"type2\"\ncontinuity = \"{continuity}\"\n\
-                     layer_supports = \"{supports}\"\n{layers}{mats}\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\
-                     [[supports]]\nat = \"x=L\"\nkind = \"pinned\"\n[[loads]]\nkind = \"point\"\nat = {at}\n\
-                     force = {force}\n[[probes]]\nname = \"mid\"\nat = {at}\n"
-                );
-                let s = scene::load_str(&t, "pinned.toml").unwrap_or_else(|e| panic!("{e}\n{t}"));
-                run_scene(&s, "pinned.toml").unwrap_or_else(|e| panic!("{e}\n{t}"))
+        for continuity in [Continuity::C1, Continuity::C0] {
+            let run = |supports: SupportLayers| {
+                let body =
+                    if element == "beam2d" { Problem::beam2d(0.3, 0.02, 8) } else { Problem::beam3d(0.3, 0.02, 8) };
+                let p = body
+                    .connection(Connection::Type2)
+                    .continuity(continuity)
+                    .layer_supports(supports)
+                    .layer(0.002, face.clone())
+                    .layer(0.016, core.clone())
+                    .layer(0.002, face.clone())
+                    .clamp(Boundary::XStart)
+                    .pin(Boundary::XEnd)
+                    .point_load(at.clone(), force.clone())
+                    .probe("mid", at.clone())
+                    .load_steps(1)
+                    .tolerance(1e-12);
+                run_scene(&p, "pinned.toml").unwrap_or_else(|e| panic!("{e}\n{p:#?}"))
             };
-            let (naive, careful) = (run("every_layer"), run("reference"));
+            let (naive, careful) = (run(SupportLayers::EveryLayer), run(SupportLayers::Reference));
             let (dn, dc) = (probe(&naive, 0), probe(&careful, 0));
             println!(
-                "{element} type2 {continuity} clamped-pinned: every_layer {dn:?} ({} dofs), reference {dc:?} ({} dofs)",
+                "{element} type2 {continuity:?} clamped-pinned: every_layer {dn:?} ({} dofs), reference {dc:?} ({} dofs)",
                 naive.dofs, careful.dofs
             );
-            assert_eq!(naive.dofs, careful.dofs, "{element} {continuity}");
-            assert!(rel_vec(&dn, &dc) < 1e-9, "{element} {continuity}: {dn:?} vs {dc:?}");
+            assert_eq!(naive.dofs, careful.dofs, "{element} {continuity:?}");
+            assert!(rel_vec(&dn, &dc) < 1e-9, "{element} {continuity:?}: {dn:?} vs {dc:?}");
         }
     }
 }
@@ -611,16 +579,15 @@ fn naive_pinned_supports_leave_the_section_free() {
 /// rigid-body kinematics; exact (an error, not a number).
 #[test]
 fn free_torsion_of_a_tied_laminate_is_reported() {
-    let mats = iso("steel", 2.0e11, 0.0, 7800.0);
-    for (layers, body) in [(1, ""), (3, TYPE2_C1), (3, TYPE1_C0)] {
-        let stack: Vec<(f64, &'static str, f64)> = (0..layers).map(|_| (0.02 / layers as f64, "steel", 0.0)).collect();
-        let mut b = with_tip_force(&beam(0.3, 0.02, 4, &stack, &mats), [0.0, -5.0, 0.0]);
-        b.extra += "\n[[supports]]\nat = \"x=L\"\nkind = \"pinned\"\n";
-        let text = b.with(body).text().replace("kind = \"clamped\"", "kind = \"pinned\"");
-        let s = scene::load_str(&text, "free.toml").expect("valid scene");
+    let steel = iso("steel", 2.0e11, 0.0, 7800.0);
+    for (layers, body, route) in [(1, "", DEFAULT), (3, "type2 C1", TYPE2_C1), (3, "type1 C0", TYPE1_C0)] {
+        let stack: Vec<(f64, &Material, f64)> = (0..layers).map(|_| (0.02 / layers as f64, &steel, 0.0)).collect();
+        let mut b = with_tip_force(&beam(0.3, 0.02, 4, &stack), [0.0, -5.0, 0.0]).with(route).problem;
+        b.supports[0].kind = SupportKind::Pinned;
+        let s = b.pin(Boundary::XEnd);
         match run_scene(&s, "free.toml") {
             Err(e @ Error::RigidBodyMotion { .. }) => {
-                println!("{layers} layer(s) {}: {e}", body.replace('\n', " "));
+                println!("{layers} layer(s) {body}: {e}");
                 assert!(e.to_string().contains("rotation about x"), "{e}");
             }
             other => panic!("{layers} layers {body}: expected a free rotation, got {:?}", other.map(|r| r.dofs)),
