@@ -1,5 +1,5 @@
-//! Beam3D24 (BE24) cantilevers against beam theory, the elastica and the planar Beam2D12, through the scene
-//! contract (`element = "beam3d"`). Each test states its reference, source and tolerance.
+//! Beam3D24 (BE24) cantilevers against beam theory, the elastica and the planar Beam2D12, built through the
+//! Problem API (the scene contract `element = "beam3d"` in `beam3d_scene_contract`). Each test states its reference, source and tolerance.
 //!
 //! Poisson locking: with ν = 0.3 the plain continuum (`integration = "full"`) is too stiff in bending because the
 //! cross-section vectors r_y, r_z cannot vary over the section; `"poisson_split"` (ν = 0 part on the full rule,
@@ -11,7 +11,7 @@ mod common;
 
 use common::{elastica_tip, rectangle_torsion_constant, rel, timoshenko_tip_deflection};
 use laminate_ancf::report::Report;
-use laminate_ancf::{run_scene, scene};
+use laminate_ancf::{Boundary, Integration, Load, Material, Plane, Problem, run_scene, scene};
 
 const E: f64 = 2.0e11;
 const NU: f64 = 0.3;
@@ -23,7 +23,7 @@ fn cowper(nu: f64) -> f64 {
 }
 
 /// A clamped beam3d cantilever of length `l`, thickness `h` (y), width `b` (z), one isotropic layer, with the given
-/// extra TOML (loads) and a probe "tip" at (l, 0, 0).
+/// loads and a probe "tip" at (l, 0, 0).
 #[allow(clippy::too_many_arguments)]
 fn cantilever(
     l: f64,
@@ -33,44 +33,25 @@ fn cantilever(
     steps: usize,
     integration: &str,
     nu: f64,
-    loads: &str,
+    loads: &[Load],
 ) -> Report {
-    let text = format!(
-        r#"
-[analysis]
-kind = "static"
-load_steps = {steps}
+    let mut problem = Problem::beam3d(l, b, elements)
+        .integration(rule(integration))
+        .layer(h, Material::svk("steel", E, nu, RHO))
+        .clamp(Boundary::XStart)
+        .probe("tip", [l, 0.0, 0.0])
+        .load_steps(steps);
+    problem.loads.extend_from_slice(loads);
+    run_scene(&problem, "beam3d.toml").expect("solves")
+}
 
-[body]
-element = "beam3d"
-length = {l}
-width = {b}
-elements = {elements}
-integration = "{integration}"
-
-[[body.layers]]
-thickness = {h}
-material = "steel"
-
-[materials.steel]
-model = "svk"
-youngs_modulus = {E}
-poisson_ratio = {nu}
-density = {RHO}
-
-[[supports]]
-at = "x=0"
-kind = "clamped"
-
-{loads}
-
-[[probes]]
-name = "tip"
-at = [{l}, 0.0, 0.0]
-"#
-    );
-    let scene = scene::load_str(&text, "beam3d.toml").expect("valid scene");
-    run_scene(&scene, "beam3d.toml").expect("solves")
+/// The integration rule named as in a scene (`"full"`, `"poisson_split"`).
+fn rule(name: &str) -> Integration {
+    match name {
+        "full" => Integration::Full,
+        "poisson_split" => Integration::PoissonSplit,
+        _ => panic!("no integration rule {name:?} in these tests"),
+    }
 }
 
 fn tip(report: &Report) -> [f64; 3] {
@@ -83,8 +64,8 @@ fn tip_rotation(report: &Report) -> [f64; 3] {
     [r[0], r[1], r[2]]
 }
 
-fn point_load(l: f64, f: [f64; 3]) -> String {
-    format!("[[loads]]\nkind = \"point\"\nat = [{l}, 0.0, 0.0]\nforce = [{}, {}, {}]", f[0], f[1], f[2])
+fn point_load(l: f64, f: [f64; 3]) -> [Load; 1] {
+    [Load::Point { at: vec![l, 0.0, 0.0], force: f.to_vec() }]
 }
 
 /// (error with the remedy, error without it) of `measure` against `reference`.
@@ -164,7 +145,7 @@ fn gravity_matches_beam_theory() {
     let q = RHO * g_acc * b * h;
     let gmod = E / (2.0 * (1.0 + NU));
     let reference = q * l.powi(4) / (8.0 * E * i) + q * l * l / (2.0 * cowper(NU) * gmod * b * h);
-    let loads = format!("[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, {}, 0.0]", -g_acc);
+    let loads = [Load::Gravity { acceleration: vec![0.0, -g_acc, 0.0] }];
     let (es, ef) = both(reference, |integ| -tip(&cantilever(l, h, b, 16, 1, integ, NU, &loads))[1], "gravity");
     assert!(es.abs() < 0.02, "poisson_split error {es:.3e}");
     assert!(ef < -0.2, "expected Poisson locking without the remedy, error {ef:.3e}");
@@ -183,7 +164,7 @@ fn torque_matches_saint_venant_torsion_of_a_square() {
     assert!(rel(j / a.powi(4), 0.1406) < 1e-3, "torsion constant {}", j / a.powi(4));
     let t = g * j * 1e-4 / l;
     let reference = t * l / (g * j);
-    let loads = format!("[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [{t}, 0.0, 0.0]");
+    let loads = [Load::Moment { at: Boundary::XEnd, moment: vec![t, 0.0, 0.0] }];
     let (es, ef) =
         both(reference, |integ| tip_rotation(&cantilever(l, a, a, 16, 1, integ, NU, &loads))[0], "torque, square");
     assert!(es.abs() < 0.02, "poisson_split error {es:.3e}");
@@ -198,7 +179,7 @@ fn torque_matches_saint_venant_torsion_of_a_square() {
     let (h, b) = (a, 2.0 * a);
     let j2 = rectangle_torsion_constant(b, h);
     let t2 = g * j2 * 1e-4 / l;
-    let loads2 = format!("[[loads]]\nkind = \"moment\"\nat = \"x=L\"\nmoment = [{t2}, 0.0, 0.0]");
+    let loads2 = [Load::Moment { at: Boundary::XEnd, moment: vec![t2, 0.0, 0.0] }];
     let th2 = tip_rotation(&cantilever(l, h, b, 16, 1, "poisson_split", NU, &loads2))[0];
     let e2 = (th2 - t2 * l / (g * j2)) / (t2 * l / (g * j2));
     println!("torque, 2:1 rectangle (limitation, no warping in BE24): poisson_split error {:+.2}%", 100.0 * e2);
@@ -241,44 +222,27 @@ fn large_deflection_matches_elastica_in_and_out_of_plane() {
 fn beam2d12_and_beam3d24_laminates_agree() {
     let (l, b): (f64, f64) = (1.0, 0.02);
     let layers = [(0.004, 7.0e10), (0.008, 2.0e11), (0.006, 1.2e11)];
-    let text = |element: &str, p: f64, steps: usize| {
-        let mut s = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = {steps}\n[body]\nelement = \"{element}\"\nlength = {l}\n\
-             width = {b}\nelements = 16\n"
-        );
+    let problem = |element: &str, p: f64, steps: usize| {
+        let mut problem = if element == "beam2d" { Problem::beam2d(l, b, 16) } else { Problem::beam3d(l, b, 16) };
         // The plain continuum on both sides: with ν = 0 nothing locks, and the split's shear correction κ would
         // make BE24 a different (Timoshenko-corrected) model from the planar continuum.
         if element == "beam3d" {
-            s += "integration = \"full\"\n";
+            problem = problem.integration(Integration::Full);
         }
-        for (k, (t, _)) in layers.iter().enumerate() {
-            s += &format!("[[body.layers]]\nthickness = {t}\nmaterial = \"m{k}\"\n");
+        for (k, &(t, e)) in layers.iter().enumerate() {
+            let material = Material::svk(format!("m{k}"), e, 0.0, 1000.0);
+            problem = problem.layer(t, if element == "beam2d" { material.with_plane(Plane::Stress) } else { material });
         }
-        for (k, (_, e)) in layers.iter().enumerate() {
-            let plane = if element == "beam2d" { "plane = \"stress\"\n" } else { "" };
-            s += &format!(
-                "[materials.m{k}]\nmodel = \"svk\"\nyoungs_modulus = {e}\npoisson_ratio = 0.0\ndensity = 1000.0\n{plane}"
-            );
-        }
-        let (at, force) = if element == "beam2d" {
-            (format!("[{l}, 0.0]"), format!("[0.0, {}]", -p))
-        } else {
-            (format!("[{l}, 0.0, 0.0]"), format!("[0.0, {}, 0.0]", -p))
-        };
-        s += &format!(
-            "[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n[[loads]]\nkind = \"point\"\nat = {at}\nforce = {force}\n"
-        );
-        s += &format!("[[probes]]\nname = \"tip\"\nat = {at}\n");
-        s
+        let (at, force) =
+            if element == "beam2d" { (vec![l, 0.0], vec![0.0, -p]) } else { (vec![l, 0.0, 0.0], vec![0.0, -p, 0.0]) };
+        problem.clamp(Boundary::XStart).point_load(at.clone(), force).probe("tip", at).load_steps(steps)
     };
     // E I of the laminate about its neutral axis, for the load scale only
     let ei: f64 = 1.0e11 * b * 0.018f64.powi(3) / 12.0;
     for (delta_over_l, steps, tol) in [(1e-4, 1, 1e-6), (0.3, 10, 1e-5)] {
         let p = 3.0 * ei * delta_over_l / l.powi(3);
         let run = |element: &str| {
-            let t = text(element, p, steps);
-            let scene = scene::load_str(&t, "agree.toml").expect("valid scene");
-            run_scene(&scene, "agree.toml").expect("solves").probes[0].displacement.clone()
+            run_scene(&problem(element, p, steps), "agree.toml").expect("solves").probes[0].displacement.clone()
         };
         let (d2, d3) = (run("beam2d"), run("beam3d"));
         println!("agreement at δ/L ≈ {delta_over_l}: beam2d {d2:?}, beam3d {d3:?}");
@@ -301,16 +265,15 @@ fn orthotropic_ply_bending_follows_the_fibre_angle() {
     for (angle, ex, gxy) in [(0.0, e1, g12), (90.0, e2, g23)] {
         let p = 3.0 * ex * i * 1e-4 / l.powi(3);
         let reference = timoshenko_tip_deflection(p, l, ex, i, 5.0 / 6.0, gxy, b * h);
-        let text = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = 1\n[body]\nelement = \"beam3d\"\nlength = {l}\nwidth = {b}\n\
-             elements = 16\nintegration = \"poisson_split\"\n[[body.layers]]\nthickness = {h}\nmaterial = \"ply\"\n\
-             angle = {angle}\n[materials.ply]\nmodel = \"orthotropic\"\nyoungs_modulus = [{e1}, {e2}, {e2}]\n\
-             poisson_ratio = [0.3, 0.3, 0.4]\nshear_modulus = [{g12}, {g12}, {g23}]\ndensity = 1600.0\n\
-             [[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n{}\n[[probes]]\nname = \"tip\"\nat = [{l}, 0.0, 0.0]\n",
-            point_load(l, [0.0, -p, 0.0])
-        );
-        let scene = scene::load_str(&text, "ply.toml").expect("valid scene");
-        let report = run_scene(&scene, "ply.toml").expect("solves");
+        let ply = Material::orthotropic("ply", [e1, e2, e2], [0.3, 0.3, 0.4], [g12, g12, g23], 1600.0);
+        let mut problem = Problem::beam3d(l, b, 16)
+            .integration(Integration::PoissonSplit)
+            .ply(h, ply, angle)
+            .clamp(Boundary::XStart)
+            .probe("tip", [l, 0.0, 0.0])
+            .load_steps(1);
+        problem.loads.extend(point_load(l, [0.0, -p, 0.0]));
+        let report = run_scene(&problem, "ply.toml").expect("solves");
         let err = (-tip(&report)[1] - reference) / reference;
         println!(
             "orthotropic ply at {angle}°: tip {:.6e}, reference {reference:.6e}, error {:+.3}%",
@@ -372,7 +335,6 @@ fn beam3d_scene_contract() {
 fn poisson_split_with_more_layers() {
     use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
     use laminate_ancf::runtime::element::{Beam3d24, Beam3dOptions, PoissonSampling};
-    use laminate_ancf::runtime::kernel::Integration;
     use laminate_ancf::runtime::kernel::generic;
     use laminate_ancf::runtime::model::{Body, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support};
     use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
@@ -384,20 +346,13 @@ fn poisson_split_with_more_layers() {
     let (lambda, mu) = (E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU)), E / (2.0 * (1.0 + NU)));
     for layers in [1usize, 2, 3, 4] {
         // through the scene (NeutralAxis)
-        let mut text = format!(
-            "[analysis]\nkind = \"static\"\nload_steps = 1\n[body]\nelement = \"beam3d\"\nlength = {l}\nwidth = {b}\n\
-             elements = 16\nintegration = \"poisson_split\"\n"
-        );
+        let mut problem = Problem::beam3d(l, b, 16).integration(Integration::PoissonSplit);
         for _ in 0..layers {
-            text += &format!("[[body.layers]]\nthickness = {}\nmaterial = \"steel\"\n", h / layers as f64);
+            problem = problem.layer(h / layers as f64, Material::svk("steel", E, NU, RHO));
         }
-        text += &format!(
-            "[materials.steel]\nmodel = \"svk\"\nyoungs_modulus = {E}\npoisson_ratio = {NU}\ndensity = {RHO}\n\
-             [[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n{}\n[[probes]]\nname = \"tip\"\nat = [{l}, 0.0, 0.0]\n",
-            point_load(l, [0.0, -p, 0.0])
-        );
-        let scene = scene::load_str(&text, "layers.toml").expect("valid scene");
-        let d = -tip(&run_scene(&scene, "layers.toml").expect("solves"))[1];
+        let mut problem = problem.clamp(Boundary::XStart).probe("tip", [l, 0.0, 0.0]).load_steps(1);
+        problem.loads.extend(point_load(l, [0.0, -p, 0.0]));
+        let d = -tip(&run_scene(&problem, "layers.toml").expect("solves"))[1];
         let err_na = (d - reference) / reference;
         // through the library with per-layer-centre sampling
         let layer = Layer {
