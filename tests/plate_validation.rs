@@ -17,7 +17,7 @@ use laminate_ancf::runtime::model::{
     Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support as PlateSupport,
 };
 use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
-use laminate_ancf::{run_scene, scene};
+use laminate_ancf::{Boundary, Integration, LayerElements, Material, Problem, run_scene, scene};
 
 const E: f64 = 2.1e11;
 const NU: f64 = 0.3;
@@ -125,7 +125,39 @@ fn strip_cantilever_gravity() {
     assert!(errors[0] > 0.1, "the full rule should lock visibly (error {:.3e})", errors[0]);
 }
 
-/// A scene for a plate; `extra` holds supports, loads and probes.
+/// A plate problem on [0, `l`] × [0, `w`] with the layers `layers` (thickness, material, angle in degrees), bottom
+/// to top, and no supports, loads or probes yet.
+fn plate(
+    l: f64,
+    w: f64,
+    elements: [usize; 2],
+    integration: &str,
+    layers: &[(f64, &Material, f64)],
+    steps: usize,
+) -> Problem {
+    let integration = match integration {
+        "full" => Integration::Full,
+        "poisson_split" => Integration::PoissonSplit,
+        _ => panic!("no integration rule {integration:?} in these tests"),
+    };
+    let mut problem = Problem::plate(l, w, elements).integration(integration).load_steps(steps);
+    for &(h, m, a) in layers {
+        problem = problem.ply(h, m.clone(), a);
+    }
+    problem
+}
+
+/// The steel of these tests as a scene material.
+fn steel_material() -> Material {
+    Material::svk("steel", E, NU, RHO)
+}
+
+/// [`CARBON`] as a scene material.
+fn carbon_material() -> Material {
+    Material::orthotropic("carbon", CARBON.youngs_modulus, CARBON.poisson_ratio, CARBON.shear_modulus, CARBON.density)
+}
+
+/// A plate scene (for the scene-error test); `extra` holds supports, loads and probes.
 fn plate_scene(
     l: f64,
     w: f64,
@@ -189,8 +221,8 @@ const CARBON: OrthotropicPly = OrthotropicPly {
     density: 1600.0,
 };
 
-/// Simply supported square plate under a uniform load q (self-weight q = ρ g t), a/t = 100, ν = 0.3, run from a
-/// scene (`integration = "poisson_split"`, `simply_supported` on all four edges).
+/// Simply supported square plate under a uniform load q (self-weight q = ρ g t), a/t = 100, ν = 0.3, built as a
+/// Problem (`integration = "poisson_split"`, `simply_supported` on all four edges).
 /// Reference: the Navier double series (Timoshenko & Woinowsky-Krieger §28, eq. 131; 200 × 200 odd terms),
 /// w_centre = 0.00406235 q a⁴/D. Tolerance 2% at 16 × 16 elements with the remedy; the error must fall from 8 × 8
 /// to 16 × 16; the full rule is shown for comparison (it locks, > 10%).
@@ -203,18 +235,15 @@ fn simply_supported_square_plate_matches_navier() {
     let g = q / (RHO * t);
     let reference = navier_uniform_load(q, a, a, d, 0.5 * a, 0.5 * a, 200);
     assert!(rel(reference, 0.00406235 * q * a.powi(4) / d) < 1e-5, "series vs the tabulated coefficient");
-    let layers = format!("[[body.layers]]\nthickness = {t}\nmaterial = \"steel\"");
-    let mut extra = String::new();
-    for edge in ["x=0", "x=L", "y=0", "y=W"] {
-        extra += &format!("[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n\n");
-    }
-    extra += &format!("[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, {}]\n\n", -g);
-    extra += &format!("[[probes]]\nname = \"centre\"\nat = [{}, {}, 0.0]\n", 0.5 * a, 0.5 * a);
+    let steel = steel_material();
     let mut errors = Vec::new();
     for (n, integration) in [(8, "poisson_split"), (16, "poisson_split"), (16, "full")] {
-        let text = plate_scene(a, a, [n, n], integration, &layers, &extra, 1);
-        let s = scene::load_str(&text, "ss_plate.toml").expect("valid scene");
-        let report = run_scene(&s, "ss_plate.toml").expect("solves");
+        let mut problem = plate(a, a, [n, n], integration, &[(t, &steel, 0.0)], 1);
+        for edge in [Boundary::XStart, Boundary::XEnd, Boundary::YStart, Boundary::YEnd] {
+            problem = problem.simply_support(edge);
+        }
+        let problem = problem.gravity([0.0, 0.0, -g]).probe("centre", [0.5 * a, 0.5 * a, 0.0]);
+        let report = run_scene(&problem, "ss_plate.toml").expect("solves");
         let w = -report.probes[0].displacement[2];
         let err = rel(w, reference);
         println!(
@@ -282,7 +311,7 @@ fn orthotropic_strip_matches_clt() {
 }
 
 /// Laminated carbon/epoxy plate cantilever under self-weight, large deflection: 1.5 m × 0.3 m, four 0.5 mm plies
-/// ([0/0/0/0] and [0/90/90/0]), clamped at x = 0, 12 × 2 elements, 10 load steps, run from scenes (type 1 + C1
+/// ([0/0/0/0] and [0/90/90/0]), clamped at x = 0, 12 × 2 elements, 10 load steps, built as Problems (type 1 + C1
 /// multi-layer elements, `poisson_split`). No closed-form reference: the solve must converge, the tip must sag by
 /// more than 10% of the span (large deflection, beyond the linear estimate's validity), the two corners at x = L
 /// must agree (symmetric layups), and the cross-ply laminate (smaller D11) must sag more. Corner deflections are
@@ -294,18 +323,15 @@ fn laminated_cantilever_self_weight_large_deflection() {
     let q = clt_q(e1, e2, CARBON.poisson_ratio[0], CARBON.shear_modulus[0]);
     let mut tips = Vec::new();
     for (name, angles) in [("[0/0/0/0]", [0.0; 4]), ("[0/90/90/0]", [0.0, 90.0, 90.0, 0.0])] {
-        let mut layers = String::new();
-        for th in angles {
-            layers += &format!("[[body.layers]]\nthickness = {ply}\nmaterial = \"carbon\"\nangle = {th}\n\n");
-        }
-        let mut extra = String::from("[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n");
-        extra += "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n\n";
-        extra += &format!("[[probes]]\nname = \"corner_y0\"\nat = [{l}, 0.0, 0.0]\n\n");
-        extra += &format!("[[probes]]\nname = \"corner_yW\"\nat = [{l}, {w}, 0.0]\n\n");
-        extra += &format!("[[probes]]\nname = \"tip_mid\"\nat = [{l}, {}, 0.0]\n", 0.5 * w);
-        let text = plate_scene(l, w, [12, 2], "poisson_split", &layers, &extra, 10);
-        let s = scene::load_str(&text, "laminated_cantilever.toml").expect("valid scene");
-        let report = run_scene(&s, "laminated_cantilever.toml").expect("solves");
+        let carbon = carbon_material();
+        let layers: Vec<(f64, &Material, f64)> = angles.iter().map(|&th| (ply, &carbon, th)).collect();
+        let problem = plate(l, w, [12, 2], "poisson_split", &layers, 10)
+            .clamp(Boundary::XStart)
+            .gravity([0.0, 0.0, -9.81])
+            .probe("corner_y0", [l, 0.0, 0.0])
+            .probe("corner_yW", [l, w, 0.0])
+            .probe("tip_mid", [l, 0.5 * w, 0.0]);
+        let report = run_scene(&problem, "laminated_cantilever.toml").expect("solves");
         let plies: Vec<(f64, [[f64; 3]; 3])> = angles.iter().map(|&th| (ply, clt_qbar(&q, th))).collect();
         let d11 = clt_abd(&plies).2[0][0];
         let linear = CARBON.density * 9.81 * 4.0 * ply * l.powi(4) / (8.0 * d11);
@@ -365,25 +391,16 @@ fn plate_scene_errors_name_the_key() {
 /// (`model/assembly.rs`), so the equality is exact, not a tolerance.
 #[test]
 fn assembly_threads_do_not_change_results() {
-    let layers = "[[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 0.0\n\
-                  [[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 90.0\n\
-                  [[body.layers]]\nthickness = 0.001\nmaterial = \"carbon\"\nangle = 0.0";
-    let mut extra = String::new();
-    for edge in ["x=0", "x=L", "y=0", "y=W"] {
-        extra += &format!("[[supports]]\nat = \"{edge}\"\nkind = \"simply_supported\"\n\n");
+    let carbon = carbon_material();
+    let layers = [(0.001, &carbon, 0.0), (0.001, &carbon, 90.0), (0.001, &carbon, 0.0)];
+    let mut problem = plate(1.0, 1.0, [8, 8], "poisson_split", &layers, 1).layer_elements(LayerElements::Separate);
+    for edge in [Boundary::XStart, Boundary::XEnd, Boundary::YStart, Boundary::YEnd] {
+        problem = problem.simply_support(edge);
     }
-    extra += "[[loads]]\nkind = \"gravity\"\nacceleration = [0.0, 0.0, -9.81]\n\n";
-    extra += "[[probes]]\nname = \"centre\"\nat = [0.37, 0.41, 0.0]\n";
-    let body = "[body]\nlayer_elements = \"separate\"\n";
+    let problem = problem.gravity([0.0, 0.0, -9.81]).probe("centre", [0.37, 0.41, 0.0]);
     let reports: Vec<_> = [1, 2, 3]
         .iter()
-        .map(|threads| {
-            let text = plate_scene(1.0, 1.0, [8, 8], "poisson_split", layers, &extra, 1)
-                .replace("[analysis]\n", &format!("[analysis]\nthreads = {threads}\n"))
-                .replace("[body]\n", body);
-            let s = scene::load_str(&text, "threads.toml").expect("valid scene");
-            run_scene(&s, "threads.toml").expect("solves")
-        })
+        .map(|&threads| run_scene(&problem.clone().threads(threads), "threads.toml").expect("solves"))
         .collect();
     let bits = |r: &laminate_ancf::report::Report| -> Vec<u64> {
         r.probes[0].displacement.iter().map(|v| v.to_bits()).collect()
