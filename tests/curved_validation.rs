@@ -5,82 +5,63 @@ mod common;
 
 use std::f64::consts::PI;
 
-use common::curved_cantilever_tip;
-use laminate_ancf::runtime::element::Beam2d12;
-use laminate_ancf::runtime::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
-use laminate_ancf::runtime::model::{Body, Laminate, Layer, Layout, ReferenceLine};
+use common::{DEFAULT, Route, SEPARATE_C0, SEPARATE_C1, TYPE1_C0, curved_cantilever_tip};
 use laminate_ancf::report::Report;
-use laminate_ancf::{run_scene, scene};
+use laminate_ancf::runtime::element::Beam2d12;
+use laminate_ancf::runtime::kernel::{
+    ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select,
+};
+use laminate_ancf::runtime::model::{Body, Laminate, Layer, Layout, ReferenceLine};
+use laminate_ancf::{Boundary, Load, Material, Plane, Problem, run_scene, scene};
 
 const E: f64 = 2.07e11;
 const R: f64 = 0.5;
 const H: f64 = 0.01;
 const W: f64 = 0.01;
 
-/// A quarter-circle cantilever (R/h = 50, ν = 0), clamped at the arc's start, with `loads` (TOML), probing the
-/// tip's reference line.
-fn quarter_circle(elements: usize, loads: &str) -> Report {
+/// A quarter-circle cantilever (R/h = 50, ν = 0), clamped at the arc's start, with `loads`, probing the tip's
+/// reference line.
+fn quarter_circle(elements: usize, loads: &[Load]) -> Report {
     quarter_circle_steps(elements, 1, loads)
 }
 
-/// The isotropic steel of the quarter circle (ν = 0, plane stress).
-const STEEL: &str =
-    "model = \"svk\"\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.0\ndensity = 7800.0\nplane = \"stress\"";
+/// The isotropic steel of the quarter circle (ν = 0, plane stress), as the material "layer".
+fn steel() -> Material {
+    Material::svk("layer", 2.07e11, 0.0, 7800.0).with_plane(Plane::Stress)
+}
 
 /// [`quarter_circle`] with `steps` load steps.
-fn quarter_circle_steps(elements: usize, steps: usize, loads: &str) -> Report {
-    quarter_circle_with(elements, steps, STEEL, 0.0, loads)
+fn quarter_circle_steps(elements: usize, steps: usize, loads: &[Load]) -> Report {
+    quarter_circle_with(elements, steps, steel(), 0.0, loads)
 }
 
-/// [`quarter_circle_steps`] with the layer's material table `material` (its keys) and fibre `angle`.
-fn quarter_circle_with(elements: usize, steps: usize, material: &str, angle: f64, loads: &str) -> Report {
-    let layer = format!("[[body.layers]]\nthickness = {H}\nmaterial = \"layer\"\nangle = {angle}");
-    quarter_circle_laminate(elements, steps, &layer, material, "", loads)
+/// [`quarter_circle_steps`] with the layer's material `material` and fibre `angle`.
+fn quarter_circle_with(elements: usize, steps: usize, material: Material, angle: f64, loads: &[Load]) -> Report {
+    quarter_circle_laminate(elements, steps, &[(H, material, angle)], DEFAULT, loads)
 }
 
-/// The quarter circle with the `[[body.layers]]` tables `layers` (material "layer" = `material`) and extra
-/// `[body]` keys `body`.
+/// The quarter circle with the layers `layers` (thickness, material, angle in degrees), bottom to top, formed by
+/// `route`.
 fn quarter_circle_laminate(
     elements: usize,
     steps: usize,
-    layers: &str,
-    material: &str,
-    body: &str,
-    loads: &str,
+    layers: &[(f64, Material, f64)],
+    route: Route,
+    loads: &[Load],
 ) -> Report {
     let l = 0.5 * PI * R;
-    let text = format!(
-        r#"
-[analysis]
-kind = "static"
-load_steps = {steps}
+    let mut problem = route.apply(Problem::beam2d(l, W, elements).curved(R));
+    for (h, m, a) in layers {
+        problem = problem.ply(*h, m.clone(), *a);
+    }
+    let mut problem = problem.clamp(Boundary::XStart).probe("tip", [l, 0.0]).load_steps(steps);
+    problem.loads.extend_from_slice(loads);
+    run_scene(&problem, "quarter_circle.toml").expect("solves")
+}
 
-[body]
-element = "beam2d"
-length = {l}
-radius = {R}
-width = {W}
-elements = {elements}
-{body}
-
-{layers}
-
-[materials.layer]
-{material}
-
-[[supports]]
-at = "x=0"
-kind = "clamped"
-
-{loads}
-
-[[probes]]
-name = "tip"
-at = [{l}, 0.0]
-"#
-    );
-    let scene = scene::load_str(&text, "quarter_circle.toml").expect("valid scene");
-    run_scene(&scene, "quarter_circle.toml").expect("solves")
+/// A force `force` at the quarter circle's tip (on its reference line).
+fn tip_force(force: [f64; 2]) -> [Load; 1] {
+    [Load::Point { at: vec![0.5 * PI * R, 0.0], force: force.to_vec() }]
 }
 
 /// Quarter-circle cantilever under a tip force, R/h = 50, ν = 0, tip displacement ≈ 1e-4 R (linear range).
@@ -105,8 +86,7 @@ fn quarter_circle_cantilever_matches_castigliano() {
             "F = {force:?}: Castigliano tip [{:.6e}, {:.6e}] (bending only [{:.6e}, {:.6e}])",
             reference[0], reference[1], bending_only[0], bending_only[1]
         );
-        let loads =
-            format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
+        let loads = tip_force(force);
         let mut errors = Vec::new();
         for n in [1, 2, 4, 8, 16, 32, 64] {
             let report = quarter_circle(n, &loads);
@@ -129,7 +109,7 @@ fn quarter_circle_cantilever_matches_castigliano() {
 /// and every element's elastic force at e = e0 vanishes (tolerance 1e-12 of the force of a 1% stretch).
 #[test]
 fn curved_reference_is_stress_free() {
-    let report = quarter_circle(8, "");
+    let report = quarter_circle(8, &[]);
     let d = &report.probes[0].displacement;
     assert!(d[0].abs() <= 1e-12 * R && d[1].abs() <= 1e-12 * R, "{d:?}");
 
@@ -227,7 +207,7 @@ fn quarter_circle_large_deflection_matches_the_curved_elastica() {
     let (x, y) = common::curved_elastica_tip(0.5 * PI * R, 1.0 / R, ei, [p, 0.0]);
     let reference = [x - R, y - R];
     let size = reference[0].hypot(reference[1]);
-    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{p}, 0.0]", 0.5 * PI * R);
+    let loads = tip_force([p, 0.0]);
     let report = quarter_circle_steps(32, 20, &loads);
     let d = &report.probes[0].displacement;
     let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
@@ -267,15 +247,10 @@ fn orthotropic_fibre_follows_the_tangent() {
     let force = [p, 0.0];
     let reference = curved_cantilever_tip(R, 0.5 * PI, ei, ea, kga, force);
     let size = reference[0].hypot(reference[1]);
-    let ply = format!(
-        "model = \"orthotropic\"\nyoungs_modulus = [{E}, {e2}, {e2}]\npoisson_ratio = [0.0, 0.0, 0.0]\n\
-         shear_modulus = [{g}, {g}, {g}]\ndensity = 1600.0",
-        e2 = 0.1 * E,
-        g = 0.5 * E
-    );
-    let loads =
-        format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
-    let along = quarter_circle_with(32, 1, &ply, 0.0, &loads);
+    let (e2, g) = (0.1 * E, 0.5 * E);
+    let ply = Material::orthotropic("layer", [E, e2, e2], [0.0, 0.0, 0.0], [g, g, g], 1600.0);
+    let loads = tip_force(force);
+    let along = quarter_circle_with(32, 1, ply.clone(), 0.0, &loads);
     let d = &along.probes[0].displacement;
     let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
     println!(
@@ -283,7 +258,7 @@ fn orthotropic_fibre_follows_the_tangent() {
         d[0], d[1], reference[0], reference[1]
     );
     assert!(err < 5e-3, "error {err:.3e}");
-    let across = quarter_circle_with(32, 1, &ply, 90.0, &loads);
+    let across = quarter_circle_with(32, 1, ply, 90.0, &loads);
     let d = &across.probes[0].displacement;
     let ratio = d[0].hypot(d[1]) / size;
     println!("fibre across: |δ| ratio {ratio:.4}");
@@ -301,21 +276,17 @@ fn curved_laminate_layouts_agree() {
     let force = [1e-4 * ei / (R * R), 0.0];
     let reference = curved_cantilever_tip(R, 0.5 * PI, ei, ea, kga, force);
     let size = reference[0].hypot(reference[1]);
-    let layers: String = [0.3, 0.5, 0.2]
-        .iter()
-        .map(|f| format!("[[body.layers]]\nthickness = {}\nmaterial = \"layer\"\n", f * H))
-        .collect();
-    let loads =
-        format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", 0.5 * PI * R, force[0], force[1]);
-    let run = |body: &str| {
-        let report = quarter_circle_laminate(32, 1, &layers, STEEL, body, &loads);
+    let layers: Vec<(f64, Material, f64)> = [0.3, 0.5, 0.2].iter().map(|f| (f * H, steel(), 0.0)).collect();
+    let loads = tip_force(force);
+    let run = |route: Route| {
+        let report = quarter_circle_laminate(32, 1, &layers, route, &loads);
         let d = &report.probes[0].displacement;
         [d[0], d[1]]
     };
-    let c1 = run("continuity = \"C1\"");
-    let c1_separate = run("continuity = \"C1\"\nlayer_elements = \"separate\"");
-    let c0 = run("continuity = \"C0\"");
-    let c0_separate = run("continuity = \"C0\"\nlayer_elements = \"separate\"");
+    let c1 = run(DEFAULT);
+    let c1_separate = run(SEPARATE_C1);
+    let c0 = run(TYPE1_C0);
+    let c0_separate = run(SEPARATE_C0);
     let diff = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) / size;
     println!(
         "C1 combined vs separate {:.2e}, C0 column vs separate {:.2e}",
