@@ -9,17 +9,19 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use common::rectangle_torsion_constant;
+use laminate_ancf::report::{KernelUsed, Report};
 use laminate_ancf::runtime::constraints::{ConstraintRow, DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::runtime::element::{Beam2d12, Beam3d24, Plate48, PlateIntegration};
 use laminate_ancf::runtime::kernel::generic::{Beam3dLayout, GenericBeam3D24Svk, GenericPlate48Svk};
-use laminate_ancf::runtime::kernel::{ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select};
+use laminate_ancf::runtime::kernel::{
+    ElementKind, Geometry, Integration, KernelChoice, KernelKey, MaterialKind, select,
+};
 use laminate_ancf::runtime::model::{
     Body, Connection, Continuity, Edge as PlateEdge, Laminate, Layer, Layout as LayerLayout, Model, ReducedModel,
     ReferenceLine, Support, Support as PlateSupport,
 };
-use laminate_ancf::report::{KernelUsed, Report};
 use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
-use laminate_ancf::{run_scene, scene};
+use laminate_ancf::{BodyKind, Boundary, LayerElements, Load, Material, Plane, Problem, run_scene, scene};
 
 const E: f64 = 2.07e11;
 const R: f64 = 0.5;
@@ -31,72 +33,53 @@ fn quarter() -> f64 {
     0.5 * PI * R
 }
 
-/// A quarter-circle cantilever scene (R = 0.5, clamped at the arc's start, ν = 0 steel) of `element` with
-/// `elements`, the `[[body.layers]]` tables `layers` (materials "steel" and "alu"), `loads` (TOML) in `steps`
-/// load steps and a probe at the tip's reference line.
-fn quarter_circle(element: &str, elements: &str, steps: usize, layers: &str, loads: &str) -> Report {
+/// The quarter circle (R = 0.5) of `element` ("beam2d", "beam3d" or "plate") with `elements` elements along the
+/// arc (plates: `[elements, across]`), no layers yet and the element's default integration; spatial elements get
+/// `full` in [`quarter_circle`] unless one is set.
+fn arc(element: &str, elements: usize, across: usize) -> Problem {
     let l = quarter();
-    // `element` may name the integration of a spatial element after a `|` (default "full"; ignored for beam2d),
-    // then extra `[body]` lines, each after a `|`.
-    let mut parts = element.split('|');
-    let element = parts.next().unwrap_or_default();
-    let rule = parts.next().unwrap_or("full");
-    let extra: Vec<&str> = parts.collect();
-    let integration = format!("integration = \"{rule}\"\n{}", extra.join("\n"));
-    let (integration, tip) = match element {
-        "beam2d" => (extra.join("\n"), format!("[{l}, 0.0]")),
-        "plate" => (integration, format!("[{l}, {}, 0.0]", 0.5 * W)),
-        _ => (integration, format!("[{l}, 0.0, 0.0]")),
+    let body = match element {
+        "beam2d" => Problem::beam2d(l, W, elements),
+        "beam3d" => Problem::beam3d(l, W, elements),
+        "plate" => Problem::plate(l, W, [elements, across]),
+        _ => panic!("no element {element:?}"),
     };
-    let plane = if element == "beam2d" { "plane = \"stress\"" } else { "" };
-    let text = format!(
-        r#"
-[analysis]
-kind = "static"
-load_steps = {steps}
-
-[body]
-element = "{element}"
-length = {l}
-radius = {R}
-width = {W}
-elements = {elements}
-{integration}
-
-{layers}
-
-[materials.steel]
-model = "svk"
-youngs_modulus = {E}
-poisson_ratio = 0.0
-density = 7800.0
-{plane}
-
-[materials.alu]
-model = "svk"
-youngs_modulus = 7.0e10
-poisson_ratio = 0.0
-density = 2700.0
-{plane}
-
-[[supports]]
-at = "x=0"
-kind = "clamped"
-
-{loads}
-
-[[probes]]
-name = "tip"
-at = {tip}
-"#
-    );
-    let scene = scene::load_str(&text, "curved_3d.toml").expect("valid scene");
-    run_scene(&scene, "curved_3d.toml").expect("solves")
+    body.curved(R)
 }
 
-const ONE_LAYER: &str = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"";
-const TWO_LAYERS: &str =
-    "[[body.layers]]\nthickness = 0.006\nmaterial = \"steel\"\n[[body.layers]]\nthickness = 0.004\nmaterial = \"alu\"";
+/// The quarter-circle cantilever `body` (from [`arc`]; clamped at the arc's start, ν = 0 steel) with the layers
+/// `layers` (thickness, material "steel" or "alu"), `loads` in `steps` load steps and a probe at the tip's
+/// reference line.
+fn quarter_circle(body: Problem, steps: usize, layers: &[(f64, &str)], loads: &[Load]) -> Report {
+    let l = quarter();
+    let planar = body.body.kind == BodyKind::Beam2d;
+    let mut problem =
+        if !planar && body.body.integration.is_none() { body.integration(Integration::Full) } else { body };
+    for &(h, name) in layers {
+        let material = match name {
+            "steel" => Material::svk("steel", E, 0.0, 7800.0),
+            "alu" => Material::svk("alu", 7.0e10, 0.0, 2700.0),
+            _ => panic!("no material {name:?}"),
+        };
+        problem = problem.layer(h, if planar { material.with_plane(Plane::Stress) } else { material });
+    }
+    let tip = match problem.body.kind {
+        BodyKind::Beam2d => vec![l, 0.0],
+        BodyKind::Plate => vec![l, 0.5 * W, 0.0],
+        _ => vec![l, 0.0, 0.0],
+    };
+    let mut problem = problem.clamp(Boundary::XStart).probe("tip", tip).load_steps(steps);
+    problem.loads.extend_from_slice(loads);
+    run_scene(&problem, "curved_3d.toml").expect("solves")
+}
+
+/// A point force `force` at `at`.
+fn point(at: &[f64], force: &[f64]) -> [Load; 1] {
+    [Load::Point { at: at.to_vec(), force: force.to_vec() }]
+}
+
+const ONE_LAYER: &[(f64, &str)] = &[(0.01, "steel")];
+const TWO_LAYERS: &[(f64, &str)] = &[(0.006, "steel"), (0.004, "alu")];
 
 /// In-plane tip force on the curved beam3d vs the curved beam2d (same quarter circle, 16 elements, ν = 0, full
 /// integration, plane stress beam2d; one steel layer and a steel/aluminium laminate on the combined element),
@@ -114,10 +97,10 @@ fn curved_beam3d_in_plane_equals_curved_beam2d() {
         for (scale, steps) in [(1e-4, 1), (1.0, 10)] {
             let p = scale * ei / (R * R);
             let at = quarter();
-            let load2 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0]\nforce = [{p}, {p}]");
-            let load3 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [{p}, {p}, 0.0]");
-            let planar = quarter_circle("beam2d", "16", steps, layers, &load2);
-            let spatial = quarter_circle("beam3d", "16", steps, layers, &load3);
+            let load2 = point(&[at, 0.0], &[p, p]);
+            let load3 = point(&[at, 0.0, 0.0], &[p, p, 0.0]);
+            let planar = quarter_circle(arc("beam2d", 16, 1), steps, layers, &load2);
+            let spatial = quarter_circle(arc("beam3d", 16, 1), steps, layers, &load3);
             assert!(spatial.kernel_name.ends_with("-general"), "{}", spatial.kernel_name);
             assert!(spatial.notices.iter().any(|n| n.contains("generic")), "{:?}", spatial.notices);
             let (d2, d3) = (&planar.probes[0].displacement, &spatial.probes[0].displacement);
@@ -181,10 +164,10 @@ fn curved_beam3d_out_of_plane_matches_castigliano_with_the_be24_torsion_constant
         j / ip
     );
     let at = quarter();
-    let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [0.0, 0.0, {p}]");
+    let loads = point(&[at, 0.0, 0.0], &[0.0, 0.0, p]);
     let mut last = (0.0, 0.0);
     for n in [8, 16, 32] {
-        let report = quarter_circle("beam3d", &n.to_string(), 1, ONE_LAYER, &loads);
+        let report = quarter_circle(arc("beam3d", n, 1), 1, ONE_LAYER, &loads);
         let d = &report.probes[0].displacement;
         let rotation = report.probes[0].rotation.clone().unwrap_or_default();
         let (vs_polar, vs_sv) = (d[2] / polar - 1.0, d[2] / saint_venant - 1.0);
@@ -242,9 +225,8 @@ fn cylindrical_plate_strip_equals_curved_beam2d() {
         m.edge_load(PlateEdge::XEnd, [dir[0] * p / W, 0.0, dir[1] * p / W]);
         let e = solve(&m.model, &m.rigid_body_modes(), 1);
         let dp = m.displacement(&e, &[quarter(), 0.5 * W, 0.0]);
-        let loads =
-            format!("[[loads]]\nkind = \"point\"\nat = [{}, 0.0]\nforce = [{}, {}]", quarter(), dir[0] * p, dir[1] * p);
-        let beam = quarter_circle("beam2d", "16", 1, ONE_LAYER, &loads);
+        let loads = point(&[quarter(), 0.0], &[dir[0] * p, dir[1] * p]);
+        let beam = quarter_circle(arc("beam2d", 16, 1), 1, ONE_LAYER, &loads);
         let db = &beam.probes[0].displacement;
         let size = db[0].hypot(db[1]);
         let err = (dp[0] - db[0]).hypot(dp[2] - db[1]).hypot(dp[1]) / size;
@@ -264,21 +246,33 @@ fn cylindrical_plate_strip_equals_curved_beam2d() {
 #[test]
 fn curved_spatial_references_are_stress_free() {
     let at = quarter();
-    let zero3 = format!("[[loads]]\nkind = \"point\"\nat = [{at}, 0.0, 0.0]\nforce = [0.0, 0.0, 0.0]");
-    for (element, elements, layers) in [
-        ("beam3d", "8", ONE_LAYER),
-        ("beam3d", "8", TWO_LAYERS),
-        ("plate", "[8, 2]", ONE_LAYER),
-        ("plate", "[8, 2]", TWO_LAYERS),
-        ("beam3d|poisson_split", "8", TWO_LAYERS),
-        ("plate|poisson_split", "[8, 2]", TWO_LAYERS),
-        ("beam3d|full|layer_elements = \"separate\"", "8", TWO_LAYERS),
-        ("beam3d|full|continuity = \"C0\"", "8", TWO_LAYERS),
-        ("plate|poisson_split|layer_elements = \"separate\"", "[8, 2]", TWO_LAYERS),
-        ("plate|full|continuity = \"C0\"", "[8, 2]", TWO_LAYERS),
-        ("beam3d|full|connection = \"type2\"", "8", ONE_LAYER),
+    let zero3 = point(&[at, 0.0, 0.0], &[0.0, 0.0, 0.0]);
+    let (beam, plate) = (arc("beam3d", 8, 1), arc("plate", 8, 2));
+    let split = Integration::PoissonSplit;
+    for (element, elements, body, layers) in [
+        ("beam3d", "8", beam.clone(), ONE_LAYER),
+        ("beam3d", "8", beam.clone(), TWO_LAYERS),
+        ("plate", "[8, 2]", plate.clone(), ONE_LAYER),
+        ("plate", "[8, 2]", plate.clone(), TWO_LAYERS),
+        ("beam3d|poisson_split", "8", beam.clone().integration(split), TWO_LAYERS),
+        ("plate|poisson_split", "[8, 2]", plate.clone().integration(split), TWO_LAYERS),
+        (
+            "beam3d|full|layer_elements = \"separate\"",
+            "8",
+            beam.clone().layer_elements(LayerElements::Separate),
+            TWO_LAYERS,
+        ),
+        ("beam3d|full|continuity = \"C0\"", "8", beam.clone().continuity(Continuity::C0), TWO_LAYERS),
+        (
+            "plate|poisson_split|layer_elements = \"separate\"",
+            "[8, 2]",
+            plate.clone().integration(split).layer_elements(LayerElements::Separate),
+            TWO_LAYERS,
+        ),
+        ("plate|full|continuity = \"C0\"", "[8, 2]", plate.clone().continuity(Continuity::C0), TWO_LAYERS),
+        ("beam3d|full|connection = \"type2\"", "8", beam.clone().connection(Connection::Type2), ONE_LAYER),
     ] {
-        let report = quarter_circle(element, elements, 1, layers, &zero3);
+        let report = quarter_circle(body, 1, layers, &zero3);
         let d = &report.probes[0].displacement;
         println!("{element} {elements}: {} on {}, tip {d:?}", report.kernel_name, report.dofs);
         assert!(report.kernel_name.ends_with("-general"), "{}", report.kernel_name);
@@ -502,16 +496,17 @@ fn curved_separate_layers_equal_the_combined_element() {
     let ei = E * W * H.powi(3) / 12.0;
     let p = 1e-4 * ei / (R * R);
     let at = quarter();
-    for (element, elements, tip, force) in
-        [("beam3d", "16", "0.0, 0.0", [p, p, 0.0]), ("plate", "[16, 1]", "0.005, 0.0", [p, 0.0, p])]
-    {
-        let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, {tip}]\nforce = {force:?}");
-        let combined = quarter_circle(element, elements, 1, TWO_LAYERS, &loads);
+    for (element, tip, force) in [("beam3d", [at, 0.0, 0.0], [p, p, 0.0]), ("plate", [at, 0.005, 0.0], [p, 0.0, p])] {
+        let loads = point(&tip, &force);
+        let body = arc(element, 16, 1);
+        let combined = quarter_circle(body.clone(), 1, TWO_LAYERS, &loads);
         let dc = &combined.probes[0].displacement;
         let size = dc.iter().map(|v| v * v).sum::<f64>().sqrt();
-        for (extra, tol) in [("layer_elements = \"separate\"", 1e-9), ("continuity = \"C0\"", 1e-2)] {
-            let name = format!("{element}|full|{extra}");
-            let separate = quarter_circle(&name, elements, 1, TWO_LAYERS, &loads);
+        for (extra, separate, tol) in [
+            ("layer_elements = \"separate\"", body.clone().layer_elements(LayerElements::Separate), 1e-9),
+            ("continuity = \"C0\"", body.clone().continuity(Continuity::C0), 1e-2),
+        ] {
+            let separate = quarter_circle(separate, 1, TWO_LAYERS, &loads);
             let ds = &separate.probes[0].displacement;
             let err = dc.iter().zip(ds).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / size;
             println!(
@@ -532,23 +527,24 @@ fn curved_separate_layers_equal_the_combined_element() {
 /// agree to 1e-9 of |δ| (the Newton tolerance's scale; measured 1e-14 … 7e-14).
 #[test]
 fn curved_bodies_solve_the_same_on_generated_and_generic_kernels() {
-    const THREE_LAYERS: &str = "[[body.layers]]\nthickness = 0.003\nmaterial = \"steel\"\n[[body.layers]]\nthickness = 0.004\n\
-                                material = \"alu\"\n[[body.layers]]\nthickness = 0.003\nmaterial = \"steel\"";
+    const THREE_LAYERS: &[(f64, &str)] = &[(0.003, "steel"), (0.004, "alu"), (0.003, "steel")];
     let ei = E * W * H.powi(3) / 12.0;
     let p = ei / (R * R);
     let at = quarter();
+    let (beam2d, split) = (arc("beam2d", 16, 1), Integration::PoissonSplit);
+    let (beam3d, plate) = (arc("beam3d", 16, 1).integration(split), arc("plate", 16, 1).integration(split));
     let cases = [
-        ("beam2d|full", "16", ONE_LAYER, "0.0", format!("[{p}, {p}]")),
-        ("beam2d|full", "16", TWO_LAYERS, "0.0", format!("[{p}, {p}]")),
-        ("beam2d|full|continuity = \"C0\"", "16", THREE_LAYERS, "0.0", format!("[{p}, {p}]")),
-        ("beam3d|poisson_split", "16", ONE_LAYER, "0.0, 0.0", format!("[{p}, {p}, 0.0]")),
-        ("plate|poisson_split", "[16, 1]", ONE_LAYER, "0.005, 0.0", format!("[{p}, 0.0, {p}]")),
-        ("plate|poisson_split", "[16, 1]", TWO_LAYERS, "0.005, 0.0", format!("[{p}, 0.0, {p}]")),
+        ("beam2d|full", beam2d.clone(), ONE_LAYER, vec![at, 0.0], vec![p, p]),
+        ("beam2d|full", beam2d.clone(), TWO_LAYERS, vec![at, 0.0], vec![p, p]),
+        ("beam2d|full|continuity = \"C0\"", beam2d.continuity(Continuity::C0), THREE_LAYERS, vec![at, 0.0], vec![p, p]),
+        ("beam3d|poisson_split", beam3d, ONE_LAYER, vec![at, 0.0, 0.0], vec![p, p, 0.0]),
+        ("plate|poisson_split", plate.clone(), ONE_LAYER, vec![at, 0.005, 0.0], vec![p, 0.0, p]),
+        ("plate|poisson_split", plate, TWO_LAYERS, vec![at, 0.005, 0.0], vec![p, 0.0, p]),
     ];
-    for (element, elements, layers, tip, force) in cases {
-        let loads = format!("[[loads]]\nkind = \"point\"\nat = [{at}, {tip}]\nforce = {force}");
-        let generated = quarter_circle(&format!("{element}|kernel = \"generated\""), elements, 10, layers, &loads);
-        let generic = quarter_circle(&format!("{element}|kernel = \"generic\""), elements, 10, layers, &loads);
+    for (element, body, layers, tip, force) in cases {
+        let loads = point(&tip, &force);
+        let generated = quarter_circle(body.clone().kernel(KernelChoice::Generated), 10, layers, &loads);
+        let generic = quarter_circle(body.kernel(KernelChoice::Generic), 10, layers, &loads);
         assert_eq!(generated.kernel, KernelUsed::Generated, "{element}: {}", generated.kernel_name);
         assert_eq!(generic.kernel, KernelUsed::Generic);
         assert!(generated.kernel_name.contains("general"), "{}", generated.kernel_name);
