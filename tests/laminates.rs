@@ -74,6 +74,9 @@ impl Lam {
     }
 }
 
+/// Layers as (thickness, material, angle in degrees), bottom to top.
+type Stack<'a> = Vec<(f64, &'a Material, f64)>;
+
 fn iso(name: &str, e: f64, nu: f64, rho: f64) -> Material {
     Material::svk(name, e, nu, rho)
 }
@@ -103,7 +106,7 @@ fn identical_layers_equal_the_single_layer() {
     assert_eq!(single.dofs, 6 * (n + 1) - 6);
     println!("single layer: tip {tip1:?}, dofs {}", single.dofs);
     for layers in [2usize, 3, 4] {
-        let stack: Vec<(f64, &Material, f64)> = (0..layers).map(|_| (h / layers as f64, &steel, 0.0)).collect();
+        let stack: Stack<'_> = (0..layers).map(|_| (h / layers as f64, &steel, 0.0)).collect();
         let mut lam = Lam::new(l, w, n, &stack).with(SEPARATE_C1);
         lam.force = one.force;
         lam.steps = 2;
@@ -166,7 +169,7 @@ fn explicit_layer_elements_equal_the_multi_layer_element() {
 fn c0_column_equals_separate_layer_elements() {
     let (a, b, c) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0), iso("c", 3.0e9, 0.4, 1200.0));
     let ply = ortho("ply", [181e9, 10.3e9, 10.3e9], [0.28, 0.28, 0.4], [7.17e9, 7.17e9, 3.68e9]);
-    let cases: [(&str, Vec<(f64, &Material, f64)>, f64, &str); 5] = [
+    let cases: [(&str, Stack<'_>, f64, &str); 5] = [
         ("2 iso", vec![(0.006, &a, 0.0), (0.006, &b, 0.0)], -400.0, "generated"),
         ("3 iso", vec![(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)], -200.0, "generated"),
         ("4 iso", vec![(0.003, &b, 0.0), (0.004, &c, 0.0), (0.004, &c, 0.0), (0.003, &a, 0.0)], -200.0, "generated"),
@@ -296,7 +299,7 @@ fn orthotropic_laminates_match_classical_laminate_theory() {
             }
             let kga = 5.0 / 6.0 * gh * w;
             let ply = ortho("ply", e, nu, g);
-            let plies: Vec<(f64, &Material, f64)> = angles.iter().map(|&a| (h, &ply, a)).collect();
+            let plies: Stack<'_> = angles.iter().map(|&a| (h, &ply, a)).collect();
             let base = Lam::new(l, w, 32, &plies);
             let p = 3.0 * ply_sum * 1e-4 / l.powi(3);
             let model = measured_ei(&base, p, kga);
