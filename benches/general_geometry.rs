@@ -11,7 +11,9 @@ use std::time::Instant;
 use criterion::{Criterion, Throughput};
 use laminate_ancf::runtime::kernel::generated::find;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
-use laminate_ancf::runtime::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind, generic};
+use laminate_ancf::runtime::kernel::{
+    ElementKernel, ElementKind, Geometry, Integration, KernelKey, MaterialKind, generic,
+};
 
 const ELEMENTS: usize = 1024;
 

@@ -18,7 +18,9 @@ use laminate_ancf::runtime::element::{Derivative, Element, Shape};
 use laminate_ancf::runtime::kernel::{
     ElementKernel, ElementKind, Geometry, HEAD_PARAMS, Integration, KernelKey, KernelOrigin, MaterialKind,
 };
-use laminate_ancf::runtime::model::{Body, Edge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, ReferenceLine, Support};
+use laminate_ancf::runtime::model::{
+    Body, Edge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, ReferenceLine, Support,
+};
 use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
 
 /// A planar bar of length `length` and cross-section width `width`: nodes A (ξ = 0), B (ξ = 1) with r ∈ R²,

@@ -37,12 +37,10 @@ fn fail(message: String) -> ! {
 fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     let place = |key: &str| format!("{file}: kernel[{index}].{key}");
     let element = Element::from_name(&entry.element).unwrap_or_else(|e| fail(format!("{}: {e}", place("element"))));
-    let material =
-        Material::from_name(&entry.material).unwrap_or_else(|e| fail(format!("{}: {e}", place("material"))));
-    let integration = Integration::from_name(&entry.integration)
-        .unwrap_or_else(|e| fail(format!("{}: {e}", place("integration"))));
-    let geometry =
-        Geometry::from_name(&entry.geometry).unwrap_or_else(|e| fail(format!("{}: {e}", place("geometry"))));
+    let material = Material::from_name(&entry.material).unwrap_or_else(|e| fail(format!("{}: {e}", place("material"))));
+    let integration =
+        Integration::from_name(&entry.integration).unwrap_or_else(|e| fail(format!("{}: {e}", place("integration"))));
+    let geometry = Geometry::from_name(&entry.geometry).unwrap_or_else(|e| fail(format!("{}: {e}", place("geometry"))));
     if entry.c0_columns && !element.has_c0_columns() {
         fail(format!("{}: C0 column kernels exist for beam2d12 only", place("c0_columns")));
     }
@@ -69,8 +67,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=ANCF_KERNELS");
     println!("cargo:rerun-if-env-changed=ANCF_DUMP_KERNELS");
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()));
-    let path =
-        std::env::var("ANCF_KERNELS").map(PathBuf::from).unwrap_or_else(|_| manifest.join("../kernels.toml"));
+    let path = std::env::var("ANCF_KERNELS").map(PathBuf::from).unwrap_or_else(|_| manifest.join("../kernels.toml"));
     println!("cargo:rerun-if-changed={}", path.display());
     let file = path.display().to_string();
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("{file}: {e}")));

@@ -153,7 +153,8 @@ mod tests {
         let aniso2 = ParamLayout::of(&key(Beam2D12, SvkAnisotropic, Integration::Full, Geometry::General));
         assert_eq!(aniso2.material_params, 6);
         assert_eq!(aniso2.n_params(), 2 + 3 * 8 + 12);
-        let split_beam = ParamLayout::of(&key(Beam3D24, SvkAnisotropic, Integration::PoissonSplit, Geometry::Prismatic));
+        let split_beam =
+            ParamLayout::of(&key(Beam3D24, SvkAnisotropic, Integration::PoissonSplit, Geometry::Prismatic));
         assert_eq!(split_beam.material_params, 27);
         let split_plate = ParamLayout::of(&key(Plate48, SvkAnisotropic, Integration::PoissonSplit, Geometry::General));
         assert_eq!(split_plate.n_params(), 2 + 3 * 44 + 48);

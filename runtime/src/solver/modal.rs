@@ -94,7 +94,11 @@ fn failure(message: impl Into<String>) -> Error {
 
 /// The `options.modes` lowest eigenpairs of K φ = λ M φ (both n × n, symmetric, full pattern or lower triangle
 /// as assembled; M positive definite).
-pub fn lowest_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, options: &ModalOptions) -> Result<Modes> {
+pub fn lowest_modes(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    options: &ModalOptions,
+) -> Result<Modes> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
         return Err(failure(format!("K is {}×{}, M is {}×{}", k.nrows(), k.ncols(), m.nrows(), m.ncols())));
@@ -231,10 +235,7 @@ fn subspace_iteration(
         }
         previous = Some(values);
     }
-    Err(failure(format!(
-        "subspace iteration ({p} vectors) did not converge in {} iterations",
-        options.max_iterations
-    )))
+    Err(failure(format!("subspace iteration ({p} vectors) did not converge in {} iterations", options.max_iterations)))
 }
 
 #[cfg(test)]
