@@ -28,7 +28,8 @@ impl fmt::Display for Boundary {
 }
 
 /// `supports[i].kind`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SupportKind {
     /// Position and all gradients fixed.
     Clamped,

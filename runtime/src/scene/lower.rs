@@ -13,7 +13,7 @@ use crate::error::Error;
 use crate::problem::checks::{bad_component, clip, not_available, quoted, unavailable_integration, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
-    LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt, SupportKind,
+    LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt,
     SupportLayers,
 };
 
@@ -214,11 +214,7 @@ fn support(s: &schema::Support, key: &str, body: &schema::Body, file: &str) -> R
             parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?,
         ),
     };
-    let kind = match s.kind {
-        schema::SupportKind::Clamped => SupportKind::Clamped,
-        schema::SupportKind::Pinned => SupportKind::Pinned,
-        schema::SupportKind::SimplySupported => SupportKind::SimplySupported,
-    };
+    let kind = s.kind;
     let dim = body_kind(body.element).dimension();
     let components = match &s.components {
         None => None,

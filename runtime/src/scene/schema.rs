@@ -374,28 +374,8 @@ pub struct Support {
     pub components: Option<Vec<String>>,
 }
 
-/// `supports[i].kind`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SupportKind {
-    /// Position and all gradients fixed.
-    Clamped,
-    /// Position fixed, gradients free.
-    Pinned,
-    /// Plate edge: transverse displacement fixed (plates; a simply supported beam end is held like a pin).
-    SimplySupported,
-}
-
-impl SupportKind {
-    /// The name used in scene files (`"clamped"`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            SupportKind::Clamped => "clamped",
-            SupportKind::Pinned => "pinned",
-            SupportKind::SimplySupported => "simply_supported",
-        }
-    }
-}
+/// `supports[i].kind`: the problem's own type, read by its scene names.
+pub use crate::problem::SupportKind;
 
 /// `[[loads]]`. Which keys apply depends on `kind`:
 /// - `point`: `at = [x, y]` (material point, reference configuration, m), `force = [fx, fy]` (N, fixed direction);
