@@ -104,5 +104,6 @@ fn whole_law(g: &mut Graph, material: Material, dim: usize, base: usize, strain:
                 .collect()
         }
         Material::SvkAnisotropic => symmetric_law(g, n, base, strain),
+        Material::NeoHookean | Material::MooneyRivlin => unreachable!("refused by the catalogue check"),
     }
 }

@@ -50,6 +50,15 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
             place("material")
         ));
     }
+    // Not generated yet (the generic kernels run them): the hyperelastic laws and the reduced, SRI and F-bar
+    // point sets. The generator's element and law code treats these as unreachable until this check goes.
+    if material.is_hyperelastic() || matches!(integration, Integration::Reduced | Integration::Sri | Integration::Fbar)
+    {
+        fail(format!(
+            "{}: material `{material}` with integration `{integration}` is not generated yet",
+            place("material")
+        ));
+    }
     let mut specs = Vec::new();
     for &layers in &entry.layers {
         if !(1..=16).contains(&layers) {

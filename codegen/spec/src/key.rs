@@ -110,7 +110,7 @@ mod tests {
         for &m in MaterialKind::ALL {
             assert_eq!(MaterialKind::from_name(m.name()), Ok(m));
         }
-        assert!(Integration::from_name("sri").unwrap_err().to_string().contains("full | poisson_split"));
+        assert!(Integration::from_name("mean").unwrap_err().to_string().contains("full | poisson_split | reduced"));
         let key = KernelKey::element(
             ElementKind::Plate48,
             MaterialKind::SvkAnisotropic,

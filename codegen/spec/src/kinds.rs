@@ -83,6 +83,12 @@ named_enum!(
         /// St. Venant–Kirchhoff with a general Voigt stiffness per layer (a rotated orthotropic ply): its upper
         /// triangle, row-major (6 entries in 2D, Voigt [E11, E22, 2E12]; 21 in 3D).
         SvkAnisotropic => "svk_aniso",
+        /// Compressible Neo-Hookean, decoupled: Ψ = (μ/2)(Ī1 − 3) + (κ/2)(J − 1)², Ī1 = J^(−2/3) tr C.
+        /// Constants per layer: [μ, κ]. Planar elements use plane strain (F33 = 1).
+        NeoHookean => "neo_hookean",
+        /// Compressible Mooney–Rivlin, decoupled: Ψ = c10 (Ī1 − 3) + c01 (Ī2 − 3) + (κ/2)(J − 1)²,
+        /// Ī2 = J^(−4/3) ½((tr C)² − tr C²). Constants per layer: [c10, c01, κ]. Planar: plane strain.
+        MooneyRivlin => "mooney_rivlin",
     }
 );
 
@@ -96,6 +102,20 @@ named_enum!(
         /// Poisson-locking remedy: the ν = 0 part D0 on the full rule, the Poisson coupling Dv at reduced
         /// cross-section points. Material block per layer: [D0, Dv] ([`crate::SplitLayout`]).
         PoissonSplit => "poisson_split",
+        /// One Gauss order less in every direction than `full` (Beam2D12 4 × 2 per layer, BE24 2 × 1 × 1,
+        /// Plate48 3 × 3 × 1): cheap, and unstable (hourglass modes) — offered so the failure can be shown and
+        /// detected.
+        Reduced => "reduced",
+        /// Selective reduced integration for the decoupled hyperelastic laws: the isochoric energy on the full
+        /// rule, the volumetric energy (κ/2)(J − 1)² on one thickness point per layer at every station of the
+        /// full rule (Beam2D12 5 × 1, BE24 3 × 1 × 1, Plate48 4 × 4 × 1 per layer).
+        Sri => "sri",
+        /// F-bar, F̄ = (J̄/J)^(1/3) F with J̄ = J at the centre of each layer element. For the decoupled laws
+        /// Ψ(F̄) = Ψ_iso(F) + U(J̄), so the element energy is the isochoric part on the full rule plus
+        /// U(J_centre) times the layer element's reference volume: one volumetric point per layer at the
+        /// centre, weighted by the sum of the full rule's weights — exactly the F-bar energy, and its exact
+        /// derivatives are the consistently linearized F-bar force and tangent.
+        Fbar => "fbar",
     }
 );
 
@@ -109,6 +129,20 @@ named_enum!(
         General => "general",
     }
 );
+
+impl MaterialKind {
+    /// Whether the law is one of the decoupled hyperelastic ones (isochoric + volumetric energy).
+    pub fn is_hyperelastic(self) -> bool {
+        matches!(self, MaterialKind::NeoHookean | MaterialKind::MooneyRivlin)
+    }
+}
+
+impl Integration {
+    /// Whether the scheme integrates the volumetric energy of a hyperelastic law on its own point set.
+    pub fn splits_volume(self) -> bool {
+        matches!(self, Integration::Sri | Integration::Fbar)
+    }
+}
 
 impl ElementKind {
     /// Coordinates of one element.

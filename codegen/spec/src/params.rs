@@ -67,7 +67,9 @@ impl ParamLayout {
     pub fn of(key: &KernelKey) -> Self {
         let material_params = match key.integration {
             Integration::PoissonSplit => SplitLayout::of(key.element).params(),
-            Integration::Full => Self::law_params(key.material, key.element.dim()),
+            Integration::Full | Integration::Reduced | Integration::Sri | Integration::Fbar => {
+                Self::law_params(key.material, key.element.dim())
+            }
         };
         let reference_coords = match key.geometry {
             Geometry::Prismatic => 0,
@@ -81,6 +83,8 @@ impl ParamLayout {
         match material {
             MaterialKind::SvkIsotropic => 2,
             MaterialKind::SvkAnisotropic => voigt_size(dim) * (voigt_size(dim) + 1) / 2,
+            MaterialKind::NeoHookean => 2,
+            MaterialKind::MooneyRivlin => 3,
         }
     }
 

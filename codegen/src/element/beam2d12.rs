@@ -21,6 +21,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         Integration::Full => (5, 3),
         // Plane stress/strain ν is condensed into λ: no Poisson split for the planar element.
         Integration::PoissonSplit => (5, 3),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(along) {

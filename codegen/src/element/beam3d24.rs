@@ -22,6 +22,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (cross, poisson) = match spec.integration {
         Integration::Full => ((2, LawPart::Whole), None),
         Integration::PoissonSplit => ((2, LawPart::NuZero), Some(1)),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(3) {

@@ -24,6 +24,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (part, poisson) = match spec.integration {
         Integration::Full => (LawPart::Whole, false),
         Integration::PoissonSplit => (LawPart::NuZero, true),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
     };
     let rule = gauss_legendre_unit(4);
     let mut out = Vec::new();

@@ -259,5 +259,6 @@ pub(crate) fn law_block(layer: &Layer, material: MaterialKind, dim: usize) -> Op
         (MaterialKind::SvkIsotropic, _) => None,
         (MaterialKind::SvkAnisotropic, m) if dim == 2 => m.voigt3().map(|c| voigt_upper(&c)),
         (MaterialKind::SvkAnisotropic, m) => m.voigt6().map(|c| voigt_upper(&c)),
+        (MaterialKind::NeoHookean | MaterialKind::MooneyRivlin, _) => None,
     }
 }

@@ -128,6 +128,7 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
             e.iter_mut().for_each(|v| *v += amplitude * rng.next());
             Some((e, p))
         }
+        (ElementKind::Beam2D12, _) => None,
         (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
         (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }

@@ -44,6 +44,13 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let integration = match body.integration_kind() {
         Integration::Full => PlateIntegration::Full,
         Integration::PoissonSplit => PlateIntegration::PoissonSplit,
+        other => {
+            return Err(value_error(
+                file,
+                "body.integration",
+                &format!("`{other}` is not available for the plate yet"),
+            ));
+        }
     };
     let (layout, support_layers) = layer_layout(file, body, false)?;
     let laminate = Laminate::<Plate48> {

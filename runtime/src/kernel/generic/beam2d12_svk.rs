@@ -218,6 +218,14 @@ impl GenericBeam2D12Svk {
         match self.material {
             MaterialKind::SvkIsotropic => beam2d12::n_params(self.layers),
             MaterialKind::SvkAnisotropic => beam2d12::n_params_anisotropic(self.layers),
+            MaterialKind::NeoHookean | MaterialKind::MooneyRivlin => KernelKey::element(
+                ElementKind::Beam2D12,
+                self.material,
+                self.integration,
+                self.layers,
+                Geometry::Prismatic,
+            )
+            .prismatic_params(),
         }
     }
 
@@ -235,6 +243,7 @@ impl GenericBeam2D12Svk {
             (MaterialKind::SvkAnisotropic, Geometry::Prismatic) => self.energy_with::<Anisotropic>(e, p, &Prismatic),
             (MaterialKind::SvkIsotropic, Geometry::General) => self.energy_with::<Isotropic>(e, p, &curved),
             (MaterialKind::SvkAnisotropic, Geometry::General) => self.energy_with::<Anisotropic>(e, p, &curved),
+            (MaterialKind::NeoHookean | MaterialKind::MooneyRivlin, _) => f64::NAN,
         }
     }
 
@@ -258,11 +267,15 @@ impl GenericBeam2D12Svk {
             (MaterialKind::SvkAnisotropic, Geometry::Prismatic) => {
                 self.evaluate::<JAC, Anisotropic>(e, p, &Prismatic, q, kk)
             }
+            (MaterialKind::NeoHookean | MaterialKind::MooneyRivlin, _) => {
+                q.fill(f64::NAN);
+                kk.fill(f64::NAN);
+            }
             (material, Geometry::General) => {
                 let curved = Curved::<2, 6>::from_params(p, self.prismatic_params());
                 match material {
                     MaterialKind::SvkIsotropic => self.evaluate::<JAC, Isotropic>(e, p, &curved, q, kk),
-                    MaterialKind::SvkAnisotropic => self.evaluate::<JAC, Anisotropic>(e, p, &curved, q, kk),
+                    _ => self.evaluate::<JAC, Anisotropic>(e, p, &curved, q, kk),
                 }
             }
         }
@@ -500,7 +513,7 @@ mod tests {
     fn force_scale(kern: &GenericBeam2D12Svk, p: &[f64]) -> f64 {
         let (stride, shear) = match kern.material() {
             MaterialKind::SvkIsotropic => (4, 3),
-            MaterialKind::SvkAnisotropic => (8, 7),
+            _ => (8, 7),
         };
         let layers = (p.len() - 2) / stride;
         (0..layers).map(|k| p[2 + stride * k + shear] * p[1] * (p[2 + stride * k + 1] - p[2 + stride * k])).sum()

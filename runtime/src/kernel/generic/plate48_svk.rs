@@ -147,6 +147,7 @@ impl GenericPlate48Svk {
             (MaterialKind::SvkIsotropic, _) => plate48::ISO_LAYER_PARAMS,
             (MaterialKind::SvkAnisotropic, Integration::Full) => plate48::ANISO_LAYER_PARAMS,
             (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => plate48::SPLIT_LAYER_PARAMS,
+            _ => plate48::ANISO_LAYER_PARAMS,
         }
     }
 
@@ -179,6 +180,7 @@ impl GenericPlate48Svk {
                 full: plate48::from_voigt_upper(tail),
                 mid: Some(plate48::from_voigt_upper(tail.get(21..).unwrap_or(&[]))),
             },
+            _ => LayerData { zb, zt, full: [[f64::NAN; 6]; 6], mid: None },
         }
     }
 
