@@ -7,7 +7,7 @@
 //! built with the simplifying builders of [`Graph`], so they share structure with the original expression
 //! and with each other.
 
-use crate::expr::{ExprId, Graph, Node};
+use crate::expr::{ExprId, Graph, Node, ONE_THIRD_BITS};
 
 /// `d roots / d Input(wrt)`, as new graph nodes (zero for roots that do not depend on the input).
 pub fn derivative(g: &mut Graph, roots: &[ExprId], wrt: usize) -> Vec<ExprId> {
@@ -103,7 +103,10 @@ fn rule(g: &mut Graph, id: ExprId, node: &Node, d: &[Option<ExprId>]) -> ExprId 
         }
         &Node::Powf(x, bits) => {
             let e = f64::from_bits(bits);
-            let (c, p, dx) = (g.constant(e), g.powf(x, e - 1.0), derivative_of(d, x));
+            // The cube root's x^(−2/3) must be exactly −2/3 (1/3 − 1 rounds differently), so that it becomes a
+            // power of the same cube root instead of a `powf` of its own.
+            let lower = if bits == ONE_THIRD_BITS { -2.0 / 3.0 } else { e - 1.0 };
+            let (c, p, dx) = (g.constant(e), g.powf(x, lower), derivative_of(d, x));
             g.product(&[c, p, dx])
         }
         &Node::Sqrt(x) => {
@@ -148,6 +151,11 @@ mod tests {
         let l = g.ln(x);
         let dl = derivative(&mut g, &[l], 0);
         assert_eq!(dl[0], g.powi(x, -1));
+        // d∛x/dx = ⅓ (∛x)⁻²: a power of the same cube root, no second root.
+        let cb = g.powf(x, 1.0 / 3.0);
+        let dc = derivative(&mut g, &[cb], 0);
+        let inv_sq = g.powi(cb, -2);
+        assert_eq!(dc[0], g.scale(1.0 / 3.0, inv_sq));
     }
 
     #[test]

@@ -50,13 +50,13 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
             place("material")
         ));
     }
-    // Not generated yet (the generic kernels run them): the hyperelastic laws and the reduced, SRI and F-bar
-    // point sets. The generator's element and law code treats these as unreachable until this check goes.
-    if material.is_hyperelastic() || matches!(integration, Integration::Reduced | Integration::Sri | Integration::Fbar)
-    {
+    // SRI and F-bar integrate the volumetric energy of a decoupled hyperelastic law on its own points: an SVK
+    // law has no such split.
+    if integration.splits_volume() && !material.is_hyperelastic() {
         fail(format!(
-            "{}: material `{material}` with integration `{integration}` is not generated yet",
-            place("material")
+            "{}: integration `{integration}` splits a hyperelastic law's volumetric energy: use material = \
+             \"neo_hookean\" or \"mooney_rivlin\" (or integration = \"full\" | \"reduced\")",
+            place("integration")
         ));
     }
     let mut specs = Vec::new();

@@ -21,7 +21,9 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         Integration::Full => (5, 3),
         // Plane stress/strain ν is condensed into λ: no Poisson split for the planar element.
         Integration::PoissonSplit => (5, 3),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => {
+            return super::scheme_points(spec, &rule(5, 3), &rule(4, 2), [0.5, 0.0]);
+        }
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(along) {
@@ -40,6 +42,14 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         }
     }
     out
+}
+
+/// The tensor rule of `along` × `through` points per layer.
+fn rule(along: usize, through: usize) -> super::Rule {
+    super::Rule {
+        stations: gauss_legendre_unit(along).into_iter().map(|(xi, w)| ([xi, 0.0], w)).collect(),
+        cross: gauss_legendre(through).into_iter().map(|(t, w)| (t, 0.0, w)).collect(),
+    }
 }
 
 /// Physical-coordinate gradients (∂S_k/∂x, ∂S_k/∂y) at ξ (a number), y (a symbol); `inv_l` = 1/l.

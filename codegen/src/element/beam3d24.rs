@@ -7,7 +7,9 @@
 //! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; prismatic reference: F = ∂r/∂(x, y, z).
 //!
 //! Quadrature (Chrono's BE24 rules, so timings compare like with like): `Full` 3 × 2 × 2 points
-//! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1.
+//! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1;
+//! `Reduced` 2 × 1 × 1; `Sri` / `Fbar` the isochoric part on 3 × 2 × 2 and the volumetric part on 3 × 1 × 1 or
+//! at the centre ([`super::scheme_points`]).
 
 use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
@@ -22,7 +24,9 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (cross, poisson) = match spec.integration {
         Integration::Full => ((2, LawPart::Whole), None),
         Integration::PoissonSplit => ((2, LawPart::NuZero), Some(1)),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => {
+            return super::scheme_points(spec, &rule(3, 2), &rule(2, 1), [0.5, 0.0]);
+        }
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(3) {
@@ -58,6 +62,15 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         }
     }
     out
+}
+
+/// The tensor rule of `along` stations × `cross` × `cross` points per layer (y, then z).
+fn rule(along: usize, cross: usize) -> super::Rule {
+    let line = gauss_legendre(cross);
+    super::Rule {
+        stations: gauss_legendre_unit(along).into_iter().map(|(xi, w)| ([xi, 0.0], w)).collect(),
+        cross: line.iter().flat_map(|&(t, wt)| line.iter().map(move |&(s, ws)| (t, s, wt * ws))).collect(),
+    }
 }
 
 /// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds

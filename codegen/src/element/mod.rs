@@ -34,9 +34,10 @@ pub struct Point {
     pub part: LawPart,
 }
 
-/// Part of the constitutive law integrated at a point: all of it, or one half of the Poisson-locking split
-/// (the ν = 0 part on the full rule, the Poisson coupling on reduced points).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Part of the constitutive law integrated at a point: all of it, one half of the Poisson-locking split
+/// (the ν = 0 part on the full rule, the Poisson coupling on reduced points), or one half of a decoupled
+/// hyperelastic law (the isochoric energy on the full rule, the volumetric energy on the SRI / F-bar points).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum LawPart {
     /// The whole law.
     Whole,
@@ -44,6 +45,69 @@ pub enum LawPart {
     NuZero,
     /// S = Dv ε (the Poisson coupling).
     Poisson,
+    /// The isochoric energy Ψ_iso of a hyperelastic law (Ψ without U(J)).
+    Isochoric,
+    /// The volumetric energy U(J) = (κ/2)(J − 1)² of a hyperelastic law.
+    Volumetric,
+}
+
+impl LawPart {
+    /// Every part, in index order (`part as usize`).
+    pub const ALL: [LawPart; 5] =
+        [LawPart::Whole, LawPart::NuZero, LawPart::Poisson, LawPart::Isochoric, LawPart::Volumetric];
+}
+
+/// A tensor Gauss rule of an element: its stations (in-element coordinates, Gauss weight on [0, 1] per
+/// direction) and the points `(t, s, weight)` through one layer (and across the width).
+pub struct Rule {
+    /// `(xi, weight)` of each station, in order.
+    pub stations: Vec<([f64; 2], f64)>,
+    /// `(t, s, weight)` of each point of a station within one layer, in order.
+    pub cross: Vec<(f64, f64, f64)>,
+}
+
+/// The point sets of the `reduced`, `sri` and `fbar` schemes ([`Integration`](crate::spec::Integration))
+/// from the element's `full` and `reduced` rules; `centre` is the element's centre (ξ = ½, the plate's
+/// (½, ½)). Order: station-major, then layer, then the layer's points (the volumetric point last).
+///
+/// * reduced: the reduced rule, whole law;
+/// * sri: the full rule with the isochoric part, plus at every station one volumetric point per layer at
+///   its mid-thickness (t = s = 0) carrying the layer's whole thickness weight;
+/// * fbar: the full rule with the isochoric part, plus one station at the centre (its weight: the sum of
+///   the station weights) with one volumetric point per layer at t = s = 0 carrying the layer's thickness
+///   weight — U(J_centre) times the layer element's reference volume, the F-bar energy of the decoupled laws.
+pub fn scheme_points(spec: &KernelSpec, full: &Rule, reduced: &Rule, centre: [f64; 2]) -> Vec<Point> {
+    use crate::spec::Integration;
+    let point = |(xi, station_weight): ([f64; 2], f64), layer: usize, (t, s, thickness_weight), part| Point {
+        xi,
+        t,
+        s,
+        station_weight,
+        thickness_weight,
+        layer,
+        part,
+    };
+    let through: f64 = full.cross.iter().map(|c| c.2).sum();
+    let mid = (0.0, 0.0, through);
+    let mut out = Vec::new();
+    let (rule, part) = match spec.integration {
+        Integration::Reduced => (reduced, LawPart::Whole),
+        Integration::Sri | Integration::Fbar => (full, LawPart::Isochoric),
+        other => unreachable!("{other} is not a scheme of scheme_points"),
+    };
+    for &station in &rule.stations {
+        for layer in 0..spec.layers {
+            out.extend(rule.cross.iter().map(|&c| point(station, layer, c, part)));
+            if spec.integration == Integration::Sri {
+                out.push(point(station, layer, mid, LawPart::Volumetric));
+            }
+        }
+    }
+    if spec.integration == Integration::Fbar {
+        let volume: f64 = full.stations.iter().map(|s| s.1).sum();
+        out.extend((0..spec.layers).map(|layer| point((centre, volume), layer, mid, LawPart::Volumetric)));
+    }
+    out
 }
 
 /// What the kernel needs at one quadrature point.

@@ -9,7 +9,8 @@
 //!
 //! Quadrature (Chrono's 3443 rule): `Full` 4 × 4 in-plane × 2 through each layer; `PoissonSplit` the D0 part
 //! (a full symmetric plane-stress part) on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 per layer, placed at z = 0
-//! with the layer's weight.
+//! with the layer's weight; `Reduced` 3 × 3 × 1; `Sri` / `Fbar` the isochoric part on 4 × 4 × 2 and the
+//! volumetric part on 4 × 4 × 1 at each layer's mid-thickness or at the centre ([`super::scheme_points`]).
 
 use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
@@ -24,7 +25,9 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (part, poisson) = match spec.integration {
         Integration::Full => (LawPart::Whole, false),
         Integration::PoissonSplit => (LawPart::NuZero, true),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => {
+            return super::scheme_points(spec, &rule(4, 2), &rule(3, 1), [0.5, 0.5]);
+        }
     };
     let rule = gauss_legendre_unit(4);
     let mut out = Vec::new();
@@ -57,6 +60,15 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         }
     }
     out
+}
+
+/// The tensor rule of `in_plane` × `in_plane` stations (ξ-major) × `through` points per layer.
+fn rule(in_plane: usize, through: usize) -> super::Rule {
+    let line = gauss_legendre_unit(in_plane);
+    super::Rule {
+        stations: line.iter().flat_map(|&(xi, wx)| line.iter().map(move |&(eta, wy)| ([xi, eta], wx * wy))).collect(),
+        cross: gauss_legendre(through).into_iter().map(|(t, w)| (t, 0.0, w)).collect(),
+    }
 }
 
 /// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt

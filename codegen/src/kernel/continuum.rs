@@ -188,15 +188,36 @@ pub(super) fn packed_upper(n: usize, i: usize, j: usize) -> usize {
     i * n - i * i.saturating_sub(1) / 2 + (j - i)
 }
 
-/// `laws[layer][part]` of a spec: the whole law, and the two halves of the Poisson split (index = [`LawPart`]).
-pub(super) fn layer_laws(spec: &KernelSpec) -> Vec<[Law; 3]> {
-    (0..spec.layers)
+/// The laws of a spec's layers: for each layer, one [`Law`] per [`LawPart`] its points integrate.
+pub(super) struct LayerLaws {
+    by_layer: Vec<Vec<Option<Law>>>,
+}
+
+impl LayerLaws {
+    /// The law of `part` in `layer`; panics if the spec's points never integrate that part.
+    pub(super) fn get(&self, layer: usize, part: LawPart) -> &Law {
+        self.by_layer[layer][part as usize].as_ref().expect("the spec's points integrate this law part")
+    }
+}
+
+/// The laws of `spec`: the parts its points use (the whole law; the halves of the Poisson split or of a
+/// hyperelastic law), each built once per layer.
+pub(super) fn layer_laws(spec: &KernelSpec) -> LayerLaws {
+    let pts = crate::element::points(spec);
+    let by_layer = (0..spec.layers)
         .map(|layer| {
             let base = HEAD_PARAMS + layer * spec.layer_params() + 2;
-            [LawPart::Whole, LawPart::NuZero, LawPart::Poisson]
-                .map(|part| law(spec.material, spec.dim(), base, part, spec.split_layout()))
+            LawPart::ALL
+                .iter()
+                .map(|&part| {
+                    pts.iter()
+                        .any(|p| p.part == part)
+                        .then(|| law(spec.material, spec.dim(), base, part, spec.split_layout()))
+                })
+                .collect()
         })
-        .collect()
+        .collect();
+    LayerLaws { by_layer }
 }
 
 #[cfg(test)]

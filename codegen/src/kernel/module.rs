@@ -35,43 +35,52 @@ fn times(ops: OpCount, n: u64) -> OpCount {
     OpCount { adds: ops.adds * n, muls: ops.muls * n, divs: ops.divs * n, special: ops.special * n }
 }
 
-/// What `parts` cost per element evaluation: a [`Call::Once`] part runs once, the others once per station.
-fn cost(parts: &[Part], stations: u64) -> OpCount {
+/// What `parts` cost per element evaluation: a [`Call::Once`] part runs once, the others once per station of
+/// their family (`stations[family]` stations).
+fn cost(parts: &[Part], stations: &[u64]) -> OpCount {
     let mut ops = OpCount::default();
     for part in parts {
-        ops += if part.call == Call::Once { part.function.ops } else { times(part.function.ops, stations) };
+        ops +=
+            if part.call == Call::Once { part.function.ops } else { times(part.function.ops, stations[part.family]) };
     }
     ops
+}
+
+/// The name of a family's station table (`STATIONS`, `STATIONS_1`, …) and of its moments array (`m`, `m_1`, …).
+fn family_names(family: usize) -> (Ident, Ident) {
+    let suffix = if family == 0 { String::new() } else { format!("_{family}") };
+    (Ident::new(&format!("STATIONS{suffix}"), Span::call_site()), Ident::new(&format!("m{suffix}"), Span::call_site()))
 }
 
 /// The statements calling `parts` (`jacobian`: the force + Jacobian entry) after `ps` holds the parameters.
 fn calls(parts: &[Part], np: usize, jacobian: bool) -> TokenStream {
     let calls = parts.iter().map(|part| {
         let ident = Ident::new(&part.name, Span::call_site());
+        let (stations, m) = family_names(part.family);
         match (part.call, jacobian) {
             (Call::Once, _) => quote! { #ident(e, p, q); },
             (Call::Station, false) => quote! {
-                for row in STATIONS.iter() {
+                for row in #stations.iter() {
                     ps[#np..].copy_from_slice(row);
                     #ident(e, &ps, q);
                 }
             },
             (Call::Station, true) => quote! {
-                for row in STATIONS.iter() {
+                for row in #stations.iter() {
                     ps[#np..].copy_from_slice(row);
                     #ident(e, &ps, q, &mut upper);
                 }
             },
             (Call::Moments, _) => quote! {
-                for (s, row) in STATIONS.iter().enumerate() {
+                for (s, row) in #stations.iter().enumerate() {
                     ps[#np..].copy_from_slice(row);
-                    #ident(e, &ps, &mut m[s]);
+                    #ident(e, &ps, &mut #m[s]);
                 }
             },
             (Call::Rows, _) => quote! {
-                for (s, row) in STATIONS.iter().enumerate() {
+                for (s, row) in #stations.iter().enumerate() {
                     ps[#np..].copy_from_slice(row);
-                    #ident(&m[s], &ps, q, &mut upper);
+                    #ident(&#m[s], &ps, q, &mut upper);
                 }
             },
         }
@@ -87,18 +96,39 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let parts = partition(spec);
     let n_rows = parts.stations.len();
     let points: usize = parts.stations.iter().map(Vec::len).sum();
-    let slots = parts.table[0].len();
+    let slots = parts.tables[0][0].len();
     let np_station = np + slots;
-    let rows: Vec<TokenStream> = parts
-        .table
+    let family_stations: Vec<u64> = parts.families.iter().map(|f| f.len() as u64).collect();
+    let tables: Vec<TokenStream> = parts
+        .tables
         .iter()
-        .map(|row| {
-            let v = row.iter().map(|&x| quote! { #x });
-            quote! { [#(#v),*] }
+        .enumerate()
+        .map(|(family, table)| {
+            let (name, _) = family_names(family);
+            let n_rows = table.len();
+            let rows = table.iter().map(|row| {
+                let v = row.iter().map(|&x| quote! { #x });
+                quote! { [#(#v),*] }
+            });
+            let docs: Vec<String> = if family == 0 {
+                vec![
+                    " The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), read by the"
+                        .into(),
+                    " station functions after the parameters.".into(),
+                ]
+            } else {
+                vec![format!(
+                    " The numbers of the stations of family {family} (their own thickness points), as `STATIONS`."
+                )]
+            };
+            quote! {
+                #(#[doc = #docs])*
+                const #name: [[f64; #slots]; #n_rows] = [#(#rows),*];
+            }
         })
         .collect();
-    let ops_force = cost(&parts.force, n_rows as u64);
-    let ops_jacobian = cost(&parts.jacobian, n_rows as u64);
+    let ops_force = cost(&parts.force, &family_stations);
+    let ops_jacobian = cost(&parts.jacobian, &family_stations);
     let lets = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
     let force_calls = calls(&parts.force, np, false);
     let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
@@ -111,12 +141,15 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
         }
     };
     let jacobian_calls = calls(&parts.jacobian, np, true);
-    let jacobian_body = match parts.moments {
-        None => jacobian_calls,
-        Some(n_moments) => quote! {
-            let mut m = [[0.0f64; #n_moments]; #n_rows];
-            #jacobian_calls
-        },
+    let moment_arrays = parts.moments.iter().enumerate().filter_map(|(family, n_moments)| {
+        let n_moments = (*n_moments)?;
+        let (_, m) = family_names(family);
+        let n_rows = parts.families[family].len();
+        Some(quote! { let mut #m = [[0.0f64; #n_moments]; #n_rows]; })
+    });
+    let jacobian_body = quote! {
+        #(#moment_arrays)*
+        #jacobian_calls
     };
     // Mirroring the packed triangle into the full matrix costs no flops.
     let mut mirror = Vec::new();
@@ -143,9 +176,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
         pub const FLOPS_FORCE: u64 = #flops_force;
         /// Floating-point operations of [`force_jacobian`].
         pub const FLOPS_JACOBIAN: u64 = #flops_jacobian;
-        /// The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), read by the
-        /// station functions after the parameters.
-        const STATIONS: [[f64; #slots]; #n_rows] = [#(#rows),*];
+        #(#tables)*
         /// Elastic force `q = Q(e)`.
         pub fn force(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n]) {
             *q = [0.0; #n];
@@ -209,9 +240,10 @@ mod tests {
             let k = generate(&spec);
             let p = partition(&spec);
             let stations = p.stations.len() as u64;
-            // The counts are the parts' own, each run once or once per station.
-            assert_eq!(k.flops_force, cost(&p.force, stations).flops(), "{spec}");
-            assert_eq!(k.flops_jacobian, cost(&p.jacobian, stations).flops(), "{spec}");
+            let family_stations: Vec<u64> = p.families.iter().map(|f| f.len() as u64).collect();
+            // The counts are the parts' own, each run once or once per station of its family.
+            assert_eq!(k.flops_force, cost(&p.force, &family_stations).flops(), "{spec}");
+            assert_eq!(k.flops_jacobian, cost(&p.jacobian, &family_stations).flops(), "{spec}");
             assert!(k.flops_jacobian > k.flops_force, "{spec}");
             let header: Vec<&str> = k.source.lines().take(6).collect();
             assert_eq!(header[0], "// @generated by ancf-codegen — do not edit.");

@@ -6,10 +6,9 @@
 //! P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα and Â_(m,α,c),(n,δ,dd) = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd), contracted
 //! once per station with the extended gradients Gm ([`station_kernel`]).
 
-use super::continuum::{PointKernel, Response, contract, deformation_gradient, response};
+use super::continuum::{LayerLaws, PointKernel, Response, contract, deformation_gradient, response};
 use crate::element::{Point, StationGeometry, StationNumbers, station_geometry, thickness};
 use crate::expr::{ExprId, Graph};
-use crate::material::Law;
 use crate::reference::{local_frame, pull_back, to_local};
 use crate::spec::{HEAD_PARAMS, KernelSpec};
 
@@ -29,7 +28,7 @@ use crate::spec::{HEAD_PARAMS, KernelSpec};
 pub(super) fn station_kernel(
     g: &mut Graph,
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     pts: &[Point],
     coords: &[ExprId],
     reference: Option<&[ExprId]>,
@@ -82,7 +81,7 @@ pub(super) fn extended(g: &mut Graph, station: &StationGeometry) -> (Vec<Vec<Exp
 pub(super) fn station_moments(
     g: &mut Graph,
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     pts: &[Point],
     coords: &[ExprId],
     reference: Option<&[ExprId]>,
@@ -112,7 +111,7 @@ pub(super) fn station_moments(
         let weight = g.mul(station_weight, volume);
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
         let f = at_thickness(g, &tt, &fm);
-        let law = &laws[pt.layer][pt.part as usize];
+        let law = laws.get(pt.layer, pt.part);
         let r = match &j0m {
             None => response(g, d, law, &f, weight, jacobian),
             Some(j0m) => {
@@ -266,7 +265,7 @@ mod tests {
                 let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
                 let geo = point_geometry(&mut g, &spec, pt, layer_base);
                 let f = deformation_gradient(&mut g, d, &geo.grads, &coords);
-                let law = &laws[pt.layer][pt.part as usize];
+                let law = laws.get(pt.layer, pt.part);
                 let r = match &e0 {
                     None => response(&mut g, d, law, &f, geo.weight, true),
                     Some(e0) => {

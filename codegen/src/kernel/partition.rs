@@ -10,12 +10,11 @@
 //! blocks of rows of the contraction. Every function stays below [`MAX_LETS`] `let`s.
 
 use super::column::{add_region, region_coordinates, regions};
-use super::continuum::{PointKernel, contract, layer_laws, packed_upper};
+use super::continuum::{LayerLaws, PointKernel, contract, layer_laws, packed_upper};
 use super::moments::{MomentEntry, extended, moment_layout, station_kernel, station_moments, station_with_weight};
 use crate::element::{Point, StationNumbers, points, station_geometry};
 use crate::emit::{EmittedFunction, FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::Graph;
-use crate::material::Law;
 use crate::spec::KernelSpec;
 use std::ops::Range;
 
@@ -53,6 +52,8 @@ pub(super) struct Part {
     pub(super) name: String,
     /// How it is called.
     pub(super) call: Call,
+    /// The family of stations it runs over ([`families`]; 0 for a [`Call::Once`] part).
+    pub(super) family: usize,
     /// The quadrature points it integrates: every point ([`Call::Once`]) or those of the first station (the
     /// same points at every station); empty for [`Call::Rows`]. Read by the tests (coverage).
     #[cfg_attr(not(test), allow(dead_code))]
@@ -66,27 +67,53 @@ pub(super) struct Part {
 
 /// The functions of one kernel.
 pub(super) struct Partition {
-    /// The stations: points grouped by ξ ([`stations`]).
+    /// The stations: points grouped by ξ and station weight ([`stations`]).
     pub(super) stations: Vec<Vec<Point>>,
-    /// Each station's numbers, read by the station functions after the parameters (`STATIONS`).
-    pub(super) table: Vec<Vec<f64>>,
+    /// The families of stations that share code ([`families`]): indices into `stations`.
+    pub(super) families: Vec<Vec<usize>>,
+    /// Each family's station numbers, read by its station functions after the parameters (`STATIONS`, then
+    /// `STATIONS_1`, …).
+    pub(super) tables: Vec<Vec<Vec<f64>>>,
     /// The force's parts, in call order.
     pub(super) force: Vec<Part>,
     /// The force + Jacobian's parts, in call order.
     pub(super) jacobian: Vec<Part>,
-    /// Length of a station's moments array when the Jacobian is split into moments and rows.
-    pub(super) moments: Option<usize>,
+    /// Per family: length of a station's moments array when its Jacobian is split into moments and rows.
+    pub(super) moments: Vec<Option<usize>>,
 }
 
-/// `pts` grouped by station (equal ξ), in order of first appearance. Points of one station share
-/// everything that does not depend on the thickness coordinate (r_y, the ξ-parts of r_x, parameter
-/// products): one graph per station keeps that shared.
+/// `pts` grouped by station (equal ξ and station weight), in order of first appearance. Points of one
+/// station share everything that does not depend on the thickness coordinate (r_y, the ξ-parts of r_x,
+/// parameter products): one graph per station keeps that shared. The weight is part of the key because the
+/// F-bar centre is a station of its own even where a Gauss station has the same ξ (Beam2D12, BE24: ξ = ½).
 pub(super) fn stations(pts: &[Point]) -> Vec<Vec<Point>> {
     let mut out: Vec<Vec<Point>> = Vec::new();
     for &pt in pts {
-        match out.iter_mut().find(|s| s[0].xi == pt.xi) {
+        let same =
+            |s: &&mut Vec<Point>| s[0].xi == pt.xi && s[0].station_weight.to_bits() == pt.station_weight.to_bits();
+        match out.iter_mut().find(same) {
             Some(station) => station.push(pt),
             None => out.push(vec![pt]),
+        }
+    }
+    out
+}
+
+/// What identifies a point within its station.
+fn thickness_key(p: &Point) -> (usize, crate::element::LawPart, u64, u64, u64) {
+    (p.layer, p.part, p.t.to_bits(), p.s.to_bits(), p.thickness_weight.to_bits())
+}
+
+/// The stations grouped into families with the same thickness points (layer, part, t, s, weight), in order of
+/// first appearance: one station function serves a family. Every scheme has one family, except F-bar: the full
+/// rule's stations (isochoric points) and the centre station (one volumetric point per layer).
+pub(super) fn families(stations: &[Vec<Point>]) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    let keys: Vec<Vec<_>> = stations.iter().map(|s| s.iter().map(thickness_key).collect()).collect();
+    for (i, key) in keys.iter().enumerate() {
+        match out.iter_mut().find(|f| keys[f[0]] == *key) {
+            Some(family) => family.push(i),
+            None => out.push(vec![i]),
         }
     }
     out
@@ -117,91 +144,138 @@ pub(super) fn row_blocks(shapes: usize, d: usize, n_moments: usize, blocks: usiz
 
 /// The functions of `spec`'s kernel.
 pub(super) fn partition(spec: &KernelSpec) -> Partition {
-    let np = spec.n_params();
     let pts = points(spec);
     let stations = stations(&pts);
+    let families = families(&stations);
     let laws = layer_laws(spec);
-    let table: Vec<Vec<f64>> = stations.iter().map(|station| station_numbers(spec, station)).collect();
-    let slots = table[0].len();
-    assert!(table.iter().all(|t| t.len() == slots), "{spec}: stations ask for different numbers");
-    for station in &stations[1..] {
-        let same = station.len() == stations[0].len()
-            && station.iter().zip(&stations[0]).all(|(a, b)| {
-                (a.layer, a.part, a.t.to_bits(), a.s.to_bits(), a.thickness_weight.to_bits())
-                    == (b.layer, b.part, b.t.to_bits(), b.s.to_bits(), b.thickness_weight.to_bits())
-            });
-        assert!(same, "{spec}: stations with different thickness points cannot share code");
-    }
-    let first = &stations[0];
-    // A part integrating `pts` at every station, its numbers checked against the table.
-    let station_part = |name: &str, pts: Vec<Point>, jacobian: bool| {
-        let mut numbers = StationNumbers::slots(np);
-        let function = emit_group(spec, &laws, &pts, name, jacobian, &mut numbers);
-        assert_eq!(numbers.values, table[0], "{spec}: {name} and the table disagree on the station numbers");
-        Part { name: name.into(), call: Call::Station, points: pts, rows: None, function }
-    };
+    let tables: Vec<Vec<Vec<f64>>> =
+        families.iter().map(|f| f.iter().map(|&s| station_numbers(spec, &stations[s])).collect()).collect();
+    let slots = tables[0][0].len();
+    assert!(tables.iter().flatten().all(|t| t.len() == slots), "{spec}: stations ask for different numbers");
 
     // The force alone: one function for the whole element with every number baked in, unless that gets long.
     let whole_force = (pts.len() <= 48)
         .then(|| emit_group(spec, &laws, &pts, "force_part_0", false, &mut StationNumbers::baked()))
         .filter(|f| f.ops.flops() <= STATION_FLOPS);
-    let force = vec![match whole_force {
-        Some(function) => {
-            Part { name: "force_part_0".into(), call: Call::Once, points: pts.clone(), rows: None, function }
+    let mut force = Vec::new();
+    let mut jacobian = Vec::new();
+    let mut moments = Vec::new();
+    if let Some(function) = whole_force {
+        force.push(Part {
+            name: "force_part_0".into(),
+            call: Call::Once,
+            family: 0,
+            points: pts.clone(),
+            rows: None,
+            function,
+        });
+    }
+    for (family, members) in families.iter().enumerate() {
+        let prefix = if family == 0 { String::new() } else { format!("group{family}_") };
+        let first = &stations[members[0]];
+        let table = &tables[family];
+        if force.first().is_none_or(|p| p.call != Call::Once) {
+            force.push(station_part(
+                spec,
+                &laws,
+                family,
+                &format!("{prefix}force_station"),
+                first.clone(),
+                false,
+                table,
+            ));
         }
-        None => station_part("force_station", first.clone(), false),
-    }];
-
-    let whole = station_part("jacobian_station", first.clone(), true);
-    let mut moments = None;
-    let jacobian = if whole.function.ops.flops() <= STATION_FLOPS {
-        vec![whole]
-    } else if spec.column.is_some() {
-        // A C0 column station too long for one function: each layer is its own element (moments, contraction
-        // and T-transform), so chunks of whole layers are natural parts.
-        let per_layer = whole.function.ops.flops() / spec.layers as u64;
-        let layers: Vec<usize> = (0..spec.layers).collect();
-        layers
-            .chunks(per_chunk(STATION_FLOPS, per_layer))
-            .enumerate()
-            .map(|(c, chunk)| {
-                let pts = first.iter().filter(|p| chunk.contains(&p.layer)).copied().collect();
-                station_part(&format!("jacobian_layers_{c}"), pts, true)
-            })
-            .collect()
-    } else {
-        // The station's points in chunks of whole layers, each adding into the station's moments, then the
-        // contraction in blocks of rows.
-        let layout = moment_layout(spec, &first[0]);
-        moments = Some(layout.len());
-        let by_layer: Vec<Vec<Point>> =
-            (0..spec.layers).map(|layer| first.iter().filter(|p| p.layer == layer).copied().collect()).collect();
-        let one_layer = emit_station_points(spec, &laws, &by_layer[0], "station_points_0", &layout);
-        let mut parts: Vec<Part> = by_layer
-            .chunks(per_chunk(PART_FLOPS, one_layer.ops.flops()))
-            .enumerate()
-            .map(|(c, chunk)| {
-                let name = format!("station_points_{c}");
-                let pts: Vec<Point> = chunk.iter().flatten().copied().collect();
-                let function = emit_station_points(spec, &laws, &pts, &name, &layout);
-                Part { name, call: Call::Moments, points: pts, rows: None, function }
-            })
-            .collect();
-        let shapes = crate::element::shapes(spec.element);
-        let all_rows = emit_station_rows(spec, &first[0], "station_rows_0", &layout, 0..shapes);
-        let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
-        for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
-            let name = format!("station_rows_{b}");
-            let function = emit_station_rows(spec, &first[0], &name, &layout, range.clone());
-            parts.push(Part { name, call: Call::Rows, points: Vec::new(), rows: Some(range), function });
-        }
-        parts
-    };
+        let (parts, m) = jacobian_parts(spec, &laws, family, &prefix, first, table);
+        jacobian.extend(parts);
+        moments.push(m);
+    }
     for part in force.iter().chain(&jacobian) {
         let lets = part.function.lets;
         assert!(lets < MAX_LETS, "{spec}: {} has {lets} lets (rustc's limit under debuginfo: {MAX_LETS})", part.name);
     }
-    Partition { stations, table, force, jacobian, moments }
+    Partition { stations, families, tables, force, jacobian, moments }
+}
+
+/// A part integrating `pts` at every station of `family`, its numbers checked against the family's table.
+fn station_part(
+    spec: &KernelSpec,
+    laws: &LayerLaws,
+    family: usize,
+    name: &str,
+    pts: Vec<Point>,
+    jacobian: bool,
+    table: &[Vec<f64>],
+) -> Part {
+    let mut numbers = StationNumbers::slots(spec.n_params());
+    let function = emit_group(spec, laws, &pts, name, jacobian, &mut numbers);
+    assert_eq!(numbers.values, table[0], "{spec}: {name} and the table disagree on the station numbers");
+    Part { name: name.into(), call: Call::Station, family, points: pts, rows: None, function }
+}
+
+/// The force + Jacobian parts of one family of stations whose first station is `first`, and the length of
+/// its moments array if the station is split into moments and rows.
+fn jacobian_parts(
+    spec: &KernelSpec,
+    laws: &LayerLaws,
+    family: usize,
+    prefix: &str,
+    first: &[Point],
+    table: &[Vec<f64>],
+) -> (Vec<Part>, Option<usize>) {
+    let whole = station_part(spec, laws, family, &format!("{prefix}jacobian_station"), first.to_vec(), true, table);
+    if whole.function.ops.flops() <= STATION_FLOPS {
+        return (vec![whole], None);
+    }
+    if spec.column.is_some() {
+        // A C0 column station too long for one function: each layer is its own element (moments, contraction
+        // and T-transform), so chunks of whole layers are natural parts.
+        let per_layer = whole.function.ops.flops() / spec.layers as u64;
+        let layers: Vec<usize> = (0..spec.layers).collect();
+        let parts = layers
+            .chunks(per_chunk(STATION_FLOPS, per_layer))
+            .enumerate()
+            .map(|(c, chunk)| {
+                let pts = first.iter().filter(|p| chunk.contains(&p.layer)).copied().collect();
+                station_part(spec, laws, family, &format!("{prefix}jacobian_layers_{c}"), pts, true, table)
+            })
+            .collect();
+        return (parts, None);
+    }
+    // The station's points in chunks of whole layers (or of points), each adding into the station's moments,
+    // then the contraction in blocks of rows.
+    let layout = moment_layout(spec, &first[0]);
+    let by_layer: Vec<Vec<Point>> =
+        (0..spec.layers).map(|layer| first.iter().filter(|p| p.layer == layer).copied().collect()).collect();
+    let one_layer = emit_station_points(spec, laws, &by_layer[0], &format!("{prefix}station_points_0"), &layout);
+    // A layer beyond the let bound (hyperelastic laws on a curved reference) is split into its points: the
+    // moments are sums over points, so any grouping of them is exact (but each part repeats the station's
+    // shared work, so whole layers stay the unit wherever they fit).
+    let (units, unit_flops) = if one_layer.lets < MAX_LETS {
+        (by_layer, one_layer.ops.flops())
+    } else {
+        let single: Vec<Vec<Point>> = first.iter().map(|&p| vec![p]).collect();
+        let one = emit_station_points(spec, laws, &single[0], &format!("{prefix}station_points_0"), &layout);
+        (single, one.ops.flops())
+    };
+    let mut parts: Vec<Part> = units
+        .chunks(per_chunk(PART_FLOPS, unit_flops))
+        .enumerate()
+        .map(|(c, chunk)| {
+            let name = format!("{prefix}station_points_{c}");
+            let pts: Vec<Point> = chunk.iter().flatten().copied().collect();
+            let function = emit_station_points(spec, laws, &pts, &name, &layout);
+            Part { name, call: Call::Moments, family, points: pts, rows: None, function }
+        })
+        .collect();
+    let shapes = crate::element::shapes(spec.element);
+    let all_rows = emit_station_rows(spec, &first[0], &format!("{prefix}station_rows_0"), &layout, 0..shapes);
+    let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
+    for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
+        let name = format!("{prefix}station_rows_{b}");
+        let function = emit_station_rows(spec, &first[0], &name, &layout, range.clone());
+        parts.push(Part { name, call: Call::Rows, family, points: Vec::new(), rows: Some(range), function });
+    }
+    (parts, Some(layout.len()))
 }
 
 /// The numbers of one station, in slot order: what its station function reads after the parameters.
@@ -216,7 +290,7 @@ fn station_numbers(spec: &KernelSpec, station: &[Point]) -> Vec<f64> {
 /// One emitted function: the sum of the contributions of `group`, stored into `q` (and `k`).
 fn emit_group(
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     group: &[Point],
     name: &str,
     jacobian: bool,
@@ -300,7 +374,7 @@ fn emit_group(
 /// `m` (layout [`moment_layout`]).
 fn emit_station_points(
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     pts: &[Point],
     name: &str,
     layout: &[MomentEntry],
@@ -419,8 +493,8 @@ mod tests {
     }
 
     /// What identifies a point within its station.
-    fn key(p: &Point) -> (usize, u64, u64, u64, u64) {
-        (p.layer, p.part as u64, p.t.to_bits(), p.s.to_bits(), p.thickness_weight.to_bits())
+    fn key(p: &Point) -> (usize, crate::element::LawPart, u64, u64, u64) {
+        thickness_key(p)
     }
 
     #[test]
@@ -481,11 +555,25 @@ mod tests {
                 vec![Call::Moments, Call::Moments, Call::Moments, Call::Rows],
             ),
             (spec(Element::Plate48, Material::SvkIsotropic, Integration::Full, 1), vec![]),
+            // F-bar: the full rule's stations and the centre station are two families of their own.
+            (spec(Element::Beam3D24, Material::NeoHookean, Integration::Fbar, 1), vec![]),
+            (spec(Element::Beam2D12, Material::MooneyRivlin, Integration::Sri, 2), vec![]),
+            (column(2, 1), vec![]),
+            (
+                KernelSpec { column: Some(1), ..spec(Element::Beam2D12, Material::NeoHookean, Integration::Fbar, 2) },
+                vec![],
+            ),
         ];
         for (spec, kinds) in cases {
             let p = partition(&spec);
             let all = points(&spec);
-            assert_eq!(p.table.len(), p.stations.len(), "{spec}: one table row per station");
+            assert_eq!(p.tables.len(), p.families.len(), "{spec}: one table per family");
+            for (table, family) in p.tables.iter().zip(&p.families) {
+                assert_eq!(table.len(), family.len(), "{spec}: one table row per station");
+            }
+            let mut listed: Vec<usize> = p.families.iter().flatten().copied().collect();
+            listed.sort();
+            assert_eq!(listed, (0..p.stations.len()).collect::<Vec<_>>(), "{spec}: every station in one family");
             for part in p.force.iter().chain(&p.jacobian) {
                 assert!(part.function.lets < MAX_LETS, "{spec}: {} has {} lets", part.name, part.function.lets);
                 assert!(part.function.source.contains(&format!("fn {}(", part.name)), "{spec}: {} misnamed", part.name);
@@ -493,27 +581,31 @@ mod tests {
             if !kinds.is_empty() {
                 assert_eq!(p.jacobian.iter().map(|q| q.call).collect::<Vec<_>>(), kinds, "{spec}");
             }
-            let mut expected: Vec<_> = p.stations[0].iter().map(key).collect();
-            expected.sort();
             for (what, parts) in [("force", &p.force), ("jacobian", &p.jacobian)] {
-                let mut covered: Vec<_> = parts.iter().flat_map(|q| q.points.iter().map(key)).collect();
-                covered.sort();
                 if parts.iter().all(|q| q.call == Call::Once) {
-                    assert_eq!(covered.len(), all.len(), "{spec}: {what} covers every point once");
-                } else {
-                    assert!(parts.iter().all(|q| q.call != Call::Once), "{spec}: {what} mixes baked and station parts");
-                    assert_eq!(covered, expected, "{spec}: {what} covers the station's points once");
+                    let covered: usize = parts.iter().map(|q| q.points.len()).sum();
+                    assert_eq!(covered, all.len(), "{spec}: {what} covers every point once");
+                    continue;
                 }
-                let rows: Vec<_> = parts.iter().filter_map(|q| q.rows.clone()).collect();
-                if !rows.is_empty() {
-                    assert_eq!(rows[0].start, 0);
-                    assert_eq!(
-                        rows.last().unwrap().end,
-                        crate::element::shapes(spec.element),
-                        "{spec}: rows cover the shapes"
-                    );
-                    assert!(rows.windows(2).all(|w| w[0].end == w[1].start), "{spec}: rows once each");
-                    assert!(p.moments.is_some(), "{spec}: rows contract the moments");
+                assert!(parts.iter().all(|q| q.call != Call::Once), "{spec}: {what} mixes baked and station parts");
+                for (f, family) in p.families.iter().enumerate() {
+                    let mut expected: Vec<_> = p.stations[family[0]].iter().map(key).collect();
+                    expected.sort();
+                    let of_family: Vec<&Part> = parts.iter().filter(|q| q.family == f).collect();
+                    let mut covered: Vec<_> = of_family.iter().flat_map(|q| q.points.iter().map(key)).collect();
+                    covered.sort();
+                    assert_eq!(covered, expected, "{spec}: {what} covers family {f}'s station points once");
+                    let rows: Vec<_> = of_family.iter().filter_map(|q| q.rows.clone()).collect();
+                    if !rows.is_empty() {
+                        assert_eq!(rows[0].start, 0);
+                        assert_eq!(
+                            rows.last().unwrap().end,
+                            crate::element::shapes(spec.element),
+                            "{spec}: rows cover the shapes"
+                        );
+                        assert!(rows.windows(2).all(|w| w[0].end == w[1].start), "{spec}: rows once each");
+                        assert!(p.moments[f].is_some(), "{spec}: rows contract the moments");
+                    }
                 }
             }
         }
