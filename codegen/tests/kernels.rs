@@ -36,6 +36,15 @@ fn generation_is_deterministic() {
             geometry: Geometry::General,
             ..spec(Element::Plate48, Material::SvkAnisotropic, Integration::PoissonSplit, 1)
         },
+        // Hyperelastic laws: SRI (one family of stations), F-bar (the centre station is a family of its own),
+        // a C0 column, and a curved reference whose layers are split into per-point moment parts.
+        spec(Element::Beam2D12, Material::MooneyRivlin, Integration::Sri, 2),
+        spec(Element::Beam3D24, Material::NeoHookean, Integration::Fbar, 1),
+        KernelSpec { column: Some(1), ..spec(Element::Beam2D12, Material::NeoHookean, Integration::Fbar, 2) },
+        KernelSpec {
+            geometry: Geometry::General,
+            ..spec(Element::Beam3D24, Material::NeoHookean, Integration::Full, 1)
+        },
     ];
     for s in specs {
         let (a, b) = (generate(&s), generate(&s));

@@ -237,6 +237,14 @@ mod tests {
                 geometry: Geometry::General,
                 ..spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 2)
             },
+            // The moments regroup a sum over points whose responses are each formed at their own F, so they are
+            // exact for laws that are not polynomial in the thickness coordinate too.
+            spec(Element::Beam2D12, Material::MooneyRivlin, Integration::Sri, 2),
+            spec(Element::Beam3D24, Material::NeoHookean, Integration::Fbar, 1),
+            KernelSpec {
+                geometry: Geometry::General,
+                ..spec(Element::Beam2D12, Material::NeoHookean, Integration::Full, 2)
+            },
         ];
         for spec in specs {
             let (n, d) = (spec.n_coords(), spec.dim());
@@ -287,8 +295,20 @@ mod tests {
                 }
             }
             let params = parameters(&spec);
-            let e: Vec<f64> =
-                (0..n).map(|i| params.get(base + i).copied().unwrap_or(0.0) + 0.01 * ((i * 37) % 11) as f64).collect();
+            // A hyperelastic law needs det F > 0: near the straight element (r = X) on a prismatic reference.
+            let straight: Vec<f64> = match (spec.material.is_hyperelastic(), spec.geometry, spec.element) {
+                (true, Geometry::Prismatic, Element::Beam2D12) => {
+                    vec![0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.3, 0.0, 1.0, 0.0, 0.0, 1.0]
+                }
+                (true, Geometry::Prismatic, Element::Beam3D24) => {
+                    let node = |x: f64| [x, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+                    [node(0.0), node(1.3)].concat()
+                }
+                _ => vec![0.0; n],
+            };
+            let e: Vec<f64> = (0..n)
+                .map(|i| params.get(base + i).copied().unwrap_or(0.0) + straight[i] + 0.01 * ((i * 37) % 11) as f64)
+                .collect();
             let q_moments = g.eval(&moments.force, &e, &params);
             let q_points = g.eval(&force, &e, &params);
             let scale = q_points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
