@@ -48,6 +48,22 @@ pub enum Error {
         /// Why: diverged, singular tangent, non-finite values, step too small.
         reason: String,
     },
+    /// An accepted state has an element turned inside out (det F ≤ 0 at one of its points): a load that
+    /// compresses or shears the material through zero volume, which St. Venant–Kirchhoff allows.
+    #[error(
+        "element turned inside out at load factor {load_factor:.6}: det F = {det:.3e} ≤ 0 in {place}; the load \
+         compresses the material through zero volume, which the St. Venant–Kirchhoff law allows, so the result \
+         would be meaningless (reduce the load, check its magnitude and units, or use more load steps to find \
+         where it happens)"
+    )]
+    Inverted {
+        /// Load factor (0..1) of the accepted state.
+        load_factor: f64,
+        /// Layer, element and point, e.g. `layer 0, element 3 at (ξ, y) = (0.5, 0.01)`.
+        place: String,
+        /// The smallest det F found.
+        det: f64,
+    },
     /// A linear solve or factorisation failed.
     #[error("linear algebra failure in {context}: {message}")]
     LinearAlgebra {

@@ -879,6 +879,10 @@ impl Body<crate::element::Plate48> {
     }
 }
 
+#[path = "deformation.rs"]
+mod deformation;
+pub use deformation::{Deformation, PointPlace};
+
 #[cfg(test)]
 #[path = "body_tests.rs"]
 mod tests;

@@ -6,6 +6,8 @@
 
 mod beam2d;
 mod beam3d;
+mod deformation;
+pub mod memory;
 mod plate;
 mod results;
 
@@ -21,7 +23,7 @@ use crate::material::IsotropicSvk;
 use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers};
 use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, Report};
-use crate::solver::{StaticOptions, solve_static};
+use crate::solver::{StaticOptions, solve_static_checked};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
 pub struct ProbeEvaluator {
@@ -56,7 +58,13 @@ pub struct BuiltModel {
     pub probes: Vec<ProbeEvaluator>,
     /// Displacement of any material point (reference coordinates as in the problem) at raw coordinates `e`.
     pub field: DisplacementField,
+    /// det F and the strains at the elements' points for raw coordinates `e` (the checks of every accepted
+    /// state).
+    pub deformation: DeformationOf,
 }
+
+/// [`Body::deformation`] of the body a model was built from, at raw coordinates `e`.
+pub type DeformationOf = Rc<dyn Fn(&[f64]) -> crate::model::Deformation>;
 
 /// Displacement `u(e, at)` of material point `at` (the problem's coordinates: [x, y] for beam2d, [x, y, z]
 /// otherwise; curved bodies arc length first) at raw coordinates `e`. The point must lie inside the body.
@@ -252,6 +260,8 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
     let mesh = Rc::new(mesh);
     let field_mesh = mesh.clone();
     let field: DisplacementField = Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at));
+    let deformation_mesh = mesh.clone();
+    let deformation: DeformationOf = Rc::new(move |e: &[f64]| deformation_mesh.deformation(e));
     let probes = problem
         .probes
         .iter()
@@ -280,6 +290,7 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         notices: notice.into_iter().collect(),
         probes,
         field,
+        deformation,
     })
 }
 
@@ -298,6 +309,7 @@ pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
 /// [`run`], also handing back the solved state and the displacement field of any material point.
 pub fn run_with_state(problem: &Problem, source: &str) -> Result<(Report, SolvedState)> {
     problem.validate_in(source)?;
+    memory::check(problem, source)?;
     let built = match problem.body.kind {
         BodyKind::Beam2d => beam2d::build(problem, source)?,
         BodyKind::Beam3d => beam3d::build(problem, source)?,
@@ -318,17 +330,13 @@ pub struct SolvedState {
 
 /// Support check, elimination, static solve and report — shared by every element family.
 fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
-    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field } = built;
+    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field, deformation: deformation_of } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
     let mut notices = notices;
     if let Some(first) = reduction.redundant_labels().first() {
-        notices.push(format!(
-            "{} of {} constraint rows were redundant (implied by the others) and dropped, first: {first}",
-            reduction.redundant(),
-            reduction.rows()
-        ));
+        notices.push(redundant_notice(problem, reduction.redundant(), reduction.rows(), first));
     }
     let mut reduced = ReducedModel::new(&model, &reduction);
     if let Some(threads) = problem.analysis.threads {
@@ -342,7 +350,19 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     if let Some(tol) = problem.analysis.tolerance {
         options.residual_tolerance = tol;
     }
-    let solution = solve_static(&reduced, &options)?;
+    // Every accepted state: no element turned inside out (det F > 0 at every point); the last one's strains.
+    let mut last = None;
+    let solution = solve_static_checked(&reduced, &options, &mut |q, load_factor| {
+        let state = deformation_of(&reduced.raw_coordinates(q));
+        deformation::check_inverted(problem, &state, load_factor)?;
+        last = Some(state);
+        Ok(())
+    })?;
+    if let Some(state) = &last {
+        notices.extend(deformation::strain_notice(problem, state));
+    }
+    let load_norm = reduced.external_force().iter().map(|f| f * f).sum::<f64>().sqrt();
+    notices.extend(deformation::roundoff_notice(problem, &solution, load_norm, options.residual_tolerance));
     let wall_time_s = start.elapsed().as_secs_f64();
     let e = reduced.raw_coordinates(&solution.q);
     let (reactions, applied_load) =
@@ -375,4 +395,23 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         notices: notices.into_iter().chain(problem.notices()).collect(),
     };
     Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field }))
+}
+
+/// The notice of redundant constraint rows: calm when they are the rows `layer_supports = "every_layer"` (the
+/// connection type 2 default) is known to repeat — each layer's support rows that the layer ties already imply —
+/// and a warning otherwise (supports that repeat each other, or a hand-built model).
+fn redundant_notice(problem: &Problem, redundant: usize, rows: usize, first: &str) -> String {
+    let body = &problem.body;
+    let every_layer = match body.layer_supports {
+        Some(layers) => layers == SupportLayers::EveryLayer,
+        None => body.connection == Connection::Type2,
+    };
+    if every_layer && body.layup.len() > 1 {
+        format!(
+            "{redundant} of {rows} constraint rows repeat what the layer ties already hold at the supports and were \
+             dropped (redundant; expected with layer_supports = \"every_layer\", the connection type 2 default)"
+        )
+    } else {
+        format!("{redundant} of {rows} constraint rows were redundant (implied by the others) and dropped, first: {first}")
+    }
 }

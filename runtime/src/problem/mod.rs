@@ -15,6 +15,7 @@ pub(crate) mod checks;
 mod layup;
 mod load;
 mod probe;
+pub(crate) mod sanity;
 mod support;
 mod validate;
 
@@ -71,8 +72,12 @@ impl Problem {
     /// Notices about a valid problem that are not errors, one line each: isotropic SVK layers whose Poisson ratio
     /// is so close to −1 or 0.5 that their stiffness is near-singular (ratio of stiffest to softest mode above
     /// [`NEAR_SINGULAR_RATIO`]), naming the layers and `materials.NAME.poisson_ratio` and what to use instead.
-    /// The command line adds them to the report's `notices`.
+    /// Also the sanity notices of a newcomer's slips: implausible moduli and densities (a unit typed wrong), a
+    /// fibre `angle` on an isotropic layer (ignored), elements far shorter than thick, a curved body that
+    /// overlaps itself. The command line adds them to the report's `notices`.
     pub fn notices(&self) -> Vec<String> {
-        validate::notices(self)
+        let mut out = validate::notices(self);
+        out.extend(sanity::notices(self));
+        out
     }
 }

@@ -9,4 +9,4 @@ mod static_newton;
 
 pub use modal::{EigenMethod, ModalOptions, Modes, lowest_modes};
 pub use reactions::{constraint_multipliers, resultant};
-pub use static_newton::{SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static};
+pub use static_newton::{SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static, solve_static_checked};

@@ -115,6 +115,22 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// The round-off floor of a residual at `q` with tangent `k`: ε ‖ |K| |q| ‖₂. The element forces are sums of
+/// terms of the size of K q (stiffness times coordinates, positions included), so they cannot be computed more
+/// accurately than this; a residual below it is equilibrium to working precision (the state is an exact
+/// equilibrium of a load perturbed by less than the floor). Thin or short elements (l_e/h ≪ 1: axial
+/// stiffness E A / l_e against a bending load) raise it far above `tol · ‖F‖`.
+fn roundoff_floor(k: &faer::sparse::SparseColMat<usize, f64>, q: &[f64]) -> f64 {
+    let (cp, ri, v) = (k.symbolic().col_ptr(), k.symbolic().row_idx(), k.val());
+    let mut row = vec![0.0f64; k.nrows()];
+    for (j, qj) in q.iter().enumerate().take(k.ncols()) {
+        for p in cp[j]..cp[j + 1] {
+            row[ri[p]] += (v[p] * qj).abs();
+        }
+    }
+    f64::EPSILON * norm(&row)
+}
+
 /// Solves Q_r(q) = F_r (λ = 1) from the reference configuration.
 ///
 /// Convergence of an increment: the residual test **and** the increment test (see [`StaticOptions`]); once the
@@ -126,6 +142,16 @@ fn max_abs(v: &[f64]) -> f64 {
 /// "tangent stiffness is singular at load factor 0 (is the model supported?)" when the reference tangent is
 /// singular; [`Error::InvalidModel`] for inconsistent input.
 pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<StaticSolution, Error> {
+    solve_static_checked(model, options, &mut |_, _| Ok(()))
+}
+
+/// [`solve_static`], calling `accept(q, λ)` on every converged increment (reduced coordinates, load factor):
+/// an error it returns ends the solve (the pipeline's det F > 0 check of every accepted state).
+pub fn solve_static_checked(
+    model: &ReducedModel,
+    options: &StaticOptions,
+    accept: &mut dyn FnMut(&[f64], f64) -> Result<(), Error>,
+) -> Result<StaticSolution, Error> {
     let opt = options;
     if opt.load_steps == 0 || opt.max_iterations == 0 {
         return Err(Error::InvalidModel {
@@ -168,6 +194,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         let at_reference = lambda == 0.0 && level == 0 && solution.steps.is_empty();
         match newton(model, &mut solver, &mut clock, &q, &q_ref, lambda, target, at_reference, opt) {
             Ok((q_new, iterations, residual)) => {
+                accept(&q_new, target)?;
                 solution.newton_iterations += iterations;
                 solution.steps.push(StaticStep { load_factor: target, iterations, residual });
                 q = q_new;
@@ -234,8 +261,8 @@ fn newton(
     let scale_q = max_abs(q_ref).max(max_abs(q0));
     let mut q = q0.to_vec();
     let fail = |iterations: usize, reason: String| Failure { iterations, reason, fatal: None };
-    // (residual R, ‖R‖, ‖Q_r‖, tangent)
-    type State = (Vec<f64>, f64, f64, faer::sparse::SparseColMat<usize, f64>);
+    // (residual R, ‖R‖, ‖Q_r‖, tangent, round-off floor of the residual)
+    type State = (Vec<f64>, f64, f64, faer::sparse::SparseColMat<usize, f64>, f64);
     let evaluate = |q: &[f64], iterations: usize, clock: &mut Clock| -> Result<State, Failure> {
         let start = Instant::now();
         let mut kernel_s = 0.0;
@@ -251,27 +278,31 @@ fn newton(
                 if !rn.is_finite() {
                     return Err(fail(iterations, "non-finite residual".into()));
                 }
-                Ok((r, rn, qn, k))
+                let floor = roundoff_floor(&k, q);
+                Ok((r, rn, qn, k, floor))
             }
             Ok((_, None)) => Err(fail(iterations, "assembly returned no tangent".into())),
             Err(e @ Error::NonFinite { .. }) => Err(fail(iterations, e.to_string())),
             Err(e) => Err(Failure { iterations, reason: e.to_string(), fatal: Some(e) }),
         }
     };
-    let (mut r, mut rn, qn, mut k) = evaluate(&q, 0, clock)?;
+    let (mut r, mut rn, qn, mut k, _) = evaluate(&q, 0, clock)?;
     let tiny = f64::MIN_POSITIVE;
     if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
         return Ok((q, 0, rn));
     }
     let r_first = rn;
     let mut growth_streak = 0usize;
+    let (mut last_correction, mut needed) = (f64::NAN, f64::NAN);
     for it in 1..=opt.max_iterations {
         let rhs: Vec<f64> = r.iter().map(|x| -x).collect();
         let state_lambda = if it == 1 { lambda0 } else { lambda };
         let singular = |detail: &str| {
             if at_reference && it == 1 {
-                let reason =
-                    format!("tangent stiffness is singular at load factor {state_lambda} (is the model supported?)");
+                let reason = format!(
+                    "tangent stiffness is singular at load factor {state_lambda} (is the model supported? the \
+                     tangent of the unloaded reference does not depend on the load)"
+                );
                 Failure {
                     iterations: it,
                     reason: reason.clone(),
@@ -281,7 +312,14 @@ fn newton(
                     }),
                 }
             } else {
-                fail(it, format!("tangent stiffness is singular ({detail}) in Newton iteration {it}"))
+                fail(
+                    it,
+                    format!(
+                        "tangent stiffness is singular ({detail}) in Newton iteration {it} at load factor \
+                         {state_lambda}: a limit or bifurcation point (buckling, snap-through) or a load too large \
+                         for the model"
+                    ),
+                )
             }
         };
         let solve_start = Instant::now();
@@ -295,10 +333,27 @@ fn newton(
         // singular tangent: zero-energy modes resolved by round-off.
         let step = max_abs(&dq);
         if scale_q > 0.0 && step > 1e8 * scale_q {
-            return Err(singular(&format!("correction {step:.1e} vs coordinates {scale_q:.1e}")));
+            let detail = format!("Newton correction {step:.1e} against coordinates of size {scale_q:.1e}");
+            if at_reference && it == 1 {
+                // The reference tangent factorised: either a zero-energy mode the support check did not see, or
+                // a load so large that the first (linear) step throws the model 10⁸ times its own size away.
+                let reason = format!(
+                    "the first Newton correction at load factor {lambda} is {:.1e} times the model's size ({detail}): \
+                     either the model is not fully supported (a free motion: check [[supports]]) or the load \
+                     (‖λ F‖ = {:.3e} in reduced coordinates) is far too large for the model (check its magnitude and units)",
+                    step / scale_q,
+                    load_norm,
+                );
+                return Err(Failure {
+                    iterations: it,
+                    reason: reason.clone(),
+                    fatal: Some(Error::NoConvergence { load_factor: lambda, reason }),
+                });
+            }
+            return Err(singular(&detail));
         }
         q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
-        let (r_new, rn_new, qn_new, k_new) = evaluate(&q, it, clock)?;
+        let (r_new, rn_new, qn_new, k_new, floor) = evaluate(&q, it, clock)?;
         let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         let dq_norm = norm(&dq);
         let u: Vec<f64> = q.iter().zip(q_ref).map(|(a, b)| a - b).collect();
@@ -311,6 +366,14 @@ fn newton(
         if inc_ok && (res_ok || dq_norm <= roundoff || at_floor) {
             return Ok((q, it, rn_new));
         }
+        // A residual at the round-off floor that stopped falling is equilibrium to working precision even when
+        // the increment test cannot pass: the corrections are then round-off amplified by the tangent's
+        // condition number (ARCHITECTURE.md §12, docs/validation.md "limits").
+        if at_floor && rn_new <= floor {
+            return Ok((q, it, rn_new));
+        }
+        last_correction = dq_norm / norm(&u).max(tiny);
+        needed = opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         if rn_new > 2.0 * rn {
             growth_streak += 1;
         } else {
@@ -319,19 +382,24 @@ fn newton(
         if growth_streak >= 4 || rn_new > 1e10 * r_first {
             return Err(fail(
                 it,
-                format!("Newton diverged in iteration {it} (residual {r_first:.1e} → {rn_new:.1e}, diverging)"),
+                format!(
+                    "Newton diverged in iteration {it}: the residual grew from {r_first:.1e} to {rn_new:.1e} \
+                     (diverging)"
+                ),
             ));
         }
         r = r_new;
         rn = rn_new;
         k = k_new;
     }
-    let trend = if rn > r_first { "diverging" } else { "not converging" };
+    let trend = if rn > r_first { "diverging: the residual grew" } else { "not converging" };
     Err(fail(
         opt.max_iterations,
         format!(
-            "Newton did not converge in {} iterations (residual {r_first:.1e} → {rn:.1e}, {trend})",
-            opt.max_iterations
+            "Newton did not converge in {} iterations (residual {r_first:.1e} → {rn:.1e}, {trend}): equilibrium \
+             needs a residual ≤ {needed:.1e} (tolerance {:e} × the larger of the applied load and the elastic \
+             force) and a last correction ≤ {:e} of the displacement; the last correction was {last_correction:.1e}",
+            opt.max_iterations, opt.residual_tolerance, opt.increment_tolerance,
         ),
     ))
 }
@@ -487,7 +555,7 @@ mod tests {
             Err(Error::NoConvergence { load_factor, reason }) => {
                 assert_eq!(load_factor, 0.0);
                 assert!(
-                    reason.contains("tangent stiffness is singular at load factor 0 (is the model supported?)"),
+                    reason.contains("tangent stiffness is singular at load factor 0 (is the model supported?"),
                     "{reason}"
                 );
             }
