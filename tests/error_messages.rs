@@ -69,12 +69,10 @@ fn models_too_large_for_memory_are_refused_by_key() {
         ("plate-3000x3000", plate("[3000, 3000]"), "`body.elements`"),
         (
             "c0-20000-layers",
-            scene_of("beam2d", "20", 1e-5, "")
-                .replace("[body]\n", "[body]\ncontinuity = \"C0\"\n")
-                .replace(
-                    "[[body.layers]]\nthickness = 0.00001\nmaterial = \"steel\"\n",
-                    &"[[body.layers]]\nthickness = 0.00001\nmaterial = \"steel\"\n".repeat(20_000),
-                ),
+            scene_of("beam2d", "20", 1e-5, "").replace("[body]\n", "[body]\ncontinuity = \"C0\"\n").replace(
+                "[[body.layers]]\nthickness = 0.00001\nmaterial = \"steel\"\n",
+                &"[[body.layers]]\nthickness = 0.00001\nmaterial = \"steel\"\n".repeat(20_000),
+            ),
             "`body.layers`",
         ),
     ] {
@@ -118,10 +116,21 @@ fn inverted_elements_are_found_in_every_element_and_layer_layout() {
             "[[body.layers]]\nthickness = 0.025\nmaterial = \"steel\"\n\n[[body.layers]]\nthickness = 0.025\nmaterial = \"steel\"\n",
         )
     };
-    let beam3d = scene_of("beam3d", "1", 0.05, "[[loads]]\nkind = \"point\"\nat = [1.0, 0.0, 0.0]\nforce = [-2e9, 0.0, 0.0]\n");
+    let beam3d =
+        scene_of("beam3d", "1", 0.05, "[[loads]]\nkind = \"point\"\nat = [1.0, 0.0, 0.0]\nforce = [-2e9, 0.0, 0.0]\n");
     let separate = two_layers(beam3d.clone()).replace("[body]\n", "[body]\nlayer_elements = \"separate\"\n");
-    let plate = scene_of("plate", "[1, 1]", 0.05, "[[loads]]\nkind = \"point\"\nat = [1.0, 0.05, 0.0]\nforce = [-2e9, 0.0, 0.0]\n\n[[loads]]\nkind = \"point\"\nat = [1.0, 0.1, 0.0]\nforce = [-2e9, 0.0, 0.0]\n\n[[loads]]\nkind = \"point\"\nat = [1.0, 0.0, 0.0]\nforce = [-2e9, 0.0, 0.0]\n");
-    for (name, text) in [("beam3d", beam3d.clone()), ("beam3d two layers", two_layers(beam3d)), ("beam3d separate", separate), ("plate", plate)] {
+    let plate = scene_of(
+        "plate",
+        "[1, 1]",
+        0.05,
+        "[[loads]]\nkind = \"point\"\nat = [1.0, 0.05, 0.0]\nforce = [-2e9, 0.0, 0.0]\n\n[[loads]]\nkind = \"point\"\nat = [1.0, 0.1, 0.0]\nforce = [-2e9, 0.0, 0.0]\n\n[[loads]]\nkind = \"point\"\nat = [1.0, 0.0, 0.0]\nforce = [-2e9, 0.0, 0.0]\n",
+    );
+    for (name, text) in [
+        ("beam3d", beam3d.clone()),
+        ("beam3d two layers", two_layers(beam3d)),
+        ("beam3d separate", separate),
+        ("plate", plate),
+    ] {
         match run_text(&text) {
             Err(e @ Error::Inverted { .. }) => assert!(e.to_string().contains("element"), "{name}: {e}"),
             other => panic!("{name}: expected Error::Inverted, got {other:?}"),
@@ -151,7 +160,10 @@ fn newton_failure_says_what_was_needed() {
     match run_text(&text) {
         Err(Error::NoConvergence { reason, .. }) => {
             assert!(reason.contains("did not converge in 1 iterations"), "{reason}");
-            assert!(reason.contains("equilibrium needs a residual ≤") && reason.contains("last correction"), "{reason}");
+            assert!(
+                reason.contains("equilibrium needs a residual ≤") && reason.contains("last correction"),
+                "{reason}"
+            );
         }
         other => panic!("expected NoConvergence, got {other:?}"),
     }

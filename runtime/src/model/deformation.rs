@@ -46,18 +46,27 @@ impl<E: Element> Body<E> {
         };
         // (value, layer, cell, point): the labels are looked up once at the end
         let mut min_det = (f64::INFINITY, 0, 0, [0.0; 3]);
-        let mut max_strain: Vec<(f64, usize, usize, [f64; 3])> = (0..bounds.len()).map(|k| (0.0, k, 0, [0.0; 3])).collect();
+        let mut max_strain: Vec<(f64, usize, usize, [f64; 3])> =
+            (0..bounds.len()).map(|k| (0.0, k, 0, [0.0; 3])).collect();
         for (f, field) in self.fields.iter().enumerate() {
             let shape = self.field_shape(f);
-            for (cell, dofs) in field.dofs.iter().enumerate() {
-                for layer in field.layers.clone() {
-                    let (bottom, top) = bounds[layer];
-                    let local = [(bottom - field.offset, top - field.offset, 1.0)];
-                    self.element.mass_points(&local, &mut |p, _| {
-                        // J and J0 from one evaluation of the shape functions per derivative
+            for layer in field.layers.clone() {
+                // Every cell's element is the same: the points and their shape-function gradients are shared.
+                let (bottom, top) = bounds[layer];
+                let mut points = Vec::new();
+                self.element.mass_points(&[(bottom - field.offset, top - field.offset, 1.0)], &mut |p, _| {
+                    points.push(p);
+                });
+                let gradients: Vec<(usize, [f64; 3], Vec<Vec<f64>>)> = points
+                    .iter()
+                    .map(|p| (layer, *p, derivatives.iter().take(dim).map(|d| shape.shape(p, *d)).collect()))
+                    .collect();
+                for (cell, dofs) in field.dofs.iter().enumerate() {
+                    for (layer, p, shapes) in &gradients {
+                        // J and J0 from the shared shape-function gradients
                         let (mut j, mut j0) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-                        for (col, d) in derivatives.iter().take(dim).enumerate() {
-                            for (k, sk) in shape.shape(&p, *d).iter().enumerate().filter(|(_, v)| **v != 0.0) {
+                        for (col, s) in shapes.iter().enumerate() {
+                            for (k, sk) in s.iter().enumerate().filter(|(_, v)| **v != 0.0) {
                                 for c in 0..dim {
                                     if let Some(&i) = dofs.get(dim * k + c) {
                                         j[c][col] += sk * e.get(i).copied().unwrap_or(f64::NAN);
@@ -71,12 +80,12 @@ impl<E: Element> Body<E> {
                         }
                         let (det, strain) = deformation_at(&j, &j0);
                         if !min_det.0.is_nan() && !(det >= min_det.0) {
-                            min_det = (det, layer, cell, p);
+                            min_det = (det, *layer, cell, *p);
                         }
-                        if strain > max_strain[layer].0 {
-                            max_strain[layer] = (strain, layer, cell, p);
+                        if strain > max_strain[*layer].0 {
+                            max_strain[*layer] = (strain, *layer, cell, *p);
                         }
-                    });
+                    }
                 }
             }
         }
@@ -173,7 +182,8 @@ mod tests {
         let (c, s) = (0.7f64.cos(), 0.7f64.sin());
         let j0 = [[0.8, -0.6, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 2.0]];
         let r = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
-        let j: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| (0..3).map(|k| r[a][k] * j0[k][b]).sum()));
+        let j: [[f64; 3]; 3] =
+            std::array::from_fn(|a| std::array::from_fn(|b| (0..3).map(|k| r[a][k] * j0[k][b]).sum()));
         let (det, e) = deformation_at(&j, &j0);
         assert!((det - 1.0).abs() < 1e-14 && e < 1e-14, "{det} {e}");
         // compressed through zero length along x: det F < 0

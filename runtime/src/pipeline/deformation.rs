@@ -69,7 +69,12 @@ pub(super) fn strain_notice(problem: &Problem, state: &Deformation) -> Option<St
 /// A notice when an accepted load step's residual stayed above [`RESIDUAL_NOTICE`] (and 10 × `tolerance`) of its
 /// load (accepted at the round-off floor of the model's forces, see the solver): the relative residual reached, and the element aspect ratio,
 /// whose smallness is the usual cause.
-pub(super) fn roundoff_notice(problem: &Problem, solution: &StaticSolution, load_norm: f64, tolerance: f64) -> Option<String> {
+pub(super) fn roundoff_notice(
+    problem: &Problem,
+    solution: &StaticSolution,
+    load_norm: f64,
+    tolerance: f64,
+) -> Option<String> {
     if !(load_norm > 0.0) {
         return None;
     }

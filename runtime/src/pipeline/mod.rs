@@ -330,7 +330,17 @@ pub struct SolvedState {
 
 /// Support check, elimination, static solve and report — shared by every element family.
 fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
-    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field, deformation: deformation_of } = built;
+    let BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel,
+        kernel_name,
+        notices,
+        probes,
+        field,
+        deformation: deformation_of,
+    } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
@@ -412,6 +422,8 @@ fn redundant_notice(problem: &Problem, redundant: usize, rows: usize, first: &st
              dropped (redundant; expected with layer_supports = \"every_layer\", the connection type 2 default)"
         )
     } else {
-        format!("{redundant} of {rows} constraint rows were redundant (implied by the others) and dropped, first: {first}")
+        format!(
+            "{redundant} of {rows} constraint rows were redundant (implied by the others) and dropped, first: {first}"
+        )
     }
 }
