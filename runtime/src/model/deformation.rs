@@ -134,12 +134,13 @@ fn inverse3(m: &[[f64; 3]; 3], det: f64) -> Option<[[f64; 3]; 3]> {
     Some(std::array::from_fn(|i| std::array::from_fn(|k| c(k, i) / det)))
 }
 
-/// Eigenvalues of a symmetric 3 × 3 matrix by cyclic Jacobi rotations (converges quadratically; 12 sweeps
-/// reach round-off for any input).
+/// Eigenvalues of a symmetric 3 × 3 matrix by cyclic Jacobi rotations (converges quadratically: a few sweeps
+/// reach round-off of the diagonal, at most 12 for any input).
 fn symmetric_eigenvalues(mut a: [[f64; 3]; 3]) -> [f64; 3] {
     for _ in 0..12 {
         let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
-        if !(off > 1e-300) {
+        let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+        if !(off > 1e-17 * scale) {
             break;
         }
         for (p, q) in [(0, 1), (0, 2), (1, 2)] {
