@@ -10,6 +10,13 @@
 //! parameters. Isotropic layers enter the same route through [`IsotropicSvk::stiffness_3d`].
 //!
 //! Voigt order: 3D [11, 22, 33, 23, 13, 12], planar [11, 22, 12], engineering shear strains (2E_ij) throughout.
+//!
+//! The decoupled hyperelastic laws (Neo-Hookean, Mooney–Rivlin) live in [`hyperelastic`]: their stress and
+//! tangent are functions of the strain, evaluated per point by the generic continuum kernel.
+
+pub mod hyperelastic;
+
+pub use hyperelastic::{Hyperelastic, LawPart, Response};
 
 /// How a planar (2D) element treats the out-of-plane direction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
