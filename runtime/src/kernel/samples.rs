@@ -81,6 +81,9 @@ pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
 
 /// [`sample`] on the prismatic reference.
 fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    if key.material.is_hyperelastic() || key.integration == super::Integration::Reduced {
+        return continuum_sample(key, rng, amplitude);
+    }
     match (key.element, key.material) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic) => {
             let l = 0.3 + 0.05 * rng.next();
@@ -132,6 +135,36 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
         (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }
+}
+
+/// Samples of the continuum kernel's keys ([`crate::kernel::generic::GenericContinuum`]): the SVK full-rule
+/// sample of the same element and layers (SVK `reduced` takes it as is), for the hyperelastic laws with each
+/// layer's constants replaced by distinct valid ones: Neo-Hookean μ ∈ 1.6e9 ± 0.8e9, κ ∈ (3..5) μ;
+/// Mooney–Rivlin c10 ∈ 0.6e9 ± 0.3e9, c01 ∈ 0.2e9 ± 0.1e9, κ ∈ 6e9 ± 3e9 (Pa).
+fn continuum_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let hyper = key.material.is_hyperelastic();
+    let material = if hyper { MaterialKind::SvkIsotropic } else { key.material };
+    let base = KernelKey { material, integration: super::Integration::Full, ..*key };
+    let (e, p) = prismatic_sample(&base, rng, amplitude)?;
+    if !hyper {
+        return Some((e, p));
+    }
+    let from = base.params();
+    let blocks: Vec<(f64, f64, Vec<f64>)> = (0..key.layers)
+        .map(|k| {
+            let s = from.layer_start(k);
+            let constants = match key.material {
+                MaterialKind::NeoHookean => {
+                    let mu = 0.8e9 * (2.0 + rng.next());
+                    vec![mu, mu * (4.0 + rng.next())]
+                }
+                _ => vec![0.3e9 * (2.0 + rng.next()), 0.1e9 * (2.0 + rng.next()), 3.0e9 * (2.0 + rng.next())],
+            };
+            (p[s], p[s + 1], constants)
+        })
+        .collect();
+    let blocks: Vec<(f64, f64, &[f64])> = blocks.iter().map(|(b, t, c)| (*b, *t, c.as_slice())).collect();
+    Some((e, key.params().write([p[0], p[1]], &blocks, &[])))
 }
 
 /// Beam3D24 samples: distinct layers (isotropic 3D Lamé pairs, or orthotropic plies turned about y so all 21

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn, GenericPlate48Svk};
+use super::generic::{GenericBeam2D12Svk, GenericBeam3D24Svk, GenericColumn, GenericContinuum, GenericPlate48Svk};
 use super::{ElementKernel, ElementKind, Integration, KernelKey, MaterialKind, generated};
 
 /// What the scene asked for (`body.kernel`).
@@ -78,6 +78,10 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
     }
     if let Some(reference) = key.column {
         return generic_column(key, reference);
+    }
+    // The hyperelastic laws (every integration) and SVK under `reduced`: the shared continuum kernel.
+    if let Some(k) = GenericContinuum::for_key(&key) {
+        return Some(Arc::new(k));
     }
     match (key.element, key.material, key.integration) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic, Integration::Full) => {

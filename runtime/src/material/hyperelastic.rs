@@ -107,9 +107,21 @@ impl Hyperelastic {
         let [e1, e2, e3, g23, g13, g12] = *strain;
         let c = [[1.0 + 2.0 * e1, g12, g13], [g12, 1.0 + 2.0 * e2, g23], [g13, g23, 1.0 + 2.0 * e3]];
         let cof = [
-            [c[1][1] * c[2][2] - c[1][2] * c[2][1], c[0][2] * c[2][1] - c[0][1] * c[2][2], c[0][1] * c[1][2] - c[0][2] * c[1][1]],
-            [c[1][2] * c[2][0] - c[1][0] * c[2][2], c[0][0] * c[2][2] - c[0][2] * c[2][0], c[0][2] * c[1][0] - c[0][0] * c[1][2]],
-            [c[1][0] * c[2][1] - c[1][1] * c[2][0], c[0][1] * c[2][0] - c[0][0] * c[2][1], c[0][0] * c[1][1] - c[0][1] * c[1][0]],
+            [
+                c[1][1] * c[2][2] - c[1][2] * c[2][1],
+                c[0][2] * c[2][1] - c[0][1] * c[2][2],
+                c[0][1] * c[1][2] - c[0][2] * c[1][1],
+            ],
+            [
+                c[1][2] * c[2][0] - c[1][0] * c[2][2],
+                c[0][0] * c[2][2] - c[0][2] * c[2][0],
+                c[0][2] * c[1][0] - c[0][0] * c[1][2],
+            ],
+            [
+                c[1][0] * c[2][1] - c[1][1] * c[2][0],
+                c[0][1] * c[2][0] - c[0][0] * c[2][1],
+                c[0][0] * c[1][1] - c[0][1] * c[1][0],
+            ],
         ];
         let det = c[0][0] * cof[0][0] + c[0][1] * cof[1][0] + c[0][2] * cof[2][0];
         if !(det > 0.0) {
@@ -172,7 +184,8 @@ impl Hyperelastic {
                             + 2.0 / 3.0 * i2 * sym_ci(i, jj, k, l));
                 }
                 if vol {
-                    d += kappa * (j * (2.0 * j - 1.0) * ci[i][jj] * ci[k][l] - 2.0 * j * (j - 1.0) * sym_ci(i, jj, k, l));
+                    d += kappa
+                        * (j * (2.0 * j - 1.0) * ci[i][jj] * ci[k][l] - 2.0 * j * (j - 1.0) * sym_ci(i, jj, k, l));
                 }
                 tangent[m][n] = d;
                 tangent[n][m] = d;
@@ -232,7 +245,11 @@ mod tests {
                         m[n] -= H;
                         let (rp, rm) = (law.response(&p, part), law.response(&m, part));
                         let ds = (rp.energy - rm.energy) / (2.0 * H);
-                        assert!((ds - r.stress[n]).abs() < 1e-7 * s_scale, "{law:?} {part:?} S[{n}]: {ds} vs {}", r.stress[n]);
+                        assert!(
+                            (ds - r.stress[n]).abs() < 1e-7 * s_scale,
+                            "{law:?} {part:?} S[{n}]: {ds} vs {}",
+                            r.stress[n]
+                        );
                         for k in 0..6 {
                             let dd = (rp.stress[k] - rm.stress[k]) / (2.0 * H);
                             let err = (dd - r.tangent[k][n]).abs();
@@ -299,7 +316,9 @@ mod tests {
         };
         let rotate = |t: &[[f64; 3]; 3]| -> [[f64; 3]; 3] {
             std::array::from_fn(|i| {
-                std::array::from_fn(|j| (0..3).flat_map(|k| (0..3).map(move |l| (k, l))).map(|(k, l)| q[k][i] * t[k][l] * q[l][j]).sum())
+                std::array::from_fn(|j| {
+                    (0..3).flat_map(|k| (0..3).map(move |l| (k, l))).map(|(k, l)| q[k][i] * t[k][l] * q[l][j]).sum()
+                })
             })
         };
         for law in laws() {

@@ -148,7 +148,8 @@ mod tests {
     use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
     /// Every general key the generic kernels serve: Beam2D12 svk / svk_aniso full; BE24 and Plate48 svk full,
-    /// svk_aniso full and poisson_split; 1 and 3 layers.
+    /// svk_aniso full and poisson_split; every key of the continuum kernel (hyperelastic laws, SVK reduced);
+    /// 1 and 3 layers.
     fn keys() -> Vec<KernelKey> {
         let mut v = Vec::new();
         for layers in [1, 3] {
@@ -165,6 +166,7 @@ mod tests {
                 v.push(KernelKey { element, material, integration, layers, geometry: Geometry::General, column: None });
             }
         }
+        v.extend(crate::kernel::generic::continuum::tests::served_keys(Geometry::General));
         v
     }
 
@@ -313,7 +315,10 @@ mod tests {
                 let (q, _) = eval(general.as_ref(), &e, &pg);
                 assert!(max_abs(&q) <= 1e-10 * scale, "{key}: |Q| = {:e} vs {scale:e}", max_abs(&q));
                 let u = super::super::energy(&key, &e, &pg).expect("energy");
-                assert!(u.abs() <= 1e-16 * scale, "{key}: U = {u:e}");
+                // A hyperelastic energy c10 (J^(−2/3) I1 − 3) cancels 3 − 3 at a rigid state: |U| ~ μ V ε_mach
+                // (≈ 1e-10 J for the samples), not the exact zero of SVK's quadratic ½ S:E.
+                let bound = if key.material.is_hyperelastic() { 1e-12 } else { 1e-16 };
+                assert!(u.abs() <= bound * scale, "{key}: U = {u:e}");
             }
         }
     }

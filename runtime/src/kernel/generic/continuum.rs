@@ -1,0 +1,619 @@
+//! One generic continuum kernel for every element whose law or point set the per-element SVK kernels do not
+//! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, and SVK under `reduced`.
+//!
+//! # Division of labour
+//!
+//! The **element** supplies its parametric axes (interval, physical length, Gauss order of the full rule, and
+//! whether the axis is a cross-section axis) and its shape-function gradients at a local point
+//! ([`ContinuumElement`]); the **law** supplies energy, second Piola–Kirchhoff stress and tangent at a point's
+//! Green–Lagrange strain ([`PointLaw`], the closed forms of [`crate::material::hyperelastic`]); the
+//! **integration** picks the point sets and which part of the law each evaluates ([`point_sets`]). The per-point
+//! update is the standard one, shared by all:
+//!
+//! F = ē G (G mapped to the reference's local frame on a curved reference, weight × det J0, §6 of
+//! ARCHITECTURE.md), ε = Voigt(½(FᵀF − I)), (Ψ, S, ℂ) = law(ε, part), U += w Ψ, Q̄ += w F S Gᵀ,
+//! K += w (Bᵀ ℂ B + (G_a · S G_b) I) with B = ∂ε/∂e.
+//!
+//! Beam2D12 is planar with plane strain (F33 = 1): the law sees [E11, E22, 2E12] and returns the matching parts
+//! of its 3D response; the volume element carries the width.
+//!
+//! # Point sets (per layer; n the full rule's order along an axis)
+//!
+//! | integration | points (law part) | Beam2D12 | BE24 | Plate48 |
+//! |---|---|---|---|---|
+//! | full | full rule (whole) | 5 × 3 | 3 × 2 × 2 | 4 × 4 × 2 |
+//! | reduced | n − 1 along every axis (whole) | 4 × 2 | 2 × 1 × 1 | 3 × 3 × 1 |
+//! | sri | full rule (isochoric) + cross-section axes at order 1 (volumetric) | + 5 × 1 | + 3 × 1 × 1 | + 4 × 4 × 1 |
+//! | fbar | full rule (isochoric) + the layer element's centre (volumetric, weight V) | + 1 | + 1 | + 1 |
+//!
+//! F-bar: F̄ = (J̄/J)^(1/3) F with J̄ = J(centre) gives det F̄ = J̄ and the same isochoric part as F, so for the
+//! decoupled laws Ψ(F̄) = Ψ_iso(F) + U(J̄) and the layer's energy is ∫ Ψ_iso(F) dV0 + U(J_centre) V, V = Σ of the
+//! full rule's weights (× det J0 on a curved reference) — the reference volume the full rule integrates. Its
+//! exact gradient and Hessian (what this kernel returns) are the consistently linearised F-bar force and
+//! tangent, the centre-point coupling included: the volumetric term is one more point with weight V.
+//!
+//! SRI and F-bar need a volumetric part, so they exist for the hyperelastic laws only (an SVK layer has its own
+//! remedy, `poisson_split`). Missing parameters read as NaN, a non-deformation (det C ≤ 0) gives NaN: the
+//! output is then non-finite and the assembly names the element.
+
+use nalgebra::SMatrix;
+
+use super::general::{Curved, PointMap, Prismatic};
+use crate::element::{beam2d12, beam3d24, plate48};
+use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+use crate::material::{Hyperelastic, LawPart, Response};
+use crate::quadrature::GaussRule;
+
+/// What the continuum kernel needs from an element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ContinuumElement {
+    kind: ElementKind,
+}
+
+/// One parametric axis of an element's layer: local interval, physical length (the factor of the unit
+/// weight), the full rule's order, and whether it spans the cross-section (collapsed to one point by `sri`).
+#[derive(Clone, Copy, Debug)]
+struct Axis {
+    lo: f64,
+    hi: f64,
+    length: f64,
+    order: usize,
+    cross: bool,
+}
+
+impl ContinuumElement {
+    /// The axes of layer [bottom, top] for head (l, width) or (a, b), and the constant volume factor (Beam2D12:
+    /// the width).
+    fn axes(&self, head: [f64; 2], bottom: f64, top: f64) -> ([Axis; 3], f64) {
+        let [h0, h1] = head;
+        let along = |length, order| Axis { lo: 0.0, hi: 1.0, length, order, cross: false };
+        let through = |order| Axis { lo: bottom, hi: top, length: top - bottom, order, cross: true };
+        let unused = Axis { lo: 0.0, hi: 0.0, length: 1.0, order: 1, cross: false };
+        match self.kind {
+            ElementKind::Beam2D12 => ([along(h0, 5), through(3), unused], h1),
+            ElementKind::Beam3D24 => {
+                let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
+                ([along(h0, 3), through(2), width], 1.0)
+            }
+            ElementKind::Plate48 => ([along(h0, 4), along(h1, 4), through(2)], 1.0),
+        }
+    }
+
+    /// Parametric shape gradients G (rows: shape functions, columns ∂/∂x, ∂/∂y[, ∂/∂z]) at the local point.
+    fn gradients<const D: usize, const NS: usize>(&self, head: [f64; 2], pt: [f64; 3]) -> SMatrix<f64, NS, D> {
+        let [h0, h1] = head;
+        let cols: [Vec<f64>; 3] = match self.kind {
+            ElementKind::Beam2D12 => {
+                [beam2d12::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d12::shape_dy(pt[0], pt[1], h0).to_vec(), vec![]]
+            }
+            ElementKind::Beam3D24 => [
+                beam3d24::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
+                beam3d24::shape_dy(pt[0]).to_vec(),
+                beam3d24::shape_dz(pt[0]).to_vec(),
+            ],
+            ElementKind::Plate48 => [
+                plate48::shape_dx(pt[0], pt[1], pt[2], h0, h1).to_vec(),
+                plate48::shape_dy(pt[0], pt[1], pt[2], h0, h1).to_vec(),
+                plate48::shape_dz(pt[0], pt[1]).to_vec(),
+            ],
+        };
+        SMatrix::from_fn(|a, c| cols[c].get(a).copied().unwrap_or(f64::NAN))
+    }
+}
+
+/// One quadrature point of a layer: local point, weight (prismatic volume element), law part, and whether its
+/// weight is the layer's reference volume V (F-bar's centre point: not scaled by its own det J0).
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    at: [f64; 3],
+    w: f64,
+    part: LawPart,
+    volume: bool,
+}
+
+/// The tensor Gauss points of `orders` over `axes` (unused axes have order 1 at 0), weight × `factor`.
+fn tensor_points(axes: &[Axis; 3], orders: [usize; 3], factor: f64, part: LawPart, out: &mut Vec<Point>) {
+    let rules: [GaussRule; 3] = std::array::from_fn(|i| GaussRule::legendre(orders[i]));
+    for (i0, t0) in rules[0].points.iter().enumerate() {
+        for (i1, t1) in rules[1].points.iter().enumerate() {
+            for (i2, t2) in rules[2].points.iter().enumerate() {
+                let t = [*t0, *t1, *t2];
+                let wt = [rules[0].weights[i0], rules[1].weights[i1], rules[2].weights[i2]];
+                let mut at = [0.0; 3];
+                let mut w = factor;
+                for a in 0..3 {
+                    let ax = &axes[a];
+                    at[a] = ax.lo + 0.5 * (ax.hi - ax.lo) * (t[a] + 1.0);
+                    w *= 0.5 * wt[a] * ax.length;
+                }
+                out.push(Point { at, w, part, volume: false });
+            }
+        }
+    }
+}
+
+/// The points of one layer for `integration` ([module table](self)); `dims` axes are used.
+fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integration, out: &mut Vec<Point>) {
+    out.clear();
+    let full: [usize; 3] = std::array::from_fn(|a| if a < dims { axes[a].order } else { 1 });
+    match integration {
+        Integration::Full | Integration::PoissonSplit => tensor_points(axes, full, factor, LawPart::Whole, out),
+        Integration::Reduced => {
+            let reduced = std::array::from_fn(|a| if a < dims { axes[a].order.saturating_sub(1).max(1) } else { 1 });
+            tensor_points(axes, reduced, factor, LawPart::Whole, out);
+        }
+        Integration::Sri => {
+            tensor_points(axes, full, factor, LawPart::Isochoric, out);
+            let vol = std::array::from_fn(|a| if a < dims && !axes[a].cross { axes[a].order } else { 1 });
+            tensor_points(axes, vol, factor, LawPart::Volumetric, out);
+        }
+        Integration::Fbar => {
+            tensor_points(axes, full, factor, LawPart::Isochoric, out);
+            let at = std::array::from_fn(|a| 0.5 * (axes[a].lo + axes[a].hi));
+            out.push(Point { at, w: 0.0, part: LawPart::Volumetric, volume: true });
+        }
+    }
+}
+
+/// A layer's law at a point, in `NV` Voigt components (3 planar, 6 spatial).
+#[derive(Clone, Copy, Debug)]
+enum PointLaw {
+    /// SVK with a symmetric Voigt stiffness (isotropic: built from λ, μ).
+    Svk([[f64; 6]; 6]),
+    /// A decoupled hyperelastic law.
+    Hyper(Hyperelastic),
+}
+
+impl PointLaw {
+    /// Reads layer constants `c` of `material` in `nv` Voigt components.
+    fn read(material: MaterialKind, nv: usize, c: &[f64]) -> Self {
+        let at = |i: usize| c.get(i).copied().unwrap_or(f64::NAN);
+        match material {
+            MaterialKind::SvkIsotropic => {
+                let (lam, mu) = (at(0), at(1));
+                let normal = if nv == 3 { 2 } else { 3 };
+                PointLaw::Svk(std::array::from_fn(|i| {
+                    std::array::from_fn(|j| match (i < normal, j < normal) {
+                        (true, true) => lam + if i == j { 2.0 * mu } else { 0.0 },
+                        _ if i == j => mu,
+                        _ => 0.0,
+                    })
+                }))
+            }
+            MaterialKind::SvkAnisotropic => {
+                let mut d = [[0.0; 6]; 6];
+                let mut k = 0;
+                for i in 0..nv {
+                    for j in i..nv {
+                        d[i][j] = at(k);
+                        d[j][i] = d[i][j];
+                        k += 1;
+                    }
+                }
+                PointLaw::Svk(d)
+            }
+            MaterialKind::NeoHookean => PointLaw::Hyper(Hyperelastic::neo_hookean(at(0), at(1))),
+            MaterialKind::MooneyRivlin => PointLaw::Hyper(Hyperelastic::mooney_rivlin(at(0), at(1), at(2))),
+        }
+    }
+
+    /// Energy, stress and tangent at the Voigt strain `eps` (NV = 3: plane strain [11, 22, 12]).
+    #[inline]
+    fn response<const NV: usize>(&self, eps: &[f64; NV], part: LawPart) -> Response<NV> {
+        match self {
+            PointLaw::Svk(d) => {
+                let stress: [f64; NV] = std::array::from_fn(|i| (0..NV).map(|j| d[i][j] * eps[j]).sum());
+                let energy = 0.5 * (0..NV).map(|i| stress[i] * eps[i]).sum::<f64>();
+                Response { energy, stress, tangent: std::array::from_fn(|i| std::array::from_fn(|j| d[i][j])) }
+            }
+            PointLaw::Hyper(h) => {
+                if NV == 3 {
+                    let r = h.response_plane_strain(&[eps[0], eps[1], eps[2]], part);
+                    Response {
+                        energy: r.energy,
+                        stress: std::array::from_fn(|i| r.stress[i]),
+                        tangent: std::array::from_fn(|i| std::array::from_fn(|j| r.tangent[i][j])),
+                    }
+                } else {
+                    let r = h.response(&std::array::from_fn(|i| eps[i]), part);
+                    Response {
+                        energy: r.energy,
+                        stress: std::array::from_fn(|i| r.stress[i]),
+                        tangent: std::array::from_fn(|i| std::array::from_fn(|j| r.tangent[i][j])),
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The generic continuum kernel of one key (see the [module documentation](self)).
+#[derive(Clone, Debug)]
+pub struct GenericContinuum {
+    key: KernelKey,
+    element: ContinuumElement,
+}
+
+impl GenericContinuum {
+    /// The kernel for `key` if it serves it: a hyperelastic law on `full`, `reduced`, `sri` or `fbar`, or an SVK
+    /// law on `reduced`; any element, layer count ≥ 1 and geometry (no C0 column: those wrap single layers).
+    pub fn for_key(key: &KernelKey) -> Option<Self> {
+        let serves = match key.integration {
+            Integration::Full | Integration::Sri | Integration::Fbar => key.material.is_hyperelastic(),
+            Integration::Reduced => true,
+            Integration::PoissonSplit => false,
+        };
+        (serves && key.layers > 0 && key.column.is_none())
+            .then_some(GenericContinuum { key: *key, element: ContinuumElement { kind: key.element } })
+    }
+
+    /// Strain energy U = Σ w Ψ over the kernel's points (Q = ∂U/∂e).
+    pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
+        let mut u = 0.0;
+        self.dispatch::<false>(e, p, &mut [], &mut [], &mut u);
+        u
+    }
+
+    fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64], u: &mut f64) {
+        match self.key.element {
+            ElementKind::Beam2D12 => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
+            ElementKind::Beam3D24 => self.mapped::<JAC, 3, 8, 24, 6>(e, p, q, k, u),
+            ElementKind::Plate48 => self.mapped::<JAC, 3, 16, 48, 6>(e, p, q, k, u),
+        }
+    }
+
+    fn mapped<const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+        &self,
+        e: &[f64],
+        p: &[f64],
+        q: &mut [f64],
+        k: &mut [f64],
+        u: &mut f64,
+    ) {
+        match self.key.geometry {
+            Geometry::Prismatic => self.run::<JAC, D, NS, NC, NV>(e, p, &Prismatic, q, k, u),
+            Geometry::General => {
+                let map = Curved::<D, NS>::from_params(p, self.key.prismatic_params());
+                self.run::<JAC, D, NS, NC, NV>(e, p, &map, q, k, u)
+            }
+        }
+    }
+
+    /// Every layer's points; q and k are accumulated when non-empty (k: upper triangle, mirrored by the caller).
+    #[allow(clippy::too_many_arguments)]
+    fn run<const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+        &self,
+        e: &[f64],
+        p: &[f64],
+        map: &impl PointMap<D, NS>,
+        q: &mut [f64],
+        k: &mut [f64],
+        u: &mut f64,
+    ) {
+        let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
+        let layout = self.key.params();
+        let head = [par(0), par(1)];
+        let ebar = SMatrix::<f64, D, NS>::from_fn(|i, a| e.get(D * a + i).copied().unwrap_or(f64::NAN));
+        let pairs: &[(usize, usize)] =
+            if D == 2 { &[(0, 0), (1, 1), (0, 1)] } else { &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)] };
+        let want_force = !q.is_empty();
+        let mut points = Vec::with_capacity(64);
+        let mut b = [[0.0; NC]; NV];
+        for layer in 0..self.key.layers {
+            let start = layout.layer_start(layer);
+            let (bottom, top) = (par(start), par(start + 1));
+            let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
+            let law = PointLaw::read(self.key.material, NV, &constants);
+            let (axes, factor) = self.element.axes(head, bottom, top);
+            point_sets(&axes, D, factor, self.key.integration, &mut points);
+            let mut volume = 0.0;
+            for pt in &points {
+                let mut g = self.element.gradients::<D, NS>(head, pt.at);
+                let det = map.map(&mut g);
+                let w = if pt.volume { volume } else { pt.w * det };
+                if !pt.volume && pt.part != LawPart::Volumetric {
+                    volume += w; // the full rule's reference volume (F-bar's centre weight)
+                }
+                let f = ebar * g;
+                let c = f.transpose() * f;
+                let eps: [f64; NV] = std::array::from_fn(|m| {
+                    let (i, j) = pairs[m];
+                    if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
+                });
+                let r = law.response::<NV>(&eps, pt.part);
+                *u += w * r.energy;
+                if !want_force {
+                    continue;
+                }
+                let mut s = SMatrix::<f64, D, D>::zeros();
+                for (m, &(i, j)) in pairs.iter().enumerate() {
+                    s[(i, j)] = w * r.stress[m];
+                    s[(j, i)] = w * r.stress[m];
+                }
+                let pg = f * s * g.transpose(); // D × NS: w F S Gᵀ
+                for a in 0..NS {
+                    for i in 0..D {
+                        q[D * a + i] += pg[(i, a)];
+                    }
+                }
+                if !JAC {
+                    continue;
+                }
+                for (m, &(i, j)) in pairs.iter().enumerate() {
+                    for a in 0..NS {
+                        for c in 0..D {
+                            b[m][D * a + c] = if i == j {
+                                g[(a, i)] * f[(c, i)]
+                            } else {
+                                g[(a, i)] * f[(c, j)] + g[(a, j)] * f[(c, i)]
+                            };
+                        }
+                    }
+                }
+                let mut db = [[0.0; NC]; NV];
+                for m in 0..NV {
+                    for n in 0..NV {
+                        let t = w * r.tangent[m][n];
+                        if t != 0.0 {
+                            for col in 0..NC {
+                                db[m][col] += t * b[n][col];
+                            }
+                        }
+                    }
+                }
+                let gs = g * s * g.transpose(); // NS × NS: G_a · (w S) G_b
+                for row in 0..NC {
+                    let kr = &mut k[row * NC..(row + 1) * NC];
+                    for m in 0..NV {
+                        let bm = b[m][row];
+                        if bm != 0.0 {
+                            for col in row..NC {
+                                kr[col] += bm * db[m][col];
+                            }
+                        }
+                    }
+                    let (a, c) = (row / D, row % D);
+                    for bb in a..NS {
+                        kr[D * bb + c] += gs[(a, bb)];
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl ElementKernel for GenericContinuum {
+    fn key(&self) -> KernelKey {
+        self.key
+    }
+
+    fn origin(&self) -> KernelOrigin {
+        KernelOrigin::Generic
+    }
+
+    fn n_coords(&self) -> usize {
+        self.key.n_coords()
+    }
+
+    fn n_params(&self) -> usize {
+        self.key.params().n_params()
+    }
+
+    fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
+        q.fill(0.0);
+        let mut u = 0.0;
+        self.dispatch::<false>(e, p, q, &mut [], &mut u);
+    }
+
+    fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
+        q.fill(0.0);
+        k.fill(0.0);
+        let mut u = 0.0;
+        self.dispatch::<true>(e, p, q, k, &mut u);
+        let n = self.n_coords();
+        for r in 0..n {
+            for c in 0..r {
+                k[r * n + c] = k[c * n + r];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    //! The continuum kernel on prismatic references (curved ones: the shared tests of
+    //! [`general`](super::super::general)): K = central differences of Q, Q = central differences of U, zero
+    //! force under finite rigid motion; with an SVK law on the full rule it is the per-element SVK kernel (the
+    //! shared point machinery, weights and B); at the reference a Neo-Hookean layer has the tangent of the SVK
+    //! layer with the same small-strain constants (λ = κ − 2μ/3).
+
+    use super::*;
+    use crate::kernel::generic;
+    use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
+    use crate::kernel::samples::{SampleRng, sample};
+
+    const ELEMENTS: [ElementKind; 3] = [ElementKind::Beam2D12, ElementKind::Beam3D24, ElementKind::Plate48];
+
+    /// Every prismatic key this kernel serves, 1 and 3 layers.
+    pub(crate) fn served_keys(geometry: Geometry) -> Vec<KernelKey> {
+        let mut out = Vec::new();
+        for element in ELEMENTS {
+            for layers in [1, 3] {
+                for (material, integration) in [
+                    (MaterialKind::NeoHookean, Integration::Full),
+                    (MaterialKind::NeoHookean, Integration::Reduced),
+                    (MaterialKind::NeoHookean, Integration::Sri),
+                    (MaterialKind::NeoHookean, Integration::Fbar),
+                    (MaterialKind::MooneyRivlin, Integration::Full),
+                    (MaterialKind::MooneyRivlin, Integration::Reduced),
+                    (MaterialKind::MooneyRivlin, Integration::Sri),
+                    (MaterialKind::MooneyRivlin, Integration::Fbar),
+                    (MaterialKind::SvkIsotropic, Integration::Reduced),
+                    (MaterialKind::SvkAnisotropic, Integration::Reduced),
+                ] {
+                    out.push(KernelKey { element, material, integration, layers, geometry, column: None });
+                }
+            }
+        }
+        out
+    }
+
+    fn eval(k: &dyn ElementKernel, e: &[f64], p: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = k.n_coords();
+        let (mut q, mut kk) = (vec![0.0; n], vec![0.0; n * n]);
+        k.force_jacobian(e, p, &mut q, &mut kk);
+        (q, kk)
+    }
+
+    #[test]
+    fn serves_exactly_the_new_combinations() {
+        for key in served_keys(Geometry::Prismatic) {
+            let k = GenericContinuum::for_key(&key).expect("served");
+            assert_eq!((k.key(), k.n_params(), k.n_coords()), (key, key.params().n_params(), key.n_coords()));
+            assert!(generic(key).is_some(), "{key}");
+        }
+        for (material, integration) in [
+            (MaterialKind::SvkIsotropic, Integration::Full),
+            (MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
+            (MaterialKind::SvkIsotropic, Integration::Sri),
+            (MaterialKind::SvkAnisotropic, Integration::Fbar),
+            (MaterialKind::NeoHookean, Integration::PoissonSplit),
+        ] {
+            let key = KernelKey::element(ElementKind::Plate48, material, integration, 2, Geometry::Prismatic);
+            assert!(GenericContinuum::for_key(&key).is_none(), "{key}");
+        }
+    }
+
+    /// K = central differences of Q and Q = central differences of U at random deformed states.
+    #[test]
+    fn jacobian_and_force_match_finite_differences() {
+        let mut rng = SampleRng::new(0x5eed_1234_abcd_0042);
+        for key in served_keys(Geometry::Prismatic) {
+            let kern = GenericContinuum::for_key(&key).expect("served");
+            for _ in 0..2 {
+                let (e, p) = sample(&key, &mut rng, 0.05).expect("sample");
+                let label = key.to_string();
+                assert_jacobian_matches_fd(&kern, &e, &p, &label);
+                assert_force_is_energy_gradient(&kern, |x| kern.energy(x, &p), &e, &p, &label);
+            }
+        }
+    }
+
+    /// The sample reference (a rigidly placed straight element) moved by a finite rotation and translation of
+    /// every block (positions also translated): Q = 0 and U = 0 to round-off, relative to a 1% stretch.
+    #[test]
+    fn rigid_body_motion_gives_zero_force() {
+        let mut rng = SampleRng::new(0x0dd_ba11);
+        let mut angles = Rng(0x1357_9bdf_2468_ace0);
+        for key in served_keys(Geometry::Prismatic) {
+            let kern = GenericContinuum::for_key(&key).expect("served");
+            let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
+            let stretched: Vec<f64> = e0.iter().map(|v| 1.01 * v).collect();
+            let scale = max_abs(&eval(&kern, &stretched, &p).0);
+            let d = key.element.dim();
+            let (t, angle) = (2.0 * angles.next(), 2.5 * angles.next());
+            let axis = nalgebra::Unit::new_normalize(nalgebra::Vector3::new(0.3, -1.0, 0.5));
+            let r = if d == 2 {
+                *nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), angle).matrix()
+            } else {
+                *nalgebra::Rotation3::from_axis_angle(&axis, angle).matrix()
+            };
+            let per_node = key.n_coords() / d / if key.element == ElementKind::Plate48 { 4 } else { 2 };
+            let mut e = e0.clone();
+            for (blk, chunk) in e.chunks_mut(d).enumerate() {
+                let v = nalgebra::Vector3::new(chunk[0], chunk[1], if d == 3 { chunk[2] } else { 0.0 });
+                let w = r * v;
+                for i in 0..d {
+                    chunk[i] = w[i] + if blk % per_node == 0 { t } else { 0.0 };
+                }
+            }
+            let (q, _) = eval(&kern, &e, &p);
+            assert!(max_abs(&q) <= 1e-10 * scale, "{key}: |Q| = {:e} vs {scale:e}", max_abs(&q));
+            assert!(kern.energy(&e, &p).abs() <= 1e-14 * scale, "{key}");
+        }
+    }
+
+    /// The full rule with an SVK law through this kernel equals the per-element SVK kernel to 1e-12 (Q and K,
+    /// relative to the largest entry), for every element, isotropic and anisotropic, 1 and 3 layers.
+    #[test]
+    fn svk_on_the_full_rule_is_the_element_kernel() {
+        let mut rng = SampleRng::new(0xfeed_beef);
+        for element in ELEMENTS {
+            for material in [MaterialKind::SvkIsotropic, MaterialKind::SvkAnisotropic] {
+                for layers in [1, 3] {
+                    let key = KernelKey::element(element, material, Integration::Full, layers, Geometry::Prismatic);
+                    let ours = GenericContinuum { key, element: ContinuumElement { kind: element } };
+                    let theirs = generic(key).expect("svk kernel");
+                    let (e, p) = sample(&key, &mut rng, 0.05).expect("sample");
+                    let (q1, k1) = eval(&ours, &e, &p);
+                    let (q2, k2) = eval(theirs.as_ref(), &e, &p);
+                    let (sq, sk) = (max_abs(&q2), max_abs(&k2));
+                    for i in 0..q1.len() {
+                        assert!((q1[i] - q2[i]).abs() <= 1e-12 * sq, "{key}: Q[{i}] {} vs {}", q1[i], q2[i]);
+                    }
+                    for i in 0..k1.len() {
+                        assert!((k1[i] - k2[i]).abs() <= 1e-12 * sk, "{key}: K[{i}]");
+                    }
+                }
+            }
+        }
+    }
+
+    /// At the reference state every hyperelastic scheme that integrates the volumetric part exactly for a
+    /// linear field (full, sri, fbar all integrate a constant J exactly) has the tangent of the SVK layer with
+    /// λ = κ − 2μ/3 on the *same* points: for `full`, K(NH, full) = K(SVK, full) to 1e-12.
+    #[test]
+    fn reference_tangent_is_the_linear_elastic_one() {
+        let mut rng = SampleRng::new(0xabc);
+        for element in ELEMENTS {
+            let key = KernelKey::element(element, MaterialKind::NeoHookean, Integration::Full, 2, Geometry::Prismatic);
+            let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
+            let layout = key.params();
+            let mut p_svk = p.clone();
+            for k in 0..2 {
+                let s = layout.layer_start(k) + 2;
+                let (mu, kappa) = (p[s], p[s + 1]);
+                p_svk[s] = kappa - 2.0 * mu / 3.0;
+                p_svk[s + 1] = mu;
+            }
+            let svk = generic(KernelKey { material: MaterialKind::SvkIsotropic, ..key }).expect("svk");
+            let nh = GenericContinuum::for_key(&key).expect("nh");
+            let (q1, k1) = eval(&nh, &e0, &p);
+            let (_, k2) = eval(svk.as_ref(), &e0, &p_svk);
+            let sk = max_abs(&k2);
+            assert!(max_abs(&q1) <= 1e-12 * sk * 1e-2, "{key}: reference is not stress-free");
+            for i in 0..k1.len() {
+                assert!((k1[i] - k2[i]).abs() <= 1e-12 * sk, "{key}: K[{i}] {} vs {}", k1[i], k2[i]);
+            }
+        }
+    }
+
+    /// The point sets have the documented sizes, and F-bar's centre weight is the layer's reference volume.
+    #[test]
+    fn point_set_sizes() {
+        let cases = [
+            (ElementKind::Beam2D12, [15, 8, 15 + 5, 15 + 1]),
+            (ElementKind::Beam3D24, [12, 2, 12 + 3, 12 + 1]),
+            (ElementKind::Plate48, [32, 9, 32 + 16, 32 + 1]),
+        ];
+        for (kind, sizes) in cases {
+            let element = ContinuumElement { kind };
+            let (axes, factor) = element.axes([0.3, 0.2], -0.01, 0.02);
+            let dims = kind.dim();
+            let mut pts = Vec::new();
+            for (integration, n) in
+                [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar].into_iter().zip(sizes)
+            {
+                point_sets(&axes, dims, factor, integration, &mut pts);
+                assert_eq!(pts.len(), n, "{kind} {integration}");
+                let volume: f64 = pts.iter().filter(|p| p.part != LawPart::Volumetric).map(|p| p.w).sum();
+                let want = if kind == ElementKind::Beam2D12 { 0.3 * 0.03 * 0.2 } else { 0.3 * 0.2 * 0.03 };
+                assert!((volume - want).abs() < 1e-15, "{kind} {integration}: {volume}");
+                if integration == Integration::Sri {
+                    let v: f64 = pts.iter().filter(|p| p.part == LawPart::Volumetric).map(|p| p.w).sum();
+                    assert!((v - want).abs() < 1e-15);
+                }
+            }
+        }
+    }
+}
