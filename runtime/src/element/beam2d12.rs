@@ -57,6 +57,20 @@ pub struct Beam2d12 {
     pub width: f64,
 }
 
+/// Kernel choices of a Beam2D12 body: the integration (`full` by default; `reduced`, and `sri` / `fbar` for
+/// hyperelastic layers — no `poisson_split`, the planar law condenses ν).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Beam2dOptions {
+    /// The kernel's integration.
+    pub integration: Integration,
+}
+
+impl Default for Beam2dOptions {
+    fn default() -> Self {
+        Beam2dOptions { integration: Integration::Full }
+    }
+}
+
 impl Shape for Beam2d12 {
     fn n_shape(&self) -> usize {
         N_SHAPE
@@ -92,7 +106,7 @@ impl Element for Beam2d12 {
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const LAYER_MAJOR_SUPPORTS: bool = true;
-    type Options = ();
+    type Options = Beam2dOptions;
 
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam2d12 { length: length / cells[0] as f64, width }
@@ -128,20 +142,28 @@ impl Element for Beam2d12 {
         for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
     }
 
-    /// Anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter
-    /// through their Voigt matrix); the full rule only.
-    fn kernel_kind(layers: &[Layer], _: &()) -> Result<(MaterialKind, Integration), String> {
+    /// Hyperelastic layers: their law ([`super::hyperelastic_kind`], plane strain) on the options' integration;
+    /// else anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter
+    /// through their Voigt matrix), on `full` or `reduced`.
+    fn kernel_kind(layers: &[Layer], options: &Beam2dOptions) -> Result<(MaterialKind, Integration), String> {
         if layers.iter().any(|l| matches!(l.material, LayerMaterial::Spatial(_))) {
             return Err("a beam2d layer takes a planar (3 × 3) stiffness".into());
         }
+        if options.integration == Integration::PoissonSplit {
+            return Err("beam2d has no poisson_split: its planar law condenses ν".into());
+        }
+        if let Some(kind) = super::hyperelastic_kind(layers) {
+            return kind.map(|m| (m, options.integration));
+        }
         let planar = layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_)));
-        Ok((if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic }, Integration::Full))
+        let svk = if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic };
+        super::svk_kind(svk, options.integration)
     }
 
     fn material_blocks(
         layers: &[Layer],
         bounds: &[(f64, f64)],
-        _: &(),
+        _: &Beam2dOptions,
         material: MaterialKind,
     ) -> Vec<(f64, f64, Vec<f64>)> {
         let block = |l: &Layer| law_block(l, material, 2).unwrap_or_default();

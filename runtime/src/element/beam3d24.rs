@@ -225,12 +225,18 @@ impl Element for Beam3d24 {
         if layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_))) {
             return Err("a beam3d layer takes a spatial (6 × 6) stiffness".into());
         }
+        if let Some(kind) = super::hyperelastic_kind(layers) {
+            if options.integration == Integration::PoissonSplit {
+                return Err("poisson_split is the SVK remedy; hyperelastic layers take sri or fbar".into());
+            }
+            return kind.map(|m| (m, options.integration));
+        }
         let all_isotropic = layers.iter().all(|l| matches!(l.material, LayerMaterial::Isotropic { .. }));
         let material = match options.integration {
-            Integration::Full if all_isotropic => MaterialKind::SvkIsotropic,
+            Integration::Full | Integration::Reduced if all_isotropic => MaterialKind::SvkIsotropic,
             _ => MaterialKind::SvkAnisotropic,
         };
-        Ok((material, options.integration))
+        super::svk_kind(material, options.integration)
     }
 
     fn kernel_layers(layers: &[Layer], options: &Beam3dOptions) -> usize {

@@ -24,7 +24,7 @@ use std::fmt::Debug;
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{Layer, ReferenceLine, VectorMap};
 
-pub use beam2d12::Beam2d12;
+pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
 
@@ -259,6 +259,38 @@ pub(crate) fn law_block(layer: &Layer, material: MaterialKind, dim: usize) -> Op
         (MaterialKind::SvkIsotropic, _) => None,
         (MaterialKind::SvkAnisotropic, m) if dim == 2 => m.voigt3().map(|c| voigt_upper(&c)),
         (MaterialKind::SvkAnisotropic, m) => m.voigt6().map(|c| voigt_upper(&c)),
+        (MaterialKind::NeoHookean, LayerMaterial::Hyperelastic(h)) if h.c01 == 0.0 => Some(vec![2.0 * h.c10, h.kappa]),
+        (MaterialKind::MooneyRivlin, LayerMaterial::Hyperelastic(h)) => Some(vec![h.c10, h.c01, h.kappa]),
         (MaterialKind::NeoHookean | MaterialKind::MooneyRivlin, _) => None,
+    }
+}
+
+/// The kernel material of layers with a hyperelastic law, if any layer has one: `NeoHookean` when every layer
+/// is Neo-Hookean (c01 = 0), else `MooneyRivlin` (a Neo-Hookean layer enters it with c01 = 0). Layers of
+/// different families (an SVK face on a rubber core) in one kernel are an error: one kernel integrates one law.
+pub(crate) fn hyperelastic_kind(layers: &[Layer]) -> Option<Result<MaterialKind, String>> {
+    use crate::model::LayerMaterial;
+    let hyper = |l: &Layer| matches!(l.material, LayerMaterial::Hyperelastic(_));
+    if !layers.iter().any(hyper) {
+        return None;
+    }
+    if !layers.iter().all(hyper) {
+        return Some(Err("one element integrating hyperelastic and SVK layers together (connection type1, C1 \
+                         combined layers, or a C0 column) is not available: use connection = \"type2\" or \
+                         layer_elements = \"separate\", where each layer is its own element"
+            .into()));
+    }
+    let neo = layers.iter().all(|l| matches!(l.material, LayerMaterial::Hyperelastic(h) if h.c01 == 0.0));
+    Some(Ok(if neo { MaterialKind::NeoHookean } else { MaterialKind::MooneyRivlin }))
+}
+
+/// The kernel (material, integration) of SVK `layers` under `integration` with `svk` the SVK material: `sri` and
+/// `fbar` need a hyperelastic law (an error here; validation names `body.integration` first).
+pub(crate) fn svk_kind(svk: MaterialKind, integration: Integration) -> Result<(MaterialKind, Integration), String> {
+    match integration {
+        Integration::Sri | Integration::Fbar => {
+            Err(format!("integration `{integration}` splits a hyperelastic volumetric energy; SVK layers have none"))
+        }
+        _ => Ok((svk, integration)),
     }
 }

@@ -110,6 +110,25 @@ pub enum PlateIntegration {
     /// Chrono's diagonal split ([`diagonal_split`]) on the same points; bending stiffness E t³/12 instead of
     /// E t³/(12(1 − ν²)). For comparison only.
     PoissonSplitDiagonal,
+    /// `reduced`: 3 × 3 × 1 per layer, any law (the generic continuum kernel).
+    Reduced,
+    /// `sri`: hyperelastic layers, isochoric on 4 × 4 × 2, volumetric on 4 × 4 × 1 per layer.
+    Sri,
+    /// `fbar`: hyperelastic layers, isochoric on 4 × 4 × 2, volumetric at each layer element's centre.
+    Fbar,
+}
+
+impl PlateIntegration {
+    /// The kernel integration of this choice.
+    pub fn integration(self) -> Integration {
+        match self {
+            PlateIntegration::Full => Integration::Full,
+            PlateIntegration::PoissonSplit | PlateIntegration::PoissonSplitDiagonal => Integration::PoissonSplit,
+            PlateIntegration::Reduced => Integration::Reduced,
+            PlateIntegration::Sri => Integration::Sri,
+            PlateIntegration::Fbar => Integration::Fbar,
+        }
+    }
 }
 
 /// A Plate48 element of size `a` × `b`; local point (ξ, η, z), z from the element's own mid-surface, layers
@@ -183,12 +202,19 @@ impl Element for Plate48 {
         if layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_))) {
             return Err("a plate layer takes a spatial (6 × 6) stiffness".into());
         }
+        let integration = options.integration();
+        if let Some(kind) = super::hyperelastic_kind(layers) {
+            if integration == Integration::PoissonSplit {
+                return Err("poisson_split is the SVK remedy; hyperelastic layers take sri or fbar".into());
+            }
+            return kind.map(|m| (m, integration));
+        }
         let all_iso = layers.iter().all(|l| matches!(l.material, LayerMaterial::Isotropic { .. }));
-        Ok(match options {
-            PlateIntegration::Full if all_iso => (MaterialKind::SvkIsotropic, Integration::Full),
-            PlateIntegration::Full => (MaterialKind::SvkAnisotropic, Integration::Full),
-            _ => (MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
-        })
+        let svk = match integration {
+            Integration::Full | Integration::Reduced if all_iso => MaterialKind::SvkIsotropic,
+            _ => MaterialKind::SvkAnisotropic,
+        };
+        super::svk_kind(svk, integration)
     }
 
     fn material_blocks(
@@ -198,7 +224,9 @@ impl Element for Plate48 {
         material: MaterialKind,
     ) -> Vec<(f64, f64, Vec<f64>)> {
         let block = |l: &Layer| match options {
-            PlateIntegration::Full => law_block(l, material, 3).unwrap_or_default(),
+            PlateIntegration::Full | PlateIntegration::Reduced | PlateIntegration::Sri | PlateIntegration::Fbar => {
+                law_block(l, material, 3).unwrap_or_default()
+            }
             split => {
                 let c = l.material.voigt6().unwrap_or([[f64::NAN; 6]; 6]);
                 let (d0, dv) = if *split == PlateIntegration::PoissonSplitDiagonal {

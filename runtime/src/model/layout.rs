@@ -32,6 +32,8 @@ pub enum LayerMaterial {
     Planar([[f64; 3]; 3]),
     /// General 6 × 6 Voigt stiffness on [E11, E22, E33, 2E23, 2E13, 2E12], e.g. a rotated orthotropic ply.
     Spatial([[f64; 6]; 6]),
+    /// A decoupled hyperelastic law (Neo-Hookean, Mooney–Rivlin): any element (beam2d in plane strain).
+    Hyperelastic(crate::material::Hyperelastic),
 }
 
 impl LayerMaterial {
@@ -43,7 +45,7 @@ impl LayerMaterial {
                 Some([[l + 2.0 * m, l, 0.0], [l, l + 2.0 * m, 0.0], [0.0, 0.0, m]])
             }
             LayerMaterial::Planar(c) => Some(c),
-            LayerMaterial::Spatial(_) => None,
+            LayerMaterial::Spatial(_) | LayerMaterial::Hyperelastic(_) => None,
         }
     }
 
@@ -62,7 +64,7 @@ impl LayerMaterial {
                 Some(c)
             }
             LayerMaterial::Spatial(c) => Some(c),
-            LayerMaterial::Planar(_) => None,
+            LayerMaterial::Planar(_) | LayerMaterial::Hyperelastic(_) => None,
         }
     }
 }

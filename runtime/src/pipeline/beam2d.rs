@@ -10,7 +10,7 @@
 //! ([`crate::model::ReferenceLine::Arc`]): material points are then (arc length, normal offset).
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, singular_ply};
-use crate::element::Beam2d12;
+use crate::element::{Beam2d12, Beam2dOptions};
 use crate::error::Result;
 use crate::material::{Plane, planar_stiffness};
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
@@ -35,10 +35,15 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
                 let material = LayerMaterial::Planar(c);
                 layers.push(Layer { thickness: layer.thickness, material, density, shear_correction: 1.0 });
             }
+            LayerLaw::Hyper { law, density } => {
+                let material = LayerMaterial::Hyperelastic(law);
+                layers.push(Layer { thickness: layer.thickness, material, density, shear_correction: 1.0 });
+            }
         }
     }
     let (layout, support_layers) = layer_layout(file, body, true)?;
     let laminate = Laminate::<Beam2d12> {
+        options: Beam2dOptions { integration: body.integration_kind() },
         support_layers,
         line: ReferenceLine::from_radius(body.radius),
         ..Laminate::new(body.length, body.width, [body.elements_along_x(), 1], layers, layout)

@@ -40,6 +40,12 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
                 density,
                 shear_correction: PLY_SHEAR_CORRECTION,
             },
+            LayerLaw::Hyper { law, density } => Layer {
+                thickness: layer.thickness,
+                material: LayerMaterial::Hyperelastic(law),
+                density,
+                shear_correction: 1.0,
+            },
         })
         .collect();
     let integration = body.integration_kind();

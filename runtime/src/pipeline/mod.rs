@@ -119,6 +119,13 @@ pub(crate) enum LayerLaw {
         /// ρ.
         density: f64,
     },
+    /// A decoupled hyperelastic law (Neo-Hookean, Mooney–Rivlin) and its density.
+    Hyper {
+        /// The law.
+        law: crate::material::Hyperelastic,
+        /// ρ.
+        density: f64,
+    },
 }
 
 /// One layer of a problem: thickness, its material, its resolved law, and the key naming it.
@@ -143,17 +150,22 @@ pub(crate) fn scene_layers<'a>(problem: &'a Problem, file: &str, normal: usize) 
         let key = format!("body.layers[{i}].material");
         let material = &layer.material;
         let name = material.name.as_str();
-        let law = match (material.isotropic_svk(), material.orthotropic_ply()) {
-            (Some(iso), _) => LayerLaw::Isotropic(iso),
-            (None, Some(ply)) => {
+        let law = match (material.isotropic_svk(), material.orthotropic_ply(), material.hyperelastic()) {
+            (_, _, Some(law)) => LayerLaw::Hyper { law, density: material.density() },
+            (Some(iso), _, _) => LayerLaw::Isotropic(iso),
+            (None, Some(ply), None) => {
                 let stiffness = ply.element_stiffness(normal, layer.angle_deg);
                 if stiffness.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(singular_ply(file, &key, name));
                 }
                 LayerLaw::Ply { stiffness, density: ply.density }
             }
-            (None, None) => {
-                return Err(value_error(file, &key, format!("`{name}` is not an svk or orthotropic material")));
+            (None, None, None) => {
+                return Err(value_error(
+                    file,
+                    &key,
+                    format!("`{name}` is not an svk, orthotropic, neo-hookean or mooney-rivlin material"),
+                ));
             }
         };
         out.push(SceneLayer { thickness: layer.thickness, name, material, law, key });

@@ -35,6 +35,12 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
                 density,
                 shear_correction: 1.0,
             },
+            LayerLaw::Hyper { law, density } => Layer {
+                thickness: layer.thickness,
+                material: LayerMaterial::Hyperelastic(law),
+                density,
+                shear_correction: 1.0,
+            },
         })
         .collect();
     let elements = match body.elements {
@@ -44,13 +50,9 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let integration = match body.integration_kind() {
         Integration::Full => PlateIntegration::Full,
         Integration::PoissonSplit => PlateIntegration::PoissonSplit,
-        other => {
-            return Err(value_error(
-                file,
-                "body.integration",
-                &format!("`{other}` is not available for the plate yet"),
-            ));
-        }
+        Integration::Reduced => PlateIntegration::Reduced,
+        Integration::Sri => PlateIntegration::Sri,
+        Integration::Fbar => PlateIntegration::Fbar,
     };
     let (layout, support_layers) = layer_layout(file, body, false)?;
     let laminate = Laminate::<Plate48> {

@@ -136,6 +136,8 @@ enum Law {
     /// beam2d ply: its 3D stiffness in element axes and the planar assumption the kernel's condensed stiffness
     /// made.
     PlanarVoigt { c: [[f64; 6]; 6], plane: Plane },
+    /// A hyperelastic law (beam2d: plane strain, E33 = 0 from r_z = ẑ).
+    Hyper(crate::material::Hyperelastic),
 }
 
 /// The constitutive law of one layer for probe strains and stresses, and its material frame.
@@ -167,6 +169,7 @@ pub(crate) fn probe_laws(problem: &Problem, file: &str) -> Result<Vec<ProbeLaw>>
                 let (lambda, mu) = iso.lame();
                 ProbeLaw { law: Law::Isotropic { lambda, mu }, axes: IDENTITY }
             }
+            LayerLaw::Hyper { law, .. } => ProbeLaw { law: Law::Hyper(law), axes: IDENTITY },
             LayerLaw::Ply { stiffness, .. } => {
                 let axes = ply_axes(normal, spec.angle_deg);
                 let law = if planar {
@@ -222,6 +225,7 @@ pub(crate) fn strain_stress(g: &[Vec<f64>], g0: &[Vec<f64>], law: &ProbeLaw) -> 
             ]
         }
         Law::Voigt(c) => voigt_product(&c, &ev),
+        Law::Hyper(h) => h.response(&ev, crate::material::LawPart::Whole).stress,
         Law::PlanarIsotropic { lambda, mu, plane } => {
             let tr = ev[0] + ev[1];
             let s33 = match plane {

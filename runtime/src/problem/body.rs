@@ -81,8 +81,8 @@ pub struct Body {
     pub radius: Option<f64>,
     /// `elements`: a count along x for beams, `[nx, ny]` for plates.
     pub elements: Elements,
-    /// `integration`: `None` (default) picks [`BodyKind::default_integration`]; beam2d takes
-    /// [`Integration::Full`], beam3d and plate both.
+    /// `integration`: `None` (default) picks [`Body::integration_kind`]'s default. `full` and `reduced` serve
+    /// every law; `poisson_split` SVK layers of beam3d and plate; `sri` and `fbar` hyperelastic layers.
     pub integration: Option<Integration>,
     /// `kernel`: which element kernel evaluates forces and Jacobians (default [`KernelChoice::Auto`]).
     pub kernel: KernelChoice,
@@ -121,9 +121,18 @@ impl Body {
         }
     }
 
-    /// The integration used: [`Body::integration`] or the kind's default.
+    /// The integration used: [`Body::integration`] or the default — the kind's
+    /// ([`BodyKind::default_integration`]) for SVK layups; for a layup of hyperelastic layers only `full` on
+    /// beam2d and the volumetric-locking remedy `sri` on beam3d and plate (as `poisson_split` is for SVK).
     pub fn integration_kind(&self) -> Integration {
-        self.integration.unwrap_or(self.kind.default_integration())
+        let hyperelastic =
+            !self.layup.is_empty() && self.layup.layers.iter().all(|l| l.material.hyperelastic().is_some());
+        match self.integration {
+            Some(integration) => integration,
+            None if hyperelastic && self.kind != BodyKind::Beam2d => Integration::Sri,
+            None if hyperelastic => Integration::Full,
+            None => self.kind.default_integration(),
+        }
     }
 
     /// Total laminate thickness H = Σ h_k, m.

@@ -49,10 +49,15 @@ pub(crate) fn unavailable_integration(file: &str, name: &str, element: &str, spa
             file,
             "body.integration",
             &format!("integration {} for {element}", quoted(name)),
-            "\"full\", \"poisson_split\"",
+            "\"full\", \"poisson_split\", \"reduced\", \"sri\", \"fbar\"",
         )
     } else {
-        not_available(file, "body.integration", &format!("integration {}", quoted(name)), "\"full\"")
+        not_available(
+            file,
+            "body.integration",
+            &format!("integration {} for {element}", quoted(name)),
+            "\"full\", \"reduced\", \"sri\", \"fbar\"",
+        )
     }
 }
 

@@ -1,7 +1,7 @@
 //! `[[body.layers]]` and `[materials.NAME]`: the layup, its layers and their materials.
 
 use super::Plane;
-use crate::material::{IsotropicSvk, OrthotropicPly};
+use crate::material::{Hyperelastic, IsotropicSvk, OrthotropicPly};
 
 /// The constitutive law of a material (`materials.NAME.model` selects the variant). More laws may be added.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,28 @@ pub enum MaterialLaw {
         /// `plane`: the planar assumption of a beam2d layer (`None`: plane stress); beam2d only.
         plane: Option<Plane>,
     },
+    /// `model = "neo-hookean"`: Ψ = (μ/2)(Ī1 − 3) + (κ/2)(J − 1)² ([`Hyperelastic`]); beam2d in plane strain.
+    /// The scene gives `shear_modulus` + `bulk_modulus`, or `youngs_modulus` + `poisson_ratio`
+    /// (μ = E/2(1 + ν), κ = E/3(1 − 2ν), converted when the scene is read).
+    NeoHookean {
+        /// `shear_modulus`: μ, Pa (> 0).
+        shear_modulus: f64,
+        /// `bulk_modulus`: κ, Pa (> 0).
+        bulk_modulus: f64,
+        /// `density`: ρ, kg/m³ (≥ 0).
+        density: f64,
+    },
+    /// `model = "mooney-rivlin"`: Ψ = c10 (Ī1 − 3) + c01 (Ī2 − 3) + (κ/2)(J − 1)²; beam2d in plane strain.
+    MooneyRivlin {
+        /// `c10`, Pa (c10 + c01 > 0).
+        c10: f64,
+        /// `c01`, Pa.
+        c01: f64,
+        /// `bulk_modulus`: κ, Pa (> 0).
+        bulk_modulus: f64,
+        /// `density`: ρ, kg/m³ (≥ 0).
+        density: f64,
+    },
 }
 
 /// A named material (`[materials.NAME]`); the name appears in messages (`materials.NAME.poisson_ratio`).
@@ -61,10 +83,34 @@ impl Material {
         Material { name: name.into(), law }
     }
 
-    /// This material with the beam2d planar assumption `plane`.
+    /// Neo-Hookean: μ, κ (Pa), ρ (kg/m³).
+    pub fn neo_hookean(name: impl Into<String>, shear_modulus: f64, bulk_modulus: f64, density: f64) -> Self {
+        Material { name: name.into(), law: MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, density } }
+    }
+
+    /// Neo-Hookean from Young's modulus and Poisson's ratio: μ = E/2(1 + ν), κ = E/3(1 − 2ν) (a ν outside
+    /// (−1, 0.5) gives a non-positive modulus, which validation names).
+    pub fn neo_hookean_from_youngs(
+        name: impl Into<String>,
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+        density: f64,
+    ) -> Self {
+        let (mu, kappa) = Hyperelastic::moduli_from_youngs(youngs_modulus, poisson_ratio);
+        Self::neo_hookean(name, mu, kappa, density)
+    }
+
+    /// Mooney–Rivlin: c10, c01, κ (Pa), ρ (kg/m³).
+    pub fn mooney_rivlin(name: impl Into<String>, c10: f64, c01: f64, bulk_modulus: f64, density: f64) -> Self {
+        Material { name: name.into(), law: MaterialLaw::MooneyRivlin { c10, c01, bulk_modulus, density } }
+    }
+
+    /// This material with the beam2d planar assumption `plane` (the hyperelastic laws are always plane strain in
+    /// beam2d: unchanged).
     pub fn with_plane(mut self, plane: Plane) -> Self {
         match &mut self.law {
             MaterialLaw::Svk { plane: p, .. } | MaterialLaw::Orthotropic { plane: p, .. } => *p = Some(plane),
+            MaterialLaw::NeoHookean { .. } | MaterialLaw::MooneyRivlin { .. } => {}
         }
         self
     }
@@ -72,22 +118,42 @@ impl Material {
     /// ρ, kg/m³.
     pub fn density(&self) -> f64 {
         match self.law {
-            MaterialLaw::Svk { density, .. } | MaterialLaw::Orthotropic { density, .. } => density,
+            MaterialLaw::Svk { density, .. }
+            | MaterialLaw::Orthotropic { density, .. }
+            | MaterialLaw::NeoHookean { density, .. }
+            | MaterialLaw::MooneyRivlin { density, .. } => density,
         }
     }
 
-    /// The planar assumption of a beam2d layer (plane stress unless given).
+    /// The planar assumption of a beam2d layer (plane stress unless given; plane strain for the hyperelastic
+    /// laws).
     pub fn plane(&self) -> Plane {
         match self.law {
             MaterialLaw::Svk { plane, .. } | MaterialLaw::Orthotropic { plane, .. } => plane.unwrap_or(Plane::Stress),
+            MaterialLaw::NeoHookean { .. } | MaterialLaw::MooneyRivlin { .. } => Plane::Strain,
         }
     }
 
-    /// The `model` name used in scene files (`"svk"`, `"orthotropic"`).
+    /// The `model` name used in scene files (`"svk"`, `"orthotropic"`, `"neo-hookean"`, `"mooney-rivlin"`).
     pub fn model_name(&self) -> &'static str {
         match self.law {
             MaterialLaw::Svk { .. } => "svk",
             MaterialLaw::Orthotropic { .. } => "orthotropic",
+            MaterialLaw::NeoHookean { .. } => "neo-hookean",
+            MaterialLaw::MooneyRivlin { .. } => "mooney-rivlin",
+        }
+    }
+
+    /// The hyperelastic law, if this is a `neo-hookean` or `mooney-rivlin` material.
+    pub fn hyperelastic(&self) -> Option<Hyperelastic> {
+        match self.law {
+            MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, .. } => {
+                Some(Hyperelastic::neo_hookean(shear_modulus, bulk_modulus))
+            }
+            MaterialLaw::MooneyRivlin { c10, c01, bulk_modulus, .. } => {
+                Some(Hyperelastic::mooney_rivlin(c10, c01, bulk_modulus))
+            }
+            MaterialLaw::Svk { .. } | MaterialLaw::Orthotropic { .. } => None,
         }
     }
 
@@ -97,7 +163,7 @@ impl Material {
             MaterialLaw::Svk { youngs_modulus, poisson_ratio, density, .. } => {
                 Some(IsotropicSvk { youngs_modulus, poisson_ratio, density, plane: self.plane() })
             }
-            MaterialLaw::Orthotropic { .. } => None,
+            _ => None,
         }
     }
 
@@ -108,7 +174,7 @@ impl Material {
             MaterialLaw::Orthotropic { youngs_modulus, poisson_ratio, shear_modulus, density, .. } => {
                 Some(OrthotropicPly { youngs_modulus, poisson_ratio, shear_modulus, density })
             }
-            MaterialLaw::Svk { .. } => None,
+            _ => None,
         }
     }
 }

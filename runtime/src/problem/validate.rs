@@ -100,9 +100,7 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             ));
         }
     }
-    if b.kind == BodyKind::Beam2d && b.integration_kind() != Integration::Full {
-        return Err(unavailable_integration(file, b.integration_kind().name(), b.kind.name(), false));
-    }
+    integration(b, file)?;
     // One element per column (the multi-layer element for C1, the C0 column kernel for C0) is connection type 1.
     let combined_possible = b.connection == Connection::Type1;
     if b.layer_elements == LayerElements::Combined && !combined_possible {
@@ -219,6 +217,68 @@ pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), E
                 _ => Ok(()),
             }
         }
+        MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, .. } => {
+            positive(file, &format!("{key}.shear_modulus"), shear_modulus)?;
+            positive(file, &format!("{key}.bulk_modulus"), bulk_modulus)
+        }
+        MaterialLaw::MooneyRivlin { c10, c01, bulk_modulus, .. } => {
+            finite(file, &format!("{key}.c10"), c10)?;
+            finite(file, &format!("{key}.c01"), c01)?;
+            if !(c10 + c01 > 0.0) {
+                return Err(value_error(
+                    file,
+                    &format!("{key}.c10"),
+                    format!(
+                        "c10 + c01 must be > 0 (the shear modulus is 2(c10 + c01)); got {} + {}",
+                        num(c10),
+                        num(c01)
+                    ),
+                ));
+            }
+            positive(file, &format!("{key}.bulk_modulus"), bulk_modulus)
+        }
+    }
+}
+
+/// Which layers `body.integration` serves: `poisson_split` SVK layers of beam3d and plate (beam2d condenses ν
+/// into its planar law), `sri` and `fbar` hyperelastic layers (they split the volumetric energy; an SVK layer
+/// has none), `full` and `reduced` every law.
+fn integration(b: &Body, file: &str) -> Result<(), Error> {
+    let integration = b.integration_kind();
+    let first =
+        |hyper: bool| b.layup.layers.iter().enumerate().find(|(_, l)| l.material.hyperelastic().is_some() == hyper);
+    match integration {
+        Integration::PoissonSplit if b.kind == BodyKind::Beam2d => {
+            Err(unavailable_integration(file, integration.name(), b.kind.name(), false))
+        }
+        Integration::PoissonSplit => match first(true) {
+            Some((i, l)) => Err(value_error(
+                file,
+                "body.integration",
+                format!(
+                    "\"poisson_split\" is the SVK remedy for Poisson locking; body.layers[{i}] is {}                      (materials.{}): hyperelastic layers take \"sri\" or \"fbar\" (or \"full\", \"reduced\")",
+                    l.material.model_name(),
+                    clip(&l.material.name)
+                ),
+            )),
+            None => Ok(()),
+        },
+        Integration::Sri | Integration::Fbar => match first(false) {
+            Some((i, l)) => Err(value_error(
+                file,
+                "body.integration",
+                format!(
+                    "{} integrates the volumetric energy of a hyperelastic law on its own points; body.layers[{i}] \
+                     is {} (materials.{}), which has no volumetric split: use \"full\" or \"reduced\"{}",
+                    quoted(integration.name()),
+                    l.material.model_name(),
+                    clip(&l.material.name),
+                    if b.kind == BodyKind::Beam2d { "" } else { ", or \"poisson_split\" for SVK layers only" }
+                ),
+            )),
+            None => Ok(()),
+        },
+        Integration::Full | Integration::Reduced => Ok(()),
     }
 }
 

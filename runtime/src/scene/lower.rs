@@ -10,7 +10,7 @@ use super::boundary::parse_boundary;
 use super::schema::{self, Scene};
 use super::values::{Constants, LoadAt};
 use crate::error::Error;
-use crate::problem::checks::{bad_component, clip, not_available, quoted, unavailable_integration, value_error};
+use crate::problem::checks::{bad_component, clip, not_available, quoted, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
     LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt,
@@ -96,11 +96,9 @@ fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, 
         None => None,
         Some(schema::IntegrationKind::Full) => Some(Integration::Full),
         Some(schema::IntegrationKind::PoissonSplit) => Some(Integration::PoissonSplit),
-        Some(
-            other @ (schema::IntegrationKind::Reduced | schema::IntegrationKind::Sri | schema::IntegrationKind::Fbar),
-        ) => {
-            return Err(unavailable_integration(file, other.name(), kind.name(), kind != BodyKind::Beam2d));
-        }
+        Some(schema::IntegrationKind::Reduced) => Some(Integration::Reduced),
+        Some(schema::IntegrationKind::Sri) => Some(Integration::Sri),
+        Some(schema::IntegrationKind::Fbar) => Some(Integration::Fbar),
     };
     let mut layers = Vec::with_capacity(b.layers.len());
     for (i, layer) in b.layers.iter().enumerate() {
@@ -157,36 +155,121 @@ fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, 
 }
 
 const SVK_KEYS: &str = "model, youngs_modulus, poisson_ratio, density, plane (beam2d only)";
+const ORTHO_KEYS: &str = "model, youngs_modulus, poisson_ratio, shear_modulus, density, plane (beam2d only)";
+const NEO_HOOKEAN_KEYS: &str =
+    "model, shear_modulus + bulk_modulus or youngs_modulus + poisson_ratio, density, plane = \"strain\" (beam2d)";
+const MOONEY_RIVLIN_KEYS: &str = "model, c10, c01, bulk_modulus, density, plane = \"strain\" (beam2d)";
 
-/// `[materials.NAME]`: the constants' shapes for `model` (one number, or 3-vectors for orthotropic plies).
+/// `[materials.NAME]`: the constants' shapes for `model` (one number, or 3-vectors for orthotropic plies); a
+/// missing key or one the model does not use is an error naming it.
 fn material(name: &str, m: &schema::Material, file: &str) -> Result<Material, Error> {
     let key = format!("materials.{}", clip(name));
     let plane = m.plane.map(Into::into);
+    let at = |k: &str| format!("{key}.{k}");
+    let unused = |k: &str, keys: &str| {
+        value_error(file, &at(k), format!("is not used with model = \"{}\" (keys: {keys})", m.model.name()))
+    };
+    let missing = |k: &str, what: &str| value_error(file, &at(k), format!("missing: {what}"));
+    let given = [
+        ("youngs_modulus", m.youngs_modulus.is_some()),
+        ("poisson_ratio", m.poisson_ratio.is_some()),
+        ("shear_modulus", m.shear_modulus.is_some()),
+        ("bulk_modulus", m.bulk_modulus.is_some()),
+        ("c10", m.c10.is_some()),
+        ("c01", m.c01.is_some()),
+    ];
+    let only = |allowed: &[&str], keys: &str| -> Result<(), Error> {
+        match given.iter().find(|(k, g)| *g && !allowed.contains(k)) {
+            Some((k, _)) => Err(unused(k, keys)),
+            None => Ok(()),
+        }
+    };
     let law = match m.model {
         schema::MaterialModel::Svk => {
-            let youngs_modulus = scalar(&m.youngs_modulus, &format!("{key}.youngs_modulus"), file)?;
-            let poisson_ratio = scalar(&m.poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
-            if m.shear_modulus.is_some() {
-                return Err(value_error(
-                    file,
-                    &format!("{key}.shear_modulus"),
-                    format!("is not used with model = \"svk\" (keys: {SVK_KEYS})"),
-                ));
-            }
+            only(&["youngs_modulus", "poisson_ratio"], SVK_KEYS)?;
+            let e = m.youngs_modulus.as_ref().ok_or_else(|| missing("youngs_modulus", "E (Pa)"))?;
+            let nu = m.poisson_ratio.as_ref().ok_or_else(|| missing("poisson_ratio", "ν"))?;
+            let youngs_modulus = scalar(e, &at("youngs_modulus"), file)?;
+            let poisson_ratio = scalar(nu, &at("poisson_ratio"), file)?;
             MaterialLaw::Svk { youngs_modulus, poisson_ratio, density: m.density, plane }
         }
         schema::MaterialModel::Orthotropic => {
-            let youngs_modulus = triple(&m.youngs_modulus, &format!("{key}.youngs_modulus"), file)?;
-            let k = format!("{key}.shear_modulus");
+            only(&["youngs_modulus", "poisson_ratio", "shear_modulus"], ORTHO_KEYS)?;
+            let e = m.youngs_modulus.as_ref().ok_or_else(|| missing("youngs_modulus", "[E1, E2, E3] (Pa)"))?;
+            let youngs_modulus = triple(e, &at("youngs_modulus"), file)?;
             let Some(g) = &m.shear_modulus else {
-                return Err(value_error(file, &k, "missing: an orthotropic material needs [G12, G13, G23] (Pa)"));
+                return Err(missing("shear_modulus", "an orthotropic material needs [G12, G13, G23] (Pa)"));
             };
-            let shear_modulus = triple(g, &k, file)?;
-            let poisson_ratio = triple(&m.poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
+            let shear_modulus = triple(g, &at("shear_modulus"), file)?;
+            let nu = m.poisson_ratio.as_ref().ok_or_else(|| missing("poisson_ratio", "[ν12, ν13, ν23]"))?;
+            let poisson_ratio = triple(nu, &at("poisson_ratio"), file)?;
             MaterialLaw::Orthotropic { youngs_modulus, poisson_ratio, shear_modulus, density: m.density, plane }
+        }
+        schema::MaterialModel::NeoHookean => {
+            only(&["youngs_modulus", "poisson_ratio", "shear_modulus", "bulk_modulus"], NEO_HOOKEAN_KEYS)?;
+            hyperelastic_plane(m, &at("plane"), file)?;
+            let (shear_modulus, bulk_modulus) =
+                match (&m.shear_modulus, m.bulk_modulus, &m.youngs_modulus, &m.poisson_ratio) {
+                    (Some(g), Some(k), None, None) => (scalar(g, &at("shear_modulus"), file)?, k),
+                    (None, None, Some(e), Some(nu)) => {
+                        let e = scalar(e, &at("youngs_modulus"), file)?;
+                        let nu = scalar(nu, &at("poisson_ratio"), file)?;
+                        crate::problem::checks::positive(file, &at("youngs_modulus"), e)?;
+                        if !(nu > -1.0 && nu < 0.5) {
+                            return Err(value_error(
+                                file,
+                                &at("poisson_ratio"),
+                                format!("must lie in (−1, 0.5) for a neo-hookean law (κ = E/3(1 − 2ν) > 0), got {nu}"),
+                            ));
+                        }
+                        crate::material::Hyperelastic::moduli_from_youngs(e, nu)
+                    }
+                    (Some(_), None, _, _) => return Err(missing("bulk_modulus", "κ (Pa), with shear_modulus")),
+                    (None, Some(_), _, _) => return Err(missing("shear_modulus", "μ (Pa), with bulk_modulus")),
+                    (Some(_), Some(_), _, _) => {
+                        let k = if m.youngs_modulus.is_some() { "youngs_modulus" } else { "poisson_ratio" };
+                        return Err(value_error(
+                            file,
+                            &at(k),
+                            "give either shear_modulus + bulk_modulus or youngs_modulus + poisson_ratio, not both",
+                        ));
+                    }
+                    (None, None, None, _) => {
+                        return Err(missing(
+                            "shear_modulus",
+                            "μ and bulk_modulus κ (Pa), or youngs_modulus + poisson_ratio",
+                        ));
+                    }
+                    (None, None, Some(_), None) => return Err(missing("poisson_ratio", "ν, with youngs_modulus")),
+                };
+            MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, density: m.density }
+        }
+        schema::MaterialModel::MooneyRivlin => {
+            only(&["c10", "c01", "bulk_modulus"], MOONEY_RIVLIN_KEYS)?;
+            hyperelastic_plane(m, &at("plane"), file)?;
+            let c10 = m.c10.ok_or_else(|| missing("c10", "c10 (Pa)"))?;
+            let c01 = m.c01.ok_or_else(|| missing("c01", "c01 (Pa)"))?;
+            let bulk_modulus = m.bulk_modulus.ok_or_else(|| missing("bulk_modulus", "κ (Pa)"))?;
+            MaterialLaw::MooneyRivlin { c10, c01, bulk_modulus, density: m.density }
         }
     };
     Ok(Material { name: name.to_owned(), law })
+}
+
+/// A hyperelastic law is plane strain in beam2d (F33 = 1): `plane = "stress"` is an error naming the key.
+fn hyperelastic_plane(m: &schema::Material, key: &str, file: &str) -> Result<(), Error> {
+    match m.plane {
+        Some(schema::Plane::Stress) => Err(value_error(
+            file,
+            key,
+            format!(
+                "a {} material is plane strain in beam2d (F33 = 1); plane = \"stress\" is not available for \
+                 hyperelastic laws",
+                m.model.name()
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn scalar(c: &Constants, key: &str, file: &str) -> Result<f64, Error> {

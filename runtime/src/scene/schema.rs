@@ -299,22 +299,36 @@ pub struct Layer {
 /// `[materials.NAME]`. Which keys apply depends on `model`:
 /// - `svk`: `youngs_modulus` (Pa), `poisson_ratio`, `density` (kg/m³), `plane` (beam2d only, default stress);
 /// - `orthotropic`: `youngs_modulus = [E1, E2, E3]`, `poisson_ratio = [ν12, ν13, ν23]`,
-///   `shear_modulus = [G12, G13, G23]`, `density`.
+///   `shear_modulus = [G12, G13, G23]`, `density`;
+/// - `neo-hookean`: `shear_modulus` + `bulk_modulus` (Pa), or `youngs_modulus` + `poisson_ratio`; `density`;
+///   beam2d in plane strain (`plane = "stress"` is an error);
+/// - `mooney-rivlin`: `c10`, `c01`, `bulk_modulus` (Pa), `density`; beam2d in plane strain.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
-    /// `model`: svk | orthotropic.
+    /// `model`: svk | orthotropic | neo-hookean | mooney-rivlin.
     pub model: MaterialModel,
     /// `youngs_modulus`: E (Pa), or [E1, E2, E3] for orthotropic.
-    pub youngs_modulus: Constants,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<Constants>,
     /// `poisson_ratio`: ν, or [ν12, ν13, ν23] for orthotropic.
-    pub poisson_ratio: Constants,
-    /// `shear_modulus`: [G12, G13, G23] (Pa), orthotropic only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<Constants>,
+    /// `shear_modulus`: [G12, G13, G23] (Pa) for orthotropic, μ (Pa) for neo-hookean.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shear_modulus: Option<Constants>,
+    /// `bulk_modulus`: κ (Pa), neo-hookean and mooney-rivlin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus: Option<f64>,
+    /// `c10` (Pa), mooney-rivlin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c10: Option<f64>,
+    /// `c01` (Pa), mooney-rivlin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c01: Option<f64>,
     /// `density`: ρ, kg/m³ (≥ 0).
     pub density: f64,
-    /// `plane`: stress | strain, beam2d with svk only (default stress).
+    /// `plane`: stress | strain, beam2d only (default stress; the hyperelastic laws are plane strain).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plane: Option<Plane>,
 }
@@ -327,6 +341,12 @@ pub enum MaterialModel {
     Svk,
     /// Orthotropic St. Venant–Kirchhoff ply, rotated by the layer's `angle`.
     Orthotropic,
+    /// Compressible Neo-Hookean (decoupled).
+    #[serde(rename = "neo-hookean")]
+    NeoHookean,
+    /// Compressible Mooney–Rivlin (decoupled).
+    #[serde(rename = "mooney-rivlin")]
+    MooneyRivlin,
 }
 
 impl MaterialModel {
@@ -335,6 +355,8 @@ impl MaterialModel {
         match self {
             MaterialModel::Svk => "svk",
             MaterialModel::Orthotropic => "orthotropic",
+            MaterialModel::NeoHookean => "neo-hookean",
+            MaterialModel::MooneyRivlin => "mooney-rivlin",
         }
     }
 }
@@ -446,7 +468,7 @@ scene_names!(Connection { "type1" => Type1, "type2" => Type2 });
 scene_names!(LayerElements { "auto" => Auto, "combined" => Combined, "separate" => Separate });
 scene_names!(LayerSupports { "every_layer" => EveryLayer, "reference" => Reference });
 scene_names!(Continuity { "C0" | "c0" => C0, "C1" | "c1" => C1 });
-scene_names!(MaterialModel { "svk" => Svk, "orthotropic" => Orthotropic });
+scene_names!(MaterialModel { "svk" => Svk, "orthotropic" => Orthotropic, "neo-hookean" => NeoHookean, "mooney-rivlin" => MooneyRivlin });
 scene_names!(Plane { "stress" => Stress, "strain" => Strain });
 scene_names!(SupportKind { "clamped" => Clamped, "pinned" => Pinned, "simply_supported" => SimplySupported });
 scene_names!(LoadKind { "point" => Point, "gravity" => Gravity, "moment" => Moment });
