@@ -282,12 +282,20 @@ fn cantilever_tip(integration: Integration, layers: usize, elements: usize, mu: 
     -solution.probe("tip").expect("tip probe").displacement[1]
 }
 
-/// The elastica reference of the paper's cantilever for κ/μ = `ratio` (μ = 9e5).
+/// The elastica reference of the paper's cantilever for (μ, κ): the plane-strain-across-the-width modulus
+/// E' = E/(1 − ν²), E = 9μκ/(3κ + μ), ν = (3κ − 2μ)/(2(3κ + μ)). Why plane strain: a BE24 cross-section cannot
+/// contract across the width differently through the thickness — r_z is constant over each layer's section and
+/// is an interface tangent, tied between layers for C0 (ARCHITECTURE.md §7.2) — so in bending ε33 is uniform
+/// through the thickness and the fibres bend as in plane strain (for ν → ½, E' → 4μ instead of E → 3μ). The
+/// layer-wise r_y of C0 lets the thickness contract freely, which is what the layers buy. Inextensible,
+/// shear-rigid elastica: the shear share of the deflection is ≈ 4E'I/(κ_s G A L²) ≈ 1.6% (L/h = 10).
 fn reference(mu: f64, kappa: f64) -> f64 {
     let e = 9.0 * mu * kappa / (3.0 * kappa + mu);
+    let nu = (3.0 * kappa - 2.0 * mu) / (2.0 * (3.0 * kappa + mu));
+    let e_plane = e / (1.0 - nu * nu);
     let (w, h) = (0.1, 0.1);
     let q = 1100.0 * 9.81 * w * h;
-    elastica_self_weight(q / (e * w * h * h * h / 12.0), 1.0)
+    elastica_self_weight(q / (e_plane * w * h * h * h / 12.0), 1.0).abs()
 }
 
 /// Prints the study table (`cargo test --release --test hyperelastic study_table -- --ignored --nocapture`).
@@ -296,11 +304,71 @@ fn reference(mu: f64, kappa: f64) -> f64 {
 fn study_table() {
     let (mu, kappa) = (9.0e5, 4.5e8);
     let r = reference(mu, kappa);
-    println!("elastica reference: {r:.5} m");
+    println!("elastica reference (plane strain across the width): {r:.5} m");
     for integration in [Integration::Full, Integration::Sri, Integration::Fbar] {
         for layers in [1, 2, 3, 4, 6, 8] {
             let d = cantilever_tip(integration, layers, 16, mu, kappa);
             println!("{integration:>5} L{layers}: {d:.5} m ({:+.2}% vs elastica)", 100.0 * (d / r - 1.0));
         }
+    }
+    for ratio in [10.0, 100.0, 1000.0, 10000.0] {
+        let kappa = ratio * mu;
+        let r = reference(mu, kappa);
+        let row: Vec<String> = [Integration::Full, Integration::Sri, Integration::Fbar]
+            .iter()
+            .map(|&i| format!("{i} {:+.1}%", 100.0 * (cantilever_tip(i, 4, 16, mu, kappa) / r - 1.0)))
+            .collect();
+        println!("κ/μ = {ratio:>6}: reference {r:.5} m; 4 layers: {}", row.join(", "));
+    }
+}
+
+/// A rubber core (Neo-Hookean, μ = 1e6, κ = 1e9) between steel faces (SVK): through the combined multi-layer
+/// element (one element per column evaluated as one SVK kernel plus one Neo-Hookean kernel over the same
+/// coordinates) and through separate layer elements tied C1 — the same kinematics — the tip deflections agree
+/// to 1e-8 relative; at a small load both agree within 1e-3 with the all-SVK laminate whose core has the
+/// Neo-Hookean law's small-strain constants (plane strain, E = 9μκ/(3κ + μ), ν = (3κ − 2μ)/(2(3κ + μ))).
+/// Every element: beam2d, beam3d, plate.
+#[test]
+fn mixed_laminate_rubber_core_between_steel_faces() {
+    use laminate_ancf::{LayerElements, Plane};
+    let (mu, kappa) = (1.0e6, 1.0e9);
+    let e = 9.0 * mu * kappa / (3.0 * kappa + mu);
+    let nu = (3.0 * kappa - 2.0 * mu) / (2.0 * (3.0 * kappa + mu));
+    let steel = Material::svk("steel", 2.0e11, 0.3, 7800.0).with_plane(Plane::Strain);
+    for body in ["beam2d", "beam3d", "plate"] {
+        let tip = |core: Material, layer_elements: LayerElements, force: f64| {
+            let (start, at, f): (Problem, Vec<f64>, Vec<f64>) = match body {
+                "beam2d" => (Problem::beam2d(0.5, 0.02, 8), vec![0.5, 0.0], vec![0.0, -force]),
+                "beam3d" => (Problem::beam3d(0.5, 0.02, 8), vec![0.5, 0.0, 0.0], vec![0.0, -force, 0.0]),
+                _ => (Problem::plate(0.5, 0.1, [4, 1]), vec![0.5, 0.05, 0.0], vec![0.0, 0.0, -force]),
+            };
+            let steel = if body == "beam2d" { steel.clone() } else { Material::svk("steel", 2.0e11, 0.3, 7800.0) };
+            let integration = if body == "beam2d" { Integration::Full } else { Integration::Full };
+            let problem = start
+                .integration(integration)
+                .layer_elements(layer_elements)
+                .layer(0.001, steel.clone())
+                .layer(0.01, core)
+                .layer(0.001, steel)
+                .clamp(Boundary::XStart)
+                .point_load(at.clone(), f)
+                .probe("tip", at)
+                .load_steps(2);
+            let s = solve(&problem).unwrap_or_else(|err| panic!("{body}: {err}"));
+            let d = s.probe("tip").expect("tip").displacement.clone();
+            (d.iter().map(|v| v * v).sum::<f64>().sqrt(), s.notices().to_vec())
+        };
+        let rubber = Material::neo_hookean("rubber", mu, kappa, 1100.0);
+        let force = 2.0;
+        let (combined, notices) = tip(rubber.clone(), LayerElements::Combined, force);
+        assert!(notices.iter().any(|n| n.contains("neo_hookean")), "{body}: {notices:?}");
+        let (separate, _) = tip(rubber.clone(), LayerElements::Separate, force);
+        assert!((combined - separate).abs() < 1e-8 * separate, "{body}: {combined} vs {separate}");
+        let small = 1e-3;
+        let (hyper, _) = tip(rubber, LayerElements::Combined, small);
+        let linear_core = Material::svk("core", e, nu, 1100.0).with_plane(Plane::Strain);
+        let linear_core = if body == "beam2d" { linear_core } else { Material::svk("core", e, nu, 1100.0) };
+        let (svk, _) = tip(linear_core, LayerElements::Combined, small);
+        assert!((hyper - svk).abs() < 1e-3 * svk, "{body}: NH core {hyper} vs SVK core {svk}");
     }
 }

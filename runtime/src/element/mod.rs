@@ -275,9 +275,8 @@ pub(crate) fn hyperelastic_kind(layers: &[Layer]) -> Option<Result<MaterialKind,
         return None;
     }
     if !layers.iter().all(hyper) {
-        return Some(Err("one element integrating hyperelastic and SVK layers together (connection type1, C1 \
-                         combined layers, or a C0 column) is not available: use connection = \"type2\" or \
-                         layer_elements = \"separate\", where each layer is its own element"
+        return Some(Err("one kernel integrates one law family: SVK and hyperelastic layers are split into one \
+                         kernel per family (crate::model::law_groups)"
             .into()));
     }
     let neo = layers.iter().all(|l| matches!(l.material, LayerMaterial::Hyperelastic(h) if h.c01 == 0.0));

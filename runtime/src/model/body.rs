@@ -51,9 +51,9 @@ use std::sync::Arc;
 use crate::constraints::ConstraintRow;
 use crate::element::{Derivative, Element, Shape};
 use crate::error::Error;
-use crate::kernel::{ElementKernel, Geometry, MaterialKind};
+use crate::kernel::{ElementKernel, Geometry, KernelKey, MaterialKind};
 
-use super::layout::{FieldShape, Laminate, Layout, SupportLayers, VectorMap};
+use super::layout::{FieldShape, Laminate, Layer, Layout, SupportLayers, VectorMap};
 use super::ties::{self as laminate, Connection, Continuity, ElementPoint, axis_unit};
 use super::{ElementInstance, Model};
 
@@ -142,6 +142,23 @@ impl<E: Element> Body<E> {
     /// key, a bad reference line and a curved connection type 2 laminate of several layers are
     /// [`Error::InvalidModel`].
     pub fn new(laminate: Laminate<E>, kernel: Arc<dyn ElementKernel>) -> Result<Self, Error> {
+        let given = kernel.key();
+        Self::with_kernels(laminate, kernel, &mut |key| {
+            Err(format!("kernel {given} given, the body also needs {key} (a laminate of two law families)"))
+        })
+    }
+
+    /// [`new`](Self::new) for a laminate whose layers may belong to two law families (SVK faces on a
+    /// hyperelastic core): every element integrating layers of both families is evaluated as one element per
+    /// family over the same coordinates, each integrating its own layers at their bounds — the element's
+    /// energy is the sum over its layers, so this is exact. `kernel` serves the family of the first layer
+    /// ([`Laminate::kernel_key`]); `other` returns the kernel of any other key. A C0 column of two families is
+    /// [`Error::InvalidModel`] (its kernel wraps one layer law).
+    pub fn with_kernels(
+        laminate: Laminate<E>,
+        kernel: Arc<dyn ElementKernel>,
+        other: &mut dyn FnMut(KernelKey) -> Result<Arc<dyn ElementKernel>, String>,
+    ) -> Result<Self, Error> {
         let invalid = |message: String| Error::InvalidModel { place: "laminated body".into(), message };
         let [nx, ny] = laminate.elements;
         let l_count = laminate.layers.len();
@@ -250,7 +267,6 @@ impl<E: Element> Body<E> {
             }
         };
         let n_coords = reference.len();
-        let material = key.material;
         let general = key.geometry == Geometry::General;
         // The fields one kernel call integrates: a C0 column's kernel spans every layer.
         let kernel_fields: Vec<(Range<usize>, f64, &Vec<Vec<usize>>)> = match laminate.layout {
@@ -258,6 +274,7 @@ impl<E: Element> Body<E> {
             _ => fields.iter().map(|f| (f.layers.clone(), f.offset, &f.dofs)).collect(),
         };
         let mut elements = Vec::with_capacity(kernel_fields.len() * cells.len());
+        let families = super::layout::law_groups(&laminate.layers);
         for (layers, offset, dofs) in kernel_fields {
             let local: Vec<(f64, f64)> = match laminate.layout {
                 // a layer element's own bounds, as the layer laminated alone: (−h/2, −h/2 + h)
@@ -267,15 +284,48 @@ impl<E: Element> Body<E> {
                     .collect(),
                 _ => bounds[layers.clone()].iter().map(|&(b, t)| (b - offset, t - offset)).collect(),
             };
-            let blocks = E::material_blocks(&laminate.layers[layers.clone()], &local, &laminate.options, material);
-            for (d, label) in dofs.iter().zip(&labels) {
-                let e0: Vec<f64> = if general { d.iter().map(|&i| reference[i]).collect() } else { Vec::new() };
-                let label = match laminate.layout {
-                    Layout::Layers { .. } => format!("layer {}, {label}", layers.start),
-                    _ => label.to_string(),
+            // One kernel per law family of these layers (one group unless SVK and hyperelastic layers mix); a
+            // family's material is that of all its layers in the laminate (as for a one-family body).
+            for group in super::layout::law_groups(&laminate.layers[layers.clone()]) {
+                let group_layers: Vec<Layer> = group.iter().map(|&i| laminate.layers[layers.start + i]).collect();
+                let group_local: Vec<(f64, f64)> = group.iter().map(|&i| local[i]).collect();
+                let (group_key, group_kernel) = if families.len() == 1 {
+                    (key, kernel.clone())
+                } else {
+                    if laminate.layout == Layout::C0Column {
+                        return Err(invalid(
+                            "a C0 column of SVK and hyperelastic layers is not available (its kernel wraps one layer \
+                             law): use layer_elements = \"separate\" or connection = \"type2\""
+                                .into(),
+                        ));
+                    }
+                    let global = layers.start + group[0];
+                    let family: Vec<Layer> = families
+                        .iter()
+                        .find(|f| f.contains(&global))
+                        .map(|f| f.iter().map(|&i| laminate.layers[i]).collect())
+                        .unwrap_or_else(|| group_layers.clone());
+                    let (m, integration) = E::kernel_kind(&family, &laminate.options).map_err(invalid)?;
+                    let group_key = KernelKey {
+                        material: m,
+                        integration,
+                        layers: E::kernel_layers(&group_layers, &laminate.options),
+                        ..key
+                    };
+                    let group_kernel =
+                        if group_key == kernel.key() { kernel.clone() } else { other(group_key).map_err(invalid)? };
+                    (group_key, group_kernel)
                 };
-                let params = element.params(&key, &blocks, &e0);
-                elements.push(ElementInstance { dofs: d.clone(), params, kernel: kernel.clone(), label });
+                let blocks = E::material_blocks(&group_layers, &group_local, &laminate.options, group_key.material);
+                for (d, label) in dofs.iter().zip(&labels) {
+                    let e0: Vec<f64> = if general { d.iter().map(|&i| reference[i]).collect() } else { Vec::new() };
+                    let label = match laminate.layout {
+                        Layout::Layers { .. } => format!("layer {}, {label}", layers.start),
+                        _ => label.to_string(),
+                    };
+                    let params = element.params(&group_key, &blocks, &e0);
+                    elements.push(ElementInstance { dofs: d.clone(), params, kernel: group_kernel.clone(), label });
+                }
             }
         }
         let reference_field = if laminate.layout == Layout::MultiLayerElement { 0 } else { reference_layer };

@@ -90,6 +90,17 @@ impl Layer {
     }
 }
 
+/// The layers (indices) of each law family, in order of first appearance: one group of every layer unless SVK
+/// (isotropic, planar, spatial) and hyperelastic layers mix, then the two families. An element integrating
+/// layers of both is evaluated as one kernel per family over the same coordinates (the energy is additive
+/// over layers).
+pub fn law_groups(layers: &[Layer]) -> Vec<Vec<usize>> {
+    let hyper = |l: &Layer| matches!(l.material, LayerMaterial::Hyperelastic(_));
+    let first = layers.first().map(hyper).unwrap_or(false);
+    let (a, b): (Vec<usize>, Vec<usize>) = (0..layers.len()).partition(|&i| hyper(&layers[i]) == first);
+    if b.is_empty() { vec![a] } else { vec![a, b] }
+}
+
 /// How the layers of a body become elements and constraints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layout {
@@ -217,14 +228,23 @@ impl<E: Element> Laminate<E> {
 
     /// The kernel combination every element of this body needs: element, material and integration of the
     /// layers and options, [`kernel_layers`](Self::kernel_layers), general geometry on a curved line, and for a
-    /// C0 column its reference layer.
+    /// C0 column its reference layer. A laminate of two law families ([`law_groups`]) gets the key of the
+    /// first layer's family (its elements integrating the other family's layers get theirs, see
+    /// [`crate::model::Body::with_kernels`]).
     pub fn kernel_key(&self) -> Result<KernelKey, String> {
-        let (material, integration) = E::kernel_kind(&self.layers, &self.options)?;
+        let groups = law_groups(&self.layers);
+        let first: Vec<Layer> = groups.first().map(|g| g.iter().map(|&i| self.layers[i]).collect()).unwrap_or_default();
+        let (material, integration) = E::kernel_kind(&first, &self.options)?;
+        let layers = match self.layout {
+            Layout::MultiLayerElement | Layout::C0Column if groups.len() > 1 => E::kernel_layers(&first, &self.options),
+            Layout::Layers { .. } => first.first().map_or(1, |l| E::kernel_layers(&[*l], &self.options)),
+            _ => self.kernel_layers(),
+        };
         Ok(KernelKey {
             element: E::KIND,
             material,
             integration,
-            layers: self.kernel_layers(),
+            layers,
             geometry: if self.line.is_curved() { Geometry::General } else { Geometry::Prismatic },
             column: (self.layout == Layout::C0Column).then(|| self.reference_layer()),
         })

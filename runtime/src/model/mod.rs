@@ -18,7 +18,7 @@ pub mod ties;
 pub use crate::element::Derivative;
 pub use assembly::{ReducedModel, raw_internal_force};
 pub use body::{Body, Edge, Support};
-pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap};
+pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap, law_groups};
 pub use reference_line::{ArcPlane, ReferenceLine};
 pub use ties::{Connection, Continuity, ElementPoint};
 

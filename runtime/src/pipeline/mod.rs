@@ -195,7 +195,14 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
     }
     .map_err(|m| value_error(file, "body.kernel", m))?;
     let origin = kernel.origin();
-    let mut mesh = Body::new(laminate, kernel)?;
+    // A laminate of two law families needs the other family's kernel too (selected the same way).
+    let mut notices: Vec<String> = notice.into_iter().collect();
+    let mut other = |key: KernelKey| {
+        let (k, notice) = kernel::select(key, body.kernel)?;
+        notices.extend(notice);
+        Ok(k)
+    };
+    let mut mesh = Body::with_kernels(laminate, kernel, &mut other)?;
 
     for (i, support) in problem.supports.iter().enumerate() {
         let label = support.label(i);
@@ -283,16 +290,7 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
             }
         })
         .collect();
-    Ok(BuiltModel {
-        model,
-        rigid_modes,
-        columns,
-        kernel: origin,
-        kernel_name: key.to_string(),
-        notices: notice.into_iter().collect(),
-        probes,
-        field,
-    })
+    Ok(BuiltModel { model, rigid_modes, columns, kernel: origin, kernel_name: key.to_string(), notices, probes, field })
 }
 
 /// Validate and run `problem` (built in code, or lowered from a scene by [`crate::scene::load_str`] /
