@@ -372,3 +372,146 @@ fn mixed_laminate_rubber_core_between_steel_faces() {
         assert!((hyper - svk).abs() < 1e-3 * svk, "{body}: NH core {hyper} vs SVK core {svk}");
     }
 }
+
+/// A beam2d scene with one layer of material `material` (TOML body of `[materials.m]`) and `integration`.
+fn scene(material: &str, integration: &str) -> String {
+    format!(
+        r#"
+[analysis]
+kind = "static"
+[body]
+element = "beam2d"
+length = 1.0
+width = 0.1
+elements = 4
+integration = "{integration}"
+[[body.layers]]
+thickness = 0.1
+material = "m"
+[materials.m]
+{material}
+[[supports]]
+at = "x=0"
+kind = "clamped"
+[[loads]]
+kind = "point"
+at = [1.0, 0.0]
+force = [0.0, -1.0]
+"#
+    )
+}
+
+/// The scene keys of the issue, verbatim: `neo-hookean` by (shear_modulus, bulk_modulus) or (youngs_modulus,
+/// poisson_ratio) lower to the same law (μ = E/2(1 + ν), κ = E/3(1 − 2ν)); `mooney-rivlin` by c10, c01,
+/// bulk_modulus; every integration parses; bad input is an error naming the key.
+#[test]
+fn scene_keys_and_errors_name_the_key() {
+    use laminate_ancf::{MaterialLaw, scene};
+    let (e, nu) = (3.0e6, 0.45);
+    let by_moduli = scene::load_str(
+        &scene("model = \"neo-hookean\"\nyoungs_modulus = 3.0e6\npoisson_ratio = 0.45\ndensity = 1100.0", "sri"),
+        "h.toml",
+    )
+    .expect("neo-hookean by E, ν");
+    let MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, .. } = by_moduli.body.layup.layers[0].material.law
+    else {
+        panic!("not neo-hookean")
+    };
+    assert!((shear_modulus - e / (2.0 * (1.0 + nu))).abs() < 1e-9 * shear_modulus);
+    assert!((bulk_modulus - e / (3.0 * (1.0 - 2.0 * nu))).abs() < 1e-9 * bulk_modulus);
+    for integration in ["full", "reduced", "sri", "fbar"] {
+        let text =
+            scene("model = \"mooney-rivlin\"\nc10 = 3e5\nc01 = 1e5\nbulk_modulus = 1e8\ndensity = 1100.0", integration);
+        let problem = scene::load_str(&text, "h.toml").unwrap_or_else(|err| panic!("{integration}: {err}"));
+        solve(&problem).unwrap_or_else(|err| panic!("{integration}: {err}"));
+    }
+    let cases = [
+        (
+            "model = \"neo-hookean\"\nshear_modulus = 1e6\nbulk_modulus = 1e9\ndensity = 1.0\nplane = \"stress\"",
+            "full",
+            "materials.m.plane",
+        ),
+        ("model = \"neo-hookean\"\nshear_modulus = 1e6\ndensity = 1.0", "full", "materials.m.bulk_modulus"),
+        (
+            "model = \"neo-hookean\"\nshear_modulus = -1e6\nbulk_modulus = 1e9\ndensity = 1.0",
+            "full",
+            "materials.m.shear_modulus",
+        ),
+        (
+            "model = \"neo-hookean\"\nyoungs_modulus = 1e6\npoisson_ratio = 0.5\ndensity = 1.0",
+            "full",
+            "materials.m.poisson_ratio",
+        ),
+        (
+            "model = \"mooney-rivlin\"\nc10 = 1e5\nc01 = -2e5\nbulk_modulus = 1e9\ndensity = 1.0",
+            "full",
+            "materials.m.c10",
+        ),
+        (
+            "model = \"mooney-rivlin\"\nc10 = 1e5\nc01 = 1e5\nbulk_modulus = 0.0\ndensity = 1.0",
+            "full",
+            "materials.m.bulk_modulus",
+        ),
+        (
+            "model = \"mooney-rivlin\"\nc10 = 1e5\nc01 = 1e5\nbulk_modulus = 1e9\nyoungs_modulus = 1e6\ndensity = 1.0",
+            "full",
+            "materials.m.youngs_modulus",
+        ),
+        ("model = \"svk\"\nyoungs_modulus = 1e9\npoisson_ratio = 0.3\ndensity = 1.0", "sri", "body.integration"),
+        (
+            "model = \"neo-hookean\"\nshear_modulus = 1e6\nbulk_modulus = 1e9\ndensity = 1.0",
+            "poisson_split",
+            "body.integration",
+        ),
+    ];
+    for (material, integration, key) in cases {
+        let err = scene::load_str(&scene(material, integration), "h.toml").and_then(|p| solve(&p).map(|_| p));
+        let message = err.expect_err(key).to_string();
+        assert!(message.contains(key), "{key}: {message}");
+    }
+}
+
+/// The paper's study (Fig. 3), the fast subset run in CI: 16 BE24 elements, connection type 2, C0, 4 equal
+/// layers, μ = 9e5, κ = 4.5e8 (κ/μ = 500), self-weight. Reference: the plane-strain elastica of [`reference`]
+/// (0.393 m; why plane strain: see there). Measured (the full table, `study_table`, is in the README):
+/// - `fbar` with more than two layers converges to the reference: 3 layers +2.5%, 4 layers −0.1%, 8 layers
+///   −2.5% (the remaining difference: shear, extensibility, the 16-element mesh) — asserted within 3%;
+/// - `full`, the standard element, locks volumetrically: −87% with 4 layers (−70% with 8) — asserted > 50%;
+/// - `sri` with the specified point set (volumetric energy at the 3 stations of the full rule per layer) locks
+///   partially: −31% with 4 layers, converging in the layer count to −33%, because 3 volumetric constraints
+///   per element and layer along the beam over-constrain the layer-wise thickness stretch (F-bar has one) —
+///   asserted between 10% and 60% too stiff, so the finding stays visible. The paper's "SRI converges" is not
+///   reproduced with this point set.
+#[test]
+fn paper_cantilever_locking_and_remedies() {
+    let (mu, kappa) = (9.0e5, 4.5e8);
+    let r = reference(mu, kappa);
+    assert!((r - 0.39317).abs() < 1e-4, "elastica reference {r}");
+    let fbar = cantilever_tip(Integration::Fbar, 4, 16, mu, kappa);
+    assert!((fbar / r - 1.0).abs() < 0.03, "fbar L4: {fbar} vs {r}");
+    let full = cantilever_tip(Integration::Full, 4, 16, mu, kappa);
+    assert!(full < 0.5 * r, "full L4 should lock: {full} vs {r}");
+    let sri = cantilever_tip(Integration::Sri, 4, 16, mu, kappa);
+    assert!(sri < 0.9 * r && sri > 0.4 * r, "sri L4: {sri} vs {r}");
+}
+
+/// Volumetric locking as κ/μ grows (10, 100, 1000, 10 000; μ = 9e5, 4 layers, 16 elements): the error of
+/// `full` grows monotonically (measured −12%, −60%, −93%, −98%), `fbar` stays within 1% of the plane-strain
+/// elastica (measured +0.5%, −0.1%, −0.1%, −0.1%); `sri` degrades with κ/μ (−0.9%, −13%, −42%, −78%). Slow
+/// (12 solves): `--ignored`.
+#[test]
+#[ignore]
+fn volumetric_locking_grows_with_bulk_to_shear_ratio() {
+    let mu = 9.0e5;
+    let mut last_full_error = 0.0;
+    for ratio in [10.0, 100.0, 1000.0, 10000.0] {
+        let kappa = ratio * mu;
+        let r = reference(mu, kappa);
+        let full_error = 1.0 - cantilever_tip(Integration::Full, 4, 16, mu, kappa) / r;
+        assert!(full_error > last_full_error, "κ/μ = {ratio}: full error {full_error} did not grow");
+        last_full_error = full_error;
+        let fbar = cantilever_tip(Integration::Fbar, 4, 16, mu, kappa);
+        assert!((fbar / r - 1.0).abs() < 0.01, "κ/μ = {ratio}: fbar {fbar} vs {r}");
+    }
+    assert!(last_full_error > 0.9);
+}
