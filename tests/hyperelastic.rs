@@ -515,3 +515,98 @@ fn volumetric_locking_grows_with_bulk_to_shear_ratio() {
     }
     assert!(last_full_error > 0.9);
 }
+
+/// A nearly incompressible bar (κ/μ = 1e3) in tension through the Problem API: beam2d (plane strain) and beam3d,
+/// pinned at the axis of x = 0, the axis of x = L held laterally (beam3d: and a point of the x = 0 section held
+/// in z against the rotation about x), 4 elements, an axial force P at x = L on the axis. The state is
+/// homogeneous uniaxial tension (plane strain for beam2d), so the tip displacement is (λ − 1) L with P11(λ) A = P
+/// from [`Law::uniaxial`] (λ by bisection) — to 1e-6 for `full`, `reduced` (beam2d; BE24's reduced rule has
+/// hourglass modes: the solve fails, asserted) and `sri`; two laws, 1 and 3 layers.
+#[test]
+fn nearly_incompressible_bar_in_tension_through_the_problem_api() {
+    use laminate_ancf::Axis;
+    let (l, w, h) = (1.0, 0.1, 0.1);
+    for (element, plane_strain) in [("beam2d", true), ("beam3d", false)] {
+        for (material, law) in [
+            (Material::neo_hookean("nh", 2.0e6, 2.0e9, 1000.0), Law { c10: 1.0e6, c01: 0.0, kappa: 2.0e9 }),
+            (Material::mooney_rivlin("mr", 0.6e6, 0.4e6, 2.0e9, 1000.0), Law { c10: 0.6e6, c01: 0.4e6, kappa: 2.0e9 }),
+        ] {
+            let force = 0.5 * 2.0e6 * w * h; // P/A = μ/2: λ ≈ 1.2
+            // λ with P11(λ) A = P.
+            let (mut lo, mut hi) = (1.0, 2.0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if law.uniaxial(mid, plane_strain).1 * w * h < force {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let want = (0.5 * (lo + hi) - 1.0) * l;
+            for integration in [Integration::Full, Integration::Reduced, Integration::Sri] {
+                for layers in [1, 3] {
+                    let mut p = if plane_strain { Problem::beam2d(l, w, 4) } else { Problem::beam3d(l, w, 4) };
+                    p = p.integration(integration);
+                    for _ in 0..layers {
+                        p = p.layer(h / layers as f64, material.clone());
+                    }
+                    let (origin, end, f): (Vec<f64>, Vec<f64>, Vec<f64>) = if plane_strain {
+                        (vec![0.0, 0.0], vec![l, 0.0], vec![force, 0.0])
+                    } else {
+                        (vec![0.0, 0.0, 0.0], vec![l, 0.0, 0.0], vec![force, 0.0, 0.0])
+                    };
+                    p = p.pin_point(origin, &[]);
+                    p = if plane_strain {
+                        p.pin_point(end.clone(), &[Axis::Y])
+                    } else {
+                        p.pin_point(end.clone(), &[Axis::Y, Axis::Z]).pin_point([0.0, 0.5 * h, 0.0], &[Axis::Z])
+                    };
+                    let p = p.point_load(end.clone(), f).probe("tip", end).load_steps(4);
+                    let label = format!("{element} {} {integration} L{layers}", material.name);
+                    if !plane_strain && integration == Integration::Reduced {
+                        // BE24's 2 × 1 × 1 rule has zero-energy (hourglass) modes that the point supports of
+                        // this bar do not hold: the solve fails (a singular tangent, or Newton stalling in the
+                        // near-singular directions), and says so.
+                        let err = solve(&p).map(|_| ()).expect_err(&label).to_string();
+                        assert!(err.contains("singular") || err.contains("did not converge"), "{label}: {err}");
+                        continue;
+                    }
+                    let s = solve(&p).unwrap_or_else(|e| panic!("{label}: {e}"));
+                    let u = s.probe("tip").expect("tip").displacement[0];
+                    assert!((u - want).abs() < 1e-6 * want, "{label}: u = {u} vs {want}");
+                }
+            }
+        }
+    }
+}
+
+/// The beam2d C0 column kernel (connection type 1, C0: one kernel per column on the column's coordinates) with
+/// hyperelastic layers equals the same body of separate layer elements tied C0 (the same kinematics), to 1e-8
+/// relative in the tip deflection, for Neo-Hookean layers on `full`, `sri` and `fbar`.
+#[test]
+fn beam2d_c0_column_with_hyperelastic_layers_equals_separate_layers() {
+    use laminate_ancf::LayerElements;
+    let soft = Material::neo_hookean("soft", 1.0e6, 1.0e8, 1000.0);
+    let stiff = Material::neo_hookean("stiff", 5.0e6, 2.0e8, 1000.0);
+    for integration in [Integration::Full, Integration::Sri, Integration::Fbar] {
+        let tip = |layer_elements: LayerElements| {
+            let p = Problem::beam2d(1.0, 0.1, 6)
+                .continuity(Continuity::C0)
+                .layer_elements(layer_elements)
+                .integration(integration)
+                .layer(0.03, stiff.clone())
+                .layer(0.04, soft.clone())
+                .layer(0.03, stiff.clone())
+                .clamp(Boundary::XStart)
+                .point_load([1.0, 0.0], [0.0, -20.0])
+                .probe("tip", [1.0, 0.0])
+                .load_steps(2);
+            let s = solve(&p).unwrap_or_else(|e| panic!("{integration}: {e}"));
+            (s.probe("tip").expect("tip").displacement[1], s.report().kernel_name.clone())
+        };
+        let (column, name) = tip(LayerElements::Combined);
+        assert!(name.ends_with("c0r1"), "{name}");
+        let (separate, _) = tip(LayerElements::Separate);
+        assert!((column - separate).abs() < 1e-8 * separate.abs(), "{integration}: {column} vs {separate}");
+    }
+}

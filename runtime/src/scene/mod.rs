@@ -1,9 +1,9 @@
 //! Scene files: the TOML schema ([`Scene`] and its tables), reading ([`parse_str`], [`load_str`],
 //! [`load_file`]) and the one lowering step ([`lower`]) into the typed, validated [`Problem`].
 //!
-//! Key names are a contract: they are only ever extended. Announced but unavailable features (`reduced`,
-//! `sri` and `fbar` integration, modal and dynamic analysis, moments outside beam3d) parse, and are then rejected
-//! with a "not available yet" error naming the key.
+//! Key names are a contract: they are only ever extended. Announced but unavailable features (modal and dynamic
+//! analysis, moments outside beam3d) parse, and are then rejected with a "not available yet" error naming the
+//! key.
 
 mod boundary;
 mod load;

@@ -137,9 +137,10 @@ pub struct Body {
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
-    /// `integration`: full | reduced | sri | fbar | poisson_split. Beam2d takes full; beam3d and plate take full
-    /// and poisson_split (with separate layer elements every layer element is its own one-layer split). When
-    /// absent, the element's default (full for beam2d, poisson_split otherwise).
+    /// `integration`: full | reduced | sri | fbar | poisson_split. `full` and `reduced` serve every law;
+    /// `poisson_split` SVK layers of beam3d and plate (with separate layer elements every layer element is its
+    /// own one-layer split); `sri` and `fbar` hyperelastic layers. When absent, the default (SVK: full for
+    /// beam2d, poisson_split otherwise; hyperelastic: full for beam2d, sri otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
@@ -198,11 +199,11 @@ pub enum IntegrationKind {
     /// The plain continuum on the element's Gauss rule (exact for the Beam2D12 SVK element; the 3D elements'
     /// rules are Chrono's and lock in bending when ν ≠ 0).
     Full,
-    /// Reduced Gauss rule (not available yet).
+    /// One Gauss order less in every direction, any law (hourglass modes).
     Reduced,
-    /// Selective reduced integration (not available yet).
+    /// Selective reduced integration of the hyperelastic laws (volumetric energy on one cross-section point).
     Sri,
-    /// F-bar (not available yet).
+    /// F-bar for the hyperelastic laws (J̄ at each layer element's centre).
     Fbar,
     /// Poisson/thickness-locking remedy of the linear-through-thickness elements (beam3d, plate): the stiffness
     /// split into a part integrated with the full rule and a Poisson part at reduced points (beam3d: the

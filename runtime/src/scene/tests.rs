@@ -67,13 +67,6 @@ fn minimal_scene_uses_defaults() {
 fn announced_features_parse_then_are_rejected() {
     let cases = [
         (with("kind = \"static\"", "kind = \"dynamic\""), "analysis.kind"),
-        (
-            with("element = \"beam2d\"", "element = \"plate\"")
-                .replace("elements = 16", "elements = [4, 2]")
-                .replace("integration = \"full\"", "integration = \"fbar\""),
-            "body.integration",
-        ),
-        (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
         (
             with(
@@ -87,6 +80,18 @@ fn announced_features_parse_then_are_rejected() {
         let (k, m) = failure(&text);
         assert_eq!(k, key, "{m}");
         assert!(m.contains("not available yet"), "{key}: {m}");
+    }
+    // sri and fbar are available for hyperelastic layers; with the scene's SVK layer they are refused, naming
+    // body.integration and why
+    for text in [
+        with("element = \"beam2d\"", "element = \"plate\"")
+            .replace("elements = 16", "elements = [4, 2]")
+            .replace("integration = \"full\"", "integration = \"fbar\""),
+        with("integration = \"full\"", "integration = \"sri\""),
+    ] {
+        let (k, m) = failure(&text);
+        assert_eq!(k, "body.integration", "{m}");
+        assert!(m.contains("hyperelastic"), "{m}");
     }
     // layer angle is accepted (isotropic layers do not depend on it)
     load_str(&with("material = \"steel\"", "material = \"steel\"\nangle = 45.0"), "a").unwrap();
