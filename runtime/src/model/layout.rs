@@ -32,6 +32,8 @@ pub enum LayerMaterial {
     Planar([[f64; 3]; 3]),
     /// General 6 × 6 Voigt stiffness on [E11, E22, E33, 2E23, 2E13, 2E12], e.g. a rotated orthotropic ply.
     Spatial([[f64; 6]; 6]),
+    /// A decoupled hyperelastic law (Neo-Hookean, Mooney–Rivlin): any element (beam2d in plane strain).
+    Hyperelastic(crate::material::Hyperelastic),
 }
 
 impl LayerMaterial {
@@ -43,7 +45,7 @@ impl LayerMaterial {
                 Some([[l + 2.0 * m, l, 0.0], [l, l + 2.0 * m, 0.0], [0.0, 0.0, m]])
             }
             LayerMaterial::Planar(c) => Some(c),
-            LayerMaterial::Spatial(_) => None,
+            LayerMaterial::Spatial(_) | LayerMaterial::Hyperelastic(_) => None,
         }
     }
 
@@ -62,7 +64,7 @@ impl LayerMaterial {
                 Some(c)
             }
             LayerMaterial::Spatial(c) => Some(c),
-            LayerMaterial::Planar(_) => None,
+            LayerMaterial::Planar(_) | LayerMaterial::Hyperelastic(_) => None,
         }
     }
 }
@@ -86,6 +88,17 @@ impl Layer {
     pub fn isotropic(thickness: f64, lambda: f64, mu: f64, density: f64) -> Self {
         Layer { thickness, material: LayerMaterial::Isotropic { lambda, mu }, density, shear_correction: 1.0 }
     }
+}
+
+/// The layers (indices) of each law family, in order of first appearance: one group of every layer unless SVK
+/// (isotropic, planar, spatial) and hyperelastic layers mix, then the two families. An element integrating
+/// layers of both is evaluated as one kernel per family over the same coordinates (the energy is additive
+/// over layers).
+pub fn law_groups(layers: &[Layer]) -> Vec<Vec<usize>> {
+    let hyper = |l: &Layer| matches!(l.material, LayerMaterial::Hyperelastic(_));
+    let first = layers.first().map(hyper).unwrap_or(false);
+    let (a, b): (Vec<usize>, Vec<usize>) = (0..layers.len()).partition(|&i| hyper(&layers[i]) == first);
+    if b.is_empty() { vec![a] } else { vec![a, b] }
 }
 
 /// How the layers of a body become elements and constraints.
@@ -215,14 +228,23 @@ impl<E: Element> Laminate<E> {
 
     /// The kernel combination every element of this body needs: element, material and integration of the
     /// layers and options, [`kernel_layers`](Self::kernel_layers), general geometry on a curved line, and for a
-    /// C0 column its reference layer.
+    /// C0 column its reference layer. A laminate of two law families ([`law_groups`]) gets the key of the
+    /// first layer's family (its elements integrating the other family's layers get theirs, see
+    /// [`crate::model::Body::with_kernels`]).
     pub fn kernel_key(&self) -> Result<KernelKey, String> {
-        let (material, integration) = E::kernel_kind(&self.layers, &self.options)?;
+        let groups = law_groups(&self.layers);
+        let first: Vec<Layer> = groups.first().map(|g| g.iter().map(|&i| self.layers[i]).collect()).unwrap_or_default();
+        let (material, integration) = E::kernel_kind(&first, &self.options)?;
+        let layers = match self.layout {
+            Layout::MultiLayerElement | Layout::C0Column if groups.len() > 1 => E::kernel_layers(&first, &self.options),
+            Layout::Layers { .. } => first.first().map_or(1, |l| E::kernel_layers(&[*l], &self.options)),
+            _ => self.kernel_layers(),
+        };
         Ok(KernelKey {
             element: E::KIND,
             material,
             integration,
-            layers: self.kernel_layers(),
+            layers,
             geometry: if self.line.is_curved() { Geometry::General } else { Geometry::Prismatic },
             column: (self.layout == Layout::C0Column).then(|| self.reference_layer()),
         })
