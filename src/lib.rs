@@ -43,7 +43,7 @@ pub use ancf_runtime::problem::{
 };
 pub use ancf_runtime::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
 pub use ancf_runtime::solver::SolveTiming;
-pub use ancf_runtime::{Error, run_scene};
+pub use ancf_runtime::{Error, KernelNeed, kernels_needed, run_scene};
 
 /// The typed problem description ([`Problem`] and its parts, its validation and builder).
 pub use ancf_runtime::problem;

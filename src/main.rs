@@ -1,7 +1,8 @@
 //! `ancf`: runs a laminate-ancf scene file and prints a summary (optionally writes JSON).
 //!
 //! `ancf` runs the embedded default scene (scenes/cantilever.toml); `ancf run SCENE.toml [--json OUT.json]` runs a
-//! scene file. Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
+//! scene file; `ancf kernels SCENE.toml` prints the kernel catalogue entries the scene needs and whether this
+//! build generated each ([`kernels`]). Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
 //! scene file itself: 2). The JSON file is written first and atomically, then the summary; a closed stdout ends
 //! the summary without an error, and no failure to write stdout or stderr panics.
 
@@ -16,6 +17,7 @@ use laminate_ancf::{Error, run_scene};
 use output::{Printed, print_stderr};
 use serde_json::Value;
 
+mod kernels;
 mod output;
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
@@ -38,6 +40,11 @@ enum Command {
         #[arg(long, value_name = "OUT.json")]
         json: Option<PathBuf>,
     },
+    /// Print the kernel catalogue entries a scene needs and whether this build generated each.
+    Kernels {
+        /// Scene file (TOML).
+        scene: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -54,6 +61,7 @@ fn main() -> ExitCode {
     let (scene_path, json) = match cli.command {
         None => (None, None),
         Some(Command::Run { scene, json }) => (Some(scene), json),
+        Some(Command::Kernels { scene }) => return kernels::run(&scene),
     };
     if let (Some(scene), Some(out)) = (&scene_path, &json)
         && output::same_file(scene, out)

@@ -1,6 +1,15 @@
-//! Runs the kernel generator over the catalogue (`runtime/kernels.toml`, or the file named by `ANCF_KERNELS`)
-//! and writes the generated modules plus the registry table to `$OUT_DIR/generated_kernels.rs`, which
-//! `src/lib.rs` includes. Set `ANCF_DUMP_KERNELS=<dir>` to also write each module there for review.
+//! Runs the kernel generator over the catalogue and writes the generated modules plus the registry table to
+//! `$OUT_DIR/generated_kernels.rs`, which `src/lib.rs` includes.
+//!
+//! The catalogue is the union of
+//! - the base file: the one named by `ANCF_KERNELS` (replacing the default), else `runtime/kernels.toml` while
+//!   the crate feature `default-catalogue` is on (it is by default), else nothing;
+//! - every file named by `ANCF_KERNELS_EXTRA` (one path, or several joined by the platform's path separator,
+//!   `:` on Unix), appended — how a depending project adds the kernels its scenes need.
+//!
+//! Relative paths are taken from this crate's directory: give absolute ones, or set the variables in the
+//! depending project's `.cargo/config.toml` as `[env] ANCF_KERNELS_EXTRA = { value = "kernels.toml", relative =
+//! true }`. Set `ANCF_DUMP_KERNELS=<dir>` to also write each module there for review.
 
 use std::path::PathBuf;
 
@@ -72,17 +81,31 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
     specs
 }
 
-fn main() {
-    println!("cargo:rerun-if-env-changed=ANCF_KERNELS");
-    println!("cargo:rerun-if-env-changed=ANCF_DUMP_KERNELS");
+/// The catalogue files of this build, in order (see the crate docs): the base file, then the extra ones.
+fn catalogue_files() -> Vec<PathBuf> {
+    for variable in ["ANCF_KERNELS", "ANCF_KERNELS_EXTRA", "ANCF_DUMP_KERNELS"] {
+        println!("cargo:rerun-if-env-changed={variable}");
+    }
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()));
-    let path = std::env::var("ANCF_KERNELS").map(PathBuf::from).unwrap_or_else(|_| manifest.join("../kernels.toml"));
-    println!("cargo:rerun-if-changed={}", path.display());
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("{file}: {e}")));
-    let catalogue: Catalogue = toml::from_str(&text).unwrap_or_else(|e| fail(format!("{file}: {e}")));
-    let mut specs: Vec<KernelSpec> =
-        catalogue.kernel.iter().enumerate().flat_map(|(i, entry)| parse_entry(&file, i, entry)).collect();
+    let base = match std::env::var_os("ANCF_KERNELS") {
+        Some(path) => Some(manifest.join(path)),
+        None if std::env::var_os("CARGO_FEATURE_DEFAULT_CATALOGUE").is_some() => Some(manifest.join("../kernels.toml")),
+        None => None,
+    };
+    let extra = std::env::var_os("ANCF_KERNELS_EXTRA").unwrap_or_default();
+    let extra = std::env::split_paths(&extra).filter(|p| !p.as_os_str().is_empty()).map(|p| manifest.join(p));
+    base.into_iter().chain(extra).collect()
+}
+
+fn main() {
+    let mut specs = Vec::new();
+    for path in catalogue_files() {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("{file}: {e}")));
+        let catalogue: Catalogue = toml::from_str(&text).unwrap_or_else(|e| fail(format!("{file}: {e}")));
+        specs.extend(catalogue.kernel.iter().enumerate().flat_map(|(i, entry)| parse_entry(&file, i, entry)));
+    }
     specs.sort();
     specs.dedup();
 

@@ -33,3 +33,23 @@ impl ElementKernel for &'static GeneratedEntry {
         Some((self.flops_force, self.flops_jacobian))
     }
 }
+
+/// The catalogue entry (`[[kernel]]` TOML lines, to paste into a catalogue file) that generates `key`; for a C0
+/// column whose reference layer is not the one the generator uses (⌊L/2⌋), the entry of the closest it can
+/// make, followed by a `#` comment saying why `key` itself stays generic.
+pub fn catalogue_entry(key: &KernelKey) -> String {
+    let mut entry = format!(
+        "[[kernel]]\nelement = \"{}\"\nmaterial = \"{}\"\nintegration = \"{}\"\ngeometry = \"{}\"\nlayers = [{}]\n",
+        key.element, key.material, key.integration, key.geometry, key.layers
+    );
+    if let Some(reference) = key.column {
+        entry.push_str("c0_columns = true\n");
+        if reference != key.layers / 2 {
+            entry.push_str(&format!(
+                "# generates the column with reference layer {}, not {reference}: this layup's column stays generic\n",
+                key.layers / 2
+            ));
+        }
+    }
+    entry
+}

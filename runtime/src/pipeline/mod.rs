@@ -6,6 +6,7 @@
 
 mod beam2d;
 mod beam3d;
+mod kernels;
 mod plate;
 mod results;
 
@@ -22,6 +23,8 @@ use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, 
 use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static};
+
+pub use kernels::{KernelNeed, kernels_needed};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
 pub struct ProbeEvaluator {
@@ -50,6 +53,8 @@ pub struct BuiltModel {
     pub kernel: KernelOrigin,
     /// Kernel combination name.
     pub kernel_name: String,
+    /// Kernel combination.
+    pub key: KernelKey,
     /// Notices for the report (e.g. a generic fallback).
     pub notices: Vec<String>,
     /// Probes.
@@ -277,6 +282,7 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         columns,
         kernel: origin,
         kernel_name: key.to_string(),
+        key,
         notices: notice.into_iter().collect(),
         probes,
         field,
@@ -318,7 +324,7 @@ pub struct SolvedState {
 
 /// Support check, elimination, static solve and report — shared by every element family.
 fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
-    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field } = built;
+    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field, .. } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
