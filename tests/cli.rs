@@ -1,4 +1,4 @@
-//! The command line: the embedded default scene, and `ancf run … --json` with every contract key.
+//! The command line: the embedded default scene, `ancf run … --json` with every contract key, and `ancf kernels`.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -205,4 +205,64 @@ fn tolerance_used_is_reported() {
     let r = ancf().arg("run").arg(&scene).arg("--json").arg(&out).output().expect("run");
     assert!(String::from_utf8_lossy(&r.stdout).contains("\ntolerance    1e-6 "));
     assert_eq!(json(&out)["tolerance"], 1e-6);
+}
+
+#[test]
+fn kernels_prints_the_catalogue_entry_a_scene_needs_and_whether_it_is_generated() {
+    let out = ancf()
+        .args(["kernels", "scenes/laminate_type2_c0.toml"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run ancf");
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "exit {:?}; stderr:\n{stderr}", out.status.code());
+    // Type 2 runs separate one-layer elements of the orthotropic plies' general stiffness: in the default catalogue.
+    assert!(stdout.contains("(1 of 1 generated in this build)"), "stdout:\n{stdout}");
+    assert!(stdout.contains("# beam2d12-svk_aniso-full-L1-prismatic: generated in this build\n"), "stdout:\n{stdout}");
+    let entry = "[[kernel]]\nelement = \"beam2d12\"\nmaterial = \"svk_aniso\"\nintegration = \"full\"\n\
+                 geometry = \"prismatic\"\nlayers = [1]\n";
+    assert!(stdout.contains(entry), "the catalogue entry, pasteable: stdout:\n{stdout}");
+}
+
+#[test]
+fn kernels_names_an_entry_this_build_did_not_generate() {
+    // Seven isotropic layers in one combined element: no default catalogue entry has seven layers.
+    let dir = temp_dir("kernels-missing");
+    let scene = dir.join("seven.toml");
+    let layers = "[[body.layers]]\nthickness = 0.01\nmaterial = \"steel\"\n".repeat(7);
+    let text = format!(
+        "[analysis]\nkind = \"static\"\n\n[body]\nelement = \"beam2d\"\nlength = 1.0\nwidth = 0.1\nelements = 4\n\
+         {layers}\n[materials.steel]\n\
+         model = \"svk\"\nyoungs_modulus = 2.1e11\npoisson_ratio = 0.3\ndensity = 7800.0\n\n[[supports]]\n\
+         at = \"x=0\"\nkind = \"clamped\"\n"
+    );
+    std::fs::write(&scene, text).expect("write scene");
+    let out = ancf().arg("kernels").arg(&scene).output().expect("run ancf");
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "exit {:?}; stderr:\n{stderr}", out.status.code());
+    assert!(stdout.contains("(0 of 1 generated in this build)"), "stdout:\n{stdout}");
+    assert!(
+        stdout.contains("# beam2d12-svk-full-L7-prismatic: not generated in this build: runs the generic kernel"),
+        "stdout:\n{stdout}"
+    );
+    assert!(stdout.contains("material = \"svk\"\nintegration = \"full\"\ngeometry = \"prismatic\"\nlayers = [7]\n"));
+    // Every line is a TOML comment, a table header or a key: the output can be saved as a catalogue file.
+    for line in stdout.lines().filter(|l| !l.is_empty()) {
+        assert!(line.starts_with('#') || line == "[[kernel]]" || line.contains(" = "), "line {line:?}");
+    }
+}
+
+#[test]
+fn kernels_of_a_bad_scene_is_an_error_naming_the_key() {
+    let dir = temp_dir("kernels-bad");
+    let scene = dir.join("bad.toml");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cantilever.toml"))
+        .expect("read scene")
+        .replace("length = 2.0", "length = -2.0");
+    std::fs::write(&scene, text).expect("write scene");
+    let out = ancf().arg("kernels").arg(&scene).output().expect("run ancf");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr:\n{stderr}");
+    assert!(stderr.starts_with("error: ") && stderr.contains("body.length"), "stderr:\n{stderr}");
+    assert!(out.stdout.is_empty());
 }
