@@ -3,8 +3,8 @@
 //! connection, continuity and layer elements, straight or curved beams, supports, point loads and gravity.
 //!
 //! - generated == generic: the same model with `kernel = "auto"` (generated where this build's catalogue has
-//!   the combination) and `"generic"` either both fail or both solve to the same state within 1e-9 relative
-//!   (the kernels agree to 1e-12 per evaluation, tests/kernels.rs; Newton's iterates then agree to round-off);
+//!   the combination) and `"generic"` either both fail or both solve to the same state, to round-off
+//!   ([`SAME_STATE`]);
 //! - any model, also with values a user may get wrong (zero, negative or NaN sizes and constants, probes outside
 //!   the body, huge loads, missing supports), solves or fails with an [`Error`], never a panic;
 //! - the solution does not depend on the thread count: 1 and 2 assembly threads give bit-identical states
@@ -55,7 +55,7 @@ struct Model {
     layer_elements: LayerElements,
     /// Which support case (see [`Model::problem`]).
     supports: usize,
-    /// Transverse tip load as a fraction of the load that bends the body by its length (≈ P L² / (3 E I)).
+    /// Transverse load (at the tip of a cantilever, else at mid-length) as a fraction of the load that bends the body by its length (≈ P L² / (3 E I)).
     load: f64,
     gravity: bool,
     load_steps: usize,
@@ -91,7 +91,7 @@ prop_compose! {
             3 => Just(LayerElements::Auto), 1 => Just(LayerElements::Separate), 1 => Just(LayerElements::Combined)
         ],
         supports in 0..3usize,
-        load in -0.05..0.05f64,
+        load in (0.005..0.05f64, any::<bool>()).prop_map(|(f, down)| if down { -f } else { f }),
         gravity in any::<bool>(),
         load_steps in 1..=2usize,
     ) -> Model {
@@ -109,7 +109,7 @@ fn model() -> impl Strategy<Value = Model> {
 }
 
 impl Model {
-    /// The model as a Problem with `kernel` and `threads`, probed at the loaded point ("tip") and mid-length.
+    /// The model as a Problem with `kernel` and `threads`, probed at the tip and mid-length.
     fn problem(&self, kernel: KernelChoice, threads: usize) -> Problem {
         let (l, w) = (self.length, self.width);
         let mut problem = match self.kind {
@@ -159,7 +159,9 @@ impl Model {
                 (vec![l, 0.5 * w, 0.0], vec![0.5 * l, 0.5 * w, 0.0], vec![0.0, 0.0, force], vec![0.0, 0.0, -9.81])
             }
         };
-        problem = problem.point_load(tip.clone(), f);
+        // A cantilever is loaded at its tip, a body held at both ends (or all edges) at mid-length.
+        let loaded = if self.supports == 0 { tip.clone() } else { mid.clone() };
+        problem = problem.point_load(loaded, f);
         if self.gravity {
             problem = problem.gravity(g);
         }
@@ -191,10 +193,23 @@ fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
         .unwrap_or_else(|| "(no message)".into())
 }
 
-/// max |a − b| / max |b| over two states of the same model.
-fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+/// max |a − b| / max |b| over two vectors of the same model, `floor` the smallest scale.
+fn relative_difference(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    let scale = b.iter().fold(floor, |m, v| m.max(v.abs()));
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// How far the generated and generic kernels' solves of one model may differ: max |Δu| / max |u| over the nodal
+/// displacements. Both Newton solves stop at ‖R‖ ≤ 1e-12 ‖F‖; what remains is the kernels' round-off (they agree
+/// to 1e-12 per evaluation, tests/kernels.rs), which the small strains of these models amplify: a Green–Lagrange
+/// strain r_x·r_x − 1 of size ε carries an absolute error of ~1e-16, relative 1e-16/ε, and slender bodies (axial
+/// to bending stiffness (L/h)² up to 10⁵ here) multiply it again. Measured: at most 2.0e-8 over 400 cases with
+/// loads of 0.5–5 % of the bending scale, 1.1e-7 with loads down to zero.
+const SAME_STATE: f64 = 1e-6;
+
+/// The nodal displacements e − e0 of a solution.
+fn displacements(solution: &Solution) -> Vec<f64> {
+    solution.coordinates().iter().zip(solution.reference_coordinates()).map(|(e, e0)| e - e0).collect()
 }
 
 proptest! {
@@ -202,18 +217,22 @@ proptest! {
 
     #[test]
     fn generated_and_generic_kernels_solve_to_the_same_state(model in model()) {
-        let auto = solve_no_panic(&model.problem(KernelChoice::Auto, 1))?;
-        let generic = solve_no_panic(&model.problem(KernelChoice::Generic, 1))?;
+        let auto = solve_no_panic(&model.problem(KernelChoice::Auto, 1).tolerance(1e-12))?;
+        let generic = solve_no_panic(&model.problem(KernelChoice::Generic, 1).tolerance(1e-12))?;
         match (auto, generic) {
             (Ok(a), Ok(b)) => {
                 prop_assert_eq!(a.coordinates().len(), b.coordinates().len());
-                let difference = relative_difference(a.coordinates(), b.coordinates());
-                prop_assert!(difference <= 1e-9, "kernel {} ({:?}): states differ by {difference:e}",
+                // Relative to the largest displacement, at least 1e-12 of the body's size (a load near zero).
+                let floor = 1e-12 * b.reference_coordinates().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let (ua, ub) = (displacements(&a), displacements(&b));
+                let difference = relative_difference(&ua, &ub, floor);
+                prop_assert!(difference <= SAME_STATE, "kernel {} ({:?}): states differ by {difference:e}",
                     a.report().kernel_name, a.report().kernel);
                 for (pa, pb) in a.probes().iter().zip(b.probes()) {
-                    let reference: Vec<f64> = pb.position.iter().zip(&pb.displacement).map(|(x, u)| x + u).collect();
-                    let current: Vec<f64> = pa.position.iter().zip(&pa.displacement).map(|(x, u)| x + u).collect();
-                    prop_assert!(relative_difference(&current, &reference) <= 1e-9, "probe {}", pa.name);
+                    // Relative to the body's largest displacement too (a probe may sit on a support).
+                    let largest = ub.iter().fold(floor, |m, v| m.max(v.abs()));
+                    let probe = relative_difference(&pa.displacement, &pb.displacement, largest);
+                    prop_assert!(probe <= SAME_STATE, "probe {}: {probe:e}", pa.name);
                 }
             }
             (Err(_), Err(_)) => {}
