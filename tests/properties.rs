@@ -4,7 +4,7 @@
 //!
 //! - generated == generic: the same model with `kernel = "auto"` (generated where this build's catalogue has
 //!   the combination) and `"generic"` either both fail or both solve to the same state, to round-off
-//!   ([`SAME_STATE`]);
+//!   ([`SAME_STATE`]), and [`kernels_needed`] (`ancf kernels`) names the kernel the run used;
 //! - any model, also with values a user may get wrong (zero, negative or NaN sizes and constants, probes outside
 //!   the body, huge loads, missing supports), solves or fails with an [`Error`], never a panic;
 //! - the solution does not depend on the thread count: 1 and 2 assembly threads give bit-identical states
@@ -15,8 +15,8 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use laminate_ancf::{
-    BodyKind, Boundary, Connection, Continuity, Error, KernelChoice, LayerElements, Material, Plane, Problem, Solution,
-    solve,
+    BodyKind, Boundary, Connection, Continuity, Error, KernelChoice, KernelUsed, LayerElements, Material, Plane,
+    Problem, Solution, kernels_needed, solve,
 };
 use proptest::prelude::*;
 
@@ -221,6 +221,10 @@ proptest! {
         let generic = solve_no_panic(&model.problem(KernelChoice::Generic, 1).tolerance(1e-12))?;
         match (auto, generic) {
             (Ok(a), Ok(b)) => {
+                // `ancf kernels` names the kernel the run used and whether it was generated.
+                let needs = kernels_needed(&model.problem(KernelChoice::Auto, 1), "model").expect("it solved");
+                prop_assert_eq!(&needs[0].key.to_string(), &a.report().kernel_name);
+                prop_assert_eq!(needs[0].generated, a.report().kernel == KernelUsed::Generated);
                 prop_assert_eq!(a.coordinates().len(), b.coordinates().len());
                 // Relative to the largest displacement, at least 1e-12 of the body's size (a load near zero).
                 let floor = 1e-12 * b.reference_coordinates().iter().fold(0.0f64, |m, v| m.max(v.abs()));
