@@ -6,10 +6,9 @@
 //! P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα and Â_(m,α,c),(n,δ,dd) = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd), contracted
 //! once per station with the extended gradients Gm ([`station_kernel`]).
 
-use super::continuum::{PointKernel, Response, contract, deformation_gradient, response};
+use super::continuum::{LayerLaws, PointKernel, Response, contract, deformation_gradient, response};
 use crate::element::{Point, StationGeometry, StationNumbers, station_geometry, thickness};
 use crate::expr::{ExprId, Graph};
-use crate::material::Law;
 use crate::reference::{local_frame, pull_back, to_local};
 use crate::spec::{HEAD_PARAMS, KernelSpec};
 
@@ -29,7 +28,7 @@ use crate::spec::{HEAD_PARAMS, KernelSpec};
 pub(super) fn station_kernel(
     g: &mut Graph,
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     pts: &[Point],
     coords: &[ExprId],
     reference: Option<&[ExprId]>,
@@ -82,7 +81,7 @@ pub(super) fn extended(g: &mut Graph, station: &StationGeometry) -> (Vec<Vec<Exp
 pub(super) fn station_moments(
     g: &mut Graph,
     spec: &KernelSpec,
-    laws: &[[Law; 3]],
+    laws: &LayerLaws,
     pts: &[Point],
     coords: &[ExprId],
     reference: Option<&[ExprId]>,
@@ -112,7 +111,7 @@ pub(super) fn station_moments(
         let weight = g.mul(station_weight, volume);
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
         let f = at_thickness(g, &tt, &fm);
-        let law = &laws[pt.layer][pt.part as usize];
+        let law = laws.get(pt.layer, pt.part);
         let r = match &j0m {
             None => response(g, d, law, &f, weight, jacobian),
             Some(j0m) => {
@@ -238,6 +237,14 @@ mod tests {
                 geometry: Geometry::General,
                 ..spec(Element::Beam2D12, Material::SvkIsotropic, Integration::Full, 2)
             },
+            // The moments regroup a sum over points whose responses are each formed at their own F, so they are
+            // exact for laws that are not polynomial in the thickness coordinate too.
+            spec(Element::Beam2D12, Material::MooneyRivlin, Integration::Sri, 2),
+            spec(Element::Beam3D24, Material::NeoHookean, Integration::Fbar, 1),
+            KernelSpec {
+                geometry: Geometry::General,
+                ..spec(Element::Beam2D12, Material::NeoHookean, Integration::Full, 2)
+            },
         ];
         for spec in specs {
             let (n, d) = (spec.n_coords(), spec.dim());
@@ -266,7 +273,7 @@ mod tests {
                 let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
                 let geo = point_geometry(&mut g, &spec, pt, layer_base);
                 let f = deformation_gradient(&mut g, d, &geo.grads, &coords);
-                let law = &laws[pt.layer][pt.part as usize];
+                let law = laws.get(pt.layer, pt.part);
                 let r = match &e0 {
                     None => response(&mut g, d, law, &f, geo.weight, true),
                     Some(e0) => {
@@ -288,8 +295,20 @@ mod tests {
                 }
             }
             let params = parameters(&spec);
-            let e: Vec<f64> =
-                (0..n).map(|i| params.get(base + i).copied().unwrap_or(0.0) + 0.01 * ((i * 37) % 11) as f64).collect();
+            // A hyperelastic law needs det F > 0: near the straight element (r = X) on a prismatic reference.
+            let straight: Vec<f64> = match (spec.material.is_hyperelastic(), spec.geometry, spec.element) {
+                (true, Geometry::Prismatic, Element::Beam2D12) => {
+                    vec![0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.3, 0.0, 1.0, 0.0, 0.0, 1.0]
+                }
+                (true, Geometry::Prismatic, Element::Beam3D24) => {
+                    let node = |x: f64| [x, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+                    [node(0.0), node(1.3)].concat()
+                }
+                _ => vec![0.0; n],
+            };
+            let e: Vec<f64> = (0..n)
+                .map(|i| params.get(base + i).copied().unwrap_or(0.0) + straight[i] + 0.01 * ((i * 37) % 11) as f64)
+                .collect();
             let q_moments = g.eval(&moments.force, &e, &params);
             let q_points = g.eval(&force, &e, &params);
             let scale = q_points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
