@@ -8,6 +8,7 @@ mod beam2d;
 mod beam3d;
 mod deformation;
 pub mod memory;
+mod kernels;
 mod plate;
 mod results;
 
@@ -24,6 +25,8 @@ use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, 
 use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static_checked};
+
+pub use kernels::{KernelNeed, kernels_needed};
 
 /// A material point whose displacement (and, for beams, cross-section rotation) is reported.
 pub struct ProbeEvaluator {
@@ -52,6 +55,8 @@ pub struct BuiltModel {
     pub kernel: KernelOrigin,
     /// Kernel combination name.
     pub kernel_name: String,
+    /// Kernel combination.
+    pub key: KernelKey,
     /// Notices for the report (e.g. a generic fallback).
     pub notices: Vec<String>,
     /// Probes.
@@ -306,6 +311,7 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         columns,
         kernel: origin,
         kernel_name: key.to_string(),
+        key,
         notices,
         probes,
         field,
@@ -359,6 +365,7 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         probes,
         field,
         deformation: deformation_of,
+        ..
     } = built;
     let start = Instant::now();
     check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
