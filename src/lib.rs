@@ -41,7 +41,9 @@ pub use ancf_runtime::problem::{
     KernelChoice, Layer, LayerElements, Layup, Load, Material, MaterialLaw, Plane, Probe, Problem, Support, SupportAt,
     SupportKind, SupportLayers,
 };
-pub use ancf_runtime::report::{ConstraintCounts, KernelUsed, ProbeResult, Report};
+pub use ancf_runtime::report::{
+    ConstraintCounts, Diagnostics, KernelUsed, ModalResult, ModeResult, ProbeResult, Report,
+};
 pub use ancf_runtime::solver::SolveTiming;
 pub use ancf_runtime::{Error, run_scene};
 

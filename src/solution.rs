@@ -1,7 +1,7 @@
 //! Solving a [`Problem`]: [`solve`] and the [`Solution`] it returns.
 
 use ancf_runtime::problem::{Body, BodyKind, CODE_SOURCE, Elements, Problem};
-use ancf_runtime::report::{ProbeResult, Report};
+use ancf_runtime::report::{Diagnostics, ModalResult, ProbeResult, Report};
 use ancf_runtime::solver::SolveTiming;
 use ancf_runtime::{DisplacementField, Error, SolvedState};
 
@@ -31,9 +31,10 @@ pub fn solve(problem: &Problem) -> Result<Solution, Error> {
 
 /// [`solve`] with `source` (e.g. a scene's file name) naming the problem in errors and in the report.
 pub fn solve_named(problem: &Problem, source: &str) -> Result<Solution, Error> {
-    let (report, SolvedState { coordinates, reference, field }) = ancf_runtime::run_with_state(problem, source)?;
+    let (report, SolvedState { coordinates, reference, field, mode_shapes }) =
+        ancf_runtime::run_with_state(problem, source)?;
     let zeros = vec![0.0; coordinates.len()];
-    Ok(Solution { report, body: problem.body.clone(), coordinates, reference, field, zeros })
+    Ok(Solution { report, body: problem.body.clone(), coordinates, reference, field, zeros, mode_shapes })
 }
 
 /// The result of [`solve`]: the [`Report`] (probe results, counts, timing, notices) and the full nodal state,
@@ -49,6 +50,7 @@ pub struct Solution {
     reference: Vec<f64>,
     field: DisplacementField,
     zeros: Vec<f64>,
+    mode_shapes: Vec<Vec<f64>>,
 }
 
 impl std::fmt::Debug for Solution {
@@ -86,6 +88,39 @@ impl Solution {
     /// Time spent per phase of the solve (kernels, assembly, factorisation, other).
     pub fn timing(&self) -> &SolveTiming {
         &self.report.timing
+    }
+
+    /// Stability diagnostics: zero-energy modes at the reference state, the tangent's condition estimate, the
+    /// Newton residual history (unreliable results are also named in [`Solution::notices`]).
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.report.diagnostics
+    }
+
+    /// A modal analysis (`analysis.kind = "modal"`): the modes, the eigen method and the zero-mode count.
+    pub fn modal(&self) -> Option<&ModalResult> {
+        self.report.modal.as_ref()
+    }
+
+    /// A modal analysis: the frequencies in Hz, ascending (empty for a static analysis).
+    pub fn frequencies_hz(&self) -> Vec<f64> {
+        self.report.modal.as_ref().map(ModalResult::frequencies_hz).unwrap_or_default()
+    }
+
+    /// A modal analysis: mode `i`'s shape (0 = lowest) as the full raw nodal coordinates δe (every layer's nodes,
+    /// the layout of [`Solution::coordinates`]), M-orthonormal, its largest reduced coordinate positive.
+    pub fn mode_shape(&self, i: usize) -> Option<&[f64]> {
+        self.mode_shapes.get(i).map(Vec::as_slice)
+    }
+
+    /// A modal analysis: the displacement of the material point `at` in mode `i`'s shape (the field is linear in
+    /// the coordinates, so this is the shape's δu at the point). An error if `at` is not a point of the body,
+    /// `None` if there is no mode `i`.
+    pub fn mode_displacement_at(&self, i: usize, at: &[f64]) -> Result<Option<Vec<f64>>, Error> {
+        self.body.check_point(at, "point")?;
+        Ok(self.mode_shapes.get(i).map(|shape| {
+            let shifted: Vec<f64> = self.reference.iter().zip(shape).map(|(a, b)| a + b).collect();
+            (self.field)(&shifted, at)
+        }))
     }
 
     /// Raw nodal coordinates e of the solved state (every layer's nodes; see [`Report::raw_coordinates`]).

@@ -5,5 +5,5 @@ mod rigid_body;
 mod terms;
 
 pub use elimination::{ConstraintRow, DEFAULT_TOLERANCE, LinearConstraints, Reduction, eliminate};
-pub use rigid_body::check_supported;
+pub use rigid_body::{check_supported, free_rigid_modes};
 pub use terms::canonical_terms;

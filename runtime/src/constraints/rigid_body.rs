@@ -23,6 +23,16 @@ pub fn check_supported(
     constraints: &LinearConstraints,
     modes: &[(String, Vec<f64>)],
 ) -> Result<(), Error> {
+    free_combinations(n_raw, constraints, modes, None)
+}
+
+/// [`check_supported`], also collecting the free combinations as raw vectors into `subspace`.
+fn free_combinations(
+    n_raw: usize,
+    constraints: &LinearConstraints,
+    modes: &[(String, Vec<f64>)],
+    mut subspace: Option<&mut Vec<Vec<f64>>>,
+) -> Result<(), Error> {
     let k = modes.len();
     if k == 0 {
         return Ok(());
@@ -84,6 +94,17 @@ pub fn check_supported(
     if free.is_empty() {
         return Ok(());
     }
+    if let Some(out) = subspace.as_deref_mut() {
+        // The free combinations as raw vectors Σ_m (a_m / s_m) δe_m (the eigenvectors are in scaled columns).
+        for &i in &free {
+            let mut v = vec![0.0; n_raw];
+            for (m, (_, mode)) in modes.iter().enumerate() {
+                let a = eig.eigenvectors[(m, i)] / s[m];
+                v.iter_mut().zip(mode).for_each(|(x, y)| *x += a * y);
+            }
+            out.push(v);
+        }
+    }
     // Canonical basis of the free subspace (eigenvectors of a repeated eigenvalue are arbitrary): reduced row
     // echelon form with pivots in mode order, so "x and y free" reads as two plain translations.
     let mut basis: Vec<Vec<f64>> = free.iter().map(|&i| eig.eigenvectors.column(i).iter().copied().collect()).collect();
@@ -119,6 +140,22 @@ pub fn check_supported(
         })
         .collect();
     Err(Error::RigidBodyMotion { modes: names.join(" and ") })
+}
+
+/// The independent combinations of `modes` that the constraints leave free (none when [`check_supported`]
+/// passes) as raw vectors (C δe = 0), with their names: a free body's rigid-body modes, which a modal analysis at
+/// the reference state allows and reports as zero-frequency modes.
+pub fn free_rigid_modes(
+    n_raw: usize,
+    constraints: &LinearConstraints,
+    modes: &[(String, Vec<f64>)],
+) -> Result<(Vec<Vec<f64>>, String), Error> {
+    let mut subspace = Vec::new();
+    match free_combinations(n_raw, constraints, modes, Some(&mut subspace)) {
+        Ok(()) => Ok((Vec::new(), String::new())),
+        Err(Error::RigidBodyMotion { modes }) => Ok((subspace, modes)),
+        Err(e) => Err(e),
+    }
 }
 
 #[cfg(test)]
@@ -179,6 +216,25 @@ mod tests {
         );
         // Only x fixed at point 0: y translation and rotation about point 0 are free.
         assert_eq!(free(&fixes(&[0])).as_deref(), Some("translation along y and rotation about z"));
+    }
+
+    #[test]
+    fn free_combinations_are_counted() {
+        let count = |c: &LinearConstraints| {
+            let (vectors, _) = free_rigid_modes(6, c, &modes()).unwrap();
+            // each free combination satisfies the homogeneous constraints
+            for v in &vectors {
+                for row in &c.rows {
+                    let r: f64 = row.terms.iter().map(|&(i, a)| a * v[i]).sum();
+                    assert!(r.abs() < 1e-12, "{r}");
+                }
+            }
+            vectors.len()
+        };
+        assert_eq!(count(&fixes(&[0, 1, 3])), 0);
+        assert_eq!(count(&fixes(&[0, 1])), 1);
+        assert_eq!(count(&fixes(&[0])), 2);
+        assert_eq!(count(&fixes(&[])), 3);
     }
 
     #[test]

@@ -12,6 +12,7 @@ mod assembly;
 mod body;
 mod colouring;
 mod layout;
+mod mass;
 mod reference_line;
 pub mod ties;
 
@@ -19,6 +20,7 @@ pub use crate::element::Derivative;
 pub use assembly::{ReducedModel, raw_internal_force};
 pub use body::{Body, Edge, Support};
 pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap};
+pub use mass::reduced_mass;
 pub use reference_line::{ArcPlane, ReferenceLine};
 pub use ties::{Connection, Continuity, ElementPoint};
 

@@ -6,20 +6,23 @@
 
 mod beam2d;
 mod beam3d;
+mod modal;
 mod plate;
 mod results;
 
 use std::rc::Rc;
 use std::time::Instant;
 
-use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
+use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate, free_rigid_modes};
 use crate::element::Element;
 pub(crate) use crate::error::value_error;
 use crate::error::{Error, Result};
 use crate::kernel::{self, KernelKey, KernelOrigin};
 use crate::material::IsotropicSvk;
-use crate::model::{Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers};
-use crate::problem::{self, BodyKind, Boundary, Load, Problem, SupportAt};
+use crate::model::{
+    Body, Connection, Continuity, Edge, Laminate, Layout, Model, ReducedModel, Support, SupportLayers, reduced_mass,
+};
+use crate::problem::{self, AnalysisKind, BodyKind, Boundary, Load, Problem, SupportAt};
 use crate::report::{ConstraintCounts, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static};
 
@@ -56,6 +59,10 @@ pub struct BuiltModel {
     pub probes: Vec<ProbeEvaluator>,
     /// Displacement of any material point (reference coordinates as in the problem) at raw coordinates `e`.
     pub field: DisplacementField,
+    /// Constant element mass matrices (raw coordinate indices, row-major n × n), [`Body::mass_matrices`].
+    pub mass: Vec<(Vec<usize>, Vec<f64>)>,
+    /// Whether the body's reference line is curved (its mass matrices use the prismatic volume element).
+    pub curved: bool,
 }
 
 /// Displacement `u(e, at)` of material point `at` (the problem's coordinates: [x, y] for beam2d, [x, y, z]
@@ -246,6 +253,8 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
     }
 
     let rigid_modes = mesh.rigid_body_modes();
+    let mass = mesh.mass_matrices();
+    let curved = mesh.laminate.line.is_curved();
     let columns = mesh.cells();
     let model = mesh.model.clone();
     let rotation = mesh.rotation(&model.reference, 0.0).is_some();
@@ -280,6 +289,8 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         notices: notice.into_iter().collect(),
         probes,
         field,
+        mass,
+        curved,
     })
 }
 
@@ -314,13 +325,27 @@ pub struct SolvedState {
     pub reference: Vec<f64>,
     /// Displacement of any material point at raw coordinates e.
     pub field: DisplacementField,
+    /// A modal analysis: each mode shape as raw nodal coordinates δe = T φ (every layer's nodes, in the layout
+    /// of `coordinates`), ascending in frequency, M-orthonormal.
+    pub mode_shapes: Vec<Vec<f64>>,
 }
 
-/// Support check, elimination, static solve and report — shared by every element family.
+/// Support check, elimination, static solve (a modal analysis: the modes, at the reference state or about the
+/// static equilibrium), diagnostics and report — shared by every element family.
 fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, SolvedState)> {
-    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field } = built;
+    let BuiltModel { model, rigid_modes, columns, kernel, kernel_name, notices, probes, field, mass, curved } = built;
     let start = Instant::now();
-    check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
+    let modal = problem.analysis.kind == AnalysisKind::Modal;
+    let static_solve = !modal || problem.analysis.prestress;
+    // A static solve needs every rigid-body mode held; modes at the reference state may leave some free
+    // (a free body): they come out at ≈ 0 Hz and are counted.
+    let (free_modes, free_names) = if static_solve {
+        check_supported(model.n_coords, &model.constraints, &rigid_modes)?;
+        (Vec::new(), String::new())
+    } else {
+        free_rigid_modes(model.n_coords, &model.constraints, &rigid_modes)?
+    };
+    let free_rigid = free_modes.len();
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
     let mut notices = notices;
     if let Some(first) = reduction.redundant_labels().first() {
@@ -342,12 +367,58 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     if let Some(tol) = problem.analysis.tolerance {
         options.residual_tolerance = tol;
     }
-    let solution = solve_static(&reduced, &options)?;
+    let solution = if static_solve { Some(solve_static(&reduced, &options)?) } else { None };
+    let q = solution.as_ref().map_or_else(|| reduced.reference_q(), |s| s.q.clone());
+    let e = reduced.raw_coordinates(&q);
+
+    let mass_r = reduced_mass(&mass, &reduction)?;
+    let massive = problem.body.layup.layers.iter().all(|l| l.material.density() > 0.0);
+    // The free rigid-body modes in reduced coordinates (they satisfy the homogeneous constraints: T q = δe).
+    let free_reduced: Vec<Vec<f64>> =
+        free_modes.iter().map(|v| reduction.independent().iter().map(|&i| v[i]).collect()).collect();
+    let mut tangent = modal::TangentAnalysis::new(&reduced, &mass_r, massive, &free_reduced, &q)?;
+    let modal_result = if modal {
+        if let Some(i) = problem.body.layup.layers.iter().position(|l| l.material.density() <= 0.0) {
+            return Err(value_error(
+                file,
+                &format!("body.layers[{i}].material"),
+                format!(
+                    "`{}` has density 0: a modal analysis needs a positive density in every layer",
+                    problem.body.layup.layers[i].material.name
+                ),
+            ));
+        }
+        if free_rigid > 0 {
+            notices.push(format!("free body: {free_rigid} rigid-body mode(s) ({free_names}) at ≈ 0 Hz"));
+        }
+        if !static_solve && !problem.loads.is_empty() {
+            notices.push(
+                "the loads are not applied: these are the modes at the reference state (analysis.prestress = true \
+                 gives the modes about the static equilibrium of the loads)"
+                    .into(),
+            );
+        }
+        if curved {
+            notices.push(
+                "curved body: the mass matrix integrates over the prismatic volume element (det J0 = 1), so the \
+                 frequencies carry an error of the order of the section's thickness over the radius"
+                    .into(),
+            );
+        }
+        Some(tangent.modes(problem.analysis.modes, problem.analysis.prestress, &model.reference, &probes)?)
+    } else {
+        None
+    };
+    let mut diagnostics = tangent.diagnostics();
+    diagnostics.newton_history = solution.as_ref().map(|s| s.history.clone()).unwrap_or_default();
     let wall_time_s = start.elapsed().as_secs_f64();
-    let e = reduced.raw_coordinates(&solution.q);
-    let (reactions, applied_load) =
-        results::support_reactions(&model, &reduction, &rigid_modes, &problem.supports, &e)?;
-    let probes = results::probe_results(problem, file, &probes, &e, &model.reference)?;
+    let (reactions, applied_load) = match static_solve {
+        true => results::support_reactions(&model, &reduction, &rigid_modes, &problem.supports, &e)?,
+        false => (Vec::new(), vec![0.0; problem.body.dimension()]),
+    };
+    let probe_results = results::probe_results(problem, file, &probes, &e, &model.reference)?;
+    let notices: Vec<String> = notices.into_iter().chain(problem.notices()).chain(diagnostics.notices()).collect();
+    let mode_shapes = tangent.take_shapes();
     let report = Report {
         scene: file.to_string(),
         analysis: problem.analysis.kind.name().to_string(),
@@ -362,17 +433,19 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
             KernelOrigin::Generic => KernelUsed::Generic,
         },
         kernel_name,
-        load_steps: solution.steps.len(),
-        cuts: solution.cuts,
-        newton_iterations: solution.newton_iterations,
+        load_steps: solution.as_ref().map_or(0, |s| s.steps.len()),
+        cuts: solution.as_ref().map_or(0, |s| s.cuts),
+        newton_iterations: solution.as_ref().map_or(0, |s| s.newton_iterations),
         converged: true,
         wall_time_s,
-        timing: solution.timing,
-        probes,
+        timing: solution.as_ref().map(|s| s.timing).unwrap_or_default(),
+        probes: probe_results,
         reactions,
         applied_load,
         tolerance: options.residual_tolerance,
-        notices: notices.into_iter().chain(problem.notices()).collect(),
+        notices,
+        modal: modal_result,
+        diagnostics,
     };
-    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field }))
+    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field, mode_shapes }))
 }

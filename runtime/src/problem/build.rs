@@ -178,4 +178,17 @@ impl Problem {
         self.analysis.threads = Some(threads);
         self
     }
+
+    /// A modal analysis (`analysis.kind = "modal"`) of the `modes` lowest modes at the reference state.
+    pub fn modal(mut self, modes: usize) -> Self {
+        self.analysis.kind = super::AnalysisKind::Modal;
+        self.analysis.modes = modes;
+        self
+    }
+
+    /// Sets `analysis.prestress`: modes about the static equilibrium of the problem's loads.
+    pub fn prestress(mut self, prestress: bool) -> Self {
+        self.analysis.prestress = prestress;
+        self
+    }
 }

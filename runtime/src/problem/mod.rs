@@ -18,7 +18,7 @@ mod probe;
 mod support;
 mod validate;
 
-pub use analysis::{Analysis, AnalysisKind};
+pub use analysis::{Analysis, AnalysisKind, MAX_MODES};
 pub use body::{Body, BodyKind, Elements, LayerElements};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;

@@ -62,6 +62,9 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
     if let Some(threads) = a.threads {
         count_in(file, "analysis.threads", threads, 1, 1024)?;
     }
+    if a.kind == super::AnalysisKind::Modal {
+        count_in(file, "analysis.modes", a.modes, 1, super::MAX_MODES)?;
+    }
     if let Some(tol) = a.tolerance
         && !(tol.is_finite() && tol > 0.0 && tol <= MAX_TOLERANCE)
     {

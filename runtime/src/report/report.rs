@@ -2,6 +2,7 @@
 
 use serde_json::{Map, Value, json};
 
+use super::{Diagnostics, ModalResult};
 use crate::solver::SolveTiming;
 
 /// Which kind of element kernel a run used.
@@ -119,6 +120,10 @@ pub struct Report {
     pub tolerance: f64,
     /// One-line notices for the user (e.g. a combination that ran on the generic kernel and how to generate it).
     pub notices: Vec<String>,
+    /// A modal analysis: frequencies, method, zero modes and per-mode probe displacements.
+    pub modal: Option<ModalResult>,
+    /// Stability diagnostics: zero-energy modes, tangent condition, Newton history.
+    pub diagnostics: Diagnostics,
 }
 
 impl Report {
@@ -127,8 +132,10 @@ impl Report {
     /// configuration; plus `rotation` for beam3d and, on request, `strain`, `stress` and `layer`),
     /// `reactions: [{at, force}]` (per support, scene order), `applied_load`, `constraints.{rows, redundant}`,
     /// plus `scene`, `element`, `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`,
-    /// `notices`, and
-    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`.
+    /// `notices`,
+    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`,
+    /// `diagnostics` ([`Diagnostics::to_json`]) and, for a modal analysis, `frequencies_hz`, `modes` and `modal`
+    /// ([`ModalResult::insert_json`]).
     ///
     /// `wall_time_s` and the seconds in `timing` are the only values that change from run to run of a scene
     /// (and `timing.threads` from machine to machine); everything else is bit-identical (faer runs
@@ -153,7 +160,7 @@ impl Report {
             }
             probes.insert(p.name.clone(), Value::Object(probe));
         }
-        json!({
+        let mut out = json!({
             "scene": self.scene,
             "analysis": self.analysis,
             "converged": self.converged,
@@ -184,7 +191,12 @@ impl Report {
             "applied_load": numbers(&self.applied_load),
             "tolerance": number(self.tolerance),
             "notices": self.notices,
-        })
+            "diagnostics": self.diagnostics.to_json(),
+        });
+        if let (Some(modal), Some(map)) = (&self.modal, out.as_object_mut()) {
+            modal.insert_json(map);
+        }
+        out
     }
 
     /// A short readable report for the terminal.
@@ -206,17 +218,24 @@ impl Report {
             1 => ", 1 step cut".to_owned(),
             n => format!(", {n} step cuts"),
         };
-        s += &format!(
-            "solve        {} after {} Newton iterations in {} load steps{cuts}, {}\n",
-            if self.converged { "converged" } else { "NOT converged" },
-            self.newton_iterations,
-            self.load_steps,
-            duration(self.wall_time_s)
-        );
-        s += &format!(
-            "tolerance    {:e} (Newton: ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖))\n",
-            self.tolerance
-        );
+        if self.modal.as_ref().is_some_and(|m| !m.prestress) {
+            s += &format!(
+                "solve        no static solve (modes at the reference state), {}\n",
+                duration(self.wall_time_s)
+            );
+        } else {
+            s += &format!(
+                "solve        {} after {} Newton iterations in {} load steps{cuts}, {}\n",
+                if self.converged { "converged" } else { "NOT converged" },
+                self.newton_iterations,
+                self.load_steps,
+                duration(self.wall_time_s)
+            );
+            s += &format!(
+                "tolerance    {:e} (Newton: ‖residual‖ ≤ tolerance × max(‖load‖, ‖elastic force‖))\n",
+                self.tolerance
+            );
+        }
         let t = &self.timing;
         s += &format!(
             "time         kernels {}, assembly {}, factorisation + solve {}, other {}\n",
@@ -245,6 +264,10 @@ impl Report {
         for r in &self.reactions {
             s += &format!("reaction     at {}: {}\n", r.at.text(), forces(&r.force));
         }
+        if let Some(modal) = &self.modal {
+            s += &modal.summary();
+        }
+        s += &self.diagnostics.summary();
         if !self.reactions.is_empty() || self.applied_load.iter().any(|f| *f != 0.0) {
             s += &equilibrium_line(&self.applied_load, &self.reactions);
         }
@@ -315,11 +338,11 @@ pub fn failure_json(analysis: Option<&str>, scene: &str, error: &str) -> Value {
 }
 
 /// JSON has no NaN/∞: those become `null` rather than invalid output.
-fn number(v: f64) -> Value {
+pub(crate) fn number(v: f64) -> Value {
     serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
 }
 
-fn numbers(v: &[f64]) -> Value {
+pub(crate) fn numbers(v: &[f64]) -> Value {
     Value::Array(v.iter().map(|x| number(*x)).collect())
 }
 
@@ -382,6 +405,8 @@ mod tests {
             applied_load: vec![0.0, -0.5],
             tolerance: 1e-9,
             notices: vec!["hello".into()],
+            modal: None,
+            diagnostics: Diagnostics::default(),
         }
     }
 

@@ -70,16 +70,32 @@ fn probe(p: &schema::Probe, i: usize, file: &str) -> Result<Probe, Error> {
 fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
     let kind = match a.kind {
         schema::AnalysisKind::Static => AnalysisKind::Static,
-        other @ (schema::AnalysisKind::Modal | schema::AnalysisKind::Dynamic) => {
-            return Err(not_available(file, "analysis.kind", &format!("analysis {:?}", other.name()), "\"static\""));
+        schema::AnalysisKind::Modal => AnalysisKind::Modal,
+        other @ schema::AnalysisKind::Dynamic => {
+            return Err(not_available(
+                file,
+                "analysis.kind",
+                &format!("analysis {:?}", other.name()),
+                "\"static\" or \"modal\"",
+            ));
         }
     };
+    if kind != AnalysisKind::Modal {
+        for (key, given) in [("analysis.modes", a.modes.is_some()), ("analysis.prestress", a.prestress.is_some())] {
+            if given {
+                return Err(value_error(file, key, "applies to kind = \"modal\" only"));
+            }
+        }
+    }
+    let defaults = Analysis::default();
     Ok(Analysis {
         kind,
         load_steps: a.load_steps,
         max_iterations: a.max_iterations,
         tolerance: a.tolerance,
         threads: a.threads,
+        modes: a.modes.unwrap_or(defaults.modes),
+        prestress: a.prestress.unwrap_or(defaults.prestress),
     })
 }
 

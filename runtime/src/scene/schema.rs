@@ -68,7 +68,7 @@ pub struct Scene {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Analysis {
-    /// `kind`: static | modal | dynamic (only static is available yet).
+    /// `kind`: static | modal | dynamic (dynamic is not available yet).
     pub kind: AnalysisKind,
     /// `load_steps`: equal load increments of the static solve (default 10, ≥ 1).
     #[serde(default = "default_load_steps")]
@@ -83,6 +83,12 @@ pub struct Analysis {
     /// parallelism). Results are bit-identical for any value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub threads: Option<usize>,
+    /// `modes`: modal analysis, the number of lowest modes (default 6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<usize>,
+    /// `prestress`: modal analysis, modes about the static equilibrium of the scene's loads (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prestress: Option<bool>,
 }
 
 fn default_load_steps() -> usize {
@@ -99,7 +105,7 @@ fn default_max_iterations() -> usize {
 pub enum AnalysisKind {
     /// Nonlinear static equilibrium with load stepping.
     Static,
-    /// Eigenfrequencies and mode shapes (not available yet).
+    /// Eigenfrequencies and mode shapes.
     Modal,
     /// Implicit time integration (not available yet).
     Dynamic,

@@ -1,12 +1,16 @@
 //! Solvers in reduced coordinates: static Newton–Raphson with load stepping and step cutting, the lowest
 //! eigenpairs of K φ = ω² M φ for modal analysis, and the constraint forces (multipliers, support reactions) at
-//! a converged state.
+//! a converged state, and the stability diagnostics (zero-energy modes, a condition estimate of the tangent).
 
+mod diagnostics;
 mod linear;
 mod modal;
 mod reactions;
 mod static_newton;
 
-pub use modal::{EigenMethod, ModalOptions, Modes, lowest_modes};
+pub use diagnostics::{DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyModes, condition_estimate, zero_energy_modes};
+#[cfg(test)]
+pub(crate) use modal::diagonal;
+pub use modal::{EigenMethod, ModalOptions, Modes, lowest_modes, lowest_modes_with_null};
 pub use reactions::{constraint_multipliers, resultant};
-pub use static_newton::{SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static};
+pub use static_newton::{NewtonAttempt, SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static};

@@ -2,8 +2,9 @@
 //! K the (symmetric, positive semi-definite for a stable state) tangent, M the constant, positive definite ANCF
 //! mass matrix. Two methods, chosen by size ([`ModalOptions::dense_limit`]) and named in the result:
 //!
-//! * **Dense** — M = L Lᵀ (Cholesky), C = L⁻¹ K L⁻ᵀ, the symmetric eigen-decomposition C y = λ y, φ = L⁻ᵀ y.
-//!   O(n³); every eigenpair, exact to round-off.
+//! * **Dense** — M = L Lᵀ (Cholesky), C = L⁻¹ K L⁻ᵀ, the symmetric eigen-decomposition C y = λ y, φ = L⁻ᵀ y,
+//!   O(n³); the wanted pairs then polished by a few steps of the subspace iteration below started from them
+//!   (C resolves small eigenvalues only to ε λ_max κ(M), and the ANCF mass matrix is ill-conditioned).
 //! * **Shift-invert subspace iteration** (Bathe's subspace iteration with a shift) — for large sparse models: one
 //!   sparse Cholesky of A = K − σM, then X ← A⁻¹ M X on a block of p = max(2m, m + 8) vectors, each step followed
 //!   by the Rayleigh–Ritz projection onto span(X) (the small dense problem above), until the m wanted eigenvalues
@@ -79,6 +80,8 @@ pub struct Modes {
     pub method: EigenMethod,
     /// How many of them are zero-frequency modes (|λ| below the zero tolerance).
     pub zero_modes: usize,
+    /// How many of them are negative beyond the zero tolerance (an unstable state: past buckling).
+    pub negative_modes: usize,
 }
 
 impl Modes {
@@ -99,28 +102,124 @@ pub fn lowest_modes(
     m: &SparseColMat<usize, f64>,
     options: &ModalOptions,
 ) -> Result<Modes> {
+    lowest_modes_with_null(k, m, &[], options)
+}
+
+/// [`lowest_modes`] for a K whose null vectors `null` (length n each, linearly independent; a free body's
+/// rigid-body modes) are known exactly: they are returned first with λ = 0 (M-orthonormalised), and the other
+/// modes are computed M-orthogonal to them (deflation) — round-off in a direct solve would otherwise leave a
+/// rigid rotation of a slender ANCF beam at a visible fraction of a hertz.
+pub fn lowest_modes_with_null(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    null: &[Vec<f64>],
+    options: &ModalOptions,
+) -> Result<Modes> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
         return Err(failure(format!("K is {}×{}, M is {}×{}", k.nrows(), k.ncols(), m.nrows(), m.ncols())));
     }
     let wanted = options.modes.min(n);
     if wanted == 0 {
-        return Ok(Modes { eigenvalues: Vec::new(), shapes: Vec::new(), method: EigenMethod::Dense, zero_modes: 0 });
+        return Ok(Modes {
+            eigenvalues: Vec::new(),
+            shapes: Vec::new(),
+            method: EigenMethod::Dense,
+            zero_modes: 0,
+            negative_modes: 0,
+        });
     }
     if [k, m].iter().any(|a| a.val().iter().any(|v| !v.is_finite())) {
         return Err(Error::NonFinite { place: "stiffness or mass matrix of the modal analysis".into() });
     }
-    let (values, vectors, method) = if n <= options.dense_limit {
-        let (values, vectors) = dense_pairs(&to_dense(k), &to_dense(m))?;
-        (values, vectors, EigenMethod::Dense)
+    if null.iter().any(|v| v.len() != n) {
+        return Err(failure("a known null vector has the wrong length"));
+    }
+    let rigid = m_orthonormal(m, null)?;
+    let known = rigid.ncols().min(wanted);
+    let rest = wanted - known;
+    let (values, vectors, method) = if rest == 0 {
+        (Vec::new(), Mat::<f64>::zeros(n, 0), EigenMethod::Dense)
+    } else if n <= options.dense_limit {
+        let mut kd = to_dense(k);
+        if rigid.ncols() > 0 {
+            // K + s (M R)(M R)ᵀ moves the known null vectors to λ = s, above the wanted spectrum.
+            let s = 10.0 * largest_diagonal_ratio(k, m).max(1.0);
+            let mr = sparse_times(m, &rigid);
+            for j in 0..n {
+                for i in 0..n {
+                    let v: f64 = (0..mr.ncols()).map(|c| mr[(i, c)] * mr[(j, c)]).sum();
+                    kd[(i, j)] += s * v;
+                }
+            }
+        }
+        let (values, vectors) = dense_pairs(&kd, &to_dense(m))?;
+        // The reduction C = L⁻¹ K L⁻ᵀ resolves the small eigenvalues only to ε λ_max κ(M), and the ANCF mass of
+        // the thickness gradients is tiny (κ(M) large): a free beam's rigid rotation came out at 0.8 Hz. The
+        // lowest pairs are therefore polished by the shift-invert subspace iteration started from the dense
+        // eigenvectors (it converges in a few steps), whose Rayleigh–Ritz step works on K and M directly.
+        let p = block_size(rest, n - rigid.ncols());
+        let polish = (p + rigid.ncols() < n)
+            .then(|| subspace_iteration(k, m, rest, options, vectors.subcols(0, p).to_owned(), &rigid));
+        match polish {
+            Some(Ok((values, vectors, _))) => (values, vectors, EigenMethod::Dense),
+            _ => (values, vectors, EigenMethod::Dense),
+        }
     } else {
-        subspace_iteration(k, m, wanted, options)?
+        let p = block_size(rest, n - rigid.ncols());
+        subspace_iteration(k, m, rest, options, start_block(n, p), &rigid)?
     };
-    let scale = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    // The known null vectors first, at λ = 0.
+    let values: Vec<f64> = std::iter::repeat_n(0.0, known).chain(values.into_iter().take(rest)).collect();
+    let vectors =
+        Mat::<f64>::from_fn(n, wanted, |i, j| if j < known { rigid[(i, j)] } else { vectors[(i, j - known)] });
+    // The zero test's scale: an estimate of the largest eigenvalue. The subspace iteration only computes the
+    // lowest ones, so take the largest diagonal ratio K_ii / M_ii too — a Rayleigh quotient, hence ≤ λ_max.
+    let scale = values.iter().fold(largest_diagonal_ratio(k, m), |a, v| a.max(v.abs()));
     let eigenvalues: Vec<f64> = values.into_iter().take(wanted).collect();
     let shapes: Vec<Vec<f64>> = (0..wanted).map(|j| vectors.col(j).iter().copied().collect()).collect();
     let zero_modes = eigenvalues.iter().filter(|l| l.abs() <= options.zero_tolerance * scale).count();
-    Ok(Modes { eigenvalues, shapes, method, zero_modes })
+    let negative_modes = eigenvalues.iter().filter(|&&l| l < -options.zero_tolerance * scale).count();
+    Ok(Modes { eigenvalues, shapes, method, zero_modes, negative_modes })
+}
+
+/// The columns of `vectors` made M-orthonormal (modified Gram–Schmidt in the M inner product).
+fn m_orthonormal(m: &SparseColMat<usize, f64>, vectors: &[Vec<f64>]) -> Result<Mat<f64>> {
+    let n = m.nrows();
+    let mut out = Mat::<f64>::zeros(n, vectors.len());
+    for (j, v) in vectors.iter().enumerate() {
+        let mut x = Mat::<f64>::from_fn(n, 1, |i, _| v[i]);
+        for c in 0..j {
+            let col = Mat::<f64>::from_fn(n, 1, |i, _| out[(i, c)]);
+            let mc = sparse_times(m, &col);
+            let dot: f64 = (0..n).map(|i| mc[(i, 0)] * x[(i, 0)]).sum();
+            for i in 0..n {
+                x[(i, 0)] -= dot * col[(i, 0)];
+            }
+        }
+        let mx = sparse_times(m, &x);
+        let norm2: f64 = (0..n).map(|i| mx[(i, 0)] * x[(i, 0)]).sum();
+        if !(norm2 > 0.0 && norm2.is_finite()) {
+            return Err(failure("a known null vector has no mass or depends on the others"));
+        }
+        let scale = 1.0 / norm2.sqrt();
+        for i in 0..n {
+            out[(i, j)] = x[(i, 0)] * scale;
+        }
+    }
+    Ok(out)
+}
+
+/// max_i K_ii / M_ii over the dofs with M_ii > 0 (0 if there is none).
+fn largest_diagonal_ratio(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> f64 {
+    let (dk, dm) = (diagonal(k), diagonal(m));
+    dk.iter().zip(&dm).filter(|(_, m)| **m > 0.0).fold(0.0f64, |a, (k, m)| a.max(k.abs() / m))
+}
+
+/// The diagonal of a sparse matrix (duplicate entries summed).
+pub(crate) fn diagonal(a: &SparseColMat<usize, f64>) -> Vec<f64> {
+    let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    (0..a.ncols()).map(|j| (cp[j]..cp[j + 1]).filter(|&q| ri[q] == j).map(|q| v[q]).sum()).collect()
 }
 
 fn to_dense(a: &SparseColMat<usize, f64>) -> Mat<f64> {
@@ -194,14 +293,31 @@ fn start_block(n: usize, p: usize) -> Mat<f64> {
     })
 }
 
+/// Vectors in the subspace iteration's block for `wanted` eigenpairs of an n × n problem.
+fn block_size(wanted: usize, n: usize) -> usize {
+    (2 * wanted).max(wanted + 8).min(n)
+}
+
+/// Shift-invert subspace iteration from the block `start` (n × p), M-orthogonal to the M-orthonormal columns of
+/// `deflate` (known null vectors: projected out of the block at every step, and σ < 0 so that K − σM is
+/// positive definite).
 fn subspace_iteration(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
     wanted: usize,
     options: &ModalOptions,
+    start: Mat<f64>,
+    deflate: &Mat<f64>,
 ) -> Result<(Vec<f64>, Mat<f64>, EigenMethod)> {
-    let n = k.nrows();
-    let p = (2 * wanted).max(wanted + 8).min(n);
+    let p = start.ncols();
+    let project = |y: Mat<f64>| -> Mat<f64> {
+        if deflate.ncols() == 0 {
+            return y;
+        }
+        let coefficients = deflate.transpose() * sparse_times(m, &y);
+        let removed = deflate * &coefficients;
+        Mat::<f64>::from_fn(y.nrows(), y.ncols(), |i, j| y[(i, j)] - removed[(i, j)])
+    };
     // σ = 0 if K is positive definite, else a small negative shift on the scale of K's diagonal over M's.
     let diag = |a: &SparseColMat<usize, f64>| -> f64 {
         let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
@@ -209,7 +325,8 @@ fn subspace_iteration(
     };
     let ratio = diag(k) / diag(m).max(f64::MIN_POSITIVE);
     let mut factor = None;
-    for sigma in [0.0, -1e-8 * ratio, -1e-4 * ratio] {
+    let shifts: &[f64] = if deflate.ncols() == 0 { &[0.0, -1e-8, -1e-4] } else { &[-1e-8, -1e-4] };
+    for sigma in shifts.iter().map(|s| s * ratio) {
         let a = shifted(k, m, sigma)?;
         if let Ok(llt) = a.sp_cholesky(Side::Lower) {
             factor = Some(llt);
@@ -217,18 +334,23 @@ fn subspace_iteration(
         }
     }
     let llt = factor.ok_or_else(|| failure("K − σM is not positive definite for any trial shift σ ≤ 0"))?;
-    let mut x = start_block(n, p);
+    let mut x = start;
     let mut previous: Option<Vec<f64>> = None;
     for iteration in 1..=options.max_iterations {
         // Orthonormalise the block before the projection: A⁻¹ amplifies the lowest modes (a rigid mode by
         // ~1/|σ|), so the raw columns of A⁻¹ M X are nearly parallel and their projected M nearly singular.
-        let y = llt.solve(&sparse_times(m, &x)).qr().compute_thin_Q();
+        let y = project(project(llt.solve(&sparse_times(m, &x)))).qr().compute_thin_Q();
         let (kp, mp) = (y.transpose() * sparse_times(k, &y), y.transpose() * sparse_times(m, &y));
         let (values, phi) = dense_pairs(&kp, &mp)?;
         x = &y * &phi;
         let scale = values.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+        // Converged: every wanted value changes by less than the tolerance (relative, with a floor for values
+        // near zero) or by round-off of the projected problem (≈ 10³ ε of its largest value).
         let converged = previous.as_ref().is_some_and(|old| {
-            (0..wanted).all(|j| (values[j] - old[j]).abs() <= options.tolerance * values[j].abs().max(1e-6 * scale))
+            (0..wanted).all(|j| {
+                let change = (values[j] - old[j]).abs();
+                change <= options.tolerance * values[j].abs().max(1e-6 * scale) || change <= 1e3 * f64::EPSILON * scale
+            })
         });
         if converged {
             return Ok((values, x, EigenMethod::SubspaceIteration { block: p, iterations: iteration }));
@@ -303,6 +425,27 @@ mod tests {
                 let want = 4.0 * k / m * (j as f64 * PI / (2.0 * n as f64)).sin().powi(2);
                 let l = modes.eigenvalues[j];
                 assert!((l - want).abs() < 1e-9 * want, "{:?} mode {j}: {l} vs {want}", modes.method);
+            }
+        }
+    }
+
+    /// The free chain again with its rigid mode given as a known null vector: it comes first at exactly λ = 0,
+    /// the others M-orthogonal to it at the closed form, with both methods.
+    #[test]
+    fn a_known_null_vector_is_deflated() {
+        let (n, k, m) = (40, 2.0, 0.5);
+        let (kk, mm) = chain(n, k, m, false);
+        for dense_limit in [1000, 10] {
+            let options = ModalOptions { modes: 4, dense_limit, ..ModalOptions::default() };
+            let modes = lowest_modes_with_null(&kk, &mm, &[vec![1.0; n]], &options).unwrap();
+            assert_eq!(modes.eigenvalues[0], 0.0);
+            assert_eq!(modes.zero_modes, 1);
+            for j in 1..4 {
+                let want = 4.0 * k / m * (j as f64 * PI / (2.0 * n as f64)).sin().powi(2);
+                let l = modes.eigenvalues[j];
+                assert!((l - want).abs() < 1e-9 * want, "{:?} mode {j}: {l} vs {want}", modes.method);
+                let dot: f64 = modes.shapes[j].iter().map(|x| x * m).sum();
+                assert!(dot.abs() < 1e-10, "mode {j} is not M-orthogonal to the rigid mode: {dot}");
             }
         }
     }

@@ -49,6 +49,18 @@ pub struct StaticStep {
     pub residual: f64,
 }
 
+/// One Newton attempt of a load increment, for the `newton_history` diagnostic: the residual norms
+/// ‖Q_r − λ F_r‖₂ at the start and after every iteration (absolute, force units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NewtonAttempt {
+    /// Load factor λ the attempt aimed at.
+    pub load_factor: f64,
+    /// ‖R‖ at the start of the attempt, then after each Newton iteration.
+    pub residuals: Vec<f64>,
+    /// Whether the attempt converged (a failed one was followed by a halved increment).
+    pub converged: bool,
+}
+
 /// Where the wall time of one [`solve_static`] call went, in seconds. The phases are disjoint and
 /// `kernel_s + assembly_s + factorisation_s + other_s = total_s`. Measured with `Instant` around whole blocks
 /// (an assembly pass, a batch of kernel calls, a linear solve); the only non-deterministic part of a solution.
@@ -86,6 +98,8 @@ pub struct StaticSolution {
     pub steps: Vec<StaticStep>,
     /// Number of increment halvings performed.
     pub cuts: usize,
+    /// Every Newton attempt in order, converged and cut ones, with its residual norms.
+    pub history: Vec<NewtonAttempt>,
     /// Where the time went.
     pub timing: SolveTiming,
 }
@@ -153,6 +167,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         newton_iterations: 0,
         steps: Vec::new(),
         cuts: 0,
+        history: Vec::new(),
         timing: SolveTiming::default(),
     };
     while lambda < 1.0 {
@@ -166,7 +181,11 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
         let target = target.min(1.0);
         solver.reset_preference();
         let at_reference = lambda == 0.0 && level == 0 && solution.steps.is_empty();
-        match newton(model, &mut solver, &mut clock, &q, &q_ref, lambda, target, at_reference, opt) {
+        let mut residuals = Vec::new();
+        let attempt =
+            newton(model, &mut solver, &mut clock, &q, &q_ref, lambda, target, at_reference, opt, &mut residuals);
+        solution.history.push(NewtonAttempt { load_factor: target, residuals, converged: attempt.is_ok() });
+        match attempt {
             Ok((q_new, iterations, residual)) => {
                 solution.newton_iterations += iterations;
                 solution.steps.push(StaticStep { load_factor: target, iterations, residual });
@@ -216,7 +235,7 @@ pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<Sta
 }
 
 /// One Newton attempt from converged `q0` (at load `lambda0`) to load `lambda`.
-/// Ok((q, iterations, residual norm)).
+/// Ok((q, iterations, residual norm)); every residual norm evaluated is appended to `residuals`.
 #[allow(clippy::too_many_arguments)]
 fn newton(
     model: &ReducedModel,
@@ -228,6 +247,7 @@ fn newton(
     lambda: f64,
     at_reference: bool,
     opt: &StaticOptions,
+    residuals: &mut Vec<f64>,
 ) -> Result<(Vec<f64>, usize, f64), Failure> {
     let f_ext = model.external_force();
     let load_norm = lambda * norm(f_ext);
@@ -259,6 +279,7 @@ fn newton(
         }
     };
     let (mut r, mut rn, qn, mut k) = evaluate(&q, 0, clock)?;
+    residuals.push(rn);
     let tiny = f64::MIN_POSITIVE;
     if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
         return Ok((q, 0, rn));
@@ -299,6 +320,7 @@ fn newton(
         }
         q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
         let (r_new, rn_new, qn_new, k_new) = evaluate(&q, it, clock)?;
+        residuals.push(rn_new);
         let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         let dq_norm = norm(&dq);
         let u: Vec<f64> = q.iter().zip(q_ref).map(|(a, b)| a - b).collect();
@@ -412,6 +434,14 @@ mod tests {
         assert_eq!(sol.cuts, 0);
         assert!(sol.steps.iter().all(|s| s.iterations >= 1 && s.iterations <= 8), "{:?}", sol.steps);
         assert_eq!(sol.newton_iterations, sol.steps.iter().map(|s| s.iterations).sum::<usize>());
+        // newton_history: one converged attempt per step, a start residual plus one per iteration, falling
+        assert_eq!(sol.history.len(), 4);
+        for (attempt, step) in sol.history.iter().zip(&sol.steps) {
+            assert!(attempt.converged && attempt.load_factor == step.load_factor);
+            assert_eq!(attempt.residuals.len(), step.iterations + 1);
+            assert_eq!(attempt.residuals.last(), Some(&step.residual));
+            assert!(attempt.residuals[0] > 1e6 * step.residual, "{attempt:?}");
+        }
     }
 
     #[test]
@@ -468,6 +498,11 @@ mod tests {
         assert_eq!(sol.steps.last().map(|s| s.load_factor), Some(1.0));
         assert!((sol.q[1] - 1.0 - stretch(k, c, p)).abs() < 1e-10);
         assert!(sol.newton_iterations > sol.steps.iter().map(|s| s.iterations).sum::<usize>());
+        // the cut attempts are in the history, marked as failed, with at most max_iterations + 1 residuals
+        assert_eq!(sol.history.iter().filter(|a| !a.converged).count(), sol.cuts);
+        let failed = sol.history.iter().filter(|a| !a.converged);
+        assert!(failed.clone().all(|a| (2..=7).contains(&a.residuals.len())), "{:?}", sol.history);
+        assert_eq!(sol.history.iter().filter(|a| a.converged).count(), sol.steps.len());
         eprintln!("cutting: {} cuts, {} steps, {} iterations", sol.cuts, sol.steps.len(), sol.newton_iterations);
         // Without cuts the same problem fails at load factor 1.
         let opt = StaticOptions { max_cuts: 0, ..opt };
