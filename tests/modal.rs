@@ -200,7 +200,7 @@ fn laminated_cantilever_matches_clt_beam() {
 fn ss_plate(n: usize) -> (Vec<f64>, [f64; 4]) {
     let (a, t, nu): (f64, f64, f64) = (1.0, 0.01, 0.3);
     let steel = Material::svk("steel", E, nu, RHO);
-    let mut problem = Problem::plate(a, a, [12, 12]).layer(t, steel).modal(4);
+    let mut problem = Problem::plate(a, a, [n, n]).layer(t, steel).modal(4);
     for edge in [Boundary::XStart, Boundary::XEnd, Boundary::YStart, Boundary::YEnd] {
         problem = problem.simply_support(edge);
     }
