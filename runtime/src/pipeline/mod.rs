@@ -253,7 +253,9 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
     }
 
     let rigid_modes = mesh.rigid_body_modes();
-    let mass = mesh.mass_matrices();
+    // The mass matrix only serves a modal analysis (the diagnostics of a static run count zero-energy modes
+    // against the identity: the count does not depend on the positive definite matrix used).
+    let mass = if problem.analysis.kind == AnalysisKind::Modal { mesh.mass_matrices() } else { Vec::new() };
     let curved = mesh.laminate.line.is_curved();
     let columns = mesh.cells();
     let model = mesh.model.clone();
@@ -372,7 +374,7 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let e = reduced.raw_coordinates(&q);
 
     let mass_r = reduced_mass(&mass, &reduction)?;
-    let massive = problem.body.layup.layers.iter().all(|l| l.material.density() > 0.0);
+    let massive = modal && problem.body.layup.layers.iter().all(|l| l.material.density() > 0.0);
     // The free rigid-body modes in reduced coordinates (they satisfy the homogeneous constraints: T q = δe).
     let free_reduced: Vec<Vec<f64>> =
         free_modes.iter().map(|v| reduction.independent().iter().map(|&i| v[i]).collect()).collect();
@@ -405,7 +407,15 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
                     .into(),
             );
         }
-        Some(tangent.modes(problem.analysis.modes, problem.analysis.prestress, &model.reference, &probes)?)
+        let result = tangent.modes(problem.analysis.modes, problem.analysis.prestress, &model.reference, &probes)?;
+        if result.negative_modes > 0 {
+            notices.push(format!(
+                "UNRELIABLE: {} negative eigenvalue(s) of the tangent: the state is unstable (past buckling), its \
+                 negative modes are reported at 0 Hz",
+                result.negative_modes
+            ));
+        }
+        Some(result)
     } else {
         None
     };

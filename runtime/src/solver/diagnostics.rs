@@ -6,8 +6,9 @@
 //!
 //! * **Zero-energy modes** — the few lowest eigenvalues of K_r φ = λ M_r φ ([`lowest_modes`]: dense up to
 //!   [`DIAGNOSTIC_DENSE_LIMIT`] dofs, else one sparse factorisation of K_r − σM_r and a shift-invert subspace
-//!   iteration on a block of ≈ 12 vectors to a loose tolerance). Any positive definite M gives the same count
-//!   (Sylvester's law of inertia); without mass (a zero density) the identity stands in. An eigenvalue counts
+//!   iteration on a block of ≈ 10 vectors to a relative tolerance of 1e-4). A static run uses the identity for M
+//!   (no mass matrix is built). The cost is two assemblies and two sparse factorisations beyond the solve. Any positive definite M gives the same count
+//!   (Sylvester's law of inertia): a static run, or a layer without mass, uses the identity. An eigenvalue counts
 //!   as zero when λ ≤ 10⁻¹⁰ λ_max (λ_max estimated from below by max K_ii/M_ii): hourglass and spurious modes,
 //!   mechanisms, and rigid-body modes the supports leave free, which are then subtracted.
 //! * **Condition estimate** — κ₁(K_r) = ‖K_r‖₁ ‖K_r⁻¹‖₁ with ‖K_r⁻¹‖₁ from Hager's estimator as refined by Higham
@@ -28,7 +29,7 @@ use crate::error::{Error, Result};
 pub const DIAGNOSTIC_DENSE_LIMIT: usize = 300;
 
 /// Modes computed beyond the free rigid-body ones when counting zero-energy modes.
-const EXTRA_MODES: usize = 4;
+const EXTRA_MODES: usize = 2;
 
 /// Zero-energy modes of a reduced tangent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,8 +66,9 @@ pub fn zero_energy_modes(
     let options = ModalOptions {
         modes: wanted,
         dense_limit: DIAGNOSTIC_DENSE_LIMIT,
-        tolerance: 1e-8,
-        max_iterations: 100,
+        // Only zero or not is asked: a loose tolerance (a zero eigenvalue converges first, amplified by 1/|σ|).
+        tolerance: 1e-4,
+        max_iterations: 50,
         ..ModalOptions::default()
     };
     let modes = lowest_modes(k, m, &options)?;
