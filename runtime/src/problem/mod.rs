@@ -19,7 +19,7 @@ pub(crate) mod sanity;
 mod support;
 mod validate;
 
-pub use analysis::{Analysis, AnalysisKind};
+pub use analysis::{Analysis, AnalysisKind, MAX_MODES};
 pub use body::{Body, BodyKind, Elements, LayerElements};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
