@@ -60,7 +60,7 @@ pub fn law(material: Material, dim: usize, base: usize, part: LawPart, split: Sp
         },
         // S = Dv ε.
         LawPart::Poisson => {
-            let offset = split.params() - n * (n + 1) / 2;
+            let offset = split.d0_params(dim);
             symmetric_law(&mut g, n, base + offset, &strain)
         }
     };

@@ -266,13 +266,14 @@ pub fn voigt_upper<const N: usize>(c: &[[f64; N]; N]) -> Vec<f64> {
     v
 }
 
-/// Poisson-locking split of a 3D stiffness C (Voigt [11, 22, 33, 23, 13, 12]): D0 = diag(1/S_11, …, 1/S_66)
-/// with S = C⁻¹ (for an isotropic material diag(E, E, E, G, G, G), the ν = 0 part of Chrono's ANCF elements),
+/// Poisson-locking split of a Voigt stiffness C (3D [11, 22, 33, 23, 13, 12], or planar [11, 22, 12]):
+/// D0 = diag(1/S_11, …) with S = C⁻¹ (for an isotropic material diag(E, E, E, G, G, G), the ν = 0 part of
+/// Chrono's ANCF elements; planar plane stress diag(E, E, G), plane strain diag(E/(1 − ν²), E/(1 − ν²), G)),
 /// returned as its diagonal, and Dv = C − diag(D0), so C = diag(D0) + Dv. D0 is integrated with the full rule,
 /// Dv (the Poisson coupling) at reduced points. NaN if C is singular.
-pub fn poisson_split(c: &[[f64; 6]; 6]) -> ([f64; 6], [[f64; 6]; 6]) {
-    let s = invert(c).unwrap_or([[f64::NAN; 6]; 6]);
-    let d0: [f64; 6] = std::array::from_fn(|i| 1.0 / s[i][i]);
+pub fn poisson_split<const N: usize>(c: &[[f64; N]; N]) -> ([f64; N], [[f64; N]; N]) {
+    let s = invert(c).unwrap_or([[f64::NAN; N]; N]);
+    let d0: [f64; N] = std::array::from_fn(|i| 1.0 / s[i][i]);
     let mut dv = *c;
     for (i, d) in d0.iter().enumerate() {
         dv[i][i] -= d;

@@ -24,12 +24,14 @@ pub fn column_coords(layers: usize) -> usize {
     2 * (6 + 2 * layers.saturating_sub(1))
 }
 
-/// How the two halves of the Poisson split are stored in a layer's material block.
+/// How the two halves of the Poisson split are stored in a layer's material block (n = the Voigt size of the
+/// element's dimension: 3 planar, 6 spatial).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SplitLayout {
-    /// [D0 diagonal (6), Dv upper triangle (21)] — Chrono's ν = 0 split (beams).
+    /// [D0 diagonal (n), Dv upper triangle (n(n + 1)/2)] — Chrono's ν = 0 split (beams: 6 + 21 for BE24,
+    /// 3 + 6 for Beam2D12).
     Diagonal,
-    /// [D0 upper triangle (21), Dv upper triangle (21)] — a full D0 (plates: the plane-stress part).
+    /// [D0 upper triangle, Dv upper triangle] — a full D0 (plates: the plane-stress part, 21 + 21).
     Full,
 }
 
@@ -42,12 +44,19 @@ impl SplitLayout {
         }
     }
 
-    /// Material parameters per layer.
-    pub fn params(self) -> usize {
+    /// Entries of D0 (the first half of the block) in `dim` dimensions; Dv follows them.
+    pub fn d0_params(self, dim: usize) -> usize {
+        let n = voigt_size(dim);
         match self {
-            SplitLayout::Diagonal => 6 + 21,
-            SplitLayout::Full => 21 + 21,
+            SplitLayout::Diagonal => n,
+            SplitLayout::Full => n * (n + 1) / 2,
         }
+    }
+
+    /// Material parameters per layer in `dim` dimensions: D0, then Dv's upper triangle.
+    pub fn params(self, dim: usize) -> usize {
+        let n = voigt_size(dim);
+        self.d0_params(dim) + n * (n + 1) / 2
     }
 }
 
@@ -66,7 +75,7 @@ impl ParamLayout {
     /// The layout of `key`'s kernel.
     pub fn of(key: &KernelKey) -> Self {
         let material_params = match key.integration {
-            Integration::PoissonSplit => SplitLayout::of(key.element).params(),
+            Integration::PoissonSplit => SplitLayout::of(key.element).params(key.element.dim()),
             Integration::Full | Integration::Reduced | Integration::Sri | Integration::Fbar => {
                 Self::law_params(key.material, key.element.dim())
             }
@@ -162,6 +171,11 @@ mod tests {
         assert_eq!(split_beam.material_params, 27);
         let split_plate = ParamLayout::of(&key(Plate48, SvkAnisotropic, Integration::PoissonSplit, Geometry::General));
         assert_eq!(split_plate.n_params(), 2 + 3 * 44 + 48);
+        // The planar split: D0 diagonal (3), Dv upper triangle (6).
+        let split_planar =
+            ParamLayout::of(&key(Beam2D12, SvkAnisotropic, Integration::PoissonSplit, Geometry::Prismatic));
+        assert_eq!((split_planar.material_params, split_planar.n_params()), (9, 2 + 3 * 11));
+        assert_eq!(SplitLayout::Diagonal.d0_params(2), 3);
         let column = KernelKey { column: Some(1), ..key(Beam2D12, SvkIsotropic, Integration::Full, Geometry::General) };
         assert_eq!(ParamLayout::of(&column).reference_coords, column_coords(3));
     }

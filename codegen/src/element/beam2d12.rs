@@ -5,6 +5,9 @@
 //! S1 = 1 − 3ξ² + 2ξ³, S2 = l(ξ − 2ξ² + ξ³), S3 = y(1 − ξ), S4 = 3ξ² − 2ξ³, S5 = l(−ξ² + ξ³), S6 = yξ.
 //! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; a prismatic reference makes (x, y) the
 //! material coordinates, so F = ∂r/∂(x, y) and dV0 = width dx dy.
+//!
+//! Quadrature: `Full` 5 × 3 per layer (exact for SVK on a prismatic element); `PoissonSplit` the ν = 0 part D0 on
+//! the same 5 × 3 and the Poisson coupling Dv on 5 × 1 per layer at y = 0.
 
 use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
@@ -14,19 +17,22 @@ use crate::spec::{Integration, KernelSpec};
 /// Number of shape functions (nodal vectors); each carries 2 coordinates.
 pub const SHAPES: usize = 6;
 
-/// Quadrature: ξ-major, then layer, then thickness.
+/// Quadrature: ξ-major, then layer, then thickness (then the layer's reduced Poisson point).
+///
+/// `Full`: 5 × 3 per layer, the whole law. `PoissonSplit`: the ν = 0 part D0 on the same 5 × 3, and the Poisson
+/// coupling Dv at one point per layer and station, placed on the element's reference line y = 0 with the layer's
+/// weight (see [`thickness`]).
 pub fn points(spec: &KernelSpec) -> Vec<Point> {
-    let (along, through) = match spec.integration {
+    let (part, poisson) = match spec.integration {
         // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic element: 5 × 3 points integrate it exactly.
-        Integration::Full => (5, 3),
-        // Plane stress/strain ν is condensed into λ: no Poisson split for the planar element.
-        Integration::PoissonSplit => (5, 3),
+        Integration::Full => (LawPart::Whole, false),
+        Integration::PoissonSplit => (LawPart::NuZero, true),
         Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
     };
     let mut out = Vec::new();
-    for &(xi, w_xi) in &gauss_legendre_unit(along) {
+    for &(xi, w_xi) in &gauss_legendre_unit(5) {
         for layer in 0..spec.layers {
-            for &(t, w_t) in &gauss_legendre(through) {
+            for &(t, w_t) in &gauss_legendre(3) {
                 out.push(Point {
                     xi: [xi, 0.0],
                     t,
@@ -34,7 +40,18 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
                     station_weight: w_xi,
                     thickness_weight: w_t,
                     layer,
-                    part: LawPart::Whole,
+                    part,
+                });
+            }
+            if poisson {
+                out.push(Point {
+                    xi: [xi, 0.0],
+                    t: 0.0,
+                    s: 0.0,
+                    station_weight: w_xi,
+                    thickness_weight: 2.0,
+                    layer,
+                    part: LawPart::Poisson,
                 });
             }
         }
@@ -69,12 +86,16 @@ pub fn shape_gradients(
     [(s1x, zero), (s2x, zero), (s3x, s3y), (s4x, zero), (s5x, zero), (y_over_l, s6y)]
 }
 
-/// The layer's y = mid + t·h/2 at `pt` and the point's dV0 = width · l dξ · (h/2) dt without the station
-/// weight dξ.
+/// The layer's y = mid + t·h/2 at `pt` (the Poisson point of the split: y = 0) and the point's
+/// dV0 = width · l dξ · (h/2) dt without the station weight dξ.
 pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
     let (y, half_height) = super::layer_coordinate(g, pt.t, layer_base);
+    // The Poisson part sits on the element's reference line y = 0 for every layer (ARCHITECTURE.md §9.3): the
+    // layers of a combined element share one thickness stretch, and at their own centre lines the outer layers
+    // would see bending strain and lock again.
+    let y = if pt.part == LawPart::Poisson { g.zero() } else { y };
     let weight = {
         let w = g.product(&[l, half_height, width]);
         g.scale(pt.thickness_weight, w)

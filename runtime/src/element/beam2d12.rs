@@ -13,11 +13,15 @@
 //! Kernel parameter layout (shared by generic and generated kernels):
 //! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
 //! Anisotropic SVK: per layer y_bot_k, y_top_k, C11, C12, C16, C22, C26, C66 (Voigt [E11, E22, 2E12]), 2 + 8L.
-//! A general (e.g. curved) reference, key geometry `general`: either layout followed by the element's reference
+//! Poisson split (`SvkAnisotropic`, `PoissonSplit`): per layer y_bot, y_top, D0 (3: the diagonal, Voigt order),
+//! Dv (6: its upper triangle), C = diag(D0) + Dv ([`material::poisson_split`](crate::material::poisson_split)),
+//! 2 + 11L; see [`Beam2dOptions`].
+//! A general (e.g. curved) reference, key geometry `general`: any layout followed by the element's reference
 //! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
 use super::{Derivative, Element, Shape, law_block};
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::material::{poisson_split, voigt_upper};
 use crate::model::{Layer, LayerMaterial, ReferenceLine, VectorMap};
 use crate::quadrature::GaussRule;
 
@@ -45,6 +49,31 @@ pub fn shape(xi: f64, y: f64, l: f64) -> [f64; 6] {
 pub fn shape_dx(xi: f64, y: f64, l: f64) -> [f64; 6] {
     let a = 6.0 * (xi * xi - xi) / l;
     [a, 1.0 - 4.0 * xi + 3.0 * xi * xi, -y / l, -a, 3.0 * xi * xi - 2.0 * xi, y / l]
+}
+
+/// Integration of a Beam2D12 body ([`Integration`]).
+///
+/// `Full` is the plain continuum on 5 × 3 points per layer, exact for SVK, and it locks in bending when ν ≠ 0:
+/// r_y is constant through the thickness, so the thickness strain E22 cannot vary linearly with y as the
+/// transverse contraction of bending needs, and a bent layer is as stiff as C11 (plane stress E/(1 − ν²),
+/// plane strain E(1 − ν)/((1 + ν)(1 − 2ν)), where beam theory has E and E/(1 − ν²)). `PoissonSplit` is the
+/// remedy (ARCHITECTURE.md §9.3): C = diag(D0) + Dv with D0 = diag(1/S_ii), S = C⁻¹ (σ22 = σ12 = 0: the
+/// uniaxial modulus, E in plane stress and E/(1 − ν²) in plane strain), on the full rule; the Poisson coupling
+/// Dv on one point per layer and ξ station on the element's reference line y = 0 with the layer's weight. A
+/// strain state constant through the thickness (tension, thickness stretch, shear) sees D0 + Dv = C, as with
+/// `Full`; the part of the strain linear in y (bending) sees D0 only. With ν = 0 (a diagonal C) Dv = 0 and the
+/// split is `Full`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Beam2dOptions {
+    /// `Full` or `PoissonSplit`.
+    pub integration: Integration,
+}
+
+impl Default for Beam2dOptions {
+    /// `Full` at the model level; a scene's default is [`BodyKind::default_integration`](crate::problem::BodyKind::default_integration).
+    fn default() -> Self {
+        Beam2dOptions { integration: Integration::Full }
+    }
 }
 
 /// A Beam2D12 element of length `length` and out-of-plane width `width` (z); local point (ξ, y), y from the
@@ -92,7 +121,7 @@ impl Element for Beam2d12 {
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const LAYER_MAJOR_SUPPORTS: bool = true;
-    type Options = ();
+    type Options = Beam2dOptions;
 
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam2d12 { length: length / cells[0] as f64, width }
@@ -128,23 +157,33 @@ impl Element for Beam2d12 {
         for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
     }
 
-    /// Anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter
-    /// through their Voigt matrix); the full rule only.
-    fn kernel_kind(layers: &[Layer], _: &()) -> Result<(MaterialKind, Integration), String> {
+    /// `Full`: anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then
+    /// enter through their Voigt matrix). `PoissonSplit`: (SvkAnisotropic, PoissonSplit) whatever the layers
+    /// (the split always carries a D0/Dv block per layer).
+    fn kernel_kind(layers: &[Layer], options: &Beam2dOptions) -> Result<(MaterialKind, Integration), String> {
         if layers.iter().any(|l| matches!(l.material, LayerMaterial::Spatial(_))) {
             return Err("a beam2d layer takes a planar (3 × 3) stiffness".into());
         }
         let planar = layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_)));
-        Ok((if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic }, Integration::Full))
+        match options.integration {
+            Integration::Full => {
+                Ok((if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic }, Integration::Full))
+            }
+            Integration::PoissonSplit => Ok((MaterialKind::SvkAnisotropic, Integration::PoissonSplit)),
+            other => Err(format!("integration {other} is not available for beam2d")),
+        }
     }
 
     fn material_blocks(
         layers: &[Layer],
         bounds: &[(f64, f64)],
-        _: &(),
+        options: &Beam2dOptions,
         material: MaterialKind,
     ) -> Vec<(f64, f64, Vec<f64>)> {
-        let block = |l: &Layer| law_block(l, material, 2).unwrap_or_default();
+        let block = |l: &Layer| match options.integration {
+            Integration::PoissonSplit => split_block(&l.material.voigt3().unwrap_or([[f64::NAN; 3]; 3])),
+            _ => law_block(l, material, 2).unwrap_or_default(),
+        };
         layers.iter().zip(bounds).map(|(l, &(b, t))| (b, t, block(l))).collect()
     }
 
@@ -219,6 +258,30 @@ pub fn param_vector_anisotropic(l: f64, width: f64, layers: &[(f64, f64, [f64; 6
     for (yb, yt, c) in layers {
         p.extend_from_slice(&[*yb, *yt]);
         p.extend_from_slice(c);
+    }
+    p
+}
+
+/// Kernel parameters per layer for the Poisson split (`SvkAnisotropic`, `PoissonSplit`): y_bot, y_top, D0 (3),
+/// Dv (6).
+pub const LAYER_PARAMS_POISSON_SPLIT: usize = 11;
+
+/// The split material block [D0 diagonal (3), Dv upper triangle (6)] of a planar Voigt stiffness `c`
+/// ([`poisson_split`]); NaN entries if `c` is singular.
+pub fn split_block(c: &[[f64; 3]; 3]) -> Vec<f64> {
+    let (d0, dv) = poisson_split(c);
+    [d0.as_slice(), &voigt_upper(&dv)].concat()
+}
+
+/// Poisson-split kernel parameter vector p = [l, width, (y_bot, y_top, D0 (3), Dv (6)) per layer bottom to top]
+/// from each layer's planar stiffness `c` ([`split_block`]).
+pub fn param_vector_poisson_split(l: f64, width: f64, layers: &[(f64, f64, [[f64; 3]; 3])]) -> Vec<f64> {
+    let mut p = Vec::with_capacity(HEAD_PARAMS + LAYER_PARAMS_POISSON_SPLIT * layers.len());
+    p.push(l);
+    p.push(width);
+    for (yb, yt, c) in layers {
+        p.extend_from_slice(&[*yb, *yt]);
+        p.extend(split_block(c));
     }
     p
 }

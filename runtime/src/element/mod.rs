@@ -24,7 +24,7 @@ use std::fmt::Debug;
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{Layer, ReferenceLine, VectorMap};
 
-pub use beam2d12::Beam2d12;
+pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
 

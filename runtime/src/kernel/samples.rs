@@ -102,7 +102,7 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         }
         (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic) => {
             // Distinct orthotropic plies turned in the x–y plane (normal z) so every entry of the planar
-            // stiffness, C16 and C26 included, is non-zero; plane stress.
+            // stiffness, C16 and C26 included, is non-zero; plane stress (for `PoissonSplit` their D0/Dv split).
             let l = 0.3 + 0.05 * rng.next();
             let h = 0.02;
             let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
@@ -122,7 +122,13 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
                     b
                 })
                 .collect();
-            let p = beam2d12::param_vector_anisotropic(l, 0.05, &layers);
+            let p = if key.integration == super::Integration::PoissonSplit {
+                // The same plies as their D0/Dv split.
+                let split: Vec<_> = layers.iter().map(|&(b, t, c)| (b, t, from_upper3(&c))).collect();
+                beam2d12::param_vector_poisson_split(l, 0.05, &split)
+            } else {
+                beam2d12::param_vector_anisotropic(l, 0.05, &layers)
+            };
             let angle = 0.4 * rng.next();
             let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
             e.iter_mut().for_each(|v| *v += amplitude * rng.next());
@@ -214,6 +220,11 @@ fn plate48_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Optio
     let mut e = plate48::placed_reference([0.1, -0.2, 0.05], frame, a, b).to_vec();
     e.iter_mut().for_each(|v| *v += amplitude * rng.next());
     Some((e, p))
+}
+
+/// The symmetric 3 × 3 matrix from its row-major upper triangle.
+fn from_upper3(u: &[f64; 6]) -> [[f64; 3]; 3] {
+    [[u[0], u[1], u[2]], [u[1], u[3], u[4]], [u[2], u[4], u[5]]]
 }
 
 /// `layers` layer bounds of thickness h (±30%) stacked upwards from −hL/2 (shifted by up to ±`shift`).

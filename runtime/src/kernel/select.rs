@@ -86,6 +86,9 @@ pub fn generic(key: KernelKey) -> Option<Arc<dyn ElementKernel>> {
         (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::Full) => {
             Some(Arc::new(GenericBeam2D12Svk::full_anisotropic(key.layers).with_geometry(key.geometry)))
         }
+        (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+            Some(Arc::new(GenericBeam2D12Svk::poisson_split(key.layers).with_geometry(key.geometry)))
+        }
         // (SvkIsotropic, Full), (SvkAnisotropic, Full) and (SvkAnisotropic, PoissonSplit).
         (ElementKind::Beam3D24, _, _) => {
             GenericBeam3D24Svk::for_key(&key).map(|k| Arc::new(k) as Arc<dyn ElementKernel>)

@@ -8,9 +8,13 @@
 //! body from separate layer elements tied by constraint rows and eliminated (the explicit route, equal to
 //! round-off). Type 2 always uses separate layer elements. `body.radius` makes the reference line a circular arc
 //! ([`crate::model::ReferenceLine::Arc`]): material points are then (arc length, normal offset).
+//!
+//! `integration` (default `"poisson_split"`, [`crate::problem::BodyKind::default_integration`]): the Poisson
+//! split of [`Beam2dOptions`], which bends with E (plane stress) or E/(1 − ν²) (plane strain); `"full"` the plain
+//! continuum, which locks in bending when ν ≠ 0.
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, singular_ply};
-use crate::element::Beam2d12;
+use crate::element::{Beam2d12, Beam2dOptions};
 use crate::error::Result;
 use crate::material::{Plane, planar_stiffness};
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
@@ -39,6 +43,7 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
     }
     let (layout, support_layers) = layer_layout(file, body, true)?;
     let laminate = Laminate::<Beam2d12> {
+        options: Beam2dOptions { integration: body.integration_kind() },
         support_layers,
         line: ReferenceLine::from_radius(body.radius),
         ..Laminate::new(body.length, body.width, [body.elements_along_x(), 1], layers, layout)

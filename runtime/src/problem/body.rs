@@ -33,12 +33,14 @@ impl BodyKind {
         }
     }
 
-    /// The integration a body of this kind uses when none is given: full for beam2d, the Poisson-locking remedy
-    /// [`Integration::PoissonSplit`] for beam3d and plate.
+    /// The integration a body of this kind with St. Venant–Kirchhoff layers (isotropic or orthotropic) uses
+    /// when none is given: the Poisson-locking remedy [`Integration::PoissonSplit`] for every element (beam2d:
+    /// bending with E in plane stress and E/(1 − ν²) in plane strain, where `full` is too stiff by 1/(1 − ν²)
+    /// and more). Hook for other laws: a layup whose law needs its own scheme (the hyperelastic laws: plane
+    /// strain and their volumetric point sets) picks it in [`Body::integration_kind`], not here.
     pub fn default_integration(self) -> Integration {
         match self {
-            BodyKind::Beam2d => Integration::Full,
-            BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
+            BodyKind::Beam2d | BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
         }
     }
 }
@@ -81,8 +83,8 @@ pub struct Body {
     pub radius: Option<f64>,
     /// `elements`: a count along x for beams, `[nx, ny]` for plates.
     pub elements: Elements,
-    /// `integration`: `None` (default) picks [`BodyKind::default_integration`]; beam2d takes
-    /// [`Integration::Full`], beam3d and plate both.
+    /// `integration`: `None` (default) picks [`BodyKind::default_integration`]; every element takes
+    /// [`Integration::Full`] and [`Integration::PoissonSplit`].
     pub integration: Option<Integration>,
     /// `kernel`: which element kernel evaluates forces and Jacobians (default [`KernelChoice::Auto`]).
     pub kernel: KernelChoice,
@@ -121,7 +123,8 @@ impl Body {
         }
     }
 
-    /// The integration used: [`Body::integration`] or the kind's default.
+    /// The integration used: [`Body::integration`] or the kind's default (the place where a layup of another
+    /// law family would choose its own default).
     pub fn integration_kind(&self) -> Integration {
         self.integration.unwrap_or(self.kind.default_integration())
     }

@@ -42,7 +42,8 @@ pub(crate) fn not_available(file: &str, key: &str, what: &str, available: &str) 
     value_error(file, key, format!("{what} is not available yet (available: {available})"))
 }
 
-/// `body.integration` named `name` is not available for a body of `element` (`spatial`: beam3d or plate).
+/// `body.integration` named `name` is not available for a body of `element` (`spatial`: the element takes
+/// `full` and `poisson_split` — every element today; otherwise `full` only).
 pub(crate) fn unavailable_integration(file: &str, name: &str, element: &str, spatial: bool) -> Error {
     if spatial {
         not_available(

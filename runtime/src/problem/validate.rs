@@ -100,8 +100,8 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
             ));
         }
     }
-    if b.kind == BodyKind::Beam2d && b.integration_kind() != Integration::Full {
-        return Err(unavailable_integration(file, b.integration_kind().name(), b.kind.name(), false));
+    if b.kind == BodyKind::Beam2d && !matches!(b.integration_kind(), Integration::Full | Integration::PoissonSplit) {
+        return Err(unavailable_integration(file, b.integration_kind().name(), b.kind.name(), true));
     }
     // One element per column (the multi-layer element for C1, the C0 column kernel for C0) is connection type 1.
     let combined_possible = b.connection == Connection::Type1;

@@ -99,7 +99,7 @@ fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, 
         Some(
             other @ (schema::IntegrationKind::Reduced | schema::IntegrationKind::Sri | schema::IntegrationKind::Fbar),
         ) => {
-            return Err(unavailable_integration(file, other.name(), kind.name(), kind != BodyKind::Beam2d));
+            return Err(unavailable_integration(file, other.name(), kind.name(), true));
         }
     };
     let mut layers = Vec::with_capacity(b.layers.len());

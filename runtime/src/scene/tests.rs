@@ -51,8 +51,9 @@ fn minimal_scene_uses_defaults() {
     assert_eq!(scene.body.integration, None);
     let s = lower(&scene, "m").unwrap();
     assert_eq!(s.body.integration, None);
-    assert_eq!(s.body.integration_kind(), Integration::Full);
-    // beam3d and plate default to the Poisson-locking remedy (chosen by measurement, README)
+    // Every element defaults to the Poisson-locking remedy (chosen by measurement, README; beam2d since the
+    // split exists for it: `full` bends 1/(1 − ν²) too stiff in plane stress)
+    assert_eq!(s.body.integration_kind(), Integration::PoissonSplit);
     for kind in [BodyKind::Beam3d, BodyKind::Plate] {
         let body = problem::Body { kind, ..s.body.clone() };
         assert_eq!(body.integration_kind(), Integration::PoissonSplit, "{kind:?}");

@@ -16,6 +16,11 @@
 //! w = width · l · w_ξ · (h_k/2) w_η. The ξ-only parts of G are tabulated at construction; l and the layer
 //! bounds are runtime parameters, so their contribution is applied per call. No heap allocation per call.
 //!
+//! Poisson split ([`MaterialKind::SvkAnisotropic`], [`Integration::PoissonSplit`]): per layer [D0 diagonal (3),
+//! Dv upper triangle (6)]; S = diag(D0) E_v on the full rule, S = Dv E_v at one point per layer and ξ station
+//! on the reference line y = 0 with the layer's weight (h_k/2 · 2) — see
+//! [`Beam2dOptions`](crate::element::Beam2dOptions).
+//!
 //! [`Geometry::General`]: the same points, laws and layout followed by e0 (12 values); G is mapped to the local
 //! frame of the reference at every point and w scaled by det J0 ([`general`](super::general)).
 
@@ -46,10 +51,11 @@ struct XiPoint {
 
 /// Per-layer constitutive law of the kernel loops: reads its constants, gives S, the energy density and w C B.
 trait Law: Copy {
-    /// Parameters per layer, including y_bot, y_top.
-    const LAYER_PARAMS: usize;
     /// The constants of the layer whose material block starts at `b` (after y_bot, y_top).
     fn read(par: impl Fn(usize) -> f64, b: usize) -> Self;
+    /// The law S_v = diag(d) E_v of the diagonal Voigt block d at `b` (the D0 half of the Poisson split); a
+    /// law that cannot represent it is NaN, so misuse shows as non-finite output.
+    fn read_diagonal(par: impl Fn(usize) -> f64, b: usize) -> Self;
     /// Second Piola–Kirchhoff stress for the Green–Lagrange strain `ee`.
     fn stress(&self, ee: &Matrix2<f64>) -> Matrix2<f64>;
     /// Strain energy density ½ S:E.
@@ -66,11 +72,13 @@ struct Isotropic {
 }
 
 impl Law for Isotropic {
-    const LAYER_PARAMS: usize = beam2d12::LAYER_PARAMS;
-
     #[inline(always)]
     fn read(par: impl Fn(usize) -> f64, b: usize) -> Self {
         Isotropic { lam: par(b), mu: par(b + 1) }
+    }
+
+    fn read_diagonal(_: impl Fn(usize) -> f64, _: usize) -> Self {
+        Isotropic { lam: f64::NAN, mu: f64::NAN }
     }
 
     #[inline(always)]
@@ -105,12 +113,15 @@ struct Anisotropic {
 }
 
 impl Law for Anisotropic {
-    const LAYER_PARAMS: usize = beam2d12::LAYER_PARAMS_ANISOTROPIC;
-
     #[inline(always)]
     fn read(par: impl Fn(usize) -> f64, b: usize) -> Self {
         let (c11, c12, c16, c22, c26, c66) = (par(b), par(b + 1), par(b + 2), par(b + 3), par(b + 4), par(b + 5));
         Anisotropic { c: [[c11, c12, c16], [c12, c22, c26], [c16, c26, c66]] }
+    }
+
+    #[inline(always)]
+    fn read_diagonal(par: impl Fn(usize) -> f64, b: usize) -> Self {
+        Anisotropic { c: [[par(b), 0.0, 0.0], [0.0, par(b + 1), 0.0], [0.0, 0.0, par(b + 2)]] }
     }
 
     #[inline(always)]
@@ -167,6 +178,12 @@ impl GenericBeam2D12Svk {
         Self::full(layers).with_material(MaterialKind::SvkAnisotropic)
     }
 
+    /// The Poisson split (key `SvkAnisotropic`, `PoissonSplit`): D0 on 5 × 3 per layer, Dv on 5 × 1 per layer
+    /// at y = 0.
+    pub fn poisson_split(layers: usize) -> Self {
+        Self::with_rule(layers, Integration::PoissonSplit, 5, 3).with_material(MaterialKind::SvkAnisotropic)
+    }
+
     /// The same rule with another layer material model (it changes the parameter layout and the key).
     pub fn with_material(mut self, material: MaterialKind) -> Self {
         self.material = material;
@@ -215,6 +232,9 @@ impl GenericBeam2D12Svk {
 
     /// Parameters of the prismatic layout (before e0 of a general kernel).
     fn prismatic_params(&self) -> usize {
+        if self.integration == Integration::PoissonSplit {
+            return crate::kernel::HEAD_PARAMS + beam2d12::LAYER_PARAMS_POISSON_SPLIT * self.layers;
+        }
         match self.material {
             MaterialKind::SvkIsotropic => beam2d12::n_params(self.layers),
             MaterialKind::SvkAnisotropic => beam2d12::n_params_anisotropic(self.layers),
@@ -282,24 +302,23 @@ impl GenericBeam2D12Svk {
     }
 
     /// Calls `f(G, w, law)` at every quadrature point, G and w mapped by `map` (the identity for a prismatic
-    /// reference). Missing parameters read as NaN (never a panic) so a malformed call shows up as non-finite
-    /// output.
+    /// reference); for the Poisson split the D0 points, then the layer's Dv points. Missing parameters read as
+    /// NaN (never a panic) so a malformed call shows up as non-finite output.
     #[inline(always)]
     fn for_points<M: Law>(&self, p: &[f64], map: &impl PointMap<2, 6>, mut f: impl FnMut(&Grad, f64, &M)) {
         let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
         let (l, width) = (par(0), par(1));
         let inv_l = 1.0 / l;
         let wl = width * l;
-        for k in 0..self.layers {
-            let b = crate::kernel::HEAD_PARAMS + M::LAYER_PARAMS * k;
-            let (yb, yt) = (par(b), par(b + 1));
-            let law = M::read(par, b + 2);
-            let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
+        let split = self.integration == Integration::PoissonSplit;
+        let stride = (self.prismatic_params() - crate::kernel::HEAD_PARAMS) / self.layers.max(1);
+        // The points y = centre + hh η of `rule` with law `law`, weight (width l w_ξ) · hh w_η.
+        let mut at = |centre: f64, hh: f64, rule: &[(f64, f64)], law: &M| {
             for xp in &self.xi {
                 let a = xp.c0 * inv_l;
                 let wx = wl * xp.w * hh;
-                for &(eta, weta) in &self.eta {
-                    let yl = (ym + hh * eta) * inv_l;
+                for &(eta, weta) in rule {
+                    let yl = (centre + hh * eta) * inv_l;
                     #[rustfmt::skip]
                     let mut g = Grad::new(
                         a,      0.0,
@@ -310,8 +329,20 @@ impl GenericBeam2D12Svk {
                         yl,     xp.xi,
                     );
                     let det = map.map(&mut g);
-                    f(&g, wx * weta * det, &law);
+                    f(&g, wx * weta * det, law);
                 }
+            }
+        };
+        for k in 0..self.layers {
+            let b = crate::kernel::HEAD_PARAMS + stride * k;
+            let (yb, yt) = (par(b), par(b + 1));
+            let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
+            if split {
+                // D0 on the layer's points; Dv at y = 0 with the layer's weight (one point, weight 2 on [−1, 1]).
+                at(ym, hh, &self.eta, &M::read_diagonal(par, b + 2));
+                at(0.0, hh, &[(0.0, 2.0)], &M::read(par, b + 5));
+            } else {
+                at(ym, hh, &self.eta, &M::read(par, b + 2));
             }
         }
     }
@@ -449,7 +480,9 @@ impl ElementKernel for GenericBeam2D12Svk {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::element::beam2d12::{param_vector, param_vector_anisotropic, straight_reference};
+    use crate::element::beam2d12::{
+        param_vector, param_vector_anisotropic, param_vector_poisson_split, split_block, straight_reference,
+    };
     use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
 
@@ -499,20 +532,35 @@ mod tests {
         }
     }
 
-    /// Isotropic and anisotropic kernels with L = 1 and 3, and their parameters.
+    /// The anisotropic layers of [`aniso_params`] as Poisson-split blocks.
+    fn split_params(layers: usize) -> Vec<f64> {
+        let p = aniso_params(layers);
+        let split: Vec<_> = (0..layers)
+            .map(|k| {
+                let b = &p[2 + 8 * k..2 + 8 * k + 8];
+                let c = [[b[2], b[3], b[4]], [b[3], b[5], b[6]], [b[4], b[6], b[7]]];
+                (b[0], b[1], c)
+            })
+            .collect();
+        param_vector_poisson_split(LEN, WIDTH, &split)
+    }
+
+    /// Isotropic, anisotropic and Poisson-split kernels with L = 1 and 3, and their parameters.
     fn cases() -> Vec<(GenericBeam2D12Svk, Vec<f64>)> {
         let mut v = Vec::new();
         for layers in [1, 3] {
             v.push((GenericBeam2D12Svk::full(layers), params(layers)));
             v.push((GenericBeam2D12Svk::full_anisotropic(layers), aniso_params(layers)));
+            v.push((GenericBeam2D12Svk::poisson_split(layers), split_params(layers)));
         }
         v
     }
 
     /// Typical force scale (shear stiffness)·A (force per unit strain).
     fn force_scale(kern: &GenericBeam2D12Svk, p: &[f64]) -> f64 {
-        let (stride, shear) = match kern.material() {
-            MaterialKind::SvkIsotropic => (4, 3),
+        let (stride, shear) = match (kern.material(), kern.key().integration) {
+            (MaterialKind::SvkIsotropic, _) => (4, 3),
+            (_, Integration::PoissonSplit) => (11, 4),
             _ => (8, 7),
         };
         let layers = (p.len() - 2) / stride;
@@ -536,6 +584,10 @@ mod tests {
         assert_eq!(k.origin(), KernelOrigin::Generic);
         assert_eq!((k.n_coords(), k.n_params()), (12, 14));
         assert_eq!(k.rule(), (5, 3));
+        let s = GenericBeam2D12Svk::poisson_split(3);
+        assert_eq!(s.key().to_string(), "beam2d12-svk_aniso-poisson_split-L3-prismatic");
+        assert_eq!(s.n_params(), split_params(3).len());
+        assert_eq!(s.n_params(), KernelKey { ..s.key() }.n_params());
         let a = GenericBeam2D12Svk::full_anisotropic(3);
         assert_eq!(a.key().to_string(), "beam2d12-svk_aniso-full-L3-prismatic");
         assert_eq!(a.key().material, MaterialKind::SvkAnisotropic);
@@ -699,6 +751,77 @@ mod tests {
                 assert!((kern.energy(&e, &p) - u).abs() < 1e-12 * u);
             }
         }
+    }
+
+    /// The Poisson split against `full` on the same plies: equal when the stiffness is diagonal (ν = 0: Dv = 0),
+    /// equal for strain states constant through the thickness (D0 + Dv = C; uniform stretch along x, thickness
+    /// stretch, shear — the split's Dv point sits at y = 0 with the layer's weight), and softer in bending when
+    /// ν ≠ 0. One centred layer and three layers around an off-centre reference line.
+    #[test]
+    fn poisson_split_against_full() {
+        let close = |a: &[f64], b: &[f64], what: &str| {
+            let s = max_abs(a).max(max_abs(b));
+            for i in 0..a.len() {
+                assert!((a[i] - b[i]).abs() <= 1e-12 * s, "{what} [{i}]: {} vs {}", a[i], b[i]);
+            }
+        };
+        let run = |kern: &GenericBeam2D12Svk, e: &[f64; 12], p: &[f64]| {
+            let (mut q, mut k) = ([0.0; 12], [0.0; 144]);
+            kern.force_jacobian(e, p, &mut q, &mut k);
+            (q, k)
+        };
+        let iso = |nu: f64| {
+            let m = crate::material::IsotropicSvk { youngs_modulus: 200.0, poisson_ratio: nu, density: 1.0, plane: Plane::Stress };
+            m.planar_voigt_stiffness()
+        };
+        for bounds in [vec![(-0.02, 0.02)], vec![(-0.01, 0.0), (0.0, 0.012), (0.012, 0.03)]] {
+            let layers = bounds.len();
+            let (full, split) = (GenericBeam2D12Svk::full_anisotropic(layers), GenericBeam2D12Svk::poisson_split(layers));
+            for nu in [0.0, 0.3] {
+                let c = iso(nu);
+                let upper: [f64; 6] = std::array::from_fn(|i| voigt_upper(&c)[i]);
+                let pf = param_vector_anisotropic(LEN, WIDTH, &bounds.iter().map(|&(b, t)| (b, t, upper)).collect::<Vec<_>>());
+                let ps = param_vector_poisson_split(LEN, WIDTH, &bounds.iter().map(|&(b, t)| (b, t, c)).collect::<Vec<_>>());
+                // Uniform states: stretch along x by 1 + a, thickness stretch by 1 + b, shear r_y += s r_x.
+                for (a, b, sh) in [(0.01, 0.0, 0.0), (0.0, 0.02, 0.0), (0.0, 0.0, 0.015), (0.01, -0.004, 0.01)] {
+                    let mut e = straight_reference([0.0, 0.0], [1.0, 0.0], LEN);
+                    for node in 0..2 {
+                        e[6 * node] *= 1.0 + a;
+                        e[6 * node + 2] = 1.0 + a;
+                        e[6 * node + 4] = sh;
+                        e[6 * node + 5] = 1.0 + b;
+                    }
+                    // The force too for the centred layer. (K differs: it also answers perturbations that vary
+                    // through the thickness; off-centre layers differ in the first moment of the Poisson stress,
+                    // ∫ y Dv ε dy, which the split moves to y = 0 — the tension–bending coupling then is
+                    // ∫ y D0 dy, the σ22 = 0 one of laminate theory.)
+                    if layers == 1 {
+                        let ((qf, _), (qs, _)) = (run(&full, &e, &pf), run(&split, &e, &ps));
+                        close(&qf, &qs, &format!("ν {nu} uniform ({a}, {b}, {sh}) Q"));
+                    }
+                    let (uf, us) = (full.energy(&e, &pf), split.energy(&e, &ps));
+                    assert!((uf - us).abs() <= 1e-12 * uf, "L{layers} ν {nu} uniform energy {uf} vs {us}");
+                }
+                // Bending and shear (r_y turned apart at the ends): equal at ν = 0, softer with ν ≠ 0.
+                let mut e = straight_reference([0.0, 0.0], [1.0, 0.0], LEN);
+                e[4] = -0.05;
+                e[10] = 0.05;
+                let (uf, us) = (full.energy(&e, &pf), split.energy(&e, &ps));
+                if nu == 0.0 {
+                    close(&run(&full, &e, &pf).0, &run(&split, &e, &ps).0, "ν = 0 bending Q");
+                    assert!((uf - us).abs() <= 1e-12 * uf);
+                } else {
+                    // The y-linear E11 sees D0_11 = E < C11 = E/(1 − ν²) (the beam validation measures it).
+                    assert!(us < (1.0 - 1e-4) * uf, "L{layers}: split {us} vs full {uf}");
+                }
+            }
+        }
+        // The split block is [D0 diagonal, Dv upper] with D0 + Dv = C.
+        let c = iso(0.3);
+        let b = split_block(&c);
+        assert_eq!(b.len(), 9);
+        assert!((b[0] - 200.0).abs() < 1e-12 * 200.0, "plane stress D0_11 = E: {}", b[0]);
+        assert!((b[0] + b[3] - c[0][0]).abs() < 1e-12 * c[0][0] && (b[4] - c[0][1]).abs() < 1e-12 * c[0][0]);
     }
 
     /// "Full" is exact: a rule with more points gives the same force and Jacobian to round-off.

@@ -17,10 +17,13 @@ pub use plate48_svk::GenericPlate48Svk;
 /// Strain energy of the generic kernel for `key` (tests: force = energy gradient on any geometry).
 #[cfg(test)]
 pub(crate) fn energy(key: &crate::kernel::KernelKey, e: &[f64], p: &[f64]) -> Option<f64> {
-    use crate::kernel::{ElementKind, Integration};
+    use crate::kernel::{ElementKind, Integration, MaterialKind};
     match (key.element, key.material, key.integration) {
         (ElementKind::Beam2D12, material, Integration::Full) => {
             Some(GenericBeam2D12Svk::full(key.layers).with_material(material).with_geometry(key.geometry).energy(e, p))
+        }
+        (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+            Some(GenericBeam2D12Svk::poisson_split(key.layers).with_geometry(key.geometry).energy(e, p))
         }
         (ElementKind::Beam3D24, _, _) => GenericBeam3D24Svk::for_key(key).map(|k| k.energy(e, p)),
         (ElementKind::Plate48, material, integration) => GenericPlate48Svk::new(key.layers, material, integration)
