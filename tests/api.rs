@@ -24,7 +24,7 @@ fn same_as_scene(text: &str, code: &Problem) {
 fn default_scene_equals_the_code_built_cantilever() {
     let steel = Material::svk("steel", 2.07e11, 0.0, 7800.0).with_plane(Plane::Stress);
     let problem = Problem::beam2d(2.0, 0.1, 16)
-        .integration(Integration::Full)
+        .integration(Integration::PoissonSplit)
         .kernel(KernelChoice::Auto)
         .layer(0.1, steel)
         .clamp(Boundary::XStart)

@@ -521,7 +521,7 @@ fn curved_separate_layers_equal_the_combined_element() {
 /// Generated vs generic kernels on curved bodies, end to end: the quarter circle under a large tip force
 /// (F R²/EI = 1 along x and y in the arc's plane, tip ≈ 0.13 R, 10 load steps) on every curved kernel of the default catalogue — beam2d
 /// with one layer, a steel/alu laminate on the combined element and a steel/alu/steel laminate as C0 columns,
-/// beam3d and the 16 × 1 cylindrical plate strip with the Poisson split (their defaults; the plate also as the
+/// beam3d and the 16 × 1 cylindrical plate strip, all with the Poisson split (the defaults; the plate also as the
 /// steel/alu laminate on the combined element). Reference: the
 /// generic general kernels (generated == generic to 1e-12 per element, tests/kernels.rs); the converged tips
 /// agree to 1e-9 of |δ| (the Newton tolerance's scale; measured 1e-14 … 7e-14).
@@ -534,9 +534,15 @@ fn curved_bodies_solve_the_same_on_generated_and_generic_kernels() {
     let (beam2d, split) = (arc("beam2d", 16, 1), Integration::PoissonSplit);
     let (beam3d, plate) = (arc("beam3d", 16, 1).integration(split), arc("plate", 16, 1).integration(split));
     let cases = [
-        ("beam2d|full", beam2d.clone(), ONE_LAYER, vec![at, 0.0], vec![p, p]),
-        ("beam2d|full", beam2d.clone(), TWO_LAYERS, vec![at, 0.0], vec![p, p]),
-        ("beam2d|full|continuity = \"C0\"", beam2d.continuity(Continuity::C0), THREE_LAYERS, vec![at, 0.0], vec![p, p]),
+        ("beam2d|poisson_split", beam2d.clone(), ONE_LAYER, vec![at, 0.0], vec![p, p]),
+        ("beam2d|poisson_split", beam2d.clone(), TWO_LAYERS, vec![at, 0.0], vec![p, p]),
+        (
+            "beam2d|poisson_split|continuity = \"C0\"",
+            beam2d.continuity(Continuity::C0),
+            THREE_LAYERS,
+            vec![at, 0.0],
+            vec![p, p],
+        ),
         ("beam3d|poisson_split", beam3d, ONE_LAYER, vec![at, 0.0, 0.0], vec![p, p, 0.0]),
         ("plate|poisson_split", plate.clone(), ONE_LAYER, vec![at, 0.005, 0.0], vec![p, 0.0, p]),
         ("plate|poisson_split", plate, TWO_LAYERS, vec![at, 0.005, 0.0], vec![p, 0.0, p]),

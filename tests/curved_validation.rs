@@ -90,7 +90,7 @@ fn quarter_circle_cantilever_matches_castigliano() {
         let mut errors = Vec::new();
         for n in [1, 2, 4, 8, 16, 32, 64] {
             let report = quarter_circle(n, &loads);
-            assert_eq!(report.kernel_name, "beam2d12-svk-full-L1-general");
+            assert_eq!(report.kernel_name, "beam2d12-svk_aniso-poisson_split-L1-general");
             let d = &report.probes[0].displacement;
             let err = (d[0] - reference[0]).hypot(d[1] - reference[1]) / size;
             println!("  elements {n:2}: tip [{:.6e}, {:.6e}], error {err:.3e} of |δ|", d[0], d[1]);
@@ -225,7 +225,7 @@ fn example_scene_runs() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/curved_cantilever.toml");
     let scene = scene::load_file(std::path::Path::new(path)).expect("valid example scene");
     let report = run_scene(&scene, path).expect("solves");
-    assert_eq!(report.kernel_name, "beam2d12-svk-full-L1-general");
+    assert_eq!(report.kernel_name, "beam2d12-svk_aniso-poisson_split-L1-general");
     assert!(report.notices.is_empty(), "{:?}", report.notices);
     let ei = E * W * H.powi(3) / 12.0;
     let (x, y) = common::curved_elastica_tip(0.5 * PI * R, 1.0 / R, ei, [2.0 * ei / (R * R), 0.0]);

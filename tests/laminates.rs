@@ -27,6 +27,8 @@ struct Lam {
     route: Route,
     force: [f64; 2],
     steps: usize,
+    /// `body.integration` (`None`: the default, `poisson_split`).
+    integration: Option<Integration>,
 }
 
 impl Lam {
@@ -39,7 +41,13 @@ impl Lam {
             route: DEFAULT,
             force: [0.0, 0.0],
             steps: 1,
+            integration: None,
         }
+    }
+
+    /// This laminate on the plain continuum rule `full`.
+    fn full(&self) -> Self {
+        Lam { integration: Some(Integration::Full), ..self.clone() }
     }
 
     fn with(&self, route: Route) -> Self {
@@ -54,6 +62,9 @@ impl Lam {
         let mut problem = self.route.apply(Problem::beam2d(self.length, self.width, self.elements));
         for (h, m, a) in &self.layers {
             problem = problem.ply(*h, m.clone(), *a);
+        }
+        if let Some(integration) = self.integration {
+            problem = problem.integration(integration);
         }
         problem
             .clamp(Boundary::XStart)
@@ -91,14 +102,16 @@ const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/laminate_type
 /// one-layer scene. Reference: the one-layer run (ARCHITECTURE.md §7.2: C1 ties leave exactly one layer's coordinates,
 /// and the full Gauss rule integrates each layer's slab exactly, so the sum over layers is the one-layer integral).
 /// Tolerance 1e-9 relative in the tip displacement, a moderately nonlinear load (δ/L ≈ 5%). DOF counts exact: C1 =
-/// 6(N+1) − 6 (the single layer's), C0 = (6 + 2(L−1))(N+1) − (6 + 2(L−1)).
+/// 6(N+1) − 6 (the single layer's), C0 = (6 + 2(L−1))(N+1) − (6 + 2(L−1)). On `full`: the identity is kinematic,
+/// while the Poisson split (the default) samples each separate layer element's Poisson part on its own centre
+/// line, so with ν ≠ 0 C1-tied separate layers lock partly (tests/beam2d_poisson.rs).
 #[test]
 fn identical_layers_equal_the_single_layer() {
     let (l, h, w, n) = (1.0, 0.02, 0.02, 8);
     let steel = iso("steel", 2.0e11, 0.3, 7800.0);
     let i = w * h * h * h / 12.0;
     let p = 0.15 * 2.0e11 * i / (l * l);
-    let mut one = Lam::new(l, w, n, &[(h, &steel, 0.0)]);
+    let mut one = Lam::new(l, w, n, &[(h, &steel, 0.0)]).full();
     one.force = [0.0, -p];
     one.steps = 2;
     let single = one.run();
@@ -107,7 +120,7 @@ fn identical_layers_equal_the_single_layer() {
     println!("single layer: tip {tip1:?}, dofs {}", single.dofs);
     for layers in [2usize, 3, 4] {
         let stack: Stack<'_> = (0..layers).map(|_| (h / layers as f64, &steel, 0.0)).collect();
-        let mut lam = Lam::new(l, w, n, &stack).with(SEPARATE_C1);
+        let mut lam = Lam::new(l, w, n, &stack).with(SEPARATE_C1).full();
         lam.force = one.force;
         lam.steps = 2;
         let r = lam.run();
@@ -136,11 +149,13 @@ fn identical_layers_equal_the_single_layer() {
 /// Type 1 + C1 with explicit layer elements == the multi-layer material element (one element per column
 /// integrating each layer's slab with its own material). Reference: the multi-layer element run (ARCHITECTURE.md §7:
 /// the two are the same kinematics). Three different isotropic layers (ν ≠ 0), asymmetric, large deflection (δ/L ≈ 8%).
-/// Tolerance 1e-9 relative (round-off of the converged states).
+/// Tolerance 1e-9 relative (round-off of the converged states). On `full`: with the Poisson split the combined
+/// element samples every layer's Poisson part on y = 0 and separate layers each on their own centre line, which
+/// legitimately differ (tests/beam2d_poisson.rs).
 #[test]
 fn explicit_layer_elements_equal_the_multi_layer_element() {
     let (a, b, c) = (iso("a", 7.0e10, 0.33, 2700.0), iso("b", 2.1e11, 0.3, 7800.0), iso("c", 3.0e9, 0.4, 1200.0));
-    let base = Lam::new(1.0, 0.03, 6, &[(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)]);
+    let base = Lam::new(1.0, 0.03, 6, &[(0.004, &a, 0.0), (0.01, &c, 0.0), (0.003, &b, 0.0)]).full();
     let mut combined = base.with(common::COMBINED);
     combined.force = [0.0, -300.0];
     combined.steps = 4;
@@ -261,11 +276,13 @@ fn measured_ei(lam: &Lam, p: f64, kga: f64) -> f64 {
 /// (M_z = M_xz = 0, Reddy §4.2) both include the lateral Poisson/shear coupling between plies, which the planar
 /// model cannot have; they are printed for comparison ([0/90/0]: within ~0.1%; ±45: several times larger).
 ///
-/// Second deviation, from the element: a Beam2D12 element's ε_yy is constant through the thickness, so in bending
-/// the thickness strain is held and a ply bends with C11 = 1/(S_xx − S_xy²/S_yy) rather than E_x (Poisson locking,
-/// the planar analogue of the plane strain assumption in y). With ν13 = ν23 = 0 the two coincide, and the model is
-/// asserted against Σ E_x I_k; with the carbon ply's ν13 = 0.28, ν23 = 0.4 it is asserted against Σ C11 I_k and the
-/// locking error against Σ E_x I_k is printed. L/h = 100, δ/L ≈ 1e-4, 32 elements; shear term estimated with
+/// The element: a Beam2D12 element's ε_yy is constant through the thickness, so with `full` the thickness strain
+/// is held in bending and a ply bends with C11 = 1/(S_xx − S_xy²/S_yy) rather than E_x (Poisson locking, the
+/// planar analogue of the plane strain assumption in y); the Poisson split (the default, ARCHITECTURE.md §9.3)
+/// bends each ply with D0_11 = 1/S_xx = E_x. So the default model is asserted against Σ E_x I_k for both ν sets,
+/// and `full` against Σ E_x I_k with ν13 = ν23 = 0 (where the two coincide) and against Σ C11 I_k with the carbon
+/// ply's ν13 = 0.28, ν23 = 0.4 (the locking, kept visible); separate C1 layer elements equal the combined element
+/// on `full` (the kinematic identity). L/h = 100, δ/L ≈ 1e-4, 32 elements; shear term estimated with
 /// κ = 5/6 on Σ G_xy,k A_k (≤ 0.3% of δ). Tolerance 1%.
 #[test]
 fn orthotropic_laminates_match_classical_laminate_theory() {
@@ -303,19 +320,22 @@ fn orthotropic_laminates_match_classical_laminate_theory() {
             let base = Lam::new(l, w, 32, &plies);
             let p = 3.0 * ply_sum * 1e-4 / l.powi(3);
             let model = measured_ei(&base, p, kga);
-            let model_sep = measured_ei(&base.with(SEPARATE_C1), p, kga);
-            let oracle = if nu[1] == 0.0 && nu[2] == 0.0 { ply_sum } else { locked_sum };
+            let full = measured_ei(&base.full(), p, kga);
+            let full_sep = measured_ei(&base.with(SEPARATE_C1).full(), p, kga);
+            let full_oracle = if nu[1] == 0.0 && nu[2] == 0.0 { ply_sum } else { locked_sum };
             println!(
-                "{name} nu = {nu:?}: model EI = {model:.6e} (separate layers {model_sep:.6e}); Σ E_x I = {ply_sum:.6e} \
-                 (model {:+.3}%), Σ C11 I = {locked_sum:.6e} ({:+.3}%), narrow-beam CLT b/d11 = {narrow:.6e} \
-                 ({:+.3}%), wide-plate D11 b = {wide:.6e} ({:+.3}%)",
+                "{name} nu = {nu:?}: model EI = {model:.6e} (full {full:.6e}, separate layers {full_sep:.6e}); \
+                 Σ E_x I = {ply_sum:.6e} (model {:+.3}%, full {:+.3}%), Σ C11 I = {locked_sum:.6e} (full {:+.3}%), \
+                 narrow-beam CLT b/d11 = {narrow:.6e} ({:+.3}%), wide-plate D11 b = {wide:.6e} ({:+.3}%)",
                 100.0 * (model / ply_sum - 1.0),
-                100.0 * (model / locked_sum - 1.0),
+                100.0 * (full / ply_sum - 1.0),
+                100.0 * (full / locked_sum - 1.0),
                 100.0 * (model / narrow - 1.0),
                 100.0 * (model / wide - 1.0)
             );
-            assert!(rel(model, oracle) < 1e-2, "{name} {nu:?}: {model:.6e} vs {oracle:.6e}");
-            assert!(rel(model_sep, model) < 1e-8, "{name}: separate {model_sep:.6e} vs combined {model:.6e}");
+            assert!(rel(model, ply_sum) < 1e-2, "{name} {nu:?}: {model:.6e} vs {ply_sum:.6e}");
+            assert!(rel(full, full_oracle) < 1e-2, "{name} {nu:?} full: {full:.6e} vs {full_oracle:.6e}");
+            assert!(rel(full_sep, full) < 1e-8, "{name}: separate {full_sep:.6e} vs combined {full:.6e}");
         }
     }
 }

@@ -7,7 +7,7 @@
 //! material coordinates, so F = ∂r/∂(x, y) and dV0 = width dx dy.
 //!
 //! Quadrature: `Full` 5 × 3 per layer (exact for SVK on a prismatic element); `PoissonSplit` the ν = 0 part D0 on
-//! the same 5 × 3 and the Poisson coupling Dv on 5 × 1 per layer at y = 0.
+//! the same 5 × 3 and the Poisson coupling Dv on 5 × 1 per layer (at y = 0 when the layers share r_y).
 
 use super::{LawPart, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
@@ -20,8 +20,8 @@ pub const SHAPES: usize = 6;
 /// Quadrature: ξ-major, then layer, then thickness (then the layer's reduced Poisson point).
 ///
 /// `Full`: 5 × 3 per layer, the whole law. `PoissonSplit`: the ν = 0 part D0 on the same 5 × 3, and the Poisson
-/// coupling Dv at one point per layer and station, placed on the element's reference line y = 0 with the layer's
-/// weight (see [`thickness`]).
+/// coupling Dv at one point per layer and station with the layer's weight, on the element's reference line y = 0
+/// (several layers sharing r_y) or the layer's centre (see [`thickness`]).
 pub fn points(spec: &KernelSpec) -> Vec<Point> {
     let (part, poisson) = match spec.integration {
         // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic element: 5 × 3 points integrate it exactly.
@@ -33,15 +33,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
     for &(xi, w_xi) in &gauss_legendre_unit(5) {
         for layer in 0..spec.layers {
             for &(t, w_t) in &gauss_legendre(3) {
-                out.push(Point {
-                    xi: [xi, 0.0],
-                    t,
-                    s: 0.0,
-                    station_weight: w_xi,
-                    thickness_weight: w_t,
-                    layer,
-                    part,
-                });
+                out.push(Point { xi: [xi, 0.0], t, s: 0.0, station_weight: w_xi, thickness_weight: w_t, layer, part });
             }
             if poisson {
                 out.push(Point {
@@ -86,16 +78,18 @@ pub fn shape_gradients(
     [(s1x, zero), (s2x, zero), (s3x, s3y), (s4x, zero), (s5x, zero), (y_over_l, s6y)]
 }
 
-/// The layer's y = mid + t·h/2 at `pt` (the Poisson point of the split: y = 0) and the point's
+/// The layer's y = mid + t·h/2 at `pt` (the Poisson point of a combined multi-layer split: y = 0) and the point's
 /// dV0 = width · l dξ · (h/2) dt without the station weight dξ.
-pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     let l = g.param(0);
     let width = g.param(1);
     let (y, half_height) = super::layer_coordinate(g, pt.t, layer_base);
-    // The Poisson part sits on the element's reference line y = 0 for every layer (ARCHITECTURE.md §9.3): the
-    // layers of a combined element share one thickness stretch, and at their own centre lines the outer layers
-    // would see bending strain and lock again.
-    let y = if pt.part == LawPart::Poisson { g.zero() } else { y };
+    // The Poisson part of a multi-layer element sits on its reference line y = 0 for every layer (ARCHITECTURE.md
+    // §9.3): its layers share one thickness stretch, and at their own centre lines the outer layers would see
+    // bending strain and lock again. A layer with its own r_y (one layer, a C0 column's layers) samples it at its
+    // centre (t = 0), as its separate layer element does.
+    let shared = spec.layers > 1 && spec.column.is_none();
+    let y = if pt.part == LawPart::Poisson && shared { g.zero() } else { y };
     let weight = {
         let w = g.product(&[l, half_height, width]);
         g.scale(pt.thickness_weight, w)

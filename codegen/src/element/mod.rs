@@ -131,7 +131,7 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
 /// `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     match spec.element {
-        Element::Beam2D12 => beam2d12::thickness(g, pt, layer_base),
+        Element::Beam2D12 => beam2d12::thickness(g, spec, pt, layer_base),
         Element::Beam3D24 => beam3d24::thickness(g, pt, layer_base),
         Element::Plate48 => plate48::thickness(g, pt, layer_base),
     }

@@ -59,7 +59,8 @@ pub fn shape_dx(xi: f64, y: f64, l: f64) -> [f64; 6] {
 /// plane strain E(1 − ν)/((1 + ν)(1 − 2ν)), where beam theory has E and E/(1 − ν²)). `PoissonSplit` is the
 /// remedy (ARCHITECTURE.md §9.3): C = diag(D0) + Dv with D0 = diag(1/S_ii), S = C⁻¹ (σ22 = σ12 = 0: the
 /// uniaxial modulus, E in plane stress and E/(1 − ν²) in plane strain), on the full rule; the Poisson coupling
-/// Dv on one point per layer and ξ station on the element's reference line y = 0 with the layer's weight. A
+/// Dv on one point per layer and ξ station with the layer's weight, on the element's reference line y = 0 when the
+/// layers share r_y (a multi-layer element), at the layer's centre otherwise (one layer, a C0 column's layers). A
 /// strain state constant through the thickness (tension, thickness stretch, shear) sees D0 + Dv = C, as with
 /// `Full`; the part of the strain linear in y (bending) sees D0 only. With ν = 0 (a diagonal C) Dv = 0 and the
 /// split is `Full`.

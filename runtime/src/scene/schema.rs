@@ -137,9 +137,9 @@ pub struct Body {
     pub width: f64,
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
-    /// `integration`: full | reduced | sri | fbar | poisson_split. Beam2d takes full; beam3d and plate take full
-    /// and poisson_split (with separate layer elements every layer element is its own one-layer split). When
-    /// absent, the element's default (full for beam2d, poisson_split otherwise).
+    /// `integration`: full | reduced | sri | fbar | poisson_split. Every element takes full and poisson_split
+    /// (with separate layer elements every layer element is its own one-layer split). When absent, the
+    /// element's default (poisson_split).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).

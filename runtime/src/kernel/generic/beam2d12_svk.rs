@@ -18,7 +18,8 @@
 //!
 //! Poisson split ([`MaterialKind::SvkAnisotropic`], [`Integration::PoissonSplit`]): per layer [D0 diagonal (3),
 //! Dv upper triangle (6)]; S = diag(D0) E_v on the full rule, S = Dv E_v at one point per layer and ξ station
-//! on the reference line y = 0 with the layer's weight (h_k/2 · 2) — see
+//! with the layer's weight (h_k/2 · 2), on the reference line y = 0 for several layers (they share r_y), at the
+//! layer's centre for one (so a C0 column's layers sample where their separate elements do) — see
 //! [`Beam2dOptions`](crate::element::Beam2dOptions).
 //!
 //! [`Geometry::General`]: the same points, laws and layout followed by e0 (12 values); G is mapped to the local
@@ -338,9 +339,11 @@ impl GenericBeam2D12Svk {
             let (yb, yt) = (par(b), par(b + 1));
             let (ym, hh) = (0.5 * (yb + yt), 0.5 * (yt - yb));
             if split {
-                // D0 on the layer's points; Dv at y = 0 with the layer's weight (one point, weight 2 on [−1, 1]).
+                // D0 on the layer's points; Dv at one point with the layer's weight (weight 2 on [−1, 1]): on the
+                // reference line y = 0 when several layers share r_y, else (one layer: also a C0 column's layer)
+                // at the layer's centre.
                 at(ym, hh, &self.eta, &M::read_diagonal(par, b + 2));
-                at(0.0, hh, &[(0.0, 2.0)], &M::read(par, b + 5));
+                at(if self.layers > 1 { 0.0 } else { ym }, hh, &[(0.0, 2.0)], &M::read(par, b + 5));
             } else {
                 at(ym, hh, &self.eta, &M::read(par, b + 2));
             }
@@ -771,17 +774,28 @@ mod tests {
             (q, k)
         };
         let iso = |nu: f64| {
-            let m = crate::material::IsotropicSvk { youngs_modulus: 200.0, poisson_ratio: nu, density: 1.0, plane: Plane::Stress };
+            let m = crate::material::IsotropicSvk {
+                youngs_modulus: 200.0,
+                poisson_ratio: nu,
+                density: 1.0,
+                plane: Plane::Stress,
+            };
             m.planar_voigt_stiffness()
         };
         for bounds in [vec![(-0.02, 0.02)], vec![(-0.01, 0.0), (0.0, 0.012), (0.012, 0.03)]] {
             let layers = bounds.len();
-            let (full, split) = (GenericBeam2D12Svk::full_anisotropic(layers), GenericBeam2D12Svk::poisson_split(layers));
+            let (full, split) =
+                (GenericBeam2D12Svk::full_anisotropic(layers), GenericBeam2D12Svk::poisson_split(layers));
             for nu in [0.0, 0.3] {
                 let c = iso(nu);
                 let upper: [f64; 6] = std::array::from_fn(|i| voigt_upper(&c)[i]);
-                let pf = param_vector_anisotropic(LEN, WIDTH, &bounds.iter().map(|&(b, t)| (b, t, upper)).collect::<Vec<_>>());
-                let ps = param_vector_poisson_split(LEN, WIDTH, &bounds.iter().map(|&(b, t)| (b, t, c)).collect::<Vec<_>>());
+                let pf = param_vector_anisotropic(
+                    LEN,
+                    WIDTH,
+                    &bounds.iter().map(|&(b, t)| (b, t, upper)).collect::<Vec<_>>(),
+                );
+                let ps =
+                    param_vector_poisson_split(LEN, WIDTH, &bounds.iter().map(|&(b, t)| (b, t, c)).collect::<Vec<_>>());
                 // Uniform states: stretch along x by 1 + a, thickness stretch by 1 + b, shear r_y += s r_x.
                 for (a, b, sh) in [(0.01, 0.0, 0.0), (0.0, 0.02, 0.0), (0.0, 0.0, 0.015), (0.01, -0.004, 0.01)] {
                     let mut e = straight_reference([0.0, 0.0], [1.0, 0.0], LEN);
