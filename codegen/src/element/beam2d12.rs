@@ -27,7 +27,9 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         // Integrand degree 8 in ξ and 4 in y for SVK on a prismatic element: 5 × 3 points integrate it exactly.
         Integration::Full => (LawPart::Whole, false),
         Integration::PoissonSplit => (LawPart::NuZero, true),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => unreachable!("refused by the catalogue check"),
+        Integration::Reduced | Integration::Sri | Integration::Fbar => {
+            return super::scheme_points(spec, &rule(5, 3), &rule(4, 2), [0.5, 0.0]);
+        }
     };
     let mut out = Vec::new();
     for &(xi, w_xi) in &gauss_legendre_unit(5) {
@@ -49,6 +51,14 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         }
     }
     out
+}
+
+/// The tensor rule of `along` × `through` points per layer.
+fn rule(along: usize, through: usize) -> super::Rule {
+    super::Rule {
+        stations: gauss_legendre_unit(along).into_iter().map(|(xi, w)| ([xi, 0.0], w)).collect(),
+        cross: gauss_legendre(through).into_iter().map(|(t, w)| (t, 0.0, w)).collect(),
+    }
 }
 
 /// Physical-coordinate gradients (∂S_k/∂x, ∂S_k/∂y) at ξ (a number), y (a symbol); `inv_l` = 1/l.
