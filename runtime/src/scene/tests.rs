@@ -71,10 +71,10 @@ fn announced_features_parse_then_are_rejected() {
         (
             with("element = \"beam2d\"", "element = \"plate\"")
                 .replace("elements = 16", "elements = [4, 2]")
-                .replace("integration = \"full\"", "integration = \"fbar\""),
+                .replace("integration = \"poisson_split\"", "integration = \"fbar\""),
             "body.integration",
         ),
-        (with("integration = \"full\"", "integration = \"sri\""), "body.integration"),
+        (with("integration = \"poisson_split\"", "integration = \"sri\""), "body.integration"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
         (
             with(
