@@ -13,11 +13,15 @@
 //! Kernel parameter layout (shared by generic and generated kernels):
 //! p = [l, width, then per layer k (bottom to top): y_bot_k, y_top_k, λ_k, μ_k], length 2 + 4L.
 //! Anisotropic SVK: per layer y_bot_k, y_top_k, C11, C12, C16, C22, C26, C66 (Voigt [E11, E22, 2E12]), 2 + 8L.
-//! A general (e.g. curved) reference, key geometry `general`: either layout followed by the element's reference
+//! Poisson split (`SvkAnisotropic`, `PoissonSplit`): per layer y_bot, y_top, D0 (3: the diagonal, Voigt order),
+//! Dv (6: its upper triangle), C = diag(D0) + Dv ([`material::poisson_split`](crate::material::poisson_split)),
+//! 2 + 11L; see [`Beam2dOptions`].
+//! A general (e.g. curved) reference, key geometry `general`: any layout followed by the element's reference
 //! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
 use super::{Derivative, Element, Shape, law_block};
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::material::{poisson_split, voigt_upper};
 use crate::model::{Layer, LayerMaterial, ReferenceLine, VectorMap};
 use crate::quadrature::GaussRule;
 
@@ -47,6 +51,32 @@ pub fn shape_dx(xi: f64, y: f64, l: f64) -> [f64; 6] {
     [a, 1.0 - 4.0 * xi + 3.0 * xi * xi, -y / l, -a, 3.0 * xi * xi - 2.0 * xi, y / l]
 }
 
+/// Integration of a Beam2D12 body ([`Integration`]).
+///
+/// `Full` is the plain continuum on 5 × 3 points per layer, exact for SVK, and it locks in bending when ν ≠ 0:
+/// r_y is constant through the thickness, so the thickness strain E22 cannot vary linearly with y as the
+/// transverse contraction of bending needs, and a bent layer is as stiff as C11 (plane stress E/(1 − ν²),
+/// plane strain E(1 − ν)/((1 + ν)(1 − 2ν)), where beam theory has E and E/(1 − ν²)). `PoissonSplit` is the
+/// remedy (ARCHITECTURE.md §9.3): C = diag(D0) + Dv with D0 = diag(1/S_ii), S = C⁻¹ (σ22 = σ12 = 0: the
+/// uniaxial modulus, E in plane stress and E/(1 − ν²) in plane strain), on the full rule; the Poisson coupling
+/// Dv on one point per layer and ξ station with the layer's weight, on the element's reference line y = 0 when the
+/// layers share r_y (a multi-layer element), at the layer's centre otherwise (one layer, a C0 column's layers). A
+/// strain state constant through the thickness (tension, thickness stretch, shear) sees D0 + Dv = C, as with
+/// `Full`; the part of the strain linear in y (bending) sees D0 only. With ν = 0 (a diagonal C) Dv = 0 and the
+/// split is `Full`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Beam2dOptions {
+    /// `Full` or `PoissonSplit` (SVK); `Full`, `Reduced`, `Sri` or `Fbar` (hyperelastic); `Reduced` (any law).
+    pub integration: Integration,
+}
+
+impl Default for Beam2dOptions {
+    /// `Full` at the model level; a scene's default is [`BodyKind::default_integration`](crate::problem::BodyKind::default_integration).
+    fn default() -> Self {
+        Beam2dOptions { integration: Integration::Full }
+    }
+}
+
 /// A Beam2D12 element of length `length` and out-of-plane width `width` (z); local point (ξ, y), y from the
 /// element's own reference line, layers stacked along y.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,20 +85,6 @@ pub struct Beam2d12 {
     pub length: f64,
     /// Out-of-plane width.
     pub width: f64,
-}
-
-/// Kernel choices of a Beam2D12 body: the integration (`full` by default; `reduced`, and `sri` / `fbar` for
-/// hyperelastic layers — no `poisson_split`, the planar law condenses ν).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Beam2dOptions {
-    /// The kernel's integration.
-    pub integration: Integration,
-}
-
-impl Default for Beam2dOptions {
-    fn default() -> Self {
-        Beam2dOptions { integration: Integration::Full }
-    }
 }
 
 impl Shape for Beam2d12 {
@@ -142,31 +158,41 @@ impl Element for Beam2d12 {
         for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
     }
 
-    /// Hyperelastic layers: their law ([`super::hyperelastic_kind`], plane strain) on the options' integration;
-    /// else anisotropic as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter
-    /// through their Voigt matrix), on `full` or `reduced`.
+    /// Hyperelastic layers: their law ([`super::hyperelastic_kind`], plane strain) on the options' integration
+    /// (not `poisson_split`, which splits an SVK stiffness). SVK: `PoissonSplit` is (SvkAnisotropic,
+    /// PoissonSplit) whatever the layers (the split always carries a D0/Dv block per layer); otherwise anisotropic
+    /// as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter through their Voigt
+    /// matrix), on `full` or `reduced`.
     fn kernel_kind(layers: &[Layer], options: &Beam2dOptions) -> Result<(MaterialKind, Integration), String> {
         if layers.iter().any(|l| matches!(l.material, LayerMaterial::Spatial(_))) {
             return Err("a beam2d layer takes a planar (3 × 3) stiffness".into());
         }
-        if options.integration == Integration::PoissonSplit {
-            return Err("beam2d has no poisson_split: its planar law condenses ν".into());
-        }
         if let Some(kind) = super::hyperelastic_kind(layers) {
+            if options.integration == Integration::PoissonSplit {
+                return Err(
+                    "poisson_split splits an SVK stiffness: hyperelastic layers take full, reduced, sri or fbar".into(),
+                );
+            }
             return kind.map(|m| (m, options.integration));
         }
         let planar = layers.iter().any(|l| matches!(l.material, LayerMaterial::Planar(_)));
         let svk = if planar { MaterialKind::SvkAnisotropic } else { MaterialKind::SvkIsotropic };
-        super::svk_kind(svk, options.integration)
+        match options.integration {
+            Integration::PoissonSplit => Ok((MaterialKind::SvkAnisotropic, Integration::PoissonSplit)),
+            other => super::svk_kind(svk, other),
+        }
     }
 
     fn material_blocks(
         layers: &[Layer],
         bounds: &[(f64, f64)],
-        _: &Beam2dOptions,
+        options: &Beam2dOptions,
         material: MaterialKind,
     ) -> Vec<(f64, f64, Vec<f64>)> {
-        let block = |l: &Layer| law_block(l, material, 2).unwrap_or_default();
+        let block = |l: &Layer| match options.integration {
+            Integration::PoissonSplit => split_block(&l.material.voigt3().unwrap_or([[f64::NAN; 3]; 3])),
+            _ => law_block(l, material, 2).unwrap_or_default(),
+        };
         layers.iter().zip(bounds).map(|(l, &(b, t))| (b, t, block(l))).collect()
     }
 
@@ -241,6 +267,30 @@ pub fn param_vector_anisotropic(l: f64, width: f64, layers: &[(f64, f64, [f64; 6
     for (yb, yt, c) in layers {
         p.extend_from_slice(&[*yb, *yt]);
         p.extend_from_slice(c);
+    }
+    p
+}
+
+/// Kernel parameters per layer for the Poisson split (`SvkAnisotropic`, `PoissonSplit`): y_bot, y_top, D0 (3),
+/// Dv (6).
+pub const LAYER_PARAMS_POISSON_SPLIT: usize = 11;
+
+/// The split material block [D0 diagonal (3), Dv upper triangle (6)] of a planar Voigt stiffness `c`
+/// ([`poisson_split`]); NaN entries if `c` is singular.
+pub fn split_block(c: &[[f64; 3]; 3]) -> Vec<f64> {
+    let (d0, dv) = poisson_split(c);
+    [d0.as_slice(), &voigt_upper(&dv)].concat()
+}
+
+/// Poisson-split kernel parameter vector p = [l, width, (y_bot, y_top, D0 (3), Dv (6)) per layer bottom to top]
+/// from each layer's planar stiffness `c` ([`split_block`]).
+pub fn param_vector_poisson_split(l: f64, width: f64, layers: &[(f64, f64, [[f64; 3]; 3])]) -> Vec<f64> {
+    let mut p = Vec::with_capacity(HEAD_PARAMS + LAYER_PARAMS_POISSON_SPLIT * layers.len());
+    p.push(l);
+    p.push(width);
+    for (yb, yt, c) in layers {
+        p.extend_from_slice(&[*yb, *yt]);
+        p.extend(split_block(c));
     }
     p
 }

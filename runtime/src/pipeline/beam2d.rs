@@ -8,6 +8,10 @@
 //! body from separate layer elements tied by constraint rows and eliminated (the explicit route, equal to
 //! round-off). Type 2 always uses separate layer elements. `body.radius` makes the reference line a circular arc
 //! ([`crate::model::ReferenceLine::Arc`]): material points are then (arc length, normal offset).
+//!
+//! `integration` (default `"poisson_split"`, [`crate::problem::BodyKind::default_integration`]): the Poisson
+//! split of [`Beam2dOptions`], which bends with E (plane stress) or E/(1 − ν²) (plane strain); `"full"` the plain
+//! continuum, which locks in bending when ν ≠ 0.
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, singular_ply};
 use crate::element::{Beam2d12, Beam2dOptions};

@@ -7,8 +7,8 @@
 mod beam2d;
 mod beam3d;
 mod deformation;
-pub mod memory;
 mod kernels;
+pub mod memory;
 mod modal;
 mod plate;
 mod results;

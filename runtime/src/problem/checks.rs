@@ -42,25 +42,6 @@ pub(crate) fn not_available(file: &str, key: &str, what: &str, available: &str) 
     value_error(file, key, format!("{what} is not available yet (available: {available})"))
 }
 
-/// `body.integration` named `name` is not available for a body of `element` (`spatial`: beam3d or plate).
-pub(crate) fn unavailable_integration(file: &str, name: &str, element: &str, spatial: bool) -> Error {
-    if spatial {
-        not_available(
-            file,
-            "body.integration",
-            &format!("integration {} for {element}", quoted(name)),
-            "\"full\", \"poisson_split\", \"reduced\", \"sri\", \"fbar\"",
-        )
-    } else {
-        not_available(
-            file,
-            "body.integration",
-            &format!("integration {} for {element}", quoted(name)),
-            "\"full\", \"reduced\", \"sri\", \"fbar\"",
-        )
-    }
-}
-
 /// `v` must be finite and > 0.
 pub(crate) fn positive(file: &str, key: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() && v > 0.0 {

@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 
 use super::checks::{
     bad_component, clip, count_in, finite, finite_vector, names, non_negative, not_available, num, point, positive,
-    quoted, unavailable_integration, value_error,
+    quoted, value_error,
 };
 use super::{
     Analysis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration, LayerElements, Load, Material,
@@ -251,9 +251,6 @@ fn integration(b: &Body, file: &str) -> Result<(), Error> {
     let first =
         |hyper: bool| b.layup.layers.iter().enumerate().find(|(_, l)| l.material.hyperelastic().is_some() == hyper);
     match integration {
-        Integration::PoissonSplit if b.kind == BodyKind::Beam2d => {
-            Err(unavailable_integration(file, integration.name(), b.kind.name(), false))
-        }
         Integration::PoissonSplit => match first(true) {
             Some((i, l)) => Err(value_error(
                 file,
@@ -276,7 +273,7 @@ fn integration(b: &Body, file: &str) -> Result<(), Error> {
                     quoted(integration.name()),
                     l.material.model_name(),
                     clip(&l.material.name),
-                    if b.kind == BodyKind::Beam2d { "" } else { ", or \"poisson_split\" for SVK layers only" }
+                    ", or \"poisson_split\" for SVK layers only"
                 ),
             )),
             None => Ok(()),

@@ -144,9 +144,9 @@ pub struct Body {
     /// `elements`: element count along x (beams), or `[nx, ny]` (plates).
     pub elements: Elements,
     /// `integration`: full | reduced | sri | fbar | poisson_split. `full` and `reduced` serve every law;
-    /// `poisson_split` SVK layers of beam3d and plate (with separate layer elements every layer element is its
-    /// own one-layer split); `sri` and `fbar` hyperelastic layers. When absent, the default (SVK: full for
-    /// beam2d, poisson_split otherwise; hyperelastic: full for beam2d, sri otherwise).
+    /// `poisson_split` SVK layers of every element (with separate layer elements every layer element is its own
+    /// one-layer split); `sri` and `fbar` hyperelastic layers. When absent, the default (SVK: poisson_split;
+    /// hyperelastic: full for beam2d, sri otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integration: Option<IntegrationKind>,
     /// `kernel`: auto | generated | generic (default auto: generated if the combination was generated).
