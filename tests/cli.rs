@@ -218,8 +218,11 @@ fn kernels_prints_the_catalogue_entry_a_scene_needs_and_whether_it_is_generated(
     assert!(out.status.success(), "exit {:?}; stderr:\n{stderr}", out.status.code());
     // Type 2 runs separate one-layer elements of the orthotropic plies' general stiffness: in the default catalogue.
     assert!(stdout.contains("(1 of 1 generated in this build)"), "stdout:\n{stdout}");
-    assert!(stdout.contains("# beam2d12-svk_aniso-full-L1-prismatic: generated in this build\n"), "stdout:\n{stdout}");
-    let entry = "[[kernel]]\nelement = \"beam2d12\"\nmaterial = \"svk_aniso\"\nintegration = \"full\"\n\
+    assert!(
+        stdout.contains("# beam2d12-svk_aniso-poisson_split-L1-prismatic: generated in this build\n"),
+        "stdout:\n{stdout}"
+    );
+    let entry = "[[kernel]]\nelement = \"beam2d12\"\nmaterial = \"svk_aniso\"\nintegration = \"poisson_split\"\n\
                  geometry = \"prismatic\"\nlayers = [1]\n";
     assert!(stdout.contains(entry), "the catalogue entry, pasteable: stdout:\n{stdout}");
 }
@@ -242,10 +245,14 @@ fn kernels_names_an_entry_this_build_did_not_generate() {
     assert!(out.status.success(), "exit {:?}; stderr:\n{stderr}", out.status.code());
     assert!(stdout.contains("(0 of 1 generated in this build)"), "stdout:\n{stdout}");
     assert!(
-        stdout.contains("# beam2d12-svk-full-L7-prismatic: not generated in this build: runs the generic kernel"),
+        stdout.contains(
+            "# beam2d12-svk_aniso-poisson_split-L7-prismatic: not generated in this build: runs the generic kernel"
+        ),
         "stdout:\n{stdout}"
     );
-    assert!(stdout.contains("material = \"svk\"\nintegration = \"full\"\ngeometry = \"prismatic\"\nlayers = [7]\n"));
+    assert!(stdout.contains(
+        "material = \"svk_aniso\"\nintegration = \"poisson_split\"\ngeometry = \"prismatic\"\nlayers = [7]\n"
+    ));
     // Every line is a TOML comment, a table header or a key: the output can be saved as a catalogue file.
     for line in stdout.lines().filter(|l| !l.is_empty()) {
         assert!(line.starts_with('#') || line == "[[kernel]]" || line.contains(" = "), "line {line:?}");

@@ -566,9 +566,30 @@ fn nearly_incompressible_bar_in_tension_through_the_problem_api() {
                     if !plane_strain && integration == Integration::Reduced {
                         // BE24's 2 × 1 × 1 rule has zero-energy (hourglass) modes that the point supports of
                         // this bar do not hold: the solve fails (a singular tangent, or Newton stalling in the
-                        // near-singular directions), and says so.
-                        let err = solve(&p).map(|_| ()).expect_err(&label).to_string();
-                        assert!(err.contains("singular") || err.contains("did not converge"), "{label}: {err}");
+                        // near-singular directions, or an hourglass folding an element inside out, caught by the
+                        // det F check of every accepted state), and says so.
+                        // Or, where Newton's residual reaches the round-off floor, the run returns flagged: the
+                        // diagnostics count the zero-energy modes and the notices call the result unreliable.
+                        match solve(&p) {
+                            Err(e) => {
+                                let err = e.to_string();
+                                assert!(
+                                    err.contains("singular")
+                                        || err.contains("did not converge")
+                                        || err.contains("inside out"),
+                                    "{label}: {err}"
+                                );
+                            }
+                            Ok(s) => {
+                                let zero = s.diagnostics().zero_energy_modes.as_ref().map_or(0, |z| z.count);
+                                assert!(zero > 0, "{label}: {:?}", s.diagnostics());
+                                assert!(
+                                    s.notices().iter().any(|n| n.contains("UNRELIABLE")),
+                                    "{label}: {:?}",
+                                    s.notices()
+                                );
+                            }
+                        }
                         continue;
                     }
                     let s = solve(&p).unwrap_or_else(|e| panic!("{label}: {e}"));

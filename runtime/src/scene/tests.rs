@@ -87,8 +87,8 @@ fn announced_features_parse_then_are_rejected() {
     for text in [
         with("element = \"beam2d\"", "element = \"plate\"")
             .replace("elements = 16", "elements = [4, 2]")
-            .replace("integration = \"full\"", "integration = \"fbar\""),
-        with("integration = \"full\"", "integration = \"sri\""),
+            .replace("integration = \"poisson_split\"", "integration = \"fbar\""),
+        with("integration = \"poisson_split\"", "integration = \"sri\""),
     ] {
         let (k, m) = failure(&text);
         assert_eq!(k, "body.integration", "{m}");
