@@ -49,12 +49,14 @@ pub enum Error {
         reason: String,
     },
     /// An accepted state has an element turned inside out (det F ≤ 0 at one of its points): a load that
-    /// compresses or shears the material through zero volume, which St. Venant–Kirchhoff allows.
+    /// compresses or shears the material through zero volume (St. Venant–Kirchhoff allows it; an hourglass mode
+    /// of a `reduced` element can fold any law).
     #[error(
         "element turned inside out at load factor {load_factor:.6}: det F = {det:.3e} ≤ 0 in {place}; the load \
-         compresses the material through zero volume, which the St. Venant–Kirchhoff law allows, so the result \
-         would be meaningless (reduce the load, check its magnitude and units, or use more load steps to find \
-         where it happens)"
+         compresses the material through zero volume (the St. Venant–Kirchhoff law allows it; an \
+         under-integrated element's hourglass mode can fold any law), so the result would be meaningless (reduce \
+         the load, check its magnitude and units, use more load steps to find where it happens, or `full` \
+         integration instead of `reduced`)"
     )]
     Inverted {
         /// Load factor (0..1) of the accepted state.
