@@ -33,6 +33,9 @@
 #![deny(missing_docs)]
 
 mod solution;
+/// `ancf sweep`: a scene over a grid of model choices, its table and charts (feature `sweep`).
+#[cfg(feature = "sweep")]
+pub mod sweep;
 
 pub use solution::{Solution, solve, solve_named};
 

@@ -2,7 +2,8 @@
 //!
 //! `ancf` runs the embedded default scene (scenes/cantilever.toml); `ancf run SCENE.toml [--json OUT.json]` runs a
 //! scene file; `ancf kernels SCENE.toml` prints the kernel catalogue entries the scene needs and whether this
-//! build generated each ([`kernels`]). Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
+//! build generated each ([`kernels`]); `ancf sweep SCENE.toml --out DIR` runs the scene over its `[sweep]` grid
+//! and `ancf sweep --merge DIR` joins shards ([`sweep_cmd`], docs/sweep.md). Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
 //! scene file itself: 2). The JSON file is written first and atomically, then the summary; a closed stdout ends
 //! the summary without an error, and no failure to write stdout or stderr panics.
 
@@ -19,6 +20,8 @@ use serde_json::Value;
 
 mod kernels;
 mod output;
+#[cfg(feature = "sweep")]
+mod sweep_cmd;
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
 const DEFAULT_NAME: &str = "<embedded default: scenes/cantilever.toml>";
@@ -45,6 +48,26 @@ enum Command {
         /// Scene file (TOML).
         scene: PathBuf,
     },
+    /// Run a scene over the grid of model choices of its [sweep] table: DIR/sweep.csv, DIR/stability.svg,
+    /// DIR/pareto.svg (docs/sweep.md).
+    #[cfg(feature = "sweep")]
+    Sweep {
+        /// Scene file (TOML) with a [sweep] table.
+        #[arg(required_unless_present = "merge", conflicts_with = "merge")]
+        scene: Option<PathBuf>,
+        /// Directory for the table and the charts (created if missing).
+        #[arg(long, value_name = "DIR", required_unless_present = "merge", conflicts_with = "merge")]
+        out: Option<PathBuf>,
+        /// Solves per grid point; time_s is the best of them.
+        #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        repeats: u64,
+        /// Run only the points whose index ≡ I (mod N), 0 ≤ I < N, into DIR/sweep.shard-I-of-N.csv.
+        #[arg(long, value_name = "I/N", conflicts_with = "merge")]
+        shard: Option<laminate_ancf::sweep::Shard>,
+        /// Join the shard files of DIR into DIR/sweep.csv and draw the charts.
+        #[arg(long, value_name = "DIR")]
+        merge: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -62,6 +85,15 @@ fn main() -> ExitCode {
         None => (None, None),
         Some(Command::Run { scene, json }) => (Some(scene), json),
         Some(Command::Kernels { scene }) => return kernels::run(&scene),
+        #[cfg(feature = "sweep")]
+        Some(Command::Sweep { scene, out, repeats, shard, merge }) => {
+            return match (merge, scene, out) {
+                (Some(dir), _, _) => sweep_cmd::merge(&dir),
+                (None, Some(scene), Some(out)) => sweep_cmd::run(&scene, &out, repeats as usize, shard),
+                // clap requires both without --merge
+                (None, _, _) => ExitCode::from(2),
+            };
+        }
     };
     if let (Some(scene), Some(out)) = (&scene_path, &json)
         && output::same_file(scene, out)

@@ -9,6 +9,7 @@ mod boundary;
 mod load;
 mod lower;
 mod schema;
+mod sweep;
 mod values;
 
 pub use boundary::{BOUNDARY_TOLERANCE, parse_boundary};
@@ -18,6 +19,7 @@ pub use schema::{
     Analysis, AnalysisKind, Body, Connection, Continuity, ElementType, IntegrationKind, KernelChoice, Layer,
     LayerElements, LayerSupports, Load, LoadKind, Material, MaterialModel, Plane, Probe, Scene, Support, SupportKind,
 };
+pub use sweep::{Sweep, SweepReference};
 pub use values::{Constants, Elements, LoadAt};
 
 pub use crate::problem::{Boundary, INSIDE_TOLERANCE, MAX_COUNT, Problem};

@@ -62,6 +62,9 @@ pub struct Scene {
     /// `[[probes]]`: material points whose displacement is reported (default: none).
     #[serde(default)]
     pub probes: Vec<Probe>,
+    /// `[sweep]`: the grid of model choices of `ancf sweep` (read there; [`lower`](super::lower) ignores it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<super::sweep::Sweep>,
 }
 
 /// `[analysis]`.
