@@ -263,6 +263,9 @@ fn pareto_front_is_the_set_no_point_beats() {
     // (time, error): the third is beaten by the second in both; ties in time keep the smaller error
     let points = [(1.0, 1e-2), (2.0, 1e-3), (3.0, 2e-3), (4.0, 1e-4), (4.0, 1e-5)];
     assert_eq!(pareto::front(&points), [0, 1, 4]);
+    // the same error up to round-off, slower: not on the front
+    let points = [(1.0, 1e-2), (2.0, 1e-2 * (1.0 - 1e-13)), (3.0, 1e-3)];
+    assert_eq!(pareto::front(&points), [0, 2]);
 }
 
 #[test]

@@ -16,6 +16,9 @@ pub const POINT: RGBColor = RGBColor(0x1F, 0x77, 0xB4);
 /// Colour of the front (line and rings).
 pub const FRONT: RGBColor = RGBColor(0xD6, 0x27, 0x28);
 
+/// Relative difference below which two errors are the same (round-off between equivalent kernels).
+pub const SAME_ERROR: f64 = 1e-9;
+
 /// The rows drawn: converged, with a positive finite error and time.
 pub fn drawn(rows: &[Row]) -> Vec<&Row> {
     rows.iter()
@@ -25,14 +28,16 @@ pub fn drawn(rows: &[Row]) -> Vec<&Row> {
 }
 
 /// The Pareto front of `points` (time, error): sorted by time, each point whose error is below every faster
-/// point's (ties in time: the smaller error).
+/// point's (ties in time: the smaller error). Errors within [`SAME_ERROR`] of each other count as equal, so a
+/// slower point with the same answer up to round-off (the generic kernel next to the generated one) is not on
+/// the front.
 pub fn front(points: &[(f64, f64)]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0).then(points[a].1.total_cmp(&points[b].1)));
     let mut best = f64::INFINITY;
     let mut out = Vec::new();
     for i in order {
-        if points[i].1 < best {
+        if points[i].1 < best * (1.0 - SAME_ERROR) {
             best = points[i].1;
             out.push(i);
         }
