@@ -16,8 +16,10 @@ pub fn columns(grid: &Grid) -> Columns {
 
 /// Solves point `index` of `grid` `repeats` times (at least once; a failed first solve is not repeated) and
 /// returns its row without `error` (filled by the reference, [`super::Reference::apply`]). `time_s` is the
-/// best of the repeats' `wall_time_s` (model build to converged state); the results themselves are the
-/// first solve's (every repeat gives bit-identical numbers).
+/// best of the repeats' static solve time (the report's `timing.total_s`: Newton with load stepping — kernels,
+/// assembly, factorisations — without the model build and the diagnostics, which are this program's checks,
+/// not the model's cost); the results themselves are the first solve's (every repeat gives bit-identical
+/// numbers).
 pub fn run_point(grid: &Grid, columns: &Columns, index: usize, repeats: usize) -> Row {
     let choices = grid.choices(index);
     let mut row = Row {
@@ -51,10 +53,10 @@ pub fn run_point(grid: &Grid, columns: &Columns, index: usize, repeats: usize) -
             return row;
         }
     };
-    let mut best = solution.report().wall_time_s;
+    let mut best = solution.report().timing.total_s;
     for _ in 1..repeats {
         if let Ok(again) = solve_named(&problem, grid.file()) {
-            best = best.min(again.report().wall_time_s);
+            best = best.min(again.report().timing.total_s);
         }
     }
     let report = solution.report();

@@ -97,7 +97,7 @@ pub struct Row {
     pub dofs: Option<usize>,
     /// Newton iterations over all load steps.
     pub newton_iterations: Option<usize>,
-    /// Best wall time of the solve over the repeats (model build to converged state), s.
+    /// Best wall time of the static solve over the repeats (`timing.total_s`), s.
     pub time_s: Option<f64>,
     /// Threads the element assembly used.
     pub threads: Option<usize>,
