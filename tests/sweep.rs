@@ -1,6 +1,7 @@
 //! `ancf sweep`: the table's columns and rows verbatim on a small grid, a point the program refuses kept as a
 //! failed row with its message, the `error` column against the hand-computed relative error, shards + merge
-//! equal to the whole run, the charts parsed as XML with their markers counted, bad `[sweep]` values named,
+//! equal to the whole run, the charts parsed as XML with their markers counted, hourglass points flagged, bad
+//! `[sweep]` values named,
 //! and `ancf run` ignoring the table. No timing assertions (`time_s` is only checked to be present).
 
 use std::path::{Path, PathBuf};
@@ -322,4 +323,74 @@ fn run_accepts_and_ignores_the_sweep_table() {
         probes.push(j["probes"].clone());
     }
     assert_eq!(probes[0], probes[1]);
+}
+
+/// A BE24 bar on `reduced` integration (hourglass modes: zero-energy modes at the reference state) next to
+/// `full`: the reduced points converge but are `flagged` with the UNRELIABLE notice in `message`, drawn amber on
+/// the map and left off the Pareto chart.
+#[test]
+fn hourglass_points_are_flagged_and_kept_off_the_pareto_chart() {
+    let dir = temp_dir("flagged");
+    let scene = r#"
+[analysis]
+kind = "static"
+load_steps = 1
+
+[body]
+element = "beam3d"
+length = 1.0
+width = 0.1
+elements = 1
+
+[[body.layers]]
+thickness = 0.1
+material = "steel"
+
+[materials.steel]
+model = "svk"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.3
+density = 0.0
+
+[[supports]]
+at = "x=0"
+kind = "clamped"
+
+[[loads]]
+kind = "point"
+at = [1.0, 0.0, 0.0]
+force = [1000.0, 0.0, 0.0]
+
+[[probes]]
+name = "tip"
+at = [1.0, 0.0, 0.0]
+
+[sweep]
+elements = [1, 2]
+integration = ["reduced", "full"]
+
+[sweep.reference]
+probe = "tip"
+displacement = [5.0e-7, 0.0, 0.0]
+"#;
+    std::fs::write(dir.join("s.toml"), scene).expect("write scene");
+    ok(&ancf(&["sweep", "s.toml", "--out", "out", "--repeats", "1"], &dir));
+    let (header, rows) = table(&dir.join("out/sweep.csv"));
+    let (status, zero, message) = (col(&header, "status"), col(&header, "zero_energy_modes"), col(&header, "message"));
+    for r in &rows {
+        if r[3] == "reduced" {
+            assert_eq!(r[status], "flagged", "{r:?}");
+            assert!(r[zero].parse::<usize>().is_ok_and(|z| z > 0), "{r:?}");
+            assert!(r[message].starts_with("UNRELIABLE"), "{r:?}");
+        } else {
+            assert_eq!((r[status].as_str(), r[zero].as_str(), r[message].as_str()), ("converged", "0", ""));
+        }
+    }
+    let map = std::fs::read_to_string(dir.join("out/stability.svg")).expect("map");
+    let amber = elements(&map, "rect").iter().filter(|r| attr(r, "fill") == "#FFE082").count();
+    assert_eq!(amber, 2);
+    let chart = std::fs::read_to_string(dir.join("out/pareto.svg")).expect("chart");
+    let dots = elements(&chart, "circle").iter().filter(|c| attr(c, "fill") == "#1F77B4").count();
+    assert_eq!(dots, 2, "only the two converged points are drawn");
+    assert!(!chart.contains("reduced"));
 }
