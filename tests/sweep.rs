@@ -1,8 +1,8 @@
 //! `ancf sweep`: the table's columns and rows verbatim on a small grid, a point the program refuses kept as a
 //! failed row with its message, the `error` column against the hand-computed relative error, shards + merge
 //! equal to the whole run, the charts parsed as XML with their markers counted, hourglass points flagged, bad
-//! `[sweep]` values named,
-//! and `ancf run` ignoring the table. No timing assertions (`time_s` is only checked to be present).
+//! `[sweep]` values named, and `ancf run` ignoring the table. No timing assertions (`time_s` is only checked
+//! to be present).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
