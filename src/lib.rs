@@ -38,8 +38,8 @@ pub use solution::{Solution, solve, solve_named};
 
 pub use ancf_runtime::problem::{
     Analysis, AnalysisKind, Axis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration,
-    KernelChoice, Layer, LayerElements, Layup, Load, Material, MaterialLaw, Plane, Probe, Problem, Support, SupportAt,
-    SupportKind, SupportLayers,
+    KernelChoice, Layer, LayerElements, Layup, Load, Material, MaterialLaw, Output, Plane, Probe, Problem, Support,
+    SupportAt, SupportKind, SupportLayers,
 };
 pub use ancf_runtime::report::{
     ConstraintCounts, Diagnostics, KernelUsed, ModalResult, ModeResult, ProbeResult, Report,
@@ -54,6 +54,8 @@ pub use ancf_runtime::report;
 /// Scene files: the TOML schema, [`scene::load_file`] / [`scene::load_str`] into a [`Problem`], and the one
 /// lowering step [`scene::lower`].
 pub use ancf_runtime::scene;
+/// VTK output ([`Solution::write_vtk`]): the visualisation mesh, the sampled states and the writer.
+pub use ancf_runtime::vtk;
 
 /// The whole runtime crate (models, kernels, constraint elimination, solvers) for programs that build models
 /// by hand; not part of the curated API.

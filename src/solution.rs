@@ -1,8 +1,11 @@
 //! Solving a [`Problem`]: [`solve`] and the [`Solution`] it returns.
 
-use ancf_runtime::problem::{Body, BodyKind, CODE_SOURCE, Elements, Problem};
+use std::path::Path;
+
+use ancf_runtime::problem::{AnalysisKind, Body, BodyKind, CODE_SOURCE, Elements, Problem};
 use ancf_runtime::report::{Diagnostics, ModalResult, ProbeResult, Report};
 use ancf_runtime::solver::SolveTiming;
+use ancf_runtime::vtk::{VtkFiles, VtkWriter};
 use ancf_runtime::{DisplacementField, Error, SolvedState};
 
 /// Validates and solves `problem` (built in code, or read from a scene with [`crate::scene::load_str`] /
@@ -34,7 +37,17 @@ pub fn solve_named(problem: &Problem, source: &str) -> Result<Solution, Error> {
     let (report, SolvedState { coordinates, reference, field, mode_shapes }) =
         ancf_runtime::run_with_state(problem, source)?;
     let zeros = vec![0.0; coordinates.len()];
-    Ok(Solution { report, body: problem.body.clone(), coordinates, reference, field, zeros, mode_shapes })
+    Ok(Solution {
+        report,
+        body: problem.body.clone(),
+        analysis: problem.analysis.kind,
+        source: source.to_owned(),
+        coordinates,
+        reference,
+        field,
+        zeros,
+        mode_shapes,
+    })
 }
 
 /// The result of [`solve`]: the [`Report`] (probe results, counts, timing, notices) and the full nodal state,
@@ -46,6 +59,8 @@ pub fn solve_named(problem: &Problem, source: &str) -> Result<Solution, Error> {
 pub struct Solution {
     report: Report,
     body: Body,
+    analysis: AnalysisKind,
+    source: String,
     coordinates: Vec<f64>,
     reference: Vec<f64>,
     field: DisplacementField,
@@ -121,6 +136,48 @@ impl Solution {
             let shifted: Vec<f64> = self.reference.iter().zip(shape).map(|(a, b)| a + b).collect();
             (self.field)(&shifted, at)
         }))
+    }
+
+    /// Writes the solution as VTK files into the directory `dir` (created if missing) for ParaView: a static
+    /// analysis as `static.pvd` with the reference state (timestep 0) and the solved state (timestep 1), a modal
+    /// one as `modal.pvd` with one dataset per mode (timestep = mode number, the shape scaled so that its largest
+    /// displacement is [`ancf_runtime::vtk::MODE_AMPLITUDE`] × the body's size). Every layer is its own cells
+    /// with cell data `layer`, `element` and the Green–Lagrange strain at the cell centre; point data
+    /// `displacement` (docs/output.md). Errors name `output.vtk` and the path (a file in the way, a directory
+    /// that cannot be written). [`solve`] itself never writes files; `ancf run` does when the scene has
+    /// `[output] vtk = "DIR"`.
+    ///
+    /// ```
+    /// use laminate_ancf::{Boundary, Material, Problem, solve};
+    ///
+    /// let steel = Material::svk("steel", 2.0e11, 0.3, 7800.0);
+    /// let problem = Problem::beam2d(1.0, 0.02, 4)
+    ///     .layer(0.01, steel.clone())
+    ///     .layer(0.01, steel)
+    ///     .clamp(Boundary::XStart)
+    ///     .point_load([1.0, 0.0], [0.0, -10.0]);
+    /// let solution = solve(&problem)?;
+    /// let dir = std::env::temp_dir().join(format!("ancf-doc-vtk-{}", std::process::id()));
+    /// let files = solution.write_vtk(&dir)?;
+    /// assert_eq!(files.collection, dir.join("static.pvd"));
+    /// assert_eq!(files.datasets, [dir.join("static_0000.vtu"), dir.join("static_0001.vtu")]);
+    /// // 2 layers × 4 elements × 4 sub-cells, one quad each through a layer's thickness
+    /// let text = std::fs::read_to_string(&files.datasets[1]).expect("written");
+    /// assert!(text.contains("NumberOfPoints=\"68\" NumberOfCells=\"32\""));
+    /// # std::fs::remove_dir_all(&dir).ok();
+    /// # Ok::<(), laminate_ancf::Error>(())
+    /// ```
+    pub fn write_vtk(&self, dir: impl AsRef<Path>) -> Result<VtkFiles, Error> {
+        let writer = VtkWriter::new(&self.body, self.field.clone(), self.reference.len(), &self.source);
+        let frequencies = self.frequencies_hz();
+        writer.write_run(
+            dir.as_ref(),
+            self.analysis,
+            &self.reference,
+            &self.coordinates,
+            &self.mode_shapes,
+            &frequencies,
+        )
     }
 
     /// Raw nodal coordinates e of the solved state (every layer's nodes; see [`Report::raw_coordinates`]).

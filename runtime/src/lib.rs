@@ -16,6 +16,7 @@ pub mod quadrature;
 pub mod report;
 pub mod scene;
 pub mod solver;
+pub mod vtk;
 
 pub use error::Error;
 pub use pipeline::{DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_state};

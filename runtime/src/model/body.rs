@@ -931,6 +931,7 @@ impl Body<crate::element::Plate48> {
 
 #[path = "deformation.rs"]
 mod deformation;
+pub(crate) use deformation::deformation_at;
 pub use deformation::{Deformation, PointPlace};
 
 #[cfg(test)]

@@ -18,6 +18,7 @@ pub mod ties;
 
 pub use crate::element::Derivative;
 pub use assembly::{ReducedModel, raw_internal_force};
+pub(crate) use body::deformation_at;
 pub use body::{Body, Deformation, Edge, PointPlace, Support};
 pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap, law_groups};
 pub use mass::reduced_mass;

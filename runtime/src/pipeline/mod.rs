@@ -339,9 +339,30 @@ pub fn run(problem: &Problem, source: &str) -> Result<Report> {
     run_with_state(problem, source).map(|(report, _)| report)
 }
 
-/// [`run`] under the name the command line and the tests use for scenes.
+/// [`run`] under the name the command line and the tests use for scenes, also writing the files the problem's
+/// `[output]` asks for (`vtk`: [`crate::vtk`]; its directory is checked before the solve starts, and the
+/// report's notices name the collection written).
 pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
-    run(problem, file)
+    let Some(dir) = &problem.output.vtk else { return run(problem, file) };
+    problem.validate_in(file)?;
+    crate::vtk::prepare_directory(dir, file)?;
+    let (mut report, state) = run_with_state(problem, file)?;
+    let writer = crate::vtk::VtkWriter::new(&problem.body, state.field.clone(), state.reference.len(), file);
+    let frequencies = report.modal.as_ref().map(|m| m.frequencies_hz()).unwrap_or_default();
+    let files = writer.write_run(
+        dir,
+        problem.analysis.kind,
+        &state.reference,
+        &state.coordinates,
+        &state.mode_shapes,
+        &frequencies,
+    )?;
+    report.notices.push(format!(
+        "VTK output: {} ({} datasets; open the .pvd in ParaView)",
+        files.collection.display(),
+        files.datasets.len()
+    ));
+    Ok(report)
 }
 
 /// [`run`], also handing back the solved state and the displacement field of any material point.

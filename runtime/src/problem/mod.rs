@@ -14,6 +14,7 @@ mod build;
 pub(crate) mod checks;
 mod layup;
 mod load;
+mod output;
 mod probe;
 pub(crate) mod sanity;
 mod support;
@@ -23,6 +24,7 @@ pub use analysis::{Analysis, AnalysisKind, MAX_MODES};
 pub use body::{Body, BodyKind, Elements, LayerElements};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
+pub use output::Output;
 pub use probe::{Probe, ProbeQuantity};
 pub use support::{Axis, Boundary, Support, SupportAt, SupportKind};
 pub(crate) use validate::material as validate_material;
@@ -36,7 +38,7 @@ pub use crate::model::{Connection, Continuity, SupportLayers};
 pub const CODE_SOURCE: &str = "<problem>";
 
 /// A whole problem: one laminated body, its supports and loads, the material points to report, and what to
-/// compute. The typed form of a scene file (`[body]`, `[[supports]]`, `[[loads]]`, `[[probes]]`, `[analysis]`;
+/// compute. The typed form of a scene file (`[body]`, `[[supports]]`, `[[loads]]`, `[[probes]]`, `[analysis]`, `[output]`;
 /// the scene's `[materials.NAME]` tables are inlined into the layers that name them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
@@ -50,12 +52,21 @@ pub struct Problem {
     pub probes: Vec<Probe>,
     /// `[analysis]`: what to compute and how (default: [`Analysis::default`]).
     pub analysis: Analysis,
+    /// `[output]`: files to write besides the report (default: none).
+    pub output: Output,
 }
 
 impl Problem {
     /// A problem on `body` with no supports, loads or probes and the default analysis (static, 10 load steps).
     pub fn new(body: Body) -> Self {
-        Problem { body, supports: Vec::new(), loads: Vec::new(), probes: Vec::new(), analysis: Analysis::default() }
+        Problem {
+            body,
+            supports: Vec::new(),
+            loads: Vec::new(),
+            probes: Vec::new(),
+            analysis: Analysis::default(),
+            output: Output::default(),
+        }
     }
 
     /// Checks the problem (see the module documentation); errors are [`crate::Error::SceneValue`] naming the scene

@@ -23,11 +23,18 @@ pub fn load_str(text: &str, file: &str) -> Result<Problem, Error> {
     lower(&parse_str(text, file)?, file)
 }
 
-/// Reads, parses and lowers a scene file (see [`load_str`]); the path as given names it in errors.
+/// Reads, parses and lowers a scene file (see [`load_str`]); the path as given names it in errors. A relative
+/// `output.vtk` is taken relative to the scene file's directory.
 pub fn load_file(path: &Path) -> Result<Problem, Error> {
     let text =
         std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
-    load_str(&text, &path.display().to_string())
+    let mut problem = load_str(&text, &path.display().to_string())?;
+    if let (Some(dir), Some(scene_dir)) = (&problem.output.vtk, path.parent())
+        && dir.is_relative()
+    {
+        problem.output.vtk = Some(scene_dir.join(dir));
+    }
+    Ok(problem)
 }
 
 /// Widest part of the offending line echoed under a syntax error, in characters (a longer line is shown as a

@@ -39,7 +39,8 @@ pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
         .map(|(i, l)| load(l, &format!("loads[{i}]"), &scene.body, file))
         .collect::<Result<_, _>>()?;
     let probes = scene.probes.iter().enumerate().map(|(i, p)| probe(p, i, file)).collect::<Result<_, _>>()?;
-    let problem = Problem { body, supports, loads, probes, analysis };
+    let output = output(scene.output.as_ref(), file)?;
+    let problem = Problem { body, supports, loads, probes, analysis, output };
     problem.validate_in(file)?;
     // Tables no layer names are checked too (the problem holds only the materials its layers use).
     for m in materials.values() {
@@ -372,4 +373,18 @@ fn load(l: &schema::Load, key: &str, body: &schema::Body, file: &str) -> Result<
             Err(value_error(file, &format!("{key}.at"), "a moment acts on a cross-section: at = \"x=0\" or \"x=L\""))
         }
     }
+}
+
+/// `[output]`: `vtk` must name a directory (a non-empty path); whether it can be written is checked when the
+/// run starts ([`crate::vtk::prepare_directory`]).
+fn output(output: Option<&schema::Output>, file: &str) -> Result<problem::Output, Error> {
+    let Some(output) = output else { return Ok(problem::Output::default()) };
+    let vtk = match output.vtk.as_deref() {
+        None => None,
+        Some(dir) if dir.trim().is_empty() => {
+            return Err(value_error(file, "output.vtk", "an empty path: name a directory to write the VTK files into"));
+        }
+        Some(dir) => Some(std::path::PathBuf::from(dir)),
+    };
+    Ok(problem::Output { vtk })
 }

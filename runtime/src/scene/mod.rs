@@ -16,7 +16,8 @@ pub use load::{load_file, load_str, parse_str};
 pub use lower::lower;
 pub use schema::{
     Analysis, AnalysisKind, Body, Connection, Continuity, ElementType, IntegrationKind, KernelChoice, Layer,
-    LayerElements, LayerSupports, Load, LoadKind, Material, MaterialModel, Plane, Probe, Scene, Support, SupportKind,
+    LayerElements, LayerSupports, Load, LoadKind, Material, MaterialModel, Output, Plane, Probe, Scene, Support,
+    SupportKind,
 };
 pub use values::{Constants, Elements, LoadAt};
 

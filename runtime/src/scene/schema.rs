@@ -62,6 +62,19 @@ pub struct Scene {
     /// `[[probes]]`: material points whose displacement is reported (default: none).
     #[serde(default)]
     pub probes: Vec<Probe>,
+    /// `[output]`: files to write besides the report (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<Output>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// `vtk`: a directory to write `.vtu` datasets and a `.pvd` collection into (relative to the scene file's
+    /// directory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtk: Option<String>,
 }
 
 /// `[analysis]`.
