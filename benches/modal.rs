@@ -1,6 +1,7 @@
 //! Modal solve time against DOF count, dense vs shift-invert subspace iteration (`solver/modal.rs`): a square
-//! 1 m × 1 m, 2 mm carbon/epoxy [0] plate (Plate48) clamped along x = 0, n × n elements for growing n; K_r at the
-//! reference state and M_r = TᵀMT are assembled once, then `lowest_modes` computes the 6 lowest modes with the
+//! 1 m × 1 m, 2 mm carbon/epoxy [0] plate (Plate48) clamped along x = 0, n × n elements for growing n, and a
+//! 1 m steel beam2d cantilever (h = 10 mm) of 8n elements; K_r at the reference state and M_r = TᵀMT are
+//! assembled once, then `lowest_modes` computes the 6 lowest modes with the
 //! dense method (`dense_limit = usize::MAX`) and with the subspace iteration (`dense_limit = 0`), faer
 //! single-threaded (as the CLI runs it). The crossover sets `ModalOptions::dense_limit` (README, "Modal
 //! analysis"). `cargo bench --bench modal` (a few minutes); `ANCF_MODAL_SIZES=4,6,8` picks the meshes.
@@ -11,7 +12,7 @@ use std::sync::Arc;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::sparse::SparseColMat;
 use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
-use laminate_ancf::runtime::element::{Plate48, PlateIntegration};
+use laminate_ancf::runtime::element::{Beam2d12, Plate48, PlateIntegration};
 use laminate_ancf::runtime::kernel::generated::find;
 use laminate_ancf::runtime::kernel::{ElementKernel, generic};
 use laminate_ancf::runtime::material::OrthotropicPly;
@@ -47,12 +48,37 @@ fn matrices(n: usize) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
     };
     let mut mesh = Body::new(laminate, kernel).expect("valid plate");
     mesh.support(Edge::XStart, Support::Clamped, "clamp");
-    let model = &mesh.model;
+    reduce(&mesh.model, &mesh.mass_matrices())
+}
+
+/// K_r and M_r of a clamped steel beam2d cantilever of `n` elements (1 m, h = 10 mm, ν = 0).
+fn beam(n: usize) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
+    let layer = Layer {
+        thickness: 0.01,
+        material: LayerMaterial::Isotropic { lambda: 0.0, mu: 1.035e11 },
+        density: 7800.0,
+        shear_correction: 1.0,
+    };
+    let laminate = Laminate::<Beam2d12>::new(1.0, 0.02, [n, 1], vec![layer], Layout::MultiLayerElement);
+    let key = laminate.kernel_key().expect("a beam key");
+    let kernel: Arc<dyn ElementKernel> = match find(&key) {
+        Some(entry) => Arc::new(entry),
+        None => generic(key).expect("a generic beam kernel"),
+    };
+    let mut mesh = Body::new(laminate, kernel).expect("valid beam");
+    mesh.support(Edge::XStart, Support::Clamped, "clamp");
+    reduce(&mesh.model, &mesh.mass_matrices())
+}
+
+/// K_r at the reference state and M_r of a model with element mass blocks `mass`.
+fn reduce(
+    model: &laminate_ancf::runtime::model::Model,
+    mass: &[(Vec<usize>, Vec<f64>)],
+) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
     let reduced = ReducedModel::new(model, &reduction);
     let k = reduced.evaluate(&reduced.reference_q(), true).expect("finite reference").1.expect("a tangent");
-    let m = reduced_mass(&mesh.mass_matrices(), &reduction).expect("mass");
-    (k, m)
+    (k, reduced_mass(mass, &reduction).expect("mass"))
 }
 
 fn sizes() -> Vec<usize> {
@@ -67,19 +93,21 @@ fn modal(c: &mut Criterion) {
     let mut group = c.benchmark_group("modal_6_modes");
     group.sample_size(10);
     for n in sizes() {
-        let (k, m) = matrices(n);
-        let dofs = k.nrows();
-        for (name, limit) in [("dense", usize::MAX), ("subspace", 0)] {
-            let options = ModalOptions { modes: 6, dense_limit: limit, ..ModalOptions::default() };
-            let first = lowest_modes(&k, &m, &options).expect("modes");
-            eprintln!(
-                "{n}x{n} plate, {dofs} dofs, {name}: f1 = {:.4} Hz ({})",
-                first.frequencies_hz()[0],
-                first.method.name()
-            );
-            group.bench_with_input(BenchmarkId::new(name, dofs), &options, |b, options| {
-                b.iter(|| black_box(lowest_modes(&k, &m, options).expect("modes")))
-            });
+        for (case, (k, m)) in [(format!("plate {n}x{n}"), matrices(n)), (format!("beam {}", 8 * n), beam(8 * n))] {
+            let dofs = k.nrows();
+            let body = case.split(' ').next().unwrap_or_default().to_owned();
+            for (name, limit) in [("dense", usize::MAX), ("subspace", 0)] {
+                let options = ModalOptions { modes: 6, dense_limit: limit, ..ModalOptions::default() };
+                let first = lowest_modes(&k, &m, &options).expect("modes");
+                eprintln!(
+                    "{case}, {dofs} dofs, {name}: f1 = {:.4} Hz ({})",
+                    first.frequencies_hz()[0],
+                    first.method.name()
+                );
+                group.bench_with_input(BenchmarkId::new(format!("{body}/{name}"), dofs), &options, |b, options| {
+                    b.iter(|| black_box(lowest_modes(&k, &m, options).expect("modes")))
+                });
+            }
         }
     }
     group.finish();

@@ -41,7 +41,7 @@ pub struct ModalOptions {
 
 impl Default for ModalOptions {
     fn default() -> Self {
-        ModalOptions { modes: 6, dense_limit: 800, tolerance: 1e-12, max_iterations: 200, zero_tolerance: 1e-10 }
+        ModalOptions { modes: 6, dense_limit: 200, tolerance: 1e-12, max_iterations: 200, zero_tolerance: 1e-10 }
     }
 }
 
