@@ -65,6 +65,19 @@ pub struct Scene {
     /// `[sweep]`: the grid of model choices of `ancf sweep` (read there; [`lower`](super::lower) ignores it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<super::sweep::Sweep>,
+    /// `[output]`: files to write besides the report (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<Output>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// `vtk`: a directory to write `.vtu` datasets and a `.pvd` collection into (relative to the scene file's
+    /// directory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtk: Option<String>,
 }
 
 /// `[analysis]`.
