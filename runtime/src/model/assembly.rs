@@ -19,7 +19,7 @@
 
 use std::time::Instant;
 
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 
 use super::Model;
 use super::colouring::colour_elements;
@@ -30,8 +30,11 @@ use crate::error::Error;
 const BATCH_VALUES: usize = 32 * 1024;
 /// At least this many elements per batch, so the clock reads stay negligible for large elements.
 const MIN_BATCH: usize = 16;
-/// At least this many elements per thread of a colour group (a thread costs ~20 µs to start).
-const MIN_PER_THREAD: usize = 16;
+/// Work Σ n_e² (n_e the element's coordinates) a thread of a colour group must get before the group is split:
+/// starting a thread costs ~20–50 µs, an element's force + Jacobian 3–15 ns per Jacobian entry (Beam2D12
+/// 0.5–1 µs at n_e = 12, Plate48 20–40 µs at 48). 60 000 is ≥ 0.2 ms of kernel work per thread: a 64-element
+/// beam (groups of 32 × 144) stays on one thread, a plate's groups (256 × 2 304) are split.
+const WORK_PER_THREAD: usize = 60_000;
 
 /// How an element's local coordinates map to its reduced dofs.
 enum LocalMap {
@@ -53,6 +56,7 @@ struct ElementMap {
 }
 
 /// Scratch of the dense T_e products, sized for the largest element (reused: no allocation per element).
+#[derive(Default)]
 struct Scratch {
     w: Vec<f64>,
     fr: Vec<f64>,
@@ -61,10 +65,39 @@ struct Scratch {
 
 /// Element inputs and results of one batch: slot `s` holds coordinates at `e[s·n..]`, forces at `f[s·n..]` and
 /// the Jacobian at `k[s·n²..]`, n the largest element size.
+#[derive(Default)]
 struct Batch {
     e: Vec<f64>,
     f: Vec<f64>,
     k: Vec<f64>,
+}
+
+/// One thread's batch and scratch, kept between assemblies.
+#[derive(Default)]
+struct ShareBuffers {
+    batch: Batch,
+    scratch: Scratch,
+}
+
+/// The buffers of [`ReducedModel::evaluate_into`], reused across Newton iterations and load steps: raw
+/// coordinates, Q_r, the values of K_r and each thread's batch. Get them from [`ReducedModel::buffers`].
+pub struct AssemblyBuffers {
+    e_raw: Vec<f64>,
+    force: Vec<f64>,
+    values: Vec<f64>,
+    shares: Vec<ShareBuffers>,
+}
+
+impl AssemblyBuffers {
+    /// Q_r = Tᵀ Q(e(q)) of the last evaluation.
+    pub fn force(&self) -> &[f64] {
+        &self.force
+    }
+
+    /// The values of K_r of the last evaluation with a tangent, in the pattern's order (empty otherwise).
+    pub fn tangent_values(&self) -> &[f64] {
+        &self.values
+    }
 }
 
 /// A [`Model`] seen through a [`Reduction`]: the static problem in independent coordinates q.
@@ -79,8 +112,12 @@ pub struct ReducedModel<'a> {
     max_m: usize,
     /// Element indices in groups without shared dofs, assembled group after group.
     groups: Vec<Vec<usize>>,
-    /// Threads each group is split between (≥ 1).
+    /// Per group, its work estimate Σ n_e² (element coordinates squared: the Jacobian's entries).
+    group_work: Vec<usize>,
+    /// Threads each group is split between at most (≥ 1).
     threads: usize,
+    /// Work (Σ n_e²) a thread must get before a group is split ([`WORK_PER_THREAD`]).
+    work_per_thread: usize,
     /// Inconsistency found while building (reported by `evaluate`, since `new` cannot fail).
     invalid: Option<(String, String)>,
 }
@@ -217,14 +254,37 @@ impl<'a> ReducedModel<'a> {
             (vec![0.0; n], vec![0.0; n])
         };
         let groups = colour_elements(elements.iter().map(|el| el.dofs.as_slice()), n);
+        let group_work = groups.iter().map(|g| g.iter().map(|&e| model.elements[e].dofs.len().pow(2)).sum()).collect();
         let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-        Self { model, reduction, elements, pattern, external, reference_q, max_n, max_m, groups, threads, invalid }
+        Self {
+            model,
+            reduction,
+            elements,
+            pattern,
+            external,
+            reference_q,
+            max_n,
+            max_m,
+            groups,
+            group_work,
+            threads,
+            work_per_thread: WORK_PER_THREAD,
+            invalid,
+        }
     }
 
-    /// Split each colour group between `threads` threads (default: the machine's available parallelism; 0 is
-    /// taken as 1). Results do not depend on it.
+    /// Split each colour group between up to `threads` threads (default: the machine's available parallelism; 0
+    /// is taken as 1), as many as give each thread enough work to pay for its start. Results do not depend on it.
     pub fn with_threads(mut self, threads: usize) -> Self {
         self.threads = threads.max(1);
+        self
+    }
+
+    /// Split groups down to `work` (Σ n_e² per thread; default [`WORK_PER_THREAD`]): tests use 1 to exercise the
+    /// threads on small models.
+    #[cfg(test)]
+    pub(crate) fn with_work_per_thread(mut self, work: usize) -> Self {
+        self.work_per_thread = work.max(1);
         self
     }
 
@@ -298,6 +358,33 @@ impl<'a> ReducedModel<'a> {
         want_tangent: bool,
         kernel_s: &mut f64,
     ) -> Result<(Vec<f64>, Option<SparseColMat<usize, f64>>), Error> {
+        let mut buffers = self.buffers();
+        self.evaluate_into(q, want_tangent, &mut buffers, kernel_s)?;
+        let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), buffers.values)) } else { None };
+        Ok((buffers.force, tangent))
+    }
+
+    /// Buffers for [`evaluate_into`](Self::evaluate_into), sized for this model (allocate once per solve).
+    pub fn buffers(&self) -> AssemblyBuffers {
+        AssemblyBuffers {
+            e_raw: vec![0.0; self.model.n_coords],
+            force: vec![0.0; self.n()],
+            values: Vec::new(),
+            shares: Vec::new(),
+        }
+    }
+
+    /// The assembly into reused buffers: Q_r into [`AssemblyBuffers::force`] and, if `want_tangent`, the values
+    /// of K_r (in the fixed pattern's order) for [`tangent`](Self::tangent) — no allocation and no copy of the
+    /// pattern per call. Adds the seconds spent in kernel calls to `kernel_s`; errors as
+    /// [`evaluate`](Self::evaluate).
+    pub fn evaluate_into(
+        &self,
+        q: &[f64],
+        want_tangent: bool,
+        buffers: &mut AssemblyBuffers,
+        kernel_s: &mut f64,
+    ) -> Result<(), Error> {
         if let Some((place, message)) = &self.invalid {
             return Err(Error::InvalidModel { place: place.clone(), message: message.clone() });
         }
@@ -310,14 +397,23 @@ impl<'a> ReducedModel<'a> {
         if let Some(i) = q.iter().position(|x| !x.is_finite()) {
             return Err(Error::NonFinite { place: format!("reduced coordinate q[{i}]") });
         }
-        let e_raw = self.reduction.expand(q);
-        let mut force = vec![0.0; self.n()];
-        let mut values = if want_tangent { vec![0.0; self.tangent_nnz()] } else { Vec::new() };
-        let acc = Accumulator::new(&mut force, &mut values);
-        for group in &self.groups {
-            let workers = self.threads.min(group.len().div_ceil(MIN_PER_THREAD)).max(1);
+        let AssemblyBuffers { e_raw, force, values, shares } = buffers;
+        e_raw.resize(self.model.n_coords, 0.0);
+        self.reduction.expand_into(q, e_raw);
+        force.clear();
+        force.resize(self.n(), 0.0);
+        values.clear();
+        if want_tangent {
+            values.resize(self.tangent_nnz(), 0.0);
+        }
+        let acc = Accumulator::new(force, values);
+        for (group, &work) in self.groups.iter().zip(&self.group_work) {
+            let workers = self.threads.min(work / self.work_per_thread.max(1)).min(group.len()).max(1);
+            if shares.len() < workers {
+                shares.resize_with(workers, ShareBuffers::default);
+            }
             if workers == 1 {
-                let share = self.assemble(group, &e_raw, want_tangent, acc);
+                let share = self.assemble(group, e_raw, want_tangent, acc, &mut shares[0]);
                 *kernel_s += share.kernel_s;
                 if let Some((_, error)) = share.error {
                     return Err(error);
@@ -327,10 +423,11 @@ impl<'a> ReducedModel<'a> {
             let start = Instant::now();
             let chunk = group.len().div_ceil(workers);
             let e_raw = e_raw.as_slice();
-            let shares: Vec<Share> = std::thread::scope(|scope| {
+            let results: Vec<Share> = std::thread::scope(|scope| {
                 let handles: Vec<_> = group
                     .chunks(chunk)
-                    .map(|part| scope.spawn(move || self.assemble(part, e_raw, want_tangent, acc)))
+                    .zip(shares.iter_mut())
+                    .map(|(part, buf)| scope.spawn(move || self.assemble(part, e_raw, want_tangent, acc, buf)))
                     .collect();
                 handles
                     .into_iter()
@@ -344,31 +441,45 @@ impl<'a> ReducedModel<'a> {
                     .collect()
             });
             // The group's wall time, split between kernels and assembly as the threads' own times were.
-            let (kernel, busy) = shares.iter().fold((0.0, 0.0), |(k, b), s| (k + s.kernel_s, b + s.busy_s));
+            let (kernel, busy) = results.iter().fold((0.0, 0.0), |(k, b), s| (k + s.kernel_s, b + s.busy_s));
             *kernel_s += start.elapsed().as_secs_f64() * if busy > 0.0 { kernel / busy } else { 0.0 };
-            if let Some((_, error)) = shares.into_iter().filter_map(|s| s.error).min_by_key(|(idx, _)| *idx) {
+            if let Some((_, error)) = results.into_iter().filter_map(|s| s.error).min_by_key(|(idx, _)| *idx) {
                 return Err(error);
             }
         }
-        let tangent = if want_tangent { Some(SparseColMat::new(self.pattern.clone(), values)) } else { None };
-        Ok((force, tangent))
+        Ok(())
+    }
+
+    /// K_r of the last [`evaluate_into`](Self::evaluate_into) with a tangent: the fixed pattern and the buffers'
+    /// values, borrowed.
+    ///
+    /// Panics if `buffers` holds no tangent of this model.
+    pub fn tangent<'b>(&'b self, buffers: &'b AssemblyBuffers) -> SparseColMatRef<'b, usize, f64> {
+        SparseColMatRef::new(self.pattern.as_ref(), &buffers.values)
     }
 
     /// Evaluates and adds the elements `indices` (of one colour group, in increasing order) in batches; stops
-    /// at the first element whose results are not finite.
-    fn assemble(&self, indices: &[usize], e_raw: &[f64], want_tangent: bool, acc: Accumulator) -> Share {
+    /// at the first element whose results are not finite. `buf` is this share's reused batch and scratch.
+    fn assemble(
+        &self,
+        indices: &[usize],
+        e_raw: &[f64],
+        want_tangent: bool,
+        acc: Accumulator,
+        buf: &mut ShareBuffers,
+    ) -> Share {
         let start = Instant::now();
         let mut share = Share { kernel_s: 0.0, busy_s: 0.0, error: None };
         let n_max = self.max_n;
         let k_len = if want_tangent { n_max * n_max } else { 0 };
         let batch_len = (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH).min(indices.len().max(1));
-        let mut batch =
-            Batch { e: vec![0.0; batch_len * n_max], f: vec![0.0; batch_len * n_max], k: vec![0.0; batch_len * k_len] };
-        let mut s = Scratch {
-            w: vec![0.0; self.max_n * self.max_m],
-            fr: vec![0.0; self.max_m],
-            kr: vec![0.0; self.max_m * self.max_m],
-        };
+        let ShareBuffers { batch, scratch: s } = buf;
+        batch.e.resize(batch_len * n_max, 0.0);
+        batch.f.resize(batch_len * n_max, 0.0);
+        batch.k.resize(batch_len * k_len, 0.0);
+        s.w.resize(self.max_n * self.max_m, 0.0);
+        s.fr.resize(self.max_m, 0.0);
+        s.kr.resize(self.max_m * self.max_m, 0.0);
         'batches: for part in indices.chunks(batch_len) {
             for (slot, &idx) in part.iter().enumerate() {
                 let dofs = &self.model.elements[idx].dofs;
@@ -377,6 +488,7 @@ impl<'a> ReducedModel<'a> {
                 }
             }
             let kernels = Instant::now();
+            // The one call site of the element kernels: a batch's elements, one after another.
             for (slot, &idx) in part.iter().enumerate() {
                 let elem = &self.model.elements[idx];
                 let n = elem.dofs.len();
@@ -394,7 +506,7 @@ impl<'a> ReducedModel<'a> {
                 let n = self.model.elements[idx].dofs.len();
                 let f = &batch.f[slot * n_max..slot * n_max + n];
                 let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + n * n] } else { &[][..] };
-                if let Err(error) = self.add_element(idx, f, k, &mut s, acc) {
+                if let Err(error) = self.add_element(idx, f, k, s, acc) {
                     share.error = Some((idx, error));
                     break 'batches;
                 }
@@ -684,7 +796,7 @@ mod tests {
             rm.reference_q().iter().enumerate().map(|(j, x)| x + 0.1 * (j as f64).sin()).collect()
         };
         let run = |threads: usize| {
-            let rm = ReducedModel::new(&model, &red).with_threads(threads);
+            let rm = ReducedModel::new(&model, &red).with_threads(threads).with_work_per_thread(40);
             assert!(rm.colour_groups() >= 2, "{} groups", rm.colour_groups());
             let (f, k) = rm.evaluate(&q, true).unwrap();
             (f, k.unwrap().val().to_vec())
@@ -700,7 +812,10 @@ mod tests {
         model.elements[57].params[1] = f64::NAN;
         let errors: Vec<String> = [1, 2, 7]
             .iter()
-            .map(|&t| ReducedModel::new(&model, &red).with_threads(t).evaluate(&q, true).unwrap_err().to_string())
+            .map(|&t| {
+                let rm = ReducedModel::new(&model, &red).with_threads(t).with_work_per_thread(40);
+                rm.evaluate(&q, true).unwrap_err().to_string()
+            })
             .collect();
         assert!(errors.iter().all(|e| e == &errors[0] && e.contains("spring 57")), "{errors:?}");
     }

@@ -17,7 +17,7 @@ mod reference_line;
 pub mod ties;
 
 pub use crate::element::Derivative;
-pub use assembly::{ReducedModel, raw_internal_force};
+pub use assembly::{AssemblyBuffers, ReducedModel, raw_internal_force};
 pub use body::{Body, Deformation, Edge, PointPlace, Support};
 pub use layout::{Laminate, Layer, LayerMaterial, Layout, SupportLayers, VectorMap, law_groups};
 pub use mass::reduced_mass;

@@ -133,7 +133,11 @@ impl Report {
     /// `reactions: [{at, force}]` (per support, scene order), `applied_load`, `constraints.{rows, redundant}`,
     /// plus `scene`, `element`, `elements`, `layers`, `raw_coordinates`, `kernel_name`, `load_steps`, `cuts`,
     /// `notices`,
-    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads}`,
+    /// `timing.{kernel_s, assembly_s, factorisation_s, other_s, total_s, newton_iterations, evaluations, threads,
+    /// kernel_s_per_evaluation, solve_s, linear_solver, newton_iteration}` (`solve_s` is the part of
+    /// `factorisation_s` after the factorisations; `newton_iteration` the split of one Newton iteration, phase
+    /// totals over the iterations: `{kernel_s, assembly_s, factorisation_s, solve_s, other_s, total_s}`, where
+    /// factorisation excludes the solve),
     /// `diagnostics` ([`Diagnostics::to_json`]) and, for a modal analysis, `frequencies_hz`, `modes` and `modal`
     /// ([`ModalResult::insert_json`]).
     ///
@@ -185,6 +189,10 @@ impl Report {
                 "newton_iterations": self.timing.newton_iterations,
                 "evaluations": self.timing.evaluations,
                 "threads": self.timing.threads,
+                "kernel_s_per_evaluation": number(self.timing.kernel_s_per_evaluation()),
+                "solve_s": number(self.timing.solve_s),
+                "linear_solver": self.timing.linear_solver,
+                "newton_iteration": newton_iteration_json(&self.timing),
             },
             "probes": probes,
             "reactions": self.reactions.iter().map(ReactionResult::to_json).collect::<Vec<_>>(),
@@ -238,10 +246,11 @@ impl Report {
         }
         let t = &self.timing;
         s += &format!(
-            "time         kernels {}, assembly {}, factorisation + solve {}, other {}\n",
+            "time         kernels {}, assembly {}, factorisation + solve {}{}, other {}\n",
             duration(t.kernel_s),
             duration(t.assembly_s),
             duration(t.factorisation_s),
+            if t.linear_solver.is_empty() { String::new() } else { format!(" ({} Cholesky)", t.linear_solver) },
             duration(t.other_s)
         );
         for p in &self.probes {
@@ -361,6 +370,20 @@ fn duration(s: f64) -> String {
     }
 }
 
+/// The split of one Newton iteration: each phase's total over the solve's Newton iterations (the assemblies
+/// before the first iteration of each load step included), with the factorisation apart from the solve.
+fn newton_iteration_json(t: &SolveTiming) -> Value {
+    let per = |s: f64| number(s / t.newton_iterations.max(1) as f64);
+    json!({
+        "kernel_s": per(t.kernel_s),
+        "assembly_s": per(t.assembly_s),
+        "factorisation_s": per(t.factorisation_s - t.solve_s),
+        "solve_s": per(t.solve_s),
+        "other_s": per(t.other_s),
+        "total_s": per(t.total_s),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -391,6 +414,7 @@ mod tests {
                 newton_iterations: 42,
                 evaluations: 52,
                 threads: 2,
+                ..SolveTiming::default()
             },
             probes: vec![ProbeResult {
                 name: "tip".into(),
@@ -421,6 +445,11 @@ mod tests {
         assert_eq!(j["kernel"], "generated");
         assert_eq!(j["timing"]["newton_iterations"], 42);
         assert_eq!(j["timing"]["factorisation_s"], 0.005);
+        // 4 ms of kernels over 52 evaluations; the Newton iteration split is phase total / 42 iterations
+        assert_eq!(j["timing"]["kernel_s_per_evaluation"], 0.004 / 52.0);
+        assert_eq!(j["timing"]["newton_iteration"]["kernel_s"], 0.004 / 42.0);
+        assert_eq!(j["timing"]["newton_iteration"]["factorisation_s"], 0.005 / 42.0);
+        assert_eq!(j["timing"]["newton_iteration"]["solve_s"], 0.0);
         assert_eq!(j["timing"]["threads"], 2);
         assert_eq!(j["probes"]["tip"]["strain"].as_array().map(Vec::len), Some(6));
         assert_eq!(j["probes"]["tip"]["layer"], 0);

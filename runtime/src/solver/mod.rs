@@ -1,7 +1,9 @@
 //! Solvers in reduced coordinates: static Newton–Raphson with load stepping and step cutting, the lowest
 //! eigenpairs of K φ = ω² M φ for modal analysis, and the constraint forces (multipliers, support reactions) at
-//! a converged state, and the stability diagnostics (zero-energy modes, a condition estimate of the tangent).
+//! a converged state, and the stability diagnostics (zero-energy modes, a condition estimate of the tangent). The
+//! tangent solves (banded or sparse Cholesky, sparse LU fallback) live in `linear.rs` and `banded.rs`.
 
+mod banded;
 mod diagnostics;
 mod linear;
 mod modal;
@@ -9,6 +11,7 @@ mod reactions;
 mod static_newton;
 
 pub use diagnostics::{DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyModes, condition_estimate, zero_energy_modes};
+pub use linear::{BANDED_MAX_BANDWIDTH, LinearSolver};
 #[cfg(test)]
 pub(crate) use modal::diagonal;
 pub use modal::{EigenMethod, ModalOptions, Modes, lowest_modes, lowest_modes_with_null};

@@ -103,7 +103,7 @@ pub fn constraint_multipliers(
     };
     let mut x = solve(&b);
     // One step of iterative refinement (the system may mix position and gradient rows of different scales).
-    let d = solve(&residual(&a, &x, &b));
+    let d = solve(&residual(a.as_ref(), &x, &b));
     x.iter_mut().zip(&d).for_each(|(xi, di)| *xi += di);
     if x.iter().any(|v| !v.is_finite()) {
         return Err(linear("non-finite multipliers".into()));

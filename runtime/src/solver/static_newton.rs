@@ -13,9 +13,11 @@
 
 use std::time::Instant;
 
-use super::linear::{SolveFailure, TangentSolver};
+use faer::sparse::SparseColMatRef;
+
+use super::linear::{LinearSolver, SolveFailure, TangentSolver};
 use crate::error::Error;
-use crate::model::ReducedModel;
+use crate::model::{AssemblyBuffers, ReducedModel};
 
 /// Options of [`solve_static`].
 #[derive(Clone, Debug)]
@@ -30,11 +32,25 @@ pub struct StaticOptions {
     pub increment_tolerance: f64,
     /// Halvings of a load increment allowed before giving up (default 8: down to 1/256 of the nominal).
     pub max_cuts: usize,
+    /// Cholesky backend of the tangent solves (default [`LinearSolver::Auto`]: banded for narrow bands).
+    pub linear_solver: LinearSolver,
+    /// Start each load step's Newton iteration from the secant extrapolation of the last two converged states,
+    /// q_n + (λ − λ_n)/(λ_n − λ_{n−1}) (q_n − q_{n−1}), instead of q_n (default false; docs/performance.md,
+    /// "Iteration count", has what it saves and what it changes).
+    pub extrapolate: bool,
 }
 
 impl Default for StaticOptions {
     fn default() -> Self {
-        Self { load_steps: 10, max_iterations: 25, residual_tolerance: 1e-9, increment_tolerance: 1e-10, max_cuts: 8 }
+        Self {
+            load_steps: 10,
+            max_iterations: 25,
+            residual_tolerance: 1e-9,
+            increment_tolerance: 1e-10,
+            max_cuts: 8,
+            linear_solver: LinearSolver::Auto,
+            extrapolate: false,
+        }
     }
 }
 
@@ -71,9 +87,12 @@ pub struct SolveTiming {
     /// Reduced assembly around the kernel calls: e = T q + e_p, gathering element coordinates, checking element
     /// results, reducing (Tᵀ f, T_eᵀ K_e T_e) and scattering them into Q_r and K_r.
     pub assembly_s: f64,
-    /// Tangent solves: sparse Cholesky (symbolic analysis once, numeric every iteration) or the LU fallback,
-    /// triangular solves, iterative refinement and the backward-error check.
+    /// Tangent solves: banded or sparse Cholesky (ordering and symbolic analysis once, numeric every iteration)
+    /// or the LU fallback, triangular solves, iterative refinement and the backward-error check.
     pub factorisation_s: f64,
+    /// The part of `factorisation_s` after the factorisations: triangular solves, iterative refinement and the
+    /// backward-error check.
+    pub solve_s: f64,
     /// The rest: residuals and norms, convergence tests, load stepping, copies.
     pub other_s: f64,
     /// The whole solve.
@@ -83,8 +102,18 @@ pub struct SolveTiming {
     /// Assemblies (force + tangent): one per Newton iteration plus one at the start of every attempt (a load
     /// step or a retry after a cut).
     pub evaluations: usize,
-    /// Threads the element assembly was split between (results do not depend on it).
+    /// Threads the element assembly was split between at most (results do not depend on it).
     pub threads: usize,
+    /// The Cholesky backend that factorised the tangent: `banded` or `sparse`, with `+lu` when the sparse LU
+    /// fallback ran (an indefinite tangent); empty when nothing was solved.
+    pub linear_solver: &'static str,
+}
+
+impl SolveTiming {
+    /// Kernel seconds per assembly (force + tangent of every element once).
+    pub fn kernel_s_per_evaluation(&self) -> f64 {
+        self.kernel_s / self.evaluations.max(1) as f64
+    }
 }
 
 /// Result of [`solve_static`].
@@ -134,7 +163,7 @@ fn max_abs(v: &[f64]) -> f64 {
 /// accurately than this; a residual below it is equilibrium to working precision (the state is an exact
 /// equilibrium of a load perturbed by less than the floor). Thin or short elements (l_e/h ≪ 1: axial
 /// stiffness E A / l_e against a bending load) raise it far above `tol · ‖F‖`.
-fn roundoff_floor(k: &faer::sparse::SparseColMat<usize, f64>, q: &[f64]) -> f64 {
+fn roundoff_floor(k: SparseColMatRef<'_, usize, f64>, q: &[f64]) -> f64 {
     let (cp, ri, v) = (k.symbolic().col_ptr(), k.symbolic().row_idx(), k.val());
     let mut row = vec![0.0f64; k.nrows()];
     for (j, qj) in q.iter().enumerate().take(k.ncols()) {
@@ -183,11 +212,14 @@ pub fn solve_static_checked(
     let mut clock = Clock::default();
     let q_ref = model.reference_q();
     let mut q = q_ref.clone();
+    // The last converged state before `q` and its load factor (for `extrapolate`).
+    let mut previous: Option<(Vec<f64>, f64)> = None;
     let mut lambda = 0.0f64;
     let n_steps = opt.load_steps as f64;
     let mut level = 0usize;
     let mut successes_at_level = 0usize;
-    let mut solver = TangentSolver::default();
+    let mut solver = TangentSolver::new(opt.linear_solver);
+    let mut buffers = model.buffers();
     let mut solution = StaticSolution {
         q: Vec::new(),
         newton_iterations: 0,
@@ -208,15 +240,22 @@ pub fn solve_static_checked(
         solver.reset_preference();
         let at_reference = lambda == 0.0 && level == 0 && solution.steps.is_empty();
         let mut residuals = Vec::new();
-        let attempt =
-            newton(model, &mut solver, &mut clock, &q, &q_ref, lambda, target, at_reference, opt, &mut residuals);
+        let start = match &previous {
+            Some((q_prev, lambda_prev)) if opt.extrapolate && lambda > *lambda_prev => {
+                let s = (target - lambda) / (lambda - lambda_prev);
+                q.iter().zip(q_prev).map(|(a, b)| a + s * (a - b)).collect()
+            }
+            _ => q.clone(),
+        };
+        let mut work = Work { solver: &mut solver, buffers: &mut buffers, clock: &mut clock };
+        let attempt = newton(model, &mut work, &start, &q_ref, lambda, target, at_reference, opt, &mut residuals);
         solution.history.push(NewtonAttempt { load_factor: target, residuals, converged: attempt.is_ok() });
         match attempt {
             Ok((q_new, iterations, residual)) => {
                 accept(&q_new, target)?;
                 solution.newton_iterations += iterations;
                 solution.steps.push(StaticStep { load_factor: target, iterations, residual });
-                q = q_new;
+                previous = Some((std::mem::replace(&mut q, q_new), lambda));
                 lambda = target;
                 if level > 0 {
                     successes_at_level += 1;
@@ -248,26 +287,42 @@ pub fn solve_static_checked(
     solution.q = q;
     let total_s = start.elapsed().as_secs_f64();
     let timed = clock.kernel_s + clock.assembly_s + clock.factorisation_s;
+    let linear_solver = match (solver.backend(), solver.factorisations.1 > 0) {
+        ("none", false) => "",
+        ("none", true) => "lu",
+        ("banded", true) => "banded+lu",
+        ("sparse", true) => "sparse+lu",
+        (backend, _) => backend,
+    };
     solution.timing = SolveTiming {
         kernel_s: clock.kernel_s,
         assembly_s: clock.assembly_s,
         factorisation_s: clock.factorisation_s,
+        solve_s: solver.seconds.1.min(clock.factorisation_s),
         other_s: (total_s - timed).max(0.0),
         total_s: total_s.max(timed),
         newton_iterations: solution.newton_iterations,
         evaluations: clock.evaluations,
         threads: model.threads(),
+        linear_solver,
     };
     Ok(solution)
 }
 
-/// One Newton attempt from converged `q0` (at load `lambda0`) to load `lambda`.
+/// What the Newton attempts of one solve share: the tangent solver (its ordering and analysis), the assembly
+/// buffers and the clock.
+struct Work<'w> {
+    solver: &'w mut TangentSolver,
+    buffers: &'w mut AssemblyBuffers,
+    clock: &'w mut Clock,
+}
+
+/// One Newton attempt from `q0` (the state converged at load `lambda0`, or its extrapolation) to load `lambda`.
 /// Ok((q, iterations, residual norm)); every residual norm evaluated is appended to `residuals`.
 #[allow(clippy::too_many_arguments)]
 fn newton(
     model: &ReducedModel,
-    solver: &mut TangentSolver,
-    clock: &mut Clock,
+    work: &mut Work,
     q0: &[f64],
     q_ref: &[f64],
     lambda0: f64,
@@ -281,32 +336,32 @@ fn newton(
     let scale_q = max_abs(q_ref).max(max_abs(q0));
     let mut q = q0.to_vec();
     let fail = |iterations: usize, reason: String| Failure { iterations, reason, fatal: None };
-    // (residual R, ‖R‖, ‖Q_r‖, tangent, round-off floor of the residual)
-    type State = (Vec<f64>, f64, f64, faer::sparse::SparseColMat<usize, f64>, f64);
-    let evaluate = |q: &[f64], iterations: usize, clock: &mut Clock| -> Result<State, Failure> {
+    // (residual R, ‖R‖, ‖Q_r‖, round-off floor of the residual); the tangent stays in the buffers.
+    type State = (Vec<f64>, f64, f64, f64);
+    let evaluate = |q: &[f64], iterations: usize, work: &mut Work| -> Result<State, Failure> {
         let start = Instant::now();
         let mut kernel_s = 0.0;
-        let evaluated = model.evaluate_timed(q, true, &mut kernel_s);
-        clock.kernel_s += kernel_s;
-        clock.assembly_s += (start.elapsed().as_secs_f64() - kernel_s).max(0.0);
-        clock.evaluations += 1;
+        let evaluated = model.evaluate_into(q, true, work.buffers, &mut kernel_s);
+        work.clock.kernel_s += kernel_s;
+        work.clock.assembly_s += (start.elapsed().as_secs_f64() - kernel_s).max(0.0);
+        work.clock.evaluations += 1;
         match evaluated {
-            Ok((qr, Some(k))) => {
-                let qn = norm(&qr);
+            Ok(()) => {
+                let qr = work.buffers.force();
+                let qn = norm(qr);
                 let r: Vec<f64> = qr.iter().zip(f_ext).map(|(a, f)| a - lambda * f).collect();
                 let rn = norm(&r);
                 if !rn.is_finite() {
                     return Err(fail(iterations, "non-finite residual".into()));
                 }
-                let floor = roundoff_floor(&k, q);
-                Ok((r, rn, qn, k, floor))
+                let floor = roundoff_floor(model.tangent(work.buffers), q);
+                Ok((r, rn, qn, floor))
             }
-            Ok((_, None)) => Err(fail(iterations, "assembly returned no tangent".into())),
             Err(e @ Error::NonFinite { .. }) => Err(fail(iterations, e.to_string())),
             Err(e) => Err(Failure { iterations, reason: e.to_string(), fatal: Some(e) }),
         }
     };
-    let (mut r, mut rn, qn, mut k, _) = evaluate(&q, 0, clock)?;
+    let (mut r, mut rn, qn, _) = evaluate(&q, 0, work)?;
     residuals.push(rn);
     let tiny = f64::MIN_POSITIVE;
     if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
@@ -344,8 +399,8 @@ fn newton(
             }
         };
         let solve_start = Instant::now();
-        let solved = solver.solve(&k, &rhs);
-        clock.factorisation_s += solve_start.elapsed().as_secs_f64();
+        let solved = work.solver.solve_ref(model.tangent(work.buffers), &rhs);
+        work.clock.factorisation_s += solve_start.elapsed().as_secs_f64();
         let dq = match solved {
             Ok(dq) => dq,
             Err(SolveFailure::Singular(detail)) => return Err(singular(&detail)),
@@ -374,7 +429,7 @@ fn newton(
             return Err(singular(&detail));
         }
         q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
-        let (r_new, rn_new, qn_new, k_new, floor) = evaluate(&q, it, clock)?;
+        let (r_new, rn_new, qn_new, floor) = evaluate(&q, it, work)?;
         residuals.push(rn_new);
         let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         let dq_norm = norm(&dq);
@@ -412,7 +467,6 @@ fn newton(
         }
         r = r_new;
         rn = rn_new;
-        k = k_new;
     }
     let trend = if rn > r_first { "diverging: the residual grew" } else { "not converging" };
     Err(fail(
