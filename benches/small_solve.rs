@@ -82,7 +82,7 @@ fn fastest(reduced: &ReducedModel, options: &StaticOptions, repeats: usize) -> S
     best.expect("at least one solve")
 }
 
-/// An N × N carbon/epoxy plate, 1 m × 1 m × 2 mm, one ply, clamped at x = 0, sagging under 50 g.
+/// An N × N carbon/epoxy plate, 1 m × 1 m × 2 mm, one ply, clamped at x = 0, sagging under its own weight.
 fn plate(n: usize) -> (Model, Reduction) {
     let carbon = OrthotropicPly {
         youngs_modulus: [140e9, 10e9, 10e9],
@@ -107,7 +107,7 @@ fn plate(n: usize) -> (Model, Reduction) {
     };
     let mut body = Body::new(laminate, kernel).expect("valid plate");
     body.support(Edge::XStart, Support::Clamped, "clamp");
-    body.gravity(&[0.0, 0.0, -9.81 * 50.0]);
+    body.gravity(&[0.0, 0.0, -9.81]);
     let model = body.model;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
     (model, reduction)

@@ -38,7 +38,7 @@ fn beam(elements: usize) -> Model {
 }
 
 /// A 4 × 4 carbon/epoxy plate (1 m × 1 m × 2 mm, one [0] ply, Poisson split) clamped at x = 0 under its own
-/// weight (tip ≈ 4 cm: several Newton iterations).
+/// weight (tip deflection of a few cm: several Newton iterations).
 fn plate() -> Model {
     let carbon = OrthotropicPly {
         youngs_modulus: [140e9, 10e9, 10e9],
@@ -59,7 +59,7 @@ fn plate() -> Model {
     let key = laminate.kernel_key().expect("a plate key");
     let mut body = Body::new(laminate, kernel(key)).expect("valid plate");
     body.support(Edge::XStart, Support::Clamped, "clamp");
-    body.gravity(&[0.0, 0.0, -9.81 * 50.0]);
+    body.gravity(&[0.0, 0.0, -9.81]);
     body.model
 }
 

@@ -27,10 +27,10 @@ use faer::{Conj, Side};
 use super::banded::{BandedCholesky, band_ordering};
 
 /// Largest half-bandwidth (after ordering) at which [`LinearSolver::Auto`] factorises in band storage. Measured
-/// on plates of growing size (docs/performance.md, "Linear solver"): the banded factorisation is faster than
-/// faer's sparse one up to a half-bandwidth of about 100–150 (an 8 × 8 Plate48 grid); beams stay at 11–35 whatever
-/// their length.
-pub const BANDED_MAX_BANDWIDTH: usize = 96;
+/// on Plate48 plates of growing size (`benches/small_solve.rs`, docs/performance.md "Linear solver"): banded is
+/// faster up to 4 × 4 elements, sparse from 6 × 6 (clamped at x = 0 in node order b = 12 (N + 1) + 11: 71 and
+/// 95); a beam's band stays narrow (Beam2D12: 11) whatever its length.
+pub const BANDED_MAX_BANDWIDTH: usize = 80;
 
 /// Which Cholesky backend factorises the tangent (sparse LU stays the fallback of both).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
