@@ -2,7 +2,7 @@
 //! sagging under its own weight (large deflection: Newton takes several iterations), solved by
 //! [`solve_static`] with faer single-threaded (as the CLI runs it). For each layup and integration rule it
 //! prints dofs, nnz of the tangent, Newton iterations and the milliseconds per Newton iteration spent in element
-//! kernels, assembly, factorisation + solve and the rest ([`SolveTiming`]), plus µs per element kernel call and,
+//! kernels, assembly, factorisation, solve and the rest ([`SolveTiming`]), plus µs per element kernel call and,
 //! for generated kernels (which carry flop counts), the achieved GFLOP/s.
 //!
 //! Layups: four 0.5 mm T300/5208-like plies [0/90/90/0] and one 2 mm ply [0], each with
@@ -181,7 +181,7 @@ fn main() {
     );
     println!("fastest of {repeats} solves, faer single-threaded; ms per Newton iteration (phase total / iterations)\n");
     println!(
-        "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
+        "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>8} {:>10}",
         "case",
         "kernel",
         "thr",
@@ -191,6 +191,7 @@ fn main() {
         "kernel",
         "assembly",
         "factor.",
+        "solve",
         "other",
         "total",
         "µs/elem",
@@ -206,7 +207,7 @@ fn main() {
         let gflops =
             r.flops_jacobian.map_or("–".to_string(), |f| format!("{:.2}", f as f64 * calls / t.kernel_s / 1e9));
         println!(
-            "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
+            "{:<27} {:<9} {:>3} {:>6} {:>9} {:>3} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>8} {:>10.4e}",
             r.case,
             r.kernel,
             r.threads,
@@ -215,7 +216,8 @@ fn main() {
             t.newton_iterations,
             ms(t.kernel_s),
             ms(t.assembly_s),
-            ms(t.factorisation_s),
+            ms(t.factorisation_s - t.solve_s),
+            ms(t.solve_s),
             ms(t.other_s),
             ms(t.total_s),
             t.kernel_s / calls * 1e6,
@@ -224,6 +226,10 @@ fn main() {
             r.tip
         );
     }
+    println!(
+        "\nfactor. is the factorisation alone, solve the triangular solves, refinement and accuracy check (together\n\
+         SolveTiming::factorisation_s)."
+    );
     println!(
         "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
          first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
