@@ -154,3 +154,18 @@ fn rigid_body_motion_gives_zero_force() {
         }
     }
 }
+
+/// The catalogue-wide checks above cover hyperelastic kernels: the default catalogue holds the paper's study
+/// kernels (BE24 Neo-Hookean, one-layer elements, `full`, `sri`, `fbar`; ARCHITECTURE.md §4.9), so the list of
+/// hyperelastic entries the three tests run over is not empty.
+#[test]
+fn the_checks_cover_hyperelastic_kernels() {
+    use laminate_ancf::runtime::kernel::{Geometry, Integration, KernelKey, MaterialKind};
+    let hyper: Vec<&str> = CATALOGUE.iter().filter(|e| e.key.material.is_hyperelastic()).map(|e| e.name).collect();
+    assert!(!hyper.is_empty(), "the catalogue generated no hyperelastic kernel");
+    for integration in [Integration::Full, Integration::Sri, Integration::Fbar] {
+        let key =
+            KernelKey::element(ElementKind::Beam3D24, MaterialKind::NeoHookean, integration, 1, Geometry::Prismatic);
+        assert!(CATALOGUE.iter().any(|e| e.key == key), "{key} is not generated: {hyper:?}");
+    }
+}

@@ -107,7 +107,8 @@ fn psi(material: Material, k: &[f64], f: &[[f64; 3]; 3], part: LawPart) -> f64 {
 
 /// The contract's point sets (`ancf_spec::Integration`), from Gauss rules: full Beam2D12 5 × 3, BE24 3 × 2 × 2,
 /// Plate48 4 × 4 × 2 per layer; reduced one order less; SRI adds one mid-thickness volumetric point per layer
-/// and station; F-bar one volumetric point per layer at the element's centre weighted by the layer's volume.
+/// and station; F-bar one volumetric point per layer at the element's centre weighted by the layer's volume
+/// (on a curved reference Σ w det J0 over the layer's full rule, [`Energy::value`]).
 fn contract_points(spec: &KernelSpec) -> Vec<Point> {
     let (along, cross, planar_stations) = match spec.element {
         Element::Beam2D12 => (5, vec![3], false),
@@ -298,6 +299,16 @@ impl Energy {
         let spec = &self.spec;
         let d = spec.dim();
         let e0 = (spec.geometry == Geometry::General).then(|| self.params[spec.prismatic_params()..].to_vec());
+        // F-bar's centre weight on a curved reference: the layer element's reference volume, Σ w |det J0| over
+        // the full rule's (isochoric) points of the layer (on a prismatic one, the centre's own weight).
+        let mut volume = vec![0.0; spec.layers];
+        if let Some(e0) = &e0 {
+            for pt in self.points.iter().filter(|p| p.part == LawPart::Isochoric) {
+                let (_, det) = inverse_det(&gradient(d, &pt.grads, &self.element_coords(e0, pt.layer)));
+                volume[pt.layer] += pt.weight * det.abs();
+            }
+        }
+        let fbar = spec.integration == Integration::Fbar;
         let mut total = 0.0;
         for pt in &self.points {
             let base = HEAD_PARAMS + pt.layer * spec.layer_params() + 2;
@@ -317,7 +328,12 @@ impl Energy {
                     (f, det.abs())
                 }
             };
-            total += pt.weight * scale * psi(spec.material, k, &f, pt.part);
+            let weight = if fbar && e0.is_some() && pt.part == LawPart::Volumetric {
+                volume[pt.layer]
+            } else {
+                pt.weight * scale
+            };
+            total += weight * psi(spec.material, k, &f, pt.part);
         }
         total
     }

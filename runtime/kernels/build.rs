@@ -68,17 +68,6 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
             place("integration")
         ));
     }
-    // On a curved reference the generator weights the F-bar centre point by (Σ w)·det J0(centre), the generic
-    // kernel by Σ w·det J0 over the full rule (the layer element's reference volume, the definition): they agree
-    // on a prismatic reference only, so a curved F-bar kernel is not generated until the generator follows the
-    // definition (such scenes run on the generic kernel).
-    if integration == Integration::Fbar && geometry == Geometry::General {
-        fail(format!(
-            "{}: curved (general) F-bar kernels are not generated yet: the centre point's volume weight differs \
-             from the generic kernel's on a curved reference (scenes run on the generic kernel)",
-            place("geometry")
-        ));
-    }
     let mut specs = Vec::new();
     for &layers in &entry.layers {
         if !(1..=16).contains(&layers) {

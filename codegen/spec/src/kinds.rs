@@ -108,13 +108,16 @@ named_enum!(
         Reduced => "reduced",
         /// Selective reduced integration for the decoupled hyperelastic laws: the isochoric energy on the full
         /// rule, the volumetric energy (κ/2)(J − 1)² on one thickness point per layer at every station of the
-        /// full rule (Beam2D12 5 × 1, BE24 3 × 1 × 1, Plate48 4 × 4 × 1 per layer).
+        /// full rule (Beam2D12 5 × 1, BE24 3 × 1 × 1, Plate48 4 × 4 × 1 per layer). More than one volumetric
+        /// constraint per layer element against one thickness-stretch unknown (a layer's r_y, or the plate's r_z,
+        /// per node): it locks partially in bending where F-bar (one point) does not (ARCHITECTURE.md §4.9).
         Sri => "sri",
         /// F-bar, F̄ = (J̄/J)^(1/3) F with J̄ = J at the centre of each layer element. For the decoupled laws
         /// Ψ(F̄) = Ψ_iso(F) + U(J̄), so the element energy is the isochoric part on the full rule plus
         /// U(J_centre) times the layer element's reference volume: one volumetric point per layer at the
-        /// centre, weighted by the sum of the full rule's weights — exactly the F-bar energy, and its exact
-        /// derivatives are the consistently linearized F-bar force and tangent.
+        /// centre, weighted by the layer element's reference volume (the sum of the full rule's weights, each
+        /// × det J0 at its point on a general reference) — exactly the F-bar energy, and its exact derivatives
+        /// are the consistently linearized F-bar force and tangent.
         Fbar => "fbar",
     }
 );

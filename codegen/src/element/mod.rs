@@ -75,7 +75,9 @@ pub struct Rule {
 ///   its mid-thickness (t = s = 0) carrying the layer's whole thickness weight;
 /// * fbar: the full rule with the isochoric part, plus one station at the centre (its weight: the sum of
 ///   the station weights) with one volumetric point per layer at t = s = 0 carrying the layer's thickness
-///   weight — U(J_centre) times the layer element's reference volume, the F-bar energy of the decoupled laws.
+///   weight — U(J_centre) times the layer element's reference volume, the F-bar energy of the decoupled laws
+///   (on a general reference the kernel weights it by Σ w det U over the layer's full rule instead,
+///   `kernel::moments`).
 pub fn scheme_points(spec: &KernelSpec, full: &Rule, reduced: &Rule, centre: [f64; 2]) -> Vec<Point> {
     use crate::spec::Integration;
     let point = |(xi, station_weight): ([f64; 2], f64), layer: usize, (t, s, thickness_weight), part| Point {

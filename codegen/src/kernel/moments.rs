@@ -7,10 +7,12 @@
 //! once per station with the extended gradients Gm ([`station_kernel`]).
 
 use super::continuum::{LayerLaws, PointKernel, Response, contract, deformation_gradient, response};
-use crate::element::{Point, StationGeometry, StationNumbers, station_geometry, thickness};
+use crate::element::{
+    LawPart, Point, StationGeometry, StationNumbers, point_geometry, points, station_geometry, thickness,
+};
 use crate::expr::{ExprId, Graph};
 use crate::reference::{local_frame, pull_back, to_local};
-use crate::spec::{HEAD_PARAMS, KernelSpec};
+use crate::spec::{HEAD_PARAMS, Integration, KernelSpec};
 
 /// The points of one station (same ξ, any layers and law parts) with the thickness summed first.
 ///
@@ -112,17 +114,21 @@ pub(super) fn station_moments(
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
         let f = at_thickness(g, &tt, &fm);
         let law = laws.get(pt.layer, pt.part);
-        let r = match &j0m {
-            None => response(g, d, law, &f, weight, jacobian),
-            Some(j0m) => {
+        let r = match (&j0m, reference) {
+            (Some(j0m), Some(e0)) => {
                 let j0 = at_thickness(g, &tt, j0m);
                 let (a, det) = local_frame(g, &j0);
                 let f_local = to_local(g, &f, &a);
-                let weight = g.mul(weight, det);
+                let weight = if is_fbar_centre(spec, pt) {
+                    fbar_layer_volume(g, spec, pt.layer, e0)
+                } else {
+                    g.mul(weight, det)
+                };
                 let r = response(g, d, law, &f_local, weight, jacobian);
                 let (p, a_tilde) = pull_back(g, &a, &r.p, &r.a_tilde);
                 Response { p, a_tilde }
             }
+            _ => response(g, d, law, &f, weight, jacobian),
         };
         for (c, row) in p_hat.iter_mut().enumerate() {
             for j in (0..slots).filter(|&j| active[j]) {
@@ -150,6 +156,33 @@ pub(super) fn station_moments(
         }
     }
     Moments { ext, p_hat, a_hat }
+}
+
+/// Whether `pt` is F-bar's centre point (the volumetric energy U(J_centre) of its layer).
+fn is_fbar_centre(spec: &KernelSpec, pt: &Point) -> bool {
+    spec.integration == Integration::Fbar && pt.part == LawPart::Volumetric
+}
+
+/// F-bar's centre weight on a general reference: the layer element's reference volume
+/// V = Σ_p w_p det U(p) over the full rule's points p of `layer` (the isochoric points of the scheme), the
+/// volume the full rule integrates and the generic kernel's definition. (Σ w)·det U(centre) would differ
+/// wherever det J0 is not affine over the element. The terms depend on the parameters only (e0, sizes, layer
+/// bounds): no derivative of Q or K reaches them. On a prismatic reference det U = 1 and V = (Σ w) × the
+/// layer's thickness weight, the prismatic centre weight.
+fn fbar_layer_volume(g: &mut Graph, spec: &KernelSpec, layer: usize, e0: &[ExprId]) -> ExprId {
+    let d = spec.dim();
+    let layer_base = HEAD_PARAMS + layer * spec.layer_params();
+    let terms: Vec<ExprId> = points(spec)
+        .iter()
+        .filter(|p| p.layer == layer && p.part == LawPart::Isochoric)
+        .map(|p| {
+            let geo = point_geometry(g, spec, p, layer_base);
+            let j0 = deformation_gradient(g, d, &geo.grads, e0);
+            let (_, det) = local_frame(g, &j0);
+            g.mul(geo.weight, det)
+        })
+        .collect();
+    g.sum(&terms)
 }
 
 /// `Σ_m tt[m] fm[m]` of d × d tables.

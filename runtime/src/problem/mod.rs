@@ -74,7 +74,8 @@ impl Problem {
     /// [`NEAR_SINGULAR_RATIO`]), naming the layers and `materials.NAME.poisson_ratio` and what to use instead.
     /// Also the sanity notices of a newcomer's slips: implausible moduli and densities (a unit typed wrong), a
     /// fibre `angle` on an isotropic layer (ignored), elements far shorter than thick, a curved body that
-    /// overlaps itself. The command line adds them to the report's `notices`.
+    /// overlaps itself, a nearly incompressible laminate on a model that locks in bending (C1, one layer, `full`,
+    /// `sri`). The command line adds them to the report's `notices`.
     pub fn notices(&self) -> Vec<String> {
         let mut out = validate::notices(self);
         out.extend(sanity::notices(self));

@@ -1,11 +1,12 @@
 //! Sanity notices about a valid problem — values a newcomer gets wrong without an error: moduli typed in the
-//! wrong unit, keys that a layer's material ignores, elements far shorter than thick, and a curved body whose
-//! arc overlaps itself. Each names the scene key and says what to check.
+//! wrong unit, keys that a layer's material ignores, elements far shorter than thick, a curved body whose arc
+//! overlaps itself, and a nearly incompressible laminate on a model that locks (or is too soft) in bending. Each
+//! names the scene key and says what to check.
 
 use std::collections::BTreeSet;
 
 use super::checks::{clip, num};
-use super::{Elements, MaterialLaw, Problem};
+use super::{Continuity, Elements, Integration, MaterialLaw, Problem};
 
 /// Young's moduli (and shear moduli) outside this range, in Pa, get a notice: below 10⁵ Pa is softer than a
 /// foam (a modulus typed in GPa or MPa: `youngs_modulus = 210` for steel), above 2 × 10¹² Pa stiffer than
@@ -19,6 +20,11 @@ pub const MAX_PLAUSIBLE_DENSITY: f64 = 3e4;
 /// floor above the tolerance (docs/validation.md, "Limits of the element range": a beam2d cantilever converges
 /// with l_e/h = 0.002 … 2e-4 to relative residuals 1e-4 … 4e-3, its deflection still accurate to 1e-7).
 pub const MIN_ASPECT_RATIO: f64 = 0.01;
+
+/// Bulk over shear modulus κ/μ from which a hyperelastic layer counts as nearly incompressible for
+/// [`incompressibility_notice`] (ν ≥ 0.495). The README's study at κ/μ = 100: `full` on four C0 layers gives 40%
+/// of the converged deflection, `sri` 87%.
+pub const NEARLY_INCOMPRESSIBLE: f64 = 100.0;
 
 /// The sanity notices of `p` (see the module documentation), one line each.
 pub(crate) fn notices(p: &Problem) -> Vec<String> {
@@ -83,6 +89,7 @@ pub(crate) fn notices(p: &Problem) -> Vec<String> {
             num(MIN_ASPECT_RATIO)
         ));
     }
+    out.extend(incompressibility_notice(p));
     if let Some(radius) = p.body.radius {
         let turns = p.body.length / (2.0 * std::f64::consts::PI * radius);
         if turns > 1.0 {
@@ -107,4 +114,67 @@ pub fn aspect_ratio(p: &Problem) -> f64 {
         Elements::Grid([nx, ny]) => (body.length / nx.max(1) as f64).min(body.width / ny.max(1) as f64),
     };
     l_e / body.total_thickness()
+}
+
+/// The notice for a nearly incompressible laminate (hyperelastic layers only, one with κ/μ ≥
+/// [`NEARLY_INCOMPRESSIBLE`]) on a model that cannot bend it: a bent nearly incompressible layer must contract through its thickness as it
+/// stretches along the axis, and layer by layer (each layer's normal gradient r_y, the plate's r_z, carries its
+/// thickness stretch). C1 ties every layer's normal gradient, and one layer has one: the element has one
+/// thickness stretch for the whole section. The numbers quoted are measured on the README's BE24 cantilever
+/// (κ/μ = 500, `tests/incompressible_failures.rs`): a locked answer is a converged, wrong number, so the run
+/// says so beforehand.
+fn incompressibility_notice(p: &Problem) -> Option<String> {
+    let layers = &p.body.layup.layers;
+    // A laminate with stiff (SVK, orthotropic) faces bends the faces, its soft core mostly shears (J ≈ 1): not
+    // the case measured here.
+    if layers.iter().any(|l| l.material.hyperelastic().is_none()) {
+        return None;
+    }
+    let (ratio, name) = layers
+        .iter()
+        .filter_map(|l| {
+            let (mu, kappa) = match l.material.law {
+                MaterialLaw::NeoHookean { shear_modulus, bulk_modulus, .. } => (shear_modulus, bulk_modulus),
+                MaterialLaw::MooneyRivlin { c10, c01, bulk_modulus, .. } => (2.0 * (c10 + c01), bulk_modulus),
+                MaterialLaw::Svk { .. } | MaterialLaw::Orthotropic { .. } => return None,
+            };
+            Some((kappa / mu, l.material.name.as_str()))
+        })
+        .fold(None, |best: Option<(f64, &str)>, c| if best.is_some_and(|b| b.0 >= c.0) { best } else { Some(c) })?;
+    if ratio < NEARLY_INCOMPRESSIBLE {
+        return None;
+    }
+    let what = format!("the nearly incompressible material {} (κ/μ = {})", clip(name), num(ratio.round()));
+    let fix = "use continuity = \"C0\" with three or more layers and integration = \"fbar\"";
+    let integration = p.body.integration_kind();
+    if layers.len() > 1 && p.body.continuity == Continuity::C1 {
+        return Some(format!(
+            "UNRELIABLE: `body.continuity` = \"C1\" with {what}: C1 ties every layer's normal gradient, so the \
+             section has one thickness stretch per element and cannot contract layer by layer as bending of a \
+             nearly incompressible material needs; the laminate locks volumetrically whatever the integration \
+             (the README's cantilever, 4 layers: 2.4% of the converged deflection with full, sri and fbar \
+             alike) — the result is far too stiff; {fix}"
+        ));
+    }
+    if layers.len() == 1 {
+        return Some(format!(
+            "UNRELIABLE: `body.layers` has one layer of {what}: one thickness stretch per element cannot contract \
+             through the thickness as bending needs, so `full` locks (the README's cantilever: 2.4% of the \
+             converged deflection) and `sri` and `fbar` are too soft (+84%); split the layer into equal layers of \
+             the same material and {fix}"
+        ));
+    }
+    match integration {
+        Integration::Full => Some(format!(
+            "UNRELIABLE: `body.integration` = \"full\" with {what}: the full rule locks volumetrically in bending \
+             (the README's cantilever, 4 layers: 13% of the converged deflection); use integration = \"fbar\""
+        )),
+        Integration::Sri => Some(format!(
+            "`body.integration` = \"sri\" with {what}: SRI samples the volumetric energy at every station of the \
+             full rule, more constraints per layer element than the layer has thickness-stretch unknowns, and locks \
+             partially in bending (the README's cantilever, 4 layers: 31% too stiff); integration = \"fbar\" \
+             converges with three or more layers"
+        )),
+        _ => None,
+    }
 }

@@ -152,7 +152,8 @@ fn roundoff_floor(k: &faer::sparse::SparseColMat<usize, f64>, q: &[f64]) -> f64 
 /// cannot be computed more accurately than that (tiny loads on stiff models).
 ///
 /// Errors: [`Error::NoConvergence`] with the load factor of the failed attempt and the reason (iteration limit
-/// with the residual history, divergence, singular tangent, non-finite element forces);
+/// with the residual history, divergence, singular tangent, non-finite element forces; once the step cuts are
+/// exhausted, also the last converged load factor);
 /// "tangent stiffness is singular at load factor 0 (is the model supported?)" when the reference tangent is
 /// singular; [`Error::InvalidModel`] for inconsistent input.
 pub fn solve_static(model: &ReducedModel, options: &StaticOptions) -> Result<StaticSolution, Error> {
@@ -237,6 +238,12 @@ pub fn solve_static_checked(
                     } else {
                         f.reason
                     };
+                    // Where the solve got to: what a user needs to judge the failed load (too large, or a limit
+                    // point of the structure between the last converged factor and the failed one).
+                    let reason = format!(
+                        "{reason}; the last converged load factor is {lambda:.6} ({:.1}% of the load carried)",
+                        100.0 * lambda
+                    );
                     return Err(Error::NoConvergence { load_factor: target, reason });
                 }
                 level += 1;
@@ -547,7 +554,9 @@ mod tests {
                 eprintln!("softening: failed at {load_factor}: {reason}");
                 assert!(load_factor < 1.0 && load_factor > lambda_star - 1e-9, "{load_factor}");
                 assert!(load_factor < lambda_star + 0.2 / 256.0 + 1e-9, "{load_factor}");
-                assert!(!reason.is_empty());
+                // The reason names the last converged load factor: one increment (0.2 / 256) below the failed one.
+                let reached = format!("the last converged load factor is {:.6}", load_factor - 0.2 / 256.0);
+                assert!(reason.contains(&reached), "{reason}");
             }
             other => panic!("expected NoConvergence, got {other:?}"),
         }
