@@ -361,7 +361,9 @@ fn mixed_laminate_rubber_core_between_steel_faces() {
         let rubber = Material::neo_hookean("rubber", mu, kappa, 1100.0);
         let force = 2.0;
         let (combined, notices) = tip(rubber.clone(), LayerElements::Combined, force);
-        assert!(notices.iter().any(|n| n.contains("neo_hookean")), "{body}: {notices:?}");
+        // The core runs on a Neo-Hookean kernel: generic (with its notice) where the catalogue lacks it; beam3d's
+        // one-layer `full` kernel is in the default catalogue (the paper's study).
+        assert!(body == "beam3d" || notices.iter().any(|n| n.contains("neo_hookean")), "{body}: {notices:?}");
         let (separate, _) = tip(rubber.clone(), LayerElements::Separate, force);
         assert!((combined - separate).abs() < 1e-8 * separate, "{body}: {combined} vs {separate}");
         let small = 1e-3;
@@ -565,7 +567,8 @@ fn nearly_incompressible_bar_in_tension_through_the_problem_api() {
                     let label = format!("{element} {} {integration} L{layers}", material.name);
                     if !plane_strain && integration == Integration::Reduced {
                         // BE24's 2 × 1 × 1 rule has zero-energy (hourglass) modes that the point supports of
-                        // this bar do not hold: the solve fails (a singular tangent, or Newton stalling in the
+                        // this bar do not hold: the solve fails (a singular tangent, a first Newton correction
+                        // many times the model's size — "not fully supported" —, Newton stalling in the
                         // near-singular directions, or an hourglass folding an element inside out, caught by the
                         // det F check of every accepted state), and says so.
                         // Or, where Newton's residual reaches the round-off floor, the run returns flagged: the
@@ -576,7 +579,8 @@ fn nearly_incompressible_bar_in_tension_through_the_problem_api() {
                                 assert!(
                                     err.contains("singular")
                                         || err.contains("did not converge")
-                                        || err.contains("inside out"),
+                                        || err.contains("inside out")
+                                        || err.contains("not fully supported"),
                                     "{label}: {err}"
                                 );
                             }

@@ -122,13 +122,21 @@ fn newton_failure_at_a_very_large_load_names_the_load_factor() {
 }
 
 /// `reduced` with a hyperelastic law (BE24 2 × 1 × 1 points per layer): the clamped rubber cantilever, 1 and 2
-/// C0 layers. Its hourglass modes are counted at the reference state (`zero_energy_modes` > 0 beyond the free
-/// rigid-body modes: the clamp leaves none) and the result is flagged UNRELIABLE in the notices — or the solve
-/// fails with an error in words (a singular tangent, Newton stalling in the near-singular directions, an
-/// element folded inside out). Either way no unflagged number comes out.
+/// C0 layers. At the reference state (a modal analysis: no solve needed) its hourglass modes are counted,
+/// `zero_energy_modes` > 0 beyond the free rigid-body modes (the clamp leaves none), with an UNRELIABLE notice.
+/// The static solve that depends on them either returns flagged the same way, or fails with an error in words
+/// (measured for 1 layer: "the first Newton correction … is 9.4e9 times the model's size … not fully
+/// supported"; also accepted: a singular tangent, Newton stalling or diverging, an element folded inside out).
+/// Either way no unflagged number comes out.
 #[test]
 fn hourglass_modes_of_reduced_hyperelastic_elements_are_detected_and_flagged() {
     for layers in [1, 2] {
+        let modal = solve(&cantilever(Continuity::C0, Integration::Reduced, layers, 16, 9.81).modal(3))
+            .unwrap_or_else(|e| panic!("reduced L{layers} modal: {e}"));
+        let z = modal.diagnostics().zero_energy_modes.expect("zero-energy modes computed");
+        assert!(z.count > 0 && z.free_rigid_modes == 0, "reduced L{layers}: {z:?}");
+        let flagged = modal.notices().iter().any(|n| n.starts_with("UNRELIABLE") && n.contains("zero-energy"));
+        assert!(flagged, "reduced L{layers}: {:?}", modal.notices());
         match solve(&cantilever(Continuity::C0, Integration::Reduced, layers, 16, 9.81)) {
             Ok(s) => {
                 let z = s.diagnostics().zero_energy_modes.expect("zero-energy modes computed");
@@ -140,7 +148,7 @@ fn hourglass_modes_of_reduced_hyperelastic_elements_are_detected_and_flagged() {
             }
             Err(e) => {
                 let err = e.to_string();
-                let words = ["singular", "did not converge", "diverged", "inside out"];
+                let words = ["singular", "did not converge", "diverged", "inside out", "not fully supported"];
                 assert!(words.iter().any(|w| err.contains(w)), "reduced L{layers}: {err}");
                 println!("reduced L{layers}: fails: {err}");
             }

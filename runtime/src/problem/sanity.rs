@@ -117,9 +117,9 @@ pub fn aspect_ratio(p: &Problem) -> f64 {
 }
 
 /// The notice for a nearly incompressible laminate (hyperelastic layers only, one with κ/μ ≥
-/// [`NEARLY_INCOMPRESSIBLE`]) on a model that cannot bend it: a bent nearly incompressible layer must contract through its thickness as it
-/// stretches along the axis, and layer by layer (each layer's normal gradient r_y, the plate's r_z, carries its
-/// thickness stretch). C1 ties every layer's normal gradient, and one layer has one: the element has one
+/// [`NEARLY_INCOMPRESSIBLE`]) on a model that cannot bend it: a bent nearly incompressible layer must contract
+/// through its thickness as it stretches along the axis, and layer by layer (each layer's normal gradient r_y,
+/// the plate's r_z, carries its thickness stretch). C1 ties every layer's normal gradient, and one layer has one: the element has one
 /// thickness stretch for the whole section. The numbers quoted are measured on the README's BE24 cantilever
 /// (κ/μ = 500, `tests/incompressible_failures.rs`): a locked answer is a converged, wrong number, so the run
 /// says so beforehand.
@@ -144,7 +144,7 @@ fn incompressibility_notice(p: &Problem) -> Option<String> {
     if ratio < NEARLY_INCOMPRESSIBLE {
         return None;
     }
-    let what = format!("the nearly incompressible material {} (κ/μ = {})", clip(name), num(ratio.round()));
+    let what = format!("the nearly incompressible material `{}` (κ/μ = {})", clip(name), num(ratio.round()));
     let fix = "use continuity = \"C0\" with three or more layers and integration = \"fbar\"";
     let integration = p.body.integration_kind();
     if layers.len() > 1 && p.body.continuity == Continuity::C1 {
