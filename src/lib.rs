@@ -34,15 +34,16 @@
 
 mod solution;
 
-pub use solution::{Solution, solve, solve_named};
+pub use solution::{Solution, solve, solve_named, solve_with_progress};
 
 pub use ancf_runtime::problem::{
-    Analysis, AnalysisKind, Axis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration,
-    KernelChoice, Layer, LayerElements, Layup, Load, Material, MaterialLaw, Plane, Probe, Problem, Support, SupportAt,
-    SupportKind, SupportLayers,
+    Analysis, AnalysisKind, Axis, Body, BodyKind, Boundary, Connection, Continuity, Dynamic, Elements, Initial,
+    Integration, Integrator, KernelChoice, Layer, LayerElements, Layup, Load, Material, MaterialLaw, Plane, Probe,
+    Problem, Support, SupportAt, SupportKind, SupportLayers, TimeFunction,
 };
 pub use ancf_runtime::report::{
-    ConstraintCounts, Diagnostics, KernelUsed, ModalResult, ModeResult, ProbeResult, Report,
+    ConstraintCounts, Diagnostics, DynamicResult, KernelUsed, ModalResult, ModeResult, ProbeHistory, ProbeResult,
+    Report,
 };
 pub use ancf_runtime::solver::SolveTiming;
 pub use ancf_runtime::{Error, KernelNeed, kernels_needed, run_scene};

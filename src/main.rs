@@ -1,24 +1,28 @@
 //! `ancf`: runs a laminate-ancf scene file and prints a summary (optionally writes JSON).
 //!
-//! `ancf` runs the embedded default scene (scenes/cantilever.toml); `ancf run SCENE.toml [--json OUT.json]` runs a
-//! scene file; `ancf kernels SCENE.toml` prints the kernel catalogue entries the scene needs and whether this
+//! `ancf` runs the embedded default scene (scenes/cantilever.toml); `ancf run SCENE.toml [--json OUT.json]
+//! [--csv OUT.csv]` runs a scene file (`--csv`: a dynamic analysis's probe and energy time histories, one row per
+//! output time; a progress bar on stderr when stderr is a terminal); `ancf kernels SCENE.toml` prints the kernel catalogue entries the scene needs and whether this
 //! build generated each ([`kernels`]). Errors go to stderr as `error: <message>` with exit code 1 (usage errors, and `--json` naming the
 //! scene file itself: 2). The JSON file is written first and atomically, then the summary; a closed stdout ends
 //! the summary without an error, and no failure to write stdout or stderr panics.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use laminate_ancf::report::failure_json;
+use laminate_ancf::runtime::run_with_progress;
 use laminate_ancf::runtime::solver::StaticOptions;
 use laminate_ancf::scene;
-use laminate_ancf::{Error, run_scene};
+use laminate_ancf::{AnalysisKind, Error, run_scene};
 use output::{Printed, print_stderr};
 use serde_json::Value;
 
 mod kernels;
 mod output;
+mod progress;
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
 const DEFAULT_NAME: &str = "<embedded default: scenes/cantilever.toml>";
@@ -39,6 +43,9 @@ enum Command {
         /// Also write the results (or the failure) as JSON to this file.
         #[arg(long, value_name = "OUT.json")]
         json: Option<PathBuf>,
+        /// A dynamic analysis: also write the probe displacements and energies at every output time as CSV.
+        #[arg(long, value_name = "OUT.csv")]
+        csv: Option<PathBuf>,
     },
     /// Print the kernel catalogue entries a scene needs and whether this build generated each.
     Kernels {
@@ -58,21 +65,23 @@ fn main() -> ExitCode {
             return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
         }
     };
-    let (scene_path, json) = match cli.command {
-        None => (None, None),
-        Some(Command::Run { scene, json }) => (Some(scene), json),
+    let (scene_path, json, csv) = match cli.command {
+        None => (None, None, None),
+        Some(Command::Run { scene, json, csv }) => (Some(scene), json, csv),
         Some(Command::Kernels { scene }) => return kernels::run(&scene),
     };
-    if let (Some(scene), Some(out)) = (&scene_path, &json)
-        && output::same_file(scene, out)
-    {
-        print_stderr(&format!(
-            "error: --json {} is the scene file {} itself (the same file): refusing to overwrite the scene; choose \
-             another output path",
-            out.display(),
-            scene.display()
-        ));
-        return ExitCode::from(2);
+    for (flag, out) in [("--json", &json), ("--csv", &csv)] {
+        if let (Some(scene), Some(out)) = (&scene_path, out)
+            && output::same_file(scene, out)
+        {
+            print_stderr(&format!(
+                "error: {flag} {} is the scene file {} itself (the same file): refusing to overwrite the scene; \
+                 choose another output path",
+                out.display(),
+                scene.display()
+            ));
+            return ExitCode::from(2);
+        }
     }
     let file = scene_path.as_ref().map_or_else(|| DEFAULT_NAME.to_owned(), |p| p.display().to_string());
     let scene = match &scene_path {
@@ -86,9 +95,25 @@ fn main() -> ExitCode {
         .ok()
         .map(|s| s.analysis.tolerance.unwrap_or_else(|| StaticOptions::default().residual_tolerance));
     let notices = scene.as_ref().map(|s| s.notices()).unwrap_or_default();
-    let result = scene.and_then(|s| run_scene(&s, &file));
+    let dynamic = scene.as_ref().is_ok_and(|s| s.analysis.kind == AnalysisKind::Dynamic);
+    if csv.is_some() && scene.is_ok() && !dynamic {
+        print_stderr(
+            "error: --csv writes the time histories of a dynamic analysis; this scene's analysis.kind is not \
+             \"dynamic\"",
+        );
+        return ExitCode::from(2);
+    }
+    let bar = (dynamic && std::io::stderr().is_terminal()).then(progress::bar);
+    let result = scene.and_then(|s| match &bar {
+        Some(bar) => run_with_progress(&s, &file, &mut |t, end| progress::update(bar, t, end)).map(|(r, _)| r),
+        None => run_scene(&s, &file),
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
     let mut code = ExitCode::SUCCESS;
     // The JSON is written first: a closed stdout (`ancf run … | head`) must not lose it.
+    let csv_text = result.as_ref().ok().and_then(|r| r.dynamic.as_ref()).map(|d| d.csv());
     let (value, stdout_text, stderr_lines) = match result {
         // The report carries the tolerance it used and the problem's notices.
         Ok(report) => (report.to_json(), report.summary(), Vec::new()),
@@ -117,6 +142,13 @@ fn main() -> ExitCode {
     {
         print_stderr(&format!("error: {e}"));
         code = ExitCode::FAILURE;
+    }
+    if let (Some(out), Some(text)) = (csv, &csv_text) {
+        let io = |source| Error::Io { path: out.display().to_string(), source };
+        if let Err(e) = output::write_atomic(&out, text.as_bytes()).map_err(io) {
+            print_stderr(&format!("error: {e}"));
+            code = ExitCode::FAILURE;
+        }
     }
     match output::print_stdout(&stdout_text) {
         Ok(Printed::All | Printed::Closed) => {}

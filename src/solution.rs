@@ -1,7 +1,7 @@
 //! Solving a [`Problem`]: [`solve`] and the [`Solution`] it returns.
 
 use ancf_runtime::problem::{Body, BodyKind, CODE_SOURCE, Elements, Problem};
-use ancf_runtime::report::{Diagnostics, ModalResult, ProbeResult, Report};
+use ancf_runtime::report::{Diagnostics, DynamicResult, ModalResult, ProbeHistory, ProbeResult, Report};
 use ancf_runtime::solver::SolveTiming;
 use ancf_runtime::{DisplacementField, Error, SolvedState};
 
@@ -31,10 +31,20 @@ pub fn solve(problem: &Problem) -> Result<Solution, Error> {
 
 /// [`solve`] with `source` (e.g. a scene's file name) naming the problem in errors and in the report.
 pub fn solve_named(problem: &Problem, source: &str) -> Result<Solution, Error> {
-    let (report, SolvedState { coordinates, reference, field, mode_shapes }) =
-        ancf_runtime::run_with_state(problem, source)?;
+    solve_with_progress(problem, source, &mut |_, _| {})
+}
+
+/// [`solve_named`], calling `progress(t, end_time)` after every step of a dynamic analysis (e.g. to drive a
+/// progress bar).
+pub fn solve_with_progress(
+    problem: &Problem,
+    source: &str,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<Solution, Error> {
+    let (report, SolvedState { coordinates, reference, field, mode_shapes, time_states }) =
+        ancf_runtime::run_with_progress(problem, source, progress)?;
     let zeros = vec![0.0; coordinates.len()];
-    Ok(Solution { report, body: problem.body.clone(), coordinates, reference, field, zeros, mode_shapes })
+    Ok(Solution { report, body: problem.body.clone(), coordinates, reference, field, zeros, mode_shapes, time_states })
 }
 
 /// The result of [`solve`]: the [`Report`] (probe results, counts, timing, notices) and the full nodal state,
@@ -51,6 +61,7 @@ pub struct Solution {
     field: DisplacementField,
     zeros: Vec<f64>,
     mode_shapes: Vec<Vec<f64>>,
+    time_states: Vec<(f64, Vec<f64>)>,
 }
 
 impl std::fmt::Debug for Solution {
@@ -104,6 +115,34 @@ impl Solution {
     /// A modal analysis: the frequencies in Hz, ascending (empty for a static analysis).
     pub fn frequencies_hz(&self) -> Vec<f64> {
         self.report.modal.as_ref().map(ModalResult::frequencies_hz).unwrap_or_default()
+    }
+
+    /// A dynamic analysis (`analysis.kind = "dynamic"`): the integrator, the probes' time histories and the
+    /// energies at every output time.
+    pub fn dynamic(&self) -> Option<&DynamicResult> {
+        self.report.dynamic.as_ref()
+    }
+
+    /// A dynamic analysis: the output times, s (empty otherwise).
+    pub fn times(&self) -> &[f64] {
+        self.report.dynamic.as_ref().map_or(&[], |d| d.time.as_slice())
+    }
+
+    /// A dynamic analysis: the time history of the probe named `name`.
+    pub fn probe_history(&self, name: &str) -> Option<&ProbeHistory> {
+        self.report.dynamic.as_ref()?.probes.iter().find(|p| p.name == name)
+    }
+
+    /// A dynamic analysis: (t, raw coordinates e) at every output time, for writers of time series (e.g. VTK);
+    /// the layout of [`Solution::coordinates`].
+    pub fn time_states(&self) -> &[(f64, Vec<f64>)] {
+        &self.time_states
+    }
+
+    /// A dynamic analysis: the displacement of material point `at` at every output time.
+    pub fn displacement_history_at(&self, at: &[f64]) -> Result<Vec<Vec<f64>>, Error> {
+        self.body.check_point(at, "point")?;
+        Ok(self.time_states.iter().map(|(_, e)| (self.field)(e, at)).collect())
     }
 
     /// A modal analysis: mode `i`'s shape (0 = lowest) as the full raw nodal coordinates δe (every layer's nodes,

@@ -48,6 +48,19 @@ pub enum Error {
         /// Why: diverged, singular tangent, non-finite values, step too small.
         reason: String,
     },
+    /// A dynamic analysis stopped: a step's Newton iteration failed even after halving the step, or the
+    /// explicit integration became unstable.
+    #[error("dynamic solve failed at t = {time:.6e} s (time step {step}, Δt = {time_step:.3e} s): {reason}")]
+    DynamicFailure {
+        /// Time of the last accepted state, s.
+        time: f64,
+        /// Nominal time step (1, 2, …) being taken.
+        step: usize,
+        /// The step length of the failed attempt, s.
+        time_step: f64,
+        /// Why.
+        reason: String,
+    },
     /// An accepted state has an element turned inside out (det F ≤ 0 at one of its points): a load that
     /// compresses or shears the material through zero volume (St. Venant–Kirchhoff allows it; an hourglass mode
     /// of a `reduced` element can fold any law).

@@ -18,4 +18,6 @@ pub mod scene;
 pub mod solver;
 
 pub use error::Error;
-pub use pipeline::{DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_state};
+pub use pipeline::{
+    DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_progress, run_with_state,
+};

@@ -7,6 +7,7 @@
 mod beam2d;
 mod beam3d;
 mod deformation;
+mod dynamic;
 mod kernels;
 pub mod memory;
 mod modal;
@@ -73,6 +74,12 @@ pub struct BuiltModel {
     pub mass: Vec<(Vec<usize>, Vec<f64>)>,
     /// Whether the body's reference line is curved (its mass matrices use the prismatic volume element).
     pub curved: bool,
+    /// Each of the problem's loads as a raw generalized force (`loads[i]` at full magnitude, in order).
+    pub load_vectors: Vec<Vec<f64>>,
+    /// A dynamic analysis: the initial velocity ė₀ in raw coordinates, the exact time derivative of the
+    /// reference coordinates under `[initial]`'s rigid rotation about the pivot and uniform translation
+    /// (positions and gradients).
+    pub initial_velocity: Vec<f64>,
 }
 
 /// [`Body::deformation`] of the body a model was built from, at raw coordinates `e`.
@@ -251,7 +258,9 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         };
         mesh.support(edge, kind, &label);
     }
+    let mut load_vectors = Vec::with_capacity(problem.loads.len());
     for (i, load) in problem.loads.iter().enumerate() {
+        let before = mesh.model.external_force.clone();
         let place = format!("loads[{i}]");
         let components = |v: &[f64]| match v.len() == dim {
             true => Ok(()),
@@ -282,12 +291,17 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
                 }
             }
         }
+        load_vectors.push(mesh.model.external_force.iter().zip(&before).map(|(a, b)| a - b).collect());
     }
 
     let rigid_modes = mesh.rigid_body_modes();
-    // The mass matrix only serves a modal analysis (the diagnostics of a static run count zero-energy modes
-    // against the identity: the count does not depend on the positive definite matrix used).
-    let mass = if problem.analysis.kind == AnalysisKind::Modal { mesh.mass_matrices() } else { Vec::new() };
+    // The mass matrix only serves modal and dynamic analyses (the diagnostics of a static run count
+    // zero-energy modes against the identity: the count does not depend on the positive definite matrix used).
+    let mass = match problem.analysis.kind {
+        AnalysisKind::Modal | AnalysisKind::Dynamic => mesh.mass_matrices(),
+        _ => Vec::new(),
+    };
+    let initial_velocity = rigid_velocity(problem, dim, &rigid_modes, mesh.model.n_coords);
     let curved = mesh.laminate.line.is_curved();
     let columns = mesh.cells();
     let model = mesh.model.clone();
@@ -329,7 +343,44 @@ pub(crate) fn build_body<E: Element>(problem: &Problem, file: &str, laminate: La
         deformation,
         mass,
         curved,
+        load_vectors,
+        initial_velocity,
     })
+}
+
+/// ė₀ of `[initial]`: ω × (X − p) + v on the position coordinates and ω × g on the gradients, p the first point
+/// support (else the origin) — a combination of the body's infinitesimal rigid-body modes (`modes`: the
+/// translations along each axis, then the rotations about the origin: z for a planar body, x, y, z otherwise),
+/// which move positions and gradients exactly so.
+fn rigid_velocity(problem: &Problem, dim: usize, modes: &[(String, Vec<f64>)], n: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n];
+    if problem.initial.is_rest() {
+        return out;
+    }
+    let omega = problem.initial.omega();
+    let pivot: Vec<f64> = problem
+        .supports
+        .iter()
+        .find_map(|s| match &s.at {
+            SupportAt::Point(p) => Some(p.clone()),
+            SupportAt::Boundary(_) => None,
+        })
+        .unwrap_or_default();
+    let p = |i: usize| pivot.get(i).copied().unwrap_or(0.0);
+    // ω × p, subtracted from the translation so that the rotation is about p.
+    let wp = [omega[1] * p(2) - omega[2] * p(1), omega[2] * p(0) - omega[0] * p(2), omega[0] * p(1) - omega[1] * p(0)];
+    let mut weights: Vec<f64> =
+        (0..dim).map(|c| problem.initial.velocity.get(c).copied().unwrap_or(0.0) - wp[c]).collect();
+    match dim {
+        2 => weights.push(omega[2]),
+        _ => weights.extend(omega),
+    }
+    for ((_, mode), w) in modes.iter().zip(weights) {
+        if w != 0.0 {
+            out.iter_mut().zip(mode).for_each(|(o, m)| *o += w * m);
+        }
+    }
+    out
 }
 
 /// Validate and run `problem` (built in code, or lowered from a scene by [`crate::scene::load_str`] /
@@ -346,6 +397,16 @@ pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
 
 /// [`run`], also handing back the solved state and the displacement field of any material point.
 pub fn run_with_state(problem: &Problem, source: &str) -> Result<(Report, SolvedState)> {
+    run_with_progress(problem, source, &mut |_, _| {})
+}
+
+/// [`run_with_state`], calling `progress(t, end_time)` after every accepted step of a dynamic analysis (for a
+/// progress display; static and modal analyses do not call it).
+pub fn run_with_progress(
+    problem: &Problem,
+    source: &str,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(Report, SolvedState)> {
     problem.validate_in(source)?;
     memory::check(problem, source)?;
     let built = match problem.body.kind {
@@ -353,6 +414,9 @@ pub fn run_with_state(problem: &Problem, source: &str) -> Result<(Report, Solved
         BodyKind::Beam3d => beam3d::build(problem, source)?,
         BodyKind::Plate => plate::build(problem, source)?,
     };
+    if problem.analysis.kind == AnalysisKind::Dynamic {
+        return dynamic::solve(problem, source, built, progress);
+    }
     solve(problem, source, built)
 }
 
@@ -367,6 +431,9 @@ pub struct SolvedState {
     /// A modal analysis: each mode shape as raw nodal coordinates δe = T φ (every layer's nodes, in the layout
     /// of `coordinates`), ascending in frequency, M-orthonormal.
     pub mode_shapes: Vec<Vec<f64>>,
+    /// A dynamic analysis: (t, raw coordinates e) at every output time, for writers of time series (the last
+    /// is `coordinates`).
+    pub time_states: Vec<(f64, Vec<f64>)>,
 }
 
 /// Support check, elimination, static solve (a modal analysis: the modes, at the reference state or about the
@@ -520,8 +587,11 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         notices,
         modal: modal_result,
         diagnostics,
+        dynamic: None,
     };
-    Ok((report, SolvedState { coordinates: e, reference: model.reference.clone(), field, mode_shapes }))
+    let state =
+        SolvedState { coordinates: e, reference: model.reference.clone(), field, mode_shapes, time_states: Vec::new() };
+    Ok((report, state))
 }
 
 /// The notice of redundant constraint rows: calm when they are the rows `layer_supports = "every_layer"` (the

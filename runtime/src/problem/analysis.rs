@@ -1,6 +1,6 @@
 //! `[analysis]`: what to compute and how.
 
-/// `analysis.kind`: the analysis to run (a scene's announced `dynamic` is rejected when it is lowered).
+/// `analysis.kind`: the analysis to run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum AnalysisKind {
@@ -10,6 +10,8 @@ pub enum AnalysisKind {
     /// Linear modal analysis K_r φ = ω² M_r φ at the reference state, or about the static equilibrium of the
     /// problem's loads (`prestress`).
     Modal,
+    /// Nonlinear transient dynamics M_r q̈ + C q̇ + Q_r(q) = F_r(t) from an initial state ([`Dynamic`]).
+    Dynamic,
 }
 
 impl AnalysisKind {
@@ -18,6 +20,7 @@ impl AnalysisKind {
         match self {
             AnalysisKind::Static => "static",
             AnalysisKind::Modal => "modal",
+            AnalysisKind::Dynamic => "dynamic",
         }
     }
 }
@@ -42,6 +45,9 @@ pub struct Analysis {
     /// `prestress`: modal analysis, first the static solve of the problem's loads, then the modes of the tangent
     /// at that equilibrium (default false: the reference state, loads ignored).
     pub prestress: bool,
+    /// Dynamic analysis: the time integration (`end_time`, `time_step`, `integrator`, `rho_inf`, `output_every`,
+    /// `rayleigh_alpha`, `rayleigh_beta`, `max_cuts`).
+    pub dynamic: Dynamic,
 }
 
 /// Most modes a modal analysis may ask for (`analysis.modes`).
@@ -57,6 +63,67 @@ impl Default for Analysis {
             threads: None,
             modes: 6,
             prestress: false,
+            dynamic: Dynamic::default(),
+        }
+    }
+}
+
+/// `analysis.integrator`: the time integrator of a dynamic analysis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Implicit generalized-α (Chung & Hulbert 1993) with user spectral radius ρ∞, Newton per step.
+    #[default]
+    GeneralizedAlpha,
+    /// Explicit central difference with the consistent reduced mass (conditionally stable: Δt ≤ 2/ω_max).
+    CentralDifference,
+}
+
+impl Integrator {
+    /// The name used in scene files and reports (`"generalized-alpha"`, `"central-difference"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::GeneralizedAlpha => "generalized-alpha",
+            Integrator::CentralDifference => "central-difference",
+        }
+    }
+}
+
+/// The time integration of a dynamic analysis (`[analysis]` keys of `kind = "dynamic"`). Defaults: 1 s in steps
+/// of 1 ms, generalized-α with ρ∞ = 0.8, every step reported, no damping, 10 halvings of a step allowed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamic {
+    /// `end_time`: simulated time, s (> 0; the run starts at t = 0).
+    pub end_time: f64,
+    /// `time_step`: the nominal step Δt, s (0 < Δt ≤ end_time). The last step is shortened to end at `end_time`.
+    pub time_step: f64,
+    /// `integrator`: generalized-α (default) or central difference.
+    pub integrator: Integrator,
+    /// `rho_inf`: generalized-α's spectral radius at infinite frequency, 0 ≤ ρ∞ ≤ 1 (1: no numerical
+    /// dissipation, the trapezoidal rule; smaller values damp the high modes). Default 0.8.
+    pub rho_inf: f64,
+    /// `output_every`: probes, energies and states are recorded every this many steps (and at t = 0 and at the
+    /// end). Default 1.
+    pub output_every: usize,
+    /// `rayleigh_alpha`: mass-proportional damping C = α M_r + β K_r(reference), 1/s (default 0).
+    pub rayleigh_alpha: f64,
+    /// `rayleigh_beta`: stiffness-proportional damping, s (default 0).
+    pub rayleigh_beta: f64,
+    /// `max_cuts`: generalized-α, halvings of a step whose Newton iteration fails before the run gives up
+    /// (default 10, 0 ..= 30).
+    pub max_cuts: usize,
+}
+
+impl Default for Dynamic {
+    fn default() -> Self {
+        Dynamic {
+            end_time: 1.0,
+            time_step: 1e-3,
+            integrator: Integrator::GeneralizedAlpha,
+            rho_inf: 0.8,
+            output_every: 1,
+            rayleigh_alpha: 0.0,
+            rayleigh_beta: 0.0,
+            max_cuts: 10,
         }
     }
 }

@@ -191,4 +191,49 @@ impl Problem {
         self.analysis.prestress = prestress;
         self
     }
+
+    /// A dynamic analysis (`analysis.kind = "dynamic"`) from t = 0 to `end_time` in steps of `time_step` (s), with
+    /// the other [`Dynamic`](super::Dynamic) options at their defaults (generalized-α, ρ∞ = 0.8).
+    pub fn dynamic(mut self, end_time: f64, time_step: f64) -> Self {
+        self.analysis.kind = super::AnalysisKind::Dynamic;
+        self.analysis.dynamic.end_time = end_time;
+        self.analysis.dynamic.time_step = time_step;
+        self
+    }
+
+    /// Sets the dynamic analysis's integrator and, for generalized-α, its ρ∞ (`analysis.integrator`,
+    /// `analysis.rho_inf`).
+    pub fn integrator(mut self, integrator: super::Integrator, rho_inf: f64) -> Self {
+        self.analysis.dynamic.integrator = integrator;
+        self.analysis.dynamic.rho_inf = rho_inf;
+        self
+    }
+
+    /// Sets `analysis.output_every`.
+    pub fn output_every(mut self, steps: usize) -> Self {
+        self.analysis.dynamic.output_every = steps;
+        self
+    }
+
+    /// Sets Rayleigh damping C = α M_r + β K_r(reference) (`analysis.rayleigh_alpha`, `analysis.rayleigh_beta`).
+    pub fn rayleigh(mut self, alpha: f64, beta: f64) -> Self {
+        self.analysis.dynamic.rayleigh_alpha = alpha;
+        self.analysis.dynamic.rayleigh_beta = beta;
+        self
+    }
+
+    /// Sets `[initial]`: a rigid rotation `angular_velocity` (rad/s; [ωx, ωy, ωz], or [ωz] for beam2d) about the
+    /// first point support and a uniform `velocity` (m/s).
+    pub fn initial_velocity(mut self, angular_velocity: impl Into<Vec<f64>>, velocity: impl Into<Vec<f64>>) -> Self {
+        self.initial = super::Initial { angular_velocity: angular_velocity.into(), velocity: velocity.into() };
+        self
+    }
+
+    /// Sets the time function of the last load added (a point load; `loads[i].time_function`).
+    pub fn time_function(mut self, function: super::TimeFunction) -> Self {
+        if let Some(i) = self.loads.len().checked_sub(1) {
+            self.time_functions.insert(i, function);
+        }
+        self
+    }
 }

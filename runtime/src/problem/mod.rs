@@ -12,6 +12,7 @@ mod analysis;
 mod body;
 mod build;
 pub(crate) mod checks;
+pub(crate) mod initial;
 mod layup;
 mod load;
 mod probe;
@@ -19,8 +20,9 @@ pub(crate) mod sanity;
 mod support;
 mod validate;
 
-pub use analysis::{Analysis, AnalysisKind, MAX_MODES};
+pub use analysis::{Analysis, AnalysisKind, Dynamic, Integrator, MAX_MODES};
 pub use body::{Body, BodyKind, Elements, LayerElements};
+pub use initial::{Initial, TimeFunction};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
 pub use probe::{Probe, ProbeQuantity};
@@ -50,12 +52,25 @@ pub struct Problem {
     pub probes: Vec<Probe>,
     /// `[analysis]`: what to compute and how (default: [`Analysis::default`]).
     pub analysis: Analysis,
+    /// `[initial]`: the initial velocity of a dynamic analysis (default: at rest).
+    pub initial: Initial,
+    /// `loads[i].time_function` of a dynamic analysis, keyed by the point load's index i in `loads` (a load not
+    /// in the map is constant).
+    pub time_functions: std::collections::BTreeMap<usize, TimeFunction>,
 }
 
 impl Problem {
     /// A problem on `body` with no supports, loads or probes and the default analysis (static, 10 load steps).
     pub fn new(body: Body) -> Self {
-        Problem { body, supports: Vec::new(), loads: Vec::new(), probes: Vec::new(), analysis: Analysis::default() }
+        Problem {
+            body,
+            supports: Vec::new(),
+            loads: Vec::new(),
+            probes: Vec::new(),
+            analysis: Analysis::default(),
+            initial: Initial::default(),
+            time_functions: Default::default(),
+        }
     }
 
     /// Checks the problem (see the module documentation); errors are [`crate::Error::SceneValue`] naming the scene

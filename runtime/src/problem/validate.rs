@@ -53,7 +53,126 @@ pub(crate) fn problem(p: &Problem, file: &str) -> Result<(), Error> {
     for (i, l) in p.loads.iter().enumerate() {
         load(l, &format!("loads[{i}]"), &p.body, file)?;
     }
-    probes(&p.probes, &p.body, file)
+    probes(&p.probes, &p.body, file)?;
+    dynamic(p, file)
+}
+
+/// Most time steps a dynamic analysis may take (`analysis.end_time / analysis.time_step`).
+pub const MAX_TIME_STEPS: f64 = 1e8;
+
+/// The keys of a dynamic analysis: the integration options, `[initial]` and the loads' time functions (these
+/// two only with `kind = "dynamic"`).
+fn dynamic(p: &Problem, file: &str) -> Result<(), Error> {
+    let dim = p.body.dimension();
+    if p.analysis.kind != super::AnalysisKind::Dynamic {
+        if !p.initial.is_rest() || !p.initial.angular_velocity.is_empty() || !p.initial.velocity.is_empty() {
+            return Err(value_error(file, "initial", "applies to analysis kind = \"dynamic\" only"));
+        }
+        if let Some(i) = p.time_functions.keys().next() {
+            return Err(value_error(
+                file,
+                &format!("loads[{i}].time_function"),
+                "applies to analysis kind = \"dynamic\" only",
+            ));
+        }
+        return Ok(());
+    }
+    let d = &p.analysis.dynamic;
+    positive(file, "analysis.end_time", d.end_time)?;
+    positive(file, "analysis.time_step", d.time_step)?;
+    if d.time_step > d.end_time {
+        return Err(value_error(
+            file,
+            "analysis.time_step",
+            format!("{} s is longer than analysis.end_time = {} s", num(d.time_step), num(d.end_time)),
+        ));
+    }
+    if d.end_time / d.time_step > MAX_TIME_STEPS {
+        return Err(value_error(
+            file,
+            "analysis.time_step",
+            format!(
+                "end_time / time_step = {} steps; at most {} are allowed",
+                num(d.end_time / d.time_step),
+                num(MAX_TIME_STEPS)
+            ),
+        ));
+    }
+    if !(d.rho_inf.is_finite() && (0.0..=1.0).contains(&d.rho_inf)) {
+        return Err(value_error(
+            file,
+            "analysis.rho_inf",
+            format!("must satisfy 0 ≤ rho_inf ≤ 1, got {}", num(d.rho_inf)),
+        ));
+    }
+    count_in(file, "analysis.output_every", d.output_every, 1, MAX_COUNT)?;
+    count_in(file, "analysis.max_cuts", d.max_cuts, 0, 30)?;
+    non_negative(file, "analysis.rayleigh_alpha", d.rayleigh_alpha)?;
+    non_negative(file, "analysis.rayleigh_beta", d.rayleigh_beta)?;
+    if let Some(i) = p.body.layup.layers.iter().position(|l| !(l.material.density() > 0.0)) {
+        return Err(value_error(
+            file,
+            &format!("body.layers[{i}].material"),
+            format!(
+                "`{}` has density 0: a dynamic analysis needs a positive density in every layer",
+                p.body.layup.layers[i].material.name
+            ),
+        ));
+    }
+    let omega = &p.initial.angular_velocity;
+    match (dim, omega.len()) {
+        (_, 0) | (_, 3) | (2, 1) => {}
+        _ => {
+            return Err(value_error(
+                file,
+                "initial.angular_velocity",
+                format!("must have 3 components [wx, wy, wz] (beam2d: [wz] or [0, 0, wz]), got {}", omega.len()),
+            ));
+        }
+    }
+    for (i, w) in omega.iter().enumerate() {
+        finite(file, &format!("initial.angular_velocity[{i}]"), *w)?;
+    }
+    if dim == 2 && omega.len() == 3 && (omega[0] != 0.0 || omega[1] != 0.0) {
+        return Err(value_error(
+            file,
+            "initial.angular_velocity",
+            "a beam2d body turns about z only: the x and y components must be 0",
+        ));
+    }
+    if !p.initial.velocity.is_empty() {
+        finite_vector(
+            file,
+            "initial.velocity",
+            &p.initial.velocity,
+            dim,
+            names(dim, "(x, y)", "(x, y, z)"),
+            p.body.kind.name(),
+        )?;
+    }
+    for (&i, f) in &p.time_functions {
+        let key = format!("loads[{i}].time_function");
+        match p.loads.get(i) {
+            Some(Load::Point { .. }) => {}
+            Some(other) => {
+                return Err(value_error(
+                    file,
+                    &key,
+                    format!("applies to point loads only, not to a {} load", other.kind_name()),
+                ));
+            }
+            None => return Err(value_error(file, &key, format!("there is no loads[{i}]"))),
+        }
+        match *f {
+            super::TimeFunction::Constant => {}
+            super::TimeFunction::Ramp { ramp_time } => positive(file, &format!("loads[{i}].ramp_time"), ramp_time)?,
+            super::TimeFunction::Sine { frequency, phase } => {
+                positive(file, &format!("loads[{i}].frequency"), frequency)?;
+                finite(file, &format!("loads[{i}].phase"), phase)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {

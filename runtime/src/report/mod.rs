@@ -3,11 +3,13 @@
 //! failed run ([`failure_json`]).
 
 mod diagnostics;
+mod dynamic;
 mod modal;
 #[allow(clippy::module_inception)]
 mod report;
 
 pub use diagnostics::{CONDITION_LIMIT, Diagnostics};
+pub use dynamic::{DynamicResult, ProbeHistory};
 pub use modal::{ModalResult, ModeResult};
 
 pub use report::{

@@ -2,7 +2,7 @@
 
 use serde_json::{Map, Value, json};
 
-use super::{Diagnostics, ModalResult};
+use super::{Diagnostics, DynamicResult, ModalResult};
 use crate::solver::SolveTiming;
 
 /// Which kind of element kernel a run used.
@@ -124,6 +124,9 @@ pub struct Report {
     pub modal: Option<ModalResult>,
     /// Stability diagnostics: zero-energy modes, tangent condition, Newton history.
     pub diagnostics: Diagnostics,
+    /// A dynamic analysis: the integrator, the probes' time histories and the energy balance (`probes` then
+    /// holds the final state).
+    pub dynamic: Option<DynamicResult>,
 }
 
 impl Report {
@@ -196,6 +199,9 @@ impl Report {
         if let (Some(modal), Some(map)) = (&self.modal, out.as_object_mut()) {
             modal.insert_json(map);
         }
+        if let (Some(dynamic), Some(map)) = (&self.dynamic, out.as_object_mut()) {
+            dynamic.insert_json(map);
+        }
         out
     }
 
@@ -218,7 +224,9 @@ impl Report {
             1 => ", 1 step cut".to_owned(),
             n => format!(", {n} step cuts"),
         };
-        if self.modal.as_ref().is_some_and(|m| !m.prestress) {
+        if self.dynamic.is_some() {
+            // The dynamic lines below say what the integration did.
+        } else if self.modal.as_ref().is_some_and(|m| !m.prestress) {
             s += &format!(
                 "solve        no static solve (modes at the reference state), {}\n",
                 duration(self.wall_time_s)
@@ -266,6 +274,9 @@ impl Report {
         }
         if let Some(modal) = &self.modal {
             s += &modal.summary();
+        }
+        if let Some(dynamic) = &self.dynamic {
+            s += &dynamic.summary();
         }
         s += &self.diagnostics.summary();
         if !self.reactions.is_empty() || self.applied_load.iter().any(|f| *f != 0.0) {
@@ -407,6 +418,7 @@ mod tests {
             notices: vec!["hello".into()],
             modal: None,
             diagnostics: Diagnostics::default(),
+            dynamic: None,
         }
     }
 

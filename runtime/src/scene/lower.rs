@@ -10,7 +10,7 @@ use super::boundary::parse_boundary;
 use super::schema::{self, Scene};
 use super::values::{Constants, LoadAt};
 use crate::error::Error;
-use crate::problem::checks::{bad_component, clip, not_available, quoted, value_error};
+use crate::problem::checks::{bad_component, clip, quoted, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
     LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt,
@@ -39,7 +39,8 @@ pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
         .map(|(i, l)| load(l, &format!("loads[{i}]"), &scene.body, file))
         .collect::<Result<_, _>>()?;
     let probes = scene.probes.iter().enumerate().map(|(i, p)| probe(p, i, file)).collect::<Result<_, _>>()?;
-    let problem = Problem { body, supports, loads, probes, analysis };
+    let (initial, time_functions) = dynamic_inputs(scene, file)?;
+    let problem = Problem { body, supports, loads, probes, analysis, initial, time_functions };
     problem.validate_in(file)?;
     // Tables no layer names are checked too (the problem holds only the materials its layers use).
     for m in materials.values() {
@@ -71,14 +72,42 @@ fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
     let kind = match a.kind {
         schema::AnalysisKind::Static => AnalysisKind::Static,
         schema::AnalysisKind::Modal => AnalysisKind::Modal,
-        other @ schema::AnalysisKind::Dynamic => {
-            return Err(not_available(
-                file,
-                "analysis.kind",
-                &format!("analysis {:?}", other.name()),
-                "\"static\" or \"modal\"",
-            ));
+        schema::AnalysisKind::Dynamic => AnalysisKind::Dynamic,
+    };
+    let dynamic_keys = [
+        ("analysis.end_time", a.end_time.is_some()),
+        ("analysis.time_step", a.time_step.is_some()),
+        ("analysis.integrator", a.integrator.is_some()),
+        ("analysis.rho_inf", a.rho_inf.is_some()),
+        ("analysis.output_every", a.output_every.is_some()),
+        ("analysis.rayleigh_alpha", a.rayleigh_alpha.is_some()),
+        ("analysis.rayleigh_beta", a.rayleigh_beta.is_some()),
+        ("analysis.max_cuts", a.max_cuts.is_some()),
+    ];
+    if kind != AnalysisKind::Dynamic {
+        if let Some((key, _)) = dynamic_keys.iter().find(|(_, given)| *given) {
+            return Err(value_error(file, key, "applies to kind = \"dynamic\" only"));
         }
+    } else {
+        for (key, given) in &dynamic_keys[..2] {
+            if !given {
+                return Err(value_error(file, key, "missing: a dynamic analysis needs end_time and time_step (s)"));
+            }
+        }
+    }
+    let d = problem::Dynamic::default();
+    let dynamic = problem::Dynamic {
+        end_time: a.end_time.unwrap_or(d.end_time),
+        time_step: a.time_step.unwrap_or(d.time_step),
+        integrator: match a.integrator {
+            None | Some(schema::IntegratorKind::GeneralizedAlpha) => problem::Integrator::GeneralizedAlpha,
+            Some(schema::IntegratorKind::CentralDifference) => problem::Integrator::CentralDifference,
+        },
+        rho_inf: a.rho_inf.unwrap_or(d.rho_inf),
+        output_every: a.output_every.unwrap_or(d.output_every),
+        rayleigh_alpha: a.rayleigh_alpha.unwrap_or(d.rayleigh_alpha),
+        rayleigh_beta: a.rayleigh_beta.unwrap_or(d.rayleigh_beta),
+        max_cuts: a.max_cuts.unwrap_or(d.max_cuts),
     };
     if kind != AnalysisKind::Modal {
         for (key, given) in [("analysis.modes", a.modes.is_some()), ("analysis.prestress", a.prestress.is_some())] {
@@ -96,7 +125,69 @@ fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
         threads: a.threads,
         modes: a.modes.unwrap_or(defaults.modes),
         prestress: a.prestress.unwrap_or(defaults.prestress),
+        dynamic,
     })
+}
+
+/// `[initial]` and the loads' `time_function` keys (their ranges and where they apply are checked by the
+/// problem's validation).
+fn dynamic_inputs(
+    scene: &Scene,
+    file: &str,
+) -> Result<(problem::Initial, BTreeMap<usize, problem::TimeFunction>), Error> {
+    let initial = scene
+        .initial
+        .as_ref()
+        .map(|i| problem::Initial {
+            angular_velocity: i.angular_velocity.clone().unwrap_or_default(),
+            velocity: i.velocity.clone().unwrap_or_default(),
+        })
+        .unwrap_or_default();
+    let mut functions = BTreeMap::new();
+    for (i, l) in scene.loads.iter().enumerate() {
+        let key = |k: &str| format!("loads[{i}].{k}");
+        use schema::TimeFunctionKind as K;
+        let wanted: &[&str] = match l.time_function {
+            None | Some(K::Constant) => &[],
+            Some(K::Ramp) => &["ramp_time"],
+            Some(K::Sine) => &["frequency", "phase"],
+        };
+        for (name, given) in
+            [("ramp_time", l.ramp_time.is_some()), ("frequency", l.frequency.is_some()), ("phase", l.phase.is_some())]
+        {
+            if given && !wanted.contains(&name) {
+                return Err(value_error(
+                    file,
+                    &key(name),
+                    format!(
+                        "is not used by time_function = {:?} (ramp: ramp_time; sine: frequency, phase)",
+                        l.time_function.map_or("constant", |k| match k {
+                            K::Constant => "constant",
+                            K::Ramp => "ramp",
+                            K::Sine => "sine",
+                        })
+                    ),
+                ));
+            }
+        }
+        let function = match l.time_function {
+            None => continue,
+            Some(K::Constant) => problem::TimeFunction::Constant,
+            Some(K::Ramp) => problem::TimeFunction::Ramp {
+                ramp_time: l
+                    .ramp_time
+                    .ok_or_else(|| value_error(file, &key("ramp_time"), "missing: a ramp needs ramp_time (s)"))?,
+            },
+            Some(K::Sine) => problem::TimeFunction::Sine {
+                frequency: l
+                    .frequency
+                    .ok_or_else(|| value_error(file, &key("frequency"), "missing: a sine needs frequency (Hz)"))?,
+                phase: l.phase.unwrap_or(0.0),
+            },
+        };
+        functions.insert(i, function);
+    }
+    Ok((initial, functions))
 }
 
 fn body_kind(element: schema::ElementType) -> BodyKind {

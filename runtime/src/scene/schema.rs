@@ -62,13 +62,28 @@ pub struct Scene {
     /// `[[probes]]`: material points whose displacement is reported (default: none).
     #[serde(default)]
     pub probes: Vec<Probe>,
+    /// `[initial]`: the initial velocity of a dynamic analysis (default: at rest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<Initial>,
+}
+
+/// `[initial]` (dynamic analyses).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// `angular_velocity`: [wx, wy, wz], rad/s, a rigid rotation about the first point support.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angular_velocity: Option<Vec<f64>>,
+    /// `velocity`: a uniform translation, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
 }
 
 /// `[analysis]`.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Analysis {
-    /// `kind`: static | modal | dynamic (dynamic is not available yet).
+    /// `kind`: static | modal | dynamic.
     pub kind: AnalysisKind,
     /// `load_steps`: equal load increments of the static solve (default 10, ≥ 1).
     #[serde(default = "default_load_steps")]
@@ -89,6 +104,40 @@ pub struct Analysis {
     /// `prestress`: modal analysis, modes about the static equilibrium of the scene's loads (default false).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prestress: Option<bool>,
+    /// `end_time`: dynamic analysis, simulated time, s (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_time: Option<f64>,
+    /// `time_step`: dynamic analysis, the time step, s (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_step: Option<f64>,
+    /// `integrator`: dynamic analysis, generalized-alpha (default) | central-difference.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<IntegratorKind>,
+    /// `rho_inf`: generalized-α spectral radius at infinite frequency, 0 ..= 1 (default 0.8).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rho_inf: Option<f64>,
+    /// `output_every`: dynamic analysis, record every this many steps (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output_every: Option<usize>,
+    /// `rayleigh_alpha`: mass-proportional damping, 1/s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rayleigh_alpha: Option<f64>,
+    /// `rayleigh_beta`: stiffness-proportional damping, s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rayleigh_beta: Option<f64>,
+    /// `max_cuts`: halvings of a failing generalized-α step before giving up (default 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_cuts: Option<usize>,
+}
+
+/// `analysis.integrator`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Implicit generalized-α.
+    GeneralizedAlpha,
+    /// Explicit central difference.
+    CentralDifference,
 }
 
 fn default_load_steps() -> usize {
@@ -107,7 +156,7 @@ pub enum AnalysisKind {
     Static,
     /// Eigenfrequencies and mode shapes.
     Modal,
-    /// Implicit time integration (not available yet).
+    /// Nonlinear transient dynamics (time integration).
     Dynamic,
 }
 
@@ -427,6 +476,30 @@ pub struct Load {
     /// `moment`: N·m (moments).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moment: Option<Vec<f64>>,
+    /// `time_function`: point loads in a dynamic analysis, constant (default) | ramp | sine.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_function: Option<TimeFunctionKind>,
+    /// `ramp_time`: s, the ramp's rise time (`time_function = "ramp"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_time: Option<f64>,
+    /// `frequency`: Hz (`time_function = "sine"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    /// `phase`: rad (`time_function = "sine"`, default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<f64>,
+}
+
+/// `loads[i].time_function`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeFunctionKind {
+    /// f = 1.
+    Constant,
+    /// f = min(t / ramp_time, 1).
+    Ramp,
+    /// f = sin(2π frequency t + phase).
+    Sine,
 }
 
 /// `loads[i].kind`.
@@ -478,4 +551,6 @@ scene_names!(Continuity { "C0" | "c0" => C0, "C1" | "c1" => C1 });
 scene_names!(MaterialModel { "svk" => Svk, "orthotropic" => Orthotropic, "neo-hookean" => NeoHookean, "mooney-rivlin" => MooneyRivlin });
 scene_names!(Plane { "stress" => Stress, "strain" => Strain });
 scene_names!(SupportKind { "clamped" => Clamped, "pinned" => Pinned, "simply_supported" => SimplySupported });
+scene_names!(IntegratorKind { "generalized-alpha" => GeneralizedAlpha, "central-difference" => CentralDifference });
+scene_names!(TimeFunctionKind { "constant" => Constant, "ramp" => Ramp, "sine" => Sine });
 scene_names!(LoadKind { "point" => Point, "gravity" => Gravity, "moment" => Moment });

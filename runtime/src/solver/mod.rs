@@ -3,6 +3,7 @@
 //! a converged state, and the stability diagnostics (zero-energy modes, a condition estimate of the tangent).
 
 mod diagnostics;
+pub mod dynamic;
 mod linear;
 mod modal;
 mod reactions;

@@ -222,7 +222,7 @@ pub(crate) fn diagonal(a: &SparseColMat<usize, f64>) -> Vec<f64> {
     (0..a.ncols()).map(|j| (cp[j]..cp[j + 1]).filter(|&q| ri[q] == j).map(|q| v[q]).sum()).collect()
 }
 
-fn to_dense(a: &SparseColMat<usize, f64>) -> Mat<f64> {
+pub(crate) fn to_dense(a: &SparseColMat<usize, f64>) -> Mat<f64> {
     let mut d = Mat::<f64>::zeros(a.nrows(), a.ncols());
     let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
     for j in 0..a.ncols() {
@@ -234,7 +234,7 @@ fn to_dense(a: &SparseColMat<usize, f64>) -> Mat<f64> {
 }
 
 /// Every eigenpair of the dense K x = λ M x, ascending, eigenvectors M-orthonormal (columns).
-fn dense_pairs(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
+pub(crate) fn dense_pairs(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
     let n = k.nrows();
     let llt = m.llt(Side::Lower).map_err(|_| failure("the mass matrix is not positive definite"))?;
     let l = llt.L();
