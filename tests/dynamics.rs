@@ -38,8 +38,8 @@ fn totals(d: &DynamicResult) -> Vec<f64> {
 
 /// ρ∞ = 1 (the trapezoidal rule) conserves energy: a cantilever under a suddenly applied tip load, 10⁴ steps of
 /// 1e-4 s (≈ 8 periods of the first mode, 8.2 Hz). Reference: T + U − W = 0 at every output time (it starts at
-/// rest in the reference state; W = F·u_tip exactly for a constant load). Tolerance: 1e-6 of the largest strain
-/// energy (observed ≈ 1e-9: what is left is the Newton tolerance and the nonlinearity of the trapezoidal rule).
+/// rest in the reference state; W = F·u_tip exactly for a constant load). Tolerance: 1e-8 of the largest strain
+/// energy (observed 8e-10: what is left is the Newton tolerance and the nonlinearity of the trapezoidal rule).
 #[test]
 fn rho_inf_one_conserves_energy_over_ten_thousand_steps() {
     let problem =
@@ -50,7 +50,8 @@ fn rho_inf_one_conserves_energy_over_ten_thousand_steps() {
     let u_max = d.energy.iter().map(|e| e.strain).fold(0.0, f64::max);
     assert!(u_max > 0.0);
     let drift = totals(d).iter().fold(0.0f64, |m, t| m.max(t.abs()));
-    assert!(drift <= 1e-6 * u_max, "drift {drift:e} of U_max {u_max:e}");
+    eprintln!("rho_inf = 1: drift {drift:e} J of U_max {u_max:e} J");
+    assert!(drift <= 1e-8 * u_max, "drift {drift:e} of U_max {u_max:e}");
     // The work of a constant load is F · u_tip at every output.
     for (e, u) in d.energy.iter().zip(&s.probe_history("tip").unwrap().displacement) {
         assert!((e.external_work - (-1.0) * u[1]).abs() <= 1e-9 * u_max.max(e.external_work.abs()), "{e:?}");
@@ -77,6 +78,7 @@ fn rho_inf_below_one_decays_monotonically() {
         assert!(w[1] <= w[0] + 1e-9 * u_max, "energy rose: {} → {}", w[0], w[1]);
     }
     let lost = -t.last().unwrap();
+    eprintln!("rho_inf = 0.5: lost {lost:e} J of U_max {u_max:e} J");
     assert!(lost > 0.01 * u_max, "lost {lost:e} of {u_max:e}");
 }
 
@@ -160,11 +162,12 @@ fn the_free_vibration_period_is_the_first_modal_period() {
     let d = dynamic(&s);
     let u: Vec<f64> = s.probe_history("tip").unwrap().displacement.iter().map(|u| u[1]).collect();
     let measured = period_of(&d.time, &u);
+    eprintln!("period {measured} s vs modal {period} s ({:e} relative)", measured / period - 1.0);
     assert!((measured - period).abs() <= 2e-3 * period, "{measured} vs {period} s");
 }
 
 /// Central difference above its critical step stops before running, naming the step and the limit; below it,
-/// it agrees with generalized-α (ρ∞ = 1) on the tip history to 1 % of the largest tip displacement (both
+/// it agrees with generalized-α (ρ∞ = 1) on the tip history to 0.1 % of the largest tip displacement (observed 3e-5) (both
 /// second order; the explicit step is far below the first period, so both are converged).
 #[test]
 fn central_difference_checks_its_critical_step_and_agrees_below_it() {
@@ -179,6 +182,7 @@ fn central_difference_checks_its_critical_step_and_agrees_below_it() {
         .and_then(|v| v.parse().ok())
         .unwrap_or_else(|| panic!("the limit is named: {err}"));
     assert!(limit > 0.0 && limit < 1e-3);
+    eprintln!("central difference limit {limit:e} s");
     let end = 2000.0 * 0.9 * limit;
     let explicit =
         run(&base().dynamic(end, 0.9 * limit).integrator(Integrator::CentralDifference, 1.0).output_every(100));
@@ -187,8 +191,10 @@ fn central_difference_checks_its_critical_step_and_agrees_below_it() {
     let (a, b) = (explicit.probe_history("tip").unwrap(), implicit.probe_history("tip").unwrap());
     let scale = b.displacement.iter().map(|u| u[1].abs()).fold(0.0, f64::max);
     assert!(scale > 0.0);
+    let worst = a.displacement.iter().zip(&b.displacement).map(|(x, y)| (x[1] - y[1]).abs()).fold(0.0, f64::max);
+    eprintln!("central difference vs generalized-alpha: {:e} of {scale:e}", worst / scale);
     for (x, y) in a.displacement.iter().zip(&b.displacement) {
-        assert!((x[1] - y[1]).abs() <= 1e-2 * scale, "{} vs {}", x[1], y[1]);
+        assert!((x[1] - y[1]).abs() <= 1e-3 * scale, "{} vs {}", x[1], y[1]);
     }
     // Just above the limit the check still refuses.
     let above =
@@ -198,8 +204,8 @@ fn central_difference_checks_its_critical_step_and_agrees_below_it() {
 
 /// A ramped load does work ∫ F(t) · u̇ dt: with a slow ramp (10 first periods) the cantilever follows the
 /// static deflection quasi-statically, so at the end the tip is within 2 % of the static solution under the
-/// full load, and the energy balance holds to 1e-3 of U (the trapezoidal work of a time-varying load is
-/// second-order accurate).
+/// full load (observed 1.2 %: the remaining oscillation), and the energy balance holds to 1e-6 of U (observed
+/// 3e-11; the trapezoidal work of a time-varying load is second-order accurate).
 #[test]
 fn a_slow_ramp_reaches_the_static_deflection() {
     let period = 1.0 / 8.2;
@@ -212,16 +218,21 @@ fn a_slow_ramp_reaches_the_static_deflection() {
     let s = run(&problem);
     let d = dynamic(&s);
     let tip = s.probe_history("tip").unwrap().displacement.last().unwrap()[1];
+    eprintln!(
+        "ramp: tip {tip:e} vs static {static_tip:e}; worst balance {:e} of U",
+        d.energy.iter().map(|e| e.total().abs()).fold(0.0, f64::max)
+            / d.energy.iter().map(|e| e.strain).fold(0.0, f64::max)
+    );
     assert!((tip - static_tip).abs() <= 0.02 * static_tip.abs(), "{tip} vs {static_tip}");
     let u_max = d.energy.iter().map(|e| e.strain).fold(0.0, f64::max);
     for e in &d.energy {
-        assert!(e.total().abs() <= 1e-3 * u_max, "{e:?}");
+        assert!(e.total().abs() <= 1e-6 * u_max, "{e:?}");
     }
 }
 
 /// The flexible pendulum (scenes/flexible_pendulum.toml) runs from its scene, and the work of gravity balances
-/// the kinetic and strain energy: with ρ∞ = 1, T + U + V stays within 0.5 % of the largest kinetic energy over
-/// 0.5 s (the fall through ≈ 1 m). The JSON carries the contract keys.
+/// the kinetic and strain energy: with ρ∞ = 1, T + U + V stays within 0.05 % of the largest kinetic energy over
+/// 0.5 s, the fall through ≈ 1 m (observed 8e-5). The JSON carries the contract keys.
 #[test]
 fn the_flexible_pendulum_balances_the_work_of_gravity() {
     let text = std::fs::read_to_string("scenes/flexible_pendulum.toml").unwrap();
@@ -231,8 +242,12 @@ fn the_flexible_pendulum_balances_the_work_of_gravity() {
     let d = dynamic(&s);
     let t_max = d.energy.iter().map(|e| e.kinetic).fold(0.0, f64::max);
     assert!(t_max > 1.0);
+    eprintln!(
+        "pendulum: worst |T+U+V| {:e} of T_max {t_max:e}",
+        d.energy.iter().map(|e| e.total().abs()).fold(0.0, f64::max)
+    );
     for e in &d.energy {
-        assert!(e.total().abs() <= 5e-3 * t_max, "{e:?}");
+        assert!(e.total().abs() <= 5e-4 * t_max, "{e:?}");
     }
     let json = s.report().to_json();
     for key in ["time", "displacement"] {
@@ -264,8 +279,10 @@ fn the_pendulum_tip_converges_with_mesh_and_step() {
     let end = 0.4;
     let dist = |a: &[f64], b: &[f64]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     let (p4, p8, p16) = (pendulum_tip(4, 1e-3, end), pendulum_tip(8, 1e-3, end), pendulum_tip(16, 1e-3, end));
+    eprintln!("pendulum at {end} s: 4 {p4:?}, 8 {p8:?}, 16 {p16:?}");
     assert!(dist(&p16, &p8) < dist(&p8, &p4), "{p4:?} {p8:?} {p16:?}");
     let half = pendulum_tip(8, 5e-4, end);
+    eprintln!("pendulum at {end} s, h/2: {half:?}");
     assert!(dist(&half, &p8) < 1e-3, "{half:?} vs {p8:?}");
 }
 

@@ -66,8 +66,11 @@ fn minimal_scene_uses_defaults() {
 
 #[test]
 fn announced_features_parse_then_are_rejected() {
+    // dynamic is available: without its time keys it names the first missing one
+    let (k, m) = failure(&with("kind = \"static\"", "kind = \"dynamic\""));
+    assert_eq!(k, "analysis.end_time", "{m}");
+    assert!(m.contains("missing"), "{m}");
     let cases = [
-        (with("kind = \"static\"", "kind = \"dynamic\""), "analysis.kind"),
         (with("kind = \"clamped\"", "kind = \"simply_supported\""), "supports[0].kind"),
         (
             with(
