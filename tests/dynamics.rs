@@ -302,3 +302,36 @@ fn pendulum_convergence_study() {
         }
     }
 }
+
+/// `ancf run SCENE --json OUT --csv OUT`: the CSV has a header and one row per output time (101 for the
+/// pendulum scene: t = 0 and every 10 of 1000 steps), matching the JSON's `probes.tip.time`; `--csv` on a
+/// static scene is a usage error (exit 2).
+#[test]
+fn the_command_line_writes_the_histories_as_csv() {
+    let dir = std::env::temp_dir().join(format!("ancf-dynamics-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (json, csv) = (dir.join("p.json"), dir.join("p.csv"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(["run", "scenes/flexible_pendulum.toml", "--json"])
+        .arg(&json)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "time,tip.ux,tip.uy,kinetic,strain,potential,external_work,damping,total");
+    assert_eq!(lines.len(), 1 + 101);
+    let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(value["probes"]["tip"]["time"].as_array().unwrap().len(), 101);
+    assert_eq!(value["analysis"], "dynamic");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(["run", "scenes/cantilever.toml", "--csv"])
+        .arg(dir.join("s.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
