@@ -57,7 +57,9 @@ const KERNELS: [(&str, KernelChoice); 2] = [("generated", KernelChoice::Generate
 
 fn table() {
     let n = steps();
-    println!("ms per step ({n} steps, best of 3): kernel / assembly / factorisation + solve / other; Newton its per step");
+    println!(
+        "ms per step ({n} steps, best of 3): kernel / assembly / factorisation + solve / other; Newton its per step"
+    );
     for (name, build) in CASES {
         for (label, kernel) in KERNELS {
             let mut best: Option<laminate_ancf::Report> = None;

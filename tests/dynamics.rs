@@ -335,3 +335,23 @@ fn the_command_line_writes_the_histories_as_csv() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Adaptive step reduction: the pendulum with a step of 0.05 s and at most 4 Newton iterations per step fails at
+/// the nominal step, is halved where needed (cuts > 0, smallest step below the nominal one) and still reaches
+/// t = 1 s; with no halving allowed and one iteration, the error names the time, the time step and the reason.
+#[test]
+fn a_failing_step_is_halved_and_giving_up_names_time_and_step() {
+    let text = std::fs::read_to_string("scenes/flexible_pendulum.toml").unwrap();
+    let mut problem = scene::load_str(&text, "flexible_pendulum.toml").expect("scene");
+    problem.analysis.dynamic.time_step = 0.05;
+    problem.analysis.max_iterations = 4;
+    let s = run(&problem);
+    let d = dynamic(&s);
+    assert!(d.cuts > 0 && d.smallest_step < 0.05, "{} cuts, smallest {}", d.cuts, d.smallest_step);
+    assert_eq!(*d.time.last().unwrap(), 1.0);
+    problem.analysis.dynamic.time_step = 0.01;
+    problem.analysis.dynamic.max_cuts = 0;
+    problem.analysis.max_iterations = 1;
+    let err = solve(&problem).expect_err("one iteration is not enough").to_string();
+    assert!(err.contains("t = 0.000000e0 s") && err.contains("time step 1") && err.contains("Newton"), "{err}");
+}
