@@ -355,3 +355,83 @@ fn a_failing_step_is_halved_and_giving_up_names_time_and_step() {
     let err = solve(&problem).expect_err("one iteration is not enough").to_string();
     assert!(err.contains("t = 0.000000e0 s") && err.contains("time step 1") && err.contains("Newton"), "{err}");
 }
+
+/// Every element and layout through the shared pipeline: a free beam3d, a free plate and a free three-layer
+/// beam2d laminate (connection type 2, continuity C0: layers tied at points) fall under gravity at g exactly,
+/// u = ½ g t² at a probe (tolerance 1e-9 relative), with T + V = 0.
+#[test]
+fn every_element_and_layout_falls_at_g() {
+    use laminate_ancf::{Connection, Continuity};
+    let g = 9.81;
+    let aluminium = Material::svk("aluminium", 7.0e10, 0.3, 2700.0);
+    let steel3d = Material::svk("steel", E, 0.0, RHO);
+    let cases = [
+        (
+            Problem::beam3d(1.0, 0.02, 2)
+                .layer(0.01, steel3d.clone())
+                .gravity([0.0, 0.0, -g])
+                .probe("p", [1.0, 0.0, 0.0]),
+            2,
+        ),
+        (Problem::plate(0.5, 0.4, [2, 2]).layer(0.01, steel3d).gravity([0.0, 0.0, -g]).probe("p", [0.5, 0.4, 0.0]), 2),
+        (
+            Problem::beam2d(1.0, 0.02, 3)
+                .layer(0.004, steel())
+                .layer(0.004, aluminium.with_plane(Plane::Stress))
+                .layer(0.004, steel())
+                .connection(Connection::Type2)
+                .continuity(Continuity::C0)
+                .gravity([0.0, -g])
+                .probe("p", [1.0, 0.006]),
+            1,
+        ),
+    ];
+    for (problem, axis) in cases {
+        let s = run(&problem.dynamic(0.05, 1e-3).integrator(Integrator::GeneralizedAlpha, 0.8).output_every(25));
+        let d = dynamic(&s);
+        for (t, u) in d.time.iter().zip(&s.probe_history("p").unwrap().displacement) {
+            let exact = -0.5 * g * t * t;
+            assert!((u[axis] - exact).abs() <= 1e-9 * exact.abs().max(1e-12), "{} at {t}: {u:?}", s.report().element);
+        }
+        for e in &d.energy {
+            assert!((e.kinetic + e.potential).abs() <= 1e-9 * e.kinetic.max(1e-12), "{e:?}");
+        }
+    }
+}
+
+/// Mass-proportional Rayleigh damping C = α M decays every mode as exp(−α t / 2) (ζ_n ω_n = α/2): the tip's
+/// oscillation about the static deflection of the step-loaded cantilever shrinks between its first and its
+/// last peak by exp(−α Δt_peaks / 2), α = 2 /s (tolerance 0.5 %, observed 0.09 %: the higher modes ride on the
+/// peaks), and the
+/// balance T + U − W + D holds to 1e-7 of U_max (observed 1e-8 at h = T₁/200; ρ∞ = 1: the dissipation Δqᵀ C v̄
+/// is the scheme's own, what is left is the trapezoidal rule's error on the nonlinear elastic force).
+#[test]
+fn rayleigh_damping_decays_as_exp_minus_alpha_t_over_two() {
+    let alpha = 2.0;
+    let static_tip = run(&step_loaded_cantilever(-1.0)).probe("tip").unwrap().displacement[1];
+    let period = 1.0 / 8.2;
+    let problem = step_loaded_cantilever(-1.0)
+        .dynamic(8.0 * period, period / 200.0)
+        .integrator(Integrator::GeneralizedAlpha, 1.0)
+        .rayleigh(alpha, 0.0);
+    let s = run(&problem);
+    let d = dynamic(&s);
+    let u: Vec<f64> = s.probe_history("tip").unwrap().displacement.iter().map(|u| u[1] - static_tip).collect();
+    // The largest deviation in the first and in the last period.
+    let argmax = |from: f64, to: f64| {
+        (0..u.len()).filter(|&i| d.time[i] >= from && d.time[i] <= to).fold(None, |b: Option<usize>, i| match b {
+            Some(j) if u[j] >= u[i] => Some(j),
+            _ => Some(i),
+        })
+    };
+    let (first, last) = (argmax(0.0, period).unwrap(), argmax(7.0 * period, 8.0 * period).unwrap());
+    let ratio = u[last] / u[first];
+    let exact = (-alpha * (d.time[last] - d.time[first]) / 2.0).exp();
+    eprintln!("rayleigh: amplitude ratio {ratio} vs exp(-alpha dt / 2) = {exact}");
+    assert!((ratio - exact).abs() <= 0.005 * exact, "{ratio} vs {exact}");
+    let u_max = d.energy.iter().map(|e| e.strain).fold(0.0, f64::max);
+    assert!(d.energy.last().unwrap().damping > 0.1 * u_max);
+    for e in &d.energy {
+        assert!(e.total().abs() <= 1e-7 * u_max, "{e:?}");
+    }
+}
