@@ -6,12 +6,12 @@
 use std::time::Instant;
 
 use super::{BuiltModel, ProbeEvaluator, SolvedState, redundant_notice, results};
-use crate::constraints::{DEFAULT_TOLERANCE, eliminate};
+use crate::constraints::{DEFAULT_TOLERANCE, eliminate, free_rigid_modes};
 use crate::error::{Error, Result, value_error};
 use crate::kernel::KernelOrigin;
 use crate::model::{ReducedModel, reduced_mass};
 use crate::problem::{Integrator, Load, Problem, TimeFunction};
-use crate::report::{ConstraintCounts, Diagnostics, DynamicResult, KernelUsed, ProbeHistory, Report};
+use crate::report::{ConstraintCounts, DynamicResult, KernelUsed, ProbeHistory, Report};
 use crate::solver::dynamic::{
     AlphaCoefficients, DynamicObserver, DynamicOptions, DynamicState, DynamicSystem, EnergyMeter, EnergySample,
     StrainEnergyRule, critical_time_step, integrate_central_difference, integrate_generalized_alpha,
@@ -60,6 +60,7 @@ pub(super) fn solve(
     let start = Instant::now();
     let BuiltModel {
         model,
+        rigid_modes,
         columns,
         kernel,
         kernel_name,
@@ -218,7 +219,23 @@ pub(super) fn solve(
             .collect(),
         energy,
     };
-    let notices: Vec<String> = notices.into_iter().chain(problem.notices()).collect();
+    // The stability diagnostics of every run: zero-energy modes at the reference state (the free rigid-body
+    // modes of an unsupported body deflated), the tangent's condition at the final state.
+    let (free_modes, _) = free_rigid_modes(model.n_coords, &model.constraints, &rigid_modes)?;
+    let free_reduced: Vec<Vec<f64>> = free_modes.iter().map(|v| reduction.project(v)).collect();
+    let q_end = reduction.project(&e);
+    let mut diagnostics =
+        super::modal::TangentAnalysis::new(&reduced, &mass_r, true, &free_reduced, &q_end)?.diagnostics();
+    if !free_modes.is_empty() {
+        // K_r of a body with free rigid-body modes is singular by them; the dynamic iteration matrix is not.
+        diagnostics.tangent_condition = None;
+        diagnostics.unavailable.push(
+            "tangent condition not computed: the body has free rigid-body modes, which make K_r singular (the \
+             dynamic iteration matrix, with its mass term, is not)"
+                .into(),
+        );
+    }
+    let notices: Vec<String> = notices.into_iter().chain(problem.notices()).chain(diagnostics.notices()).collect();
     let timing = SolveTiming { threads: reduced.threads(), ..stats.timing };
     let report = Report {
         scene: file.to_string(),
@@ -246,7 +263,7 @@ pub(super) fn solve(
         tolerance: options.tolerance,
         notices,
         modal: None,
-        diagnostics: Diagnostics::default(),
+        diagnostics,
         dynamic: Some(dynamic),
     };
     let state = SolvedState {
