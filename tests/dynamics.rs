@@ -435,3 +435,31 @@ fn rayleigh_damping_decays_as_exp_minus_alpha_t_over_two() {
         assert!(e.total().abs() <= 1e-7 * u_max, "{e:?}");
     }
 }
+
+/// Bad dynamic input gets an error naming its key: a record of output states too large for memory, an initial
+/// velocity the supports forbid, a time function on gravity, ρ∞ out of range, dynamic keys in a static scene,
+/// a missing time step.
+#[test]
+fn bad_dynamic_input_names_its_key() {
+    let text = std::fs::read_to_string("scenes/flexible_pendulum.toml").unwrap();
+    let key_of = |text: &str| -> String {
+        let err = scene::load_str(text, "p.toml").and_then(|p| laminate_ancf::solve_named(&p, "p.toml").map(|_| ()));
+        match err {
+            Err(laminate_ancf::Error::SceneValue { key, .. }) => key,
+            other => panic!("{other:?}"),
+        }
+    };
+    let huge = text.replace("end_time = 1.0 ", "end_time = 1.0e5 ").replace("output_every = 10 ", "output_every = 1 ");
+    assert_eq!(key_of(&huge), "analysis.output_every");
+    let translating = text.replace("velocity = [0.0, 0.0]", "velocity = [1.0, 0.0]");
+    assert_eq!(key_of(&translating), "initial");
+    let timed_gravity = text.replace(
+        "acceleration = [0.0, -9.81]",
+        "acceleration = [0.0, -9.81]\ntime_function = \"ramp\"\nramp_time = 1.0",
+    );
+    assert_eq!(key_of(&timed_gravity), "loads[0].time_function");
+    assert_eq!(key_of(&text.replace("rho_inf = 0.8", "rho_inf = 1.5")), "analysis.rho_inf");
+    let static_scene = text.replace("kind = \"dynamic\"", "kind = \"static\"");
+    assert_eq!(key_of(&static_scene), "analysis.end_time");
+    assert_eq!(key_of(&text.replace("time_step = 1.0e-3 ", "")), "analysis.time_step");
+}

@@ -18,6 +18,9 @@ use crate::solver::dynamic::{
 };
 use crate::solver::{SolveTiming, StaticOptions};
 
+/// Largest record of output states a run may keep, bytes (4 GiB).
+const MAX_RECORD_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
 /// Records the outputs of a run and reports progress.
 struct Recorder<'a> {
     meter: EnergyMeter<'a>,
@@ -118,6 +121,20 @@ pub(super) fn solve(
                 "the initial velocity moves coordinates that the supports or layer ties hold (by up to {mismatch:.3e} \
                  of {size:.3e}): a body held at a point can only turn about it (the rotation is about the first \
                  point support), and one held on a boundary cannot start moving rigidly"
+            ),
+        ));
+    }
+    // The states at the output times are kept (for writers): refuse a run whose record would not fit.
+    let outputs = (d.end_time / d.time_step).ceil() / d.output_every as f64 + 2.0;
+    let bytes = outputs * (n_raw + 8 * (probes.len() + 1)) as f64 * 8.0;
+    if bytes > MAX_RECORD_BYTES {
+        return Err(value_error(
+            file,
+            "analysis.output_every",
+            format!(
+                "recording {outputs:.0} output states of {n_raw} coordinates would need {:.1} GiB; record less often \
+                 (a larger output_every) or simulate a shorter end_time",
+                bytes / f64::powi(1024.0, 3)
             ),
         ));
     }
