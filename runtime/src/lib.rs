@@ -19,4 +19,6 @@ pub mod solver;
 pub mod vtk;
 
 pub use error::Error;
-pub use pipeline::{DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_state};
+pub use pipeline::{
+    DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_progress, run_with_state,
+};

@@ -12,6 +12,7 @@ mod analysis;
 mod body;
 mod build;
 pub(crate) mod checks;
+pub(crate) mod initial;
 mod layup;
 mod load;
 mod output;
@@ -20,8 +21,9 @@ pub(crate) mod sanity;
 mod support;
 mod validate;
 
-pub use analysis::{Analysis, AnalysisKind, MAX_MODES};
+pub use analysis::{Analysis, AnalysisKind, Dynamic, Integrator, MAX_MODES};
 pub use body::{Body, BodyKind, Elements, LayerElements};
+pub use initial::{Initial, TimeFunction};
 pub use layup::{Layer, Layup, Material, MaterialLaw};
 pub use load::Load;
 pub use output::Output;
@@ -54,6 +56,11 @@ pub struct Problem {
     pub analysis: Analysis,
     /// `[output]`: files to write besides the report (default: none).
     pub output: Output,
+    /// `[initial]`: the initial velocity of a dynamic analysis (default: at rest).
+    pub initial: Initial,
+    /// `loads[i].time_function` of a dynamic analysis, keyed by the point load's index i in `loads` (a load not
+    /// in the map is constant).
+    pub time_functions: std::collections::BTreeMap<usize, TimeFunction>,
 }
 
 impl Problem {
@@ -66,6 +73,8 @@ impl Problem {
             probes: Vec::new(),
             analysis: Analysis::default(),
             output: Output::default(),
+            initial: Initial::default(),
+            time_functions: Default::default(),
         }
     }
 

@@ -5,6 +5,7 @@
 
 mod banded;
 mod diagnostics;
+pub mod dynamic;
 mod linear;
 mod modal;
 mod reactions;
