@@ -26,16 +26,14 @@ fn reference_kernel(entry: &GeneratedEntry) -> Arc<dyn ElementKernel> {
 
 /// Spatial dimension of the element's vectors.
 fn dim(entry: &GeneratedEntry) -> usize {
-    match entry.key.element {
-        ElementKind::Beam2D12 => 2,
-        _ => 3,
-    }
+    entry.key.element.dim()
 }
 
 /// Raw indices of the position blocks (the only coordinates a rigid translation moves).
 fn position_blocks(entry: &GeneratedEntry) -> Vec<usize> {
     let nodes = match entry.key.element {
         ElementKind::Plate48 => 4,
+        ElementKind::Beam2D3Q => 3,
         _ => 2,
     };
     let per_node = entry.n_coords / nodes;

@@ -67,6 +67,9 @@ named_enum!(
     ElementKind, "element", {
         /// Planar fully parameterized beam (Omar & Shabana 2001): 2 nodes × (r, r_x, r_y) ∈ R², 12 coordinates.
         Beam2D12 => "beam2d12",
+        /// Planar three-node beam with quadratic interpolation (Nachbagauer, Pechstein, Irschik & Gerstmayr 2011):
+        /// 3 nodes (ξ = 0, ½, 1) × (r, r_y) ∈ R², 12 coordinates.
+        Beam2D3Q => "beam2d3q",
         /// Spatial fully parameterized beam BE24 (Shabana & Yakoub 2001): 2 nodes × (r, r_x, r_y, r_z) ∈ R³.
         Beam3D24 => "beam3d24",
         /// Fully parameterized plate (Mikkola & Shabana 2003): 4 nodes × (r, r_x, r_y, r_z) ∈ R³, 48 coordinates.
@@ -148,7 +151,7 @@ impl ElementKind {
     /// Coordinates of one element.
     pub fn coords(self) -> usize {
         match self {
-            ElementKind::Beam2D12 => 12,
+            ElementKind::Beam2D12 | ElementKind::Beam2D3Q => 12,
             ElementKind::Beam3D24 => 24,
             ElementKind::Plate48 => 48,
         }
@@ -157,7 +160,7 @@ impl ElementKind {
     /// Spatial dimension (components of r and of every nodal vector).
     pub fn dim(self) -> usize {
         match self {
-            ElementKind::Beam2D12 => 2,
+            ElementKind::Beam2D12 | ElementKind::Beam2D3Q => 2,
             ElementKind::Beam3D24 | ElementKind::Plate48 => 3,
         }
     }

@@ -9,6 +9,7 @@
 //! element-sized work.
 
 pub mod beam2d12;
+pub mod beam2d3q;
 pub mod beam3d24;
 pub mod plate48;
 
@@ -169,6 +170,7 @@ pub struct StationGeometry {
 pub fn shapes(element: Element) -> usize {
     match element {
         Element::Beam2D12 => beam2d12::SHAPES,
+        Element::Beam2D3Q => beam2d3q::SHAPES,
         Element::Beam3D24 => beam3d24::SHAPES,
         Element::Plate48 => plate48::SHAPES,
     }
@@ -178,6 +180,7 @@ pub fn shapes(element: Element) -> usize {
 pub fn points(spec: &KernelSpec) -> Vec<Point> {
     match spec.element {
         Element::Beam2D12 => beam2d12::points(spec),
+        Element::Beam2D3Q => beam2d3q::points(spec),
         Element::Beam3D24 => beam3d24::points(spec),
         Element::Plate48 => plate48::points(spec),
     }
@@ -195,7 +198,7 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
 /// `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     match spec.element {
-        Element::Beam2D12 => beam2d12::thickness(g, spec, pt, layer_base),
+        Element::Beam2D12 | Element::Beam2D3Q => beam2d12::thickness(g, spec, pt, layer_base),
         Element::Beam3D24 => beam3d24::thickness(g, pt, layer_base),
         Element::Plate48 => plate48::thickness(g, pt, layer_base),
     }
@@ -212,6 +215,7 @@ pub fn gradients(
 ) -> Vec<Vec<ExprId>> {
     match spec.element {
         Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords, numbers),
+        Element::Beam2D3Q => beam2d3q::gradients(g, xi[0], coords, numbers),
         Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords, numbers),
         Element::Plate48 => plate48::gradients(g, xi, coords, numbers),
     }
@@ -220,7 +224,7 @@ pub fn gradients(
 /// Number of thickness coordinates of the element.
 pub fn thickness_coords(element: Element) -> usize {
     match element {
-        Element::Beam2D12 | Element::Plate48 => 1,
+        Element::Beam2D12 | Element::Beam2D3Q | Element::Plate48 => 1,
         Element::Beam3D24 => 2,
     }
 }
@@ -258,7 +262,7 @@ mod tests {
     /// ∇S(p) = G0 + Σ_m t_m(p) Gm at every point of every element, numerically (random parameters).
     #[test]
     fn gradients_are_affine_in_the_thickness_coordinates() {
-        for element in [Element::Beam2D12, Element::Beam3D24, Element::Plate48] {
+        for element in [Element::Beam2D12, Element::Beam2D3Q, Element::Beam3D24, Element::Plate48] {
             for integration in [Integration::Full, Integration::PoissonSplit] {
                 let spec = KernelSpec {
                     element,

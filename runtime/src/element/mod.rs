@@ -16,6 +16,7 @@
 //! [`crate::model::Body`]; adding an element is one file here, its kernels, and catalogue lines.
 
 pub mod beam2d12;
+pub mod beam2d3q;
 pub mod beam3d24;
 pub mod plate48;
 
@@ -24,6 +25,7 @@ use std::fmt::Debug;
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{Layer, ReferenceLine, VectorMap};
 
+pub use beam2d3q::Beam2d3q;
 pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
@@ -74,8 +76,8 @@ pub trait Shape {
 
 /// One element kind with its sizes: everything a laminated body needs beyond the kernel.
 ///
-/// Nodes sit at [`corners`](Self::corners) of the element (normal coordinate 0) and carry
-/// `n_shape / corners` vectors each (r and its gradients), so an element's coordinates are its nodes' blocks of
+/// Nodes sit at [`corners`](Self::corners) of the element (normal coordinate 0; a beam may have nodes inside,
+/// at fractions of its length) and carry the [`node_vectors`](Self::node_vectors) (r and gradients), so an element's coordinates are its nodes' blocks of
 /// [`node_coords`](Self::node_coords) numbers in element node order. A body meshes its reference surface into
 /// a grid of `[nx, ny]` cells (beams: `[n, 1]`, nodes along x only, [`SURFACE_DIMS`](Self::SURFACE_DIMS) = 1).
 pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
@@ -98,6 +100,13 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// Element-local point of each node (normal entry 0), in element node order.
     fn corners(&self) -> &'static [[f64; 3]];
 
+    /// The vectors each node carries, in block order: by default the first `n_shape / corners` of r, r_x, r_y,
+    /// r_z (Beam2D3Q: r, r_y).
+    fn node_vectors(&self) -> &'static [Derivative] {
+        static ALL: [Derivative; 4] = Derivative::ALL;
+        &ALL[..(self.n_shape() / self.corners().len()).min(4)]
+    }
+
     /// Coordinates per node: dim × vectors per node.
     fn node_coords(&self) -> usize {
         self.dim() * self.n_shape() / self.corners().len()
@@ -114,13 +123,12 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// ties and joins hold exactly in a curved reference.
     fn offset_reference(&self, mid: &[f64], offset: f64) -> Vec<f64> {
         let local: Vec<usize> = (0..mid.len()).collect();
-        let vectors = self.n_shape() / self.corners().len();
         let mut out = Vec::with_capacity(mid.len());
         for corner in self.corners() {
             let mut point = *corner;
             point[Self::NORMAL_AXIS] = offset;
             let at = crate::model::ElementPoint { shape: self, dofs: &local, point: &point };
-            for d in Derivative::ALL.into_iter().take(vectors) {
+            for &d in self.node_vectors() {
                 out.extend(crate::model::ties::evaluate(&at, d, mid));
             }
         }

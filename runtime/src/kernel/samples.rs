@@ -49,6 +49,7 @@ pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(V
 pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
     let (d, per_node) = match element {
         ElementKind::Beam2D12 => (2, 3),
+        ElementKind::Beam2D3Q => (2, 2),
         ElementKind::Beam3D24 | ElementKind::Plate48 => (3, 4),
     };
     let c = 0.8;
@@ -83,6 +84,14 @@ pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
 fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     if key.material.is_hyperelastic() || key.integration == super::Integration::Reduced {
         return continuum_sample(key, rng, amplitude);
+    }
+    if key.element == ElementKind::Beam2D3Q {
+        // Beam2D12's parameters (the same layout) and its straight element as three nodes (r, r_y).
+        let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam2D12, ..*key }, rng, 0.0)?;
+        let mid = [0.5 * (e[0] + e[6]), 0.5 * (e[1] + e[7])];
+        let mut q = vec![e[0], e[1], e[4], e[5], mid[0], mid[1], e[4], e[5], e[6], e[7], e[10], e[11]];
+        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        return Some((q, p));
     }
     match (key.element, key.material) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic) => {
@@ -137,7 +146,7 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
             e.iter_mut().for_each(|v| *v += amplitude * rng.next());
             Some((e, p))
         }
-        (ElementKind::Beam2D12, _) => None,
+        (ElementKind::Beam2D12 | ElementKind::Beam2D3Q, _) => None,
         (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
         (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }

@@ -2,7 +2,7 @@
 //! layer ties and assembly conditions, supports, loads, probes, mass and rigid-body modes — written once.
 //!
 //! The laminate's reference surface is meshed into a grid of *cells* (beams: N columns along x; plates:
-//! nx × ny) over shared *nodes* (beams: node i at x = i·l_e; plates: node (i, j) at (i·a, j·b), index
+//! nx × ny) over shared *nodes* (beams: node i at x = i·l_e, or i·l_e/2 for an element with a mid-node; plates: node (i, j) at (i·a, j·b), index
 //! n = j(nx + 1) + i; cell (i, j) has nodes (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1), the element's
 //! nodes 1–4). Node blocks hold [r, r_x, r_y(, r_z)] (vector v, component c at block + dim·v + c).
 //!
@@ -174,12 +174,16 @@ impl<E: Element> Body<E> {
         let element = laminate.element();
         let (dim, corners) = (element.dim(), element.corners());
         let rows = if E::SURFACE_DIMS > 1 { ny } else { 1 };
-        let grid = [nx + 1, if E::SURFACE_DIMS > 1 { ny + 1 } else { 1 }];
+        // Nodes per cell interval along x: 1, or the inverse of the smallest interior node fraction (Beam2D3Q's
+        // mid-node at ξ = ½: 2), so a beam of N cells has order·N + 1 nodes.
+        let order = corners.iter().filter(|c| c[0] > 0.0).map(|c| (1.0 / c[0]).round() as usize).max().unwrap_or(1);
+        let grid = [order * nx + 1, if E::SURFACE_DIMS > 1 { ny + 1 } else { 1 }];
         let (a, b) = (laminate.length / nx as f64, laminate.width / ny as f64);
         let cell_ij: Vec<(usize, usize)> = (0..rows).flat_map(|j| (0..nx).map(move |i| (i, j))).collect();
+        let at = |i: usize, c: f64| order * i + (c * order as f64).round() as usize;
         let cells: Vec<Vec<usize>> = cell_ij
             .iter()
-            .map(|&(i, j)| corners.iter().map(|c| (j + c[1] as usize) * grid[0] + i + c[0] as usize).collect())
+            .map(|&(i, j)| corners.iter().map(|c| (j + c[1] as usize) * grid[0] + at(i, c[0])).collect())
             .collect();
         let labels: Vec<String> = cell_ij
             .iter()
@@ -187,7 +191,9 @@ impl<E: Element> Body<E> {
             .collect();
         let n_nodes = grid[0] * grid[1];
         let nodes: Vec<Vec<f64>> = (0..n_nodes)
-            .map(|n| E::node_reference(&laminate.line, (n % grid[0]) as f64 * a, (n / grid[0]) as f64 * b))
+            .map(|n| {
+                E::node_reference(&laminate.line, (n % grid[0]) as f64 * a / order as f64, (n / grid[0]) as f64 * b)
+            })
             .collect();
         let mut home = vec![(0, 0); n_nodes];
         for (c, cell) in cells.iter().enumerate() {
@@ -481,7 +487,6 @@ impl<E: Element> Body<E> {
                     }
                 }
                 let rho = self.reference_field;
-                let vectors = self.element.n_shape() / corners;
                 for c in 0..self.cells() {
                     for corner in 0..corners {
                         let n = self.cells[c][corner];
@@ -493,7 +498,7 @@ impl<E: Element> Body<E> {
                         let label = format!("join {lh}/{lc} at node {n}, reference layer {rho} at {axis} = 0");
                         let a = (rho, home, self.corner_point(home_corner, self.reference_local));
                         let b = (rho, c, self.corner_point(corner, self.reference_local));
-                        for d in Derivative::ALL.into_iter().take(vectors) {
+                        for &d in self.element.node_vectors() {
                             self.tie(a, b, d, &label);
                         }
                         if continuity == Continuity::C0 {
@@ -528,10 +533,10 @@ impl<E: Element> Body<E> {
     fn held(&self, kind: Support) -> Vec<(Derivative, Vec<[f64; 3]>)> {
         let axes: Vec<[f64; 3]> = (0..self.element.dim()).map(axis_unit::<3>).collect();
         let vectors = match kind {
-            Support::Clamped => self.element.n_shape() / self.element.corners().len(),
-            Support::Pinned | Support::SimplySupported => 1,
+            Support::Clamped => self.element.node_vectors(),
+            Support::Pinned | Support::SimplySupported => &[Derivative::Value],
         };
-        Derivative::ALL.into_iter().take(vectors).map(|d| (d, axes.clone())).collect()
+        vectors.iter().map(|&d| (d, axes.clone())).collect()
     }
 
     /// Fix the cross-section at `node` to its reference state (clamped: r and every gradient; pinned: r);

@@ -1,4 +1,4 @@
-//! Planar laminated beams (beam2d): the scene's layers as Beam2D12 layers (`svk` through its planar Lamé pair,
+//! Planar laminated beams (beam2d, beam2d3q): the scene's layers as Beam2D12 (or Beam2D3Q) layers (`svk` through its planar Lamé pair,
 //! `orthotropic` plies through their plane-stress or plane-strain condensation), then the shared
 //! [`super::build_body`].
 //!
@@ -14,14 +14,15 @@
 //! continuum, which locks in bending when ν ≠ 0.
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers, singular_ply};
-use crate::element::{Beam2d12, Beam2dOptions};
+use crate::element::{Beam2dOptions, Element};
 use crate::error::Result;
 use crate::material::{Plane, planar_stiffness};
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
 use crate::problem::Problem;
 
-/// Build the model of a validated beam2d problem.
-pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+/// Build the model of a validated planar beam problem with element `E` (Beam2D12 or Beam2D3Q: the same layers,
+/// options and layouts; C0 column kernels where the element has them).
+pub fn build<E: Element<Options = Beam2dOptions>>(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let body = &problem.body;
     let mut layers = Vec::with_capacity(body.layup.len());
     for layer in scene_layers(problem, file, 1)? {
@@ -45,8 +46,8 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
             }
         }
     }
-    let (layout, support_layers) = layer_layout(file, body, true)?;
-    let laminate = Laminate::<Beam2d12> {
+    let (layout, support_layers) = layer_layout(file, body, E::KIND.has_c0_columns())?;
+    let laminate = Laminate::<E> {
         options: Beam2dOptions { integration: body.integration_kind() },
         support_layers,
         line: ReferenceLine::from_radius(body.radius),

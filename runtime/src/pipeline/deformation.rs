@@ -22,11 +22,11 @@ pub const RESIDUAL_NOTICE: f64 = 1e-5;
 /// "layer 0, element 3 at (ξ, y) = (0.5, 0.01)".
 fn place(p: &PointPlace, kind: BodyKind) -> String {
     let names = match kind {
-        BodyKind::Beam2d => "(ξ, y)",
+        BodyKind::Beam2d | BodyKind::Beam2d3q => "(ξ, y)",
         BodyKind::Beam3d => "(ξ, y, z)",
         BodyKind::Plate => "(ξ, η, z)",
     };
-    let n = if kind == BodyKind::Beam2d { 2 } else { 3 };
+    let n = kind.dimension();
     let values: Vec<String> = p.point[..n].iter().map(|v| format!("{v:.4}")).collect();
     format!("layer {}, {} at {names} = ({})", p.layer, p.element, values.join(", "))
 }

@@ -3,6 +3,7 @@
 //! nothing is selected or refused, and the key looked up in the generated catalogue.
 
 use super::{beam2d, beam3d, plate};
+use crate::element::{Beam2d3q, Beam2d12};
 use crate::error::Result;
 use crate::kernel::{KernelChoice, KernelKey, generated};
 use crate::problem::{BodyKind, Problem};
@@ -26,7 +27,8 @@ pub fn kernels_needed(problem: &Problem, source: &str) -> Result<Vec<KernelNeed>
     let mut generic = problem.clone();
     generic.body.kernel = KernelChoice::Generic;
     let built = match problem.body.kind {
-        BodyKind::Beam2d => beam2d::build(&generic, source)?,
+        BodyKind::Beam2d => beam2d::build::<Beam2d12>(&generic, source)?,
+        BodyKind::Beam2d3q => beam2d::build::<Beam2d3q>(&generic, source)?,
         BodyKind::Beam3d => beam3d::build(&generic, source)?,
         BodyKind::Plate => plate::build(&generic, source)?,
     };

@@ -17,7 +17,7 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate, free_rigid_modes};
-use crate::element::Element;
+use crate::element::{Beam2d3q, Beam2d12, Element};
 pub(crate) use crate::error::value_error;
 use crate::error::{Error, Result};
 use crate::kernel::{self, KernelKey, KernelOrigin};
@@ -349,7 +349,8 @@ pub fn run_with_state(problem: &Problem, source: &str) -> Result<(Report, Solved
     problem.validate_in(source)?;
     memory::check(problem, source)?;
     let built = match problem.body.kind {
-        BodyKind::Beam2d => beam2d::build(problem, source)?,
+        BodyKind::Beam2d => beam2d::build::<Beam2d12>(problem, source)?,
+        BodyKind::Beam2d3q => beam2d::build::<Beam2d3q>(problem, source)?,
         BodyKind::Beam3d => beam3d::build(problem, source)?,
         BodyKind::Plate => plate::build(problem, source)?,
     };

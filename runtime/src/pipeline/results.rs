@@ -155,7 +155,7 @@ const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.
 /// plates z: [`ply_axes`]), isotropic layers in element axes; beam2d layers with the planar assumption of their
 /// material's `plane`.
 pub(crate) fn probe_laws(problem: &Problem, file: &str) -> Result<Vec<ProbeLaw>> {
-    let planar = problem.body.kind == BodyKind::Beam2d;
+    let planar = problem.body.kind.dimension() == 2;
     let normal = if problem.body.kind == BodyKind::Plate { 2 } else { 1 };
     Ok(scene_layers(problem, file, normal)?
         .into_iter()

@@ -7,6 +7,9 @@ use super::{Connection, Continuity, Integration, KernelChoice, Layup, SupportLay
 pub enum BodyKind {
     /// Planar fully parameterized beam (Beam2D12, 12 coordinates); layers stack along y, points are [x, y].
     Beam2d,
+    /// Planar three-node beam with quadratic interpolation (Beam2D3Q, Nachbagauer et al. 2011, 12 coordinates
+    /// per element over 2N + 1 nodes): converges far faster in bending than Beam2D12; points are [x, y].
+    Beam2d3q,
     /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001, 24 coordinates); layers stack along y,
     /// the width runs along z, points are [x, y, z].
     Beam3d,
@@ -20,6 +23,7 @@ impl BodyKind {
     pub fn name(self) -> &'static str {
         match self {
             BodyKind::Beam2d => "beam2d",
+            BodyKind::Beam2d3q => "beam2d3q",
             BodyKind::Beam3d => "beam3d",
             BodyKind::Plate => "plate",
         }
@@ -28,7 +32,7 @@ impl BodyKind {
     /// Components of points and vectors (2 for beam2d, 3 otherwise).
     pub fn dimension(self) -> usize {
         match self {
-            BodyKind::Beam2d => 2,
+            BodyKind::Beam2d | BodyKind::Beam2d3q => 2,
             BodyKind::Beam3d | BodyKind::Plate => 3,
         }
     }
@@ -40,7 +44,7 @@ impl BodyKind {
     /// strain and their volumetric point sets) picks it in [`Body::integration_kind`], not here.
     pub fn default_integration(self) -> Integration {
         match self {
-            BodyKind::Beam2d | BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
+            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
         }
     }
 }
@@ -131,7 +135,7 @@ impl Body {
             !self.layup.is_empty() && self.layup.layers.iter().all(|l| l.material.hyperelastic().is_some());
         match self.integration {
             Some(integration) => integration,
-            None if hyperelastic && self.kind != BodyKind::Beam2d => Integration::Sri,
+            None if hyperelastic && self.kind.dimension() != 2 => Integration::Sri,
             None if hyperelastic => Integration::Full,
             None => self.kind.default_integration(),
         }

@@ -25,6 +25,11 @@ impl Problem {
         Problem::new(Body::new(BodyKind::Beam2d, length, width, Elements::Count(elements), Layup::default()))
     }
 
+    /// [`beam2d`](Self::beam2d) meshed with the three-node quadratic element (`body.element = "beam2d3q"`).
+    pub fn beam2d3q(length: f64, width: f64, elements: usize) -> Self {
+        Problem::new(Body::new(BodyKind::Beam2d3q, length, width, Elements::Count(elements), Layup::default()))
+    }
+
     /// A straight spatial beam (beam3d) of `length` × `width` (m, width along z) with `elements` elements.
     pub fn beam3d(length: f64, width: f64, elements: usize) -> Self {
         Problem::new(Body::new(BodyKind::Beam3d, length, width, Elements::Count(elements), Layup::default()))

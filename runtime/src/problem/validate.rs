@@ -198,7 +198,7 @@ pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), E
         MaterialLaw::Svk { youngs_modulus, poisson_ratio, plane, .. } => {
             positive(file, &format!("{key}.youngs_modulus"), youngs_modulus)?;
             poisson(poisson_ratio, &format!("{key}.poisson_ratio"), file)?;
-            if plane.is_some() && kind != BodyKind::Beam2d {
+            if plane.is_some() && kind.dimension() != 2 {
                 return Err(unused_plane(SVK_KEYS));
             }
             Ok(())
@@ -212,7 +212,7 @@ pub(crate) fn material(m: &Material, kind: BodyKind, file: &str) -> Result<(), E
             for (i, x) in poisson_ratio.iter().enumerate() {
                 finite(file, &format!("{key}.poisson_ratio[{i}]"), *x)?;
             }
-            if plane.is_some() && kind != BodyKind::Beam2d {
+            if plane.is_some() && kind.dimension() != 2 {
                 return Err(unused_plane(ORTHO_KEYS));
             }
             match m.orthotropic_ply().map(|ply| ply.check()) {
@@ -304,7 +304,7 @@ pub(crate) fn notices(p: &Problem) -> Vec<String> {
         let place = format!("{} (materials.{}.poisson_ratio = {})", layers.join(", "), clip(&m.name), num(nu));
         // Eigenvalues of the isotropic stiffness: 3K = E/(1−2ν) and 2G = E/(1+ν) in 3D (and plane strain); plane
         // stress condenses σ33 = 0 to E/(1−ν) and E/(1+ν), which stays regular as ν → 0.5.
-        let plane_stress = p.body.kind == BodyKind::Beam2d && m.plane() == super::Plane::Stress;
+        let plane_stress = p.body.kind.dimension() == 2 && m.plane() == super::Plane::Stress;
         let volumetric = if plane_stress { 1.0 - nu } else { 1.0 - 2.0 * nu };
         let (bulk_over_shear, shear_over_bulk) = ((1.0 + nu) / volumetric, volumetric / (1.0 + nu));
         let bulk_3d = (1.0 + nu) / (1.0 - 2.0 * nu);
@@ -481,7 +481,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
     let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
     let tol = INSIDE_TOLERANCE;
     let (ok, spans) = match body.kind {
-        BodyKind::Beam2d => {
+        BodyKind::Beam2d | BodyKind::Beam2d3q => {
             let (x, y) = (c(0), c(1));
             let (sx, sy) = (tol * l, tol * h);
             (

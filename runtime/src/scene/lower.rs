@@ -102,6 +102,7 @@ fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
 fn body_kind(element: schema::ElementType) -> BodyKind {
     match element {
         schema::ElementType::Beam2d => BodyKind::Beam2d,
+        schema::ElementType::Beam2d3q => BodyKind::Beam2d3q,
         schema::ElementType::Beam3d => BodyKind::Beam3d,
         schema::ElementType::Plate => BodyKind::Plate,
     }

@@ -126,7 +126,7 @@ impl AnalysisKind {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
-    /// `element`: beam2d | beam3d | plate.
+    /// `element`: beam2d | beam2d3q | beam3d | plate.
     pub element: ElementType,
     /// `length`: size along x, m (> 0); for a curved beam (`radius`) the arc length of its reference line.
     pub length: f64,
@@ -181,6 +181,8 @@ pub struct Body {
 pub enum ElementType {
     /// Planar fully parameterized beam, 12 coordinates.
     Beam2d,
+    /// Planar three-node beam with quadratic interpolation (Beam2D3Q), 12 coordinates.
+    Beam2d3q,
     /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001), 24 coordinates; layers stack along y.
     Beam3d,
     /// Fully parameterized plate (Mikkola & Shabana 2003), 48 coordinates; layers stack along z.
@@ -192,6 +194,7 @@ impl ElementType {
     pub fn name(self) -> &'static str {
         match self {
             ElementType::Beam2d => "beam2d",
+            ElementType::Beam2d3q => "beam2d3q",
             ElementType::Beam3d => "beam3d",
             ElementType::Plate => "plate",
         }

@@ -39,7 +39,7 @@
 use nalgebra::SMatrix;
 
 use super::general::{Curved, PointMap, Prismatic};
-use crate::element::{beam2d12, beam3d24, plate48};
+use crate::element::{beam2d3q, beam2d12, beam3d24, plate48};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::material::{Hyperelastic, LawPart, Response};
 use crate::quadrature::GaussRule;
@@ -71,6 +71,8 @@ impl ContinuumElement {
         let unused = Axis { lo: 0.0, hi: 0.0, length: 1.0, order: 1, cross: false };
         match self.kind {
             ElementKind::Beam2D12 => ([along(h0, 5), through(3), unused], h1),
+            // The quadratic element's rule is its locking remedy (ARCHITECTURE.md §5.5): 2 along ξ.
+            ElementKind::Beam2D3Q => ([along(h0, 2), through(3), unused], h1),
             ElementKind::Beam3D24 => {
                 let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
                 ([along(h0, 3), through(2), width], 1.0)
@@ -85,6 +87,9 @@ impl ContinuumElement {
         let cols: [Vec<f64>; 3] = match self.kind {
             ElementKind::Beam2D12 => {
                 [beam2d12::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d12::shape_dy(pt[0], pt[1], h0).to_vec(), vec![]]
+            }
+            ElementKind::Beam2D3Q => {
+                [beam2d3q::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d3q::shape_dy(pt[0]).to_vec(), vec![]]
             }
             ElementKind::Beam3D24 => [
                 beam3d24::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
@@ -109,6 +114,8 @@ struct Point {
     w: f64,
     part: LawPart,
     volume: bool,
+    /// The Poisson coupling Dv of a split SVK layer (else its D0, or the whole law).
+    poisson: bool,
 }
 
 /// The tensor Gauss points of `orders` over `axes` (unused axes have order 1 at 0), weight × `factor`.
@@ -126,18 +133,43 @@ fn tensor_points(axes: &[Axis; 3], orders: [usize; 3], factor: f64, part: LawPar
                     at[a] = ax.lo + 0.5 * (ax.hi - ax.lo) * (t[a] + 1.0);
                     w *= 0.5 * wt[a] * ax.length;
                 }
-                out.push(Point { at, w, part, volume: false });
+                out.push(Point { at, w, part, volume: false, poisson: false });
             }
         }
     }
 }
 
-/// The points of one layer for `integration` ([module table](self)); `dims` axes are used.
-fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integration, out: &mut Vec<Point>) {
+/// The points of one layer for `integration` ([module table](self)); `dims` axes are used. `shared`: the
+/// layer shares its cross-section vectors with others (a multi-layer element), so its Poisson points sit on
+/// the element's reference line (normal coordinate 0) rather than at the layer's centre (ARCHITECTURE.md §9.3).
+fn point_sets(
+    axes: &[Axis; 3],
+    dims: usize,
+    factor: f64,
+    integration: Integration,
+    shared: bool,
+    out: &mut Vec<Point>,
+) {
     out.clear();
     let full: [usize; 3] = std::array::from_fn(|a| if a < dims { axes[a].order } else { 1 });
     match integration {
-        Integration::Full | Integration::PoissonSplit => tensor_points(axes, full, factor, LawPart::Whole, out),
+        Integration::Full => tensor_points(axes, full, factor, LawPart::Whole, out),
+        Integration::PoissonSplit => {
+            tensor_points(axes, full, factor, LawPart::Whole, out);
+            let start = out.len();
+            let cross = std::array::from_fn(|a| if a < dims && !axes[a].cross { axes[a].order } else { 1 });
+            tensor_points(axes, cross, factor, LawPart::Whole, out);
+            for pt in &mut out[start..] {
+                pt.poisson = true;
+                if shared {
+                    for (a, axis) in axes.iter().enumerate() {
+                        if axis.cross && a < dims {
+                            pt.at[a] = 0.0;
+                        }
+                    }
+                }
+            }
+        }
         Integration::Reduced => {
             let reduced = std::array::from_fn(|a| if a < dims { axes[a].order.saturating_sub(1).max(1) } else { 1 });
             tensor_points(axes, reduced, factor, LawPart::Whole, out);
@@ -150,7 +182,7 @@ fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integrati
         Integration::Fbar => {
             tensor_points(axes, full, factor, LawPart::Isochoric, out);
             let at = std::array::from_fn(|a| 0.5 * (axes[a].lo + axes[a].hi));
-            out.push(Point { at, w: 0.0, part: LawPart::Volumetric, volume: true });
+            out.push(Point { at, w: 0.0, part: LawPart::Volumetric, volume: true, poisson: false });
         }
     }
 }
@@ -160,14 +192,34 @@ fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integrati
 enum PointLaw {
     /// SVK with a symmetric Voigt stiffness (isotropic: built from λ, μ).
     Svk([[f64; 6]; 6]),
+    /// The Poisson split of an SVK stiffness: D0 (diagonal) and the coupling Dv, each on its own points.
+    Split([[f64; 6]; 6], [[f64; 6]; 6]),
     /// A decoupled hyperelastic law.
     Hyper(Hyperelastic),
 }
 
 impl PointLaw {
-    /// Reads layer constants `c` of `material` in `nv` Voigt components.
-    fn read(material: MaterialKind, nv: usize, c: &[f64]) -> Self {
+    /// The law a point evaluates: a split law's D0 or (`poisson`) Dv half, any other law itself.
+    fn half(self, poisson: bool) -> Self {
+        match self {
+            PointLaw::Split(d0, dv) => PointLaw::Svk(if poisson { dv } else { d0 }),
+            other => other,
+        }
+    }
+
+    /// Reads layer constants `c` of `material` under `integration` in `nv` Voigt components.
+    fn read(material: MaterialKind, integration: Integration, nv: usize, c: &[f64]) -> Self {
         let at = |i: usize| c.get(i).copied().unwrap_or(f64::NAN);
+        if integration == Integration::PoissonSplit {
+            // [D0 diagonal (nv), Dv upper triangle]
+            let d0 = std::array::from_fn(|i| std::array::from_fn(|j| if i == j && i < nv { at(i) } else { 0.0 }));
+            let PointLaw::Svk(dv) =
+                PointLaw::read(MaterialKind::SvkAnisotropic, Integration::Full, nv, &c[nv.min(c.len())..])
+            else {
+                unreachable!("an SVK law")
+            };
+            return PointLaw::Split(d0, dv);
+        }
         match material {
             MaterialKind::SvkIsotropic => {
                 let (lam, mu) = (at(0), at(1));
@@ -201,6 +253,7 @@ impl PointLaw {
     #[inline]
     fn response<const NV: usize>(&self, eps: &[f64; NV], part: LawPart) -> Response<NV> {
         match self {
+            PointLaw::Split(..) => unreachable!("a split law is evaluated through its halves (PointLaw::half)"),
             PointLaw::Svk(d) => {
                 let stress: [f64; NV] = std::array::from_fn(|i| (0..NV).map(|j| d[i][j] * eps[j]).sum());
                 let energy = 0.5 * (0..NV).map(|i| stress[i] * eps[i]).sum::<f64>();
@@ -239,6 +292,10 @@ impl GenericContinuum {
     /// law on `reduced`; any element, layer count ≥ 1 and geometry (no C0 column: those wrap single layers).
     pub fn for_key(key: &KernelKey) -> Option<Self> {
         let serves = match key.integration {
+            // The per-element SVK kernels serve the other elements' full and split SVK keys.
+            Integration::Full | Integration::PoissonSplit if key.element == ElementKind::Beam2D3Q => {
+                key.integration == Integration::Full || key.material == MaterialKind::SvkAnisotropic
+            }
             Integration::Full | Integration::Sri | Integration::Fbar => key.material.is_hyperelastic(),
             Integration::Reduced => true,
             Integration::PoissonSplit => false,
@@ -256,7 +313,7 @@ impl GenericContinuum {
 
     fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64], u: &mut f64) {
         match self.key.element {
-            ElementKind::Beam2D12 => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
+            ElementKind::Beam2D12 | ElementKind::Beam2D3Q => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
             ElementKind::Beam3D24 => self.mapped::<JAC, 3, 8, 24, 6>(e, p, q, k, u),
             ElementKind::Plate48 => self.mapped::<JAC, 3, 16, 48, 6>(e, p, q, k, u),
         }
@@ -303,9 +360,9 @@ impl GenericContinuum {
             let start = layout.layer_start(layer);
             let (bottom, top) = (par(start), par(start + 1));
             let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
-            let law = PointLaw::read(self.key.material, NV, &constants);
+            let law = PointLaw::read(self.key.material, self.key.integration, NV, &constants);
             let (axes, factor) = self.element.axes(head, bottom, top);
-            point_sets(&axes, D, factor, self.key.integration, &mut points);
+            point_sets(&axes, D, factor, self.key.integration, self.key.layers > 1, &mut points);
             let mut volume = 0.0;
             for pt in &points {
                 let mut g = self.element.gradients::<D, NS>(head, pt.at);
@@ -320,7 +377,7 @@ impl GenericContinuum {
                     let (i, j) = pairs[m];
                     if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
                 });
-                let r = law.response::<NV>(&eps, pt.part);
+                let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
                 *u += w * r.energy;
                 if !want_force {
                     continue;
@@ -604,7 +661,7 @@ pub(crate) mod tests {
             for (integration, n) in
                 [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar].into_iter().zip(sizes)
             {
-                point_sets(&axes, dims, factor, integration, &mut pts);
+                point_sets(&axes, dims, factor, integration, false, &mut pts);
                 assert_eq!(pts.len(), n, "{kind} {integration}");
                 let volume: f64 = pts.iter().filter(|p| p.part != LawPart::Volumetric).map(|p| p.w).sum();
                 let want = if kind == ElementKind::Beam2D12 { 0.3 * 0.03 * 0.2 } else { 0.3 * 0.2 * 0.03 };
