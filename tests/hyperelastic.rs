@@ -98,6 +98,7 @@ fn element(key: &KernelKey, law: Law) -> Element {
             [l, w],
             vec![6],
         ),
+        ElementKind::Beam2D3Q => (vec![0.0, 0.0, 0.0, 1.0, 0.5 * l, 0.0, 0.0, 1.0, l, 0.0, 0.0, 1.0], [l, w], vec![8]),
         ElementKind::Beam3D24 => (
             laminate_ancf::runtime::element::beam3d24::straight_reference(
                 [0.0; 3],
@@ -204,7 +205,7 @@ fn homogeneous_uniaxial_tension_every_element_and_scheme() {
 /// The axial position components at x = 0 (beams: node A; plate: nodes 0 and 3).
 fn is_start_axial(element: ElementKind, i: usize) -> bool {
     match element {
-        ElementKind::Beam2D12 | ElementKind::Beam3D24 => i == 0,
+        ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 => i == 0,
         ElementKind::Plate48 => i == 0 || i == 36,
     }
 }

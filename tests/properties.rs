@@ -72,7 +72,7 @@ fn layer() -> impl Strategy<Value = LayerSpec> {
 }
 
 fn kind() -> impl Strategy<Value = BodyKind> {
-    prop_oneof![Just(BodyKind::Beam2d), Just(BodyKind::Beam3d), Just(BodyKind::Plate)]
+    prop_oneof![Just(BodyKind::Beam2d), Just(BodyKind::Beam2d3q), Just(BodyKind::Beam3d), Just(BodyKind::Plate)]
 }
 
 prop_compose! {
@@ -114,6 +114,7 @@ impl Model {
         let (l, w) = (self.length, self.width);
         let mut problem = match self.kind {
             BodyKind::Beam2d => Problem::beam2d(l, w, self.elements[0]),
+            BodyKind::Beam2d3q => Problem::beam2d3q(l, w, self.elements[0]),
             BodyKind::Beam3d => Problem::beam3d(l, w, self.elements[0]),
             BodyKind::Plate => Problem::plate(l, w, self.elements),
         };
@@ -129,7 +130,7 @@ impl Model {
                     1.6e3,
                 ),
             };
-            if self.kind == BodyKind::Beam2d {
+            if self.kind.dimension() == 2 {
                 material = material.with_plane(if self.plane_strain { Plane::Strain } else { Plane::Stress });
             }
             problem = problem.ply(layer.thickness, material, layer.angle);
@@ -151,7 +152,9 @@ impl Model {
         let softest = self.layers.iter().map(|l| l.law.bending_modulus()).fold(f64::INFINITY, f64::min);
         let force = self.load * 3.0 * softest * w * thickness.powi(3) / 12.0 / (l * l);
         let (tip, mid, f, g) = match self.kind {
-            BodyKind::Beam2d => (vec![l, 0.0], vec![0.5 * l, 0.0], vec![0.0, force], vec![0.0, -9.81]),
+            BodyKind::Beam2d | BodyKind::Beam2d3q => {
+                (vec![l, 0.0], vec![0.5 * l, 0.0], vec![0.0, force], vec![0.0, -9.81])
+            }
             BodyKind::Beam3d => {
                 (vec![l, 0.0, 0.0], vec![0.5 * l, 0.0, 0.0], vec![0.0, force, 0.5 * force], vec![0.0, -9.81, 0.0])
             }

@@ -471,7 +471,7 @@ pub struct Probe {
 }
 
 scene_names!(AnalysisKind { "static" => Static, "modal" => Modal, "dynamic" => Dynamic });
-scene_names!(ElementType { "beam2d" => Beam2d, "beam3d" => Beam3d, "plate" => Plate });
+scene_names!(ElementType { "beam2d" => Beam2d, "beam2d3q" => Beam2d3q, "beam3d" => Beam3d, "plate" => Plate });
 scene_names!(IntegrationKind { "full" => Full, "reduced" => Reduced, "sri" => Sri, "fbar" => Fbar, "poisson_split" => PoissonSplit });
 scene_names!(KernelChoice { "auto" => Auto, "generated" => Generated, "generic" => Generic });
 scene_names!(Connection { "type1" => Type1, "type2" => Type2 });

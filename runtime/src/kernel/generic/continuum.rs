@@ -489,7 +489,8 @@ pub(crate) mod tests {
     use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::kernel::samples::{SampleRng, sample};
 
-    const ELEMENTS: [ElementKind; 3] = [ElementKind::Beam2D12, ElementKind::Beam3D24, ElementKind::Plate48];
+    const ELEMENTS: [ElementKind; 4] =
+        [ElementKind::Beam2D12, ElementKind::Beam2D3Q, ElementKind::Beam3D24, ElementKind::Plate48];
 
     /// Every prismatic key this kernel serves, 1 and 3 layers.
     pub(crate) fn served_keys(geometry: Geometry) -> Vec<KernelKey> {
@@ -509,6 +510,16 @@ pub(crate) mod tests {
                     (MaterialKind::SvkAnisotropic, Integration::Reduced),
                 ] {
                     out.push(KernelKey { element, material, integration, layers, geometry, column: None });
+                }
+                if element == ElementKind::Beam2D3Q {
+                    // Its SVK keys too: no per-element SVK kernel serves them.
+                    for (material, integration) in [
+                        (MaterialKind::SvkIsotropic, Integration::Full),
+                        (MaterialKind::SvkAnisotropic, Integration::Full),
+                        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
+                    ] {
+                        out.push(KernelKey { element, material, integration, layers, geometry, column: None });
+                    }
                 }
             }
         }
@@ -645,11 +656,61 @@ pub(crate) mod tests {
         }
     }
 
+    /// Beam2D3Q's split: D0 on 2 × 3 points, Dv on 2 × 1 per layer (at the layer centre alone, on the reference
+    /// line y = 0 in a multi-layer element), every set with the layer's volume; with ν = 0 (Dv = 0, D0 = C) the
+    /// split kernel is the full one to 1e-12.
+    #[test]
+    fn beam2d3q_poisson_split_points_and_nu_zero() {
+        let element = ContinuumElement { kind: ElementKind::Beam2D3Q };
+        let (axes, factor) = element.axes([0.3, 0.2], 0.01, 0.04);
+        for shared in [false, true] {
+            let mut pts = Vec::new();
+            point_sets(&axes, 2, factor, Integration::PoissonSplit, shared, &mut pts);
+            let (d0, dv): (Vec<&Point>, Vec<&Point>) = pts.iter().partition(|p| !p.poisson);
+            assert_eq!((d0.len(), dv.len()), (6, 2));
+            for set in [&d0, &dv] {
+                let v: f64 = set.iter().map(|p| p.w).sum();
+                assert!((v - 0.3 * 0.03 * 0.2).abs() < 1e-15, "{v}");
+            }
+            let want = if shared { 0.0 } else { 0.025 };
+            assert!(dv.iter().all(|p| (p.at[1] - want).abs() < 1e-15), "{dv:?}");
+        }
+        let mut rng = SampleRng::new(0x3a);
+        let full = KernelKey::element(
+            ElementKind::Beam2D3Q,
+            MaterialKind::SvkAnisotropic,
+            Integration::Full,
+            2,
+            Geometry::Prismatic,
+        );
+        let (e, p) = sample(&full, &mut rng, 0.05).expect("sample");
+        let split_key = KernelKey { integration: Integration::PoissonSplit, ..full };
+        // A diagonal C (ν = 0): the full rule with C, the split with D0 = its diagonal and Dv = 0.
+        let (layout, split_layout) = (full.params(), split_key.params());
+        let mut diagonal_p = p.clone();
+        let mut p_diag_split = vec![0.0; split_layout.n_params()];
+        p_diag_split[..2].copy_from_slice(&p[..2]);
+        for k in 0..2 {
+            let (s, t) = (layout.layer_start(k), split_layout.layer_start(k));
+            for i in [1, 2, 4] {
+                diagonal_p[s + 2 + i] = 0.0; // C12, C16, C26 of [C11, C12, C16, C22, C26, C66]
+            }
+            p_diag_split[t..t + 2].copy_from_slice(&p[s..s + 2]);
+            p_diag_split[t + 2..t + 5].copy_from_slice(&[p[s + 2], p[s + 5], p[s + 7]]);
+        }
+        let a = eval(&GenericContinuum::for_key(&full).expect("full"), &e, &diagonal_p);
+        let b = eval(&GenericContinuum::for_key(&split_key).expect("split"), &e, &p_diag_split);
+        let (sq, sk) = (max_abs(&a.0), max_abs(&a.1));
+        assert!(a.0.iter().zip(&b.0).all(|(x, y)| (x - y).abs() <= 1e-12 * sq));
+        assert!(a.1.iter().zip(&b.1).all(|(x, y)| (x - y).abs() <= 1e-12 * sk));
+    }
+
     /// The point sets have the documented sizes, and F-bar's centre weight is the layer's reference volume.
     #[test]
     fn point_set_sizes() {
         let cases = [
             (ElementKind::Beam2D12, [15, 8, 15 + 5, 15 + 1]),
+            (ElementKind::Beam2D3Q, [6, 2, 6 + 2, 6 + 1]),
             (ElementKind::Beam3D24, [12, 2, 12 + 3, 12 + 1]),
             (ElementKind::Plate48, [32, 9, 32 + 16, 32 + 1]),
         ];
@@ -664,7 +725,7 @@ pub(crate) mod tests {
                 point_sets(&axes, dims, factor, integration, false, &mut pts);
                 assert_eq!(pts.len(), n, "{kind} {integration}");
                 let volume: f64 = pts.iter().filter(|p| p.part != LawPart::Volumetric).map(|p| p.w).sum();
-                let want = if kind == ElementKind::Beam2D12 { 0.3 * 0.03 * 0.2 } else { 0.3 * 0.2 * 0.03 };
+                let want = 0.3 * 0.03 * 0.2;
                 assert!((volume - want).abs() < 1e-15, "{kind} {integration}: {volume}");
                 if integration == Integration::Sri {
                     let v: f64 = pts.iter().filter(|p| p.part == LawPart::Volumetric).map(|p| p.w).sum();

@@ -178,13 +178,14 @@ mod tests {
     }
 
     fn dim(key: &KernelKey) -> usize {
-        if key.element == ElementKind::Beam2D12 { 2 } else { 3 }
+        key.element.dim()
     }
 
     /// Position blocks of the element (the only coordinates a translation moves).
     fn positions(key: &KernelKey) -> Vec<usize> {
         match key.element {
             ElementKind::Beam2D12 => vec![0, 3],
+            ElementKind::Beam2D3Q => vec![0, 2, 4],
             ElementKind::Beam3D24 => vec![0, 4],
             ElementKind::Plate48 => vec![0, 4, 8, 12],
         }
