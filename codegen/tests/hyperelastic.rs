@@ -111,6 +111,7 @@ fn psi(material: Material, k: &[f64], f: &[[f64; 3]; 3], part: LawPart) -> f64 {
 fn contract_points(spec: &KernelSpec) -> Vec<Point> {
     let (along, cross, planar_stations) = match spec.element {
         Element::Beam2D12 => (5, vec![3], false),
+        Element::Beam2D3Q => (2, vec![3], false),
         Element::Beam3D24 => (3, vec![2, 2], false),
         Element::Plate48 => (4, vec![2], true),
     };
@@ -180,6 +181,7 @@ fn is_position(spec: &KernelSpec, vector: usize) -> bool {
     match (spec.element, spec.column) {
         (Element::Beam2D12, None) => vector % 3 == 0,
         (Element::Beam2D12, Some(_)) => vector % (3 + spec.layers - 1) == 0,
+        (Element::Beam2D3Q, _) => vector % 2 == 0,
         _ => vector % 4 == 0,
     }
 }
@@ -199,6 +201,10 @@ fn reference(spec: &KernelSpec, curved: bool) -> Vec<f64> {
                 // r, r_x, r_y of the reference layer, then r_y of the other layers (all equal: C1 reference).
                 Some(_) => [&a[..], &a[4..6], &b[..], &b[4..6]].concat(),
             }
+        }
+        Element::Beam2D3Q => {
+            let node = |x: f64| vec![x, if curved { 0.1 * x * x } else { 0.0 }, 0.0, 1.0];
+            [node(0.0), node(0.5 * L), node(L)].concat()
         }
         Element::Beam3D24 => {
             let node = |x: f64| vec![x, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];

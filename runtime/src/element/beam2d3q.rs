@@ -12,8 +12,9 @@
 //! axis, so the curvature (through ∂r_y/∂x) is linear in an element where Beam2D12's is constant.
 //!
 //! Parameters are Beam2D12's layout (`[l, width, (y_bot, y_top, material…) per layer]`, the same material blocks
-//! and [`Beam2dOptions`]); the kernels integrate 2 Gauss points along ξ × 3 through each layer, the locking
-//! remedy of the quadratic element (ARCHITECTURE.md §5.5), and the Poisson split adds 2 × 1 per layer.
+//! and [`Beam2dOptions`](super::Beam2dOptions)); the kernels integrate 2 Gauss points along ξ × 3 through each
+//! layer, the locking remedy of the quadratic element (ARCHITECTURE.md §5.5), and the Poisson split adds 2 × 1 per
+//! layer.
 //! Nodes: a body of N elements has 2N + 1 nodes, the mid-nodes at the element centres.
 
 use super::beam2d12::Beam2d12;

@@ -2,9 +2,9 @@
 //! layer ties and assembly conditions, supports, loads, probes, mass and rigid-body modes — written once.
 //!
 //! The laminate's reference surface is meshed into a grid of *cells* (beams: N columns along x; plates:
-//! nx × ny) over shared *nodes* (beams: node i at x = i·l_e, or i·l_e/2 for an element with a mid-node; plates: node (i, j) at (i·a, j·b), index
-//! n = j(nx + 1) + i; cell (i, j) has nodes (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1), the element's
-//! nodes 1–4). Node blocks hold [r, r_x, r_y(, r_z)] (vector v, component c at block + dim·v + c).
+//! nx × ny) over shared *nodes* (beams: node i at x = i·l_e, or i·l_e/2 for an element with a mid-node, Beam2D3Q;
+//! plates: node (i, j) at (i·a, j·b), index n = j(nx + 1) + i; cell (i, j) has nodes (i, j), (i + 1, j),
+//! (i + 1, j + 1), (i, j + 1), the element's nodes 1–4). Node blocks hold [r, r_x, r_y(, r_z)] (vector v, component c at block + dim·v + c).
 //!
 //! A *field* is what one element per cell describes: a run of layers with the element's own reference surface
 //! at normal offset o (its local normal coordinate is the laminate's minus o), the raw coordinates it reads in

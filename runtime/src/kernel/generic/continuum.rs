@@ -1,5 +1,7 @@
 //! One generic continuum kernel for every element whose law or point set the per-element SVK kernels do not
-//! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, and SVK under `reduced`.
+//! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, SVK under `reduced`, and every
+//! key of Beam2D3Q (its SVK `full` and `poisson_split` too: D0 on the full rule, Dv on the cross-section axes at
+//! order 1 — the layer's centre, or the reference line of a multi-layer element; Beam2D3Q's rule is 2 × 3).
 //!
 //! # Division of labour
 //!
@@ -586,7 +588,12 @@ pub(crate) mod tests {
             } else {
                 *nalgebra::Rotation3::from_axis_angle(&axis, angle).matrix()
             };
-            let per_node = key.n_coords() / d / if key.element == ElementKind::Plate48 { 4 } else { 2 };
+            let nodes = match key.element {
+                ElementKind::Plate48 => 4,
+                ElementKind::Beam2D3Q => 3,
+                _ => 2,
+            };
+            let per_node = key.n_coords() / d / nodes;
             let mut e = e0.clone();
             for (blk, chunk) in e.chunks_mut(d).enumerate() {
                 let v = nalgebra::Vector3::new(chunk[0], chunk[1], if d == 3 { chunk[2] } else { 0.0 });
