@@ -74,7 +74,8 @@ pub fn estimate(problem: &Problem, layers: usize) -> ModelSize {
     // dim, vectors per node, nodes per element, nodes coupled to a node
     let (dim, corners, neighbours) = match body.kind {
         BodyKind::Beam2d => (2.0, 2.0, 3.0),
-        // 2N + 1 nodes of 2 vectors: 4N coordinates per layer, below Beam2D12's 6(N + 1) that is counted.
+        // Counted as Beam2D12 (6(N + 1) coordinates per layer); Beam2D3Q has 2N + 1 nodes of 2 vectors, 8N + 4:
+        // up to 4/3 of the estimate (not yet counted exactly).
         BodyKind::Beam2d3q => (2.0, 2.0, 3.0),
         BodyKind::Beam3d => (3.0, 2.0, 3.0),
         BodyKind::Plate => (3.0, 4.0, 9.0),
