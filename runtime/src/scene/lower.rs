@@ -194,6 +194,7 @@ fn dynamic_inputs(
 fn body_kind(element: schema::ElementType) -> BodyKind {
     match element {
         schema::ElementType::Beam2d => BodyKind::Beam2d,
+        schema::ElementType::Beam2d3q => BodyKind::Beam2d3q,
         schema::ElementType::Beam3d => BodyKind::Beam3d,
         schema::ElementType::Plate => BodyKind::Plate,
     }

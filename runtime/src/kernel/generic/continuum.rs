@@ -1,5 +1,7 @@
 //! One generic continuum kernel for every element whose law or point set the per-element SVK kernels do not
-//! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, and SVK under `reduced`.
+//! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, SVK under `reduced`, and every
+//! key of Beam2D3Q (its SVK `full` and `poisson_split` too: D0 on the full rule, Dv on the cross-section axes at
+//! order 1 — the layer's centre, or the reference line of a multi-layer element; Beam2D3Q's rule is 2 × 3).
 //!
 //! # Division of labour
 //!
@@ -39,7 +41,7 @@
 use nalgebra::SMatrix;
 
 use super::general::{Curved, PointMap, Prismatic};
-use crate::element::{beam2d12, beam3d24, plate48};
+use crate::element::{beam2d3q, beam2d12, beam3d24, plate48};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::material::{Hyperelastic, LawPart, Response};
 use crate::quadrature::GaussRule;
@@ -71,6 +73,8 @@ impl ContinuumElement {
         let unused = Axis { lo: 0.0, hi: 0.0, length: 1.0, order: 1, cross: false };
         match self.kind {
             ElementKind::Beam2D12 => ([along(h0, 5), through(3), unused], h1),
+            // The quadratic element's rule is its locking remedy (ARCHITECTURE.md §5.5): 2 along ξ.
+            ElementKind::Beam2D3Q => ([along(h0, 2), through(3), unused], h1),
             ElementKind::Beam3D24 => {
                 let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
                 ([along(h0, 3), through(2), width], 1.0)
@@ -85,6 +89,9 @@ impl ContinuumElement {
         let cols: [Vec<f64>; 3] = match self.kind {
             ElementKind::Beam2D12 => {
                 [beam2d12::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d12::shape_dy(pt[0], pt[1], h0).to_vec(), vec![]]
+            }
+            ElementKind::Beam2D3Q => {
+                [beam2d3q::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d3q::shape_dy(pt[0]).to_vec(), vec![]]
             }
             ElementKind::Beam3D24 => [
                 beam3d24::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
@@ -109,6 +116,8 @@ struct Point {
     w: f64,
     part: LawPart,
     volume: bool,
+    /// The Poisson coupling Dv of a split SVK layer (else its D0, or the whole law).
+    poisson: bool,
 }
 
 /// The tensor Gauss points of `orders` over `axes` (unused axes have order 1 at 0), weight × `factor`.
@@ -126,18 +135,43 @@ fn tensor_points(axes: &[Axis; 3], orders: [usize; 3], factor: f64, part: LawPar
                     at[a] = ax.lo + 0.5 * (ax.hi - ax.lo) * (t[a] + 1.0);
                     w *= 0.5 * wt[a] * ax.length;
                 }
-                out.push(Point { at, w, part, volume: false });
+                out.push(Point { at, w, part, volume: false, poisson: false });
             }
         }
     }
 }
 
-/// The points of one layer for `integration` ([module table](self)); `dims` axes are used.
-fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integration, out: &mut Vec<Point>) {
+/// The points of one layer for `integration` ([module table](self)); `dims` axes are used. `shared`: the
+/// layer shares its cross-section vectors with others (a multi-layer element), so its Poisson points sit on
+/// the element's reference line (normal coordinate 0) rather than at the layer's centre (ARCHITECTURE.md §9.3).
+fn point_sets(
+    axes: &[Axis; 3],
+    dims: usize,
+    factor: f64,
+    integration: Integration,
+    shared: bool,
+    out: &mut Vec<Point>,
+) {
     out.clear();
     let full: [usize; 3] = std::array::from_fn(|a| if a < dims { axes[a].order } else { 1 });
     match integration {
-        Integration::Full | Integration::PoissonSplit => tensor_points(axes, full, factor, LawPart::Whole, out),
+        Integration::Full => tensor_points(axes, full, factor, LawPart::Whole, out),
+        Integration::PoissonSplit => {
+            tensor_points(axes, full, factor, LawPart::Whole, out);
+            let start = out.len();
+            let cross = std::array::from_fn(|a| if a < dims && !axes[a].cross { axes[a].order } else { 1 });
+            tensor_points(axes, cross, factor, LawPart::Whole, out);
+            for pt in &mut out[start..] {
+                pt.poisson = true;
+                if shared {
+                    for (a, axis) in axes.iter().enumerate() {
+                        if axis.cross && a < dims {
+                            pt.at[a] = 0.0;
+                        }
+                    }
+                }
+            }
+        }
         Integration::Reduced => {
             let reduced = std::array::from_fn(|a| if a < dims { axes[a].order.saturating_sub(1).max(1) } else { 1 });
             tensor_points(axes, reduced, factor, LawPart::Whole, out);
@@ -150,7 +184,7 @@ fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integrati
         Integration::Fbar => {
             tensor_points(axes, full, factor, LawPart::Isochoric, out);
             let at = std::array::from_fn(|a| 0.5 * (axes[a].lo + axes[a].hi));
-            out.push(Point { at, w: 0.0, part: LawPart::Volumetric, volume: true });
+            out.push(Point { at, w: 0.0, part: LawPart::Volumetric, volume: true, poisson: false });
         }
     }
 }
@@ -160,14 +194,34 @@ fn point_sets(axes: &[Axis; 3], dims: usize, factor: f64, integration: Integrati
 enum PointLaw {
     /// SVK with a symmetric Voigt stiffness (isotropic: built from λ, μ).
     Svk([[f64; 6]; 6]),
+    /// The Poisson split of an SVK stiffness: D0 (diagonal) and the coupling Dv, each on its own points.
+    Split([[f64; 6]; 6], [[f64; 6]; 6]),
     /// A decoupled hyperelastic law.
     Hyper(Hyperelastic),
 }
 
 impl PointLaw {
-    /// Reads layer constants `c` of `material` in `nv` Voigt components.
-    fn read(material: MaterialKind, nv: usize, c: &[f64]) -> Self {
+    /// The law a point evaluates: a split law's D0 or (`poisson`) Dv half, any other law itself.
+    fn half(self, poisson: bool) -> Self {
+        match self {
+            PointLaw::Split(d0, dv) => PointLaw::Svk(if poisson { dv } else { d0 }),
+            other => other,
+        }
+    }
+
+    /// Reads layer constants `c` of `material` under `integration` in `nv` Voigt components.
+    fn read(material: MaterialKind, integration: Integration, nv: usize, c: &[f64]) -> Self {
         let at = |i: usize| c.get(i).copied().unwrap_or(f64::NAN);
+        if integration == Integration::PoissonSplit {
+            // [D0 diagonal (nv), Dv upper triangle]
+            let d0 = std::array::from_fn(|i| std::array::from_fn(|j| if i == j && i < nv { at(i) } else { 0.0 }));
+            let PointLaw::Svk(dv) =
+                PointLaw::read(MaterialKind::SvkAnisotropic, Integration::Full, nv, &c[nv.min(c.len())..])
+            else {
+                unreachable!("an SVK law")
+            };
+            return PointLaw::Split(d0, dv);
+        }
         match material {
             MaterialKind::SvkIsotropic => {
                 let (lam, mu) = (at(0), at(1));
@@ -201,6 +255,7 @@ impl PointLaw {
     #[inline]
     fn response<const NV: usize>(&self, eps: &[f64; NV], part: LawPart) -> Response<NV> {
         match self {
+            PointLaw::Split(..) => unreachable!("a split law is evaluated through its halves (PointLaw::half)"),
             PointLaw::Svk(d) => {
                 let stress: [f64; NV] = std::array::from_fn(|i| (0..NV).map(|j| d[i][j] * eps[j]).sum());
                 let energy = 0.5 * (0..NV).map(|i| stress[i] * eps[i]).sum::<f64>();
@@ -239,6 +294,10 @@ impl GenericContinuum {
     /// law on `reduced`; any element, layer count ≥ 1 and geometry (no C0 column: those wrap single layers).
     pub fn for_key(key: &KernelKey) -> Option<Self> {
         let serves = match key.integration {
+            // The per-element SVK kernels serve the other elements' full and split SVK keys.
+            Integration::Full | Integration::PoissonSplit if key.element == ElementKind::Beam2D3Q => {
+                key.integration == Integration::Full || key.material == MaterialKind::SvkAnisotropic
+            }
             Integration::Full | Integration::Sri | Integration::Fbar => key.material.is_hyperelastic(),
             Integration::Reduced => true,
             Integration::PoissonSplit => false,
@@ -256,7 +315,7 @@ impl GenericContinuum {
 
     fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64], u: &mut f64) {
         match self.key.element {
-            ElementKind::Beam2D12 => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
+            ElementKind::Beam2D12 | ElementKind::Beam2D3Q => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
             ElementKind::Beam3D24 => self.mapped::<JAC, 3, 8, 24, 6>(e, p, q, k, u),
             ElementKind::Plate48 => self.mapped::<JAC, 3, 16, 48, 6>(e, p, q, k, u),
         }
@@ -303,9 +362,9 @@ impl GenericContinuum {
             let start = layout.layer_start(layer);
             let (bottom, top) = (par(start), par(start + 1));
             let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
-            let law = PointLaw::read(self.key.material, NV, &constants);
+            let law = PointLaw::read(self.key.material, self.key.integration, NV, &constants);
             let (axes, factor) = self.element.axes(head, bottom, top);
-            point_sets(&axes, D, factor, self.key.integration, &mut points);
+            point_sets(&axes, D, factor, self.key.integration, self.key.layers > 1, &mut points);
             let mut volume = 0.0;
             for pt in &points {
                 let mut g = self.element.gradients::<D, NS>(head, pt.at);
@@ -320,7 +379,7 @@ impl GenericContinuum {
                     let (i, j) = pairs[m];
                     if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
                 });
-                let r = law.response::<NV>(&eps, pt.part);
+                let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
                 *u += w * r.energy;
                 if !want_force {
                     continue;
@@ -432,7 +491,8 @@ pub(crate) mod tests {
     use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::kernel::samples::{SampleRng, sample};
 
-    const ELEMENTS: [ElementKind; 3] = [ElementKind::Beam2D12, ElementKind::Beam3D24, ElementKind::Plate48];
+    const ELEMENTS: [ElementKind; 4] =
+        [ElementKind::Beam2D12, ElementKind::Beam2D3Q, ElementKind::Beam3D24, ElementKind::Plate48];
 
     /// Every prismatic key this kernel serves, 1 and 3 layers.
     pub(crate) fn served_keys(geometry: Geometry) -> Vec<KernelKey> {
@@ -452,6 +512,16 @@ pub(crate) mod tests {
                     (MaterialKind::SvkAnisotropic, Integration::Reduced),
                 ] {
                     out.push(KernelKey { element, material, integration, layers, geometry, column: None });
+                }
+                if element == ElementKind::Beam2D3Q {
+                    // Its SVK keys too: no per-element SVK kernel serves them.
+                    for (material, integration) in [
+                        (MaterialKind::SvkIsotropic, Integration::Full),
+                        (MaterialKind::SvkAnisotropic, Integration::Full),
+                        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit),
+                    ] {
+                        out.push(KernelKey { element, material, integration, layers, geometry, column: None });
+                    }
                 }
             }
         }
@@ -518,7 +588,12 @@ pub(crate) mod tests {
             } else {
                 *nalgebra::Rotation3::from_axis_angle(&axis, angle).matrix()
             };
-            let per_node = key.n_coords() / d / if key.element == ElementKind::Plate48 { 4 } else { 2 };
+            let nodes = match key.element {
+                ElementKind::Plate48 => 4,
+                ElementKind::Beam2D3Q => 3,
+                _ => 2,
+            };
+            let per_node = key.n_coords() / d / nodes;
             let mut e = e0.clone();
             for (blk, chunk) in e.chunks_mut(d).enumerate() {
                 let v = nalgebra::Vector3::new(chunk[0], chunk[1], if d == 3 { chunk[2] } else { 0.0 });
@@ -588,11 +663,61 @@ pub(crate) mod tests {
         }
     }
 
+    /// Beam2D3Q's split: D0 on 2 × 3 points, Dv on 2 × 1 per layer (at the layer centre alone, on the reference
+    /// line y = 0 in a multi-layer element), every set with the layer's volume; with ν = 0 (Dv = 0, D0 = C) the
+    /// split kernel is the full one to 1e-12.
+    #[test]
+    fn beam2d3q_poisson_split_points_and_nu_zero() {
+        let element = ContinuumElement { kind: ElementKind::Beam2D3Q };
+        let (axes, factor) = element.axes([0.3, 0.2], 0.01, 0.04);
+        for shared in [false, true] {
+            let mut pts = Vec::new();
+            point_sets(&axes, 2, factor, Integration::PoissonSplit, shared, &mut pts);
+            let (d0, dv): (Vec<&Point>, Vec<&Point>) = pts.iter().partition(|p| !p.poisson);
+            assert_eq!((d0.len(), dv.len()), (6, 2));
+            for set in [&d0, &dv] {
+                let v: f64 = set.iter().map(|p| p.w).sum();
+                assert!((v - 0.3 * 0.03 * 0.2).abs() < 1e-15, "{v}");
+            }
+            let want = if shared { 0.0 } else { 0.025 };
+            assert!(dv.iter().all(|p| (p.at[1] - want).abs() < 1e-15), "{dv:?}");
+        }
+        let mut rng = SampleRng::new(0x3a);
+        let full = KernelKey::element(
+            ElementKind::Beam2D3Q,
+            MaterialKind::SvkAnisotropic,
+            Integration::Full,
+            2,
+            Geometry::Prismatic,
+        );
+        let (e, p) = sample(&full, &mut rng, 0.05).expect("sample");
+        let split_key = KernelKey { integration: Integration::PoissonSplit, ..full };
+        // A diagonal C (ν = 0): the full rule with C, the split with D0 = its diagonal and Dv = 0.
+        let (layout, split_layout) = (full.params(), split_key.params());
+        let mut diagonal_p = p.clone();
+        let mut p_diag_split = vec![0.0; split_layout.n_params()];
+        p_diag_split[..2].copy_from_slice(&p[..2]);
+        for k in 0..2 {
+            let (s, t) = (layout.layer_start(k), split_layout.layer_start(k));
+            for i in [1, 2, 4] {
+                diagonal_p[s + 2 + i] = 0.0; // C12, C16, C26 of [C11, C12, C16, C22, C26, C66]
+            }
+            p_diag_split[t..t + 2].copy_from_slice(&p[s..s + 2]);
+            p_diag_split[t + 2..t + 5].copy_from_slice(&[p[s + 2], p[s + 5], p[s + 7]]);
+        }
+        let a = eval(&GenericContinuum::for_key(&full).expect("full"), &e, &diagonal_p);
+        let b = eval(&GenericContinuum::for_key(&split_key).expect("split"), &e, &p_diag_split);
+        let (sq, sk) = (max_abs(&a.0), max_abs(&a.1));
+        assert!(a.0.iter().zip(&b.0).all(|(x, y)| (x - y).abs() <= 1e-12 * sq));
+        assert!(a.1.iter().zip(&b.1).all(|(x, y)| (x - y).abs() <= 1e-12 * sk));
+    }
+
     /// The point sets have the documented sizes, and F-bar's centre weight is the layer's reference volume.
     #[test]
     fn point_set_sizes() {
         let cases = [
             (ElementKind::Beam2D12, [15, 8, 15 + 5, 15 + 1]),
+            (ElementKind::Beam2D3Q, [6, 2, 6 + 2, 6 + 1]),
             (ElementKind::Beam3D24, [12, 2, 12 + 3, 12 + 1]),
             (ElementKind::Plate48, [32, 9, 32 + 16, 32 + 1]),
         ];
@@ -604,10 +729,10 @@ pub(crate) mod tests {
             for (integration, n) in
                 [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar].into_iter().zip(sizes)
             {
-                point_sets(&axes, dims, factor, integration, &mut pts);
+                point_sets(&axes, dims, factor, integration, false, &mut pts);
                 assert_eq!(pts.len(), n, "{kind} {integration}");
                 let volume: f64 = pts.iter().filter(|p| p.part != LawPart::Volumetric).map(|p| p.w).sum();
-                let want = if kind == ElementKind::Beam2D12 { 0.3 * 0.03 * 0.2 } else { 0.3 * 0.2 * 0.03 };
+                let want = 0.3 * 0.03 * 0.2;
                 assert!((volume - want).abs() < 1e-15, "{kind} {integration}: {volume}");
                 if integration == Integration::Sri {
                     let v: f64 = pts.iter().filter(|p| p.part == LawPart::Volumetric).map(|p| p.w).sum();
