@@ -1,8 +1,14 @@
 //! Generated vs generic element kernels: force only, and force + Jacobian, on 1024 distinct deformed elements
 //! (same inputs for both), one thread. Criterion measures each; a closing table prints ns per element, the
-//! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s.
+//! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s. For
+//! kernels with a batched form (`batched = true` in the catalogue) the force + Jacobian row adds the batched
+//! path (four elements per call through `kernel::batched`, transposition and mirroring included), its speedup
+//! over the generic kernel and the fraction of the core's double-precision peak, derived from the clock this
+//! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
 //!
-//! `cargo bench --bench kernels` (add `-- --quick` for a fast pass; `ANCF_BENCH_KERNELS=beam3d` to run a subset).
+//! `cargo bench --bench kernels` (add `-- --quick` for a fast pass; `ANCF_BENCH_KERNELS=beam3d` to run a subset;
+//! `ANCF_BENCH_TABLE=1` for the table alone). The table's times are thread CPU times, best of 30 sweeps, so other
+//! processes on a shared machine inflate them less than wall time.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -11,6 +17,7 @@ use criterion::{Criterion, Throughput};
 use laminate_ancf::runtime::kernel::generated::CATALOGUE;
 use std::sync::Arc;
 
+use laminate_ancf::runtime::kernel::batched::{available, force_jacobian_slots};
 use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::runtime::kernel::generic::GenericColumn;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
@@ -43,15 +50,75 @@ fn sweep(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: b
     }
 }
 
-/// Best-of-repeats time per element, ns.
+/// Seconds of CPU time this thread has used (the machine is shared by other builds: wall time counts theirs
+/// too); wall time where the platform has no thread clock.
+fn thread_seconds() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: `ts` is a valid timespec to write into.
+        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
+        }
+    }
+    use std::sync::OnceLock;
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// Best-of-repeats thread CPU time per element, ns.
 fn time_per_element(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..30 {
-        let start = Instant::now();
+        let start = thread_seconds();
         sweep(kernel, cases, jacobian);
-        best = best.min(start.elapsed().as_secs_f64());
+        best = best.min(thread_seconds() - start);
     }
     best / cases.len() as f64 * 1e9
+}
+
+/// All cases through the batched path (slots of stride n, n²), force + Jacobian.
+fn sweep_batched(
+    kernel: &Arc<dyn ElementKernel>,
+    e: &[f64],
+    cases: &[(Vec<f64>, Vec<f64>)],
+    f: &mut [f64],
+    k: &mut [f64],
+) {
+    let n = kernel.n_coords();
+    force_jacobian_slots(cases.len(), |s| (kernel, &cases[s].1[..]), e, f, k, n, n * n);
+    black_box((f, k));
+}
+
+/// Best-of-repeats thread CPU time per element of the batched path, ns.
+fn time_batched(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> f64 {
+    let n = kernel.n_coords();
+    let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+    let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
+    let mut best = f64::INFINITY;
+    for _ in 0..30 {
+        let start = thread_seconds();
+        sweep_batched(kernel, &e, cases, &mut f, &mut k);
+        best = best.min(thread_seconds() - start);
+    }
+    best / cases.len() as f64 * 1e9
+}
+
+/// The core clock in GHz, from a chain of dependent double adds (latency 3 cycles on Zen 3 and most x86 cores
+/// since Skylake; the result is only as right as that latency).
+fn measured_clock_ghz() -> f64 {
+    const ADDS: u64 = 100_000_000;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let (mut x, y) = (black_box(1.0f64), black_box(1e-300f64));
+        let start = thread_seconds();
+        for _ in 0..ADDS {
+            x += y; // not reassociable: one dependent add per iteration
+        }
+        black_box(x);
+        best = best.min(thread_seconds() - start);
+    }
+    3.0 * ADDS as f64 / best / 1e9
 }
 
 fn main() {
@@ -61,6 +128,8 @@ fn main() {
     let mut layer_rows = Vec::new();
     // ANCF_BENCH_KERNELS=substring limits the run to matching kernel names.
     let only = std::env::var("ANCF_BENCH_KERNELS").unwrap_or_default();
+    // ANCF_BENCH_TABLE=1: only the closing table (thread CPU times), no criterion runs.
+    let table_only = std::env::var_os("ANCF_BENCH_TABLE").is_some();
     for entry in CATALOGUE.iter().filter(|e| e.name.contains(only.as_str())) {
         let cases = inputs(entry);
         if cases.is_empty() {
@@ -80,15 +149,37 @@ fn main() {
             Some(Arc::new(GenericColumn::new(entry.key, Arc::new(layer), r)) as Arc<dyn ElementKernel>)
         });
         for (mode, jacobian) in [("force", false), ("force+jacobian", true)] {
+            if table_only {
+                let (t_gen, t_ref) = (
+                    time_per_element(&entry, &cases, jacobian),
+                    time_per_element(generic_kernel.as_ref(), &cases, jacobian),
+                );
+                let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
+                let t_batched = (jacobian && entry.force_jacobian_x4.is_some() && available())
+                    .then(|| time_batched(&(Arc::new(entry) as Arc<dyn ElementKernel>), &cases));
+                rows.push((entry.name, mode, t_gen, t_ref, flops, t_batched));
+                continue;
+            }
             let mut group = criterion.benchmark_group(format!("{}/{mode}", entry.name));
             group.throughput(Throughput::Elements(ELEMENTS as u64));
             group.bench_function("generated", |b| b.iter(|| sweep(&entry, &cases, jacobian)));
             group.bench_function("generic", |b| b.iter(|| sweep(generic_kernel.as_ref(), &cases, jacobian)));
+            if jacobian && entry.force_jacobian_x4.is_some() && available() {
+                let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+                let n = entry.n_coords;
+                let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+                let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
+                group.bench_function("batched", |b| b.iter(|| sweep_batched(&kernel, &e, &cases, &mut f, &mut k)));
+            }
             group.finish();
             let t_gen = time_per_element(&entry, &cases, jacobian);
             let t_ref = time_per_element(generic_kernel.as_ref(), &cases, jacobian);
             let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
-            rows.push((entry.name, mode, t_gen, t_ref, flops));
+            let t_batched = (jacobian && entry.force_jacobian_x4.is_some() && available()).then(|| {
+                let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+                time_batched(&kernel, &cases)
+            });
+            rows.push((entry.name, mode, t_gen, t_ref, flops, t_batched));
             if let Some(layered) = &layered {
                 let t_layers = time_per_element(layered.as_ref(), &cases, jacobian);
                 layer_rows.push((entry.name, mode, t_gen, t_layers));
@@ -96,13 +187,37 @@ fn main() {
         }
     }
     criterion.final_summary();
+    let clock = measured_clock_ghz();
+    let peak = clock * 4.0 * 2.0 * 2.0;
     println!(
-        "\n{:<44} {:<15} {:>12} {:>12} {:>8} {:>9} {:>9}",
-        "kernel", "mode", "generated ns", "generic ns", "speedup", "flops", "GFLOP/s"
+        "\nclock {clock:.2} GHz (dependent adds) → double-precision peak {peak:.1} GFLOP/s (4 lanes × 2 FMA pipes × 2)"
     );
-    for (name, mode, t_gen, t_ref, flops) in rows {
+    println!(
+        "{:<44} {:<15} {:>12} {:>12} {:>8} {:>9} {:>9} {:>11} {:>8} {:>9} {:>6}",
+        "kernel",
+        "mode",
+        "generated ns",
+        "generic ns",
+        "speedup",
+        "flops",
+        "GFLOP/s",
+        "batched ns",
+        "×generic",
+        "GFLOP/s",
+        "peak"
+    );
+    for (name, mode, t_gen, t_ref, flops, t_batched) in rows {
+        let batched = match t_batched {
+            Some(t) => format!(
+                "{t:>11.1} {:>7.2}x {:>9.2} {:>5.0}%",
+                t_ref / t,
+                flops as f64 / t,
+                100.0 * flops as f64 / t / peak
+            ),
+            None => String::new(),
+        };
         println!(
-            "{name:<44} {mode:<15} {t_gen:>12.1} {t_ref:>12.1} {:>7.2}x {flops:>9} {:>9.2}",
+            "{name:<44} {mode:<15} {t_gen:>12.1} {t_ref:>12.1} {:>7.2}x {flops:>9} {:>9.2} {batched}",
             t_ref / t_gen,
             flops as f64 / t_gen
         );

@@ -38,6 +38,20 @@ fn entry_tokens(kernel: &GeneratedKernel) -> TokenStream {
     let key = key_tokens(&kernel.spec);
     let m = Ident::new(&kernel.module, Span::call_site());
     let name = &kernel.module;
+    // The batched entry exists on x86-64 only; its callers check `lanes::available()` first.
+    let x4 = if kernel.batched {
+        quote! {{
+            #[cfg(target_arch = "x86_64")]
+            let x4: Option<BatchedFn> = Some(|e, p, q, u| unsafe {
+                #m::force_jacobian_x4(fixed(e), fixed(p), fixed_mut(q), fixed_mut(u))
+            });
+            #[cfg(not(target_arch = "x86_64"))]
+            let x4: Option<BatchedFn> = None;
+            x4
+        }}
+    } else {
+        quote! { None }
+    };
     quote! {
         GeneratedEntry {
             key: #key,
@@ -48,6 +62,7 @@ fn entry_tokens(kernel: &GeneratedKernel) -> TokenStream {
             flops_jacobian: #m::FLOPS_JACOBIAN,
             force: |e, p, q| #m::force(fixed(e), fixed(p), fixed_mut(q)),
             force_jacobian: |e, p, q, k| #m::force_jacobian(fixed(e), fixed(p), fixed_mut(q), fixed_mut(k)),
+            force_jacobian_x4: #x4,
         },
     }
 }

@@ -14,7 +14,7 @@
 use std::path::PathBuf;
 
 use ancf_codegen::catalogue::render;
-use ancf_codegen::kernel::generate;
+use ancf_codegen::kernel::{generate, generate_batched};
 use ancf_codegen::spec::{Element, Geometry, Integration, KernelSpec, Material};
 use serde::Deserialize;
 
@@ -36,6 +36,10 @@ struct Entry {
     /// Also generate the connection-type-1, C0 column kernels (reference layer ⌊L/2⌋) for L ≥ 2.
     #[serde(default)]
     c0_columns: bool,
+    /// Also generate the batched entry `force_jacobian_x4` (four elements per call, AVX2 + FMA); costs about
+    /// the compile time of the scalar Jacobian again.
+    #[serde(default)]
+    batched: bool,
 }
 
 fn fail(message: String) -> ! {
@@ -43,7 +47,7 @@ fn fail(message: String) -> ! {
     std::process::exit(1);
 }
 
-fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
+fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<(KernelSpec, bool)> {
     let place = |key: &str| format!("{file}: kernel[{index}].{key}");
     let element = Element::from_name(&entry.element).unwrap_or_else(|e| fail(format!("{}: {e}", place("element"))));
     let material = Material::from_name(&entry.material).unwrap_or_else(|e| fail(format!("{}: {e}", place("material"))));
@@ -84,9 +88,11 @@ fn parse_entry(file: &str, index: usize, entry: &Entry) -> Vec<KernelSpec> {
         if !(1..=16).contains(&layers) {
             fail(format!("{}: layer count {layers} outside 1..=16", place("layers")));
         }
-        specs.push(KernelSpec { element, material, integration, layers, geometry, column: None });
+        let batched = entry.batched;
+        specs.push((KernelSpec { element, material, integration, layers, geometry, column: None }, batched));
         if entry.c0_columns && layers >= 2 {
-            specs.push(KernelSpec { element, material, integration, layers, geometry, column: Some(layers / 2) });
+            let column = Some(layers / 2);
+            specs.push((KernelSpec { element, material, integration, layers, geometry, column }, batched));
         }
     }
     specs
@@ -117,11 +123,17 @@ fn main() {
         let catalogue: Catalogue = toml::from_str(&text).unwrap_or_else(|e| fail(format!("{file}: {e}")));
         specs.extend(catalogue.kernel.iter().enumerate().flat_map(|(i, entry)| parse_entry(&file, i, entry)));
     }
+    // One module per key; listed twice, it is batched if any entry asks for it.
     specs.sort();
-    specs.dedup();
+    specs.dedup_by(|later, earlier| {
+        let same = later.0 == earlier.0;
+        earlier.1 |= same && later.1;
+        same
+    });
 
     let dump = std::env::var("ANCF_DUMP_KERNELS").ok().map(PathBuf::from);
-    let kernels: Vec<_> = specs.iter().map(generate).collect();
+    let kernels: Vec<_> =
+        specs.iter().map(|(spec, batched)| if *batched { generate_batched(spec) } else { generate(spec) }).collect();
     if let Some(dir) = &dump {
         let _ = std::fs::create_dir_all(dir);
         for kernel in &kernels {

@@ -26,11 +26,14 @@
 //!    (chunks of layers, moments then blocks of rows), each below rustc's `let` limit. The module is
 //!    assembled behind a header naming the spec
 //!    and its flop counts.
+//! 5. **Batching** (`lanes`, for catalogue entries with `batched = true`). The Jacobian parts lowered to a lane
+//!    type holding four elements, behind one more entry point `force_jacobian_x4`.
 
 mod column;
 mod continuum;
+pub mod lanes;
 mod module;
 mod moments;
 mod partition;
 
-pub use module::{GeneratedKernel, generate};
+pub use module::{GeneratedKernel, generate, generate_batched};

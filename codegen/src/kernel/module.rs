@@ -4,6 +4,7 @@
 //! naming the spec and its flop counts.
 
 use super::continuum::packed_upper;
+use super::lanes;
 use super::partition::{Call, Part, partition};
 use crate::render;
 use crate::schedule::OpCount;
@@ -26,8 +27,10 @@ pub struct GeneratedKernel {
     pub flops_jacobian: u64,
     /// Quadrature points (one function pair each).
     pub points: usize,
-    /// `let` statements in the module (a proxy for its compile time).
+    /// `let` statements in the module (a proxy for its compile time), the lane forms included.
     pub lets: usize,
+    /// Whether the module has the batched entry `force_jacobian_x4` ([`super::lanes`]).
+    pub batched: bool,
 }
 
 /// `ops` run `n` times.
@@ -90,6 +93,15 @@ fn calls(parts: &[Part], np: usize, jacobian: bool) -> TokenStream {
 
 /// Generate the module for `spec`.
 pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
+    build(spec, false)
+}
+
+/// Generate the module for `spec` with its batched entry `force_jacobian_x4` ([`super::lanes`]).
+pub fn generate_batched(spec: &KernelSpec) -> GeneratedKernel {
+    build(spec, true)
+}
+
+fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let n = spec.n_coords();
     let np = spec.n_params();
     let n_upper = n * (n + 1) / 2;
@@ -129,7 +141,9 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
         .collect();
     let ops_force = cost(&parts.force, &family_stations);
     let ops_jacobian = cost(&parts.jacobian, &family_stations);
-    let lets = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
+    let scalar_lets: usize = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
+    let lane_lets: usize = if batched { parts.jacobian.iter().map(|p| p.function.lets).sum() } else { 0 };
+    let lets = scalar_lets + lane_lets;
     let force_calls = calls(&parts.force, np, false);
     let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
         force_calls
@@ -196,12 +210,24 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     let ident = Ident::new(&module, Span::call_site());
     let doc = format!(" Generated kernel `{spec}`.");
     let functions = parts.force.iter().chain(&parts.jacobian).map(|part| &part.function.tokens);
+    let (lane_entry, lane_functions) = if batched {
+        let moments: Vec<(Option<usize>, usize)> =
+            parts.moments.iter().zip(&parts.families).map(|(m, f)| (*m, f.len())).collect();
+        let sizes = lanes::Sizes { n, np, np_station, n_upper, moments: &moments };
+        let functions: Vec<TokenStream> =
+            parts.jacobian.iter().map(|part| lanes::lower_function(&part.function.tokens)).collect();
+        (lanes::entry(&parts.jacobian, &sizes), functions)
+    } else {
+        (TokenStream::new(), Vec::new())
+    };
     let tokens = quote! {
         #[doc = #doc]
         #[allow(clippy::all, unused_parens, non_snake_case)]
         pub mod #ident {
             #entry
+            #lane_entry
             #(#functions)*
+            #(#lane_functions)*
         }
     };
     let mut source = format!(
@@ -210,7 +236,7 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
          // let statements: {lets}\n// stations: {n_rows} (the station functions run once per station, its numbers from STATIONS)\n",
     );
     source.push_str(&render::source(&tokens));
-    GeneratedKernel { spec: *spec, module, source, flops_force, flops_jacobian, points, lets }
+    GeneratedKernel { spec: *spec, module, source, flops_force, flops_jacobian, points, lets, batched }
 }
 
 #[cfg(test)]

@@ -9,6 +9,14 @@
 
 pub use ancf_spec::KernelKey;
 
+pub mod lanes;
+
+/// A batched entry point: force and packed upper Jacobian of [`lanes::LANES`] elements in structure-of-arrays
+/// form (`e[i][lane]`, `p[i][lane]` → `q[i][lane]`, `upper[packed(i, j)][lane]` for j ≥ i, row-major). Unsafe:
+/// call it only when [`lanes::available`] holds (it runs AVX2 + FMA code).
+pub type BatchedFn =
+    unsafe fn(&[[f64; lanes::LANES]], &[[f64; lanes::LANES]], &mut [[f64; lanes::LANES]], &mut [[f64; lanes::LANES]]);
+
 /// One generated kernel: its key, cost and entry points. Entry points take slices and convert them to the
 /// fixed-size arrays the generated code takes; the lengths are [`n_coords`](Self::n_coords),
 /// [`n_params`](Self::n_params) and n² (a mismatch is a bug of the caller, not user input).
@@ -29,17 +37,20 @@ pub struct GeneratedEntry {
     pub force: fn(&[f64], &[f64], &mut [f64]),
     /// Elastic force and Jacobian `k = ∂Q/∂e` (row-major, symmetric).
     pub force_jacobian: fn(&[f64], &[f64], &mut [f64], &mut [f64]),
+    /// Force and Jacobian of four elements at once, for entries generated with `batched = true` (x86-64 only);
+    /// bit-identical per lane to [`force_jacobian`](Self::force_jacobian).
+    pub force_jacobian_x4: Option<BatchedFn>,
 }
 
 /// A slice as a fixed-size array; the length is a caller invariant.
 #[allow(dead_code)] // the catalogue may be trimmed to nothing
-fn fixed<const N: usize>(s: &[f64]) -> &[f64; N] {
+fn fixed<T, const N: usize>(s: &[T]) -> &[T; N] {
     s.try_into().expect("generated kernel called with a slice of the wrong length")
 }
 
 /// Mutable variant of [`fixed`].
 #[allow(dead_code)]
-fn fixed_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
+fn fixed_mut<T, const N: usize>(s: &mut [T]) -> &mut [T; N] {
     s.try_into().expect("generated kernel called with a slice of the wrong length")
 }
 

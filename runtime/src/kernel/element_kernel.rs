@@ -49,4 +49,9 @@ pub trait ElementKernel: Send + Sync {
     fn column_reference(&self) -> Option<usize> {
         self.key().column
     }
+    /// The generated catalogue entry behind this kernel, if it is one (batched evaluation looks for its
+    /// `force_jacobian_x4`, [`super::batched`]).
+    fn generated_entry(&self) -> Option<&'static ancf_kernels::GeneratedEntry> {
+        None
+    }
 }

@@ -32,6 +32,9 @@ impl ElementKernel for &'static GeneratedEntry {
     fn flops(&self) -> Option<(u64, u64)> {
         Some((self.flops_force, self.flops_jacobian))
     }
+    fn generated_entry(&self) -> Option<&'static GeneratedEntry> {
+        Some(*self)
+    }
 }
 
 /// The catalogue entry (`[[kernel]]` TOML lines, to paste into a catalogue file) that generates `key`; for a C0

@@ -1,6 +1,7 @@
 //! Element kernels: the one trait the runtime knows them by, the keys that name a combination, the generated
 //! kernels (from build.rs) and the generic reference kernels, and the choice between them.
 
+pub mod batched;
 mod element_kernel;
 pub mod generated;
 pub mod generic;

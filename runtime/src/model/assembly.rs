@@ -25,6 +25,7 @@ use super::Model;
 use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
+use crate::kernel::batched::force_jacobian_slots;
 
 /// Target size of one batch's element buffers, in f64 (256 KiB: fits in L2 next to the pattern data).
 const BATCH_VALUES: usize = 32 * 1024;
@@ -377,15 +378,19 @@ impl<'a> ReducedModel<'a> {
                 }
             }
             let kernels = Instant::now();
-            for (slot, &idx) in part.iter().enumerate() {
-                let elem = &self.model.elements[idx];
-                let n = elem.dofs.len();
-                let e = &batch.e[slot * n_max..slot * n_max + n];
-                let f = &mut batch.f[slot * n_max..slot * n_max + n];
-                if want_tangent {
-                    let k = &mut batch.k[slot * k_len..slot * k_len + n * n];
-                    elem.kernel.force_jacobian(e, &elem.params, f, k);
-                } else {
+            if want_tangent {
+                // Four elements per call where a batched kernel exists (kernel/batched.rs).
+                let element = |slot: usize| {
+                    let elem = &self.model.elements[part[slot]];
+                    (&elem.kernel, &elem.params[..])
+                };
+                force_jacobian_slots(part.len(), element, &batch.e, &mut batch.f, &mut batch.k, n_max, k_len);
+            } else {
+                for (slot, &idx) in part.iter().enumerate() {
+                    let elem = &self.model.elements[idx];
+                    let n = elem.dofs.len();
+                    let e = &batch.e[slot * n_max..slot * n_max + n];
+                    let f = &mut batch.f[slot * n_max..slot * n_max + n];
                     elem.kernel.force(e, &elem.params, f);
                 }
             }

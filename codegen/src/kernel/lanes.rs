@@ -1,0 +1,279 @@
+//! The batched stage: the force + Jacobian of four elements at once, in structure-of-arrays form.
+//!
+//! A kernel generated with `batched = true` gets, next to its scalar entry points, `force_jacobian_x4`: the
+//! same station parts ([`super::partition`]) lowered to the lane type `X4` of the kernels crate (four doubles,
+//! one per element, in one AVX2 register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each
+//! scalar part's tokens, not a second emission, so the two can never compute different things:
+//!
+//! - every `f64` type becomes `X4` (`let t5: X4 = …`, arguments `&[X4; n]`); literals stay `f64` and the lane
+//!   type's operators take them on either side, so `-2f64 * e_0 / (t3 * t3)` reads the same;
+//! - a statement whose right-hand side is a constant (no identifier in it) broadcasts it: `q[0] = X4::splat(…)`;
+//! - the part is renamed `<name>_x4` and compiled with `#[target_feature(enable = "avx2,fma")]`, where each
+//!   operator is one packed instruction.
+//!
+//! The entry point loads the lanes, broadcasts each station's numbers after the parameters, runs the parts in
+//! the scalar entry's order and stores the force and the packed upper triangle of K (the caller mirrors it):
+//! every lane performs the scalar kernel's operations in its order, so the results are bit-identical to the
+//! scalar kernel's. The lowered code costs about what the scalar parts cost to compile, so batching is a
+//! catalogue option for the kernels where it pays, not the default.
+
+use super::partition::{Call, Part};
+use proc_macro2::{Delimiter, Group, Ident, Spacing, Span, TokenStream, TokenTree};
+use quote::quote;
+
+/// Lanes of a batch (the `X4` type).
+pub const LANES: usize = 4;
+
+/// The name of a part's lane form.
+pub(super) fn lane_name(name: &str) -> String {
+    format!("{name}_x4")
+}
+
+/// The lane form of one emitted function (an item `#[doc] #[inline(never)] fn name(args) { body }`): renamed
+/// to [`lane_name`], `f64` types as `X4`, constant right-hand sides broadcast, compiled for AVX2 + FMA.
+pub fn lower_function(tokens: &TokenStream) -> TokenStream {
+    let mut out: Vec<TokenTree> = Vec::new();
+    let mut renamed = false;
+    let mut after_fn = false;
+    for tt in tokens.clone() {
+        match tt {
+            TokenTree::Ident(ref i) if after_fn && !renamed => {
+                out.push(Ident::new(&lane_name(&i.to_string()), i.span()).into());
+                renamed = true;
+                after_fn = false;
+            }
+            TokenTree::Ident(ref i) if i == "fn" => {
+                // `#[target_feature]` goes right before the signature (after the docs and `#[inline]`).
+                out.extend(quote! { #[cfg(target_arch = "x86_64")] #[target_feature(enable = "avx2,fma")] });
+                out.push(tt);
+                after_fn = true;
+            }
+            TokenTree::Ident(ref i) if i == "pub" => {} // parts are private to their module
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && renamed => {
+                out.push(Group::new(Delimiter::Parenthesis, retype(g.stream())).into());
+            }
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && renamed => {
+                out.push(Group::new(Delimiter::Brace, lower_body(g.stream())).into());
+            }
+            other => out.push(other),
+        }
+    }
+    assert!(renamed, "lanes: not a function item");
+    out.into_iter().collect()
+}
+
+/// `tokens` with every `f64` identifier (a type: literals are not identifiers) replaced by `X4`.
+fn retype(tokens: TokenStream) -> TokenStream {
+    tokens
+        .into_iter()
+        .map(|tt| match tt {
+            TokenTree::Ident(i) if i == "f64" => Ident::new("X4", i.span()).into(),
+            TokenTree::Group(g) => {
+                let mut group = Group::new(g.delimiter(), retype(g.stream()));
+                group.set_span(g.span());
+                group.into()
+            }
+            other => other,
+        })
+        .collect()
+}
+
+/// Whether `tokens` hold no identifier at any depth (a constant expression).
+fn is_constant(tokens: &[TokenTree]) -> bool {
+    tokens.iter().all(|tt| match tt {
+        TokenTree::Ident(_) => false,
+        TokenTree::Group(g) => is_constant(&g.stream().into_iter().collect::<Vec<_>>()),
+        _ => true,
+    })
+}
+
+/// A function body's statements (`let`s and stores, each ending in `;`) retyped, constant right-hand sides
+/// broadcast with `X4::splat`.
+fn lower_body(body: TokenStream) -> TokenStream {
+    let tokens: Vec<TokenTree> = retype(body).into_iter().collect();
+    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
+    for stmt in tokens.split_inclusive(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == ';')) {
+        let eq = stmt
+            .iter()
+            .position(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == Spacing::Alone));
+        let Some(eq) = eq else {
+            out.extend_from_slice(stmt);
+            continue;
+        };
+        let (head, rest) = stmt.split_at(eq + 1);
+        let (rhs, semi) = match rest.split_last() {
+            Some((last @ TokenTree::Punct(p), rhs)) if p.as_char() == ';' => (rhs, Some(last)),
+            _ => (rest, None),
+        };
+        out.extend_from_slice(head);
+        if !rhs.is_empty() && is_constant(rhs) {
+            let value: TokenStream = rhs.iter().cloned().collect();
+            out.extend(quote! { X4::splat(#value) });
+        } else {
+            out.extend_from_slice(rhs);
+        }
+        out.extend(semi.cloned());
+    }
+    out.into_iter().collect()
+}
+
+/// The name of a family's station table and moments array (as [`super::module`] names them).
+fn family_idents(family: usize) -> (Ident, Ident) {
+    let suffix = if family == 0 { String::new() } else { format!("_{family}") };
+    (Ident::new(&format!("STATIONS{suffix}"), Span::call_site()), Ident::new(&format!("m{suffix}"), Span::call_site()))
+}
+
+/// The sizes of a kernel the lane entry needs.
+pub(super) struct Sizes<'a> {
+    /// Element coordinates.
+    pub n: usize,
+    /// Runtime parameters.
+    pub np: usize,
+    /// Parameters plus one station's numbers.
+    pub np_station: usize,
+    /// Entries of the packed upper triangle of K.
+    pub n_upper: usize,
+    /// Per family: its moments per station (`None`: no moments parts) and its station count.
+    pub moments: &'a [(Option<usize>, usize)],
+}
+
+/// `force_jacobian_x4`, the lane entry running the lane forms of `parts` (the Jacobian parts, in order).
+pub(super) fn entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
+    let Sizes { n, np, np_station, n_upper, .. } = *sizes;
+    let moment_arrays = sizes.moments.iter().enumerate().filter_map(|(family, &(n_moments, n_rows))| {
+        let n_moments = n_moments?;
+        let (_, m) = family_idents(family);
+        Some(quote! { let mut #m = [[X4::splat(0.0); #n_moments]; #n_rows]; })
+    });
+    let calls = parts.iter().map(|part| {
+        let ident = Ident::new(&lane_name(&part.name), Span::call_site());
+        let (stations, m) = family_idents(part.family);
+        match part.call {
+            Call::Once => panic!("lanes: the Jacobian parts run per station"),
+            Call::Station => quote! {
+                for row in #stations.iter() {
+                    splat_into(&mut ps[#np..], row);
+                    #ident(e, &ps, q, &mut upper);
+                }
+            },
+            Call::Moments => quote! {
+                for (s, row) in #stations.iter().enumerate() {
+                    splat_into(&mut ps[#np..], row);
+                    #ident(e, &ps, &mut #m[s]);
+                }
+            },
+            Call::Rows => quote! {
+                for (s, row) in #stations.iter().enumerate() {
+                    splat_into(&mut ps[#np..], row);
+                    #ident(&#m[s], &ps, q, &mut upper);
+                }
+            },
+        }
+    });
+    let lanes = LANES;
+    quote! {
+        #[cfg(target_arch = "x86_64")]
+        use crate::lanes::X4;
+        /// Force and Jacobian of four elements at once: `e[i][l]`, `p[i][l]` are coordinate and parameter `i`
+        /// of lane `l`'s element; writes `q[i][l]` and the packed upper triangle of K, row-major
+        /// (`upper[packed(i, j)][l]`, j ≥ i). Each lane's results are bit-identical to [`force_jacobian`]'s.
+        ///
+        /// # Safety
+        /// The CPU must have AVX2 and FMA (`crate::lanes::available()`).
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn force_jacobian_x4(
+            e: &[[f64; #lanes]; #n],
+            p: &[[f64; #lanes]; #np],
+            q_out: &mut [[f64; #lanes]; #n],
+            upper_out: &mut [[f64; #lanes]; #n_upper],
+        ) {
+            use crate::lanes::{load_all, splat_into, store_all};
+            let e = &load_all(e);
+            let p = &load_all(p);
+            let q = &mut [X4::splat(0.0); #n];
+            let mut upper = [X4::splat(0.0); #n_upper];
+            let mut ps = [X4::splat(0.0); #np_station];
+            ps[..#np].copy_from_slice(p);
+            #(#moment_arrays)*
+            #(#calls)*
+            store_all(q, q_out);
+            store_all(&upper, upper_out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit::{FunctionSpec, OutputArray, Store, StoreMode, emit_function};
+    use crate::expr::Graph;
+
+    fn lowered(stores: impl Fn(&mut Graph) -> Vec<Store>) -> String {
+        let mut g = Graph::new();
+        let stores = stores(&mut g);
+        let f = FunctionSpec {
+            name: "station_rows_0".into(),
+            public: false,
+            inline_never: true,
+            doc: Some("A part.".into()),
+            inputs: ("m".into(), 3),
+            params: ("ps".into(), 2),
+            outputs: vec![OutputArray { name: "q".into(), len: 2 }, OutputArray { name: "upper".into(), len: 3 }],
+            stores,
+        };
+        crate::render::source(&lower_function(&emit_function(&g, &f).tokens))
+    }
+
+    /// Types become lanes, literals stay scalars, the name and the target feature change, nothing else.
+    #[test]
+    fn lowers_types_names_and_attributes_only() {
+        let src = lowered(|g| {
+            let (a, b, p) = (g.input(0), g.input(1), g.param(1));
+            let two_b = g.scale(-2.0, b);
+            let s = g.add(a, two_b);
+            let r = g.sqrt(s);
+            let d = g.div(r, p);
+            vec![
+                Store { output: 0, index: 0, value: s, mode: StoreMode::Assign },
+                Store { output: 1, index: 2, value: d, mode: StoreMode::Accumulate },
+            ]
+        });
+        assert!(src.contains("/// A part.\n#[inline(never)]\n#[cfg(target_arch = \"x86_64\")]\n"), "{src}");
+        assert!(src.contains("#[target_feature(enable = \"avx2,fma\")]\nfn station_rows_0_x4("), "{src}");
+        assert!(src.contains("(m: &[X4; 3], ps: &[X4; 2], q: &mut [X4; 2], upper: &mut [X4; 3])"), "{src}");
+        assert!(src.contains("    let m_0: X4 = m[0];\n"), "{src}");
+        assert!(src.contains(" = m_0 - 2f64 * m_1;\n"), "{src}");
+        assert!(src.contains(".sqrt();\n"), "{src}");
+        assert!(src.contains("    upper[2] += t"), "{src}");
+        assert!(!src.contains("f64;") && !src.contains(": f64"), "{src}");
+    }
+
+    /// A constant right-hand side is broadcast (a lane store cannot take a scalar).
+    #[test]
+    fn constant_stores_are_broadcast() {
+        let src = lowered(|g| {
+            let c = g.constant(-2.5);
+            let x = g.input(2);
+            vec![
+                Store { output: 0, index: 1, value: c, mode: StoreMode::Assign },
+                Store { output: 0, index: 0, value: x, mode: StoreMode::Assign },
+            ]
+        });
+        assert!(src.contains("    q[1] = X4::splat(-2.5f64);\n"), "{src}");
+        assert!(src.contains("    q[0] = m_2;\n"), "{src}");
+    }
+
+    /// The lowering is a function of the tokens: the same part lowers to the same text.
+    #[test]
+    fn lowering_is_deterministic() {
+        let make = || {
+            lowered(|g| {
+                let (a, b) = (g.input(0), g.input(1));
+                let ab = g.mul(a, b);
+                vec![Store { output: 0, index: 0, value: ab, mode: StoreMode::Assign }]
+            })
+        };
+        assert_eq!(make(), make());
+    }
+}

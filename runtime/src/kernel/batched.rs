@@ -1,0 +1,220 @@
+//! Batched kernel evaluation: four elements per call where the catalogue generated a batched form
+//! (`batched = true`, `force_jacobian_x4`) and the CPU has AVX2 + FMA, one element per call otherwise.
+//!
+//! [`force_jacobian_slots`] takes a run of elements whose coordinates are already gathered (one slot each),
+//! groups consecutive elements that share a batched kernel into batches of [`LANES`], transposes their
+//! coordinates and parameters into lanes (`e[i][lane]`), calls the batched kernel, and writes each lane's force
+//! and mirrored Jacobian back into its slot. A last batch of fewer elements is padded with copies of its last
+//! element, whose lanes are discarded. Each lane computes exactly what the scalar kernel computes, so the
+//! results are bit-identical to the scalar path's, independent of an element's position in a batch, of the
+//! CPU, and of `ANCF_SCALAR_KERNELS=1` (which turns batching off; see [`ancf_kernels::lanes`]).
+
+use std::sync::Arc;
+
+pub use ancf_kernels::lanes::{LANES, available, force_scalar};
+use ancf_kernels::{BatchedFn, GeneratedEntry};
+
+use super::ElementKernel;
+
+/// The batched form of `kernel`, if it has one and this process may run it.
+fn batched_entry(kernel: &Arc<dyn ElementKernel>, on: bool) -> Option<(&'static GeneratedEntry, BatchedFn)> {
+    if !on {
+        return None;
+    }
+    let entry = kernel.generated_entry()?;
+    Some((entry, entry.force_jacobian_x4?))
+}
+
+/// Lane buffers of one batch, sized for one kernel.
+struct Lanes {
+    e: Vec<[f64; LANES]>,
+    p: Vec<[f64; LANES]>,
+    q: Vec<[f64; LANES]>,
+    upper: Vec<[f64; LANES]>,
+}
+
+impl Lanes {
+    fn resize(&mut self, n: usize, np: usize) {
+        self.e.resize(n, [0.0; LANES]);
+        self.p.resize(np, [0.0; LANES]);
+        self.q.resize(n, [0.0; LANES]);
+        self.upper.resize(n * (n + 1) / 2, [0.0; LANES]);
+    }
+}
+
+/// Force and Jacobian of the elements in `slots`: slot `s` holds element `kernel(s)` with parameters
+/// `params(s)`, its coordinates at `e[s * n_max..]`; its force goes to `f[s * n_max..]` and its row-major
+/// Jacobian to `k[s * k_len..]` (`n_max`, `k_len`: the slot strides, at least n and n²).
+pub fn force_jacobian_slots<'a>(
+    slots: usize,
+    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+    e: &[f64],
+    f: &mut [f64],
+    k: &mut [f64],
+    n_max: usize,
+    k_len: usize,
+) {
+    let on = available();
+    let mut lanes = Lanes { e: Vec::new(), p: Vec::new(), q: Vec::new(), upper: Vec::new() };
+    let mut s = 0;
+    while s < slots {
+        let (kernel, params) = element(s);
+        let Some((entry, x4)) = batched_entry(kernel, on) else {
+            let n = kernel.n_coords();
+            kernel.force_jacobian(
+                &e[s * n_max..s * n_max + n],
+                params,
+                &mut f[s * n_max..s * n_max + n],
+                &mut k[s * k_len..s * k_len + n * n],
+            );
+            s += 1;
+            continue;
+        };
+        // The run of slots (at most LANES) sharing this batched kernel.
+        let mut end = s + 1;
+        while end < slots
+            && end - s < LANES
+            && batched_entry(element(end).0, on).is_some_and(|(other, _)| std::ptr::eq(other, entry))
+        {
+            end += 1;
+        }
+        let (n, np) = (entry.n_coords, entry.n_params);
+        lanes.resize(n, np);
+        for lane in 0..LANES {
+            let slot = (s + lane).min(end - 1); // padding: the run's last element again
+            let params = element(slot).1;
+            for (x, &v) in lanes.e.iter_mut().zip(&e[slot * n_max..slot * n_max + n]) {
+                x[lane] = v;
+            }
+            for (x, &v) in lanes.p.iter_mut().zip(params) {
+                x[lane] = v;
+            }
+        }
+        // SAFETY: `batched_entry` returns the batched form only when `available()` holds (AVX2 + FMA present);
+        // the buffers have the kernel's sizes (n, n_params, n(n+1)/2).
+        unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q, &mut lanes.upper) };
+        for (lane, slot) in (s..end).enumerate() {
+            for (x, v) in f[slot * n_max..slot * n_max + n].iter_mut().zip(&lanes.q) {
+                *x = v[lane];
+            }
+            let k = &mut k[slot * k_len..slot * k_len + n * n];
+            let mut packed = lanes.upper.iter();
+            for i in 0..n {
+                for j in i..n {
+                    let v = packed.next().map_or(0.0, |u| u[lane]);
+                    k[i * n + j] = v;
+                    k[j * n + i] = v;
+                }
+            }
+        }
+        s = end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::generated::CATALOGUE;
+    use crate::kernel::samples::{SampleRng, sample, sample_column};
+    use crate::kernel::{KernelOrigin, generic, generic_column};
+
+    /// `count` sampled elements of `entry` (coordinates, parameters).
+    fn cases(entry: &'static GeneratedEntry, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+        let mut rng = SampleRng::new(seed);
+        (0..count)
+            .filter_map(|_| match entry.key.column {
+                None => sample(&entry.key, &mut rng, 0.01),
+                Some(_) => sample_column(&entry.key, &mut rng, 0.01),
+            })
+            .collect()
+    }
+
+    /// Force and Jacobian of every case through [`force_jacobian_slots`] (slots of stride n, n²).
+    fn through_slots(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> (Vec<f64>, Vec<f64>) {
+        let n = kernel.n_coords();
+        let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+        let mut f = vec![f64::NAN; cases.len() * n];
+        let mut k = vec![f64::NAN; cases.len() * n * n];
+        force_jacobian_slots(cases.len(), |s| (kernel, &cases[s].1[..]), &e, &mut f, &mut k, n, n * n);
+        (f, k)
+    }
+
+    fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+        a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    }
+
+    /// For every catalogued kernel with a batched form and element counts 1..=9 (every remainder of 4): the
+    /// batched path equals the scalar kernel bit for bit (the lanes perform the scalar operations), with the
+    /// batched path on and forced off, and the generic kernel to 1e-12 relative to each result's largest entry.
+    #[test]
+    fn batched_equals_scalar_bitwise_and_generic_to_1e_12() {
+        let batched: Vec<&'static GeneratedEntry> =
+            CATALOGUE.iter().filter(|entry| entry.force_jacobian_x4.is_some()).collect();
+        if cfg!(target_arch = "x86_64") && available() {
+            assert!(!batched.is_empty(), "the default catalogue batches the plate kernels");
+        }
+        for entry in batched {
+            let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+            let generic_kernel = match entry.key.column {
+                None => generic(entry.key),
+                Some(reference) => generic_column(entry.key, reference),
+            }
+            .expect("every generated combination has a generic kernel");
+            assert_eq!(generic_kernel.origin(), KernelOrigin::Generic);
+            let n = entry.n_coords;
+            let all = cases(entry, 9, 0xba7c_4ed0 ^ entry.flops_jacobian);
+            // Scalar reference, one element at a time.
+            let mut f_scalar = vec![0.0; all.len() * n];
+            let mut k_scalar = vec![0.0; all.len() * n * n];
+            for (i, (e, p)) in all.iter().enumerate() {
+                kernel.force_jacobian(
+                    e,
+                    p,
+                    &mut f_scalar[i * n..(i + 1) * n],
+                    &mut k_scalar[i * n * n..(i + 1) * n * n],
+                );
+            }
+            for count in 1..=all.len() {
+                let cases = &all[..count];
+                let (f, k) = through_slots(&kernel, cases);
+                assert!(f == f_scalar[..count * n], "{}: batched force of {count} elements", entry.name);
+                assert!(k == k_scalar[..count * n * n], "{}: batched Jacobian of {count} elements", entry.name);
+            }
+            force_scalar(true);
+            let (f_off, k_off) = through_slots(&kernel, &all);
+            force_scalar(false);
+            assert!(f_off == f_scalar && k_off == k_scalar, "{}: forced-off path", entry.name);
+            for (i, (e, p)) in all.iter().enumerate() {
+                let mut fg = vec![0.0; n];
+                let mut kg = vec![0.0; n * n];
+                generic_kernel.force_jacobian(e, p, &mut fg, &mut kg);
+                let f_rel = max_rel(&f_scalar[i * n..(i + 1) * n], &fg);
+                let k_rel = max_rel(&k_scalar[i * n * n..(i + 1) * n * n], &kg);
+                assert!(f_rel < 1e-12 && k_rel < 1e-12, "{}: element {i} vs generic: {f_rel:e}, {k_rel:e}", entry.name);
+            }
+        }
+    }
+
+    /// Mixed runs: kernels without a batched form interleaved with batched ones give each slot its own scalar
+    /// results (the grouping never batches different kernels together).
+    #[test]
+    fn mixed_kernels_keep_their_own_results() {
+        let Some(batched) = CATALOGUE.iter().find(|entry| entry.force_jacobian_x4.is_some()) else { return };
+        let kernel: Arc<dyn ElementKernel> = Arc::new(batched);
+        let other: Arc<dyn ElementKernel> = generic(batched.key).expect("generic kernel");
+        let all = cases(batched, 7, 7);
+        let n = batched.n_coords;
+        let which = |s: usize| if s % 3 == 1 { &other } else { &kernel };
+        let e: Vec<f64> = all.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+        let mut f = vec![0.0; all.len() * n];
+        let mut k = vec![0.0; all.len() * n * n];
+        force_jacobian_slots(all.len(), |s| (which(s), &all[s].1[..]), &e, &mut f, &mut k, n, n * n);
+        for (s, (e, p)) in all.iter().enumerate() {
+            let mut fs = vec![0.0; n];
+            let mut ks = vec![0.0; n * n];
+            which(s).force_jacobian(e, p, &mut fs, &mut ks);
+            assert!(f[s * n..(s + 1) * n] == fs[..] && k[s * n * n..(s + 1) * n * n] == ks[..], "slot {s}");
+        }
+    }
+}
