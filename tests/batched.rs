@@ -28,7 +28,7 @@ fn steel(t: f64) -> Layer {
 /// gravity (Newton takes several iterations); returns the raw coordinates at equilibrium and whether its kernel
 /// has a batched form.
 fn sag(layers: usize) -> (Vec<f64>, bool) {
-    let body = Laminate {
+    let body: Laminate<Plate48> = Laminate {
         options: PlateIntegration::PoissonSplit,
         ..Laminate::new(1.0, 0.3, [7, 3], vec![steel(0.01 / layers as f64); layers], Layout::MultiLayerElement)
     };

@@ -285,6 +285,51 @@ mod tests {
         }
     }
 
+    /// A batched module adds the lane entry and one lane form per Jacobian part (the same statements, retyped),
+    /// leaves the scalar items as they are, and counts the lane `let`s; generation stays deterministic.
+    #[test]
+    fn batched_module_adds_the_lane_entry_and_forms() {
+        for spec in specs() {
+            let scalar = generate(&spec);
+            let batched = generate_batched(&spec);
+            assert!(batched.batched && !scalar.batched);
+            assert_eq!(batched.source, generate_batched(&spec).source, "{spec}: deterministic");
+            let p = partition(&spec);
+            let file = syn::parse_file(&batched.source).expect("batched source parses");
+            let [syn::Item::Mod(module)] = &file.items[..] else { panic!("{spec}: not one module") };
+            let names: Vec<String> = module
+                .content
+                .as_ref()
+                .unwrap()
+                .1
+                .iter()
+                .filter_map(|item| match item {
+                    syn::Item::Fn(f) => Some(f.sig.ident.to_string()),
+                    _ => None,
+                })
+                .collect();
+            assert!(names.contains(&"force_jacobian_x4".to_string()), "{spec}");
+            for part in &p.jacobian {
+                let lane = lanes::lane_name(&part.name);
+                assert!(names.contains(&lane), "{spec}: {lane} missing");
+                assert!(batched.source.contains(&format!("    {lane}(")), "{spec}: {lane} is never called");
+                // The lane form is the scalar part with f64 types as X4 (the `let` lines match one for one).
+                let lets = |src: &str| src.lines().filter(|l| l.starts_with("    let t")).count();
+                let scalar_part = &part.function.source;
+                let start = batched.source.find(&format!("fn {lane}(")).unwrap();
+                let end = start + batched.source[start..].find("\n}\n").unwrap();
+                assert_eq!(lets(&batched.source[start..end]), lets(scalar_part), "{spec}: {lane}");
+            }
+            let lane_lets: usize = p.jacobian.iter().map(|part| part.function.lets).sum();
+            assert_eq!(batched.lets, scalar.lets + lane_lets, "{spec}");
+            // The same header but for the `let` count.
+            assert_eq!(
+                batched.source.lines().take(4).collect::<Vec<_>>(),
+                scalar.source.lines().take(4).collect::<Vec<_>>()
+            );
+        }
+    }
+
     /// The source is one module holding the entry items and every part, in order, each part called by an
     /// entry function; its `let`s are the parts'.
     #[test]
