@@ -7,8 +7,8 @@
 //! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
 //!
 //! `cargo bench --bench kernels` (add `-- --quick` for a fast pass; `ANCF_BENCH_KERNELS=beam3d` to run a subset;
-//! `ANCF_BENCH_TABLE=1` for the table alone). The table's times are thread CPU times, best of 30 sweeps, so other
-//! processes on a shared machine inflate them less than wall time.
+//! `ANCF_BENCH_TABLE=1` for the table alone, `ANCF_BENCH_REPEATS=N` sweeps per entry). The table's times are
+//! thread CPU times, best of the sweeps, so other processes on a shared machine inflate them less than wall time.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -66,10 +66,15 @@ fn thread_seconds() -> f64 {
     START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
 
+/// Sweeps per table entry (`ANCF_BENCH_REPEATS`, default 30); the best one is reported.
+fn repeats() -> usize {
+    std::env::var("ANCF_BENCH_REPEATS").ok().and_then(|s| s.parse().ok()).unwrap_or(30).max(1)
+}
+
 /// Best-of-repeats thread CPU time per element, ns.
 fn time_per_element(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) -> f64 {
     let mut best = f64::INFINITY;
-    for _ in 0..30 {
+    for _ in 0..repeats() {
         let start = thread_seconds();
         sweep(kernel, cases, jacobian);
         best = best.min(thread_seconds() - start);
@@ -96,7 +101,7 @@ fn time_batched(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)])
     let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
     let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
     let mut best = f64::INFINITY;
-    for _ in 0..30 {
+    for _ in 0..repeats() {
         let start = thread_seconds();
         sweep_batched(kernel, &e, cases, &mut f, &mut k);
         best = best.min(thread_seconds() - start);
