@@ -15,7 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use laminate_ancf::report::failure_json;
-use laminate_ancf::runtime::run_with_progress;
+use laminate_ancf::runtime::run_scene_with_progress;
 use laminate_ancf::runtime::solver::StaticOptions;
 use laminate_ancf::scene;
 use laminate_ancf::{AnalysisKind, Error, run_scene};
@@ -24,9 +24,9 @@ use serde_json::Value;
 
 mod kernels;
 mod output;
+mod progress;
 #[cfg(feature = "sweep")]
 mod sweep_cmd;
-mod progress;
 
 const DEFAULT_SCENE: &str = include_str!("../scenes/cantilever.toml");
 const DEFAULT_NAME: &str = "<embedded default: scenes/cantilever.toml>";
@@ -138,7 +138,7 @@ fn main() -> ExitCode {
     }
     let bar = (dynamic && std::io::stderr().is_terminal()).then(progress::bar);
     let result = scene.and_then(|s| match &bar {
-        Some(bar) => run_with_progress(&s, &file, &mut |t, end| progress::update(bar, t, end)).map(|(r, _)| r),
+        Some(bar) => run_scene_with_progress(&s, &file, &mut |t, end| progress::update(bar, t, end)),
         None => run_scene(&s, &file),
     });
     if let Some(bar) = &bar {

@@ -217,6 +217,7 @@ impl Solution {
             &self.coordinates,
             &self.mode_shapes,
             &frequencies,
+            &self.time_states,
         )
     }
 

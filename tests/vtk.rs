@@ -462,3 +462,36 @@ fn files_are_deterministic() {
     }
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
 }
+
+/// A dynamic run writes one dataset per output time into `dynamic.pvd` (timestep = the output time), and the
+/// displacement in each dataset at the tip is the run's probe history there (the same state, sampled by the
+/// writer). Reference: the solution's own time history, to 1e-12 of the largest tip displacement.
+#[test]
+fn a_dynamic_run_writes_its_output_times_as_one_collection() {
+    let problem = Problem::beam2d(1.0, 0.02, 4)
+        .layer(0.01, Material::svk("steel", 2.1e11, 0.0, 7800.0))
+        .clamp(Boundary::XStart)
+        .point_load([1.0, 0.0], [0.0, -1.0])
+        .probe("tip", [1.0, 0.0])
+        .dynamic(2e-3, 1e-4)
+        .output_every(5);
+    let solution = solve(&problem).expect("solves");
+    let dir = temp_dir("dynamic");
+    let files = solution.write_vtk(&dir).expect("written");
+    assert_eq!(files.collection, dir.join("dynamic.pvd"));
+    let datasets = parse_pvd(&files.collection);
+    let times = solution.times();
+    assert!(times.len() >= 3, "{times:?}");
+    assert_eq!(datasets.iter().map(|d| d.0).collect::<Vec<_>>(), times);
+    // the top fibre at the tip (the writer's points lie on the layer faces)
+    let history = solution.displacement_history_at(&[1.0, 0.005]).expect("tip");
+    let scale = history.iter().fold(0.0f64, |m, u| m.max(u[1].abs()));
+    assert!(scale > 0.0, "the load moves the tip");
+    for ((_, path), u) in datasets.iter().zip(&history) {
+        let vtu = parse_vtu(path);
+        check_structure(&vtu, 1, 4, VTK_QUAD);
+        let v = vtu.tuple("PointData", "displacement", point_at(&vtu, &[1.0, 0.005]));
+        assert!((0..2).all(|c| (v[c] - u[c]).abs() <= 1e-12 * scale), "{v:?} vs {u:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

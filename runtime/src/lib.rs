@@ -20,5 +20,6 @@ pub mod vtk;
 
 pub use error::Error;
 pub use pipeline::{
-    DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_with_progress, run_with_state,
+    DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_scene_with_progress,
+    run_with_progress, run_with_state,
 };

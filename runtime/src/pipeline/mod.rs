@@ -394,10 +394,18 @@ pub fn run(problem: &Problem, source: &str) -> Result<Report> {
 /// `[output]` asks for (`vtk`: [`crate::vtk`]; its directory is checked before the solve starts, and the
 /// report's notices name the collection written).
 pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
-    let Some(dir) = &problem.output.vtk else { return run(problem, file) };
+    run_scene_with_progress(problem, file, &mut |_, _| {})
+}
+
+/// [`run_scene`], calling `progress(t, end_time)` after every accepted step of a dynamic analysis
+/// ([`run_with_progress`]).
+pub fn run_scene_with_progress(problem: &Problem, file: &str, progress: &mut dyn FnMut(f64, f64)) -> Result<Report> {
+    let Some(dir) = &problem.output.vtk else {
+        return run_with_progress(problem, file, progress).map(|(report, _)| report);
+    };
     problem.validate_in(file)?;
     crate::vtk::prepare_directory(dir, file)?;
-    let (mut report, state) = run_with_state(problem, file)?;
+    let (mut report, state) = run_with_progress(problem, file, progress)?;
     let writer = crate::vtk::VtkWriter::new(&problem.body, state.field.clone(), state.reference.len(), file);
     let frequencies = report.modal.as_ref().map(|m| m.frequencies_hz()).unwrap_or_default();
     let files = writer.write_run(
@@ -407,6 +415,7 @@ pub fn run_scene(problem: &Problem, file: &str) -> Result<Report> {
         &state.coordinates,
         &state.mode_shapes,
         &frequencies,
+        &state.time_states,
     )?;
     report.notices.push(format!(
         "VTK output: {} ({} datasets; open the .pvd in ParaView)",

@@ -140,34 +140,18 @@ pub fn lowest_modes_with_null(
     let rest = wanted - known;
     let (values, vectors, method) = if rest == 0 {
         (Vec::new(), Mat::<f64>::zeros(n, 0), EigenMethod::Dense)
-    } else if n <= options.dense_limit {
-        let mut kd = to_dense(k);
-        if rigid.ncols() > 0 {
-            // K + s (M R)(M R)ᵀ moves the known null vectors to λ = s, above the wanted spectrum.
-            let s = 10.0 * largest_diagonal_ratio(k, m).max(1.0);
-            let mr = sparse_times(m, &rigid);
-            for j in 0..n {
-                for i in 0..n {
-                    let v: f64 = (0..mr.ncols()).map(|c| mr[(i, c)] * mr[(j, c)]).sum();
-                    kd[(i, j)] += s * v;
-                }
-            }
-        }
-        let (values, vectors) = dense_pairs(&kd, &to_dense(m))?;
-        // The reduction C = L⁻¹ K L⁻ᵀ resolves the small eigenvalues only to ε λ_max κ(M), and the ANCF mass of
-        // the thickness gradients is tiny (κ(M) large): a free beam's rigid rotation came out at 0.8 Hz. The
-        // lowest pairs are therefore polished by the shift-invert subspace iteration started from the dense
-        // eigenvectors (it converges in a few steps), whose Rayleigh–Ritz step works on K and M directly.
-        let p = block_size(rest, n - rigid.ncols());
-        let polish = (p + rigid.ncols() < n)
-            .then(|| subspace_iteration(k, m, rest, options, vectors.subcols(0, p).to_owned(), &rigid));
-        match polish {
-            Some(Ok((values, vectors, _))) => (values, vectors, EigenMethod::Dense),
-            _ => (values, vectors, EigenMethod::Dense),
-        }
     } else {
-        let p = block_size(rest, n - rigid.ncols());
-        subspace_iteration(k, m, rest, options, start_block(n, p), &rigid)?
+        let iterative = (n > options.dense_limit).then(|| {
+            let p = block_size(rest, n - rigid.ncols());
+            subspace_iteration(k, m, rest, options, start_block(n, p), &rigid)
+        });
+        match iterative {
+            Some(Ok(pairs)) => pairs,
+            // Zero-energy (hourglass) modes cluster eigenvalues at 0, where the shift-invert iteration may not
+            // separate them: mid-sized models then take the dense method, which always does.
+            Some(Err(error)) if n > DENSE_FALLBACK_LIMIT => return Err(error),
+            _ => dense_modes(k, m, &rigid, rest, options)?,
+        }
     };
     // The known null vectors first, at λ = 0.
     let values: Vec<f64> = std::iter::repeat_n(0.0, known).chain(values.into_iter().take(rest)).collect();
@@ -181,6 +165,45 @@ pub fn lowest_modes_with_null(
     let zero_modes = eigenvalues.iter().filter(|l| l.abs() <= options.zero_tolerance * scale).count();
     let negative_modes = eigenvalues.iter().filter(|&&l| l < -options.zero_tolerance * scale).count();
     Ok(Modes { eigenvalues, shapes, method, zero_modes, negative_modes })
+}
+
+/// Models up to this many dofs whose subspace iteration does not converge are solved by the dense method.
+const DENSE_FALLBACK_LIMIT: usize = 2000;
+
+/// The `rest` lowest pairs by the dense method (with the known null vectors `rigid` shifted out), polished by
+/// the subspace iteration.
+fn dense_modes(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    rigid: &Mat<f64>,
+    rest: usize,
+    options: &ModalOptions,
+) -> Result<(Vec<f64>, Mat<f64>, EigenMethod)> {
+    let n = k.nrows();
+    let mut kd = to_dense(k);
+    if rigid.ncols() > 0 {
+        // K + s (M R)(M R)ᵀ moves the known null vectors to λ = s, above the wanted spectrum.
+        let s = 10.0 * largest_diagonal_ratio(k, m).max(1.0);
+        let mr = sparse_times(m, &rigid);
+        for j in 0..n {
+            for i in 0..n {
+                let v: f64 = (0..mr.ncols()).map(|c| mr[(i, c)] * mr[(j, c)]).sum();
+                kd[(i, j)] += s * v;
+            }
+        }
+    }
+    let (values, vectors) = dense_pairs(&kd, &to_dense(m))?;
+    // The reduction C = L⁻¹ K L⁻ᵀ resolves the small eigenvalues only to ε λ_max κ(M), and the ANCF mass of
+    // the thickness gradients is tiny (κ(M) large): a free beam's rigid rotation came out at 0.8 Hz. The
+    // lowest pairs are therefore polished by the shift-invert subspace iteration started from the dense
+    // eigenvectors (it converges in a few steps), whose Rayleigh–Ritz step works on K and M directly.
+    let p = block_size(rest, n - rigid.ncols());
+    let polish = (p + rigid.ncols() < n)
+        .then(|| subspace_iteration(k, m, rest, options, vectors.subcols(0, p).to_owned(), &rigid));
+    Ok(match polish {
+        Some(Ok((values, vectors, _))) => (values, vectors, EigenMethod::Dense),
+        _ => (values, vectors, EigenMethod::Dense),
+    })
 }
 
 /// The columns of `vectors` made M-orthonormal (modified Gram–Schmidt in the M inner product).

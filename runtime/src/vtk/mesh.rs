@@ -87,7 +87,7 @@ impl Mesh {
         let mut mesh = Mesh {
             points: Vec::new(),
             cells: Vec::new(),
-            cell_type: if body.kind == BodyKind::Beam2d { VTK_QUAD } else { VTK_HEXAHEDRON },
+            cell_type: if body.kind.dimension() == 2 { VTK_QUAD } else { VTK_HEXAHEDRON },
             subdivisions: s,
         };
         // element index and span of sub-cell i along an in-plane axis of element size `size`, n elements
@@ -100,7 +100,7 @@ impl Mesh {
             let stack = vec![bounds[0], bounds[1]];
             // the grid's axes (a, b, c) in material coordinates, and how an (a, b, c) triple orders them
             let (a, b, c): (&[f64], Vec<f64>, Vec<f64>) = match body.kind {
-                BodyKind::Beam2d => (&xs, stack, vec![0.0]),
+                BodyKind::Beam2d | BodyKind::Beam2d3q => (&xs, stack, vec![0.0]),
                 BodyKind::Beam3d => (&xs, stack, vec![-half_width, half_width]),
                 BodyKind::Plate => (&xs, ys.clone(), stack),
             };
@@ -109,7 +109,7 @@ impl Mesh {
                 for &vb in &b {
                     for &va in a {
                         mesh.points.push(match body.kind {
-                            BodyKind::Beam2d => vec![va, vb],
+                            BodyKind::Beam2d | BodyKind::Beam2d3q => vec![va, vb],
                             _ => vec![va, vb, vc],
                         });
                     }
@@ -122,7 +122,7 @@ impl Mesh {
                 for j in 0..nb - 1 {
                     for i in 0..na - 1 {
                         let corners = match body.kind {
-                            BodyKind::Beam2d => {
+                            BodyKind::Beam2d | BodyKind::Beam2d3q => {
                                 vec![index(i, j, 0), index(i + 1, j, 0), index(i + 1, j + 1, 0), index(i, j + 1, 0)]
                             }
                             _ => vec![
@@ -139,7 +139,9 @@ impl Mesh {
                         let centre_of = |v: &[f64], m: usize| 0.5 * (v[m] + v[m + 1]);
                         let (ex, span_x) = element_of(i, nx, lx);
                         let (element, centre, spans) = match body.kind {
-                            BodyKind::Beam2d => (ex, vec![centre_of(a, i), centre_of(&b, j)], vec![span_x, thickness]),
+                            BodyKind::Beam2d | BodyKind::Beam2d3q => {
+                                (ex, vec![centre_of(a, i), centre_of(&b, j)], vec![span_x, thickness])
+                            }
                             BodyKind::Beam3d => (
                                 ex,
                                 vec![centre_of(a, i), centre_of(&b, j), centre_of(&c, k)],

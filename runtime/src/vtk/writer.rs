@@ -75,7 +75,7 @@ impl VtkWriter {
     pub fn new(body: &Body, field: DisplacementField, n_coords: usize, source: &str) -> Self {
         let size = match body.kind {
             BodyKind::Plate => body.length.max(body.width),
-            BodyKind::Beam2d | BodyKind::Beam3d => body.length,
+            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d => body.length,
         };
         VtkWriter {
             sampler: Sampler::new(Mesh::new(body), field, n_coords),
@@ -143,7 +143,8 @@ impl VtkWriter {
 
     /// The files of a solved run of analysis `kind`: static → [`VtkWriter::write_static`] (`reference`,
     /// `coordinates`), modal → [`VtkWriter::write_modes`] about `coordinates` (the reference, or the pre-stressed
-    /// equilibrium). A dynamic run writes its states with [`VtkWriter::write_series`].
+    /// equilibrium), dynamic → [`VtkWriter::write_series`] of `time_states` (time, raw coordinates at every
+    /// output step) as `dynamic.pvd`.
     pub fn write_run(
         &self,
         dir: &Path,
@@ -152,18 +153,15 @@ impl VtkWriter {
         coordinates: &[f64],
         mode_shapes: &[Vec<f64>],
         frequencies_hz: &[f64],
+        time_states: &[(f64, Vec<f64>)],
     ) -> Result<VtkFiles> {
-        // (not a match: the analysis kinds grow — a dynamic run — and write their own series)
-        if kind == AnalysisKind::Static {
-            self.write_static(dir, reference, coordinates)
-        } else if kind == AnalysisKind::Modal {
-            self.write_modes(dir, coordinates, mode_shapes, frequencies_hz)
-        } else {
-            Err(value_error(
-                &self.source,
-                KEY,
-                format!("a {} run writes its states through VtkWriter::write_series", kind.name()),
-            ))
+        match kind {
+            AnalysisKind::Static => self.write_static(dir, reference, coordinates),
+            AnalysisKind::Modal => self.write_modes(dir, coordinates, mode_shapes, frequencies_hz),
+            AnalysisKind::Dynamic => {
+                let states: Vec<(f64, &[f64])> = time_states.iter().map(|(t, e)| (*t, &e[..])).collect();
+                self.write_series(dir, "dynamic", &states)
+            }
         }
     }
 
