@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use ancf_runtime::interpolation::derivative_weights;
 use ancf_runtime::problem::{AnalysisKind, Body, BodyKind, CODE_SOURCE, Elements, Problem};
 use ancf_runtime::report::{Diagnostics, DynamicResult, ModalResult, ProbeHistory, ProbeResult, Report};
 use ancf_runtime::solver::SolveTiming;
@@ -303,7 +304,7 @@ impl Solution {
         for j in 0..dim {
             let (a, b) = self.polynomial_span(j, at[j]);
             let t: Vec<f64> = [0.125, 0.375, 0.625, 0.875].iter().map(|f| a + f * (b - a)).collect();
-            let weights = lagrange_derivative_weights(&t, at[j].clamp(a, b));
+            let weights = derivative_weights(&t, at[j].clamp(a, b));
             for (tk, wk) in t.iter().zip(&weights) {
                 let mut p = at.to_vec();
                 p[j] = *tk;
@@ -341,20 +342,6 @@ impl Solution {
             _ => layer(),
         }
     }
-}
-
-/// Weights w_k with p'(x) = Σ w_k f(t_k) for the interpolating polynomial p through the points t.
-fn lagrange_derivative_weights(t: &[f64], x: f64) -> Vec<f64> {
-    (0..t.len())
-        .map(|k| {
-            let denominator: f64 = (0..t.len()).filter(|&l| l != k).map(|l| t[k] - t[l]).product();
-            let numerator: f64 = (0..t.len())
-                .filter(|&m| m != k)
-                .map(|m| (0..t.len()).filter(|&l| l != k && l != m).map(|l| x - t[l]).product::<f64>())
-                .sum();
-            numerator / denominator
-        })
-        .collect()
 }
 
 fn product(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {

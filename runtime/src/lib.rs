@@ -7,6 +7,7 @@
 pub mod constraints;
 pub mod element;
 pub mod error;
+pub mod interpolation;
 pub mod kernel;
 pub mod material;
 pub mod model;

@@ -16,6 +16,7 @@
 //! with E33 = 0 (the element has no thickness-normal strain out of its plane), its points have z = 0.
 
 use super::mesh::{Cell, Mesh};
+use crate::interpolation::derivative_weights;
 use crate::model::deformation_at;
 use crate::pipeline::DisplacementField;
 
@@ -152,20 +153,6 @@ impl Sampler {
 /// A 2- or 3-component vector as 3 components (z = 0).
 fn pad(v: &[f64]) -> [f64; 3] {
     std::array::from_fn(|i| v.get(i).copied().unwrap_or(0.0))
-}
-
-/// Weights w_k with p'(x) = Σ w_k f(t_k) for the polynomial p interpolating f at the distinct points t.
-pub(crate) fn derivative_weights(t: &[f64], x: f64) -> Vec<f64> {
-    (0..t.len())
-        .map(|k| {
-            let denominator: f64 = (0..t.len()).filter(|&l| l != k).map(|l| t[k] - t[l]).product();
-            let numerator: f64 = (0..t.len())
-                .filter(|&m| m != k)
-                .map(|m| (0..t.len()).filter(|&l| l != k && l != m).map(|l| x - t[l]).product::<f64>())
-                .sum();
-            numerator / denominator
-        })
-        .collect()
 }
 
 /// E = ½(FᵀF − I) with F = G G0⁻¹ (NaN where G0 is singular).

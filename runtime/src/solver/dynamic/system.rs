@@ -119,17 +119,9 @@ pub fn integrate_generalized_alpha(
     options: &DynamicOptions,
     observer: &mut dyn DynamicObserver,
 ) -> Result<DynamicStats> {
-    let start = Instant::now();
-    let mut stats = DynamicStats::default();
-    let mut parts = Parts::new(system)?;
-    let state = parts.initial_state(q0, v0, &mut stats)?;
-    let mut stepper = super::generalized_alpha::GeneralizedAlpha::new(parts, options)?;
-    march(&mut stepper, state, options, options.max_cuts, observer, &mut stats)?;
-    stats.timing.total_s = start.elapsed().as_secs_f64();
-    stats.timing.other_s =
-        (stats.timing.total_s - stats.timing.kernel_s - stats.timing.assembly_s - stats.timing.factorisation_s)
-            .max(0.0);
-    Ok(stats)
+    integrate(system, q0, v0, options, options.max_cuts, observer, |parts, _| {
+        super::generalized_alpha::GeneralizedAlpha::new(parts, options)
+    })
 }
 
 /// Central difference from q0, q̇0 with the consistent reduced mass; `budget_factor` is the blow-up test (see
@@ -142,12 +134,28 @@ pub fn integrate_central_difference(
     options: &DynamicOptions,
     observer: &mut dyn DynamicObserver,
 ) -> Result<DynamicStats> {
+    integrate(system, q0, v0, options, 0, observer, |parts, state| {
+        Ok(super::central_difference::CentralDifference::new(parts, state))
+    })
+}
+
+/// The run of either method: its parts and initial state, the stepper `method` makes of them, the march with up
+/// to `max_cuts` halvings of a failed step, and the timing.
+fn integrate<'a, S: Stepper>(
+    system: &'a DynamicSystem<'a>,
+    q0: &[f64],
+    v0: &[f64],
+    options: &DynamicOptions,
+    max_cuts: usize,
+    observer: &mut dyn DynamicObserver,
+    method: impl FnOnce(Parts<'a>, &DynamicState) -> Result<S>,
+) -> Result<DynamicStats> {
     let start = Instant::now();
     let mut stats = DynamicStats::default();
     let mut parts = Parts::new(system)?;
     let state = parts.initial_state(q0, v0, &mut stats)?;
-    let mut stepper = super::central_difference::CentralDifference::new(parts, &state);
-    march(&mut stepper, state, options, 0, observer, &mut stats)?;
+    let mut stepper = method(parts, &state)?;
+    march(&mut stepper, state, options, max_cuts, observer, &mut stats)?;
     stats.timing.total_s = start.elapsed().as_secs_f64();
     stats.timing.other_s =
         (stats.timing.total_s - stats.timing.kernel_s - stats.timing.assembly_s - stats.timing.factorisation_s)
