@@ -351,6 +351,93 @@ fn laminated_cantilever_self_weight_large_deflection() {
     assert!(tips[1] > tips[0], "cross-ply should sag more: {tips:?}");
 }
 
+/// Centre deflection of a simply supported square cross-ply plate [0/90/90/0] under a uniform load, by the Navier
+/// series of first-order shear deformation theory (Reddy, *Mechanics of Laminated Composite Plates and Shells*,
+/// 2nd ed., §6.3.1: for each odd (m, n) the 3 × 3 system of (w, φx, φy) amplitudes with the load amplitude
+/// 16q/(π² m n); shear correction 5/6; 199 × 199 odd terms).
+fn fsdt_navier_cross_ply(q: f64, a: f64, d: [f64; 4], a44: f64, a55: f64) -> f64 {
+    let [d11, d12, d22, d66] = d;
+    let pi = std::f64::consts::PI;
+    let k = 5.0 / 6.0;
+    let mut w = 0.0;
+    for m in (1..400).step_by(2) {
+        for n in (1..400).step_by(2) {
+            let (al, be) = (m as f64 * pi / a, n as f64 * pi / a);
+            let s = nalgebra::Matrix3::new(
+                k * (a55 * al * al + a44 * be * be),
+                k * a55 * al,
+                k * a44 * be,
+                k * a55 * al,
+                d11 * al * al + d66 * be * be + k * a55,
+                (d12 + d66) * al * be,
+                k * a44 * be,
+                (d12 + d66) * al * be,
+                d66 * al * al + d22 * be * be + k * a44,
+            );
+            let load = 16.0 * q / (pi * pi * (m * n) as f64);
+            let amplitude = s.lu().solve(&nalgebra::Vector3::new(load, 0.0, 0.0)).expect("regular")[0];
+            let sign = if (m / 2 + n / 2) % 2 == 0 { 1.0 } else { -1.0 }; // sin(mπ/2) sin(nπ/2)
+            w += sign * amplitude;
+        }
+    }
+    w
+}
+
+/// The speed–accuracy scene `scenes/plate_pareto.toml` (simply supported [0/90/90/0] carbon/epoxy, a/t = 100,
+/// self-weight, type 1, C1, one four-layer element per column, `poisson_split`) against first-order shear
+/// deformation theory ([`fsdt_navier_cross_ply`], the laminate's D from classical laminate theory with the
+/// reduced ply stiffness). The ANCF plate keeps transverse shear and a linear thickness field, so its mesh limit
+/// (-1.7316e-4 m, the scene's Richardson extrapolation) sits 0.15% above FSDT; the tolerance is 1% at 16 × 16
+/// (measured −0.35%), the 32 × 32 mesh must be closer, and the series itself must reproduce classical laminate
+/// theory when the shear stiffness is made large (0.41% stiffer here).
+#[test]
+fn cross_ply_plate_scene_matches_fsdt_navier() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/plate_pareto.toml")).expect("scene");
+    let (q, a, t) = (1600.0 * 9.81 * 0.01, 1.0, 0.01);
+    let ply = OrthotropicPly {
+        youngs_modulus: [1.4e11, 1.0e10, 1.0e10],
+        poisson_ratio: [0.3, 0.3, 0.45],
+        shear_modulus: [5.0e9, 5.0e9, 1.0e10 / 2.9],
+        density: 1600.0,
+    };
+    // Reduced (σ33 = 0) ply stiffness; 0° faces at |z| ∈ [t/4, t/2], 90° core |z| < t/4.
+    let nu21 = ply.poisson_ratio[0] * ply.youngs_modulus[1] / ply.youngs_modulus[0];
+    let den = 1.0 - ply.poisson_ratio[0] * nu21;
+    let (q11, q22, q12, q66) = (
+        ply.youngs_modulus[0] / den,
+        ply.youngs_modulus[1] / den,
+        ply.poisson_ratio[0] * ply.youngs_modulus[1] / den,
+        ply.shear_modulus[0],
+    );
+    let faces = 2.0 * ((t / 2.0_f64).powi(3) - (t / 4.0_f64).powi(3)) / 3.0;
+    let core = 2.0 * (t / 4.0_f64).powi(3) / 3.0;
+    let d = [q11 * faces + q22 * core, q12 * (faces + core), q22 * faces + q11 * core, q66 * (faces + core)];
+    let (g13, g23) = (ply.shear_modulus[1], ply.shear_modulus[2]);
+    let a55 = g13 * t / 2.0 + g23 * t / 2.0; // 0° plies shear in xz with G13, the 90° core with G23
+    let a44 = g23 * t / 2.0 + g13 * t / 2.0;
+    let fsdt = fsdt_navier_cross_ply(q, a, d, a44, a55);
+    let clpt = fsdt_navier_cross_ply(q, a, d, 1e6 * a44, 1e6 * a55);
+    println!("FSDT Navier w_c = {fsdt:.6e} m, CLPT (rigid in shear) {clpt:.6e} m");
+    assert!(fsdt > clpt && rel(clpt, 1.724535e-4) < 1e-4, "series: FSDT {fsdt:.6e}, CLPT {clpt:.6e}");
+    let mut errors = Vec::new();
+    for n in [16, 32] {
+        let scene_text = text.replace("elements = [8, 8]", &format!("elements = [{n}, {n}]"));
+        let s = scene::load_str(&scene_text, "plate_pareto.toml").expect("the scene parses");
+        let report = run_scene(&s, "plate_pareto.toml").expect("solves");
+        let w = -report.probes[0].displacement[2];
+        println!(
+            "cross-ply SS plate {n}x{n}: w_c = {w:.6e}, FSDT {fsdt:.6e}, error {:+.3}% ({} dofs, {})",
+            100.0 * (w - fsdt) / fsdt,
+            report.dofs,
+            report.kernel_name
+        );
+        errors.push(rel(w, fsdt));
+    }
+    assert!(errors[0] < 0.01, "16x16: error {:.3e} ≥ 1% against FSDT", errors[0]);
+    assert!(errors[1] < errors[0], "error does not fall with refinement: {errors:?}");
+}
+
 /// Plate scene errors name their key: a beam element count, an integration plates do not take, a point outside
 /// the plate, and a plate with no support (rigid-body motion).
 #[test]
