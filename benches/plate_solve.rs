@@ -13,6 +13,11 @@
 //! `cargo bench --bench plate_solve` (about a minute). Each case is solved `ANCF_PLATE_REPEATS` times (default 3)
 //! and the fastest solve is reported; `ANCF_PLATE_N` changes the mesh (default 32 × 32); `ANCF_PLATE_EVALUATE=N`
 //! also prints the best of N assemblies at the reference state.
+//!
+//! A closing table compares full and modified Newton (`StaticOptions::reuse_tangent`, values from
+//! `ANCF_PLATE_REUSE`, default `0,0.1,0.25,0.5`) on the four-layer generated case with the machine's threads: time
+//! to the converged load step and per iteration, factorisations, force-only assemblies and process CPU time.
+//! `ANCF_PLATE_ONLY=variants` runs that table alone.
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -148,8 +153,116 @@ fn kernel_alone(model: &Model, e: &[f64]) -> f64 {
     best / model.elements.len().max(1) as f64 * 1e6
 }
 
+/// Seconds of CPU time of the whole process (every thread): steadier than wall time on a shared machine; wall time
+/// where the platform has no such clock.
+fn process_seconds() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: `ts` is a valid timespec to write into.
+        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
+        }
+    }
+    use std::sync::OnceLock;
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// Full against modified Newton (`StaticOptions::reuse_tangent`) on the four-layer generated case: time to the
+/// converged solution (one load step) and per iteration, with the factorisations and force-only assemblies each
+/// variant needed, and its tip deflection against full Newton's. `ANCF_PLATE_REUSE` lists the ρ values
+/// (comma-separated, default `0,0.1,0.25,0.5`; 0 is full Newton).
+fn newton_variants(n: usize, threads: usize, repeats: usize) {
+    let b = body(&[0.0, 90.0, 90.0, 0.0], PlateIntegration::PoissonSplit, n);
+    let Some(entry) = find(&b.kernel_key().expect("a plate key")) else {
+        eprintln!("Newton variants: no generated four-layer kernel in this catalogue");
+        return;
+    };
+    let mut mesh = Body::new(b, Arc::new(entry)).expect("valid plate");
+    mesh.support(PlateEdge::XStart, PlateSupport::Clamped, "clamp");
+    mesh.gravity(&[0.0, 0.0, -9.81]);
+    let model = &mesh.model;
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
+    let reduced = ReducedModel::new(model, &reduction).with_threads(threads);
+    let rhos: Vec<f64> = std::env::var("ANCF_PLATE_REUSE")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![0.0, 0.1, 0.25, 0.5]);
+    println!(
+        "\nNewton variants: [0/90/90/0] poisson_split, generated, {threads} assembly thread(s), 1 load step; fastest of \
+         {repeats} (wall), ms"
+    );
+    println!(
+        "{:>5} {:>3} {:>5} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10}",
+        "ρ",
+        "it",
+        "fact",
+        "f-only",
+        "kernel",
+        "assembly",
+        "factor.",
+        "solve",
+        "other",
+        "per it.",
+        "step (ms)",
+        "cpu (ms)",
+        "tip diff"
+    );
+    let mut w_full = None;
+    for rho in rhos {
+        let options =
+            StaticOptions { load_steps: 1, max_iterations: 60, reuse_tangent: rho, ..StaticOptions::default() };
+        let mut best: Option<(SolveTiming, Vec<f64>, f64)> = None;
+        for _ in 0..repeats.max(1) {
+            let cpu = process_seconds();
+            let solution = match solve_static(&reduced, &options) {
+                Ok(s) => s,
+                Err(e) => {
+                    println!("{rho:>5} failed: {e}");
+                    break;
+                }
+            };
+            let cpu = process_seconds() - cpu;
+            if best.as_ref().is_none_or(|(t, _, _)| solution.timing.total_s < t.total_s) {
+                best = Some((solution.timing, solution.q, cpu));
+            }
+        }
+        let Some((t, q, cpu)) = best else { continue };
+        let e = reduced.raw_coordinates(&q);
+        let w = mesh.displacement(&e, &[1.0, 0.5, 0.0])[2];
+        let w0 = *w_full.get_or_insert(w);
+        let it = t.newton_iterations.max(1) as f64;
+        let ms = |s: f64| s * 1e3 / it;
+        println!(
+            "{rho:>5} {:>3} {:>5} {:>6} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1} {:>10.1e}",
+            t.newton_iterations,
+            t.factorisations,
+            t.force_evaluations,
+            ms(t.kernel_s),
+            ms(t.assembly_s),
+            ms(t.factorisation_s - t.solve_s),
+            ms(t.solve_s),
+            ms(t.other_s),
+            ms(t.total_s),
+            t.total_s * 1e3,
+            cpu * 1e3,
+            ((w - w0) / w0).abs()
+        );
+    }
+    println!(
+        "phase columns in ms per Newton iteration; step: the whole converged load step (wall); cpu: its process CPU\n\
+         time (all threads); tip diff: |w − w_full| / |w_full| at (1, 0.5)."
+    );
+}
+
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
+    if std::env::var("ANCF_PLATE_ONLY").as_deref() == Ok("variants") {
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        newton_variants(env_usize("ANCF_PLATE_N", 32), cores, env_usize("ANCF_PLATE_REPEATS", 3));
+        return;
+    }
     let n = env_usize("ANCF_PLATE_N", 32);
     let repeats = env_usize("ANCF_PLATE_REPEATS", 3);
     let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
@@ -237,4 +350,5 @@ fn main() {
          (the generic kernel has no flop count). thr: assembly threads (with more than one, the kernel and assembly\n\
          columns split each colour group's wall time as the threads' own times were split)."
     );
+    newton_variants(n, cores, repeats);
 }

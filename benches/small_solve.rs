@@ -16,7 +16,11 @@
 //! `cargo bench --bench small_solve` (add `-- --quick` for a fast pass). `ANCF_SMALL_N` changes the element
 //! count (default 64), `ANCF_SMALL_THREADS` the assembly threads (default 1), `ANCF_SMALL_REPEATS` the solves of
 //! the closing tables (default 20, the fastest is reported), `ANCF_SMALL_SOLVER` the linear solver of the main
-//! measurement (`auto`, `banded`, `sparse`), `ANCF_SMALL_EXTRAPOLATE=1` turns the predictor on there.
+//! measurement (`auto`, `banded`, `sparse`), `ANCF_SMALL_EXTRAPOLATE=0|1` turns the predictor off or on there
+//! (default: `StaticOptions::default()`, on), `ANCF_SMALL_REUSE=ρ` selects modified Newton
+//! (`StaticOptions::reuse_tangent`, default 0: full Newton); `ANCF_SMALL_PROFILE=1` runs only the closing table
+//! (no criterion, no studies: for `valgrind --tool=callgrind`, whose instruction counts do not depend on the
+//! machine's load). "Before" defaults: `ANCF_SMALL_EXTRAPOLATE=0`.
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -66,8 +70,11 @@ fn options() -> StaticOptions {
         Ok("sparse") => LinearSolver::Sparse,
         _ => LinearSolver::Auto,
     };
-    let extrapolate = env_usize("ANCF_SMALL_EXTRAPOLATE", 0) == 1;
-    StaticOptions { load_steps: 20, linear_solver, extrapolate, ..StaticOptions::default() }
+    let defaults = StaticOptions::default();
+    let extrapolate = std::env::var("ANCF_SMALL_EXTRAPOLATE").map_or(defaults.extrapolate, |v| v == "1");
+    let reuse_tangent =
+        std::env::var("ANCF_SMALL_REUSE").ok().and_then(|v| v.parse().ok()).unwrap_or(defaults.reuse_tangent);
+    StaticOptions { load_steps: 20, linear_solver, extrapolate, reuse_tangent, ..defaults }
 }
 
 /// Fastest of `repeats` solves.
@@ -115,13 +122,16 @@ fn plate(n: usize) -> (Model, Reduction) {
 
 /// The iteration count against tolerances, load steps and the predictor, on the cantilever.
 fn iteration_study(reduced: &ReducedModel, repeats: usize) {
-    let reference = fastest(reduced, &StaticOptions { load_steps: 20, ..StaticOptions::default() }, 1);
+    let reference =
+        fastest(reduced, &StaticOptions { load_steps: 20, extrapolate: false, ..StaticOptions::default() }, 1);
     let tip = |s: &StaticSolution| {
         let e = reduced.raw_coordinates(&s.q);
         e[e.len() - 5]
     };
     let v0 = tip(&reference);
-    println!("\niteration count (cantilever above; tip deflection against the default 20-step solve's {v0:.12e} m)");
+    println!(
+        "\niteration count (cantilever above; tip deflection against the 20-step solve without predictor, {v0:.12e} m)"
+    );
     println!(
         "{:>5} {:>8} {:>8} {:>6} {:>5} {:>6} {:>9} {:>10}",
         "steps", "res.tol", "inc.tol", "extrap", "it", "it/st", "solve ms", "tip diff"
@@ -205,12 +215,16 @@ fn main() {
     let solve = || solve_static(&reduced, &options()).expect("the cantilever converges");
     let converged = solve().q;
 
-    let mut criterion = Criterion::default().configure_from_args();
-    let mut group = criterion.benchmark_group("small_solve");
-    group.bench_function("20-step solve", |b| b.iter(|| black_box(solve())));
-    group.bench_function("assembly", |b| b.iter(|| black_box(reduced.evaluate(&converged, true).expect("finite"))));
-    group.finish();
-    criterion.final_summary();
+    // ANCF_SMALL_PROFILE=1: only the closing table (no criterion, no studies), e.g. under callgrind.
+    let profile = env_usize("ANCF_SMALL_PROFILE", 0) == 1;
+    if !profile {
+        let mut criterion = Criterion::default().configure_from_args();
+        let mut group = criterion.benchmark_group("small_solve");
+        group.bench_function("20-step solve", |b| b.iter(|| black_box(solve())));
+        group.bench_function("assembly", |b| b.iter(|| black_box(reduced.evaluate(&converged, true).expect("finite"))));
+        group.finish();
+        criterion.final_summary();
+    }
 
     let mut best: Option<StaticSolution> = None;
     for _ in 0..repeats.max(1) {
@@ -225,19 +239,24 @@ fn main() {
     let us = |s: f64| s * 1e6 / it;
     let e = reduced.raw_coordinates(&best.q);
     println!(
-        "\n{elements}-element Beam2D12 cantilever, {} dofs, {} stored tangent entries, kernel {kernel}, {threads} \
-         assembly thread(s), faer single-threaded; 20 load steps, fastest of {repeats} solves",
+        "\n{elements}-element Beam2D12 cantilever, {} dofs, {} stored tangent entries (half-bandwidth {}), kernel \
+         {kernel}, {threads} assembly thread(s), faer single-threaded; 20 load steps, fastest of {repeats} solves",
         reduced.n(),
-        reduced.tangent_nnz()
+        reduced.tangent_nnz(),
+        t.bandwidth
+    );
+    let o = options();
+    println!("options: extrapolate = {}, reuse_tangent = {}", o.extrapolate, o.reuse_tangent);
+    println!(
+        "{:>4} {:>5} {:>6} {:>5} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
+        "it", "evals", "f-only", "fact", "kernel", "assembly", "factor.", "other", "per it.", "solve", "tip v (m)"
     );
     println!(
-        "{:>4} {:>5} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
-        "it", "evals", "kernel", "assembly", "factor.", "other", "per it.", "solve", "tip v (m)"
-    );
-    println!(
-        "{:>4} {:>5} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2}ms {:>12.6e}",
+        "{:>4} {:>5} {:>6} {:>5} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2}ms {:>12.6e}",
         t.newton_iterations,
         t.evaluations,
+        t.force_evaluations,
+        t.factorisations,
         us(t.kernel_s),
         us(t.assembly_s),
         us(t.factorisation_s),
@@ -251,6 +270,8 @@ fn main() {
          iterates, that share is in the kernel and assembly columns); solve: the whole 20-step solve; linear solver: {}.",
         t.linear_solver
     );
-    iteration_study(&reduced, repeats);
-    crossover(&reduced, repeats);
+    if !profile {
+        iteration_study(&reduced, repeats);
+        crossover(&reduced, repeats);
+    }
 }

@@ -111,3 +111,78 @@ fn banded_and_sparse_agree_on_a_plate() {
     );
     assert!(d <= 1e-12, "banded vs sparse on the plate: {d:e}");
 }
+
+fn solve_with(model: &Model, options: &StaticOptions) -> (StaticSolution, Vec<f64>) {
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("supported");
+    let reduced = ReducedModel::new(model, &reduction);
+    let solution = solve_static(&reduced, options).expect("converges");
+    let u: Vec<f64> = solution.q.iter().zip(reduced.reference_q()).map(|(q, r)| q - r).collect();
+    (solution, u)
+}
+
+/// The secant predictor (`StaticOptions::extrapolate`, on by default) only changes the start of each load step's
+/// iteration: the accepted equilibrium agrees with the one reached from the last converged state to the
+/// round-off of the residual tolerance (1e-12 of the largest displacement; measured 4e-16 on this beam), in
+/// fewer iterations (the 64-element beam of benches/small_solve.rs: 117 → 104).
+#[test]
+fn the_predictor_changes_the_iterations_not_the_answer() {
+    let model = beam(32);
+    let on = StaticOptions { load_steps: 10, ..StaticOptions::default() };
+    assert!(on.extrapolate, "the predictor is the default");
+    let off = StaticOptions { extrapolate: false, ..on.clone() };
+    let (with, u_with) = solve_with(&model, &on);
+    let (without, u_without) = solve_with(&model, &off);
+    let d = relative_difference(&u_without, &u_with);
+    println!("predictor: {} vs {} iterations, difference {d:.1e}", with.newton_iterations, without.newton_iterations);
+    assert!(d <= 1e-12, "predictor on vs off: {d:e}");
+    assert!(
+        with.newton_iterations < without.newton_iterations,
+        "{} vs {}",
+        with.newton_iterations,
+        without.newton_iterations
+    );
+}
+
+/// Modified Newton (`StaticOptions::reuse_tangent`) reaches the equilibrium of full Newton — both pass the same
+/// residual and increment tests, so they differ by the tolerance's share of the displacement (1e-8 of the
+/// largest, a bound with margin over what the tests allow) — with fewer factorisations than iterations, on the
+/// beam and on the plate. Reference: full Newton, the default.
+#[test]
+fn modified_newton_reaches_the_same_equilibrium() {
+    for (name, model, steps) in [("beam", beam(32), 5), ("plate", plate(), 1)] {
+        let full = StaticOptions { load_steps: steps, ..StaticOptions::default() };
+        let (f, u_full) = solve_with(&model, &full);
+        assert_eq!((f.timing.factorisations, f.timing.force_evaluations), (f.newton_iterations, 0), "{name}");
+        for rho in [0.1, 0.5] {
+            let options = StaticOptions { reuse_tangent: rho, max_iterations: 60, ..full.clone() };
+            let (m, u) = solve_with(&model, &options);
+            let d = relative_difference(&u_full, &u);
+            let t = m.timing;
+            println!(
+                "{name}, ρ = {rho}: {} iterations ({} factorisations, {} reused, {} force-only assemblies) vs {}; \
+                 difference {d:.1e}",
+                m.newton_iterations,
+                t.factorisations,
+                t.reused_factorisations,
+                t.force_evaluations,
+                f.newton_iterations
+            );
+            assert!(d <= 1e-8, "{name}, ρ = {rho}: {d:e}");
+            assert!(t.factorisations < m.newton_iterations, "{name}, ρ = {rho}: {t:?}");
+            assert_eq!(t.factorisations + t.reused_factorisations, m.newton_iterations, "{name}, ρ = {rho}");
+            assert_eq!(t.force_evaluations, m.newton_iterations, "{name}: one force-only assembly per iteration");
+        }
+    }
+}
+
+#[test]
+fn reuse_tangent_outside_its_range_is_an_error() {
+    let model = beam(4);
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("supported");
+    let reduced = ReducedModel::new(&model, &reduction);
+    for rho in [-0.1, 1.0, f64::NAN] {
+        let options = StaticOptions { reuse_tangent: rho, ..StaticOptions::default() };
+        let message = solve_static(&reduced, &options).expect_err("out of range").to_string();
+        assert!(message.contains("reuse_tangent"), "{message}");
+    }
+}

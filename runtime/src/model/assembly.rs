@@ -37,14 +37,22 @@ const MIN_BATCH: usize = 16;
 /// beam (groups of 32 × 144) stays on one thread, a plate's groups (256 × 2 304) are split.
 const WORK_PER_THREAD: usize = 60_000;
 
+/// Marks a prescribed coordinate in [`LocalMap::Selection`]'s maps: no reduced force or tangent entry.
+const NONE: u32 = u32::MAX;
+
 /// How an element's local coordinates map to its reduced dofs.
 enum LocalMap {
-    /// T_e is a selection: local coordinate a ↦ local reduced slot (None: fully prescribed coordinate).
-    Selection(Vec<Option<usize>>),
+    /// T_e is a selection (every row empty or a single 1.0): element force entry a goes to `force[a]` of Q_r and
+    /// element Jacobian entry (a, b) (row-major, n_e × n_e) to `values[a n_e + b]` of K_r's value array, or
+    /// nowhere ([`NONE`]: a prescribed coordinate). `all_free` when no entry is [`NONE`]. One index per entry
+    /// in the kernel's own order: the scatter is a single pass over K_e with no per-entry branching, and u32
+    /// halves the index traffic (a 32 × 32 plate reads 2.4 M of them per assembly).
+    Selection { force: Vec<u32>, values: Vec<u32>, all_free: bool },
     /// General T_e, n_e × m_e, by rows: `rows[a]` = the (local reduced slot, value) pairs of row a in increasing
     /// slot order. Tie rows leave most rows with one entry, so the products cost O(n_e · nnz(T_e)) instead of
-    /// the dense O(n_e² m_e), with the same sums in the same order.
-    Sparse(Vec<Vec<(usize, f64)>>),
+    /// the dense O(n_e² m_e), with the same sums in the same order. `positions[a m_e + b]` is reduced block
+    /// entry (a, b)'s position in the K_r value array.
+    Sparse { rows: Vec<Vec<(usize, f64)>>, positions: Vec<u32> },
 }
 
 /// Precomputed per-element data.
@@ -52,8 +60,8 @@ struct ElementMap {
     /// Reduced dofs the element touches (sorted, unique); m_e = len.
     dofs: Vec<usize>,
     map: LocalMap,
-    /// Position in the K_r value array of reduced block entry (a, b), row-major m_e × m_e.
-    positions: Vec<usize>,
+    /// 1 + the largest K_r position in `map` (0 when it has none): bounds the unchecked scatter.
+    top: usize,
 }
 
 /// Scratch of the dense T_e products, sized for the largest element (reused: no allocation per element).
@@ -95,7 +103,8 @@ impl AssemblyBuffers {
         &self.force
     }
 
-    /// The values of K_r of the last evaluation with a tangent, in the pattern's order (empty otherwise).
+    /// The values of K_r of the last evaluation with a tangent, in the pattern's order (empty before the first;
+    /// force-only evaluations leave them as they were).
     pub fn tangent_values(&self) -> &[f64] {
         &self.values
     }
@@ -157,10 +166,24 @@ impl Accumulator {
         unsafe { *self.force.add(i) += v }
     }
 
-    fn add_value(&self, i: usize, v: f64) {
-        assert!(i < self.n_values, "assembly map out of range (checked at construction)");
-        // SAFETY: in bounds; no other thread writes entry i (disjoint colour group).
-        unsafe { *self.values.add(i) += v }
+    /// values[at[i]] += v[i] for every i (in order), skipping [`NONE`] entries unless `all_free` says there are
+    /// none. `top` bounds the indices (1 + the largest, precomputed with the map): one check per call, not per
+    /// entry.
+    fn add_values(&self, at: &[u32], v: &[f64], all_free: bool, top: usize) {
+        assert!(top <= self.n_values && at.len() <= v.len(), "assembly map out of range (checked at construction)");
+        if all_free {
+            for (&p, &x) in at.iter().zip(v) {
+                // SAFETY: p < top ≤ n_values; no other thread writes entry p (disjoint colour group).
+                unsafe { *self.values.add(p as usize) += x }
+            }
+        } else {
+            for (&p, &x) in at.iter().zip(v) {
+                if p != NONE {
+                    // SAFETY: as above.
+                    unsafe { *self.values.add(p as usize) += x }
+                }
+            }
+        }
     }
 }
 
@@ -195,12 +218,17 @@ impl<'a> ReducedModel<'a> {
                     _ => false,
                 });
                 let map = if selection {
-                    LocalMap::Selection(
-                        elem.dofs.iter().map(|&d| reduction.raw_row(d).first().map(|&(j, _)| slot(j))).collect(),
-                    )
+                    // Local reduced slots for now; turned into K_r positions once the pattern exists.
+                    let force: Vec<u32> = elem
+                        .dofs
+                        .iter()
+                        .map(|&d| reduction.raw_row(d).first().map_or(NONE, |&(j, _)| slot(j) as u32))
+                        .collect();
+                    LocalMap::Selection { force, values: Vec::new(), all_free: false }
                 } else {
-                    LocalMap::Sparse(
-                        elem.dofs
+                    LocalMap::Sparse {
+                        rows: elem
+                            .dofs
                             .iter()
                             .map(|&d| {
                                 let mut row: Vec<(usize, f64)> =
@@ -216,7 +244,8 @@ impl<'a> ReducedModel<'a> {
                                 row
                             })
                             .collect(),
-                    )
+                        positions: Vec::new(),
+                    }
                 };
                 for &i in &dofs {
                     for &j in &dofs {
@@ -225,7 +254,7 @@ impl<'a> ReducedModel<'a> {
                 }
                 max_n = max_n.max(elem.dofs.len());
                 max_m = max_m.max(m);
-                elements.push(ElementMap { dofs, map, positions: Vec::new() });
+                elements.push(ElementMap { dofs, map, top: 0 });
             }
         }
         pairs.sort_unstable();
@@ -244,9 +273,44 @@ impl<'a> ReducedModel<'a> {
             // Present by construction (every element block was inserted).
             col_ptr[col] + row_idx[range].binary_search(&row).unwrap_or(0)
         };
+        let mut invalid = invalid;
+        if invalid.is_none() && (row_idx.len() >= NONE as usize || n >= NONE as usize) {
+            invalid = Some((
+                "reduced assembly".into(),
+                format!("the tangent has {} stored entries, more than this assembly indexes (2³² − 1)", row_idx.len()),
+            ));
+            elements.clear();
+        }
         for el in &mut elements {
             let m = el.dofs.len();
-            el.positions = (0..m * m).map(|ab| position(el.dofs[ab / m], el.dofs[ab % m])).collect();
+            let dofs = &el.dofs;
+            match &mut el.map {
+                LocalMap::Selection { force, values, all_free } => {
+                    let slots = std::mem::take(force);
+                    *values = slots
+                        .iter()
+                        .flat_map(|&sa| {
+                            slots.iter().map(move |&sb| (sa, sb)).map(|(sa, sb)| {
+                                if sa == NONE || sb == NONE {
+                                    NONE
+                                } else {
+                                    position(dofs[sa as usize], dofs[sb as usize]) as u32
+                                }
+                            })
+                        })
+                        .collect();
+                    *force = slots.iter().map(|&sa| if sa == NONE { NONE } else { dofs[sa as usize] as u32 }).collect();
+                    *all_free = !slots.contains(&NONE);
+                }
+                LocalMap::Sparse { positions, .. } => {
+                    *positions = (0..m * m).map(|ab| position(dofs[ab / m], dofs[ab % m]) as u32).collect();
+                }
+            }
+            let at = match &el.map {
+                LocalMap::Selection { values, .. } => values,
+                LocalMap::Sparse { positions, .. } => positions,
+            };
+            el.top = at.iter().filter(|&&p| p != NONE).max().map_or(0, |&p| p as usize + 1);
         }
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let (external, reference_q) = if invalid.is_none() {
@@ -403,11 +467,12 @@ impl<'a> ReducedModel<'a> {
         self.reduction.expand_into(q, e_raw);
         force.clear();
         force.resize(self.n(), 0.0);
-        values.clear();
+        // A force-only evaluation leaves the last tangent in place (a modified Newton iteration reuses it).
         if want_tangent {
+            values.clear();
             values.resize(self.tangent_nnz(), 0.0);
         }
-        let acc = Accumulator::new(force, values);
+        let acc = Accumulator::new(force, if want_tangent { values.as_mut_slice() } else { &mut [] });
         for (group, &work) in self.groups.iter().zip(&self.group_work) {
             let workers = self.threads.min(work / self.work_per_thread.max(1)).min(group.len()).max(1);
             if shares.len() < workers {
@@ -534,24 +599,22 @@ impl<'a> ReducedModel<'a> {
         if f.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite { place: format!("elastic force in {}", elem.label) });
         }
-        if want_tangent && k.iter().any(|x| !x.is_finite()) {
+        // A branch-free and-reduction (vectorised), not `any`'s early exit: the Jacobian is almost always finite.
+        if want_tangent && !k.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(Error::NonFinite { place: format!("tangent stiffness in {}", elem.label) });
         }
         match &map.map {
-            LocalMap::Selection(slot) => {
-                for (a, sa) in slot.iter().enumerate() {
-                    let Some(sa) = *sa else { continue };
-                    acc.add_force(map.dofs[sa], f[a]);
-                    if want_tangent {
-                        for (b, sb) in slot.iter().enumerate() {
-                            if let Some(sb) = *sb {
-                                acc.add_value(map.positions[sa * m + sb], k[a * n + b]);
-                            }
-                        }
+            LocalMap::Selection { force, values, all_free } => {
+                for (&i, &fa) in force.iter().zip(f) {
+                    if i != NONE {
+                        acc.add_force(i as usize, fa);
                     }
                 }
+                if want_tangent {
+                    acc.add_values(values, &k[..n * n], *all_free, map.top);
+                }
             }
-            LocalMap::Sparse(t) => {
+            LocalMap::Sparse { rows: t, positions } => {
                 // f_r = T_eᵀ f
                 let fr = &mut s.fr[..m];
                 fr.iter_mut().for_each(|x| *x = 0.0);
@@ -593,9 +656,7 @@ impl<'a> ReducedModel<'a> {
                             }
                         }
                     }
-                    for (pos, &v) in map.positions.iter().zip(kr.iter()) {
-                        acc.add_value(*pos, v);
-                    }
+                    acc.add_values(positions, kr, true, map.top);
                 }
             }
         }

@@ -87,6 +87,8 @@ pub(crate) struct TangentSolver {
     lu: Option<SymbolicLu<usize>>,
     /// Set when Cholesky failed on this pattern's current stretch; cleared by `reset_preference`.
     prefer_lu: bool,
+    /// The Cholesky backend holds the factor of the last matrix solved (for [`solve_reused`](Self::solve_reused)).
+    factored: bool,
     /// Number of Cholesky and LU factorisations done (diagnostics).
     pub(crate) factorisations: (usize, usize),
     /// Seconds in factorisations (symbolic analysis included) and in solves (triangular solves, iterative
@@ -103,6 +105,14 @@ impl TangentSolver {
     /// Try Cholesky again on the next solve (call at the start of a load step).
     pub(crate) fn reset_preference(&mut self) {
         self.prefer_lu = false;
+    }
+
+    /// Half-bandwidth of the banded backend (0 for the sparse one or before the first solve).
+    pub(crate) fn bandwidth(&self) -> usize {
+        match &self.llt {
+            Some(Backend::Banded(band)) => band.bandwidth(),
+            _ => 0,
+        }
     }
 
     /// The Cholesky backend in use for the current pattern: `banded`, `sparse`, or `none` before the first solve.
@@ -137,6 +147,7 @@ impl TangentSolver {
             return Err(SolveFailure::Singular("tangent has non-finite entries".into()));
         }
         self.check_pattern(k.symbolic());
+        self.factored = false;
         if !self.prefer_lu {
             let start = Instant::now();
             let factored = self.factor_llt(k);
@@ -150,6 +161,7 @@ impl TangentSolver {
                 });
                 self.seconds.1 += start.elapsed().as_secs_f64();
                 if let Some(x) = solved {
+                    self.factored = true;
                     return Ok(x);
                 }
             }
@@ -164,6 +176,27 @@ impl TangentSolver {
         let x = refine_and_check(k, b, solve(b), norm_k, |r| Some(solve(r)));
         self.seconds.1 += start.elapsed().as_secs_f64();
         x.ok_or_else(|| SolveFailure::Singular("the LU solution does not satisfy the system".into()))
+    }
+
+    /// Solves K x = b with the Cholesky factor of the last [`solve_ref`](Self::solve_ref), without factorising
+    /// again (a modified Newton iteration): `k` is the matrix that was factorised (it serves the iterative
+    /// refinement and the same backward-error check, ‖K x − b‖∞ / (‖K‖∞ ‖x‖∞ + ‖b‖∞) ≤ 1e-10). `None` when there
+    /// is no such factor (none yet, the last solve fell back to LU, or the pattern changed) or the check fails:
+    /// the caller then factorises a fresh tangent.
+    pub(crate) fn solve_reused(&mut self, k: SparseColMatRef<'_, usize, f64>, b: &[f64]) -> Option<Vec<f64>> {
+        let same = self.pattern.as_ref().is_some_and(|p| {
+            p.row_idx_at == k.symbolic().row_idx().as_ptr() as usize && p.col_ptr.as_slice() == k.symbolic().col_ptr()
+        });
+        if !self.factored || !same || b.is_empty() {
+            return None;
+        }
+        let start = Instant::now();
+        let norm_k = inf_norm(k);
+        let llt = self.llt.as_mut()?;
+        let x = llt.solve(b);
+        let solved = refine_and_check(k, b, x, norm_k, |r| Some(llt.solve(r)));
+        self.seconds.1 += start.elapsed().as_secs_f64();
+        solved
     }
 
     /// Drops the analysis when `pattern` is not the one it was made for. The column pointers are compared on
@@ -190,6 +223,7 @@ impl TangentSolver {
             self.llt = None;
             self.lu = None;
             self.prefer_lu = false;
+            self.factored = false;
         }
     }
 
@@ -220,7 +254,9 @@ impl Backend {
     fn new(k: SparseColMatRef<'_, usize, f64>, choice: LinearSolver) -> Option<Self> {
         if choice != LinearSolver::Sparse {
             let (perm, inv, b) = band_ordering(k.symbolic());
-            if choice == LinearSolver::Banded || b <= BANDED_MAX_BANDWIDTH {
+            // Band slots and value positions are stored as u32 (a band of 4 G entries would not fit anyway).
+            let fits = k.ncols().saturating_mul(b + 1) < u32::MAX as usize && k.val().len() < u32::MAX as usize;
+            if fits && (choice == LinearSolver::Banded || b <= BANDED_MAX_BANDWIDTH) {
                 return Some(Backend::Banded(BandedCholesky::new(k.symbolic(), perm, &inv, b)));
             }
         }
@@ -311,22 +347,19 @@ fn solve_with(f: &impl Solve<f64>, b: &[f64]) -> Vec<f64> {
 
 /// ‖A‖∞ (max row sum; the tangent is symmetric, so column sums are used).
 fn inf_norm(a: SparseColMatRef<'_, usize, f64>) -> f64 {
-    let cp = a.symbolic().col_ptr();
     let v = a.val();
-    (0..a.ncols()).map(|j| v[cp[j]..cp[j + 1]].iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+    a.symbolic().col_ptr().windows(2).map(|c| v[c[0]..c[1]].iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
 /// r = b − A x.
 pub(crate) fn residual(a: SparseColMatRef<'_, usize, f64>, x: &[f64], b: &[f64]) -> Vec<f64> {
     let mut r = b.to_vec();
-    let cp = a.symbolic().col_ptr();
     let ri = a.symbolic().row_idx();
     let v = a.val();
-    for j in 0..a.ncols() {
-        let xj = x[j];
+    for (c, &xj) in a.symbolic().col_ptr().windows(2).zip(x) {
         if xj != 0.0 {
-            for p in cp[j]..cp[j + 1] {
-                r[ri[p]] -= v[p] * xj;
+            for (&i, &aij) in ri[c[0]..c[1]].iter().zip(&v[c[0]..c[1]]) {
+                r[i] -= aij * xj;
             }
         }
     }

@@ -35,9 +35,16 @@ pub struct StaticOptions {
     /// Cholesky backend of the tangent solves (default [`LinearSolver::Auto`]: banded for narrow bands).
     pub linear_solver: LinearSolver,
     /// Start each load step's Newton iteration from the secant extrapolation of the last two converged states,
-    /// q_n + (λ − λ_n)/(λ_n − λ_{n−1}) (q_n − q_{n−1}), instead of q_n (default false; docs/performance.md,
-    /// "Iteration count", has what it saves and what it changes).
+    /// q_n + (λ − λ_n)/(λ_n − λ_{n−1}) (q_n − q_{n−1}), instead of q_n (default true: the start guess does not
+    /// change what equilibrium is accepted, only how many iterations reach it; docs/performance.md, "Iteration
+    /// count", has what it saves).
     pub extrapolate: bool,
+    /// Modified Newton: keep the factorised tangent for the next correction while an iteration reduces the
+    /// residual to at most this fraction of the previous one (‖R_{k+1}‖ ≤ ρ ‖R_k‖), evaluating only the element
+    /// forces meanwhile; otherwise, and at the start of every load step, a fresh tangent is evaluated and
+    /// factorised. 0 (default) is full Newton: force and tangent in every iteration. In [0, 1); docs/performance.md
+    /// ("Modified Newton") has what it saves where.
+    pub reuse_tangent: f64,
 }
 
 impl Default for StaticOptions {
@@ -49,7 +56,8 @@ impl Default for StaticOptions {
             increment_tolerance: 1e-10,
             max_cuts: 8,
             linear_solver: LinearSolver::Auto,
-            extrapolate: false,
+            extrapolate: true,
+            reuse_tangent: 0.0,
         }
     }
 }
@@ -100,13 +108,22 @@ pub struct SolveTiming {
     /// Newton iterations (= tangent solves attempted), as [`StaticSolution::newton_iterations`].
     pub newton_iterations: usize,
     /// Assemblies (force + tangent): one per Newton iteration plus one at the start of every attempt (a load
-    /// step or a retry after a cut).
+    /// step or a retry after a cut); with [`StaticOptions::reuse_tangent`], one per fresh tangent.
     pub evaluations: usize,
+    /// Force-only assemblies (modified Newton, [`StaticOptions::reuse_tangent`]; 0 in full Newton). Their kernel
+    /// and assembly time is in `kernel_s` and `assembly_s`.
+    pub force_evaluations: usize,
+    /// Factorisations of the tangent (Cholesky and LU); fewer than the iterations under modified Newton.
+    pub factorisations: usize,
+    /// Newton iterations that reused the last factorisation (modified Newton).
+    pub reused_factorisations: usize,
     /// Threads the element assembly was split between at most (results do not depend on it).
     pub threads: usize,
     /// The Cholesky backend that factorised the tangent: `banded` or `sparse`, with `+lu` when the sparse LU
     /// fallback ran (an indefinite tangent); empty when nothing was solved.
     pub linear_solver: &'static str,
+    /// Half-bandwidth of the banded Cholesky after its ordering (0 for the sparse one).
+    pub bandwidth: usize,
 }
 
 impl SolveTiming {
@@ -140,6 +157,9 @@ struct Clock {
     assembly_s: f64,
     factorisation_s: f64,
     evaluations: usize,
+    force_evaluations: usize,
+    /// Iterations whose correction reused the last factorisation.
+    reused: usize,
 }
 
 /// Why one Newton attempt failed.
@@ -164,11 +184,11 @@ fn max_abs(v: &[f64]) -> f64 {
 /// equilibrium of a load perturbed by less than the floor). Thin or short elements (l_e/h ≪ 1: axial
 /// stiffness E A / l_e against a bending load) raise it far above `tol · ‖F‖`.
 fn roundoff_floor(k: SparseColMatRef<'_, usize, f64>, q: &[f64]) -> f64 {
-    let (cp, ri, v) = (k.symbolic().col_ptr(), k.symbolic().row_idx(), k.val());
+    let (ri, v) = (k.symbolic().row_idx(), k.val());
     let mut row = vec![0.0f64; k.nrows()];
-    for (j, qj) in q.iter().enumerate().take(k.ncols()) {
-        for p in cp[j]..cp[j + 1] {
-            row[ri[p]] += (v[p] * qj).abs();
+    for (c, qj) in k.symbolic().col_ptr().windows(2).zip(q) {
+        for (&i, &kij) in ri[c[0]..c[1]].iter().zip(&v[c[0]..c[1]]) {
+            row[i] += (kij * qj).abs();
         }
     }
     f64::EPSILON * norm(&row)
@@ -201,6 +221,12 @@ pub fn solve_static_checked(
         return Err(Error::InvalidModel {
             place: "static options".into(),
             message: "load_steps and max_iterations must be ≥ 1".into(),
+        });
+    }
+    if !(0.0..1.0).contains(&opt.reuse_tangent) {
+        return Err(Error::InvalidModel {
+            place: "static options".into(),
+            message: format!("reuse_tangent must be in [0, 1), got {}", opt.reuse_tangent),
         });
     }
     if !(opt.residual_tolerance > 0.0 && opt.increment_tolerance > 0.0) {
@@ -310,8 +336,12 @@ pub fn solve_static_checked(
         total_s: total_s.max(timed),
         newton_iterations: solution.newton_iterations,
         evaluations: clock.evaluations,
+        force_evaluations: clock.force_evaluations,
+        factorisations: solver.factorisations.0 + solver.factorisations.1,
+        reused_factorisations: clock.reused,
         threads: model.threads(),
         linear_solver,
+        bandwidth: solver.bandwidth(),
     };
     Ok(solution)
 }
@@ -343,15 +373,19 @@ fn newton(
     let scale_q = max_abs(q_ref).max(max_abs(q0));
     let mut q = q0.to_vec();
     let fail = |iterations: usize, reason: String| Failure { iterations, reason, fatal: None };
-    // (residual R, ‖R‖, ‖Q_r‖, round-off floor of the residual); the tangent stays in the buffers.
-    type State = (Vec<f64>, f64, f64, f64);
-    let evaluate = |q: &[f64], iterations: usize, work: &mut Work| -> Result<State, Failure> {
+    // (residual R, ‖R‖, ‖Q_r‖); the tangent (when evaluated) stays in the buffers.
+    type State = (Vec<f64>, f64, f64);
+    let evaluate = |q: &[f64], tangent: bool, iterations: usize, work: &mut Work| -> Result<State, Failure> {
         let start = Instant::now();
         let mut kernel_s = 0.0;
-        let evaluated = model.evaluate_into(q, true, work.buffers, &mut kernel_s);
+        let evaluated = model.evaluate_into(q, tangent, work.buffers, &mut kernel_s);
         work.clock.kernel_s += kernel_s;
         work.clock.assembly_s += (start.elapsed().as_secs_f64() - kernel_s).max(0.0);
-        work.clock.evaluations += 1;
+        if tangent {
+            work.clock.evaluations += 1;
+        } else {
+            work.clock.force_evaluations += 1;
+        }
         match evaluated {
             Ok(()) => {
                 let qr = work.buffers.force();
@@ -361,14 +395,13 @@ fn newton(
                 if !rn.is_finite() {
                     return Err(fail(iterations, "non-finite residual".into()));
                 }
-                let floor = roundoff_floor(model.tangent(work.buffers), q);
-                Ok((r, rn, qn, floor))
+                Ok((r, rn, qn))
             }
             Err(e @ Error::NonFinite { .. }) => Err(fail(iterations, e.to_string())),
             Err(e) => Err(Failure { iterations, reason: e.to_string(), fatal: Some(e) }),
         }
     };
-    let (mut r, mut rn, qn, _) = evaluate(&q, 0, work)?;
+    let (mut r, mut rn, qn) = evaluate(&q, true, 0, work)?;
     residuals.push(rn);
     let tiny = f64::MIN_POSITIVE;
     if rn <= opt.residual_tolerance * load_norm.max(qn).max(tiny) {
@@ -377,8 +410,12 @@ fn newton(
     let r_first = rn;
     let mut growth_streak = 0usize;
     let (mut last_correction, mut needed) = (f64::NAN, f64::NAN);
+    // Modified Newton: the factor of the last tangent serves the next correction (set when the last iteration
+    // contracted the residual by `reuse_tangent` or better).
+    let reuse = opt.reuse_tangent > 0.0;
+    let mut reuse_next = false;
     for it in 1..=opt.max_iterations {
-        let rhs: Vec<f64> = r.iter().map(|x| -x).collect();
+        let mut rhs: Vec<f64> = r.iter().map(|x| -x).collect();
         let state_lambda = if it == 1 { lambda0 } else { lambda };
         let singular = |detail: &str| {
             if at_reference && it == 1 {
@@ -405,9 +442,30 @@ fn newton(
                 )
             }
         };
-        let solve_start = Instant::now();
-        let solved = work.solver.solve_ref(model.tangent(work.buffers), &rhs);
-        work.clock.factorisation_s += solve_start.elapsed().as_secs_f64();
+        let reused = if reuse_next {
+            let solve_start = Instant::now();
+            let x = work.solver.solve_reused(model.tangent(work.buffers), &rhs);
+            work.clock.factorisation_s += solve_start.elapsed().as_secs_f64();
+            if x.is_some() {
+                work.clock.reused += 1;
+            } else {
+                // No usable factor (the last solve fell back to LU, or the check failed): a fresh tangent at q.
+                (r, rn, _) = evaluate(&q, true, it, work)?;
+                rhs.iter_mut().zip(&r).for_each(|(b, x)| *b = -x);
+            }
+            x
+        } else {
+            None
+        };
+        let solved = match reused {
+            Some(dq) => Ok(dq),
+            None => {
+                let solve_start = Instant::now();
+                let solved = work.solver.solve_ref(model.tangent(work.buffers), &rhs);
+                work.clock.factorisation_s += solve_start.elapsed().as_secs_f64();
+                solved
+            }
+        };
         let dq = match solved {
             Ok(dq) => dq,
             Err(SolveFailure::Singular(detail)) => return Err(singular(&detail)),
@@ -436,7 +494,10 @@ fn newton(
             return Err(singular(&detail));
         }
         q.iter_mut().zip(&dq).for_each(|(a, d)| *a += d);
-        let (r_new, rn_new, qn_new, floor) = evaluate(&q, it, work)?;
+        // Full Newton evaluates force and tangent at the new state; modified Newton the force first, and the
+        // tangent only when the residual did not contract enough to keep the factor.
+        let (mut r_new, mut rn_new, qn_new) = evaluate(&q, !reuse, it, work)?;
+        reuse_next = reuse && rn_new <= opt.reuse_tangent * rn;
         residuals.push(rn_new);
         let res_ok = rn_new <= opt.residual_tolerance * load_norm.max(qn_new).max(tiny);
         let dq_norm = norm(&dq);
@@ -453,7 +514,7 @@ fn newton(
         // A residual at the round-off floor that stopped falling is equilibrium to working precision even when
         // the increment test cannot pass: the corrections are then round-off amplified by the tangent's
         // condition number (ARCHITECTURE.md §12, docs/validation.md "limits").
-        if at_floor && rn_new <= floor {
+        if at_floor && rn_new <= roundoff_floor(model.tangent(work.buffers), &q) {
             return Ok((q, it, rn_new));
         }
         last_correction = dq_norm / norm(&u).max(tiny);
@@ -471,6 +532,10 @@ fn newton(
                      (diverging)"
                 ),
             ));
+        }
+        if reuse && !reuse_next {
+            // The residual did not contract enough: a fresh tangent at q for the next correction.
+            (r_new, rn_new, _) = evaluate(&q, true, it, work)?;
         }
         r = r_new;
         rn = rn_new;
