@@ -1,8 +1,9 @@
 //! Whole solves with the batched kernels (four elements per call, `kernel::batched`) against the same solves with
 //! batching turned off (`force_scalar`): a large-deflection plate strip, one layer and four layers, on meshes
 //! whose element counts are not multiples of four (a padded last batch in every colour group). The batched lanes
-//! perform the scalar kernel's operations in its order, so the equilibria must agree bit for bit; the test also
-//! states the 1e-12 relative bound the issue asks for.
+//! perform the scalar kernel's operations in its order but fuse multiply–adds (each fused product rounded once
+//! instead of twice), so the equilibria agree to rounding: 1e-12 relative to the largest coordinate. A second
+//! batched solve must repeat the first bit for bit (the batched path is deterministic).
 
 use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::runtime::element::{Plate48, PlateIntegration};
@@ -57,12 +58,13 @@ fn batched_solve_equals_the_scalar_solve() {
         if available() {
             assert!(has_batched, "{layers} layers: the default catalogue batches the plate's poisson_split kernels");
         }
+        let (again, _) = sag(layers);
+        assert!(again == batched, "{layers} layers: two batched solves differ");
         force_scalar(true);
         let (scalar, _) = sag(layers);
         force_scalar(false);
         let scale = scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let worst = batched.iter().zip(&scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
         assert!(worst <= 1e-12, "{layers} layers: batched vs scalar solve differ by {worst:e}");
-        assert!(batched == scalar, "{layers} layers: the batched solve is not bit-identical to the scalar one");
     }
 }

@@ -3,22 +3,27 @@
 //! A kernel generated with `batched = true` gets, next to its scalar entry points, `force_jacobian_x4`: the
 //! same station parts ([`super::partition`]) lowered to the lane type `X4` of the kernels crate (four doubles,
 //! one per element, in one AVX2 register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each
-//! scalar part's tokens, not a second emission, so the two can never compute different things:
+//! scalar part's tokens, not a second emission, so the two compute the same sums of the same products in the
+//! same order:
 //!
 //! - every `f64` type becomes `X4` (`let t5: X4 = …`, arguments `&[X4; n]`); literals stay `f64` and the lane
 //!   type's operators take them on either side, so `-2f64 * e_0 / (t3 * t3)` reads the same;
 //! - a statement whose right-hand side is a constant (no identifier in it) broadcasts it: `q[0] = X4::splat(…)`;
+//! - a product added to or subtracted from a sum is fused into it (`fuse`): `t1 * t2 + p_3 * t4` becomes
+//!   `X4::mul_add(p_3, t4, t1 * t2)`, one `vfmadd` instead of a multiply and an add;
 //! - the part is renamed `<name>_x4` and compiled with `#[target_feature(enable = "avx2,fma")]`, where each
 //!   operator is one packed instruction.
 //!
 //! The entry point loads the lanes, broadcasts each station's numbers after the parameters, runs the parts in
-//! the scalar entry's order and stores the force and the packed upper triangle of K (the caller mirrors it):
-//! every lane performs the scalar kernel's operations in its order, so the results are bit-identical to the
-//! scalar kernel's. The lowered code costs about what the scalar parts cost to compile, so batching is a
-//! catalogue option for the kernels where it pays, not the default.
+//! the scalar entry's order and stores the force and the packed upper triangle of K (the caller mirrors it).
+//! Every lane performs the scalar kernel's operations in its order except that a fused product is not rounded
+//! before its addition, so the results equal the scalar kernel's to rounding (tests/batched.rs checks 1e-12
+//! relative), and they do not depend on an element's position in the batch or on the other lanes. The fusion is
+//! a function of the tokens alone, so generation stays deterministic. The lowered code costs about what the
+//! scalar parts cost to compile, so batching is a catalogue option for the kernels where it pays, not the default.
 
 use super::partition::{Call, Part};
-use proc_macro2::{Delimiter, Group, Ident, Spacing, Span, TokenStream, TokenTree};
+use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::quote;
 
 /// Lanes of a batch (the `X4` type).
@@ -30,7 +35,8 @@ pub(super) fn lane_name(name: &str) -> String {
 }
 
 /// The lane form of one emitted function (an item `#[doc] #[inline(never)] fn name(args) { body }`): renamed
-/// to [`lane_name`], `f64` types as `X4`, constant right-hand sides broadcast, compiled for AVX2 + FMA.
+/// to [`lane_name`], `f64` types as `X4`, constant right-hand sides broadcast, multiply–adds fused, compiled for
+/// AVX2 + FMA.
 pub fn lower_function(tokens: &TokenStream) -> TokenStream {
     let mut out: Vec<TokenTree> = Vec::new();
     let mut renamed = false;
@@ -88,7 +94,7 @@ fn is_constant(tokens: &[TokenTree]) -> bool {
 }
 
 /// A function body's statements (`let`s and stores, each ending in `;`) retyped, constant right-hand sides
-/// broadcast with `X4::splat`.
+/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]).
 fn lower_body(body: TokenStream) -> TokenStream {
     let tokens: Vec<TokenTree> = retype(body).into_iter().collect();
     let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
@@ -109,12 +115,111 @@ fn lower_body(body: TokenStream) -> TokenStream {
         if !rhs.is_empty() && is_constant(rhs) {
             let value: TokenStream = rhs.iter().cloned().collect();
             out.extend(quote! { X4::splat(#value) });
+        } else if let Some(fused) = fuse(rhs) {
+            out.extend(fused);
         } else {
             out.extend_from_slice(rhs);
         }
         out.extend(semi.cloned());
     }
     out.into_iter().collect()
+}
+
+/// One term of a right-hand side `t₀ ± t₁ ± …`: its sign and its tokens (without the sign).
+struct Term<'a> {
+    negative: bool,
+    tokens: &'a [TokenTree],
+}
+
+fn is_punct(tt: &TokenTree, ch: char) -> bool {
+    matches!(tt, TokenTree::Punct(p) if p.as_char() == ch)
+}
+
+/// The top-level terms of `rhs`: split at every binary `+`/`-` (one that follows an operand, not an operator), a
+/// leading `-` taken as the first term's sign. Rust's `-a * b` is `(-a) * b`, which equals `-(a * b)` exactly.
+fn terms(rhs: &[TokenTree]) -> Vec<Term<'_>> {
+    let (mut negative, mut start) = match rhs.first() {
+        Some(tt) if is_punct(tt, '-') => (true, 1),
+        _ => (false, 0),
+    };
+    let mut out = Vec::new();
+    for i in start..rhs.len() {
+        let binary = (is_punct(&rhs[i], '+') || is_punct(&rhs[i], '-'))
+            && i > start
+            && !matches!(rhs[i - 1], TokenTree::Punct(_));
+        if binary {
+            out.push(Term { negative, tokens: &rhs[start..i] });
+            negative = is_punct(&rhs[i], '-');
+            start = i + 1;
+        }
+    }
+    out.push(Term { negative, tokens: &rhs[start..] });
+    out
+}
+
+/// A term that is a plain product `f₁ * f₂ * … * fₖ` (k ≥ 2, each factor one identifier, literal or parenthesised
+/// literal), split into the product of all but the last factor and the last one: the scalar code rounds
+/// `(f₁ ⋯ fₖ₋₁) · fₖ` and then adds it, so these are the operands a fused multiply–add takes. Quotients and
+/// method calls are not products.
+fn product(tokens: &[TokenTree]) -> Option<(&[TokenTree], &TokenTree)> {
+    let operand = |tt: &TokenTree| match tt {
+        TokenTree::Ident(_) | TokenTree::Literal(_) => true,
+        TokenTree::Group(g) => g.delimiter() == Delimiter::Parenthesis,
+        TokenTree::Punct(_) => false,
+    };
+    let ok = tokens.len() >= 3
+        && tokens.len() % 2 == 1
+        && tokens.iter().enumerate().all(|(i, tt)| if i % 2 == 0 { operand(tt) } else { is_punct(tt, '*') });
+    ok.then(|| (&tokens[..tokens.len() - 2], &tokens[tokens.len() - 1]))
+}
+
+/// `X4::<name>(a, b, c)`.
+fn fused_call(name: &str, a: &[TokenTree], b: &TokenTree, c: &[TokenTree]) -> Vec<TokenTree> {
+    let name = Ident::new(name, Span::call_site());
+    let (a, c): (TokenStream, TokenStream) = (a.iter().cloned().collect(), c.iter().cloned().collect());
+    quote! { X4::#name(#a, #b, #c) }.into_iter().collect()
+}
+
+/// The right-hand side `t₀ ± t₁ ± …` with each product that is added or subtracted fused into the sum so far:
+/// `acc ± P · f` becomes `X4::mul_add(P, f, acc)` / `X4::neg_mul_add(P, f, acc)` (one `vfmadd`/`vfnmadd`), and
+/// a leading product whose second term is not one takes that term as its addend (`mul_add`, `mul_sub`,
+/// `neg_mul_add`, `neg_mul_sub` by the two signs). The terms keep their order, so the sum is the scalar one but
+/// for the rounding of each fused product; `None` when nothing fuses. The choice depends on the tokens alone.
+fn fuse(rhs: &[TokenTree]) -> Option<Vec<TokenTree>> {
+    let terms = terms(rhs);
+    if terms.len() < 2 || !terms.iter().any(|t| product(t.tokens).is_some()) {
+        return None;
+    }
+    let signed = |acc: &mut Vec<TokenTree>, t: &Term, first: bool| {
+        if t.negative || !first {
+            acc.push(Punct::new(if t.negative { '-' } else { '+' }, Spacing::Alone).into());
+        }
+        acc.extend_from_slice(t.tokens);
+    };
+    let mut acc = Vec::new();
+    let rest = match (product(terms[0].tokens), product(terms[1].tokens)) {
+        (Some((a, b)), None) => {
+            let name = match (terms[0].negative, terms[1].negative) {
+                (false, false) => "mul_add",
+                (false, true) => "mul_sub",
+                (true, false) => "neg_mul_add",
+                (true, true) => "neg_mul_sub",
+            };
+            acc = fused_call(name, a, b, terms[1].tokens);
+            &terms[2..]
+        }
+        _ => {
+            signed(&mut acc, &terms[0], true);
+            &terms[1..]
+        }
+    };
+    for t in rest {
+        match product(t.tokens) {
+            Some((a, b)) => acc = fused_call(if t.negative { "neg_mul_add" } else { "mul_add" }, a, b, &acc),
+            None => signed(&mut acc, t, false),
+        }
+    }
+    Some(acc)
 }
 
 /// The name of a family's station table and moments array (as [`super::module`] names them).
@@ -176,7 +281,8 @@ pub(super) fn entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
         use crate::lanes::X4;
         /// Force and Jacobian of four elements at once: `e[i][l]`, `p[i][l]` are coordinate and parameter `i`
         /// of lane `l`'s element; writes `q[i][l]` and the packed upper triangle of K, row-major
-        /// (`upper[packed(i, j)][l]`, j ≥ i). Each lane's results are bit-identical to [`force_jacobian`]'s.
+        /// (`upper[packed(i, j)][l]`, j ≥ i). Each lane's results equal [`force_jacobian`]'s to rounding (the
+        /// products are fused into the sums that take them) and do not depend on the other lanes.
         ///
         /// # Safety
         /// The CPU must have AVX2 and FMA (`crate::lanes::available()`).
@@ -243,10 +349,61 @@ mod tests {
         assert!(src.contains("#[target_feature(enable = \"avx2,fma\")]\nfn station_rows_0_x4("), "{src}");
         assert!(src.contains("(m: &[X4; 3], ps: &[X4; 2], q: &mut [X4; 2], upper: &mut [X4; 3])"), "{src}");
         assert!(src.contains("    let m_0: X4 = m[0];\n"), "{src}");
-        assert!(src.contains(" = m_0 - 2f64 * m_1;\n"), "{src}");
+        assert!(src.contains(" = X4::neg_mul_add(2f64, m_1, m_0);\n"), "{src}");
         assert!(src.contains(".sqrt();\n"), "{src}");
         assert!(src.contains("    upper[2] += t"), "{src}");
         assert!(!src.contains("f64;") && !src.contains(": f64"), "{src}");
+    }
+
+    /// The lowered right-hand side of `text` (a scalar statement `let t1: f64 = text;`).
+    fn fused(text: &str) -> String {
+        let stmt: TokenStream = format!("let t1: f64 = {text};").parse().unwrap();
+        crate::render::source(&lower_body(stmt)).trim().trim_start_matches("let t1: X4 = ").trim_end_matches(';').into()
+    }
+
+    /// Each product added to a sum is fused into the sum so far, in the terms' order, with its sign; a leading
+    /// product takes a second term that is no product as its addend; quotients, method calls and lone
+    /// products stay as they are.
+    #[test]
+    fn products_fuse_into_the_sums_that_take_them() {
+        // (written, lowered): the fused forms round each product together with the addition that takes it.
+        let cases = [
+            ("a * b + c * d", "X4::mul_add(c, d, a * b)"),
+            ("a * b - c * d", "X4::neg_mul_add(c, d, a * b)"),
+            ("-a * b + c * d * e", "X4::mul_add(c * d, e, -a * b)"),
+            ("a * b + c", "X4::mul_add(a, b, c)"),
+            ("a * b - c", "X4::mul_sub(a, b, c)"),
+            ("-a * b + c", "X4::neg_mul_add(a, b, c)"),
+            ("-a * b - c", "X4::neg_mul_sub(a, b, c)"),
+            ("1f64 + 2f64 * a", "X4::mul_add(2f64, a, 1f64)"),
+            ("-2.5f64 - (-3f64) * a", "X4::neg_mul_add((-3f64), a, -2.5f64)"),
+            ("a + b * c + d / e - f * g", "X4::neg_mul_add(f, g, X4::mul_add(b, c, a) + d / e)"),
+            ("a / b + c * d", "X4::mul_add(c, d, a / b)"),
+            ("a * b / c + d", "a * b / c + d"),
+            ("a + b", "a + b"),
+            ("a * b * c", "a * b * c"),
+            ("-a * b", "-a * b"),
+            ("a.sqrt()", "a.sqrt()"),
+            ("1f64 / (a * a)", "1f64 / (a * a)"),
+        ];
+        for (written, want) in cases {
+            assert_eq!(fused(written), want, "{written}");
+        }
+    }
+
+    /// Sums of products in an emitted part are fused (every `let` stays one statement), and the part still parses.
+    #[test]
+    fn emitted_sums_of_products_fuse() {
+        let src = lowered(|g| {
+            let (a, b, c, p) = (g.input(0), g.input(1), g.input(2), g.param(0));
+            let ab = g.mul(a, b);
+            let cp = g.mul(c, p);
+            let s = g.sub(ab, cp);
+            vec![Store { output: 1, index: 0, value: s, mode: StoreMode::Accumulate }]
+        });
+        assert!(src.contains(" = X4::mul_sub(m_0, m_1, t") || src.contains("X4::neg_mul_add(m_2, ps_0, "), "{src}");
+        assert!(!src.contains(" - "), "{src}");
+        assert!(syn::parse_file(&src).is_ok(), "{src}");
     }
 
     /// A constant right-hand side is broadcast (a lane store cannot take a scalar).

@@ -3,14 +3,16 @@
 //! A batched kernel (`force_jacobian_x4` of a module generated with `batched = true`) is the module's scalar
 //! station code with every `f64` value replaced by an [`X4`]: four doubles, one per element, in one AVX2
 //! register. Its functions carry `#[target_feature(enable = "avx2,fma")]`, and the operators below are
-//! `#[inline(always)]`, so inside them each `+ − × ÷ √` is one packed instruction. Each lane performs exactly
-//! the operations of the scalar code in the same order (IEEE-754 packed and scalar arithmetic round alike, no
-//! fused multiply–add is formed, `cbrt`/`ln`/`exp`/`powf` call the scalar functions lane by lane), so a batched
-//! result is bit-identical to the scalar kernel's, whatever the element's position in the batch.
+//! `#[inline(always)]`, so inside them each `+ − × ÷ √` is one packed instruction, and each product the generator
+//! fused into a sum ([`X4::mul_add`] and its three sign variants) one `vfmadd`. Each lane performs the operations
+//! of the scalar code in the same order, but a fused product is not rounded before it is added (IEEE-754 packed
+//! and scalar arithmetic otherwise round alike; `cbrt`/`ln`/`exp`/`powf` call the scalar functions lane by lane),
+//! so a batched result equals the scalar kernel's to rounding, and it is the same bit for bit whatever the
+//! element's position in the batch and whatever the other lanes hold.
 //!
 //! [`available`] says whether the batched code may run: an x86-64 CPU with AVX2 and FMA (checked once at run
 //! time), unless `ANCF_SCALAR_KERNELS=1` is set or [`force_scalar`] was called, which route every element
-//! through the scalar kernels (the same results, bit for bit).
+//! through the scalar kernels (which form no fused multiply–add).
 
 use std::sync::atomic::{AtomicU8, Ordering};
 
@@ -95,6 +97,34 @@ mod x86 {
             X4::load(&a.map(f))
         }
 
+        /// `a · b + c`, rounded once (`vfmadd`). Either operand may be an `f64` (broadcast), as with the operators.
+        #[inline(always)]
+        pub fn mul_add(a: impl Into<X4>, b: impl Into<X4>, c: impl Into<X4>) -> X4 {
+            // SAFETY: only reached from AVX2 + FMA code.
+            unsafe { X4(_mm256_fmadd_pd(a.into().0, b.into().0, c.into().0)) }
+        }
+
+        /// `a · b − c`, rounded once (`vfmsub`).
+        #[inline(always)]
+        pub fn mul_sub(a: impl Into<X4>, b: impl Into<X4>, c: impl Into<X4>) -> X4 {
+            // SAFETY: only reached from AVX2 + FMA code.
+            unsafe { X4(_mm256_fmsub_pd(a.into().0, b.into().0, c.into().0)) }
+        }
+
+        /// `c − a · b`, rounded once (`vfnmadd`).
+        #[inline(always)]
+        pub fn neg_mul_add(a: impl Into<X4>, b: impl Into<X4>, c: impl Into<X4>) -> X4 {
+            // SAFETY: only reached from AVX2 + FMA code.
+            unsafe { X4(_mm256_fnmadd_pd(a.into().0, b.into().0, c.into().0)) }
+        }
+
+        /// `−a · b − c`, rounded once (`vfnmsub`).
+        #[inline(always)]
+        pub fn neg_mul_sub(a: impl Into<X4>, b: impl Into<X4>, c: impl Into<X4>) -> X4 {
+            // SAFETY: only reached from AVX2 + FMA code.
+            unsafe { X4(_mm256_fnmsub_pd(a.into().0, b.into().0, c.into().0)) }
+        }
+
         /// Square root (correctly rounded, as `f64::sqrt`).
         #[inline(always)]
         pub fn sqrt(self) -> X4 {
@@ -124,6 +154,14 @@ mod x86 {
         #[inline(always)]
         pub fn exp(self) -> X4 {
             self.map(f64::exp)
+        }
+    }
+
+    impl From<f64> for X4 {
+        /// All lanes `v` (a literal operand of a fused multiply–add).
+        #[inline(always)]
+        fn from(v: f64) -> X4 {
+            X4::splat(v)
         }
     }
 

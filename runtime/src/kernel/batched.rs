@@ -5,9 +5,11 @@
 //! groups consecutive elements that share a batched kernel into batches of [`LANES`], transposes their
 //! coordinates and parameters into lanes (`e[i][lane]`), calls the batched kernel, and writes each lane's force
 //! and mirrored Jacobian back into its slot. A last batch of fewer elements is padded with copies of its last
-//! element, whose lanes are discarded. Each lane computes exactly what the scalar kernel computes, so the
-//! results are bit-identical to the scalar path's, independent of an element's position in a batch, of the
-//! CPU, and of `ANCF_SCALAR_KERNELS=1` (which turns batching off; see [`ancf_kernels::lanes`]).
+//! element, whose lanes are discarded. Each lane computes what the scalar kernel computes, with its products
+//! fused into the sums that take them (`vfmadd`, rounded once), so the results equal the scalar path's to
+//! rounding (1e-12 relative, checked below and in tests/batched.rs) and are bit-identical from run to run,
+//! independent of an element's position in a batch and of the other lanes. `ANCF_SCALAR_KERNELS=1` turns
+//! batching off (every element on the scalar kernel; see [`ancf_kernels::lanes`]).
 
 use std::sync::Arc;
 
@@ -145,10 +147,12 @@ mod tests {
     }
 
     /// For every catalogued kernel with a batched form and element counts 1..=9 (every remainder of 4): the
-    /// batched path equals the scalar kernel bit for bit (the lanes perform the scalar operations), with the
-    /// batched path on and forced off, and the generic kernel to 1e-12 relative to each result's largest entry.
+    /// batched path equals the scalar kernel and the generic kernel to 1e-12 relative to each result's largest
+    /// entry (the lanes fuse multiply–adds the scalar code rounds twice); each element's batched result is the
+    /// same bit for bit whatever the count, i.e. its position in a batch and its padding (lanes do not
+    /// interact), and on a second run; forced off, the path is the scalar kernel bit for bit.
     #[test]
-    fn batched_equals_scalar_bitwise_and_generic_to_1e_12() {
+    fn batched_equals_scalar_and_generic_to_1e_12_and_is_deterministic() {
         let batched: Vec<&'static GeneratedEntry> =
             CATALOGUE.iter().filter(|entry| entry.force_jacobian_x4.is_some()).collect();
         if cfg!(target_arch = "x86_64") && available() {
@@ -175,11 +179,16 @@ mod tests {
                     &mut k_scalar[i * n * n..(i + 1) * n * n],
                 );
             }
+            let (f_all, k_all) = through_slots(&kernel, &all);
+            let (f_again, k_again) = through_slots(&kernel, &all);
+            assert!(f_again == f_all && k_again == k_all, "{}: a second batched run differs", entry.name);
+            // Shifted by one element, every element sits in another lane and batch.
+            let (f_shift, k_shift) = through_slots(&kernel, &all[1..]);
+            assert!(f_shift == f_all[n..] && k_shift == k_all[n * n..], "{}: lane position matters", entry.name);
             for count in 1..=all.len() {
-                let cases = &all[..count];
-                let (f, k) = through_slots(&kernel, cases);
-                assert!(f == f_scalar[..count * n], "{}: batched force of {count} elements", entry.name);
-                assert!(k == k_scalar[..count * n * n], "{}: batched Jacobian of {count} elements", entry.name);
+                let (f, k) = through_slots(&kernel, &all[..count]);
+                assert!(f == f_all[..count * n], "{}: batched force of {count} elements", entry.name);
+                assert!(k == k_all[..count * n * n], "{}: batched Jacobian of {count} elements", entry.name);
             }
             force_scalar(true);
             let (f_off, k_off) = through_slots(&kernel, &all);
@@ -189,15 +198,29 @@ mod tests {
                 let mut fg = vec![0.0; n];
                 let mut kg = vec![0.0; n * n];
                 generic_kernel.force_jacobian(e, p, &mut fg, &mut kg);
-                let f_rel = max_rel(&f_scalar[i * n..(i + 1) * n], &fg);
-                let k_rel = max_rel(&k_scalar[i * n * n..(i + 1) * n * n], &kg);
-                assert!(f_rel < 1e-12 && k_rel < 1e-12, "{}: element {i} vs generic: {f_rel:e}, {k_rel:e}", entry.name);
+                let (f, k) = (i * n..(i + 1) * n, i * n * n..(i + 1) * n * n);
+                for (what, a, b) in [
+                    ("batched force vs scalar", &f_all[f.clone()], &f_scalar[f.clone()]),
+                    ("batched Jacobian vs scalar", &k_all[k.clone()], &k_scalar[k.clone()]),
+                    ("batched force vs generic", &f_all[f.clone()], &fg[..]),
+                    ("batched Jacobian vs generic", &k_all[k.clone()], &kg[..]),
+                    ("scalar force vs generic", &f_scalar[f.clone()], &fg[..]),
+                    ("scalar Jacobian vs generic", &k_scalar[k.clone()], &kg[..]),
+                ] {
+                    let rel = max_rel(a, b);
+                    assert!(rel < 1e-12, "{}: element {i}, {what}: {rel:e}", entry.name);
+                }
+            }
+            // The lanes do fuse: were they the scalar operations, batched and scalar would agree bit for bit on
+            // every element (as they did before fused multiply–adds).
+            if available() {
+                assert!(f_all != f_scalar || k_all != k_scalar, "{}: no fused rounding anywhere", entry.name);
             }
         }
     }
 
-    /// Mixed runs: kernels without a batched form interleaved with batched ones give each slot its own scalar
-    /// results (the grouping never batches different kernels together).
+    /// Mixed runs: kernels without a batched form interleaved with batched ones give each slot the results it has
+    /// alone, bit for bit (the grouping never batches different kernels together).
     #[test]
     fn mixed_kernels_keep_their_own_results() {
         let Some(batched) = CATALOGUE.iter().find(|entry| entry.force_jacobian_x4.is_some()) else { return };
@@ -211,9 +234,15 @@ mod tests {
         let mut k = vec![0.0; all.len() * n * n];
         force_jacobian_slots(all.len(), |s| (which(s), &all[s].1[..]), &e, &mut f, &mut k, n, n * n);
         for (s, (e, p)) in all.iter().enumerate() {
-            let mut fs = vec![0.0; n];
-            let mut ks = vec![0.0; n * n];
-            which(s).force_jacobian(e, p, &mut fs, &mut ks);
+            // The element alone: its own batch (padded) for the batched kernel, the scalar call for the other.
+            let (fs, ks) = if s % 3 == 1 {
+                let mut fs = vec![0.0; n];
+                let mut ks = vec![0.0; n * n];
+                other.force_jacobian(e, p, &mut fs, &mut ks);
+                (fs, ks)
+            } else {
+                through_slots(&kernel, &all[s..=s])
+            };
             assert!(f[s * n..(s + 1) * n] == fs[..] && k[s * n * n..(s + 1) * n * n] == ks[..], "slot {s}");
         }
     }
