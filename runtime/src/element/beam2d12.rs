@@ -124,6 +124,10 @@ impl Element for Beam2d12 {
     const LAYER_MAJOR_SUPPORTS: bool = true;
     type Options = Beam2dOptions;
 
+    fn options(integration: Integration) -> Beam2dOptions {
+        Beam2dOptions { integration }
+    }
+
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam2d12 { length: length / cells[0] as f64, width }
     }

@@ -104,6 +104,10 @@ impl Element for Beam2d3q {
     const LAYER_MAJOR_SUPPORTS: bool = true;
     type Options = super::Beam2dOptions;
 
+    fn options(integration: Integration) -> Self::Options {
+        Beam2d12::options(integration)
+    }
+
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam2d3q { length: length / cells[0] as f64, width }
     }

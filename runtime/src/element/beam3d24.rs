@@ -196,7 +196,18 @@ impl Element for Beam3d24 {
     const KIND: ElementKind = ElementKind::Beam3D24;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
+    const SECTION_MOMENTS: bool = true;
     type Options = Beam3dOptions;
+
+    /// The integration with the Poisson coupling sampled on the neutral axis.
+    fn options(integration: Integration) -> Beam3dOptions {
+        Beam3dOptions { integration, poisson_sampling: PoissonSampling::NeutralAxis }
+    }
+
+    /// Isotropic: [`cowper`]; an orthotropic ply: 5/6 (the ν = 0 value of Cowper's rectangle formula).
+    fn shear_correction(poisson_ratio: Option<f64>) -> f64 {
+        poisson_ratio.map_or(5.0 / 6.0, cowper)
+    }
 
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam3d24 { length: length / cells[0].max(1) as f64, width }

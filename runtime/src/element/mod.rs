@@ -19,6 +19,7 @@ pub mod beam2d12;
 pub mod beam2d3q;
 pub mod beam3d24;
 pub mod plate48;
+pub mod registry;
 
 use std::fmt::Debug;
 
@@ -29,6 +30,7 @@ pub use beam2d3q::Beam2d3q;
 pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
+pub use registry::{BodyKind, ElementFacts, ElementFn};
 
 /// Which quantity of the field r is evaluated at a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -91,8 +93,25 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// `true` holds layer by layer (every derivative of layer 0, then layer 1, …), `false` derivative by
     /// derivative. Kept per element because elimination pivots depend on row order.
     const LAYER_MAJOR_SUPPORTS: bool = false;
+    /// Whether [`moment_force`](Self::moment_force) and [`rotation`](Self::rotation) are defined: a problem may
+    /// then load the body with moments and probe cross-section rotations.
+    const SECTION_MOMENTS: bool = false;
     /// Element-specific choices of the kernel (integration variants).
     type Options: Clone + Copy + Debug + Default + PartialEq;
+
+    /// The options of a problem's `integration` (elements with integration variants map it; the default is
+    /// [`Default`]).
+    fn options(integration: Integration) -> Self::Options {
+        let _ = integration;
+        Self::Options::default()
+    }
+
+    /// Shear correction factor κ of an SVK layer ([`Layer::shear_correction`]): isotropic with Poisson's ratio
+    /// `Some(ν)`, an orthotropic ply with `None`. 1 (none) unless the element's section needs one.
+    fn shear_correction(poisson_ratio: Option<f64>) -> f64 {
+        let _ = poisson_ratio;
+        1.0
+    }
 
     /// The element of a body `length` × `width` meshed into `cells` (beams: `[n, 1]`).
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self;

@@ -176,6 +176,16 @@ impl Element for Plate48 {
     const SURFACE_DIMS: usize = 2;
     type Options = PlateIntegration;
 
+    fn options(integration: Integration) -> PlateIntegration {
+        match integration {
+            Integration::Full => PlateIntegration::Full,
+            Integration::PoissonSplit => PlateIntegration::PoissonSplit,
+            Integration::Reduced => PlateIntegration::Reduced,
+            Integration::Sri => PlateIntegration::Sri,
+            Integration::Fbar => PlateIntegration::Fbar,
+        }
+    }
+
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Plate48 { a: length / cells[0] as f64, b: width / cells[1] as f64 }
     }

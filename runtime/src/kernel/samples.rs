@@ -47,11 +47,8 @@ pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(V
 /// c = 0.8 (a smooth non-affine map, applied to the positions and, through its Jacobian, to the gradients), so
 /// J0 varies over the element and is neither orthonormal nor constant.
 pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
-    let (d, per_node) = match element {
-        ElementKind::Beam2D12 => (2, 3),
-        ElementKind::Beam2D3Q => (2, 2),
-        ElementKind::Beam3D24 | ElementKind::Plate48 => (3, 4),
-    };
+    let d = element.dim();
+    let per_node = crate::element::BodyKind::of_element(element).map_or(d + 1, |k| k.facts().node_vectors);
     let c = 0.8;
     let mut out = e0.to_vec();
     for node in out.chunks_mut(d * per_node) {

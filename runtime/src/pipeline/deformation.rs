@@ -21,12 +21,13 @@ pub const RESIDUAL_NOTICE: f64 = 1e-5;
 
 /// "layer 0, element 3 at (ξ, y) = (0.5, 0.01)".
 fn place(p: &PointPlace, kind: BodyKind) -> String {
-    let names = match kind {
-        BodyKind::Beam2d | BodyKind::Beam2d3q => "(ξ, y)",
-        BodyKind::Beam3d => "(ξ, y, z)",
-        BodyKind::Plate => "(ξ, η, z)",
+    let facts = kind.facts();
+    let names = match (facts.dim, facts.surface_dims) {
+        (2, _) => "(ξ, y)",
+        (_, 2) => "(ξ, η, z)",
+        _ => "(ξ, y, z)",
     };
-    let n = kind.dimension();
+    let n = facts.dim;
     let values: Vec<String> = p.point[..n].iter().map(|v| format!("{v:.4}")).collect();
     format!("layer {}, {} at {names} = ({})", p.layer, p.element, values.join(", "))
 }

@@ -8,10 +8,9 @@ use std::time::Instant;
 use super::{BuiltModel, ProbeEvaluator, SolvedState, redundant_notice, results};
 use crate::constraints::{DEFAULT_TOLERANCE, eliminate, free_rigid_modes};
 use crate::error::{Error, Result, value_error};
-use crate::kernel::KernelOrigin;
 use crate::model::{ReducedModel, reduced_mass};
 use crate::problem::{Integrator, Load, Problem, TimeFunction};
-use crate::report::{ConstraintCounts, DynamicResult, KernelUsed, ProbeHistory, Report};
+use crate::report::{DynamicResult, ProbeHistory, Report};
 use crate::solver::dynamic::{
     AlphaCoefficients, DynamicObserver, DynamicOptions, DynamicState, DynamicSystem, EnergyMeter, EnergySample,
     StrainEnergyRule, critical_time_step, integrate_central_difference, integrate_generalized_alpha,
@@ -255,33 +254,16 @@ pub(super) fn solve(
     let notices: Vec<String> = notices.into_iter().chain(problem.notices()).chain(diagnostics.notices()).collect();
     let timing = SolveTiming { threads: reduced.threads(), ..stats.timing };
     let report = Report {
-        scene: file.to_string(),
-        analysis: problem.analysis.kind.name().to_string(),
-        element: problem.body.kind.name().to_string(),
-        elements: columns,
-        layers: problem.body.layup.len(),
-        raw_coordinates: model.n_coords,
-        constraints: ConstraintCounts { rows: reduction.rows(), redundant: reduction.redundant() },
-        dofs: reduction.n_reduced(),
-        kernel: match kernel {
-            KernelOrigin::Generated => KernelUsed::Generated,
-            KernelOrigin::Generic => KernelUsed::Generic,
-        },
-        kernel_name,
-        load_steps: 0,
         cuts: stats.cuts,
         newton_iterations: stats.newton_iterations,
-        converged: true,
         wall_time_s: start.elapsed().as_secs_f64(),
         timing,
         probes: probe_results,
-        reactions: Vec::new(),
-        applied_load: vec![0.0; problem.body.dimension()],
         tolerance: options.tolerance,
         notices,
-        modal: None,
         diagnostics,
         dynamic: Some(dynamic),
+        ..super::report_header(problem, file, &model, &reduction, columns, kernel, kernel_name)
     };
     let state = SolvedState {
         coordinates: e,

@@ -2,11 +2,10 @@
 //! is built as for a run (layout, options and reference line decide the key), with the generic kernel so that
 //! nothing is selected or refused, and the key looked up in the generated catalogue.
 
-use super::{beam2d, beam3d, plate};
-use crate::element::{Beam2d3q, Beam2d12};
+use super::build_model;
 use crate::error::Result;
 use crate::kernel::{KernelChoice, KernelKey, generated};
-use crate::problem::{BodyKind, Problem};
+use crate::problem::Problem;
 
 /// A kernel combination a problem needs.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -26,13 +25,7 @@ pub fn kernels_needed(problem: &Problem, source: &str) -> Result<Vec<KernelNeed>
     problem.validate_in(source)?;
     let mut generic = problem.clone();
     generic.body.kernel = KernelChoice::Generic;
-    let built = match problem.body.kind {
-        BodyKind::Beam2d => beam2d::build::<Beam2d12>(&generic, source)?,
-        BodyKind::Beam2d3q => beam2d::build::<Beam2d3q>(&generic, source)?,
-        BodyKind::Beam3d => beam3d::build(&generic, source)?,
-        BodyKind::Plate => plate::build(&generic, source)?,
-    };
-    let key = built.key;
+    let key = build_model(&generic, source)?.key;
     Ok(vec![KernelNeed {
         key,
         generated: generated::find(&key).is_some(),

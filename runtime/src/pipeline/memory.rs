@@ -24,7 +24,7 @@
 
 use crate::error::Result;
 use crate::model::{Connection, Continuity};
-use crate::problem::{BodyKind, Elements, LayerElements, Problem};
+use crate::problem::{Elements, LayerElements, Problem};
 
 use super::value_error;
 
@@ -70,23 +70,21 @@ pub fn estimate(problem: &Problem, layers: usize) -> ModelSize {
         Elements::Count(n) => (n as f64, 1.0),
         Elements::Grid([nx, ny]) => (nx as f64, ny as f64),
     };
-    let plate = body.kind == BodyKind::Plate;
-    // dim, vectors per node, nodes per element, nodes coupled to a node
-    let (dim, corners, neighbours) = match body.kind {
-        BodyKind::Beam2d => (2.0, 2.0, 3.0),
-        // Counted as Beam2D12 (6(N + 1) coordinates per layer); Beam2D3Q has 2N + 1 nodes of 2 vectors, 8N + 4:
-        // up to 4/3 of the estimate (not yet counted exactly).
-        BodyKind::Beam2d3q => (2.0, 2.0, 3.0),
-        BodyKind::Beam3d => (3.0, 2.0, 3.0),
-        BodyKind::Plate => (3.0, 4.0, 9.0),
-    };
+    let facts = body.kind.facts();
+    let plate = facts.surface_dims == 2;
+    // dim, nodes per element (the cell's corners), nodes coupled to a node. Every node is counted with r and one
+    // gradient per axis at the cell corners: a beam with nodes inside its elements is counted as a two-node
+    // beam (Beam2D3Q has 2N + 1 nodes of 2 vectors, 8N + 4 coordinates against 6(N + 1): up to 4/3 of the
+    // estimate, not yet counted exactly).
+    let s = facts.surface_dims as i32;
+    let (dim, corners, neighbours) = (facts.dim as f64, 2f64.powi(s), 3f64.powi(s));
     let block = dim * (dim + 1.0); // r and one gradient per axis
     let (cells, gx, gy) = if plate { (nx * ny, nx + 1.0, ny + 1.0) } else { (nx, nx + 1.0, 1.0) };
     let nodes = gx * gy;
     let single = layers <= 1;
     let c0 = body.continuity == Continuity::C0 && !single;
     let type1 = body.connection == Connection::Type1;
-    let separate = !type1 || body.layer_elements == LayerElements::Separate || (c0 && body.kind != BodyKind::Beam2d);
+    let separate = !type1 || body.layer_elements == LayerElements::Separate || (c0 && !facts.c0_columns);
     let per_node = if c0 { block + dim * (l - 1.0) } else { block };
     let per_element = block * corners;
     // instances, coordinates per instance, layers per kernel, raw coordinates
@@ -154,6 +152,7 @@ pub fn bytes(b: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::problem::BodyKind;
     use crate::problem::{Body, Layer, Layup, Material};
 
     fn problem(kind: BodyKind, elements: Elements, layers: usize, continuity: Continuity) -> Problem {

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::kernel::generic::general::gram_schmidt_upper;
 use crate::material::{Plane, ply_axes};
 use crate::model::{Model, raw_internal_force};
-use crate::problem::{self, BodyKind, ProbeQuantity, Problem, Support};
+use crate::problem::{self, ProbeQuantity, Problem, Support};
 use crate::report::{ProbeResult, ReactionResult, SupportAt};
 use crate::solver::{constraint_multipliers, resultant};
 
@@ -76,7 +76,7 @@ pub(crate) fn probe_results(
     let wants = |i: usize, q: ProbeQuantity| problem.probes.get(i).is_some_and(|p| p.wants(q));
     let any = (0..probes.len()).any(|i| wants(i, ProbeQuantity::Strain) || wants(i, ProbeQuantity::Stress));
     let laws = if any { probe_laws(problem, file)? } else { Vec::new() };
-    let normal = if problem.body.kind == BodyKind::Plate { 2 } else { 1 };
+    let normal = problem.body.kind.facts().normal_axis;
     let thicknesses: Vec<f64> = problem.body.layup.layers.iter().map(|l| l.thickness).collect();
     Ok(probes
         .iter()
@@ -156,7 +156,7 @@ const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.
 /// material's `plane`.
 pub(crate) fn probe_laws(problem: &Problem, file: &str) -> Result<Vec<ProbeLaw>> {
     let planar = problem.body.kind.dimension() == 2;
-    let normal = if problem.body.kind == BodyKind::Plate { 2 } else { 1 };
+    let normal = problem.body.kind.facts().normal_axis;
     Ok(scene_layers(problem, file, normal)?
         .into_iter()
         .zip(&problem.body.layup.layers)

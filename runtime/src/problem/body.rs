@@ -1,53 +1,7 @@
 //! `[body]`: one laminated body meshed along x (and y for plates), with its element choices.
 
 use super::{Connection, Continuity, Integration, KernelChoice, Layup, SupportLayers};
-
-/// `body.element`: the element family the body is meshed with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BodyKind {
-    /// Planar fully parameterized beam (Beam2D12, 12 coordinates); layers stack along y, points are [x, y].
-    Beam2d,
-    /// Planar three-node beam with quadratic interpolation (Beam2D3Q, Nachbagauer et al. 2011, 12 coordinates
-    /// per element over 2N + 1 nodes): converges far faster in bending than Beam2D12; points are [x, y].
-    Beam2d3q,
-    /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001, 24 coordinates); layers stack along y,
-    /// the width runs along z, points are [x, y, z].
-    Beam3d,
-    /// Fully parameterized plate (Mikkola & Shabana 2003, 48 coordinates); layers stack along z, points are
-    /// [x, y, z] on [0, L] × [0, W].
-    Plate,
-}
-
-impl BodyKind {
-    /// The name used in scene files (`"beam2d"`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            BodyKind::Beam2d => "beam2d",
-            BodyKind::Beam2d3q => "beam2d3q",
-            BodyKind::Beam3d => "beam3d",
-            BodyKind::Plate => "plate",
-        }
-    }
-
-    /// Components of points and vectors (2 for beam2d, 3 otherwise).
-    pub fn dimension(self) -> usize {
-        match self {
-            BodyKind::Beam2d | BodyKind::Beam2d3q => 2,
-            BodyKind::Beam3d | BodyKind::Plate => 3,
-        }
-    }
-
-    /// The integration a body of this kind with St. Venant–Kirchhoff layers (isotropic or orthotropic) uses
-    /// when none is given: the Poisson-locking remedy [`Integration::PoissonSplit`] for every element (beam2d:
-    /// bending with E in plane stress and E/(1 − ν²) in plane strain, where `full` is too stiff by 1/(1 − ν²)
-    /// and more). Hook for other laws: a layup whose law needs its own scheme (the hyperelastic laws: plane
-    /// strain and their volumetric point sets) picks it in [`Body::integration_kind`], not here.
-    pub fn default_integration(self) -> Integration {
-        match self {
-            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
-        }
-    }
-}
+pub use crate::element::BodyKind;
 
 /// `body.elements`: an element count along x (beams), or `[nx, ny]` (plates).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -206,11 +206,11 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
     positive(file, "body.length", b.length)?;
     positive(file, "body.width", b.width)?;
     match b.elements {
-        Elements::Grid([nx, ny]) if b.kind == BodyKind::Plate => {
+        Elements::Grid([nx, ny]) if b.kind.facts().surface_dims == 2 => {
             count_in(file, "body.elements[0]", nx, 1, MAX_COUNT)?;
             count_in(file, "body.elements[1]", ny, 1, MAX_COUNT)?;
         }
-        Elements::Count(_) if b.kind == BodyKind::Plate => {
+        Elements::Count(_) if b.kind.facts().surface_dims == 2 => {
             return Err(value_error(file, "body.elements", "a plate takes a grid [nx, ny] (elements along x and y)"));
         }
         Elements::Count(n) => count_in(file, "body.elements", n, 1, MAX_COUNT)?,
@@ -235,15 +235,16 @@ fn body(b: &Body, file: &str) -> Result<(), Error> {
     }
     if b.layer_elements == LayerElements::Combined
         && b.continuity == Continuity::C0
-        && b.kind != BodyKind::Beam2d
+        && !b.kind.facts().c0_columns
         && b.layup.len() > 1
     {
         return Err(value_error(
             file,
             "body.layer_elements",
             format!(
-                "\"combined\" with continuity \"C0\" is the C0 column kernel, which exists for beam2d only; a {} C0 \
+                "\"combined\" with continuity \"C0\" is the C0 column kernel, which exists for {} only; a {} C0 \
                  laminate uses \"separate\" (or \"auto\") layer elements",
+                BodyKind::names_with(|f| f.c0_columns),
                 b.kind.name()
             ),
         ));
@@ -472,7 +473,7 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             "is for point supports (at = a material point); a boundary support holds its kind's coordinates",
         ));
     }
-    if matches!(at, Boundary::YStart | Boundary::YEnd) && body.kind != BodyKind::Plate {
+    if matches!(at, Boundary::YStart | Boundary::YEnd) && body.kind.facts().surface_dims != 2 {
         return Err(value_error(
             file,
             &format!("{key}.at"),
@@ -483,7 +484,7 @@ fn support(s: &Support, key: &str, body: &Body, file: &str) -> Result<(), Error>
             ),
         ));
     }
-    if s.kind == SupportKind::SimplySupported && body.kind != BodyKind::Plate {
+    if s.kind == SupportKind::SimplySupported && body.kind.facts().surface_dims != 2 {
         return Err(not_available(
             file,
             &format!("{key}.kind"),
@@ -543,7 +544,7 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
             names(dim, "(gx, gy)", "(gx, gy, gz)"),
             element,
         ),
-        Load::Moment { at, moment } if body.kind == BodyKind::Beam3d => {
+        Load::Moment { at, moment } if body.kind.facts().section_moments => {
             if !matches!(at, Boundary::XStart | Boundary::XEnd) {
                 return Err(value_error(
                     file,
@@ -551,13 +552,13 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
                     format!("{}: a beam moment acts at \"x=0\" or \"x=L\"", quoted(&at.to_string())),
                 ));
             }
-            finite_vector(file, &format!("{key}.moment"), moment, 3, "(mx, my, mz)", "beam3d")
+            finite_vector(file, &format!("{key}.moment"), moment, 3, "(mx, my, mz)", element)
         }
         Load::Moment { .. } => Err(not_available(
             file,
             &format!("{key}.kind"),
             &format!("load \"moment\" for {element}"),
-            "\"point\", \"gravity\" (moments: beam3d)",
+            &format!("\"point\", \"gravity\" (moments: {})", BodyKind::names_with(|f| f.section_moments)),
         )),
     }
 }
@@ -580,11 +581,15 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
         inside(&p.at, &format!("{key}.at"), &format!("probe {}", quoted(&p.name)), body, file)?;
         for (j, q) in p.quantities.iter().enumerate() {
-            if *q == super::ProbeQuantity::Rotation && body.kind != BodyKind::Beam3d {
+            if *q == super::ProbeQuantity::Rotation && !body.kind.facts().section_moments {
                 return Err(value_error(
                     file,
                     &format!("{key}.quantities[{j}]"),
-                    format!("\"rotation\" is a beam3d probe quantity, not one of {}", body.kind.name()),
+                    format!(
+                        "\"rotation\" is a {} probe quantity, not one of {}",
+                        BodyKind::names_with(|f| f.section_moments),
+                        body.kind.name()
+                    ),
                 ));
             }
         }
@@ -592,15 +597,17 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
     Ok(())
 }
 
-/// A material point must lie inside the body (with [`INSIDE_TOLERANCE`] relative slack): beam2d 0 ≤ x ≤ L,
-/// −H/2 ≤ y ≤ H/2; beam3d also −W/2 ≤ z ≤ W/2; plate 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2.
+/// A material point must lie inside the body (with [`INSIDE_TOLERANCE`] relative slack): a planar beam
+/// 0 ≤ x ≤ L, −H/2 ≤ y ≤ H/2; a spatial beam also −W/2 ≤ z ≤ W/2; a plate (two surface directions)
+/// 0 ≤ x ≤ L, 0 ≤ y ≤ W, −H/2 ≤ z ≤ H/2.
 fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<(), Error> {
     let (l, w, h) = (body.length, body.width, body.total_thickness());
     let (ln, wn, lo, hi) = (num(l), num(w), num(-0.5 * h), num(0.5 * h));
     let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
     let tol = INSIDE_TOLERANCE;
-    let (ok, spans) = match body.kind {
-        BodyKind::Beam2d | BodyKind::Beam2d3q => {
+    let facts = body.kind.facts();
+    let (ok, spans) = match (facts.dim, facts.surface_dims) {
+        (2, _) => {
             let (x, y) = (c(0), c(1));
             let (sx, sy) = (tol * l, tol * h);
             (
@@ -608,7 +615,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                 format!("the body, which spans 0 ≤ x ≤ {ln} and {lo} ≤ y ≤ {hi} (y = 0 is the mid-surface)"),
             )
         }
-        BodyKind::Plate => {
+        (_, 2) => {
             let (x, y, z) = (c(0), c(1), c(2));
             (
                 x >= -tol * l
@@ -621,7 +628,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                 ),
             )
         }
-        BodyKind::Beam3d => {
+        _ => {
             let (x, y, z) = (c(0), c(1), c(2));
             (
                 x >= -tol * l

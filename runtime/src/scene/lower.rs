@@ -20,7 +20,7 @@ use crate::problem::{
 /// Lowers and validates `scene`; `file` names it in errors (every error is [`Error::SceneValue`] with the key).
 pub fn lower(scene: &Scene, file: &str) -> Result<Problem, Error> {
     let analysis = analysis(&scene.analysis, file)?;
-    let kind = body_kind(scene.body.element);
+    let kind = scene.body.element;
     let mut materials = BTreeMap::new();
     for (name, m) in &scene.materials {
         materials.insert(name.as_str(), material(name, m, file)?);
@@ -189,15 +189,6 @@ fn dynamic_inputs(
         functions.insert(i, function);
     }
     Ok((initial, functions))
-}
-
-fn body_kind(element: schema::ElementType) -> BodyKind {
-    match element {
-        schema::ElementType::Beam2d => BodyKind::Beam2d,
-        schema::ElementType::Beam2d3q => BodyKind::Beam2d3q,
-        schema::ElementType::Beam3d => BodyKind::Beam3d,
-        schema::ElementType::Plate => BodyKind::Plate,
-    }
 }
 
 fn body(b: &schema::Body, kind: BodyKind, materials: &BTreeMap<&str, Material>, file: &str) -> Result<Body, Error> {
@@ -407,7 +398,7 @@ fn support(s: &schema::Support, key: &str, body: &schema::Body, file: &str) -> R
         ),
     };
     let kind = s.kind;
-    let dim = body_kind(body.element).dimension();
+    let dim = body.element.dimension();
     let components = match &s.components {
         None => None,
         Some(names) => Some(

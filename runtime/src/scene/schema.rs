@@ -12,6 +12,7 @@ use serde::de::{self, Deserializer, Visitor};
 use serde::{Deserialize, Serialize};
 
 use super::values::{Constants, Elements, LoadAt};
+use crate::element::BodyKind;
 use crate::material::Plane as MaterialPlane;
 
 /// `Deserialize` for a scene name (`kind = "static"`): the name (or an alias) as written, else an error listing
@@ -40,6 +41,31 @@ macro_rules! scene_names {
             }
         }
     };
+}
+
+/// `body.element` reads the element registry's names ([`BodyKind::from_name`]), the way [`scene_names`] reads
+/// a fixed list.
+impl<'de> Deserialize<'de> for BodyKind {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = BodyKind;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                let names: Vec<String> = BodyKind::NAMES.iter().map(|n| format!("{n:?}")).collect();
+                write!(f, "one of {}", names.join(", "))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<BodyKind, E> {
+                BodyKind::from_name(v).ok_or_else(|| E::unknown_variant(v, BodyKind::NAMES))
+            }
+        }
+        d.deserialize_str(V)
+    }
+}
+
+impl Serialize for BodyKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
 }
 
 /// A whole scene file.
@@ -191,8 +217,9 @@ impl AnalysisKind {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
-    /// `element`: beam2d | beam2d3q | beam3d | plate.
-    pub element: ElementType,
+    /// `element`: one of [`BodyKind::NAMES`] (beam2d | beam2d3q | beam3d | plate), the element registry's
+    /// names.
+    pub element: BodyKind,
     /// `length`: size along x, m (> 0); for a curved beam (`radius`) the arc length of its reference line.
     pub length: f64,
     /// `radius`: m (> 0, larger than half the laminate thickness); absent = straight. beam2d and beam3d: the
@@ -238,32 +265,6 @@ pub struct Body {
     /// `[[body.layers]]`, bottom (lowest y) to top; y = 0 is the laminate's mid-surface. At least one.
     #[serde(default)]
     pub layers: Vec<Layer>,
-}
-
-/// `body.element`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ElementType {
-    /// Planar fully parameterized beam, 12 coordinates.
-    Beam2d,
-    /// Planar three-node beam with quadratic interpolation (Beam2D3Q), 12 coordinates.
-    Beam2d3q,
-    /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001), 24 coordinates; layers stack along y.
-    Beam3d,
-    /// Fully parameterized plate (Mikkola & Shabana 2003), 48 coordinates; layers stack along z.
-    Plate,
-}
-
-impl ElementType {
-    /// The name used in scene files (`"beam2d"`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            ElementType::Beam2d => "beam2d",
-            ElementType::Beam2d3q => "beam2d3q",
-            ElementType::Beam3d => "beam3d",
-            ElementType::Plate => "plate",
-        }
-    }
 }
 
 /// `body.integration`.
@@ -560,7 +561,6 @@ pub struct Probe {
 }
 
 scene_names!(AnalysisKind { "static" => Static, "modal" => Modal, "dynamic" => Dynamic });
-scene_names!(ElementType { "beam2d" => Beam2d, "beam2d3q" => Beam2d3q, "beam3d" => Beam3d, "plate" => Plate });
 scene_names!(IntegrationKind { "full" => Full, "reduced" => Reduced, "sri" => Sri, "fbar" => Fbar, "poisson_split" => PoissonSplit });
 scene_names!(KernelChoice { "auto" => Auto, "generated" => Generated, "generic" => Generic });
 scene_names!(Connection { "type1" => Type1, "type2" => Type2 });

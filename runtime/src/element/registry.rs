@@ -1,0 +1,144 @@
+//! The registry: the one list of the elements a problem can name. Each line gives a [`BodyKind`] variant, its
+//! scene name (`body.element`) and the [`Element`] type that implements it; the macro turns the list into the
+//! enum, its names and the one `match` from a kind to code generic over the element ([`BodyKind::dispatch`]).
+//! Everything the problem, its validation and the pipeline want to know about an element (dimension, surface
+//! directions, stacking axis, section moments, C0 columns) is asked of the element's trait implementation
+//! through [`BodyKind::facts`], never matched on a kind.
+
+use super::{Beam2d3q, Beam2d12, Beam3d24, Element, Plate48};
+use crate::kernel::{ElementKind, Integration};
+
+/// Code generic over the element type, run for the element a [`BodyKind`] names ([`BodyKind::dispatch`]).
+pub trait ElementFn {
+    /// What the code returns.
+    type Output;
+    /// Run the code for element `E`.
+    fn call<E: Element>(self) -> Self::Output;
+}
+
+/// Defines [`BodyKind`] from the registry's list: the enum, `ALL`, `NAMES`, `name` and `dispatch`.
+macro_rules! registry {
+    ($($(#[$doc:meta])* $variant:ident => $name:literal, $element:ty;)+) => {
+        /// `body.element`: the element family the body is meshed with (scene names in [`BodyKind::NAMES`]).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum BodyKind {
+            $($(#[$doc])* $variant),+
+        }
+
+        impl BodyKind {
+            /// Every kind, in registry order.
+            pub const ALL: &'static [BodyKind] = &[$(BodyKind::$variant),+];
+            /// The scene names, in registry order.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+
+            /// The name used in scene files and reports (`"beam2d"`, …).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(BodyKind::$variant => $name),+
+                }
+            }
+
+            /// Run `f` for this kind's element type: the one place a kind becomes a type.
+            pub fn dispatch<F: ElementFn>(self, f: F) -> F::Output {
+                match self {
+                    $(BodyKind::$variant => f.call::<$element>()),+
+                }
+            }
+        }
+    };
+}
+
+registry! {
+    /// Planar fully parameterized beam (Beam2D12, 12 coordinates); layers stack along y, points are [x, y].
+    Beam2d => "beam2d", Beam2d12;
+    /// Planar three-node beam with quadratic interpolation (Beam2D3Q, Nachbagauer et al. 2011, 12 coordinates
+    /// per element over 2N + 1 nodes): converges far faster in bending than Beam2D12; points are [x, y].
+    Beam2d3q => "beam2d3q", Beam2d3q;
+    /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001, 24 coordinates); layers stack along y,
+    /// the width runs along z, points are [x, y, z].
+    Beam3d => "beam3d", Beam3d24;
+    /// Fully parameterized plate (Mikkola & Shabana 2003, 48 coordinates); layers stack along z, points are
+    /// [x, y, z] on [0, L] × [0, W].
+    Plate => "plate", Plate48;
+}
+
+/// What the problem, its validation and the pipeline ask of a body's element, read off its [`Element`]
+/// implementation ([`ElementFacts::of`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ElementFacts {
+    /// The kernel element kind.
+    pub kind: ElementKind,
+    /// Components of points and vectors (2: planar).
+    pub dim: usize,
+    /// Directions the body's cells span (1: a beam meshed along x; 2: a plate meshed along x and y, with edges
+    /// `y=0`, `y=W`, `simply_supported` supports and an `[nx, ny]` grid).
+    pub surface_dims: usize,
+    /// The stacking axis of layers in local points and in space (beams 1 = y, plates 2 = z).
+    pub normal_axis: usize,
+    /// Vectors per node (r and its gradients).
+    pub node_vectors: usize,
+    /// Whether the element defines a cross-section moment and rotation (moment loads, rotation probes).
+    pub section_moments: bool,
+    /// Whether connection-type-1, C0 column kernels exist for it.
+    pub c0_columns: bool,
+}
+
+impl ElementFacts {
+    /// The facts of element `E`.
+    pub fn of<E: Element>() -> Self {
+        ElementFacts {
+            kind: E::KIND,
+            dim: E::KIND.dim(),
+            surface_dims: E::SURFACE_DIMS,
+            normal_axis: E::NORMAL_AXIS,
+            node_vectors: E::sized(1.0, 1.0, [1, 1]).node_vectors().len(),
+            section_moments: E::SECTION_MOMENTS,
+            c0_columns: E::KIND.has_c0_columns(),
+        }
+    }
+}
+
+impl BodyKind {
+    /// The kind with scene name `name`.
+    pub fn from_name(name: &str) -> Option<BodyKind> {
+        BodyKind::ALL.iter().copied().find(|k| k.name() == name)
+    }
+
+    /// The registered kind whose element has kernel kind `kind`.
+    pub fn of_element(kind: ElementKind) -> Option<BodyKind> {
+        BodyKind::ALL.iter().copied().find(|k| k.facts().kind == kind)
+    }
+
+    /// The scene names of the kinds whose element has `fact`, joined by " / " (for messages: `"beam3d"`).
+    pub fn names_with(fact: impl Fn(&ElementFacts) -> bool) -> String {
+        let names: Vec<&str> = BodyKind::ALL.iter().filter(|k| fact(&k.facts())).map(|k| k.name()).collect();
+        names.join(" / ")
+    }
+
+    /// The facts of this kind's element.
+    pub fn facts(self) -> ElementFacts {
+        struct Facts;
+        impl ElementFn for Facts {
+            type Output = ElementFacts;
+            fn call<E: Element>(self) -> ElementFacts {
+                ElementFacts::of::<E>()
+            }
+        }
+        self.dispatch(Facts)
+    }
+
+    /// Components of points and vectors (2 for the planar beams, 3 otherwise).
+    pub fn dimension(self) -> usize {
+        self.facts().dim
+    }
+
+    /// The integration a body of this kind with St. Venant–Kirchhoff layers (isotropic or orthotropic) uses
+    /// when none is given: the Poisson-locking remedy [`Integration::PoissonSplit`] for every element (beam2d:
+    /// bending with E in plane stress and E/(1 − ν²) in plane strain, where `full` is too stiff by 1/(1 − ν²)
+    /// and more). Hook for other laws: a layup whose law needs its own scheme (the hyperelastic laws: plane
+    /// strain and their volumetric point sets) picks it in
+    /// [`Body::integration_kind`](crate::problem::Body::integration_kind), not here.
+    pub fn default_integration(self) -> Integration {
+        Integration::PoissonSplit
+    }
+}
