@@ -113,3 +113,24 @@ pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut Statio
     let inv_l = g.powi(l, -1);
     shape_gradients(g, xi, coords[0], inv_l, numbers).iter().map(|&(x, y)| vec![x, y]).collect()
 }
+
+/// The generator's Beam2D12 ([`super::Formulation`]).
+pub struct Beam2d12;
+
+impl super::Formulation for Beam2d12 {
+    fn shapes(&self) -> usize {
+        SHAPES
+    }
+
+    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
+        points(spec)
+    }
+
+    fn thickness(&self, g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+        thickness(g, spec, pt, layer_base)
+    }
+
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+        gradients(g, xi[0], coords, numbers)
+    }
+}

@@ -83,3 +83,24 @@ pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut Statio
     }
     out
 }
+
+/// The generator's Beam2D3Q ([`super::Formulation`]).
+pub struct Beam2d3q;
+
+impl super::Formulation for Beam2d3q {
+    fn shapes(&self) -> usize {
+        SHAPES
+    }
+
+    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
+        points(spec)
+    }
+
+    fn thickness(&self, g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+        super::beam2d12::thickness(g, spec, pt, layer_base)
+    }
+
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+        gradients(g, xi[0], coords, numbers)
+    }
+}

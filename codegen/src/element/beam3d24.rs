@@ -117,3 +117,28 @@ pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut Statio
         vec![z_l, zero, xi],
     ]
 }
+
+/// The generator's BE24 ([`super::Formulation`]).
+pub struct Beam3d24;
+
+impl super::Formulation for Beam3d24 {
+    fn shapes(&self) -> usize {
+        SHAPES
+    }
+
+    fn thickness_coords(&self) -> usize {
+        2
+    }
+
+    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
+        points(spec)
+    }
+
+    fn thickness(&self, g: &mut Graph, _spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+        thickness(g, pt, layer_base)
+    }
+
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+        gradients(g, xi[0], coords, numbers)
+    }
+}

@@ -168,24 +168,42 @@ pub struct StationGeometry {
     pub basis: Vec<Vec<Vec<ExprId>>>,
 }
 
+/// One element as the generator sees it: a unit type in the element's file. [`formulation`] is the one place
+/// an [`Element`] kind becomes one; the functions below ask it.
+pub trait Formulation: Sync {
+    /// Number of shape functions (nodal vectors).
+    fn shapes(&self) -> usize;
+    /// Number of thickness coordinates (beams in the plane and plates: 1; beams in space: y and z, 2).
+    fn thickness_coords(&self) -> usize {
+        1
+    }
+    /// The quadrature points of `spec`, in a fixed order (deterministic output).
+    fn points(&self, spec: &KernelSpec) -> Vec<Point>;
+    /// A point's thickness coordinates and dV0 without the station weight ([`thickness`]).
+    fn thickness(&self, g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId);
+    /// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` ([`gradients`]).
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers)
+    -> Vec<Vec<ExprId>>;
+}
+
+/// The generator's formulation of `element`.
+pub fn formulation(element: Element) -> &'static dyn Formulation {
+    match element {
+        Element::Beam2D12 => &beam2d12::Beam2d12,
+        Element::Beam2D3Q => &beam2d3q::Beam2d3q,
+        Element::Beam3D24 => &beam3d24::Beam3d24,
+        Element::Plate48 => &plate48::Plate48,
+    }
+}
+
 /// Number of shape functions (nodal vectors).
 pub fn shapes(element: Element) -> usize {
-    match element {
-        Element::Beam2D12 => beam2d12::SHAPES,
-        Element::Beam2D3Q => beam2d3q::SHAPES,
-        Element::Beam3D24 => beam3d24::SHAPES,
-        Element::Plate48 => plate48::SHAPES,
-    }
+    formulation(element).shapes()
 }
 
 /// The quadrature points of a spec, in a fixed order (deterministic output).
 pub fn points(spec: &KernelSpec) -> Vec<Point> {
-    match spec.element {
-        Element::Beam2D12 => beam2d12::points(spec),
-        Element::Beam2D3Q => beam2d3q::points(spec),
-        Element::Beam3D24 => beam3d24::points(spec),
-        Element::Plate48 => plate48::points(spec),
-    }
+    formulation(spec.element).points(spec)
 }
 
 /// Gradients and weight at `pt`; the layer's bounds are `Param(layer_base)`, `Param(layer_base + 1)`.
@@ -199,11 +217,7 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
 /// dV0 without the station's Gauss weight [`Point::station_weight`]; the layer's bounds are
 /// `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-    match spec.element {
-        Element::Beam2D12 | Element::Beam2D3Q => beam2d12::thickness(g, spec, pt, layer_base),
-        Element::Beam3D24 => beam3d24::thickness(g, pt, layer_base),
-        Element::Plate48 => plate48::thickness(g, pt, layer_base),
-    }
+    formulation(spec.element).thickness(g, spec, pt, layer_base)
 }
 
 /// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them); the numbers
@@ -215,20 +229,12 @@ pub fn gradients(
     coords: &[ExprId],
     numbers: &mut StationNumbers,
 ) -> Vec<Vec<ExprId>> {
-    match spec.element {
-        Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords, numbers),
-        Element::Beam2D3Q => beam2d3q::gradients(g, xi[0], coords, numbers),
-        Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords, numbers),
-        Element::Plate48 => plate48::gradients(g, xi, coords, numbers),
-    }
+    formulation(spec.element).gradients(g, xi, coords, numbers)
 }
 
 /// Number of thickness coordinates of the element.
 pub fn thickness_coords(element: Element) -> usize {
-    match element {
-        Element::Beam2D12 | Element::Beam2D3Q | Element::Plate48 => 1,
-        Element::Beam3D24 => 2,
-    }
+    formulation(element).thickness_coords()
 }
 
 /// G0 (the gradients at zero thickness coordinates) and Gm = ∇S(t = e_m) − G0 at the station `xi`: exact

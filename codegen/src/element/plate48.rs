@@ -126,3 +126,24 @@ pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut S
     }
     grads
 }
+
+/// The generator's Plate48 ([`super::Formulation`]).
+pub struct Plate48;
+
+impl super::Formulation for Plate48 {
+    fn shapes(&self) -> usize {
+        SHAPES
+    }
+
+    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
+        points(spec)
+    }
+
+    fn thickness(&self, g: &mut Graph, _spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
+        thickness(g, pt, layer_base)
+    }
+
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+        gradients(g, xi, coords, numbers)
+    }
+}
