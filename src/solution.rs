@@ -2,8 +2,9 @@
 
 use std::path::Path;
 
+use ancf_runtime::element::BodyShape;
 use ancf_runtime::interpolation::derivative_weights;
-use ancf_runtime::problem::{AnalysisKind, Body, BodyKind, CODE_SOURCE, Elements, Problem};
+use ancf_runtime::problem::{AnalysisKind, Body, CODE_SOURCE, Elements, Problem};
 use ancf_runtime::report::{Diagnostics, DynamicResult, ModalResult, ProbeHistory, ProbeResult, Report};
 use ancf_runtime::solver::SolveTiming;
 use ancf_runtime::vtk::{VtkFiles, VtkWriter};
@@ -335,10 +336,10 @@ impl Solution {
             Elements::Count(n) => (n, 1),
             Elements::Grid([nx, ny]) => (nx, ny),
         };
-        match (b.kind, axis) {
+        match (b.kind.facts().shape(), axis) {
             (_, 0) => element(b.length, nx),
-            (BodyKind::Plate, 1) => element(b.width, ny),
-            (BodyKind::Beam3d, 2) => (-0.5 * b.width, 0.5 * b.width),
+            (BodyShape::Plate, 1) => element(b.width, ny),
+            (BodyShape::SpatialBeam, 2) => (-0.5 * b.width, 0.5 * b.width),
             _ => layer(),
         }
     }

@@ -100,7 +100,13 @@ impl super::Formulation for Beam2d3q {
         super::beam2d12::thickness(g, spec, pt, layer_base)
     }
 
-    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+    fn gradients(
+        &self,
+        g: &mut Graph,
+        xi: [f64; 2],
+        coords: &[ExprId],
+        numbers: &mut StationNumbers,
+    ) -> Vec<Vec<ExprId>> {
         gradients(g, xi[0], coords, numbers)
     }
 }

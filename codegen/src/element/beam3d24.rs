@@ -138,7 +138,13 @@ impl super::Formulation for Beam3d24 {
         thickness(g, pt, layer_base)
     }
 
-    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+    fn gradients(
+        &self,
+        g: &mut Graph,
+        xi: [f64; 2],
+        coords: &[ExprId],
+        numbers: &mut StationNumbers,
+    ) -> Vec<Vec<ExprId>> {
         gradients(g, xi[0], coords, numbers)
     }
 }

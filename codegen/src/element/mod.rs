@@ -182,8 +182,13 @@ pub trait Formulation: Sync {
     /// A point's thickness coordinates and dV0 without the station weight ([`thickness`]).
     fn thickness(&self, g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId);
     /// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` ([`gradients`]).
-    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers)
-    -> Vec<Vec<ExprId>>;
+    fn gradients(
+        &self,
+        g: &mut Graph,
+        xi: [f64; 2],
+        coords: &[ExprId],
+        numbers: &mut StationNumbers,
+    ) -> Vec<Vec<ExprId>>;
 }
 
 /// The generator's formulation of `element`.

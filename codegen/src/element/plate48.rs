@@ -143,7 +143,13 @@ impl super::Formulation for Plate48 {
         thickness(g, pt, layer_base)
     }
 
-    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
+    fn gradients(
+        &self,
+        g: &mut Graph,
+        xi: [f64; 2],
+        coords: &[ExprId],
+        numbers: &mut StationNumbers,
+    ) -> Vec<Vec<ExprId>> {
         gradients(g, xi, coords, numbers)
     }
 }

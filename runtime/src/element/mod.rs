@@ -13,7 +13,9 @@
 //!
 //! (prismatic reference: dV0 = dx dy dz; curved: × det J0), and the element-specific extras (a BE24
 //! cross-section moment and rotation, the C0 column maps of Beam2D12). A body over any `Element` is
-//! [`crate::model::Body`]; adding an element is one file here, its kernels, and catalogue lines.
+//! [`crate::model::Body`]; the problem names an element through the [`registry`] (one line per element: its
+//! [`BodyKind`], scene name and type), and everything else asks the trait ([`ElementFacts`]). Adding an element
+//! is one file here, its registry line, its generator file, and catalogue lines (ARCHITECTURE.md §14).
 
 pub mod beam2d12;
 pub mod beam2d3q;
@@ -30,7 +32,7 @@ pub use beam2d3q::Beam2d3q;
 pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
-pub use registry::{BodyKind, ElementFacts, ElementFn};
+pub use registry::{BodyKind, BodyShape, ElementFacts, ElementFn};
 
 /// Which quantity of the field r is evaluated at a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -83,7 +83,29 @@ pub struct ElementFacts {
     pub c0_columns: bool,
 }
 
+/// The geometric class of a body, which decides its material coordinates and what its boundary is: what
+/// code that depends on the body's geometry (point checks, visualisation meshes, messages) matches on, so that
+/// an element of an existing class needs no new arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyShape {
+    /// A planar beam: points [x, y], layers along y.
+    PlanarBeam,
+    /// A spatial beam: points [x, y, z], layers along y, the width along z.
+    SpatialBeam,
+    /// A plate (two surface directions): points [x, y, z] on [0, L] × [0, W], layers along z.
+    Plate,
+}
+
 impl ElementFacts {
+    /// The body's geometric class: planar when 2D, a plate when its cells span two directions.
+    pub fn shape(&self) -> BodyShape {
+        match (self.dim, self.surface_dims) {
+            (2, _) => BodyShape::PlanarBeam,
+            (_, 2) => BodyShape::Plate,
+            _ => BodyShape::SpatialBeam,
+        }
+    }
+
     /// The facts of element `E`.
     pub fn of<E: Element>() -> Self {
         ElementFacts {

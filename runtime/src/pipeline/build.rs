@@ -224,7 +224,9 @@ fn layers<E: Element>(problem: &Problem, file: &str) -> Result<Vec<Layer>> {
                 }
                 (LayerMaterial::Planar(c), density, E::shear_correction(None))
             }
-            LayerLaw::Ply { stiffness, density } => (LayerMaterial::Spatial(stiffness), density, E::shear_correction(None)),
+            LayerLaw::Ply { stiffness, density } => {
+                (LayerMaterial::Spatial(stiffness), density, E::shear_correction(None))
+            }
             LayerLaw::Hyper { law, density } => (LayerMaterial::Hyperelastic(law), density, 1.0),
         };
         out.push(Layer { thickness: layer.thickness, material, density, shear_correction });
@@ -250,7 +252,9 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
     let cells = match (E::SURFACE_DIMS, body.elements) {
         (1, _) => [body.elements_along_x(), 1],
         (_, Elements::Grid(grid)) => grid,
-        (_, Elements::Count(_)) => return Err(value_error(file, "body.elements", format!("a {element} takes [nx, ny]"))),
+        (_, Elements::Count(_)) => {
+            return Err(value_error(file, "body.elements", format!("a {element} takes [nx, ny]")));
+        }
     };
     let (layout, support_layers) = layer_layout(file, body, E::KIND.has_c0_columns())?;
     let laminate = Laminate::<E> {
@@ -427,4 +431,3 @@ fn rigid_velocity(problem: &Problem, dim: usize, modes: &[(String, Vec<f64>)], n
     }
     out
 }
-

@@ -3,6 +3,7 @@
 //! Venant–Kirchhoff represents (a notice above [`LARGE_STRAIN`]), and a residual that stalled at the model's
 //! round-off floor above the tolerance (a notice naming the element aspect ratio).
 
+use crate::element::BodyShape;
 use crate::error::{Error, Result};
 use crate::model::{Deformation, PointPlace};
 use crate::problem::checks::{clip, num};
@@ -22,10 +23,10 @@ pub const RESIDUAL_NOTICE: f64 = 1e-5;
 /// "layer 0, element 3 at (ξ, y) = (0.5, 0.01)".
 fn place(p: &PointPlace, kind: BodyKind) -> String {
     let facts = kind.facts();
-    let names = match (facts.dim, facts.surface_dims) {
-        (2, _) => "(ξ, y)",
-        (_, 2) => "(ξ, η, z)",
-        _ => "(ξ, y, z)",
+    let names = match facts.shape() {
+        BodyShape::PlanarBeam => "(ξ, y)",
+        BodyShape::SpatialBeam => "(ξ, y, z)",
+        BodyShape::Plate => "(ξ, η, z)",
     };
     let n = facts.dim;
     let values: Vec<String> = p.point[..n].iter().map(|v| format!("{v:.4}")).collect();

@@ -14,17 +14,17 @@ mod results;
 
 use std::time::Instant;
 
-pub use build::{BuiltModel, DisplacementField, ProbeEvaluator};
-use build::build_model;
-pub(crate) use build::{LayerLaw, scene_layers};
 use crate::constraints::{DEFAULT_TOLERANCE, Reduction, check_supported, eliminate, free_rigid_modes};
-pub(crate) use crate::error::value_error;
 use crate::error::Result;
+pub(crate) use crate::error::value_error;
 use crate::kernel::KernelOrigin;
 use crate::model::{Connection, Model, ReducedModel, SupportLayers, reduced_mass};
 use crate::problem::{AnalysisKind, Problem};
 use crate::report::{ConstraintCounts, Diagnostics, KernelUsed, Report};
 use crate::solver::{StaticOptions, solve_static_checked};
+use build::build_model;
+pub use build::{BuiltModel, DisplacementField, ProbeEvaluator};
+pub(crate) use build::{LayerLaw, scene_layers};
 
 pub use kernels::{KernelNeed, kernels_needed};
 

@@ -13,6 +13,7 @@ use super::{
     Analysis, Body, BodyKind, Boundary, Connection, Continuity, Elements, Integration, LayerElements, Load, Material,
     MaterialLaw, Probe, Problem, Support, SupportAt, SupportKind,
 };
+use crate::element::BodyShape;
 use crate::error::Error;
 
 /// Largest accepted element count along one direction (and load steps, iterations).
@@ -605,9 +606,8 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
     let (ln, wn, lo, hi) = (num(l), num(w), num(-0.5 * h), num(0.5 * h));
     let c = |i: usize| at.get(i).copied().unwrap_or(0.0);
     let tol = INSIDE_TOLERANCE;
-    let facts = body.kind.facts();
-    let (ok, spans) = match (facts.dim, facts.surface_dims) {
-        (2, _) => {
+    let (ok, spans) = match body.kind.facts().shape() {
+        BodyShape::PlanarBeam => {
             let (x, y) = (c(0), c(1));
             let (sx, sy) = (tol * l, tol * h);
             (
@@ -615,7 +615,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                 format!("the body, which spans 0 ≤ x ≤ {ln} and {lo} ≤ y ≤ {hi} (y = 0 is the mid-surface)"),
             )
         }
-        (_, 2) => {
+        BodyShape::Plate => {
             let (x, y, z) = (c(0), c(1), c(2));
             (
                 x >= -tol * l
@@ -628,7 +628,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                 ),
             )
         }
-        _ => {
+        BodyShape::SpatialBeam => {
             let (x, y, z) = (c(0), c(1), c(2));
             (
                 x >= -tol * l

@@ -16,9 +16,8 @@ pub use boundary::{BOUNDARY_TOLERANCE, parse_boundary};
 pub use load::{load_file, load_str, parse_str};
 pub use lower::lower;
 pub use schema::{
-    Analysis, AnalysisKind, Body, Connection, Continuity, IntegrationKind, KernelChoice, Layer,
-    LayerElements, LayerSupports, Load, LoadKind, Material, MaterialModel, Output, Plane, Probe, Scene, Support,
-    SupportKind,
+    Analysis, AnalysisKind, Body, Connection, Continuity, IntegrationKind, KernelChoice, Layer, LayerElements,
+    LayerSupports, Load, LoadKind, Material, MaterialModel, Output, Plane, Probe, Scene, Support, SupportKind,
 };
 pub use sweep::{Sweep, SweepReference};
 pub use values::{Constants, Elements, LoadAt};

@@ -17,7 +17,8 @@
 //! continuous there); points on a layer interface are repeated in each layer (its cells stay its own). Cells
 //! are ordered layer by layer, then c, b, a; points likewise.
 
-use crate::problem::{Body, BodyKind, Elements};
+use crate::element::BodyShape;
+use crate::problem::{Body, Elements};
 
 /// Sub-cells per element edge along the element axes (plates: per in-plane axis).
 pub const SUBDIVISIONS: usize = 4;
@@ -74,9 +75,10 @@ impl Mesh {
             Elements::Count(n) => (n.max(1), 1),
             Elements::Grid([nx, ny]) => (nx.max(1), ny.max(1)),
         };
-        let s = match body.kind {
-            BodyKind::Plate if nx * ny > 4 * PLATE_FINE_LIMIT => 1,
-            BodyKind::Plate if nx * ny > PLATE_FINE_LIMIT => 2,
+        let shape = body.kind.facts().shape();
+        let s = match shape {
+            BodyShape::Plate if nx * ny > 4 * PLATE_FINE_LIMIT => 1,
+            BodyShape::Plate if nx * ny > PLATE_FINE_LIMIT => 2,
             _ => SUBDIVISIONS,
         };
         let interfaces = body.layup.interfaces();
@@ -99,17 +101,17 @@ impl Mesh {
             let thickness = (bounds[0], bounds[1]);
             let stack = vec![bounds[0], bounds[1]];
             // the grid's axes (a, b, c) in material coordinates, and how an (a, b, c) triple orders them
-            let (a, b, c): (&[f64], Vec<f64>, Vec<f64>) = match body.kind {
-                BodyKind::Beam2d | BodyKind::Beam2d3q => (&xs, stack, vec![0.0]),
-                BodyKind::Beam3d => (&xs, stack, vec![-half_width, half_width]),
-                BodyKind::Plate => (&xs, ys.clone(), stack),
+            let (a, b, c): (&[f64], Vec<f64>, Vec<f64>) = match shape {
+                BodyShape::PlanarBeam => (&xs, stack, vec![0.0]),
+                BodyShape::SpatialBeam => (&xs, stack, vec![-half_width, half_width]),
+                BodyShape::Plate => (&xs, ys.clone(), stack),
             };
             let offset = mesh.points.len();
             for &vc in &c {
                 for &vb in &b {
                     for &va in a {
-                        mesh.points.push(match body.kind {
-                            BodyKind::Beam2d | BodyKind::Beam2d3q => vec![va, vb],
+                        mesh.points.push(match shape {
+                            BodyShape::PlanarBeam => vec![va, vb],
                             _ => vec![va, vb, vc],
                         });
                     }
@@ -121,8 +123,8 @@ impl Mesh {
             for k in 0..cells_c {
                 for j in 0..nb - 1 {
                     for i in 0..na - 1 {
-                        let corners = match body.kind {
-                            BodyKind::Beam2d | BodyKind::Beam2d3q => {
+                        let corners = match shape {
+                            BodyShape::PlanarBeam => {
                                 vec![index(i, j, 0), index(i + 1, j, 0), index(i + 1, j + 1, 0), index(i, j + 1, 0)]
                             }
                             _ => vec![
@@ -138,16 +140,16 @@ impl Mesh {
                         };
                         let centre_of = |v: &[f64], m: usize| 0.5 * (v[m] + v[m + 1]);
                         let (ex, span_x) = element_of(i, nx, lx);
-                        let (element, centre, spans) = match body.kind {
-                            BodyKind::Beam2d | BodyKind::Beam2d3q => {
+                        let (element, centre, spans) = match shape {
+                            BodyShape::PlanarBeam => {
                                 (ex, vec![centre_of(a, i), centre_of(&b, j)], vec![span_x, thickness])
                             }
-                            BodyKind::Beam3d => (
+                            BodyShape::SpatialBeam => (
                                 ex,
                                 vec![centre_of(a, i), centre_of(&b, j), centre_of(&c, k)],
                                 vec![span_x, thickness, (-half_width, half_width)],
                             ),
-                            BodyKind::Plate => {
+                            BodyShape::Plate => {
                                 let (ey, span_y) = element_of(j, ny, ly);
                                 (
                                     ex + nx * ey,
@@ -168,7 +170,7 @@ impl Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::{Layer, Layup, Material};
+    use crate::problem::{BodyKind, Layer, Layup, Material};
 
     fn layup(layers: usize) -> Layup {
         let steel = Material::svk("steel", 2.0e11, 0.3, 7800.0);

@@ -15,9 +15,10 @@ use std::path::{Path, PathBuf};
 use super::mesh::Mesh;
 use super::sample::Sampler;
 use super::{pvd, vtu};
+use crate::element::BodyShape;
 use crate::error::{Result, value_error};
 use crate::pipeline::DisplacementField;
-use crate::problem::{AnalysisKind, Body, BodyKind};
+use crate::problem::{AnalysisKind, Body};
 
 /// The scene key errors of the VTK output name.
 pub const KEY: &str = "output.vtk";
@@ -73,9 +74,9 @@ impl VtkWriter {
     /// The writer of `body` with displacement field `field` over raw coordinate vectors of length `n_coords`;
     /// `source` (a scene file name) is named in errors.
     pub fn new(body: &Body, field: DisplacementField, n_coords: usize, source: &str) -> Self {
-        let size = match body.kind {
-            BodyKind::Plate => body.length.max(body.width),
-            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d => body.length,
+        let size = match body.kind.facts().shape() {
+            BodyShape::Plate => body.length.max(body.width),
+            BodyShape::PlanarBeam | BodyShape::SpatialBeam => body.length,
         };
         VtkWriter {
             sampler: Sampler::new(Mesh::new(body), field, n_coords),
