@@ -4,6 +4,7 @@
 use laminate_ancf::runtime::kernel::generated::{CATALOGUE, GeneratedEntry};
 use std::sync::Arc;
 
+use laminate_ancf::BodyKind;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
 use laminate_ancf::runtime::kernel::{ElementKernel, ElementKind, generic, generic_column};
 
@@ -31,11 +32,8 @@ fn dim(entry: &GeneratedEntry) -> usize {
 
 /// Raw indices of the position blocks (the only coordinates a rigid translation moves).
 fn position_blocks(entry: &GeneratedEntry) -> Vec<usize> {
-    let nodes = match entry.key.element {
-        ElementKind::Plate48 => 4,
-        ElementKind::Beam2D3Q => 3,
-        _ => 2,
-    };
+    let kind = BodyKind::of_element(entry.key.element).expect("every catalogued element is registered");
+    let nodes = kind.facts().nodes;
     let per_node = entry.n_coords / nodes;
     (0..nodes).map(|i| i * per_node).collect()
 }

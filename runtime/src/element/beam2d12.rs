@@ -162,7 +162,7 @@ impl Element for Beam2d12 {
         for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
     }
 
-    /// Hyperelastic layers: their law ([`super::hyperelastic_kind`], plane strain) on the options' integration
+    /// Hyperelastic layers: their law (`hyperelastic_kind`, plane strain) on the options' integration
     /// (not `poisson_split`, which splits an SVK stiffness). SVK: `PoissonSplit` is (SvkAnisotropic,
     /// PoissonSplit) whatever the layers (the split always carries a D0/Dv block per layer); otherwise anisotropic
     /// as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter through their Voigt

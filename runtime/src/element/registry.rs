@@ -75,6 +75,8 @@ pub struct ElementFacts {
     pub surface_dims: usize,
     /// The stacking axis of layers in local points and in space (beams 1 = y, plates 2 = z).
     pub normal_axis: usize,
+    /// Nodes per element.
+    pub nodes: usize,
     /// Vectors per node (r and its gradients).
     pub node_vectors: usize,
     /// Whether the element defines a cross-section moment and rotation (moment loads, rotation probes).
@@ -108,12 +110,14 @@ impl ElementFacts {
 
     /// The facts of element `E`.
     pub fn of<E: Element>() -> Self {
+        let element = E::sized(1.0, 1.0, [1, 1]);
         ElementFacts {
             kind: E::KIND,
             dim: E::KIND.dim(),
             surface_dims: E::SURFACE_DIMS,
             normal_axis: E::NORMAL_AXIS,
-            node_vectors: E::sized(1.0, 1.0, [1, 1]).node_vectors().len(),
+            nodes: element.corners().len(),
+            node_vectors: element.node_vectors().len(),
             section_moments: E::SECTION_MOMENTS,
             c0_columns: E::KIND.has_c0_columns(),
         }
@@ -162,5 +166,26 @@ impl BodyKind {
     /// [`Body::integration_kind`](crate::problem::Body::integration_kind), not here.
     pub fn default_integration(self) -> Integration {
         Integration::PoissonSplit
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Scene names and element kinds are one-to-one with the registry's kinds, and the facts agree with the
+    /// elements' sizes (nodes × vectors × dim = coordinates).
+    #[test]
+    fn names_and_kinds_are_one_to_one() {
+        for &kind in BodyKind::ALL {
+            assert_eq!(BodyKind::from_name(kind.name()), Some(kind));
+            let facts = kind.facts();
+            assert_eq!(BodyKind::of_element(facts.kind), Some(kind), "{kind:?}");
+            assert_eq!(facts.nodes * facts.node_vectors * facts.dim, facts.kind.coords(), "{kind:?}");
+        }
+        assert_eq!(BodyKind::from_name("beam2d12"), None, "scene names, not kernel names");
+        assert_eq!(BodyKind::Plate.facts().shape(), BodyShape::Plate);
+        assert_eq!(BodyKind::Beam2d3q.facts().shape(), BodyShape::PlanarBeam);
+        assert_eq!(BodyKind::names_with(|f| f.section_moments), "beam3d");
     }
 }

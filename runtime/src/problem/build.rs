@@ -227,7 +227,7 @@ impl Problem {
         self
     }
 
-    /// Sets `[initial]`: a rigid rotation `angular_velocity` (rad/s; [ωx, ωy, ωz], or [ωz] for beam2d) about the
+    /// Sets `[initial]`: a rigid rotation `angular_velocity` (rad/s; `[ωx, ωy, ωz]`, or `[ωz]` for beam2d) about the
     /// first point support and a uniform `velocity` (m/s).
     pub fn initial_velocity(mut self, angular_velocity: impl Into<Vec<f64>>, velocity: impl Into<Vec<f64>>) -> Self {
         self.initial = super::Initial { angular_velocity: angular_velocity.into(), velocity: velocity.into() };

@@ -43,7 +43,7 @@ macro_rules! scene_names {
     };
 }
 
-/// `body.element` reads the element registry's names ([`BodyKind::from_name`]), the way [`scene_names`] reads
+/// `body.element` reads the element registry's names ([`BodyKind::from_name`]), the way `scene_names!` reads
 /// a fixed list.
 impl<'de> Deserialize<'de> for BodyKind {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
