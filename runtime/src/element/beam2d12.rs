@@ -124,6 +124,10 @@ impl Element for Beam2d12 {
     const LAYER_MAJOR_SUPPORTS: bool = true;
     type Options = Beam2dOptions;
 
+    fn options(integration: Integration) -> Beam2dOptions {
+        Beam2dOptions { integration }
+    }
+
     fn sized(length: f64, width: f64, cells: [usize; 2]) -> Self {
         Beam2d12 { length: length / cells[0] as f64, width }
     }
@@ -158,7 +162,7 @@ impl Element for Beam2d12 {
         for_mass_points(self.length, self.width, layers, |xi, y, w| f([xi, y, 0.0], w));
     }
 
-    /// Hyperelastic layers: their law ([`super::hyperelastic_kind`], plane strain) on the options' integration
+    /// Hyperelastic layers: their law (`hyperelastic_kind`, plane strain) on the options' integration
     /// (not `poisson_split`, which splits an SVK stiffness). SVK: `PoissonSplit` is (SvkAnisotropic,
     /// PoissonSplit) whatever the layers (the split always carries a D0/Dv block per layer); otherwise anisotropic
     /// as soon as one layer has a general planar Voigt stiffness (isotropic layers then enter through their Voigt
