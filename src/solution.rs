@@ -338,7 +338,7 @@ impl Solution {
         match (b.kind, axis) {
             (_, 0) => element(b.length, nx),
             (BodyKind::Plate, 1) => element(b.width, ny),
-            (BodyKind::Beam3d, 2) => (-0.5 * b.width, 0.5 * b.width),
+            (BodyKind::Beam3d | BodyKind::Beam3d3q, 2) => (-0.5 * b.width, 0.5 * b.width),
             _ => layer(),
         }
     }

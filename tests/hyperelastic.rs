@@ -110,6 +110,11 @@ fn element(key: &KernelKey, law: Law) -> Element {
             [l, w],
             vec![12],
         ),
+        ElementKind::Beam3D3Q => {
+            let frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            let e0 = laminate_ancf::runtime::element::beam3d3q::straight_reference([0.0; 3], frame, l);
+            (e0.to_vec(), [l, w], vec![18])
+        }
         ElementKind::Plate48 => {
             let frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             (
@@ -205,7 +210,7 @@ fn homogeneous_uniaxial_tension_every_element_and_scheme() {
 /// The axial position components at x = 0 (beams: node A; plate: nodes 0 and 3).
 fn is_start_axial(element: ElementKind, i: usize) -> bool {
     match element {
-        ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 => i == 0,
+        ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 | ElementKind::Beam3D3Q => i == 0,
         ElementKind::Plate48 => i == 0 || i == 36,
     }
 }

@@ -33,7 +33,7 @@ fn dim(entry: &GeneratedEntry) -> usize {
 fn position_blocks(entry: &GeneratedEntry) -> Vec<usize> {
     let nodes = match entry.key.element {
         ElementKind::Plate48 => 4,
-        ElementKind::Beam2D3Q => 3,
+        ElementKind::Beam2D3Q | ElementKind::Beam3D3Q => 3,
         _ => 2,
     };
     let per_node = entry.n_coords / nodes;

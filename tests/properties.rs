@@ -72,7 +72,13 @@ fn layer() -> impl Strategy<Value = LayerSpec> {
 }
 
 fn kind() -> impl Strategy<Value = BodyKind> {
-    prop_oneof![Just(BodyKind::Beam2d), Just(BodyKind::Beam2d3q), Just(BodyKind::Beam3d), Just(BodyKind::Plate)]
+    prop_oneof![
+        Just(BodyKind::Beam2d),
+        Just(BodyKind::Beam2d3q),
+        Just(BodyKind::Beam3d),
+        Just(BodyKind::Beam3d3q),
+        Just(BodyKind::Plate)
+    ]
 }
 
 prop_compose! {
@@ -116,6 +122,7 @@ impl Model {
             BodyKind::Beam2d => Problem::beam2d(l, w, self.elements[0]),
             BodyKind::Beam2d3q => Problem::beam2d3q(l, w, self.elements[0]),
             BodyKind::Beam3d => Problem::beam3d(l, w, self.elements[0]),
+            BodyKind::Beam3d3q => Problem::beam3d3q(l, w, self.elements[0]),
             BodyKind::Plate => Problem::plate(l, w, self.elements),
         };
         for (i, layer) in self.layers.iter().enumerate() {
@@ -155,7 +162,7 @@ impl Model {
             BodyKind::Beam2d | BodyKind::Beam2d3q => {
                 (vec![l, 0.0], vec![0.5 * l, 0.0], vec![0.0, force], vec![0.0, -9.81])
             }
-            BodyKind::Beam3d => {
+            BodyKind::Beam3d | BodyKind::Beam3d3q => {
                 (vec![l, 0.0, 0.0], vec![0.5 * l, 0.0, 0.0], vec![0.0, force, 0.5 * force], vec![0.0, -9.81, 0.0])
             }
             BodyKind::Plate => {

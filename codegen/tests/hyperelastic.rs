@@ -38,7 +38,7 @@ fn spec(element: Element, material: Material, integration: Integration, layers: 
 /// Every element × law × scheme (one layer; Beam2D12 also two layers, curved and as a C0 column).
 fn every_spec() -> Vec<KernelSpec> {
     let mut out = Vec::new();
-    for element in [Element::Beam2D12, Element::Beam3D24, Element::Plate48] {
+    for element in [Element::Beam2D12, Element::Beam3D24, Element::Beam3D3Q, Element::Plate48] {
         for material in [Material::NeoHookean, Material::MooneyRivlin] {
             for integration in [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar] {
                 out.push(spec(element, material, integration, 1));
@@ -114,6 +114,7 @@ fn contract_points(spec: &KernelSpec) -> Vec<Point> {
         Element::Beam2D12 => (5, vec![3], false),
         Element::Beam2D3Q => (2, vec![3], false),
         Element::Beam3D24 => (3, vec![2, 2], false),
+        Element::Beam3D3Q => (2, vec![2, 2], false),
         Element::Plate48 => (4, vec![2], true),
     };
     let reduced = spec.integration == Integration::Reduced;
@@ -183,6 +184,7 @@ fn is_position(spec: &KernelSpec, vector: usize) -> bool {
         (Element::Beam2D12, None) => vector % 3 == 0,
         (Element::Beam2D12, Some(_)) => vector % (3 + spec.layers - 1) == 0,
         (Element::Beam2D3Q, _) => vector % 2 == 0,
+        (Element::Beam3D3Q, _) => vector % 3 == 0,
         _ => vector % 4 == 0,
     }
 }
@@ -210,6 +212,10 @@ fn reference(spec: &KernelSpec, curved: bool) -> Vec<f64> {
         Element::Beam3D24 => {
             let node = |x: f64| vec![x, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
             [node(0.0), node(L)].concat()
+        }
+        Element::Beam3D3Q => {
+            let node = |x: f64| vec![x, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+            [node(0.0), node(0.5 * L), node(L)].concat()
         }
         Element::Plate48 => {
             let node = |x: f64, y: f64| vec![x, y, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];

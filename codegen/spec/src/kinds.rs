@@ -72,6 +72,9 @@ named_enum!(
         Beam2D3Q => "beam2d3q",
         /// Spatial fully parameterized beam BE24 (Shabana & Yakoub 2001): 2 nodes × (r, r_x, r_y, r_z) ∈ R³.
         Beam3D24 => "beam3d24",
+        /// Spatial three-node beam with quadratic interpolation (Nachbagauer, Gruber & Gerstmayr 2013; Chrono's
+        /// ANCF 3333): 3 nodes (ξ = 0, ½, 1) × (r, r_y, r_z) ∈ R³, 27 coordinates.
+        Beam3D3Q => "beam3d3q",
         /// Fully parameterized plate (Mikkola & Shabana 2003): 4 nodes × (r, r_x, r_y, r_z) ∈ R³, 48 coordinates.
         Plate48 => "plate48",
     }
@@ -156,6 +159,7 @@ impl ElementKind {
         match self {
             ElementKind::Beam2D12 | ElementKind::Beam2D3Q => 12,
             ElementKind::Beam3D24 => 24,
+            ElementKind::Beam3D3Q => 27,
             ElementKind::Plate48 => 48,
         }
     }
@@ -164,7 +168,7 @@ impl ElementKind {
     pub fn dim(self) -> usize {
         match self {
             ElementKind::Beam2D12 | ElementKind::Beam2D3Q => 2,
-            ElementKind::Beam3D24 | ElementKind::Plate48 => 3,
+            ElementKind::Beam3D24 | ElementKind::Beam3D3Q | ElementKind::Plate48 => 3,
         }
     }
 

@@ -40,7 +40,9 @@ impl SplitLayout {
     pub fn of(element: ElementKind) -> Self {
         match element {
             ElementKind::Plate48 => SplitLayout::Full,
-            ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 => SplitLayout::Diagonal,
+            ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 | ElementKind::Beam3D3Q => {
+                SplitLayout::Diagonal
+            },
         }
     }
 

@@ -11,6 +11,7 @@
 pub mod beam2d12;
 pub mod beam2d3q;
 pub mod beam3d24;
+pub mod beam3d3q;
 pub mod plate48;
 
 use crate::expr::{ExprId, Graph};
@@ -174,6 +175,7 @@ pub fn shapes(element: Element) -> usize {
         Element::Beam2D12 => beam2d12::SHAPES,
         Element::Beam2D3Q => beam2d3q::SHAPES,
         Element::Beam3D24 => beam3d24::SHAPES,
+        Element::Beam3D3Q => beam3d3q::SHAPES,
         Element::Plate48 => plate48::SHAPES,
     }
 }
@@ -184,6 +186,7 @@ pub fn points(spec: &KernelSpec) -> Vec<Point> {
         Element::Beam2D12 => beam2d12::points(spec),
         Element::Beam2D3Q => beam2d3q::points(spec),
         Element::Beam3D24 => beam3d24::points(spec),
+        Element::Beam3D3Q => beam3d3q::points(spec),
         Element::Plate48 => plate48::points(spec),
     }
 }
@@ -201,7 +204,7 @@ pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: 
 pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
     match spec.element {
         Element::Beam2D12 | Element::Beam2D3Q => beam2d12::thickness(g, spec, pt, layer_base),
-        Element::Beam3D24 => beam3d24::thickness(g, pt, layer_base),
+        Element::Beam3D24 | Element::Beam3D3Q => beam3d24::thickness(g, pt, layer_base),
         Element::Plate48 => plate48::thickness(g, pt, layer_base),
     }
 }
@@ -219,6 +222,7 @@ pub fn gradients(
         Element::Beam2D12 => beam2d12::gradients(g, xi[0], coords, numbers),
         Element::Beam2D3Q => beam2d3q::gradients(g, xi[0], coords, numbers),
         Element::Beam3D24 => beam3d24::gradients(g, xi[0], coords, numbers),
+        Element::Beam3D3Q => beam3d3q::gradients(g, xi[0], coords, numbers),
         Element::Plate48 => plate48::gradients(g, xi, coords, numbers),
     }
 }
@@ -227,7 +231,7 @@ pub fn gradients(
 pub fn thickness_coords(element: Element) -> usize {
     match element {
         Element::Beam2D12 | Element::Beam2D3Q | Element::Plate48 => 1,
-        Element::Beam3D24 => 2,
+        Element::Beam3D24 | Element::Beam3D3Q => 2,
     }
 }
 
@@ -264,7 +268,7 @@ mod tests {
     /// ∇S(p) = G0 + Σ_m t_m(p) Gm at every point of every element, numerically (random parameters).
     #[test]
     fn gradients_are_affine_in_the_thickness_coordinates() {
-        for element in [Element::Beam2D12, Element::Beam2D3Q, Element::Beam3D24, Element::Plate48] {
+        for element in [Element::Beam2D12, Element::Beam2D3Q, Element::Beam3D24, Element::Beam3D3Q, Element::Plate48] {
             for integration in [Integration::Full, Integration::PoissonSplit] {
                 let spec = KernelSpec {
                     element,

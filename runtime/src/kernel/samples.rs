@@ -50,6 +50,7 @@ pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
     let (d, per_node) = match element {
         ElementKind::Beam2D12 => (2, 3),
         ElementKind::Beam2D3Q => (2, 2),
+        ElementKind::Beam3D3Q => (3, 3),
         ElementKind::Beam3D24 | ElementKind::Plate48 => (3, 4),
     };
     let c = 0.8;
@@ -90,6 +91,14 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam2D12, ..*key }, rng, 0.0)?;
         let mid = [0.5 * (e[0] + e[6]), 0.5 * (e[1] + e[7])];
         let mut q = vec![e[0], e[1], e[4], e[5], mid[0], mid[1], e[4], e[5], e[6], e[7], e[10], e[11]];
+        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        return Some((q, p));
+    }
+    if key.element == ElementKind::Beam3D3Q {
+        // BE24's parameters (the same layout) and its straight element as three nodes (r, r_y, r_z).
+        let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam3D24, ..*key }, rng, 0.0)?;
+        let mid: Vec<f64> = (0..3).map(|i| 0.5 * (e[i] + e[12 + i])).collect();
+        let mut q = [&e[0..3], &e[6..12], &mid, &e[6..12], &e[12..15], &e[18..24]].concat();
         q.iter_mut().for_each(|v| *v += amplitude * rng.next());
         return Some((q, p));
     }
@@ -148,6 +157,7 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         }
         (ElementKind::Beam2D12 | ElementKind::Beam2D3Q, _) => None,
         (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
+        (ElementKind::Beam3D3Q, _) => None,
         (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }
 }

@@ -1,4 +1,5 @@
-//! Spatial laminated beams (beam3d): the scene's layers as BE24 layers, then the shared [`super::build_body`].
+//! Spatial laminated beams (beam3d, beam3d3q): the scene's layers as BE24 (or Beam3D3Q) layers, then the shared
+//! [`super::build_body`].
 //!
 //! Layers stack along y (bottom first, y = 0 the laminate mid-surface), the width runs along z. Layout as for
 //! beam2d ([`super::layer_layout`], no C0 column kernels). `svk` layers use the 3D Lamé constants (`plane` does
@@ -15,7 +16,7 @@
 //! [s, y, z] (arc length, normal offset, width offset); moments and rotation probes follow the arc.
 
 use super::{BuiltModel, LayerLaw, build_body, layer_layout, scene_layers};
-use crate::element::{Beam3d24, Beam3dOptions, PoissonSampling, beam3d24};
+use crate::element::{Beam3dOptions, Element, PoissonSampling, beam3d24};
 use crate::error::Result;
 use crate::model::{Laminate, Layer, LayerMaterial, ReferenceLine};
 use crate::problem::Problem;
@@ -23,8 +24,9 @@ use crate::problem::Problem;
 /// Shear correction of an orthotropic ply (the ν = 0 value of Cowper's rectangle formula).
 const PLY_SHEAR_CORRECTION: f64 = 5.0 / 6.0;
 
-/// Build the model of a validated beam3d problem.
-pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
+/// Build the model of a validated spatial beam problem with element `E` (BE24 or Beam3D3Q: the same layers,
+/// options and layouts).
+pub fn build<E: Element<Options = Beam3dOptions>>(problem: &Problem, file: &str) -> Result<BuiltModel> {
     let body = &problem.body;
     let layers: Vec<Layer> = scene_layers(problem, file, 1)?
         .into_iter()
@@ -50,7 +52,7 @@ pub fn build(problem: &Problem, file: &str) -> Result<BuiltModel> {
         .collect();
     let integration = body.integration_kind();
     let (layout, support_layers) = layer_layout(file, body, false)?;
-    let laminate = Laminate::<Beam3d24> {
+    let laminate = Laminate::<E> {
         options: Beam3dOptions { integration, poisson_sampling: PoissonSampling::NeutralAxis },
         support_layers,
         line: ReferenceLine::from_radius(body.radius),

@@ -23,7 +23,7 @@ pub const RESIDUAL_NOTICE: f64 = 1e-5;
 fn place(p: &PointPlace, kind: BodyKind) -> String {
     let names = match kind {
         BodyKind::Beam2d | BodyKind::Beam2d3q => "(ξ, y)",
-        BodyKind::Beam3d => "(ξ, y, z)",
+        BodyKind::Beam3d | BodyKind::Beam3d3q => "(ξ, y, z)",
         BodyKind::Plate => "(ξ, η, z)",
     };
     let n = kind.dimension();

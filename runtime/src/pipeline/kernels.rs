@@ -3,7 +3,7 @@
 //! nothing is selected or refused, and the key looked up in the generated catalogue.
 
 use super::{beam2d, beam3d, plate};
-use crate::element::{Beam2d3q, Beam2d12};
+use crate::element::{Beam2d3q, Beam2d12, Beam3d3q, Beam3d24};
 use crate::error::Result;
 use crate::kernel::{KernelChoice, KernelKey, generated};
 use crate::problem::{BodyKind, Problem};
@@ -29,7 +29,8 @@ pub fn kernels_needed(problem: &Problem, source: &str) -> Result<Vec<KernelNeed>
     let built = match problem.body.kind {
         BodyKind::Beam2d => beam2d::build::<Beam2d12>(&generic, source)?,
         BodyKind::Beam2d3q => beam2d::build::<Beam2d3q>(&generic, source)?,
-        BodyKind::Beam3d => beam3d::build(&generic, source)?,
+        BodyKind::Beam3d => beam3d::build::<Beam3d24>(&generic, source)?,
+        BodyKind::Beam3d3q => beam3d::build::<Beam3d3q>(&generic, source)?,
         BodyKind::Plate => plate::build(&generic, source)?,
     };
     let key = built.key;

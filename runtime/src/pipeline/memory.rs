@@ -78,6 +78,9 @@ pub fn estimate(problem: &Problem, layers: usize) -> ModelSize {
         // up to 4/3 of the estimate (not yet counted exactly).
         BodyKind::Beam2d3q => (2.0, 2.0, 3.0),
         BodyKind::Beam3d => (3.0, 2.0, 3.0),
+        // Counted as BE24 (12(N + 1) coordinates per layer); Beam3D3Q has 2N + 1 nodes of 3 vectors, 18N + 9:
+        // up to 3/2 of the estimate (not yet counted exactly).
+        BodyKind::Beam3d3q => (3.0, 2.0, 3.0),
         BodyKind::Plate => (3.0, 4.0, 9.0),
     };
     let block = dim * (dim + 1.0); // r and one gradient per axis

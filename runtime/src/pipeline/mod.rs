@@ -18,7 +18,7 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use crate::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate, free_rigid_modes};
-use crate::element::{Beam2d3q, Beam2d12, Element};
+use crate::element::{Beam2d3q, Beam2d12, Beam3d3q, Beam3d24, Element};
 pub(crate) use crate::error::value_error;
 use crate::error::{Error, Result};
 use crate::kernel::{self, KernelKey, KernelOrigin};
@@ -442,7 +442,8 @@ pub fn run_with_progress(
     let built = match problem.body.kind {
         BodyKind::Beam2d => beam2d::build::<Beam2d12>(problem, source)?,
         BodyKind::Beam2d3q => beam2d::build::<Beam2d3q>(problem, source)?,
-        BodyKind::Beam3d => beam3d::build(problem, source)?,
+        BodyKind::Beam3d => beam3d::build::<Beam3d24>(problem, source)?,
+        BodyKind::Beam3d3q => beam3d::build::<Beam3d3q>(problem, source)?,
         BodyKind::Plate => plate::build(problem, source)?,
     };
     if problem.analysis.kind == AnalysisKind::Dynamic {

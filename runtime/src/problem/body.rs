@@ -13,6 +13,10 @@ pub enum BodyKind {
     /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001, 24 coordinates); layers stack along y,
     /// the width runs along z, points are [x, y, z].
     Beam3d,
+    /// Spatial three-node beam with quadratic interpolation (Beam3D3Q, Nachbagauer, Gruber & Gerstmayr 2013;
+    /// Chrono's ANCF 3333; 27 coordinates per element over 2N + 1 nodes): converges far faster in bending than
+    /// BE24; layers stack along y, the width runs along z, points are [x, y, z].
+    Beam3d3q,
     /// Fully parameterized plate (Mikkola & Shabana 2003, 48 coordinates); layers stack along z, points are
     /// [x, y, z] on [0, L] × [0, W].
     Plate,
@@ -25,6 +29,7 @@ impl BodyKind {
             BodyKind::Beam2d => "beam2d",
             BodyKind::Beam2d3q => "beam2d3q",
             BodyKind::Beam3d => "beam3d",
+            BodyKind::Beam3d3q => "beam3d3q",
             BodyKind::Plate => "plate",
         }
     }
@@ -33,7 +38,7 @@ impl BodyKind {
     pub fn dimension(self) -> usize {
         match self {
             BodyKind::Beam2d | BodyKind::Beam2d3q => 2,
-            BodyKind::Beam3d | BodyKind::Plate => 3,
+            BodyKind::Beam3d | BodyKind::Beam3d3q | BodyKind::Plate => 3,
         }
     }
 
@@ -44,7 +49,9 @@ impl BodyKind {
     /// strain and their volumetric point sets) picks it in [`Body::integration_kind`], not here.
     pub fn default_integration(self) -> Integration {
         match self {
-            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d | BodyKind::Plate => Integration::PoissonSplit,
+            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d | BodyKind::Beam3d3q | BodyKind::Plate => {
+                Integration::PoissonSplit
+            }
         }
     }
 }

@@ -30,6 +30,11 @@ impl Problem {
         Problem::new(Body::new(BodyKind::Beam2d3q, length, width, Elements::Count(elements), Layup::default()))
     }
 
+    /// [`beam3d`](Self::beam3d) meshed with the three-node quadratic element (`body.element = "beam3d3q"`).
+    pub fn beam3d3q(length: f64, width: f64, elements: usize) -> Self {
+        Problem::new(Body::new(BodyKind::Beam3d3q, length, width, Elements::Count(elements), Layup::default()))
+    }
+
     /// A straight spatial beam (beam3d) of `length` × `width` (m, width along z) with `elements` elements.
     pub fn beam3d(length: f64, width: f64, elements: usize) -> Self {
         Problem::new(Body::new(BodyKind::Beam3d, length, width, Elements::Count(elements), Layup::default()))

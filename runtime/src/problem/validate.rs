@@ -543,7 +543,7 @@ fn load(l: &Load, key: &str, body: &Body, file: &str) -> Result<(), Error> {
             names(dim, "(gx, gy)", "(gx, gy, gz)"),
             element,
         ),
-        Load::Moment { at, moment } if body.kind == BodyKind::Beam3d => {
+        Load::Moment { at, moment } if matches!(body.kind, BodyKind::Beam3d | BodyKind::Beam3d3q) => {
             if !matches!(at, Boundary::XStart | Boundary::XEnd) {
                 return Err(value_error(
                     file,
@@ -580,7 +580,7 @@ fn probes(probes: &[Probe], body: &Body, file: &str) -> Result<(), Error> {
         finite_vector(file, &format!("{key}.at"), &p.at, body.dimension(), what, body.kind.name())?;
         inside(&p.at, &format!("{key}.at"), &format!("probe {}", quoted(&p.name)), body, file)?;
         for (j, q) in p.quantities.iter().enumerate() {
-            if *q == super::ProbeQuantity::Rotation && body.kind != BodyKind::Beam3d {
+            if *q == super::ProbeQuantity::Rotation && !matches!(body.kind, BodyKind::Beam3d | BodyKind::Beam3d3q) {
                 return Err(value_error(
                     file,
                     &format!("{key}.quantities[{j}]"),
@@ -621,7 +621,7 @@ fn inside(at: &[f64], key: &str, what: &str, body: &Body, file: &str) -> Result<
                 ),
             )
         }
-        BodyKind::Beam3d => {
+        BodyKind::Beam3d | BodyKind::Beam3d3q => {
             let (x, y, z) = (c(0), c(1), c(2));
             (
                 x >= -tol * l

@@ -196,6 +196,7 @@ fn body_kind(element: schema::ElementType) -> BodyKind {
         schema::ElementType::Beam2d => BodyKind::Beam2d,
         schema::ElementType::Beam2d3q => BodyKind::Beam2d3q,
         schema::ElementType::Beam3d => BodyKind::Beam3d,
+        schema::ElementType::Beam3d3q => BodyKind::Beam3d3q,
         schema::ElementType::Plate => BodyKind::Plate,
     }
 }

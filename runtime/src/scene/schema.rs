@@ -191,7 +191,7 @@ impl AnalysisKind {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
-    /// `element`: beam2d | beam2d3q | beam3d | plate.
+    /// `element`: beam2d | beam2d3q | beam3d | beam3d3q | plate.
     pub element: ElementType,
     /// `length`: size along x, m (> 0); for a curved beam (`radius`) the arc length of its reference line.
     pub length: f64,
@@ -250,6 +250,8 @@ pub enum ElementType {
     Beam2d3q,
     /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001), 24 coordinates; layers stack along y.
     Beam3d,
+    /// Spatial three-node beam with quadratic interpolation (Beam3D3Q), 27 coordinates; layers stack along y.
+    Beam3d3q,
     /// Fully parameterized plate (Mikkola & Shabana 2003), 48 coordinates; layers stack along z.
     Plate,
 }
@@ -261,6 +263,7 @@ impl ElementType {
             ElementType::Beam2d => "beam2d",
             ElementType::Beam2d3q => "beam2d3q",
             ElementType::Beam3d => "beam3d",
+            ElementType::Beam3d3q => "beam3d3q",
             ElementType::Plate => "plate",
         }
     }
@@ -560,7 +563,7 @@ pub struct Probe {
 }
 
 scene_names!(AnalysisKind { "static" => Static, "modal" => Modal, "dynamic" => Dynamic });
-scene_names!(ElementType { "beam2d" => Beam2d, "beam2d3q" => Beam2d3q, "beam3d" => Beam3d, "plate" => Plate });
+scene_names!(ElementType { "beam2d" => Beam2d, "beam2d3q" => Beam2d3q, "beam3d" => Beam3d, "beam3d3q" => Beam3d3q, "plate" => Plate });
 scene_names!(IntegrationKind { "full" => Full, "reduced" => Reduced, "sri" => Sri, "fbar" => Fbar, "poisson_split" => PoissonSplit });
 scene_names!(KernelChoice { "auto" => Auto, "generated" => Generated, "generic" => Generic });
 scene_names!(Connection { "type1" => Type1, "type2" => Type2 });

@@ -101,7 +101,7 @@ impl Mesh {
             // the grid's axes (a, b, c) in material coordinates, and how an (a, b, c) triple orders them
             let (a, b, c): (&[f64], Vec<f64>, Vec<f64>) = match body.kind {
                 BodyKind::Beam2d | BodyKind::Beam2d3q => (&xs, stack, vec![0.0]),
-                BodyKind::Beam3d => (&xs, stack, vec![-half_width, half_width]),
+                BodyKind::Beam3d | BodyKind::Beam3d3q => (&xs, stack, vec![-half_width, half_width]),
                 BodyKind::Plate => (&xs, ys.clone(), stack),
             };
             let offset = mesh.points.len();
@@ -142,7 +142,7 @@ impl Mesh {
                             BodyKind::Beam2d | BodyKind::Beam2d3q => {
                                 (ex, vec![centre_of(a, i), centre_of(&b, j)], vec![span_x, thickness])
                             }
-                            BodyKind::Beam3d => (
+                            BodyKind::Beam3d | BodyKind::Beam3d3q => (
                                 ex,
                                 vec![centre_of(a, i), centre_of(&b, j), centre_of(&c, k)],
                                 vec![span_x, thickness, (-half_width, half_width)],

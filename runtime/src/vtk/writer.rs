@@ -75,7 +75,7 @@ impl VtkWriter {
     pub fn new(body: &Body, field: DisplacementField, n_coords: usize, source: &str) -> Self {
         let size = match body.kind {
             BodyKind::Plate => body.length.max(body.width),
-            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d => body.length,
+            BodyKind::Beam2d | BodyKind::Beam2d3q | BodyKind::Beam3d | BodyKind::Beam3d3q => body.length,
         };
         VtkWriter {
             sampler: Sampler::new(Mesh::new(body), field, n_coords),

@@ -1,7 +1,8 @@
 //! One generic continuum kernel for every element whose law or point set the per-element SVK kernels do not
 //! serve: the hyperelastic laws (Neo-Hookean, Mooney–Rivlin) on every integration, SVK under `reduced`, and every
 //! key of Beam2D3Q (its SVK `full` and `poisson_split` too: D0 on the full rule, Dv on the cross-section axes at
-//! order 1 — the layer's centre, or the reference line of a multi-layer element; Beam2D3Q's rule is 2 × 3).
+//! order 1 — the layer's centre, or the reference line of a multi-layer element; Beam2D3Q's rule is 2 × 3), and
+//! every key of Beam3D3Q (its rule 2 × 2 × 2; Dv at each region's centre, as BE24).
 //!
 //! # Division of labour
 //!
@@ -41,7 +42,7 @@
 use nalgebra::SMatrix;
 
 use super::general::{Curved, PointMap, Prismatic};
-use crate::element::{beam2d3q, beam2d12, beam3d24, plate48};
+use crate::element::{beam2d3q, beam2d12, beam3d3q, beam3d24, plate48};
 use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::material::{Hyperelastic, LawPart, Response};
 use crate::quadrature::GaussRule;
@@ -79,6 +80,11 @@ impl ContinuumElement {
                 let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
                 ([along(h0, 3), through(2), width], 1.0)
             }
+            // The quadratic element's 2 along ξ (its locking remedy, ARCHITECTURE.md §5.6), BE24's section rule.
+            ElementKind::Beam3D3Q => {
+                let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
+                ([along(h0, 2), through(2), width], 1.0)
+            }
             ElementKind::Plate48 => ([along(h0, 4), along(h1, 4), through(2)], 1.0),
         }
     }
@@ -97,6 +103,11 @@ impl ContinuumElement {
                 beam3d24::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
                 beam3d24::shape_dy(pt[0]).to_vec(),
                 beam3d24::shape_dz(pt[0]).to_vec(),
+            ],
+            ElementKind::Beam3D3Q => [
+                beam3d3q::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
+                beam3d3q::shape_dy(pt[0]).to_vec(),
+                beam3d3q::shape_dz(pt[0]).to_vec(),
             ],
             ElementKind::Plate48 => [
                 plate48::shape_dx(pt[0], pt[1], pt[2], h0, h1).to_vec(),
@@ -295,7 +306,9 @@ impl GenericContinuum {
     pub fn for_key(key: &KernelKey) -> Option<Self> {
         let serves = match key.integration {
             // The per-element SVK kernels serve the other elements' full and split SVK keys.
-            Integration::Full | Integration::PoissonSplit if key.element == ElementKind::Beam2D3Q => {
+            Integration::Full | Integration::PoissonSplit
+                if matches!(key.element, ElementKind::Beam2D3Q | ElementKind::Beam3D3Q) =>
+            {
                 key.integration == Integration::Full || key.material == MaterialKind::SvkAnisotropic
             }
             Integration::Full | Integration::Sri | Integration::Fbar => key.material.is_hyperelastic(),
@@ -317,6 +330,7 @@ impl GenericContinuum {
         match self.key.element {
             ElementKind::Beam2D12 | ElementKind::Beam2D3Q => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
             ElementKind::Beam3D24 => self.mapped::<JAC, 3, 8, 24, 6>(e, p, q, k, u),
+            ElementKind::Beam3D3Q => self.mapped::<JAC, 3, 9, 27, 6>(e, p, q, k, u),
             ElementKind::Plate48 => self.mapped::<JAC, 3, 16, 48, 6>(e, p, q, k, u),
         }
     }
@@ -364,7 +378,10 @@ impl GenericContinuum {
             let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
             let law = PointLaw::read(self.key.material, self.key.integration, NV, &constants);
             let (axes, factor) = self.element.axes(head, bottom, top);
-            point_sets(&axes, D, factor, self.key.integration, self.key.layers > 1, &mut points);
+            // Beam3D3Q samples Dv at each region's centre, as BE24 (a multi-layer body passes its neutral-axis
+            // region as one more layer, `element::Beam3dOptions`).
+            let shared = self.key.layers > 1 && self.key.element != ElementKind::Beam3D3Q;
+            point_sets(&axes, D, factor, self.key.integration, shared, &mut points);
             let mut volume = 0.0;
             for pt in &points {
                 let mut g = self.element.gradients::<D, NS>(head, pt.at);
@@ -491,8 +508,13 @@ pub(crate) mod tests {
     use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::kernel::samples::{SampleRng, sample};
 
-    const ELEMENTS: [ElementKind; 4] =
-        [ElementKind::Beam2D12, ElementKind::Beam2D3Q, ElementKind::Beam3D24, ElementKind::Plate48];
+    const ELEMENTS: [ElementKind; 5] = [
+        ElementKind::Beam2D12,
+        ElementKind::Beam2D3Q,
+        ElementKind::Beam3D24,
+        ElementKind::Beam3D3Q,
+        ElementKind::Plate48,
+    ];
 
     /// Every prismatic key this kernel serves, 1 and 3 layers.
     pub(crate) fn served_keys(geometry: Geometry) -> Vec<KernelKey> {
@@ -513,7 +535,7 @@ pub(crate) mod tests {
                 ] {
                     out.push(KernelKey { element, material, integration, layers, geometry, column: None });
                 }
-                if element == ElementKind::Beam2D3Q {
+                if matches!(element, ElementKind::Beam2D3Q | ElementKind::Beam3D3Q) {
                     // Its SVK keys too: no per-element SVK kernel serves them.
                     for (material, integration) in [
                         (MaterialKind::SvkIsotropic, Integration::Full),
@@ -590,7 +612,7 @@ pub(crate) mod tests {
             };
             let nodes = match key.element {
                 ElementKind::Plate48 => 4,
-                ElementKind::Beam2D3Q => 3,
+                ElementKind::Beam2D3Q | ElementKind::Beam3D3Q => 3,
                 _ => 2,
             };
             let per_node = key.n_coords() / d / nodes;
@@ -719,6 +741,7 @@ pub(crate) mod tests {
             (ElementKind::Beam2D12, [15, 8, 15 + 5, 15 + 1]),
             (ElementKind::Beam2D3Q, [6, 2, 6 + 2, 6 + 1]),
             (ElementKind::Beam3D24, [12, 2, 12 + 3, 12 + 1]),
+            (ElementKind::Beam3D3Q, [8, 1, 8 + 2, 8 + 1]),
             (ElementKind::Plate48, [32, 9, 32 + 16, 32 + 1]),
         ];
         for (kind, sizes) in cases {

@@ -187,6 +187,7 @@ mod tests {
             ElementKind::Beam2D12 => vec![0, 3],
             ElementKind::Beam2D3Q => vec![0, 2, 4],
             ElementKind::Beam3D24 => vec![0, 4],
+            ElementKind::Beam3D3Q => vec![0, 3, 6],
             ElementKind::Plate48 => vec![0, 4, 8, 12],
         }
     }
