@@ -734,6 +734,32 @@ pub(crate) mod tests {
         assert!(a.1.iter().zip(&b.1).all(|(x, y)| (x - y).abs() <= 1e-12 * sk));
     }
 
+    /// Beam3D3Q's split: D0 on 2 × 2 × 2 points, Dv on 2 × 1 × 1 per layer at the layer's centre (y_mid, z = 0)
+    /// whatever the layer count (BE24's sampling: a multi-layer body's neutral-axis region is one more layer),
+    /// each set with the layer's volume.
+    #[test]
+    fn beam3d3q_poisson_points_sit_at_the_layer_centre() {
+        let element = ContinuumElement { kind: ElementKind::Beam3D3Q };
+        let (axes, factor) = element.axes([0.3, 0.2], 0.01, 0.04);
+        let mut pts = Vec::new();
+        point_sets(&axes, 3, factor, Integration::PoissonSplit, false, &mut pts);
+        let (d0, dv): (Vec<&Point>, Vec<&Point>) = pts.iter().partition(|p| !p.poisson);
+        assert_eq!((d0.len(), dv.len()), (8, 2));
+        for set in [&d0, &dv] {
+            let v: f64 = set.iter().map(|p| p.w).sum();
+            assert!((v - 0.3 * 0.03 * 0.2).abs() < 1e-15, "{v}");
+        }
+        assert!(dv.iter().all(|p| (p.at[1] - 0.025).abs() < 1e-15 && p.at[2] == 0.0), "{dv:?}");
+        let key = KernelKey::element(
+            ElementKind::Beam3D3Q,
+            MaterialKind::SvkAnisotropic,
+            Integration::PoissonSplit,
+            3,
+            Geometry::Prismatic,
+        );
+        assert!(GenericContinuum::for_key(&key).is_some());
+    }
+
     /// The point sets have the documented sizes, and F-bar's centre weight is the layer's reference volume.
     #[test]
     fn point_set_sizes() {
