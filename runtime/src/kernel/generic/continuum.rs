@@ -734,9 +734,9 @@ pub(crate) mod tests {
         assert!(a.1.iter().zip(&b.1).all(|(x, y)| (x - y).abs() <= 1e-12 * sk));
     }
 
-    /// Beam3D3Q's split: D0 on 2 × 2 × 2 points, Dv on 2 × 1 × 1 per layer at the layer's centre (y_mid, z = 0)
-    /// whatever the layer count (BE24's sampling: a multi-layer body's neutral-axis region is one more layer),
-    /// each set with the layer's volume.
+    /// Beam3D3Q's split: D0 on 2 × 2 × 2 points, Dv on 2 × 1 × 1 per layer at the layer's centre (y_mid, z = 0),
+    /// each set with the layer's volume (`run` keeps the centre for any layer count: BE24's sampling, where a
+    /// multi-layer body's neutral-axis region is one more layer); its three-region split key is served.
     #[test]
     fn beam3d3q_poisson_points_sit_at_the_layer_centre() {
         let element = ContinuumElement { kind: ElementKind::Beam3D3Q };
