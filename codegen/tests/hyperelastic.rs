@@ -574,7 +574,8 @@ fn check(specs: &[KernelSpec], min_pairs: usize) {
     assert!(pairs >= min_pairs, "{pairs} SRI/F-bar kernels compared with the full rule");
 }
 
-/// The generated point sets are the contract's: the same points and parts in some order, weights to 1e-15.
+/// The generated point sets are the contract's: the same points and parts in some order, weights to 1e-15
+/// (relative above 1).
 #[test]
 fn point_sets_are_the_contract() {
     for spec in every_spec() {
@@ -589,7 +590,9 @@ fn point_sets_are_the_contract() {
         for (a, b) in got.iter().zip(&want) {
             assert_eq!(key(a), key(b), "{spec}");
             let (wa, wb) = (a.station_weight * a.thickness_weight, b.station_weight * b.thickness_weight);
-            assert!((wa - wb).abs() <= 1e-15, "{spec}: weight {wa} vs {wb} at {a:?}");
+            // 1e-15 relative to weights above 1 (the F-bar centre of a 2-point axial rule with a 2 × 2 section
+            // sums to 4 within 3e-15).
+            assert!((wa - wb).abs() <= 1e-15 * wb.abs().max(1.0), "{spec}: weight {wa} vs {wb} at {a:?}");
         }
     }
 }
