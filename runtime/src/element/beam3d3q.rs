@@ -16,7 +16,7 @@
 //! Saint-Venant stiffness (measured in `tests/beam3d3q.rs`).
 //!
 //! Parameters are BE24's layout (`[l, width, (y_bot, y_top, material…) per layer]`, the same material blocks,
-//! [`Beam3dOptions`](super::Beam3dOptions) and neutral-axis Poisson region); the kernels integrate 2 Gauss
+//! [`Beam3dOptions`] and neutral-axis Poisson region); the kernels integrate 2 Gauss
 //! points along ξ × 2 × 2 over each layer's section — the reduced axial order is the quadratic element's
 //! locking remedy (ARCHITECTURE.md §5.6) — and the Poisson split adds 2 × 1 × 1 per layer.
 //! Nodes: a body of N elements has 2N + 1 nodes, the mid-nodes at the element centres.
