@@ -16,8 +16,7 @@ fn problem(quadratic: bool, n: usize) -> Problem {
     let force = 3.0 * e * (b * h * h * h / 12.0) / (l * l);
     let steel = Material::svk("steel", e, 0.0, 7800.0);
     let beam = if quadratic { Problem::beam3d3q(l, b, n) } else { Problem::beam3d(l, b, n) };
-    let mut p =
-        beam.layer(h, steel).clamp(Boundary::XStart).probe("tip", [l, 0.0, 0.0]).load_steps(20).threads(1);
+    let mut p = beam.layer(h, steel).clamp(Boundary::XStart).probe("tip", [l, 0.0, 0.0]).load_steps(20).threads(1);
     p.loads = vec![Load::Point { at: vec![l, 0.0, 0.0], force: vec![0.0, -force, 0.0] }];
     p
 }

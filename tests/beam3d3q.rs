@@ -118,7 +118,10 @@ fn axial_pull_is_exact_at_nu_0_and_shows_the_clamp_boundary_layer_at_nu_0_3() {
             let report = run(&cantilever(true, l, b, n, &steel, tip_force(l, [p, 0.0, 0.0])).tolerance(1e-13));
             let d = &report.probes[0].displacement;
             let err = rel(d[0], reference);
-            println!("axial pull, ν = {nu}, {n} elements: u = {:.12e}, SVK bar {reference:.12e}, error {err:.2e}", d[0]);
+            println!(
+                "axial pull, ν = {nu}, {n} elements: u = {:.12e}, SVK bar {reference:.12e}, error {err:.2e}",
+                d[0]
+            );
             assert!(d[1].abs() < 1e-12 * reference && d[2].abs() < 1e-12 * reference, "{d:?}");
             errors.push(err);
         }
@@ -142,8 +145,8 @@ fn large_deflection_matches_the_elastica() {
     let steel = [(h, Material::svk("steel", E, 0.0, 7800.0))];
     for alpha in [3.0, 10.0] {
         let (u, v) = elastica_tip(alpha);
-        let report = run(&cantilever(true, l, h, 16, &steel, tip_force(l, [0.0, -alpha * E * i / (l * l), 0.0]))
-            .load_steps(20));
+        let report =
+            run(&cantilever(true, l, h, 16, &steel, tip_force(l, [0.0, -alpha * E * i / (l * l), 0.0])).load_steps(20));
         let d = &report.probes[0].displacement;
         println!("α = {alpha}: tip/L ({:.6}, {:.6}), elastica ({u:.6}, {v:.6})", -d[0] / l, -d[1] / l);
         assert!((-d[0] / l - u).abs() < 3e-4 && (-d[1] / l - v).abs() < 3e-4, "{d:?} vs ({u}, {v})");
@@ -384,4 +387,37 @@ fn bad_input_names_the_key() {
     assert!(err.contains("body.integration"), "{err}");
     let err = fails("at = [2.0, 0.0, 0.0]\nquantities", "at = [2.0, 0.0, 0.04]\nquantities");
     assert!(err.contains("probes[0].at") && err.contains("outside"), "{err}");
+}
+
+/// Modes of a slender cantilever (L = 1, h = 0.01 along y, b = 0.02 along z, L/h = 100, ν = 0, 16 elements, the
+/// exact consistent mass): the lowest bending frequencies in both planes against Euler–Bernoulli
+/// f = (β L)²/(2π L²) √(EI/ρA), β L = 1.8751, 4.6941 (Timoshenko & Young; the shear and rotary-inertia
+/// corrections at L/h = 100 are < 0.1%). b = 2h, so the first mode bends along y (I = b h³/12), the second along
+/// z (I = h b³/12, twice the frequency). Measured −0.007%, −0.026%, −0.044%. Tolerance 0.5%; no zero-energy mode
+/// (the 2-point axial rule leaves none).
+#[test]
+fn cantilever_modes_match_euler_bernoulli_in_both_planes() {
+    let (l, h, b, rho): (f64, f64, f64, f64) = (1.0, 0.01, 0.02, 7800.0);
+    let problem = Problem::beam3d3q(l, b, 16)
+        .layer(h, Material::svk("steel", E, 0.0, rho))
+        .clamp(Boundary::XStart)
+        .probe("tip", [l, 0.0, 0.0])
+        .modal(6);
+    let solution = solve(&problem).unwrap_or_else(|e| panic!("{e}"));
+    let modal = solution.modal().expect("a modal result");
+    assert_eq!(modal.zero_modes, 0);
+    let f = solution.frequencies_hz();
+    let hz = |beta: f64, i: f64| beta * beta / (2.0 * std::f64::consts::PI * l * l) * (E * i / (rho * b * h)).sqrt();
+    let (iz, iy) = (b * h.powi(3) / 12.0, h * b.powi(3) / 12.0);
+    // ascending: y-bending 1, z-bending 1 (2× stiffer: b = 2h), y-bending 2, …
+    let want = [hz(1.875_104_069, iz), hz(1.875_104_069, iy), hz(4.694_091_133, iz)];
+    for (n, reference) in want.iter().enumerate() {
+        println!(
+            "mode {}: {:.4} Hz, Euler–Bernoulli {reference:.4} Hz, {:+.3}%",
+            n + 1,
+            f[n],
+            100.0 * (f[n] / reference - 1.0)
+        );
+        assert!(rel(f[n], *reference) < 5e-3, "mode {}: {} vs {reference}", n + 1, f[n]);
+    }
 }

@@ -42,7 +42,7 @@ impl SplitLayout {
             ElementKind::Plate48 => SplitLayout::Full,
             ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D24 | ElementKind::Beam3D3Q => {
                 SplitLayout::Diagonal
-            },
+            }
         }
     }
 

@@ -28,8 +28,8 @@ use crate::model::{Layer, ReferenceLine, VectorMap};
 
 pub use beam2d3q::Beam2d3q;
 pub use beam2d12::{Beam2d12, Beam2dOptions};
-pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use beam3d3q::Beam3d3q;
+pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
 
 /// Which quantity of the field r is evaluated at a point.

@@ -241,7 +241,13 @@ fn scene_names_round_trip() {
     }
     use schema::*;
     round(&[AnalysisKind::Static, AnalysisKind::Modal, AnalysisKind::Dynamic]);
-    round(&[ElementType::Beam2d, ElementType::Beam2d3q, ElementType::Beam3d, ElementType::Beam3d3q, ElementType::Plate]);
+    round(&[
+        ElementType::Beam2d,
+        ElementType::Beam2d3q,
+        ElementType::Beam3d,
+        ElementType::Beam3d3q,
+        ElementType::Plate,
+    ]);
     use IntegrationKind as I;
     round(&[I::Full, I::Reduced, I::Sri, I::Fbar, I::PoissonSplit]);
     round(&[KernelChoice::Auto, KernelChoice::Generated, KernelChoice::Generic]);
