@@ -11,6 +11,7 @@
 pub mod beam2d12;
 pub mod beam2d3q;
 pub mod beam3d24;
+pub mod beam3d3q;
 pub mod plate48;
 
 use crate::expr::{ExprId, Graph};
@@ -197,6 +198,7 @@ pub fn formulation(element: Element) -> &'static dyn Formulation {
         Element::Beam2D12 => &beam2d12::Beam2d12,
         Element::Beam2D3Q => &beam2d3q::Beam2d3q,
         Element::Beam3D24 => &beam3d24::Beam3d24,
+        Element::Beam3D3Q => &beam3d3q::Beam3d3q,
         Element::Plate48 => &plate48::Plate48,
     }
 }
@@ -275,7 +277,7 @@ mod tests {
     /// ∇S(p) = G0 + Σ_m t_m(p) Gm at every point of every element, numerically (random parameters).
     #[test]
     fn gradients_are_affine_in_the_thickness_coordinates() {
-        for element in [Element::Beam2D12, Element::Beam2D3Q, Element::Beam3D24, Element::Plate48] {
+        for element in [Element::Beam2D12, Element::Beam2D3Q, Element::Beam3D24, Element::Beam3D3Q, Element::Plate48] {
             for integration in [Integration::Full, Integration::PoissonSplit] {
                 let spec = KernelSpec {
                     element,

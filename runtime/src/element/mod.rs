@@ -20,6 +20,7 @@
 pub mod beam2d12;
 pub mod beam2d3q;
 pub mod beam3d24;
+pub mod beam3d3q;
 pub mod plate48;
 pub mod registry;
 
@@ -30,6 +31,7 @@ use crate::model::{Layer, ReferenceLine, VectorMap};
 
 pub use beam2d3q::Beam2d3q;
 pub use beam2d12::{Beam2d12, Beam2dOptions};
+pub use beam3d3q::Beam3d3q;
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
 pub use registry::{BodyKind, BodyShape, ElementFacts, ElementFn};

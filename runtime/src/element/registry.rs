@@ -5,7 +5,7 @@
 //! directions, stacking axis, section moments, C0 columns) is asked of the element's trait implementation
 //! through [`BodyKind::facts`], never matched on a kind.
 
-use super::{Beam2d3q, Beam2d12, Beam3d24, Element, Plate48};
+use super::{Beam2d3q, Beam2d12, Beam3d3q, Beam3d24, Element, Plate48};
 use crate::kernel::{ElementKind, Integration};
 
 /// Code generic over the element type, run for the element a [`BodyKind`] names ([`BodyKind::dispatch`]).
@@ -57,6 +57,10 @@ registry! {
     /// Spatial fully parameterized beam (BE24, Shabana & Yakoub 2001, 24 coordinates); layers stack along y,
     /// the width runs along z, points are [x, y, z].
     Beam3d => "beam3d", Beam3d24;
+    /// Spatial three-node beam with quadratic interpolation (Beam3D3Q, Nachbagauer, Gruber & Gerstmayr 2013;
+    /// Chrono's ANCF 3333; r, r_y, r_z at 2N + 1 nodes): converges far faster in bending than BE24; points are
+    /// [x, y, z].
+    Beam3d3q => "beam3d3q", Beam3d3q;
     /// Fully parameterized plate (Mikkola & Shabana 2003, 48 coordinates); layers stack along z, points are
     /// [x, y, z] on [0, L] × [0, W].
     Plate => "plate", Plate48;
@@ -186,6 +190,6 @@ mod tests {
         assert_eq!(BodyKind::from_name("beam2d12"), None, "scene names, not kernel names");
         assert_eq!(BodyKind::Plate.facts().shape(), BodyShape::Plate);
         assert_eq!(BodyKind::Beam2d3q.facts().shape(), BodyShape::PlanarBeam);
-        assert_eq!(BodyKind::names_with(|f| f.section_moments), "beam3d");
+        assert_eq!(BodyKind::names_with(|f| f.section_moments), "beam3d / beam3d3q");
     }
 }

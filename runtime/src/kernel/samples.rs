@@ -90,6 +90,14 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         q.iter_mut().for_each(|v| *v += amplitude * rng.next());
         return Some((q, p));
     }
+    if key.element == ElementKind::Beam3D3Q {
+        // BE24's parameters (the same layout) and its straight element as three nodes (r, r_y, r_z).
+        let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam3D24, ..*key }, rng, 0.0)?;
+        let mid: Vec<f64> = (0..3).map(|i| 0.5 * (e[i] + e[12 + i])).collect();
+        let mut q = [&e[0..3], &e[6..12], &mid, &e[6..12], &e[12..15], &e[18..24]].concat();
+        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        return Some((q, p));
+    }
     match (key.element, key.material) {
         (ElementKind::Beam2D12, MaterialKind::SvkIsotropic) => {
             let l = 0.3 + 0.05 * rng.next();
@@ -145,6 +153,7 @@ fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
         }
         (ElementKind::Beam2D12 | ElementKind::Beam2D3Q, _) => None,
         (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
+        (ElementKind::Beam3D3Q, _) => None,
         (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }
 }
