@@ -56,11 +56,11 @@ enum Command {
         /// Scene file (TOML).
         scene: PathBuf,
     },
-    /// Run a scene over the grid of model choices of its [sweep] table: DIR/sweep.csv, DIR/stability.svg,
+    /// Run a scene over the grid of model choices of its `[sweep]` table: DIR/sweep.csv, DIR/stability.svg,
     /// DIR/pareto.svg (docs/sweep.md).
     #[cfg(feature = "sweep")]
     Sweep {
-        /// Scene file (TOML) with a [sweep] table.
+        /// Scene file (TOML) with a `[sweep]` table.
         #[arg(required_unless_present = "merge", conflicts_with = "merge")]
         scene: Option<PathBuf>,
         /// Directory for the table and the charts (created if missing).

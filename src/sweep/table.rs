@@ -146,7 +146,7 @@ pub fn write(path: &Path, columns: &Columns, rows: &[Row]) -> Result<(), Error> 
     std::fs::write(path, text).map_err(|source| Error::Io { path: path.display().to_string(), source })
 }
 
-/// Reads a sweep CSV written by [`write`]: its columns and rows. A missing column or a cell that does not
+/// Reads a sweep CSV written by [`write()`]: its columns and rows. A missing column or a cell that does not
 /// parse is an error naming the file, the record and the column.
 pub fn read(path: &Path) -> Result<(Columns, Vec<Row>), Error> {
     let file = path.display().to_string();

@@ -1,7 +1,7 @@
 //! The batched stage: the force + Jacobian of four elements at once, in structure-of-arrays form.
 //!
 //! A kernel generated with `batched = true` gets, next to its scalar entry points, `force_jacobian_x4`: the
-//! same station parts ([`super::partition`]) lowered to the lane type `X4` of the kernels crate (four doubles,
+//! same station parts (`super::partition`) lowered to the lane type `X4` of the kernels crate (four doubles,
 //! one per element, in one AVX2 register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each
 //! scalar part's tokens, not a second emission, so the two compute the same sums of the same products in the
 //! same order:
@@ -35,7 +35,7 @@ pub(super) fn lane_name(name: &str) -> String {
 }
 
 /// The lane form of one emitted function (an item `#[doc] #[inline(never)] fn name(args) { body }`): renamed
-/// to [`lane_name`], `f64` types as `X4`, constant right-hand sides broadcast, multiply–adds fused, compiled for
+/// to `lane_name`, `f64` types as `X4`, constant right-hand sides broadcast, multiply–adds fused, compiled for
 /// AVX2 + FMA.
 pub fn lower_function(tokens: &TokenStream) -> TokenStream {
     let mut out: Vec<TokenTree> = Vec::new();

@@ -148,6 +148,7 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let mut options = StaticOptions {
         load_steps: problem.analysis.load_steps,
         max_iterations: problem.analysis.max_iterations,
+        reuse_tangent: problem.analysis.reuse_tangent,
         ..StaticOptions::default()
     };
     if let Some(tol) = problem.analysis.tolerance {

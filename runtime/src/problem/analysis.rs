@@ -37,6 +37,11 @@ pub struct Analysis {
     pub max_iterations: usize,
     /// `tolerance`: relative Newton convergence tolerance, 0 < tol < 1; `None` uses the solver's default (1e-9).
     pub tolerance: Option<f64>,
+    /// `reuse_tangent`: modified Newton (static solves), 0 ≤ ρ < 1; default 0 = full Newton, a fresh tangent in
+    /// every iteration. With ρ > 0 the last factorised tangent is reused, with force-only assemblies, while each
+    /// iteration shrinks the residual to ρ times the previous one or less; otherwise a fresh tangent is
+    /// factorised. Same equilibrium to the tolerance, fewer factorisations, more iterations.
+    pub reuse_tangent: f64,
     /// `threads`: threads the element assembly is split between (1 ..= 1024; `None`: the machine's available
     /// parallelism). Results are bit-identical for any value.
     pub threads: Option<usize>,
@@ -60,6 +65,7 @@ impl Default for Analysis {
             load_steps: 10,
             max_iterations: 25,
             tolerance: None,
+            reuse_tangent: 0.0,
             threads: None,
             modes: 6,
             prestress: false,

@@ -185,6 +185,17 @@ fn analysis(a: &Analysis, file: &str) -> Result<(), Error> {
     if a.kind == super::AnalysisKind::Modal {
         count_in(file, "analysis.modes", a.modes, 1, super::MAX_MODES)?;
     }
+    if !(a.reuse_tangent.is_finite() && (0.0..1.0).contains(&a.reuse_tangent)) {
+        return Err(value_error(
+            file,
+            "analysis.reuse_tangent",
+            format!(
+                "must satisfy 0 ≤ reuse_tangent < 1, got {}: the factorised tangent is reused while each Newton \
+                 iteration shrinks the residual to reuse_tangent times the previous one (0: full Newton)",
+                num(a.reuse_tangent)
+            ),
+        ));
+    }
     if let Some(tol) = a.tolerance
         && !(tol.is_finite() && tol > 0.0 && tol <= MAX_TOLERANCE)
     {

@@ -123,6 +123,7 @@ fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
         load_steps: a.load_steps,
         max_iterations: a.max_iterations,
         tolerance: a.tolerance,
+        reuse_tangent: a.reuse_tangent.unwrap_or(defaults.reuse_tangent),
         threads: a.threads,
         modes: a.modes.unwrap_or(defaults.modes),
         prestress: a.prestress.unwrap_or(defaults.prestress),

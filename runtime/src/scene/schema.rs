@@ -136,6 +136,10 @@ pub struct Analysis {
     /// `tolerance`: relative Newton convergence tolerance (0 < tol < 1); `None` uses the solver's default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// `reuse_tangent`: modified Newton, 0 ≤ ρ < 1 (default 0, full Newton); the last factorised tangent is
+    /// reused while each iteration shrinks the residual to ρ times the previous one or less.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reuse_tangent: Option<f64>,
     /// `threads`: threads the element assembly is split between (≥ 1; default: the machine's available
     /// parallelism). Results are bit-identical for any value.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -294,6 +294,29 @@ fn echoed_names_values_and_numbers_are_bounded() {
     assert_eq!(quoted(&"a".repeat(90)), format!("\"{}…\" (90 characters)", "a".repeat(80)));
 }
 
+/// `analysis.reuse_tangent` (modified Newton) is in [0, 1), named in the error; a reused tangent reaches full
+/// Newton's equilibrium (the Newton tolerance 1e-9 bounds the difference; asserted to 1e-7 relative on the tip)
+/// with fewer factorisations than iterations.
+#[test]
+fn reuse_tangent_is_bounded_and_reaches_the_same_equilibrium() {
+    for bad in ["1", "1.5", "-0.1", "nan"] {
+        let (k, m) = failure(&with("[analysis]\n", &format!("[analysis]\nreuse_tangent = {bad}\n")));
+        assert_eq!(k, "analysis.reuse_tangent", "{m}");
+        assert!(m.contains("0 ≤ reuse_tangent < 1"), "{m}");
+    }
+    let full = load_str(&with("[analysis]\n", "[analysis]\n"), "a").unwrap();
+    let modified = load_str(&with("[analysis]\n", "[analysis]\nreuse_tangent = 0.5\n"), "a").unwrap();
+    assert_eq!(full.analysis.reuse_tangent, 0.0);
+    assert_eq!(modified.analysis.reuse_tangent, 0.5);
+    let a = crate::run_scene(&full, "a").expect("full Newton solves");
+    let b = crate::run_scene(&modified, "a").expect("modified Newton solves");
+    let (ua, ub) = (&a.probes[0].displacement, &b.probes[0].displacement);
+    let norm = ua.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let diff = ua.iter().zip(ub).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+    assert!(diff <= 1e-7 * norm, "modified Newton: {ub:?} against {ua:?}");
+    assert!(b.timing.factorisations < b.timing.newton_iterations, "{:?}", b.timing);
+}
+
 /// `analysis.tolerance` is bounded by what can be trusted (0.999999 returned half the deflection).
 #[test]
 fn tolerance_is_bounded() {

@@ -5,7 +5,7 @@
 //!   point of each point, padded to 3: find a probe's point by it);
 //! - cell data `layer` and `element` (Int32), `green_lagrange_strain` and `green_lagrange_strain_local`
 //!   (6-component symmetric tensors XX, YY, ZZ, XY, YZ, XZ — ParaView's order), `max_abs_principal_strain` and
-//!   `det_F` (see [`super::sample`]);
+//!   `det_F` (see `super::sample`);
 //! - field data: `TIME` (ParaView's name for a dataset's time) and any extra values (a mode's frequency).
 //!
 //! Numbers are written in Rust's shortest round-trip exponent form (`1.5e-3`), so a reader gets the f64 back

@@ -9,8 +9,8 @@
 //! The **element** supplies its parametric axes (interval, physical length, Gauss order of the full rule, and
 //! whether the axis is a cross-section axis) and its shape-function gradients at a local point
 //! ([`ContinuumElement`]); the **law** supplies energy, second Piola–Kirchhoff stress and tangent at a point's
-//! Green–Lagrange strain ([`PointLaw`], the closed forms of [`crate::material::hyperelastic`]); the
-//! **integration** picks the point sets and which part of the law each evaluates ([`point_sets`]). The per-point
+//! Green–Lagrange strain (`PointLaw`, the closed forms of [`crate::material::hyperelastic`]); the
+//! **integration** picks the point sets and which part of the law each evaluates (`point_sets`). The per-point
 //! update is the standard one, shared by all:
 //!
 //! F = ē G (G mapped to the reference's local frame on a curved reference, weight × det J0, §6 of

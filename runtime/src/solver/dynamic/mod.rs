@@ -1,8 +1,8 @@
 //! Time integration of the reduced equations of motion M_r q̈ + C q̇ + Q_r(q) = F_r(t) (ARCHITECTURE.md §12.2):
-//! implicit generalized-α with Newton per step and step halving ([`generalized_alpha`]), explicit central
+//! implicit generalized-α with Newton per step and step halving (`generalized_alpha`), explicit central
 //! difference with its critical step checked before the run and blow-up detected during it
-//! ([`central_difference`]), the stepping driver shared by both ([`system`]) and the energy balance
-//! ([`energy`]).
+//! (`central_difference`), the stepping driver shared by both (`system`) and the energy balance
+//! (`energy`).
 
 mod central_difference;
 mod energy;

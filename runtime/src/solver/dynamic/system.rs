@@ -111,7 +111,7 @@ pub(super) trait Stepper {
 }
 
 /// Generalized-α (Chung & Hulbert 1993) from q0, q̇0 with Newton per step; see
-/// [`generalized_alpha`](super::generalized_alpha).
+/// `generalized_alpha`.
 pub fn integrate_generalized_alpha(
     system: &DynamicSystem,
     q0: &[f64],
@@ -125,7 +125,7 @@ pub fn integrate_generalized_alpha(
 }
 
 /// Central difference from q0, q̇0 with the consistent reduced mass; `budget_factor` is the blow-up test (see
-/// [`central_difference`](super::central_difference)). The caller checks the critical step first
+/// `central_difference`). The caller checks the critical step first
 /// ([`critical_time_step`](super::critical_time_step)).
 pub fn integrate_central_difference(
     system: &DynamicSystem,
