@@ -236,8 +236,13 @@ proptest! {
                 prop_assert_eq!(&needs[0].key.to_string(), &a.report().kernel_name);
                 prop_assert_eq!(needs[0].generated, a.report().kernel == KernelUsed::Generated);
                 prop_assert_eq!(a.coordinates().len(), b.coordinates().len());
-                // Relative to the largest displacement, at least 1e-12 of the body's size (a load near zero).
-                let floor = 1e-12 * b.reference_coordinates().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                // Relative to the largest displacement, at least 1e-9 of the body's size: where the load path is
+                // held (a one-element plate simply supported on all four edges, its nodes all on the edges) or
+                // the load is near zero, both answers are round-off of the coordinates (ε·|e| ≈ 2e-16 of the
+                // size, times the conditioning), and SAME_STATE × floor = 1e-15 of the size is a few ulps of
+                // them. A 1e-12 floor asked for 1e-18 of the size, below the coordinates' resolution: such a
+                // plate failed with |Δu| = 1.3e-18 m on a 0.2 m body, both kernels giving u ≈ 1e-17 m.
+                let floor = 1e-9 * b.reference_coordinates().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let (ua, ub) = (displacements(&a), displacements(&b));
                 let difference = relative_difference(&ua, &ub, floor);
                 prop_assert!(difference <= SAME_STATE, "kernel {} ({:?}): states differ by {difference:e}",
