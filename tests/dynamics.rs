@@ -286,8 +286,8 @@ fn the_pendulum_tip_converges_with_mesh_and_step() {
     assert!(dist(&half, &p8) < 1e-3, "{half:?} vs {p8:?}");
 }
 
-/// The full study (docs/validation.md, "Dynamic analysis"): the tip position at t = 0.5 and 1 s for 4 … 32 elements and steps
-/// 2e-3 … 2.5e-4 s. Prints the table.
+/// The full study (docs/validation.md, "Dynamic analysis"): the tip position at t = 0.5 and 1 s for 4 … 32
+/// elements and steps 2e-3 … 2.5e-4 s. Prints the table.
 #[test]
 #[ignore = "the full convergence study (minutes)"]
 fn pendulum_convergence_study() {
