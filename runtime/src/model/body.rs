@@ -53,7 +53,7 @@ use crate::element::{Derivative, Element, Shape};
 use crate::error::Error;
 use crate::kernel::{ElementKernel, Geometry, KernelKey, MaterialKind};
 
-use super::layout::{FieldShape, Laminate, Layer, Layout, SupportLayers, VectorMap};
+use super::layout::{FieldShape, Laminate, Layer, Layout, SupportLayers, VectorMap, law_groups};
 use super::ties::{self as laminate, Connection, Continuity, ElementPoint, axis_unit};
 use super::{ElementInstance, Model};
 
@@ -121,17 +121,24 @@ pub struct Body<E: Element> {
     /// The field holding the laminate reference surface and the local normal coordinate of that surface in it.
     reference_field: usize,
     reference_local: f64,
-    /// Global node of each element node, per cell; label of each cell.
+    /// The cells and nodes of the reference surface.
+    mesh: Mesh,
+    /// Raw coordinates per node block.
+    node_block: usize,
+}
+
+/// The mesh of the laminate reference surface: cells over shared nodes (see the module documentation).
+struct Mesh {
+    /// Nodes along x and y.
+    grid: [usize; 2],
+    /// Global node of each element node, per cell (cell (i, j) at index j·nx + i).
     cells: Vec<Vec<usize>>,
+    /// Label of each cell, for row and error labels.
     labels: Vec<String>,
     /// Home cell of each node and the node's index within that cell.
     home: Vec<(usize, usize)>,
     /// Mid-surface reference block of every node.
     nodes: Vec<Vec<f64>>,
-    /// Raw coordinates per node block.
-    node_block: usize,
-    /// Nodes along x and y.
-    grid: [usize; 2],
 }
 
 const COMPONENTS: [&str; 3] = ["x", "y", "z"];
@@ -171,11 +178,36 @@ impl<E: Element> Body<E> {
         if kernel.key() != key {
             return Err(invalid(format!("kernel {} given, the body needs {key}", kernel.key())));
         }
+        // The mesh, the fields of the layout over it, one element per kernel field, law family and cell, the
+        // surface the supports act on; then the rows that tie the layers.
         let element = laminate.element();
-        let (dim, corners) = (element.dim(), element.corners());
+        let mesh = Mesh::new(&laminate, element.corners());
+        let (fields, reference, node_block) = layout_fields(&laminate, &element, &mesh).map_err(invalid)?;
+        let elements =
+            element_instances(&laminate, &element, &mesh, &fields, &reference, key, &kernel, other).map_err(invalid)?;
+        let (reference_field, reference_local) = reference_surface(&laminate, &fields);
+        let n_coords = reference.len();
+        let model = Model {
+            n_coords,
+            reference,
+            elements,
+            constraints: Default::default(),
+            external_force: vec![0.0; n_coords],
+        };
+        let mut body = Body { laminate, model, element, fields, reference_field, reference_local, mesh, node_block };
+        body.add_layer_ties();
+        Ok(body)
+    }
+}
+
+impl Mesh {
+    /// Mesh the reference surface of `laminate` into its nx × ny cells (beams: ny = 1) for an element with
+    /// `corners`. An element with an interior node at ξ = 1/m (Beam2D3Q's mid-node: m = 2) puts m node
+    /// intervals into each cell, so a beam of N cells has m·N + 1 nodes, node i at x = i·l_e/m; node (i, j) has
+    /// index j·(m·nx + 1) + i. A node's home cell is the last cell containing it.
+    fn new<E: Element>(laminate: &Laminate<E>, corners: &[[f64; 3]]) -> Self {
+        let [nx, ny] = laminate.elements;
         let rows = if E::SURFACE_DIMS > 1 { ny } else { 1 };
-        // Nodes per cell interval along x: 1, or the inverse of the smallest interior node fraction (Beam2D3Q's
-        // mid-node at ξ = ½: 2), so a beam of N cells has order·N + 1 nodes.
         let order = corners.iter().filter(|c| c[0] > 0.0).map(|c| (1.0 / c[0]).round() as usize).max().unwrap_or(1);
         let grid = [order * nx + 1, if E::SURFACE_DIMS > 1 { ny + 1 } else { 1 }];
         let (a, b) = (laminate.length / nx as f64, laminate.width / ny as f64);
@@ -185,183 +217,225 @@ impl<E: Element> Body<E> {
             .iter()
             .map(|&(i, j)| corners.iter().map(|c| (j + c[1] as usize) * grid[0] + at(i, c[0])).collect())
             .collect();
-        let labels: Vec<String> = cell_ij
+        let labels = cell_ij
             .iter()
             .map(|&(i, j)| if E::SURFACE_DIMS > 1 { format!("element ({i}, {j})") } else { format!("element {i}") })
             .collect();
-        let n_nodes = grid[0] * grid[1];
-        let nodes: Vec<Vec<f64>> = (0..n_nodes)
+        let nodes: Vec<Vec<f64>> = (0..grid[0] * grid[1])
             .map(|n| {
                 E::node_reference(&laminate.line, (n % grid[0]) as f64 * a / order as f64, (n / grid[0]) as f64 * b)
             })
             .collect();
-        let mut home = vec![(0, 0); n_nodes];
+        let mut home = vec![(0, 0); nodes.len()];
         for (c, cell) in cells.iter().enumerate() {
             for (k, &n) in cell.iter().enumerate() {
                 home[n] = (c, k);
             }
         }
-        let bounds = laminate.layer_bounds();
-        let reference_layer = laminate.reference_layer();
-        let block = element.node_coords();
-        let per_element = corners.len() * block;
-        let node_dofs = |nodes: &[usize], size: usize, base: usize| -> Vec<usize> {
-            nodes.iter().flat_map(|&n| base + size * n..base + size * (n + 1)).collect()
+        Mesh { grid, cells, labels, home, nodes }
+    }
+
+    /// The raw coordinates every cell reads when node n's block of `size` coordinates starts at base + size·n.
+    fn cell_dofs(&self, size: usize, base: usize) -> Vec<Vec<usize>> {
+        let node_dofs = |cell: &Vec<usize>| -> Vec<usize> {
+            cell.iter().flat_map(|&n| base + size * n..base + size * (n + 1)).collect()
         };
-        let all = (bounds[0].0, bounds[l_count - 1].1);
-        let mut node_block = block;
-        let (fields, reference) = match laminate.layout {
-            Layout::MultiLayerElement => {
-                let dofs = cells.iter().map(|c| node_dofs(c, block, 0)).collect();
-                let field = Field { offset: 0.0, bottom: all.0, top: all.1, layers: 0..l_count, dofs, map: None };
-                (vec![field], nodes.concat())
-            }
-            Layout::C0Column => {
-                let maps = element
-                    .column_maps(&bounds, reference_layer)
-                    .ok_or_else(|| invalid(format!("{} has no C0 column kernels", E::KIND)))?;
-                node_block = block + dim * (l_count - 1);
-                let normal = dim * (E::NORMAL_AXIS + 1);
-                let mut reference = Vec::with_capacity(node_block * n_nodes);
-                for mid in &nodes {
-                    reference.extend_from_slice(mid);
-                    for _ in 1..l_count {
-                        // every other layer's normal gradient = the reference surface's
-                        reference.extend_from_slice(&mid[normal..normal + dim]);
-                    }
-                }
-                let dofs: Vec<Vec<usize>> = cells.iter().map(|c| node_dofs(c, node_block, 0)).collect();
-                let fields = maps
-                    .into_iter()
-                    .zip(&bounds)
-                    .enumerate()
-                    .map(|(k, (map, &(bottom, top)))| Field {
-                        offset: 0.0,
-                        bottom,
-                        top,
-                        layers: k..k + 1,
-                        dofs: dofs.clone(),
-                        map: Some(map),
-                    })
-                    .collect();
-                (fields, reference)
-            }
-            Layout::Layers { connection, .. } => {
-                let n_coords = match connection {
-                    Connection::Type1 => per_element * l_count * cells.len(),
-                    Connection::Type2 => block * n_nodes * l_count,
-                };
-                let mut reference = vec![0.0; n_coords];
-                let mut fields = Vec::with_capacity(l_count);
-                for (k, &(bottom, top)) in bounds.iter().enumerate() {
-                    let offset = 0.5 * (bottom + top);
-                    let dofs: Vec<Vec<usize>> = match connection {
-                        Connection::Type1 => (0..cells.len())
-                            .map(|c| (0..per_element).map(|i| per_element * (c * l_count + k) + i).collect())
-                            .collect(),
-                        Connection::Type2 => cells.iter().map(|c| node_dofs(c, block, block * n_nodes * k)).collect(),
-                    };
-                    for (cell, d) in cells.iter().zip(&dofs) {
-                        let blocks = shifted_blocks(&element, &laminate, &nodes, cell, offset);
-                        for (i, value) in blocks.iter().enumerate() {
-                            reference[d[i]] = *value;
-                        }
-                    }
-                    fields.push(Field { offset, bottom, top, layers: k..k + 1, dofs, map: None });
-                }
-                (fields, reference)
-            }
+        self.cells.iter().map(node_dofs).collect()
+    }
+}
+
+/// The fields of `laminate`'s layout over `mesh`, the reference coordinates they read and the raw coordinates
+/// per node block (the layouts: see the module documentation).
+fn layout_fields<E: Element>(
+    laminate: &Laminate<E>,
+    element: &E,
+    mesh: &Mesh,
+) -> Result<(Vec<Field>, Vec<f64>, usize), String> {
+    let bounds = laminate.layer_bounds();
+    let block = element.node_coords();
+    match laminate.layout {
+        Layout::MultiLayerElement => {
+            // One element over every layer on the shared nodes: the reference is the nodes' own blocks.
+            let (bottom, top) = (bounds[0].0, bounds[bounds.len() - 1].1);
+            let dofs = mesh.cell_dofs(block, 0);
+            let field = Field { offset: 0.0, bottom, top, layers: 0..bounds.len(), dofs, map: None };
+            Ok((vec![field], mesh.nodes.concat(), block))
+        }
+        Layout::C0Column => c0_column_fields(laminate, element, mesh, &bounds),
+        Layout::Layers { connection, .. } => Ok(layer_fields(laminate, element, mesh, &bounds, connection)),
+    }
+}
+
+/// A C0 column: node blocks [r, r_x, r_y of the reference surface, then r_y of every other layer] (in the
+/// reference every layer's normal gradient is the reference surface's), layer k's field the column's
+/// coordinates through the element's map k, at offset 0.
+fn c0_column_fields<E: Element>(
+    laminate: &Laminate<E>,
+    element: &E,
+    mesh: &Mesh,
+    bounds: &[(f64, f64)],
+) -> Result<(Vec<Field>, Vec<f64>, usize), String> {
+    let maps = element
+        .column_maps(bounds, laminate.reference_layer())
+        .ok_or_else(|| format!("{} has no C0 column kernels", E::KIND))?;
+    let dim = element.dim();
+    let node_block = element.node_coords() + dim * (bounds.len() - 1);
+    let normal = dim * (E::NORMAL_AXIS + 1);
+    let mut reference = Vec::with_capacity(node_block * mesh.nodes.len());
+    for mid in &mesh.nodes {
+        reference.extend_from_slice(mid);
+        for _ in 1..bounds.len() {
+            reference.extend_from_slice(&mid[normal..normal + dim]);
+        }
+    }
+    let dofs = mesh.cell_dofs(node_block, 0);
+    let fields = maps
+        .into_iter()
+        .zip(bounds)
+        .enumerate()
+        .map(|(k, (map, &(bottom, top)))| Field {
+            offset: 0.0,
+            bottom,
+            top,
+            layers: k..k + 1,
+            dofs: dofs.clone(),
+            map: Some(map),
+        })
+        .collect();
+    Ok((fields, reference, node_block))
+}
+
+/// Separate layer elements: layer k's element has its reference surface at the layer's mid-height
+/// o_k = (b_k + t_k)/2 and its reference coordinates are the mid-surface element's shifted by o_k
+/// ([`shifted_blocks`]). Connection type 1: its own n_e coordinates in every cell, cell c from n_e·(cL + k) on;
+/// type 2: layer k's own mesh of shared nodes, node n's block from block·(N_n k + n) on.
+fn layer_fields<E: Element>(
+    laminate: &Laminate<E>,
+    element: &E,
+    mesh: &Mesh,
+    bounds: &[(f64, f64)],
+    connection: Connection,
+) -> (Vec<Field>, Vec<f64>, usize) {
+    let (block, l_count, n_nodes) = (element.node_coords(), bounds.len(), mesh.nodes.len());
+    let per_element = element.corners().len() * block;
+    let n_coords = match connection {
+        Connection::Type1 => per_element * l_count * mesh.cells.len(),
+        Connection::Type2 => block * n_nodes * l_count,
+    };
+    let mut reference = vec![0.0; n_coords];
+    let mut fields = Vec::with_capacity(l_count);
+    for (k, &(bottom, top)) in bounds.iter().enumerate() {
+        let offset = 0.5 * (bottom + top);
+        let dofs: Vec<Vec<usize>> = match connection {
+            Connection::Type1 => (0..mesh.cells.len())
+                .map(|c| (per_element * (c * l_count + k)..per_element * (c * l_count + k + 1)).collect())
+                .collect(),
+            Connection::Type2 => mesh.cell_dofs(block, block * n_nodes * k),
         };
-        let n_coords = reference.len();
-        let general = key.geometry == Geometry::General;
-        // The fields one kernel call integrates: a C0 column's kernel spans every layer.
-        let kernel_fields: Vec<(Range<usize>, f64, &Vec<Vec<usize>>)> = match laminate.layout {
-            Layout::C0Column => vec![(0..l_count, 0.0, &fields[0].dofs)],
-            _ => fields.iter().map(|f| (f.layers.clone(), f.offset, &f.dofs)).collect(),
-        };
-        let mut elements = Vec::with_capacity(kernel_fields.len() * cells.len());
-        let families = super::layout::law_groups(&laminate.layers);
-        for (layers, offset, dofs) in kernel_fields {
-            let local: Vec<(f64, f64)> = match laminate.layout {
-                // a layer element's own bounds, as the layer laminated alone: (−h/2, −h/2 + h)
-                Layout::Layers { .. } => laminate.layers[layers.clone()]
-                    .iter()
-                    .map(|l| (-0.5 * l.thickness, -0.5 * l.thickness + l.thickness))
-                    .collect(),
-                _ => bounds[layers.clone()].iter().map(|&(b, t)| (b - offset, t - offset)).collect(),
-            };
-            // One kernel per law family of these layers (one group unless SVK and hyperelastic layers mix); a
-            // family's material is that of all its layers in the laminate (as for a one-family body).
-            for group in super::layout::law_groups(&laminate.layers[layers.clone()]) {
-                let group_layers: Vec<Layer> = group.iter().map(|&i| laminate.layers[layers.start + i]).collect();
-                let group_local: Vec<(f64, f64)> = group.iter().map(|&i| local[i]).collect();
-                let (group_key, group_kernel) = if families.len() == 1 {
-                    (key, kernel.clone())
-                } else {
-                    if laminate.layout == Layout::C0Column {
-                        return Err(invalid(
-                            "a C0 column of SVK and hyperelastic layers is not available (its kernel wraps one layer \
-                             law): use layer_elements = \"separate\" or connection = \"type2\""
-                                .into(),
-                        ));
-                    }
-                    let global = layers.start + group[0];
-                    let family: Vec<Layer> = families
-                        .iter()
-                        .find(|f| f.contains(&global))
-                        .map(|f| f.iter().map(|&i| laminate.layers[i]).collect())
-                        .unwrap_or_else(|| group_layers.clone());
-                    let (m, integration) = E::kernel_kind(&family, &laminate.options).map_err(invalid)?;
-                    let group_key = KernelKey {
-                        material: m,
-                        integration,
-                        layers: E::kernel_layers(&group_layers, &laminate.options),
-                        ..key
-                    };
-                    let group_kernel =
-                        if group_key == kernel.key() { kernel.clone() } else { other(group_key).map_err(invalid)? };
-                    (group_key, group_kernel)
-                };
-                let blocks = E::material_blocks(&group_layers, &group_local, &laminate.options, group_key.material);
-                for (d, label) in dofs.iter().zip(&labels) {
-                    let e0: Vec<f64> = if general { d.iter().map(|&i| reference[i]).collect() } else { Vec::new() };
-                    let label = match laminate.layout {
-                        Layout::Layers { .. } => format!("layer {}, {label}", layers.start),
-                        _ => label.to_string(),
-                    };
-                    let params = element.params(&group_key, &blocks, &e0);
-                    elements.push(ElementInstance { dofs: d.clone(), params, kernel: group_kernel.clone(), label });
-                }
+        for (cell, d) in mesh.cells.iter().zip(&dofs) {
+            for (&i, value) in d.iter().zip(shifted_blocks(element, laminate, &mesh.nodes, cell, offset)) {
+                reference[i] = value;
             }
         }
-        let reference_field = if laminate.layout == Layout::MultiLayerElement { 0 } else { reference_layer };
-        let tol = 1e-12 * laminate.thickness();
-        let rf = &fields[reference_field];
-        let reference_local = if rf.bottom.abs() <= tol { rf.bottom - rf.offset } else { -rf.offset };
-        let model = Model {
-            n_coords,
-            reference,
-            elements,
-            constraints: Default::default(),
-            external_force: vec![0.0; n_coords],
-        };
-        let mut body = Body {
-            laminate,
-            model,
-            element,
-            fields,
-            reference_field,
-            reference_local,
-            cells,
-            labels,
-            home,
-            nodes,
-            node_block,
-            grid,
-        };
-        body.add_layer_ties();
-        Ok(body)
+        fields.push(Field { offset, bottom, top, layers: k..k + 1, dofs, map: None });
     }
+    (fields, reference, block)
+}
+
+/// The element instances, in this order: every kernel field (each field; a C0 column's one kernel spans every
+/// layer), every law family of its layers, every cell. An element's energy is the sum over its layers, so a field
+/// whose layers belong to two law families is exactly one element per family over the same coordinates, each
+/// integrating its own layers at their bounds in the element's local normal coordinate.
+#[allow(clippy::too_many_arguments)]
+fn element_instances<E: Element>(
+    laminate: &Laminate<E>,
+    element: &E,
+    mesh: &Mesh,
+    fields: &[Field],
+    reference: &[f64],
+    key: KernelKey,
+    kernel: &Arc<dyn ElementKernel>,
+    other: &mut dyn FnMut(KernelKey) -> Result<Arc<dyn ElementKernel>, String>,
+) -> Result<Vec<ElementInstance>, String> {
+    let bounds = laminate.layer_bounds();
+    let general = key.geometry == Geometry::General;
+    let kernel_fields: Vec<(Range<usize>, f64, &Vec<Vec<usize>>)> = match laminate.layout {
+        Layout::C0Column => vec![(0..bounds.len(), 0.0, &fields[0].dofs)],
+        _ => fields.iter().map(|f| (f.layers.clone(), f.offset, &f.dofs)).collect(),
+    };
+    let families = law_groups(&laminate.layers);
+    let mut elements = Vec::with_capacity(kernel_fields.len() * mesh.cells.len());
+    for (layers, offset, dofs) in kernel_fields {
+        let local: Vec<(f64, f64)> = match laminate.layout {
+            // a layer element's own bounds, as the layer laminated alone: (−h/2, −h/2 + h)
+            Layout::Layers { .. } => laminate.layers[layers.clone()]
+                .iter()
+                .map(|l| (-0.5 * l.thickness, -0.5 * l.thickness + l.thickness))
+                .collect(),
+            _ => bounds[layers.clone()].iter().map(|&(b, t)| (b - offset, t - offset)).collect(),
+        };
+        for group in law_groups(&laminate.layers[layers.clone()]) {
+            let group_layers: Vec<Layer> = group.iter().map(|&i| laminate.layers[layers.start + i]).collect();
+            let group_local: Vec<(f64, f64)> = group.iter().map(|&i| local[i]).collect();
+            let (group_key, group_kernel) = match families.len() {
+                1 => (key, kernel.clone()),
+                _ => family_kernel(laminate, &families, layers.start + group[0], &group_layers, key, kernel, other)?,
+            };
+            let blocks = E::material_blocks(&group_layers, &group_local, &laminate.options, group_key.material);
+            for (d, label) in dofs.iter().zip(&mesh.labels) {
+                let e0: Vec<f64> = if general { d.iter().map(|&i| reference[i]).collect() } else { Vec::new() };
+                let label = match laminate.layout {
+                    Layout::Layers { .. } => format!("layer {}, {label}", layers.start),
+                    _ => label.to_string(),
+                };
+                let params = element.params(&group_key, &blocks, &e0);
+                elements.push(ElementInstance { dofs: d.clone(), params, kernel: group_kernel.clone(), label });
+            }
+        }
+    }
+    Ok(elements)
+}
+
+/// The key and kernel of the elements integrating `group_layers`, the layers of one law family in a field of a
+/// laminate of two families whose first is laminate layer `first`: the family's material is that of all its
+/// layers in the laminate (as for a one-family body); `kernel` serves its own key, `other` any other.
+fn family_kernel<E: Element>(
+    laminate: &Laminate<E>,
+    families: &[Vec<usize>],
+    first: usize,
+    group_layers: &[Layer],
+    key: KernelKey,
+    kernel: &Arc<dyn ElementKernel>,
+    other: &mut dyn FnMut(KernelKey) -> Result<Arc<dyn ElementKernel>, String>,
+) -> Result<(KernelKey, Arc<dyn ElementKernel>), String> {
+    if laminate.layout == Layout::C0Column {
+        return Err("a C0 column of SVK and hyperelastic layers is not available (its kernel wraps one layer law): \
+                    use layer_elements = \"separate\" or connection = \"type2\""
+            .into());
+    }
+    let family: Vec<Layer> = families
+        .iter()
+        .find(|f| f.contains(&first))
+        .map(|f| f.iter().map(|&i| laminate.layers[i]).collect())
+        .unwrap_or_else(|| group_layers.to_vec());
+    let (material, integration) = E::kernel_kind(&family, &laminate.options)?;
+    let layers = E::kernel_layers(group_layers, &laminate.options);
+    let group_key = KernelKey { material, integration, layers, ..key };
+    let group_kernel = if group_key == kernel.key() { kernel.clone() } else { other(group_key)? };
+    Ok((group_key, group_kernel))
+}
+
+/// The field holding the laminate reference surface (the multi-layer element's one field, else the reference
+/// layer's) and that surface's local normal coordinate in it: the field's bottom when the surface lies there
+/// (within round-off), else the laminate's 0.
+fn reference_surface<E: Element>(laminate: &Laminate<E>, fields: &[Field]) -> (usize, f64) {
+    let field = if laminate.layout == Layout::MultiLayerElement { 0 } else { laminate.reference_layer() };
+    let tol = 1e-12 * laminate.thickness();
+    let f = &fields[field];
+    (field, if f.bottom.abs() <= tol { f.bottom - f.offset } else { -f.offset })
+}
+
+impl<E: Element> Body<E> {
 
     /// The element of one cell.
     pub fn element(&self) -> &E {
@@ -370,7 +444,7 @@ impl<E: Element> Body<E> {
 
     /// Number of cells (beams: columns).
     pub fn cells(&self) -> usize {
-        self.cells.len()
+        self.mesh.cells.len()
     }
 
     /// Index of the reference layer (the field holding the laminate reference surface; 0 for the multi-layer
@@ -386,12 +460,12 @@ impl<E: Element> Body<E> {
 
     /// Node index of node (i, j) (beams: j = 0).
     pub fn node(&self, i: usize, j: usize) -> usize {
-        j * self.grid[0] + i
+        j * self.mesh.grid[0] + i
     }
 
     /// Nodes on an edge, in increasing i or j (beams: the end node of x = 0 or x = L; none on y edges).
     pub fn edge_nodes(&self, edge: Edge) -> Vec<usize> {
-        let [gx, gy] = self.grid;
+        let [gx, gy] = self.mesh.grid;
         if E::SURFACE_DIMS == 1 && matches!(edge, Edge::YStart | Edge::YEnd) {
             return Vec::new();
         }
@@ -430,8 +504,7 @@ impl<E: Element> Body<E> {
     /// Rows and evaluations of a field point through the element-agnostic machinery of [`laminate`].
     fn with_point<R>(&self, p: &FieldPoint, f: impl FnOnce(&ElementPoint<'_>) -> R) -> R {
         let shape = self.field_shape(p.0);
-        let dofs = self.fields.get(p.0).and_then(|s| s.dofs.get(p.1)).map(Vec::as_slice).unwrap_or_default();
-        f(&ElementPoint { shape: &shape, dofs, point: &p.2 })
+        f(&ElementPoint { shape: &shape, dofs: self.dofs_of(p.0, p.1), point: &p.2 })
     }
 
     /// Element-local point of `corner` (an element node) with local normal coordinate `normal`.
@@ -443,7 +516,7 @@ impl<E: Element> Body<E> {
 
     /// The point of node `node` at local normal coordinate `normal` of field `field`, in the node's home cell.
     fn node_point(&self, field: usize, node: usize, normal: f64) -> FieldPoint {
-        let (cell, corner) = self.home.get(node).copied().unwrap_or_default();
+        let (cell, corner) = self.mesh.home.get(node).copied().unwrap_or_default();
         (field, cell, self.corner_point(corner, normal))
     }
 
@@ -477,7 +550,7 @@ impl<E: Element> Body<E> {
                 for c in 0..self.cells() {
                     for k in 0..interfaces {
                         for corner in 0..corners {
-                            let label = format!("tie layers {k}/{}, {}, corner {corner}", k + 1, self.labels[c]);
+                            let label = format!("tie layers {k}/{}, {}, corner {corner}", k + 1, self.mesh.labels[c]);
                             let a = (k, c, self.corner_point(corner, top[k]));
                             let b = (k + 1, c, self.corner_point(corner, bottom[k + 1]));
                             for &d in &derivatives {
@@ -489,12 +562,12 @@ impl<E: Element> Body<E> {
                 let rho = self.reference_field;
                 for c in 0..self.cells() {
                     for corner in 0..corners {
-                        let n = self.cells[c][corner];
-                        let (home, home_corner) = self.home[n];
+                        let n = self.mesh.cells[c][corner];
+                        let (home, home_corner) = self.mesh.home[n];
                         if home == c {
                             continue;
                         }
-                        let (lh, lc) = (self.labels[home].clone(), self.labels[c].clone());
+                        let (lh, lc) = (self.mesh.labels[home].clone(), self.mesh.labels[c].clone());
                         let label = format!("join {lh}/{lc} at node {n}, reference layer {rho} at {axis} = 0");
                         let a = (rho, home, self.corner_point(home_corner, self.reference_local));
                         let b = (rho, c, self.corner_point(corner, self.reference_local));
@@ -514,7 +587,7 @@ impl<E: Element> Body<E> {
                 }
             }
             Connection::Type2 => {
-                for n in 0..self.home.len() {
+                for n in 0..self.mesh.home.len() {
                     for k in 0..interfaces {
                         let label = format!("tie layers {k}/{}, node {n}", k + 1);
                         let a = self.node_point(k, n, top[k]);
@@ -618,7 +691,7 @@ impl<E: Element> Body<E> {
                 continue;
             }
             let dim = self.element.dim();
-            let block = &self.nodes[n];
+            let block = &self.mesh.nodes[n];
             let normal: [f64; 3] = std::array::from_fn(|c| block[dim * E::NORMAL_AXIS + dim + c]);
             let (tangent, at) =
                 if matches!(edge, Edge::XStart | Edge::XEnd) { (Derivative::Dy, 6) } else { (Derivative::Dx, 3) };
@@ -637,7 +710,7 @@ impl<E: Element> Body<E> {
     /// multi-layer element `layer` is ignored (one element holds every layer).
     pub fn prescribe_layer(&mut self, layer: usize, node: usize, derivative: Derivative, offset: &[f64], label: &str) {
         let f = layer.min(self.fields.len() - 1);
-        let node = node.min(self.home.len() - 1);
+        let node = node.min(self.mesh.home.len() - 1);
         let p = self.node_point(f, node, self.fields[f].mid_local());
         let reference = &self.model.reference;
         let rows = self.with_point(&p, |point| {
@@ -663,19 +736,22 @@ impl<E: Element> Body<E> {
         (k, cell, local)
     }
 
+    /// The raw coordinates field `field` reads in cell `cell` (none for a field or cell that does not exist).
+    fn dofs_of(&self, field: usize, cell: usize) -> &[usize] {
+        self.fields.get(field).and_then(|s| s.dofs.get(cell)).map(Vec::as_slice).unwrap_or_default()
+    }
+
     /// Add the field-local generalized force `q` of field `field` in cell `cell`.
     fn add_field_force(&mut self, field: usize, cell: usize, q: &[f64]) {
-        if let Some(dofs) = self.fields.get(field).and_then(|s| s.dofs.get(cell)) {
-            for (&d, value) in dofs.iter().zip(q) {
-                self.model.external_force[d] += value;
-            }
+        let dofs = self.fields.get(field).and_then(|s| s.dofs.get(cell)).map(Vec::as_slice).unwrap_or_default();
+        for (&d, value) in dofs.iter().zip(q) {
+            self.model.external_force[d] += value;
         }
     }
 
     /// The coordinates field `field` reads in cell `cell` from the raw vector `v` (missing: NaN).
     pub fn field_coords(&self, v: &[f64], field: usize, cell: usize) -> Vec<f64> {
-        let dofs = self.fields.get(field).and_then(|s| s.dofs.get(cell)).map(Vec::as_slice).unwrap_or_default();
-        dofs.iter().map(|&d| v.get(d).copied().unwrap_or(f64::NAN)).collect()
+        self.dofs_of(field, cell).iter().map(|&d| v.get(d).copied().unwrap_or(f64::NAN)).collect()
     }
 
     /// The element coordinates of field `field` in cell `cell` from the raw vector `v` (a C0 column's layer:
@@ -720,15 +796,7 @@ impl<E: Element> Body<E> {
         let dim = self.element.dim();
         let separate = matches!(self.laminate.layout, Layout::Layers { .. });
         for f in 0..self.fields.len() {
-            let field = &self.fields[f];
-            let layers: Vec<(f64, f64, f64)> = self.laminate.layer_bounds()[field.layers.clone()]
-                .iter()
-                .zip(&self.laminate.layers[field.layers.clone()])
-                .map(|(&(b, t), l)| match separate {
-                    true => (-0.5 * l.thickness, 0.5 * l.thickness, l.density),
-                    false => (b - field.offset, t - field.offset, l.density),
-                })
-                .collect();
+            let layers = self.mass_layers(&self.fields[f], separate);
             let prismatic = (!curved).then(|| self.element.gravity_force(&layers, g, None));
             for c in 0..self.cells() {
                 let q = match &prismatic {
@@ -745,6 +813,19 @@ impl<E: Element> Body<E> {
                 self.add_field_force(f, c, &q);
             }
         }
+    }
+
+    /// The layers of `field` as (bottom, top, density) in its element's local normal coordinate; `own`: each as
+    /// the layer laminated alone, (−h/2, h/2) (a separate layer element's own bounds).
+    fn mass_layers(&self, field: &Field, own: bool) -> Vec<(f64, f64, f64)> {
+        let bounds = &self.laminate.layer_bounds()[field.layers.clone()];
+        let layers = bounds.iter().zip(&self.laminate.layers[field.layers.clone()]);
+        layers
+            .map(|(&(b, t), l)| match own {
+                true => (-0.5 * l.thickness, 0.5 * l.thickness, l.density),
+                false => (b - field.offset, t - field.offset, l.density),
+            })
+            .collect()
     }
 
     /// Add a moment (N·m, fixed in space) on the cross-section at x (elements that define one, BE24:
@@ -768,15 +849,9 @@ impl<E: Element> Body<E> {
     /// reference (a curved body's det J0 is not applied).
     pub fn mass_matrices(&self) -> Vec<(Vec<usize>, Vec<f64>)> {
         let dim = self.element.dim();
-        let bounds = self.laminate.layer_bounds();
         let mut out = Vec::new();
         for field in &self.fields {
-            let layers: Vec<(f64, f64, f64)> = bounds[field.layers.clone()]
-                .iter()
-                .zip(&self.laminate.layers[field.layers.clone()])
-                .map(|(&(b, t), l)| (b - field.offset, t - field.offset, l.density))
-                .collect();
-            let m = self.element.mass_matrix(&layers);
+            let m = self.element.mass_matrix(&self.mass_layers(field, false));
             let n = (m.len() as f64).sqrt() as usize;
             let m = match &field.map {
                 None => m,

@@ -41,7 +41,7 @@ impl<E: Element> Body<E> {
         let reference = &self.model.reference;
         let place = |layer: usize, cell: usize, point: [f64; 3]| PointPlace {
             layer,
-            element: self.labels.get(cell).cloned().unwrap_or_default(),
+            element: self.mesh.labels.get(cell).cloned().unwrap_or_default(),
             point,
         };
         // (value, layer, cell, point): the labels are looked up once at the end
