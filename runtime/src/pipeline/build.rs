@@ -239,21 +239,75 @@ pub(crate) fn singular_ply(file: &str, key: &str, name: &str) -> Error {
     value_error(file, key, format!("`{name}`: the ply stiffness is singular"))
 }
 
-/// The model of a validated problem meshed with element `E`: the layers ([`layers`]), the layout
-/// ([`layer_layout`]), `E`'s options for the problem's integration and the reference line make the laminate;
-/// then kernel selection (a C0 column's by its reference layer), the body, supports (material points; beams
-/// their end cross-sections, plates their edges), loads (point, gravity and — where the element defines one —
-/// moment), probes (displacement, and the cross-section rotation where the element defines one) and the
-/// displacement field.
+/// The model of a validated problem meshed with element `E`: the laminate ([`laminate`]); then kernel
+/// selection (a C0 column's by its reference layer), the body, supports ([`add_supports`]), loads
+/// ([`add_loads`]), probes ([`probe_evaluators`]) and the displacement field.
 pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltModel> {
+    let laminate = laminate::<E>(problem, file)?;
+    let key = laminate.kernel_key().map_err(|m| value_error(file, "body.layers", m))?;
+    let choice = problem.body.kernel;
+    let (kernel, notice) = match key.column {
+        Some(r) => kernel::select_column(KernelKey { column: None, ..key }, r, choice),
+        None => kernel::select(key, choice),
+    }
+    .map_err(|m| value_error(file, "body.kernel", m))?;
+    let origin = kernel.origin();
+    // A laminate of two law families needs the other family's kernel too (selected the same way).
+    let mut notices: Vec<String> = notice.into_iter().collect();
+    let mut other = |key: KernelKey| {
+        let (k, notice) = kernel::select(key, choice)?;
+        notices.extend(notice);
+        Ok(k)
+    };
+    let mut mesh = Body::with_kernels(laminate, kernel, &mut other)?;
+    add_supports(&mut mesh, problem, file)?;
+    let load_vectors = add_loads(&mut mesh, problem, file)?;
+
+    let rigid_modes = mesh.rigid_body_modes();
+    // The mass matrix only serves modal and dynamic analyses (the diagnostics of a static run count
+    // zero-energy modes against the identity: the count does not depend on the positive definite matrix used).
+    let mass = match problem.analysis.kind {
+        AnalysisKind::Modal | AnalysisKind::Dynamic => mesh.mass_matrices(),
+        _ => Vec::new(),
+    };
+    let initial_velocity = rigid_velocity(problem, E::KIND.dim(), &rigid_modes, mesh.model.n_coords);
+    let curved = mesh.laminate.line.is_curved();
+    let columns = mesh.cells();
+    let model = mesh.model.clone();
+    let mesh = Rc::new(mesh);
+    let probes = probe_evaluators(&mesh, problem);
+    let field_mesh = mesh.clone();
+    let field: DisplacementField = Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at));
+    let deformation: DeformationOf = Rc::new(move |e: &[f64]| mesh.deformation(e));
+    Ok(BuiltModel {
+        model,
+        rigid_modes,
+        columns,
+        kernel: origin,
+        kernel_name: key.to_string(),
+        key,
+        notices,
+        probes,
+        field,
+        deformation,
+        mass,
+        curved,
+        load_vectors,
+        initial_velocity,
+    })
+}
+
+/// The laminate of a validated problem for element `E`: the layers ([`layers`]), the cells (beams: the count
+/// along x; plates: [nx, ny]), the layout ([`layer_layout`]), `E`'s options for the problem's integration and
+/// the reference line.
+fn laminate<E: Element>(problem: &Problem, file: &str) -> Result<Laminate<E>> {
     let body = &problem.body;
-    let (dim, element) = (E::KIND.dim(), body.kind.name());
     let layers = layers::<E>(problem, file)?;
     let cells = match (E::SURFACE_DIMS, body.elements) {
         (1, _) => [body.elements_along_x(), 1],
         (_, Elements::Grid(grid)) => grid,
         (_, Elements::Count(_)) => {
-            return Err(value_error(file, "body.elements", format!("a {element} takes [nx, ny]")));
+            return Err(value_error(file, "body.elements", format!("a {} takes [nx, ny]", body.kind.name())));
         }
     };
     let (layout, support_layers) = layer_layout(file, body, E::KIND.has_c0_columns())?;
@@ -264,27 +318,17 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
         ..Laminate::new(body.length, body.width, cells, layers, layout)
     };
     laminate.check_line().map_err(|m| value_error(file, "body.radius", m))?;
-    let key = laminate.kernel_key().map_err(|m| value_error(file, "body.layers", m))?;
-    let (kernel, notice) = match key.column {
-        Some(r) => kernel::select_column(KernelKey { column: None, ..key }, r, body.kernel),
-        None => kernel::select(key, body.kernel),
-    }
-    .map_err(|m| value_error(file, "body.kernel", m))?;
-    let origin = kernel.origin();
-    // A laminate of two law families needs the other family's kernel too (selected the same way).
-    let mut notices: Vec<String> = notice.into_iter().collect();
-    let mut other = |key: KernelKey| {
-        let (k, notice) = kernel::select(key, body.kernel)?;
-        notices.extend(notice);
-        Ok(k)
-    };
-    let mut mesh = Body::with_kernels(laminate, kernel, &mut other)?;
+    Ok(laminate)
+}
 
+/// The problem's supports on `mesh`, in order: material points hold their components; boundaries (beams their
+/// end cross-sections, plates their edges) by their kind.
+fn add_supports<E: Element>(mesh: &mut Body<E>, problem: &Problem, file: &str) -> Result<()> {
     for (i, support) in problem.supports.iter().enumerate() {
         let label = support.label(i);
         let boundary = match &support.at {
             SupportAt::Point(at) => {
-                mesh.hold_point(at, &support.held_components(dim), &label);
+                mesh.hold_point(at, &support.held_components(E::KIND.dim()), &label);
                 continue;
             }
             SupportAt::Boundary(boundary) => *boundary,
@@ -307,6 +351,13 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
         };
         mesh.support(edge, kind, &label);
     }
+    Ok(())
+}
+
+/// The problem's loads on `mesh` (point, gravity and — where the element defines one — moment), each also
+/// returned as its own raw generalized force (the external force it added), in order.
+fn add_loads<E: Element>(mesh: &mut Body<E>, problem: &Problem, file: &str) -> Result<Vec<Vec<f64>>> {
+    let (dim, element) = (E::KIND.dim(), problem.body.kind.name());
     let mut load_vectors = Vec::with_capacity(problem.loads.len());
     for (i, load) in problem.loads.iter().enumerate() {
         let before = mesh.model.external_force.clone();
@@ -328,7 +379,7 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
             Load::Moment { at, moment } => {
                 let x = match at {
                     Boundary::XStart => 0.0,
-                    Boundary::XEnd => body.length,
+                    Boundary::XEnd => problem.body.length,
                     _ => return Err(value_error(file, &format!("{place}.at"), "a moment acts at x=0 or x=L")),
                 };
                 let m = match moment.as_slice() {
@@ -342,59 +393,29 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
         }
         load_vectors.push(mesh.model.external_force.iter().zip(&before).map(|(a, b)| a - b).collect());
     }
+    Ok(load_vectors)
+}
 
-    let rigid_modes = mesh.rigid_body_modes();
-    // The mass matrix only serves modal and dynamic analyses (the diagnostics of a static run count
-    // zero-energy modes against the identity: the count does not depend on the positive definite matrix used).
-    let mass = match problem.analysis.kind {
-        AnalysisKind::Modal | AnalysisKind::Dynamic => mesh.mass_matrices(),
-        _ => Vec::new(),
+/// The problem's probes on `mesh`: displacement and gradients at each material point, and the cross-section
+/// rotation where the element defines one.
+fn probe_evaluators<E: Element>(mesh: &Rc<Body<E>>, problem: &Problem) -> Vec<ProbeEvaluator> {
+    let rotation = mesh.rotation(&mesh.model.reference, 0.0).is_some();
+    let probe = |p: &problem::Probe| {
+        let (m1, m2, m3, at) = (mesh.clone(), mesh.clone(), mesh.clone(), p.at.clone());
+        let x = at.first().copied().unwrap_or(0.0);
+        let point = at.clone();
+        ProbeEvaluator {
+            name: p.name.clone(),
+            position: p.at.clone(),
+            displacement: Box::new(move |e: &[f64]| m1.displacement(e, &at)),
+            rotation: rotation.then(|| {
+                Box::new(move |e: &[f64]| m2.rotation(e, x).unwrap_or_default().to_vec())
+                    as Box<dyn Fn(&[f64]) -> Vec<f64>>
+            }),
+            gradients: Box::new(move |e: &[f64]| m3.gradients(e, &point)),
+        }
     };
-    let initial_velocity = rigid_velocity(problem, dim, &rigid_modes, mesh.model.n_coords);
-    let curved = mesh.laminate.line.is_curved();
-    let columns = mesh.cells();
-    let model = mesh.model.clone();
-    let rotation = mesh.rotation(&model.reference, 0.0).is_some();
-    let mesh = Rc::new(mesh);
-    let field_mesh = mesh.clone();
-    let field: DisplacementField = Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at));
-    let deformation_mesh = mesh.clone();
-    let deformation: DeformationOf = Rc::new(move |e: &[f64]| deformation_mesh.deformation(e));
-    let probes = problem
-        .probes
-        .iter()
-        .map(|p| {
-            let (m1, m2, m3, at) = (mesh.clone(), mesh.clone(), mesh.clone(), p.at.clone());
-            let x = at.first().copied().unwrap_or(0.0);
-            let point = at.clone();
-            ProbeEvaluator {
-                name: p.name.clone(),
-                position: p.at.clone(),
-                displacement: Box::new(move |e: &[f64]| m1.displacement(e, &at)),
-                rotation: rotation.then(|| {
-                    Box::new(move |e: &[f64]| m2.rotation(e, x).unwrap_or_default().to_vec())
-                        as Box<dyn Fn(&[f64]) -> Vec<f64>>
-                }),
-                gradients: Box::new(move |e: &[f64]| m3.gradients(e, &point)),
-            }
-        })
-        .collect();
-    Ok(BuiltModel {
-        model,
-        rigid_modes,
-        columns,
-        kernel: origin,
-        kernel_name: key.to_string(),
-        key,
-        notices,
-        probes,
-        field,
-        deformation,
-        mass,
-        curved,
-        load_vectors,
-        initial_velocity,
-    })
+    problem.probes.iter().map(probe).collect()
 }
 
 /// ė₀ of `[initial]`: ω × (X − p) + v on the position coordinates and ω × g on the gradients, p the first point
