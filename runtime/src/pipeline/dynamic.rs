@@ -5,9 +5,9 @@
 
 use std::time::Instant;
 
-use super::{BuiltModel, ProbeEvaluator, SolvedState, redundant_notice, results};
-use crate::constraints::{DEFAULT_TOLERANCE, eliminate, free_rigid_modes};
-use crate::error::{Error, Result, value_error};
+use super::{BuiltModel, ProbeEvaluator, SolvedState, results};
+use crate::constraints::free_rigid_modes;
+use crate::error::{Result, value_error};
 use crate::model::{ReducedModel, reduced_mass};
 use crate::problem::{Integrator, Load, Problem, TimeFunction};
 use crate::report::{DynamicResult, ProbeHistory, Report};
@@ -74,15 +74,9 @@ pub(super) fn solve(
         initial_velocity,
         ..
     } = built;
-    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
     let mut notices = notices;
-    if let Some(first) = reduction.redundant_labels().first() {
-        notices.push(redundant_notice(problem, reduction.redundant(), reduction.rows(), first));
-    }
-    let mut reduced = ReducedModel::new(&model, &reduction);
-    if let Some(threads) = problem.analysis.threads {
-        reduced = reduced.with_threads(threads);
-    }
+    let reduction = super::eliminate_rows(problem, &model, &mut notices)?;
+    let reduced = super::reduced_model(problem, &model, &reduction);
     let mass_r = reduced_mass(&mass, &reduction)?;
     let d = problem.analysis.dynamic;
 
@@ -150,14 +144,7 @@ pub(super) fn solve(
         max_cuts: d.max_cuts,
     };
     let needs_k0 = rayleigh.1 > 0.0 || d.integrator == Integrator::CentralDifference;
-    let k0 = if needs_k0 {
-        Some(reduced.evaluate(&q0, true)?.1.ok_or_else(|| Error::InvalidModel {
-            place: "reduced assembly".into(),
-            message: "no tangent returned".into(),
-        })?)
-    } else {
-        None
-    };
+    let k0 = if needs_k0 { Some(super::modal::tangent_at(&reduced, &q0)?) } else { None };
     let critical = match (&k0, d.integrator) {
         (Some(k), Integrator::CentralDifference) => {
             let c = critical_time_step(k, &mass_r, rayleigh)?;

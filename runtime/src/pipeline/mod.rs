@@ -136,15 +136,9 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
         free_rigid_modes(model.n_coords, &model.constraints, &rigid_modes)?
     };
     let free_rigid = free_modes.len();
-    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
     let mut notices = notices;
-    if let Some(first) = reduction.redundant_labels().first() {
-        notices.push(redundant_notice(problem, reduction.redundant(), reduction.rows(), first));
-    }
-    let mut reduced = ReducedModel::new(&model, &reduction);
-    if let Some(threads) = problem.analysis.threads {
-        reduced = reduced.with_threads(threads);
-    }
+    let reduction = eliminate_rows(problem, &model, &mut notices)?;
+    let reduced = reduced_model(problem, &model, &reduction);
     let mut options = StaticOptions {
         load_steps: problem.analysis.load_steps,
         max_iterations: problem.analysis.max_iterations,
@@ -250,6 +244,24 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let state =
         SolvedState { coordinates: e, reference: model.reference.clone(), field, mode_shapes, time_states: Vec::new() };
     Ok((report, state))
+}
+
+/// The elimination of `model`'s constraint rows, with a notice of the redundant ones ([`redundant_notice`]).
+fn eliminate_rows(problem: &Problem, model: &Model, notices: &mut Vec<String>) -> Result<Reduction> {
+    let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE)?;
+    if let Some(first) = reduction.redundant_labels().first() {
+        notices.push(redundant_notice(problem, reduction.redundant(), reduction.rows(), first));
+    }
+    Ok(reduction)
+}
+
+/// The reduced model of `model` under `reduction`, assembling on `analysis.threads` threads where given.
+fn reduced_model<'a>(problem: &Problem, model: &'a Model, reduction: &'a Reduction) -> ReducedModel<'a> {
+    let reduced = ReducedModel::new(model, reduction);
+    match problem.analysis.threads {
+        Some(threads) => reduced.with_threads(threads),
+        None => reduced,
+    }
 }
 
 /// The notice of redundant constraint rows: calm when they are the rows `layer_supports = "every_layer"` (the

@@ -33,7 +33,8 @@ pub(super) struct TangentAnalysis<'a> {
     shapes: Vec<Vec<f64>>,
 }
 
-fn tangent_at(reduced: &ReducedModel, q: &[f64]) -> Result<SparseColMat<usize, f64>> {
+/// K_r at `q` (an assembly that returns no tangent is an error naming the reduced assembly).
+pub(super) fn tangent_at(reduced: &ReducedModel, q: &[f64]) -> Result<SparseColMat<usize, f64>> {
     reduced
         .evaluate(q, true)?
         .1
