@@ -184,7 +184,7 @@ impl<E: Element> Body<E> {
         let mesh = Mesh::new(&laminate, element.corners());
         let (fields, reference, node_block) = layout_fields(&laminate, &element, &mesh).map_err(invalid)?;
         let elements =
-            element_instances(&laminate, &element, &mesh, &fields, &reference, key, &kernel, other).map_err(invalid)?;
+            element_instances(&laminate, &element, &mesh, &fields, &reference, &kernel, other).map_err(invalid)?;
         let (reference_field, reference_local) = reference_surface(&laminate, &fields);
         let n_coords = reference.len();
         let model = Model {
@@ -346,18 +346,16 @@ fn layer_fields<E: Element>(
 /// layer), every law family of its layers, every cell. An element's energy is the sum over its layers, so a field
 /// whose layers belong to two law families is exactly one element per family over the same coordinates, each
 /// integrating its own layers at their bounds in the element's local normal coordinate.
-#[allow(clippy::too_many_arguments)]
 fn element_instances<E: Element>(
     laminate: &Laminate<E>,
     element: &E,
     mesh: &Mesh,
     fields: &[Field],
     reference: &[f64],
-    key: KernelKey,
     kernel: &Arc<dyn ElementKernel>,
     other: &mut dyn FnMut(KernelKey) -> Result<Arc<dyn ElementKernel>, String>,
 ) -> Result<Vec<ElementInstance>, String> {
-    let bounds = laminate.layer_bounds();
+    let (bounds, key) = (laminate.layer_bounds(), kernel.key());
     let general = key.geometry == Geometry::General;
     let kernel_fields: Vec<(Range<usize>, f64, &Vec<Vec<usize>>)> = match laminate.layout {
         Layout::C0Column => vec![(0..bounds.len(), 0.0, &fields[0].dofs)],
@@ -379,7 +377,7 @@ fn element_instances<E: Element>(
             let group_local: Vec<(f64, f64)> = group.iter().map(|&i| local[i]).collect();
             let (group_key, group_kernel) = match families.len() {
                 1 => (key, kernel.clone()),
-                _ => family_kernel(laminate, &families, layers.start + group[0], &group_layers, key, kernel, other)?,
+                _ => family_kernel(laminate, &families, layers.start + group[0], &group_layers, kernel, other)?,
             };
             let blocks = E::material_blocks(&group_layers, &group_local, &laminate.options, group_key.material);
             for (d, label) in dofs.iter().zip(&mesh.labels) {
@@ -404,7 +402,6 @@ fn family_kernel<E: Element>(
     families: &[Vec<usize>],
     first: usize,
     group_layers: &[Layer],
-    key: KernelKey,
     kernel: &Arc<dyn ElementKernel>,
     other: &mut dyn FnMut(KernelKey) -> Result<Arc<dyn ElementKernel>, String>,
 ) -> Result<(KernelKey, Arc<dyn ElementKernel>), String> {
@@ -420,7 +417,7 @@ fn family_kernel<E: Element>(
         .unwrap_or_else(|| group_layers.to_vec());
     let (material, integration) = E::kernel_kind(&family, &laminate.options)?;
     let layers = E::kernel_layers(group_layers, &laminate.options);
-    let group_key = KernelKey { material, integration, layers, ..key };
+    let group_key = KernelKey { material, integration, layers, ..kernel.key() };
     let group_kernel = if group_key == kernel.key() { kernel.clone() } else { other(group_key)? };
     Ok((group_key, group_kernel))
 }
@@ -436,7 +433,6 @@ fn reference_surface<E: Element>(laminate: &Laminate<E>, fields: &[Field]) -> (u
 }
 
 impl<E: Element> Body<E> {
-
     /// The element of one cell.
     pub fn element(&self) -> &E {
         &self.element
@@ -520,9 +516,12 @@ impl<E: Element> Body<E> {
         (field, cell, self.corner_point(corner, normal))
     }
 
-    fn tie(&mut self, a: FieldPoint, b: FieldPoint, d: Derivative, label: &str) {
-        let rows = self.with_point(&a, |pa| self.with_point(&b, |pb| laminate::tie(pa, pb, d, label)));
-        self.model.constraints.rows.extend(rows);
+    /// Rows tying `derivatives` of the field points `a` and `b`, in that order.
+    fn tie(&mut self, a: FieldPoint, b: FieldPoint, derivatives: &[Derivative], label: &str) {
+        for &d in derivatives {
+            let rows = self.with_point(&a, |pa| self.with_point(&b, |pb| laminate::tie(pa, pb, d, label)));
+            self.model.constraints.rows.extend(rows);
+        }
     }
 
     /// Rows d·r_β(p) = d·r_β,reference(p) for every direction d in `directions`.
@@ -553,9 +552,7 @@ impl<E: Element> Body<E> {
                             let label = format!("tie layers {k}/{}, {}, corner {corner}", k + 1, self.mesh.labels[c]);
                             let a = (k, c, self.corner_point(corner, top[k]));
                             let b = (k + 1, c, self.corner_point(corner, bottom[k + 1]));
-                            for &d in &derivatives {
-                                self.tie(a, b, d, &label);
-                            }
+                            self.tie(a, b, &derivatives, &label);
                         }
                     }
                 }
@@ -571,16 +568,14 @@ impl<E: Element> Body<E> {
                         let label = format!("join {lh}/{lc} at node {n}, reference layer {rho} at {axis} = 0");
                         let a = (rho, home, self.corner_point(home_corner, self.reference_local));
                         let b = (rho, c, self.corner_point(corner, self.reference_local));
-                        for &d in self.element.node_vectors() {
-                            self.tie(a, b, d, &label);
-                        }
+                        self.tie(a, b, self.element.node_vectors(), &label);
                         if continuity == Continuity::C0 {
                             for k in (0..self.fields.len()).filter(|&k| k != rho) {
                                 let label = format!("join {lh}/{lc} at node {n}, layer {k}");
                                 let mid = self.fields[k].mid_local();
                                 let a = (k, home, self.corner_point(home_corner, mid));
                                 let b = (k, c, self.corner_point(corner, mid));
-                                self.tie(a, b, normal, &label);
+                                self.tie(a, b, &[normal], &label);
                             }
                         }
                     }
@@ -592,9 +587,7 @@ impl<E: Element> Body<E> {
                         let label = format!("tie layers {k}/{}, node {n}", k + 1);
                         let a = self.node_point(k, n, top[k]);
                         let b = self.node_point(k + 1, n, bottom[k + 1]);
-                        for &d in &derivatives {
-                            self.tie(a, b, d, &label);
-                        }
+                        self.tie(a, b, &derivatives, &label);
                     }
                 }
             }
