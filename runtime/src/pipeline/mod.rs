@@ -135,7 +135,6 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     } else {
         free_rigid_modes(model.n_coords, &model.constraints, &rigid_modes)?
     };
-    let free_rigid = free_modes.len();
     let mut notices = notices;
     let reduction = eliminate_rows(problem, &model, &mut notices)?;
     let reduced = reduced_model(problem, &model, &reduction);
@@ -176,45 +175,9 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let free_reduced: Vec<Vec<f64>> =
         free_modes.iter().map(|v| reduction.independent().iter().map(|&i| v[i]).collect()).collect();
     let mut tangent = modal::TangentAnalysis::new(&reduced, &mass_r, massive, &free_reduced, &q)?;
-    let modal_result = if modal {
-        if let Some(i) = problem.body.layup.layers.iter().position(|l| l.material.density() <= 0.0) {
-            return Err(value_error(
-                file,
-                &format!("body.layers[{i}].material"),
-                format!(
-                    "`{}` has density 0: a modal analysis needs a positive density in every layer",
-                    problem.body.layup.layers[i].material.name
-                ),
-            ));
-        }
-        if free_rigid > 0 {
-            notices.push(format!("free body: {free_rigid} rigid-body mode(s) ({free_names}) at ≈ 0 Hz"));
-        }
-        if !static_solve && !problem.loads.is_empty() {
-            notices.push(
-                "the loads are not applied: these are the modes at the reference state (analysis.prestress = true \
-                 gives the modes about the static equilibrium of the loads)"
-                    .into(),
-            );
-        }
-        if curved {
-            notices.push(
-                "curved body: the mass matrix integrates over the prismatic volume element (det J0 = 1), so the \
-                 frequencies carry an error of the order of the section's thickness over the radius"
-                    .into(),
-            );
-        }
-        let result = tangent.modes(problem.analysis.modes, problem.analysis.prestress, &model.reference, &probes)?;
-        if result.negative_modes > 0 {
-            notices.push(format!(
-                "UNRELIABLE: {} negative eigenvalue(s) of the tangent: the state is unstable (past buckling), its \
-                 negative modes are reported at 0 Hz",
-                result.negative_modes
-            ));
-        }
-        Some(result)
-    } else {
-        None
+    let modal_result = match modal {
+        true => Some(tangent.modal(problem, file, &model.reference, &probes, &free_names, curved, &mut notices)?),
+        false => None,
     };
     let mut diagnostics = tangent.diagnostics();
     diagnostics.newton_history = solution.as_ref().map(|s| s.history.clone()).unwrap_or_default();

@@ -9,8 +9,9 @@
 use faer::sparse::SparseColMat;
 
 use super::ProbeEvaluator;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, value_error};
 use crate::model::ReducedModel;
+use crate::problem::Problem;
 use crate::report::{Diagnostics, ModalResult, ModeResult};
 use crate::solver::{
     EigenMethod, ModalOptions, ZeroEnergyModes, condition_estimate, lowest_modes_with_null, zero_energy_modes,
@@ -115,6 +116,61 @@ impl<'a> TangentAnalysis<'a> {
             negative_modes: modes.negative_modes,
             prestress,
         })
+    }
+
+    /// A modal analysis: [`modes`](Self::modes) for `analysis.modes` and `prestress`, after refusing a layer of
+    /// density 0 (M_r would be singular), with its notices — the free rigid-body modes (`free_names`) at ≈ 0 Hz,
+    /// loads that a modal analysis without prestress does not apply, the prismatic mass of a `curved` body, and
+    /// negative eigenvalues (an unstable state).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn modal(
+        &mut self,
+        problem: &Problem,
+        file: &str,
+        reference: &[f64],
+        probes: &[ProbeEvaluator],
+        free_names: &str,
+        curved: bool,
+        notices: &mut Vec<String>,
+    ) -> Result<ModalResult> {
+        let layers = &problem.body.layup.layers;
+        if let Some(i) = layers.iter().position(|l| l.material.density() <= 0.0) {
+            return Err(value_error(
+                file,
+                &format!("body.layers[{i}].material"),
+                format!(
+                    "`{}` has density 0: a modal analysis needs a positive density in every layer",
+                    layers[i].material.name
+                ),
+            ));
+        }
+        let free_rigid = self.free_rigid;
+        if free_rigid > 0 {
+            notices.push(format!("free body: {free_rigid} rigid-body mode(s) ({free_names}) at ≈ 0 Hz"));
+        }
+        if !problem.analysis.prestress && !problem.loads.is_empty() {
+            notices.push(
+                "the loads are not applied: these are the modes at the reference state (analysis.prestress = true \
+                 gives the modes about the static equilibrium of the loads)"
+                    .into(),
+            );
+        }
+        if curved {
+            notices.push(
+                "curved body: the mass matrix integrates over the prismatic volume element (det J0 = 1), so the \
+                 frequencies carry an error of the order of the section's thickness over the radius"
+                    .into(),
+            );
+        }
+        let result = self.modes(problem.analysis.modes, problem.analysis.prestress, reference, probes)?;
+        if result.negative_modes > 0 {
+            notices.push(format!(
+                "UNRELIABLE: {} negative eigenvalue(s) of the tangent: the state is unstable (past buckling), its \
+                 negative modes are reported at 0 Hz",
+                result.negative_modes
+            ));
+        }
+        Ok(result)
     }
 
     /// The raw mode shapes of [`modes`](Self::modes) (empty before it).
