@@ -6,145 +6,81 @@
 //! Layers are stacked along y; the width is along z, z ∈ [−width/2, width/2].
 //! Parameters: `[l, width, (y_bot, y_top, material…) per layer]`; prismatic reference: F = ∂r/∂(x, y, z).
 //!
-//! Quadrature (Chrono's BE24 rules, so timings compare like with like): `Full` 3 × 2 × 2 points
+//! Quadrature ([`super::points`]; Chrono's BE24 rules, so timings compare like with like): `Full` 3 × 2 × 2 points
 //! (ξ, y per layer, z); `PoissonSplit` the ν = 0 part D0 on 3 × 2 × 2 and the Poisson coupling Dv on 3 × 1 × 1;
 //! `Reduced` 2 × 1 × 1; `Sri` / `Fbar` the isochoric part on 3 × 2 × 2 and the volumetric part on 3 × 1 × 1 or
-//! at the centre ([`super::scheme_points`]).
+//! at the centre.
 
-use super::{LawPart, Point, StationNumbers};
+use super::{Formulation, Gradients, Order, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
-use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
-use crate::spec::{Integration, KernelSpec};
+use crate::spec::KernelSpec;
 
-/// Number of shape functions (nodal vectors); each carries 3 coordinates.
-pub const SHAPES: usize = 8;
-
-/// Quadrature: ξ-major, then layer, then y, then z (then the reduced Poisson points of the station).
-pub fn points(spec: &KernelSpec) -> Vec<Point> {
-    let (cross, poisson) = match spec.integration {
-        Integration::Full => ((2, LawPart::Whole), None),
-        Integration::PoissonSplit => ((2, LawPart::NuZero), Some(1)),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => {
-            return super::scheme_points(spec, &rule(3, 2), &rule(2, 1), [0.5, 0.0]);
-        }
-    };
-    let mut out = Vec::new();
-    for &(xi, w_xi) in &gauss_legendre_unit(3) {
-        for layer in 0..spec.layers {
-            for &(t, w_t) in &gauss_legendre(cross.0) {
-                for &(s, w_s) in &gauss_legendre(cross.0) {
-                    out.push(Point {
-                        xi: [xi, 0.0],
-                        t,
-                        s,
-                        station_weight: w_xi,
-                        thickness_weight: w_t * w_s,
-                        layer,
-                        part: cross.1,
-                    });
-                }
-            }
-            if let Some(n) = poisson {
-                for &(t, w_t) in &gauss_legendre(n) {
-                    for &(s, w_s) in &gauss_legendre(n) {
-                        out.push(Point {
-                            xi: [xi, 0.0],
-                            t,
-                            s,
-                            station_weight: w_xi,
-                            thickness_weight: w_t * w_s,
-                            layer,
-                            part: LawPart::Poisson,
-                        });
-                    }
-                }
-            }
-        }
-    }
-    out
-}
-
-/// The tensor rule of `along` stations × `cross` × `cross` points per layer (y, then z).
-fn rule(along: usize, cross: usize) -> super::Rule {
-    let line = gauss_legendre(cross);
-    super::Rule {
-        stations: gauss_legendre_unit(along).into_iter().map(|(xi, w)| ([xi, 0.0], w)).collect(),
-        cross: line.iter().flat_map(|&(t, wt)| line.iter().map(move |&(s, ws)| (t, s, wt * ws))).collect(),
-    }
-}
-
-/// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds
-/// without the station weight dξ.
-pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-    let l = g.param(0);
-    let width = g.param(1);
-    let (y, half_height) = super::layer_coordinate(g, pt.t, layer_base);
-    let z = g.scale(0.5 * pt.s, width);
-    let weight = {
-        let w = g.product(&[l, half_height, width]);
-        g.scale(0.5 * pt.thickness_weight, w)
-    };
-    (vec![y, z], weight)
-}
-
-/// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 at ξ for the cross-section coordinates `coords = [y, z]` (affine
-/// in them).
-pub fn gradients(g: &mut Graph, xi: f64, coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
-    let (y, z) = (coords[0], coords[1]);
-    let l = g.param(0);
-    let inv_l = g.powi(l, -1);
-    let zero = g.zero();
-    let s1x = {
-        let c = numbers.number(g, -6.0 * xi + 6.0 * xi * xi);
-        g.mul(c, inv_l)
-    };
-    // S5,x = −S1,x.
-    let s5x = g.neg(s1x);
-    let s2x = numbers.number(g, 1.0 - 4.0 * xi + 3.0 * xi * xi);
-    let one_minus_xi = numbers.number(g, 1.0 - xi);
-    let s6x = numbers.number(g, -2.0 * xi + 3.0 * xi * xi);
-    let xi = numbers.number(g, xi);
-    let y_l = g.mul(y, inv_l);
-    let z_l = g.mul(z, inv_l);
-    vec![
-        vec![s1x, zero, zero],
-        vec![s2x, zero, zero],
-        vec![g.neg(y_l), one_minus_xi, zero],
-        vec![g.neg(z_l), zero, one_minus_xi],
-        vec![s5x, zero, zero],
-        vec![s6x, zero, zero],
-        vec![y_l, xi, zero],
-        vec![z_l, zero, xi],
-    ]
-}
-
-/// The generator's BE24 ([`super::Formulation`]).
+/// The generator's BE24.
 pub struct Beam3d24;
 
-impl super::Formulation for Beam3d24 {
+impl Formulation for Beam3d24 {
+    /// Eight shape functions; each carries 3 coordinates.
     fn shapes(&self) -> usize {
-        SHAPES
+        8
     }
 
+    /// y and z.
     fn thickness_coords(&self) -> usize {
         2
     }
 
-    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
-        points(spec)
+    /// 3 × 2 × 2 per layer (ξ, y, z).
+    fn full_rule(&self) -> Order {
+        Order { stations: 3, cross: 2 }
     }
 
+    /// 2 × 1 × 1 per layer.
+    fn reduced_rule(&self) -> Order {
+        Order { stations: 2, cross: 1 }
+    }
+
+    /// The point's y = mid + t·h/2 in the layer and z = s·width/2, and its dV0 = l dξ · (h/2) dt · (width/2) ds
+    /// without the station weight dξ.
     fn thickness(&self, g: &mut Graph, _spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-        thickness(g, pt, layer_base)
+        let l = g.param(0);
+        let width = g.param(1);
+        let (y, half_height) = super::layer_coordinate(g, pt.t, layer_base);
+        let z = g.scale(0.5 * pt.s, width);
+        let weight = {
+            let w = g.product(&[l, half_height, width]);
+            g.scale(0.5 * pt.thickness_weight, w)
+        };
+        (vec![y, z], weight)
     }
 
-    fn gradients(
-        &self,
-        g: &mut Graph,
-        xi: [f64; 2],
-        coords: &[ExprId],
-        numbers: &mut StationNumbers,
-    ) -> Vec<Vec<ExprId>> {
-        gradients(g, xi[0], coords, numbers)
+    /// Gradients (∂/∂x, ∂/∂y, ∂/∂z) of S1..S8 at ξ for the cross-section coordinates `coords = [y, z]` (affine
+    /// in them).
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Gradients {
+        let (xi, y, z) = (xi[0], coords[0], coords[1]);
+        let l = g.param(0);
+        let inv_l = g.powi(l, -1);
+        let zero = g.zero();
+        let s1x = {
+            let c = numbers.number(g, -6.0 * xi + 6.0 * xi * xi);
+            g.mul(c, inv_l)
+        };
+        // S5,x = −S1,x.
+        let s5x = g.neg(s1x);
+        let s2x = numbers.number(g, 1.0 - 4.0 * xi + 3.0 * xi * xi);
+        let one_minus_xi = numbers.number(g, 1.0 - xi);
+        let s6x = numbers.number(g, -2.0 * xi + 3.0 * xi * xi);
+        let xi = numbers.number(g, xi);
+        let y_l = g.mul(y, inv_l);
+        let z_l = g.mul(z, inv_l);
+        vec![
+            vec![s1x, zero, zero],
+            vec![s2x, zero, zero],
+            vec![g.neg(y_l), one_minus_xi, zero],
+            vec![g.neg(z_l), zero, one_minus_xi],
+            vec![s5x, zero, zero],
+            vec![s6x, zero, zero],
+            vec![y_l, xi, zero],
+            vec![z_l, zero, xi],
+        ]
     }
 }

@@ -5,8 +5,8 @@
 //! On a prismatic reference the gradients are affine in the thickness coordinates of a point (Beam2D12: y;
 //! Beam3D24: y, z; Plate48: z): ∇S_k(p) = G0_k + Σ_m t_m(p) Gm_k at every point of one station (one ξ, or
 //! one in-plane point), with the same G's for all of its points, whatever their layer. [`station_geometry`]
-//! gives the G's, [`thickness`] a point's t_m and weight, so the kernel can sum over the thickness before the
-//! element-sized work.
+//! gives the G's, [`Formulation::thickness`] a point's t_m and weight, so the kernel can sum over the thickness
+//! before the element-sized work.
 
 pub mod beam2d12;
 pub mod beam2d3q;
@@ -15,6 +15,7 @@ pub mod beam3d3q;
 pub mod plate48;
 
 use crate::expr::{ExprId, Graph};
+use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
 use crate::spec::{Element, KernelSpec};
 
 /// A quadrature point: numbers known at build time.
@@ -59,29 +60,71 @@ impl LawPart {
         [LawPart::Whole, LawPart::NuZero, LawPart::Poisson, LawPart::Isochoric, LawPart::Volumetric];
 }
 
-/// A tensor Gauss rule of an element: its stations (in-element coordinates, Gauss weight on [0, 1] per
-/// direction) and the points `(t, s, weight)` through one layer (and across the width).
-pub struct Rule {
-    /// `(xi, weight)` of each station, in order.
-    pub stations: Vec<([f64; 2], f64)>,
-    /// `(t, s, weight)` of each point of a station within one layer, in order.
-    pub cross: Vec<(f64, f64, f64)>,
+/// Points per direction of an element's tensor Gauss rule.
+#[derive(Clone, Copy, Debug)]
+pub struct Order {
+    /// Gauss points along each in-element direction of the stations (ξ; a plate's ξ and η).
+    pub stations: usize,
+    /// Gauss points along each thickness coordinate, through one layer (and across a spatial beam's width).
+    pub cross: usize,
 }
 
-/// The point sets of the `reduced`, `sri` and `fbar` schemes ([`Integration`](crate::spec::Integration))
-/// from the element's `full` and `reduced` rules; `centre` is the element's centre (ξ = ½, the plate's
-/// (½, ½)). Order: station-major, then layer, then the layer's points (the volumetric point last).
+/// A tensor Gauss rule: its stations (in-element coordinates, Gauss weight on [0, 1] per direction) and the
+/// points `(t, s, weight)` through one layer (and across the width).
+struct Rule {
+    /// `(xi, weight)` of each station, in order (ξ-major).
+    stations: Vec<([f64; 2], f64)>,
+    /// `(t, s, weight)` of each point of a station within one layer, in order (t-major).
+    cross: Vec<(f64, f64, f64)>,
+}
+
+impl Rule {
+    /// The rule of `order` of `formulation`.
+    fn of(formulation: &dyn Formulation, order: Order) -> Rule {
+        Rule { stations: stations(formulation, order.stations), cross: cross(formulation, order.cross) }
+    }
+}
+
+/// The stations of `n` Gauss points per direction: along ξ on a beam, over (ξ, η) on a plate (ξ-major).
+fn stations(formulation: &dyn Formulation, n: usize) -> Vec<([f64; 2], f64)> {
+    let line = gauss_legendre_unit(n);
+    match formulation.station_dims() {
+        1 => line.iter().map(|&(xi, w)| ([xi, 0.0], w)).collect(),
+        _ => line.iter().flat_map(|&(xi, wx)| line.iter().map(move |&(eta, wy)| ([xi, eta], wx * wy))).collect(),
+    }
+}
+
+/// The points `(t, s, weight)` of `n` Gauss points per thickness coordinate through one layer: (t, 0) for one
+/// coordinate, a (t, s) square (t-major) for two.
+fn cross(formulation: &dyn Formulation, n: usize) -> Vec<(f64, f64, f64)> {
+    let line = gauss_legendre(n);
+    match formulation.thickness_coords() {
+        1 => line.iter().map(|&(t, w)| (t, 0.0, w)).collect(),
+        _ => line.iter().flat_map(|&(t, wt)| line.iter().map(move |&(s, ws)| (t, s, wt * ws))).collect(),
+    }
+}
+
+/// The quadrature points of `spec`, in a fixed order (deterministic output): station-major, then layer, then
+/// the layer's points (its extra point last), from the element's full and reduced rules
+/// ([`Formulation::full_rule`], [`Formulation::reduced_rule`]; the contract is the doc of
+/// [`Integration`](crate::spec::Integration)):
 ///
+/// * full: the full rule, whole law;
+/// * poisson_split: the full rule with the ν = 0 part, plus at every station the one-point rule of each layer
+///   (t = s = 0, the layer's exact weight 2 or 4) with the Poisson coupling — where the element places it is
+///   its [`Formulation::thickness`];
 /// * reduced: the reduced rule, whole law;
 /// * sri: the full rule with the isochoric part, plus at every station one volumetric point per layer at
-///   its mid-thickness (t = s = 0) carrying the layer's whole thickness weight;
-/// * fbar: the full rule with the isochoric part, plus one station at the centre (its weight: the sum of
-///   the station weights) with one volumetric point per layer at t = s = 0 carrying the layer's thickness
-///   weight — U(J_centre) times the layer element's reference volume, the F-bar energy of the decoupled laws
-///   (on a general reference the kernel weights it by Σ w det U over the layer's full rule instead,
-///   `kernel::moments`).
-pub fn scheme_points(spec: &KernelSpec, full: &Rule, reduced: &Rule, centre: [f64; 2]) -> Vec<Point> {
+///   its mid-thickness (t = s = 0) carrying the layer's whole thickness weight (the full rule's weights summed);
+/// * fbar: the full rule with the isochoric part, plus one station at the centre (ξ = ½, a plate's (½, ½); its
+///   weight: the sum of the station weights) with one volumetric point per layer at t = s = 0 carrying the
+///   layer's thickness weight — U(J_centre) times the layer element's reference volume, the F-bar energy of the
+///   decoupled laws (on a general reference the kernel weights it by Σ w det U over the layer's full rule
+///   instead, `kernel::moments`).
+pub fn points(spec: &KernelSpec) -> Vec<Point> {
     use crate::spec::Integration;
+    let formulation = formulation(spec.element);
+    let full = Rule::of(formulation, formulation.full_rule());
     let point = |(xi, station_weight): ([f64; 2], f64), layer: usize, (t, s, thickness_weight), part| Point {
         xi,
         t,
@@ -93,22 +136,26 @@ pub fn scheme_points(spec: &KernelSpec, full: &Rule, reduced: &Rule, centre: [f6
     };
     let through: f64 = full.cross.iter().map(|c| c.2).sum();
     let mid = (0.0, 0.0, through);
-    let mut out = Vec::new();
-    let (rule, part) = match spec.integration {
-        Integration::Reduced => (reduced, LawPart::Whole),
-        Integration::Sri | Integration::Fbar => (full, LawPart::Isochoric),
-        other => unreachable!("{other} is not a scheme of scheme_points"),
+    let (rule, part, extra) = match spec.integration {
+        Integration::Full => (full, LawPart::Whole, Vec::new()),
+        Integration::PoissonSplit => {
+            let one = cross(formulation, 1).into_iter().map(|c| (c, LawPart::Poisson)).collect();
+            (full, LawPart::NuZero, one)
+        }
+        Integration::Reduced => (Rule::of(formulation, formulation.reduced_rule()), LawPart::Whole, Vec::new()),
+        Integration::Sri => (full, LawPart::Isochoric, vec![(mid, LawPart::Volumetric)]),
+        Integration::Fbar => (full, LawPart::Isochoric, Vec::new()),
     };
+    let mut out = Vec::new();
     for &station in &rule.stations {
         for layer in 0..spec.layers {
             out.extend(rule.cross.iter().map(|&c| point(station, layer, c, part)));
-            if spec.integration == Integration::Sri {
-                out.push(point(station, layer, mid, LawPart::Volumetric));
-            }
+            out.extend(extra.iter().map(|&(c, part)| point(station, layer, c, part)));
         }
     }
     if spec.integration == Integration::Fbar {
-        let volume: f64 = full.stations.iter().map(|s| s.1).sum();
+        let volume: f64 = rule.stations.iter().map(|s| s.1).sum();
+        let centre = if formulation.station_dims() == 1 { [0.5, 0.0] } else { [0.5, 0.5] };
         out.extend((0..spec.layers).map(|layer| point((centre, volume), layer, mid, LawPart::Volumetric)));
     }
     out
@@ -117,7 +164,7 @@ pub fn scheme_points(spec: &KernelSpec, full: &Rule, reduced: &Rule, centre: [f6
 /// What the kernel needs at one quadrature point.
 pub struct PointGeometry {
     /// `grads[k][α]` = ∂S_k/∂X_α in material coordinates.
-    pub grads: Vec<Vec<ExprId>>,
+    pub grads: Gradients,
     /// dV0 of the point: numeric weight × element sizes × layer thickness.
     pub weight: ExprId,
 }
@@ -169,27 +216,33 @@ pub struct StationGeometry {
     pub basis: Vec<Vec<Vec<ExprId>>>,
 }
 
-/// One element as the generator sees it: a unit type in the element's file. [`formulation`] is the one place
-/// an [`Element`] kind becomes one; the functions below ask it.
+/// Gradients `[k][α]` = ∂S_k/∂X_α of the shape functions at one point.
+pub type Gradients = Vec<Vec<ExprId>>;
+
+/// One element as the generator sees it: a unit type in the element's file, whose impl holds the element's
+/// code. [`formulation`] is the one place an [`Element`] kind becomes one.
 pub trait Formulation: Sync {
     /// Number of shape functions (nodal vectors).
     fn shapes(&self) -> usize;
+    /// In-element directions of the stations: beams 1 (ξ), plates 2 (ξ, η).
+    fn station_dims(&self) -> usize {
+        1
+    }
     /// Number of thickness coordinates (beams in the plane and plates: 1; beams in space: y and z, 2).
     fn thickness_coords(&self) -> usize {
         1
     }
-    /// The quadrature points of `spec`, in a fixed order (deterministic output).
-    fn points(&self, spec: &KernelSpec) -> Vec<Point>;
-    /// A point's thickness coordinates and dV0 without the station weight ([`thickness`]).
+    /// The full rule ([`points`]: `full`, and the main points of `poisson_split`, `sri`, `fbar`).
+    fn full_rule(&self) -> Order;
+    /// The reduced rule ([`points`]: `reduced`).
+    fn reduced_rule(&self) -> Order;
+    /// A point's thickness coordinates t_1.. (physical, in the element's frame: parameter expressions) and its
+    /// dV0 without the station's Gauss weight [`Point::station_weight`]; the layer's bounds are
+    /// `Param(layer_base)`, `Param(layer_base + 1)`.
     fn thickness(&self, g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId);
-    /// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` ([`gradients`]).
-    fn gradients(
-        &self,
-        g: &mut Graph,
-        xi: [f64; 2],
-        coords: &[ExprId],
-        numbers: &mut StationNumbers,
-    ) -> Vec<Vec<ExprId>>;
+    /// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them); the numbers
+    /// that depend on ξ come from `numbers`.
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Gradients;
 }
 
 /// The generator's formulation of `element`.
@@ -203,45 +256,12 @@ pub fn formulation(element: Element) -> &'static dyn Formulation {
     }
 }
 
-/// Number of shape functions (nodal vectors).
-pub fn shapes(element: Element) -> usize {
-    formulation(element).shapes()
-}
-
-/// The quadrature points of a spec, in a fixed order (deterministic output).
-pub fn points(spec: &KernelSpec) -> Vec<Point> {
-    formulation(spec.element).points(spec)
-}
-
 /// Gradients and weight at `pt`; the layer's bounds are `Param(layer_base)`, `Param(layer_base + 1)`.
 pub fn point_geometry(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> PointGeometry {
-    let (coords, volume) = thickness(g, spec, pt, layer_base);
-    let grads = gradients(g, spec, pt.xi, &coords, &mut StationNumbers::baked());
+    let formulation = formulation(spec.element);
+    let (coords, volume) = formulation.thickness(g, spec, pt, layer_base);
+    let grads = formulation.gradients(g, pt.xi, &coords, &mut StationNumbers::baked());
     PointGeometry { grads, weight: g.scale(pt.station_weight, volume) }
-}
-
-/// A point's thickness coordinates t_1.. (physical, in the element's frame: parameter expressions) and its
-/// dV0 without the station's Gauss weight [`Point::station_weight`]; the layer's bounds are
-/// `Param(layer_base)`, `Param(layer_base + 1)`.
-pub fn thickness(g: &mut Graph, spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-    formulation(spec.element).thickness(g, spec, pt, layer_base)
-}
-
-/// Gradients `[k][α]` at the station `xi` for thickness coordinates `coords` (affine in them); the numbers
-/// that depend on ξ come from `numbers`.
-pub fn gradients(
-    g: &mut Graph,
-    spec: &KernelSpec,
-    xi: [f64; 2],
-    coords: &[ExprId],
-    numbers: &mut StationNumbers,
-) -> Vec<Vec<ExprId>> {
-    formulation(spec.element).gradients(g, xi, coords, numbers)
-}
-
-/// Number of thickness coordinates of the element.
-pub fn thickness_coords(element: Element) -> usize {
-    formulation(element).thickness_coords()
 }
 
 /// G0 (the gradients at zero thickness coordinates) and Gm = ∇S(t = e_m) − G0 at the station `xi`: exact
@@ -253,16 +273,17 @@ pub fn station_geometry(
     xi: [f64; 2],
     numbers: &mut StationNumbers,
 ) -> StationGeometry {
-    let m = thickness_coords(spec.element);
+    let formulation = formulation(spec.element);
+    let m = formulation.thickness_coords();
     let zero = g.zero();
     let one = g.one();
     numbers.rewind();
-    let g0 = gradients(g, spec, xi, &vec![zero; m], numbers);
+    let g0 = formulation.gradients(g, xi, &vec![zero; m], numbers);
     let mut basis = vec![g0.clone()];
     for k in 0..m {
         let unit: Vec<ExprId> = (0..m).map(|j| if j == k { one } else { zero }).collect();
         numbers.rewind();
-        let at = gradients(g, spec, xi, &unit, numbers);
+        let at = formulation.gradients(g, xi, &unit, numbers);
         let gm = at.iter().zip(&g0).map(|(r, r0)| r.iter().zip(r0).map(|(&x, &x0)| g.sub(x, x0)).collect()).collect();
         basis.push(gm);
     }
@@ -294,7 +315,7 @@ mod tests {
                     let geo = point_geometry(&mut g, &spec, &pt, base);
                     let mut numbers = StationNumbers::baked();
                     let station = station_geometry(&mut g, &spec, pt.xi, &mut numbers);
-                    let (t, volume) = thickness(&mut g, &spec, &pt, base);
+                    let (t, volume) = formulation(element).thickness(&mut g, &spec, &pt, base);
                     let weight = g.scale(pt.station_weight, volume);
                     assert_eq!(weight, geo.weight);
                     // The same station with its numbers in runtime slots after the parameters.

@@ -7,149 +7,93 @@
 //! S_rz = z (1−p)(1−q) — the runtime's `element::plate48` documents the same set and its derivatives.
 //! Parameters: `[a, b, (z_bot, z_top, material…) per layer]`; flat reference: F = ∂r/∂(x, y, z).
 //!
-//! Quadrature (Chrono's 3443 rule): `Full` 4 × 4 in-plane × 2 through each layer; `PoissonSplit` the D0 part
+//! Quadrature ([`super::points`]; Chrono's 3443 rule): `Full` 4 × 4 in-plane × 2 through each layer; `PoissonSplit` the D0 part
 //! (a full symmetric plane-stress part) on 4 × 4 × 2 and the Dv part on 4 × 4 × 1 per layer, placed at z = 0
 //! with the layer's weight; `Reduced` 3 × 3 × 1; `Sri` / `Fbar` the isochoric part on 4 × 4 × 2 and the
-//! volumetric part on 4 × 4 × 1 at each layer's mid-thickness or at the centre ([`super::scheme_points`]).
+//! volumetric part on 4 × 4 × 1 at each layer's mid-thickness or at the centre.
 
-use super::{LawPart, Point, StationNumbers};
+use super::{Formulation, Gradients, LawPart, Order, Point, StationNumbers};
 use crate::expr::{ExprId, Graph};
-use crate::quadrature::{gauss_legendre, gauss_legendre_unit};
-use crate::spec::{Integration, KernelSpec};
+use crate::spec::KernelSpec;
 
-/// Number of shape functions (nodal vectors); each carries 3 coordinates.
-pub const SHAPES: usize = 16;
-
-/// Quadrature: in-plane point (ξ-major, then η), then layer, then thickness (then the reduced Poisson point).
-pub fn points(spec: &KernelSpec) -> Vec<Point> {
-    let (part, poisson) = match spec.integration {
-        Integration::Full => (LawPart::Whole, false),
-        Integration::PoissonSplit => (LawPart::NuZero, true),
-        Integration::Reduced | Integration::Sri | Integration::Fbar => {
-            return super::scheme_points(spec, &rule(4, 2), &rule(3, 1), [0.5, 0.5]);
-        }
-    };
-    let rule = gauss_legendre_unit(4);
-    let mut out = Vec::new();
-    for &(xi, w_xi) in &rule {
-        for &(eta, w_eta) in &rule {
-            for layer in 0..spec.layers {
-                for &(t, w_t) in &gauss_legendre(2) {
-                    out.push(Point {
-                        xi: [xi, eta],
-                        t,
-                        s: 0.0,
-                        station_weight: w_xi * w_eta,
-                        thickness_weight: w_t,
-                        layer,
-                        part,
-                    });
-                }
-                if poisson {
-                    out.push(Point {
-                        xi: [xi, eta],
-                        t: 0.0,
-                        s: 0.0,
-                        station_weight: w_xi * w_eta,
-                        thickness_weight: 2.0,
-                        layer,
-                        part: LawPart::Poisson,
-                    });
-                }
-            }
-        }
-    }
-    out
-}
-
-/// The tensor rule of `in_plane` × `in_plane` stations (ξ-major) × `through` points per layer.
-fn rule(in_plane: usize, through: usize) -> super::Rule {
-    let line = gauss_legendre_unit(in_plane);
-    super::Rule {
-        stations: line.iter().flat_map(|&(xi, wx)| line.iter().map(move |&(eta, wy)| ([xi, eta], wx * wy))).collect(),
-        cross: gauss_legendre(through).into_iter().map(|(t, w)| (t, 0.0, w)).collect(),
-    }
-}
-
-/// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt
-/// without the station weight dξ dη.
-pub fn thickness(g: &mut Graph, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-    let (a, b) = (g.param(0), g.param(1));
-    let (z, half_height) = super::layer_coordinate(g, pt.t, layer_base);
-    // The Poisson part of the split sits on the element's mid-surface z = 0 for every layer: at a layer's own
-    // mid-thickness the outer layers would see bending strain and lock again (measured by the runtime's tests).
-    let z = if pt.part == LawPart::Poisson { g.zero() } else { z };
-    let weight = {
-        let w = g.product(&[a, b, half_height]);
-        g.scale(pt.thickness_weight, w)
-    };
-    (vec![z], weight)
-}
-
-/// Gradients of the 16 shape functions at the in-plane point `xi` = (ξ, η) for `coords = [z]` (affine in z).
-pub fn gradients(g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Vec<Vec<ExprId>> {
-    let [xi, eta] = xi;
-    let z = coords[0];
-    let (a, b) = (g.param(0), g.param(1));
-    let (inv_a, inv_b) = (g.powi(a, -1), g.powi(b, -1));
-    let a_over_b = g.mul(a, inv_b);
-    let b_over_a = g.mul(b, inv_a);
-    let zero = g.zero();
-    let mut grads: Vec<Vec<ExprId>> = Vec::with_capacity(SHAPES);
-    for node in 0..4 {
-        let (sx, p) = if node == 0 || node == 3 { (1.0, xi) } else { (-1.0, 1.0 - xi) };
-        let (sy, q) = if node < 2 { (1.0, eta) } else { (-1.0, 1.0 - eta) };
-        let (p1, q1) = (1.0 - p, 1.0 - q);
-        let times = |g: &mut Graph, numbers: &mut StationNumbers, v: f64, x: ExprId| {
-            let c = numbers.number(g, v);
-            g.mul(c, x)
-        };
-        // S_r
-        let rx = times(g, numbers, sx * q1 * (6.0 * p * p - 6.0 * p - q + 2.0 * q * q), inv_a);
-        let ry = times(g, numbers, sy * p1 * (6.0 * q * q - 6.0 * q - p + 2.0 * p * p), inv_b);
-        grads.push(vec![rx, ry, zero]);
-        // S_rx
-        let xy = times(g, numbers, -sx * sy * p * p1 * p1, a_over_b);
-        let xx = numbers.number(g, (1.0 - 4.0 * p + 3.0 * p * p) * q1);
-        grads.push(vec![xx, xy, zero]);
-        // S_ry
-        let yx = times(g, numbers, -sx * sy * q * q1 * q1, b_over_a);
-        let yy = numbers.number(g, (1.0 - 4.0 * q + 3.0 * q * q) * p1);
-        grads.push(vec![yx, yy, zero]);
-        // S_rz = z (1 − p)(1 − q)
-        let zx = g.product(&[z, inv_a]);
-        let zx = times(g, numbers, -sx * q1, zx);
-        let zy = g.product(&[z, inv_b]);
-        let zy = times(g, numbers, -sy * p1, zy);
-        let zz = numbers.number(g, p1 * q1);
-        grads.push(vec![zx, zy, zz]);
-    }
-    grads
-}
-
-/// The generator's Plate48 ([`super::Formulation`]).
+/// The generator's Plate48.
 pub struct Plate48;
 
-impl super::Formulation for Plate48 {
+impl Formulation for Plate48 {
+    /// Sixteen shape functions; each carries 3 coordinates.
     fn shapes(&self) -> usize {
-        SHAPES
+        16
     }
 
-    fn points(&self, spec: &KernelSpec) -> Vec<Point> {
-        points(spec)
+    /// Stations over (ξ, η).
+    fn station_dims(&self) -> usize {
+        2
     }
 
+    /// 4 × 4 in-plane × 2 through each layer.
+    fn full_rule(&self) -> Order {
+        Order { stations: 4, cross: 2 }
+    }
+
+    /// 3 × 3 × 1 per layer.
+    fn reduced_rule(&self) -> Order {
+        Order { stations: 3, cross: 1 }
+    }
+
+    /// The point's z = mid + t·h/2 (the Poisson point of the split: z = 0) and its dV0 = a b dξ dη (h/2) dt
+    /// without the station weight dξ dη.
     fn thickness(&self, g: &mut Graph, _spec: &KernelSpec, pt: &Point, layer_base: usize) -> (Vec<ExprId>, ExprId) {
-        thickness(g, pt, layer_base)
+        let (a, b) = (g.param(0), g.param(1));
+        let (z, half_height) = super::layer_coordinate(g, pt.t, layer_base);
+        // The Poisson part of the split sits on the element's mid-surface z = 0 for every layer: at a layer's own
+        // mid-thickness the outer layers would see bending strain and lock again (measured by the runtime's
+        // tests).
+        let z = if pt.part == LawPart::Poisson { g.zero() } else { z };
+        let weight = {
+            let w = g.product(&[a, b, half_height]);
+            g.scale(pt.thickness_weight, w)
+        };
+        (vec![z], weight)
     }
 
-    fn gradients(
-        &self,
-        g: &mut Graph,
-        xi: [f64; 2],
-        coords: &[ExprId],
-        numbers: &mut StationNumbers,
-    ) -> Vec<Vec<ExprId>> {
-        gradients(g, xi, coords, numbers)
+    /// Gradients of the 16 shape functions at the in-plane point `xi` = (ξ, η) for `coords = [z]` (affine in z).
+    fn gradients(&self, g: &mut Graph, xi: [f64; 2], coords: &[ExprId], numbers: &mut StationNumbers) -> Gradients {
+        let [xi, eta] = xi;
+        let z = coords[0];
+        let (a, b) = (g.param(0), g.param(1));
+        let (inv_a, inv_b) = (g.powi(a, -1), g.powi(b, -1));
+        let a_over_b = g.mul(a, inv_b);
+        let b_over_a = g.mul(b, inv_a);
+        let zero = g.zero();
+        let mut grads: Gradients = Vec::with_capacity(self.shapes());
+        for node in 0..4 {
+            let (sx, p) = if node == 0 || node == 3 { (1.0, xi) } else { (-1.0, 1.0 - xi) };
+            let (sy, q) = if node < 2 { (1.0, eta) } else { (-1.0, 1.0 - eta) };
+            let (p1, q1) = (1.0 - p, 1.0 - q);
+            let times = |g: &mut Graph, numbers: &mut StationNumbers, v: f64, x: ExprId| {
+                let c = numbers.number(g, v);
+                g.mul(c, x)
+            };
+            // S_r
+            let rx = times(g, numbers, sx * q1 * (6.0 * p * p - 6.0 * p - q + 2.0 * q * q), inv_a);
+            let ry = times(g, numbers, sy * p1 * (6.0 * q * q - 6.0 * q - p + 2.0 * p * p), inv_b);
+            grads.push(vec![rx, ry, zero]);
+            // S_rx
+            let xy = times(g, numbers, -sx * sy * p * p1 * p1, a_over_b);
+            let xx = numbers.number(g, (1.0 - 4.0 * p + 3.0 * p * p) * q1);
+            grads.push(vec![xx, xy, zero]);
+            // S_ry
+            let yx = times(g, numbers, -sx * sy * q * q1 * q1, b_over_a);
+            let yy = numbers.number(g, (1.0 - 4.0 * q + 3.0 * q * q) * p1);
+            grads.push(vec![yx, yy, zero]);
+            // S_rz = z (1 − p)(1 − q)
+            let zx = g.product(&[z, inv_a]);
+            let zx = times(g, numbers, -sx * q1, zx);
+            let zy = g.product(&[z, inv_b]);
+            let zy = times(g, numbers, -sy * p1, zy);
+            let zz = numbers.number(g, p1 * q1);
+            grads.push(vec![zx, zy, zz]);
+        }
+        grads
     }
 }

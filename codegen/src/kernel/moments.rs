@@ -8,7 +8,7 @@
 
 use super::continuum::{LayerLaws, PointKernel, Response, contract, deformation_gradient, response};
 use crate::element::{
-    LawPart, Point, StationGeometry, StationNumbers, point_geometry, points, station_geometry, thickness,
+    LawPart, Point, StationGeometry, StationNumbers, formulation, point_geometry, points, station_geometry,
 };
 use crate::expr::{ExprId, Graph};
 use crate::reference::{local_frame, pull_back, to_local};
@@ -109,7 +109,7 @@ pub(super) fn station_moments(
     for pt in pts {
         let layer_base = HEAD_PARAMS + pt.layer * spec.layer_params();
         debug_assert_eq!(pt.station_weight.to_bits(), pts[0].station_weight.to_bits());
-        let (t, volume) = thickness(g, spec, pt, layer_base);
+        let (t, volume) = formulation(spec.element).thickness(g, spec, pt, layer_base);
         let weight = g.mul(station_weight, volume);
         let tt: Vec<ExprId> = std::iter::once(one).chain(t).collect();
         let f = at_thickness(g, &tt, &fm);
@@ -281,7 +281,7 @@ mod tests {
         ];
         for spec in specs {
             let (n, d) = (spec.n_coords(), spec.dim());
-            let shapes = crate::element::shapes(spec.element);
+            let shapes = crate::element::formulation(spec.element).shapes();
             let laws = layer_laws(&spec);
             let station = &stations(&crate::element::points(&spec))[1];
             let mut g = Graph::new();

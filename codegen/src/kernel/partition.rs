@@ -267,7 +267,7 @@ fn jacobian_parts(
             Part { name, call: Call::Moments, family, points: pts, rows: None, function }
         })
         .collect();
-    let shapes = crate::element::shapes(spec.element);
+    let shapes = crate::element::formulation(spec.element).shapes();
     let all_rows = emit_station_rows(spec, &first[0], &format!("{prefix}station_rows_0"), &layout, 0..shapes);
     let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
     for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
@@ -600,7 +600,7 @@ mod tests {
                         assert_eq!(rows[0].start, 0);
                         assert_eq!(
                             rows.last().unwrap().end,
-                            crate::element::shapes(spec.element),
+                            crate::element::formulation(spec.element).shapes(),
                             "{spec}: rows cover the shapes"
                         );
                         assert!(rows.windows(2).all(|w| w[0].end == w[1].start), "{spec}: rows once each");
