@@ -355,15 +355,30 @@ fn emit_group(
             format!("({xi}layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)
         })
         .collect();
+    let doc = format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "));
+    emit_part(&g, name, doc, ("e", n), spec.n_params() + slots, outputs, stores)
+}
+
+/// One part of a kernel: a private `#[inline(never)]` function reading `inputs` (name, length) and `p`
+/// (`params` long: the parameters, then any station numbers), writing `outputs`.
+fn emit_part(
+    g: &Graph,
+    name: &str,
+    doc: String,
+    inputs: (&str, usize),
+    params: usize,
+    outputs: Vec<OutputArray>,
+    stores: Vec<Store>,
+) -> EmittedFunction {
     emit_function(
-        &g,
+        g,
         &FunctionSpec {
             name: name.into(),
             public: false,
             inline_never: true,
-            doc: Some(format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "))),
-            inputs: ("e".into(), n),
-            params: ("p".into(), spec.n_params() + slots),
+            doc: Some(doc),
+            inputs: (inputs.0.into(), inputs.1),
+            params: ("p".into(), params),
             outputs,
             stores,
         },
@@ -399,24 +414,14 @@ fn emit_station_points(
         .collect();
     let listed: Vec<String> =
         pts.iter().map(|p| format!("(layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)).collect();
-    emit_function(
-        &g,
-        &FunctionSpec {
-            name: name.into(),
-            public: false,
-            inline_never: true,
-            doc: Some(format!(
-                "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the \
-                 parameters followed by the station's numbers.",
-                pts.len(),
-                listed.join(", ")
-            )),
-            inputs: ("e".into(), n),
-            params: ("p".into(), spec.n_params() + numbers.values.len()),
-            outputs: vec![OutputArray { name: "m".into(), len: layout.len() }],
-            stores,
-        },
-    )
+    let doc = format!(
+        "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the parameters \
+         followed by the station's numbers.",
+        pts.len(),
+        listed.join(", ")
+    );
+    let outputs = vec![OutputArray { name: "m".into(), len: layout.len() }];
+    emit_part(&g, name, doc, ("e", n), spec.n_params() + numbers.values.len(), outputs, stores)
 }
 
 /// A split station, second part: one function contracting the moments `m` with the gradients for the rows
@@ -462,25 +467,13 @@ fn emit_station_rows(
         value,
         mode: StoreMode::Accumulate,
     }));
-    emit_function(
-        &g,
-        &FunctionSpec {
-            name: name.into(),
-            public: false,
-            inline_never: true,
-            doc: Some(format!(
-                "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
-                rows.start, rows.end
-            )),
-            inputs: ("m".into(), layout.len()),
-            params: ("p".into(), spec.n_params() + numbers.values.len()),
-            outputs: vec![
-                OutputArray { name: "q".into(), len: n },
-                OutputArray { name: "k".into(), len: n * (n + 1) / 2 },
-            ],
-            stores,
-        },
-    )
+    let doc = format!(
+        "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
+        rows.start, rows.end
+    );
+    let outputs =
+        vec![OutputArray { name: "q".into(), len: n }, OutputArray { name: "k".into(), len: n * (n + 1) / 2 }];
+    emit_part(&g, name, doc, ("m", layout.len()), spec.n_params() + numbers.values.len(), outputs, stores)
 }
 
 #[cfg(test)]
