@@ -4,7 +4,7 @@
 //! [`crate::element::station_geometry`]): ∇S_a,α(p) = Σ_m t_m(p) Gm_aα. So F(p) = Σ_m t_m(p) Fm, and the
 //! points' weighted stresses and tangents enter the contraction only through the moments
 //! P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα and Â_(m,α,c),(n,δ,dd) = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd), contracted
-//! once per station with the extended gradients Gm ([`station_kernel`]).
+//! once per station with the extended gradients Gm ([`station_moments`]).
 
 use super::continuum::{LayerLaws, PointKernel, Response, contract, deformation_gradient, response};
 use crate::element::{
@@ -14,34 +14,6 @@ use crate::expr::{ExprId, Graph};
 use crate::reference::{local_frame, pull_back, to_local};
 use crate::spec::{HEAD_PARAMS, Integration, KernelSpec};
 
-/// The points of one station (same ξ, any layers and law parts) with the thickness summed first.
-///
-/// With ∇S_a,α(p) = Σ_m t_m(p) Gm_aα (t_0 ≡ 1, [`station_geometry`]): F(p) = Σ_m t_m(p) Fm with
-/// Fm = Σ_k e_k ⊗ Gm_k, and
-/// Q_(a,c) = Σ_(m,α) Gm_aα P̂_c,(m,α),       P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα,
-/// K_(a,c),(b,dd) = Σ_(m,α),(n,δ) Gm_aα Gn_bδ Â_(m,α,c),(n,δ,dd),  Â = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd),
-/// i.e. [`contract`] over the extended gradient slots (m, α), once per station instead of once per point.
-/// Slots whose G column is zero for every shape (most Gm columns) are never formed.
-///
-/// Flops of force + Jacobian against contracting every point (the previous generator): Beam2D12 L1 5870 →
-/// 3703, L4 22925 → 10423, its C0 column L2 14154 → 9625; BE24 18568 → 10327, BE24 Poisson split L1
-/// 23054 → 12500, L3 68498 → 30194; Plate48 L1 263182 → 160286. No element is cheaper per point.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn station_kernel(
-    g: &mut Graph,
-    spec: &KernelSpec,
-    laws: &LayerLaws,
-    pts: &[Point],
-    coords: &[ExprId],
-    reference: Option<&[ExprId]>,
-    jacobian: bool,
-    numbers: &mut StationNumbers,
-) -> PointKernel {
-    let m = station_moments(g, spec, laws, pts, coords, reference, jacobian, numbers);
-    let shapes = m.ext.len();
-    contract(g, spec.dim(), &m.ext, &m.p_hat, jacobian.then_some(&m.a_hat), 0..shapes)
-}
-
 /// The thickness moments of some points of one station, and the extended gradients they contract with.
 pub(super) struct Moments {
     /// `ext[k][(m, α)]` = Gm_kα.
@@ -50,6 +22,13 @@ pub(super) struct Moments {
     pub(super) p_hat: Vec<Vec<ExprId>>,
     /// Â, symmetric (empty for the force alone).
     pub(super) a_hat: Vec<Vec<ExprId>>,
+}
+
+impl Moments {
+    /// The station's Q (and K): [`contract`] of the moments over the extended gradient slots ([`station_moments`]).
+    pub(super) fn contract(&self, g: &mut Graph, d: usize, jacobian: bool) -> PointKernel {
+        contract(g, d, &self.ext, &self.p_hat, jacobian.then_some(&self.a_hat), 0..self.ext.len())
+    }
 }
 
 /// The station's gradient basis and its Gauss weight (the number after the gradients' numbers).
@@ -76,9 +55,23 @@ pub(super) fn extended(g: &mut Graph, station: &StationGeometry) -> (Vec<Vec<Exp
     (ext, active)
 }
 
-/// See [`station_kernel`]: the moments P̂ and Â of `pts`. With `reference` (general geometry: the element's
-/// reference coordinates e0) each point's response is formed in its local frame and pulled back to the
-/// parametric gradients ([`crate::reference`]), so the moments contract exactly as on a prismatic element.
+/// The points `pts` of one station (same ξ, any layers and law parts) with the thickness summed first: their
+/// moments P̂ and Â (Â only with `jacobian`), which [`Moments::contract`] turns into the station's Q and K.
+///
+/// With ∇S_a,α(p) = Σ_m t_m(p) Gm_aα (t_0 ≡ 1, [`station_geometry`]): F(p) = Σ_m t_m(p) Fm with
+/// Fm = Σ_k e_k ⊗ Gm_k, and
+/// Q_(a,c) = Σ_(m,α) Gm_aα P̂_c,(m,α),       P̂_c,(m,α) = Σ_p t_m(p) P(p)_cα,
+/// K_(a,c),(b,dd) = Σ_(m,α),(n,δ) Gm_aα Gn_bδ Â_(m,α,c),(n,δ,dd),  Â = Σ_p t_m(p) t_n(p) Ã(p)_(α,c),(δ,dd),
+/// i.e. [`contract`] over the extended gradient slots (m, α), once per station instead of once per point.
+/// Slots whose G column is zero for every shape (most Gm columns) are never formed.
+///
+/// Flops of force + Jacobian against contracting every point (the previous generator): Beam2D12 L1 5870 →
+/// 3703, L4 22925 → 10423, its C0 column L2 14154 → 9625; BE24 18568 → 10327, BE24 Poisson split L1
+/// 23054 → 12500, L3 68498 → 30194; Plate48 L1 263182 → 160286. No element is cheaper per point.
+///
+/// With `reference` (general geometry: the element's reference coordinates e0) each point's response is formed in
+/// its local frame and pulled back to the parametric gradients ([`crate::reference`]), so the moments contract
+/// exactly as on a prismatic element.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn station_moments(
     g: &mut Graph,
@@ -256,7 +249,7 @@ mod tests {
         p
     }
 
-    /// One station's force and Jacobian through the thickness moments ([`station_kernel`]) against the
+    /// One station's force and Jacobian through the thickness moments ([`station_moments`]) against the
     /// same station contracted point by point, with each point's own gradients (the generator before the
     /// moments), evaluated numerically.
     #[test]
@@ -289,7 +282,7 @@ mod tests {
             let base = spec.prismatic_params();
             let e0: Option<Vec<ExprId>> =
                 (spec.geometry == Geometry::General).then(|| (0..n).map(|i| g.param(base + i)).collect());
-            let moments = station_kernel(
+            let moments = station_moments(
                 &mut g,
                 &spec,
                 &laws,
@@ -298,7 +291,8 @@ mod tests {
                 e0.as_deref(),
                 true,
                 &mut StationNumbers::baked(),
-            );
+            )
+            .contract(&mut g, d, true);
             let zero = g.zero();
             let mut force = vec![zero; n];
             let mut upper = vec![vec![zero; n]; n];

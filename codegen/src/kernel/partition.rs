@@ -11,7 +11,7 @@
 
 use super::column::{add_region, region_coordinates, regions};
 use super::continuum::{LayerLaws, PointKernel, contract, layer_laws, packed_upper};
-use super::moments::{MomentEntry, extended, moment_layout, station_kernel, station_moments, station_with_weight};
+use super::moments::{MomentEntry, extended, moment_layout, station_moments, station_with_weight};
 use crate::element::{Point, StationNumbers, points, station_geometry};
 use crate::emit::{EmittedFunction, FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::Graph;
@@ -319,7 +319,8 @@ fn emit_group(
         };
         for station in stations(&pts) {
             let reference = layer_reference.as_ref().map(|r| r[region].as_slice());
-            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[region], reference, jacobian, numbers);
+            let m = station_moments(&mut g, spec, laws, &station, &layer_coords[region], reference, jacobian, numbers);
+            let c = m.contract(&mut g, spec.dim(), jacobian);
             add(&mut g, c);
         }
         for i in 0..n_element {
