@@ -7,7 +7,9 @@
 //!
 //! `cargo run --release --example race_cantilever_3d`
 
-use laminate_ancf::{Boundary, Load, Material, Problem, solve};
+mod race;
+
+use laminate_ancf::{Boundary, Load, Material, Problem};
 
 const REPEATS: usize = 5;
 
@@ -21,30 +23,11 @@ fn problem(quadratic: bool, n: usize) -> Problem {
     p
 }
 
-/// (tip deflection, free coordinates, Newton iterations, best wall time in s).
-fn run(quadratic: bool, n: usize, repeats: usize) -> Result<(f64, usize, usize, f64), laminate_ancf::Error> {
-    let mut best = f64::INFINITY;
-    let mut out = (0.0, 0, 0);
-    for _ in 0..repeats {
-        let report = solve(&problem(quadratic, n))?.into_report();
-        best = best.min(report.wall_time_s);
-        out = (report.probes[0].displacement[1], report.dofs, report.newton_iterations);
-    }
-    Ok((out.0, out.1, out.2, best))
-}
-
 fn main() -> Result<(), laminate_ancf::Error> {
-    println!("| element | elements | coordinates | error | Newton iterations | solve time (ms) |");
-    println!("|---|---:|---:|---:|---:|---:|");
-    for (quadratic, name, counts, converged) in
-        [(false, "BE24", &[6, 12, 24, 48, 96][..], 384), (true, "Beam3D3Q", &[2, 4, 8, 16][..], 32)]
-    {
-        let (reference, ..) = run(quadratic, converged, 1)?;
-        for &n in counts {
-            let (v, dofs, iterations, time) = run(quadratic, n, REPEATS)?;
-            let error = ((v - reference) / reference).abs();
-            println!("| {name} | {n} | {dofs} | {error:.2e} | {iterations} | {:.2} |", 1e3 * time);
-        }
-    }
-    Ok(())
+    race::table(
+        "coordinates",
+        REPEATS,
+        &[(false, "BE24", &[6, 12, 24, 48, 96][..], 384), (true, "Beam3D3Q", &[2, 4, 8, 16][..], 32)],
+        problem,
+    )
 }

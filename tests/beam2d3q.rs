@@ -3,11 +3,12 @@
 
 mod common;
 
-use common::{Route, curved_cantilever_tip, elastica_tip, rel, timoshenko_tip_deflection, transformed_section_ei};
-use laminate_ancf::report::Report;
-use laminate_ancf::{
-    Boundary, Connection, Continuity, Integration, LayerElements, Load, Material, Plane, Problem, solve,
+use common::{
+    BEAM_LAYOUTS, convergence, convergence_order, curved_cantilever_tip, elastica_tip, rel, timoshenko_tip_deflection,
+    transformed_section_ei,
 };
+use laminate_ancf::report::Report;
+use laminate_ancf::{Boundary, Continuity, Integration, Load, Material, Plane, Problem, solve};
 
 const E: f64 = 2.0e11;
 
@@ -68,20 +69,10 @@ fn converges_faster_than_beam2d12_in_the_race_cantilever() {
         let r = run(&cantilever(quadratic, l, b, n, &steel, [0.0, -f]).load_steps(20).tolerance(1e-12));
         (r.probes[0].displacement[1], r.dofs)
     };
-    let errors = |quadratic: bool, ns: &[usize], reference: usize| {
-        let (converged, _) = tip(quadratic, reference);
-        ns.iter()
-            .map(|&n| {
-                let (v, dofs) = tip(quadratic, n);
-                (n, dofs, rel(v, converged))
-            })
-            .collect::<Vec<_>>()
-    };
-    let quadratic = errors(true, &[2, 4, 8], 64);
-    let cubic = errors(false, &[16, 32, 64], 256);
+    let quadratic = convergence(|n| tip(true, n), &[2, 4, 8], 64);
+    let cubic = convergence(|n| tip(false, n), &[16, 32, 64], 256);
     println!("Beam2D3Q (elements, DOFs, error): {quadratic:?}\nBeam2D12: {cubic:?}");
-    let order = |a: (usize, usize, f64), b: (usize, usize, f64)| (a.2 / b.2).log2();
-    let (oq, oc) = (order(quadratic[1], quadratic[2]), order(cubic[0], cubic[1]));
+    let (oq, oc) = (convergence_order(quadratic[1], quadratic[2]), convergence_order(cubic[0], cubic[1]));
     println!("orders: Beam2D3Q 4→8 {oq:.2}, Beam2D12 16→32 {oc:.2}");
     assert!(oq >= 3.5, "Beam2D3Q order {oq}");
     assert!(oc <= 2.6, "Beam2D12 order {oc}");
@@ -105,13 +96,6 @@ fn converges_faster_than_beam2d12_in_the_race_cantilever() {
 #[test]
 fn two_layer_laminate_matches_the_composite_beam_in_every_layout() {
     let (l, w): (f64, f64) = (1.0, 0.01);
-    let routes = [
-        ("type1 C1 combined", Route::new(Connection::Type1, Continuity::C1, LayerElements::Combined)),
-        ("type1 C1 separate", Route::new(Connection::Type1, Continuity::C1, LayerElements::Separate)),
-        ("type1 C0", Route::new(Connection::Type1, Continuity::C0, LayerElements::Auto)),
-        ("type2 C1", Route::new(Connection::Type2, Continuity::C1, LayerElements::Auto)),
-        ("type2 C0", Route::new(Connection::Type2, Continuity::C0, LayerElements::Auto)),
-    ];
     for (nu_steel, nu_alu) in [(0.0, 0.0), (0.3, 0.33)] {
         let steel = Material::svk("steel", E, nu_steel, 7800.0).with_plane(Plane::Stress);
         let alu = Material::svk("alu", 7.0e10, nu_alu, 2700.0).with_plane(Plane::Stress);
@@ -122,7 +106,7 @@ fn two_layer_laminate_matches_the_composite_beam_in_every_layout() {
         let reference = p * l.powi(3) / (3.0 * ei) + p * l / (5.0 / 6.0 * ga);
         let base = cantilever(true, l, w, 8, &layers, [0.0, -p]);
         let mut type1_c1 = Vec::new();
-        for (name, route) in routes {
+        for (name, route) in BEAM_LAYOUTS {
             let report = run(&route.apply(base.clone()));
             let got = -report.probes[0].displacement[1];
             let ratio = got / reference;

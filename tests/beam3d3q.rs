@@ -5,13 +5,11 @@
 mod common;
 
 use common::{
-    Route, curved_cantilever_tip, elastica_tip, rectangle_torsion_constant, rel, timoshenko_tip_deflection,
-    transformed_section_ei,
+    BEAM_LAYOUTS, convergence, convergence_order, curved_cantilever_tip, elastica_tip, rectangle_torsion_constant, rel,
+    timoshenko_tip_deflection, transformed_section_ei,
 };
 use laminate_ancf::report::Report;
-use laminate_ancf::{
-    Boundary, Connection, Continuity, Integration, LayerElements, Load, Material, Problem, run_scene, scene, solve,
-};
+use laminate_ancf::{Boundary, Continuity, Integration, Load, Material, Problem, run_scene, scene, solve};
 
 const E: f64 = 2.0e11;
 
@@ -171,23 +169,13 @@ fn converges_faster_than_be24_at_equal_coordinates() {
         let r = run(&problem.load_steps(20).tolerance(1e-12));
         (r.probes[0].displacement[1], r.dofs)
     };
-    let errors = |quadratic: bool, ns: &[usize], reference: usize| {
-        let (converged, _) = tip(quadratic, reference);
-        ns.iter()
-            .map(|&n| {
-                let (v, dofs) = tip(quadratic, n);
-                (n, dofs, rel(v, converged))
-            })
-            .collect::<Vec<_>>()
-    };
-    let quadratic = errors(true, &[4, 8, 16], 32);
-    let be24 = errors(false, &[6, 12, 24, 48], 192);
+    let quadratic = convergence(|n| tip(true, n), &[4, 8, 16], 32);
+    let be24 = convergence(|n| tip(false, n), &[6, 12, 24, 48], 192);
     println!("Beam3D3Q (elements, free coordinates, error): {quadratic:?}\nBE24: {be24:?}");
     for (q, c) in quadratic.iter().zip(&be24) {
         assert_eq!(q.1, c.1, "equal coordinates: {q:?} {c:?}");
     }
-    let order = |a: (usize, usize, f64), b: (usize, usize, f64)| (a.2 / b.2).log2() / (b.0 as f64 / a.0 as f64).log2();
-    let (oq, oc) = (order(quadratic[0], quadratic[1]), order(be24[2], be24[3]));
+    let (oq, oc) = (convergence_order(quadratic[0], quadratic[1]), convergence_order(be24[2], be24[3]));
     println!("orders: Beam3D3Q 4→8 {oq:.2}, BE24 24→48 {oc:.2}");
     assert!(oq >= 3.5, "Beam3D3Q order {oq}");
     assert!(oc <= 2.6, "BE24 order {oc}");
@@ -210,13 +198,6 @@ fn converges_faster_than_be24_at_equal_coordinates() {
 #[test]
 fn two_layer_laminate_matches_the_composite_beam_in_every_layout() {
     let (l, w): (f64, f64) = (1.0, 0.01);
-    let routes = [
-        ("type1 C1 combined", Route::new(Connection::Type1, Continuity::C1, LayerElements::Combined)),
-        ("type1 C1 separate", Route::new(Connection::Type1, Continuity::C1, LayerElements::Separate)),
-        ("type1 C0", Route::new(Connection::Type1, Continuity::C0, LayerElements::Auto)),
-        ("type2 C1", Route::new(Connection::Type2, Continuity::C1, LayerElements::Auto)),
-        ("type2 C0", Route::new(Connection::Type2, Continuity::C0, LayerElements::Auto)),
-    ];
     for (nu_steel, nu_alu) in [(0.0, 0.0), (0.3, 0.33)] {
         let steel = Material::svk("steel", E, nu_steel, 7800.0);
         let alu = Material::svk("alu", 7.0e10, nu_alu, 2700.0);
@@ -228,7 +209,7 @@ fn two_layer_laminate_matches_the_composite_beam_in_every_layout() {
         let reference = p * l.powi(3) / (3.0 * ei) + p * l / kga;
         let quadratic = cantilever(true, l, w, 8, &layers, tip_force(l, [0.0, -p, 0.0]));
         let be24 = cantilever(false, l, w, 32, &layers, tip_force(l, [0.0, -p, 0.0]));
-        for (name, route) in routes {
+        for (name, route) in BEAM_LAYOUTS {
             let report = run(&route.apply(quadratic.clone()));
             let ratio = -report.probes[0].displacement[1] / reference;
             let be24_ratio = -run(&route.apply(be24.clone())).probes[0].displacement[1] / reference;

@@ -333,3 +333,30 @@ pub const TYPE2_C1: Route =
 /// Type 2, C0.
 pub const TYPE2_C0: Route =
     Route::new(laminate_ancf::Connection::Type2, laminate_ancf::Continuity::C0, laminate_ancf::LayerElements::Auto);
+/// Every layout of a laminated beam without C0 column kernels, named: connection type 1 (the combined element,
+/// separate layer elements tied C1, C0 — which runs separate layers) and type 2 (C1, C0).
+pub const BEAM_LAYOUTS: [(&str, Route); 5] = [
+    ("type1 C1 combined", COMBINED),
+    ("type1 C1 separate", SEPARATE_C1),
+    ("type1 C0", TYPE1_C0),
+    ("type2 C1", TYPE2_C1),
+    ("type2 C0", TYPE2_C0),
+];
+
+/// A mesh convergence study: `at(n)` solves on `n` elements and returns (value, free coordinates); for each of
+/// `counts`, (n, free coordinates, relative error against the value at `converged` elements).
+pub fn convergence(at: impl Fn(usize) -> (f64, usize), counts: &[usize], converged: usize) -> Vec<(usize, usize, f64)> {
+    let (reference, _) = at(converged);
+    counts
+        .iter()
+        .map(|&n| {
+            let (value, coordinates) = at(n);
+            (n, coordinates, rel(value, reference))
+        })
+        .collect()
+}
+
+/// The observed order of convergence between two entries of [`convergence`]: log(e_a/e_b) / log(n_b/n_a).
+pub fn convergence_order(a: (usize, usize, f64), b: (usize, usize, f64)) -> f64 {
+    (a.2 / b.2).log2() / (b.0 as f64 / a.0 as f64).log2()
+}
