@@ -11,7 +11,7 @@
 
 use super::column::{add_region, region_coordinates, regions};
 use super::continuum::{LayerLaws, PointKernel, contract, layer_laws, packed_upper};
-use super::moments::{MomentEntry, extended, moment_layout, station_kernel, station_moments, station_with_weight};
+use super::moments::{MomentEntry, extended, moment_layout, station_moments, station_with_weight};
 use crate::element::{Point, StationNumbers, points, station_geometry};
 use crate::emit::{EmittedFunction, FunctionSpec, OutputArray, Store, StoreMode, emit_function};
 use crate::expr::Graph;
@@ -267,7 +267,7 @@ fn jacobian_parts(
             Part { name, call: Call::Moments, family, points: pts, rows: None, function }
         })
         .collect();
-    let shapes = crate::element::shapes(spec.element);
+    let shapes = crate::element::formulation(spec.element).shapes();
     let all_rows = emit_station_rows(spec, &first[0], &format!("{prefix}station_rows_0"), &layout, 0..shapes);
     let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
     for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
@@ -319,7 +319,8 @@ fn emit_group(
         };
         for station in stations(&pts) {
             let reference = layer_reference.as_ref().map(|r| r[region].as_slice());
-            let c = station_kernel(&mut g, spec, laws, &station, &layer_coords[region], reference, jacobian, numbers);
+            let m = station_moments(&mut g, spec, laws, &station, &layer_coords[region], reference, jacobian, numbers);
+            let c = m.contract(&mut g, spec.dim(), jacobian);
             add(&mut g, c);
         }
         for i in 0..n_element {
@@ -355,15 +356,30 @@ fn emit_group(
             format!("({xi}layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)
         })
         .collect();
+    let doc = format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "));
+    emit_part(&g, name, doc, ("e", n), spec.n_params() + slots, outputs, stores)
+}
+
+/// One part of a kernel: a private `#[inline(never)]` function reading `inputs` (name, length) and `p`
+/// (`params` long: the parameters, then any station numbers), writing `outputs`.
+fn emit_part(
+    g: &Graph,
+    name: &str,
+    doc: String,
+    inputs: (&str, usize),
+    params: usize,
+    outputs: Vec<OutputArray>,
+    stores: Vec<Store>,
+) -> EmittedFunction {
     emit_function(
-        &g,
+        g,
         &FunctionSpec {
             name: name.into(),
             public: false,
             inline_never: true,
-            doc: Some(format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "))),
-            inputs: ("e".into(), n),
-            params: ("p".into(), spec.n_params() + slots),
+            doc: Some(doc),
+            inputs: (inputs.0.into(), inputs.1),
+            params: ("p".into(), params),
             outputs,
             stores,
         },
@@ -399,24 +415,14 @@ fn emit_station_points(
         .collect();
     let listed: Vec<String> =
         pts.iter().map(|p| format!("(layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)).collect();
-    emit_function(
-        &g,
-        &FunctionSpec {
-            name: name.into(),
-            public: false,
-            inline_never: true,
-            doc: Some(format!(
-                "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the \
-                 parameters followed by the station's numbers.",
-                pts.len(),
-                listed.join(", ")
-            )),
-            inputs: ("e".into(), n),
-            params: ("p".into(), spec.n_params() + numbers.values.len()),
-            outputs: vec![OutputArray { name: "m".into(), len: layout.len() }],
-            stores,
-        },
-    )
+    let doc = format!(
+        "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the parameters \
+         followed by the station's numbers.",
+        pts.len(),
+        listed.join(", ")
+    );
+    let outputs = vec![OutputArray { name: "m".into(), len: layout.len() }];
+    emit_part(&g, name, doc, ("e", n), spec.n_params() + numbers.values.len(), outputs, stores)
 }
 
 /// A split station, second part: one function contracting the moments `m` with the gradients for the rows
@@ -462,25 +468,13 @@ fn emit_station_rows(
         value,
         mode: StoreMode::Accumulate,
     }));
-    emit_function(
-        &g,
-        &FunctionSpec {
-            name: name.into(),
-            public: false,
-            inline_never: true,
-            doc: Some(format!(
-                "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
-                rows.start, rows.end
-            )),
-            inputs: ("m".into(), layout.len()),
-            params: ("p".into(), spec.n_params() + numbers.values.len()),
-            outputs: vec![
-                OutputArray { name: "q".into(), len: n },
-                OutputArray { name: "k".into(), len: n * (n + 1) / 2 },
-            ],
-            stores,
-        },
-    )
+    let doc = format!(
+        "Rows of shapes {}..{} of Q and K from a station's thickness moments `m`. Run once per station.",
+        rows.start, rows.end
+    );
+    let outputs =
+        vec![OutputArray { name: "q".into(), len: n }, OutputArray { name: "k".into(), len: n * (n + 1) / 2 }];
+    emit_part(&g, name, doc, ("m", layout.len()), spec.n_params() + numbers.values.len(), outputs, stores)
 }
 
 #[cfg(test)]
@@ -600,7 +594,7 @@ mod tests {
                         assert_eq!(rows[0].start, 0);
                         assert_eq!(
                             rows.last().unwrap().end,
-                            crate::element::shapes(spec.element),
+                            crate::element::formulation(spec.element).shapes(),
                             "{spec}: rows cover the shapes"
                         );
                         assert!(rows.windows(2).all(|w| w[0].end == w[1].start), "{spec}: rows once each");
