@@ -38,19 +38,29 @@ fn entry_tokens(kernel: &GeneratedKernel) -> TokenStream {
     let key = key_tokens(&kernel.spec);
     let m = Ident::new(&kernel.module, Span::call_site());
     let name = &kernel.module;
-    // The batched entry exists on x86-64 only; its callers check `lanes::available()` first.
-    let x4 = if kernel.batched {
-        quote! {{
-            #[cfg(target_arch = "x86_64")]
-            let x4: Option<BatchedFn> = Some(|e, p, q, u| unsafe {
-                #m::force_jacobian_x4(fixed(e), fixed(p), fixed_mut(q), fixed_mut(u))
-            });
-            #[cfg(not(target_arch = "x86_64"))]
-            let x4: Option<BatchedFn> = None;
-            x4
-        }}
+    // The batched entries exist on x86-64 only; their callers check `lanes::available()` first.
+    let (x4, force_x4) = if kernel.batched {
+        (
+            quote! {{
+                #[cfg(target_arch = "x86_64")]
+                let x4: Option<BatchedFn> = Some(|e, p, q, u| unsafe {
+                    #m::force_jacobian_x4(fixed(e), fixed(p), fixed_mut(q), fixed_mut(u))
+                });
+                #[cfg(not(target_arch = "x86_64"))]
+                let x4: Option<BatchedFn> = None;
+                x4
+            }},
+            quote! {{
+                #[cfg(target_arch = "x86_64")]
+                let x4: Option<BatchedForceFn> =
+                    Some(|e, p, q| unsafe { #m::force_x4(fixed(e), fixed(p), fixed_mut(q)) });
+                #[cfg(not(target_arch = "x86_64"))]
+                let x4: Option<BatchedForceFn> = None;
+                x4
+            }},
+        )
     } else {
-        quote! { None }
+        (quote! { None }, quote! { None })
     };
     quote! {
         GeneratedEntry {
@@ -63,6 +73,7 @@ fn entry_tokens(kernel: &GeneratedKernel) -> TokenStream {
             force: |e, p, q| #m::force(fixed(e), fixed(p), fixed_mut(q)),
             force_jacobian: |e, p, q, k| #m::force_jacobian(fixed(e), fixed(p), fixed_mut(q), fixed_mut(k)),
             force_jacobian_x4: #x4,
+            force_x4: #force_x4,
         },
     }
 }

@@ -1,10 +1,11 @@
-//! The batched stage: the force + Jacobian of four elements at once, in structure-of-arrays form.
+//! The batched stage: the force + Jacobian, and the force alone, of four elements at once, in structure-of-arrays
+//! form.
 //!
-//! A kernel generated with `batched = true` gets, next to its scalar entry points, `force_jacobian_x4`: the
-//! same station parts (`super::partition`) lowered to the lane type `X4` of the kernels crate (four doubles,
-//! one per element, in one AVX2 register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each
-//! scalar part's tokens, not a second emission, so the two compute the same sums of the same products in the
-//! same order:
+//! A kernel generated with `batched = true` gets, next to its scalar entry points, `force_jacobian_x4` and
+//! `force_x4`: the same parts (`super::partition`; the Jacobian parts for the first, the force parts for the
+//! second) lowered to the lane type `X4` of the kernels crate (four doubles, one per element, in one AVX2
+//! register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each scalar part's tokens, not a
+//! second emission, so the two compute the same sums of the same products in the same order:
 //!
 //! - every `f64` type becomes `X4` (`let t5: X4 = …`, arguments `&[X4; n]`); literals stay `f64` and the lane
 //!   type's operators take them on either side, so `-2f64 * e_0 / (t3 * t3)` reads the same;
@@ -14,8 +15,10 @@
 //! - the part is renamed `<name>_x4` and compiled with `#[target_feature(enable = "avx2,fma")]`, where each
 //!   operator is one packed instruction.
 //!
-//! The entry point loads the lanes, broadcasts each station's numbers after the parameters, runs the parts in
-//! the scalar entry's order and stores the force and the packed upper triangle of K (the caller mirrors it).
+//! An entry point loads the lanes, broadcasts each station's numbers after the parameters, runs the parts in
+//! the scalar entry's order and stores the force (and the packed upper triangle of K, which the caller mirrors).
+//! The force-only entry serves the evaluations that want no tangent (modified Newton's reused-tangent
+//! iterations, residual checks, explicit dynamics).
 //! Every lane performs the scalar kernel's operations in its order except that a fused product is not rounded
 //! before its addition, so the results equal the scalar kernel's to rounding (tests/batched.rs checks 1e-12
 //! relative), and they do not depend on an element's position in the batch or on the other lanes. The fusion is
@@ -240,6 +243,57 @@ pub(super) struct Sizes<'a> {
     pub n_upper: usize,
     /// Per family: its moments per station (`None`: no moments parts) and its station count.
     pub moments: &'a [(Option<usize>, usize)],
+}
+
+/// `force_x4`, the lane entry running the lane forms of `parts` (the force parts, in order): what
+/// [`entry`] is to the scalar `force_jacobian`, this is to the scalar `force` (the same calls, the station numbers
+/// broadcast). Emitted after [`entry`], which brings `X4` into scope.
+pub(super) fn force_entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
+    let Sizes { n, np, np_station, .. } = *sizes;
+    let calls = parts.iter().map(|part| {
+        let ident = Ident::new(&lane_name(&part.name), Span::call_site());
+        let (stations, _) = family_idents(part.family);
+        match part.call {
+            Call::Once => quote! { #ident(e, p, q); },
+            Call::Station => quote! {
+                for row in #stations.iter() {
+                    splat_into(&mut ps[#np..], row);
+                    #ident(e, &ps, q);
+                }
+            },
+            Call::Moments | Call::Rows => panic!("lanes: the force parts are whole elements or stations"),
+        }
+    });
+    // A force baked into one function reads no station numbers (as the scalar `force`).
+    let station_numbers = if parts.iter().all(|p| p.call == Call::Once) {
+        TokenStream::new()
+    } else {
+        quote! {
+            use crate::lanes::splat_into;
+            let mut ps = [X4::splat(0.0); #np_station];
+            ps[..#np].copy_from_slice(p);
+        }
+    };
+    let lanes = LANES;
+    quote! {
+        /// Elastic force of four elements at once: `e[i][l]`, `p[i][l]` are coordinate and parameter `i` of lane
+        /// `l`'s element; writes `q[i][l]`. Each lane's result equals [`force`]'s to rounding (the products are
+        /// fused into the sums that take them) and does not depend on the other lanes.
+        ///
+        /// # Safety
+        /// The CPU must have AVX2 and FMA (`crate::lanes::available()`).
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn force_x4(e: &[[f64; #lanes]; #n], p: &[[f64; #lanes]; #np], q_out: &mut [[f64; #lanes]; #n]) {
+            use crate::lanes::{load_all, store_all};
+            let e = &load_all(e);
+            let p = &load_all(p);
+            let q = &mut [X4::splat(0.0); #n];
+            #station_numbers
+            #(#calls)*
+            store_all(q, q_out);
+        }
+    }
 }
 
 /// `force_jacobian_x4`, the lane entry running the lane forms of `parts` (the Jacobian parts, in order).

@@ -26,8 +26,9 @@
 //!    (chunks of layers, moments then blocks of rows), each below rustc's `let` limit. The module is
 //!    assembled behind a header naming the spec
 //!    and its flop counts.
-//! 5. **Batching** (`lanes`, for catalogue entries with `batched = true`). The Jacobian parts lowered to a lane
-//!    type holding four elements, behind one more entry point `force_jacobian_x4`.
+//! 5. **Batching** (`lanes`, for catalogue entries with `batched = true`). The Jacobian parts and the force parts
+//!    lowered to a lane type holding four elements, behind two more entry points `force_jacobian_x4` and
+//!    `force_x4`.
 
 mod column;
 mod continuum;

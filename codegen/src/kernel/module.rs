@@ -29,7 +29,7 @@ pub struct GeneratedKernel {
     pub points: usize,
     /// `let` statements in the module (a proxy for its compile time), the lane forms included.
     pub lets: usize,
-    /// Whether the module has the batched entry `force_jacobian_x4` ([`super::lanes`]).
+    /// Whether the module has the batched entries `force_jacobian_x4` and `force_x4` ([`super::lanes`]).
     pub batched: bool,
 }
 
@@ -96,7 +96,8 @@ pub fn generate(spec: &KernelSpec) -> GeneratedKernel {
     build(spec, false)
 }
 
-/// Generate the module for `spec` with its batched entry `force_jacobian_x4` ([`super::lanes`]).
+/// Generate the module for `spec` with its batched entries `force_jacobian_x4` and `force_x4`
+/// ([`super::lanes`]).
 pub fn generate_batched(spec: &KernelSpec) -> GeneratedKernel {
     build(spec, true)
 }
@@ -142,7 +143,8 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let ops_force = cost(&parts.force, &family_stations);
     let ops_jacobian = cost(&parts.jacobian, &family_stations);
     let scalar_lets: usize = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
-    let lane_lets: usize = if batched { parts.jacobian.iter().map(|p| p.function.lets).sum() } else { 0 };
+    let lane_lets: usize =
+        if batched { parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum() } else { 0 };
     let lets = scalar_lets + lane_lets;
     let force_calls = calls(&parts.force, np, false);
     let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
@@ -214,9 +216,15 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
         let moments: Vec<(Option<usize>, usize)> =
             parts.moments.iter().zip(&parts.families).map(|(m, f)| (*m, f.len())).collect();
         let sizes = lanes::Sizes { n, np, np_station, n_upper, moments: &moments };
-        let functions: Vec<TokenStream> =
-            parts.jacobian.iter().map(|part| lanes::lower_function(&part.function.tokens)).collect();
-        (lanes::entry(&parts.jacobian, &sizes), functions)
+        let functions: Vec<TokenStream> = parts
+            .force
+            .iter()
+            .chain(&parts.jacobian)
+            .map(|part| lanes::lower_function(&part.function.tokens))
+            .collect();
+        let (jacobian_entry, force_entry) =
+            (lanes::entry(&parts.jacobian, &sizes), lanes::force_entry(&parts.force, &sizes));
+        (quote! { #jacobian_entry #force_entry }, functions)
     } else {
         (TokenStream::new(), Vec::new())
     };
@@ -285,8 +293,8 @@ mod tests {
         }
     }
 
-    /// A batched module adds the lane entry and one lane form per Jacobian part (the same statements, retyped),
-    /// leaves the scalar items as they are, and counts the lane `let`s; generation stays deterministic.
+    /// A batched module adds the lane entries and one lane form per force and Jacobian part (the same statements,
+    /// retyped), leaves the scalar items as they are, and counts the lane `let`s; generation stays deterministic.
     #[test]
     fn batched_module_adds_the_lane_entry_and_forms() {
         for spec in specs() {
@@ -309,7 +317,8 @@ mod tests {
                 })
                 .collect();
             assert!(names.contains(&"force_jacobian_x4".to_string()), "{spec}");
-            for part in &p.jacobian {
+            assert!(names.contains(&"force_x4".to_string()), "{spec}");
+            for part in p.force.iter().chain(&p.jacobian) {
                 let lane = lanes::lane_name(&part.name);
                 assert!(names.contains(&lane), "{spec}: {lane} missing");
                 assert!(batched.source.contains(&format!("    {lane}(")), "{spec}: {lane} is never called");
@@ -320,7 +329,7 @@ mod tests {
                 let end = start + batched.source[start..].find("\n}\n").unwrap();
                 assert_eq!(lets(&batched.source[start..end]), lets(scalar_part), "{spec}: {lane}");
             }
-            let lane_lets: usize = p.jacobian.iter().map(|part| part.function.lets).sum();
+            let lane_lets: usize = p.force.iter().chain(&p.jacobian).map(|part| part.function.lets).sum();
             assert_eq!(batched.lets, scalar.lets + lane_lets, "{spec}");
             // The same header but for the `let` count.
             assert_eq!(

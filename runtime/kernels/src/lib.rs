@@ -17,6 +17,11 @@ pub mod lanes;
 pub type BatchedFn =
     unsafe fn(&[[f64; lanes::LANES]], &[[f64; lanes::LANES]], &mut [[f64; lanes::LANES]], &mut [[f64; lanes::LANES]]);
 
+/// A batched force-only entry point: the elastic force of [`lanes::LANES`] elements in structure-of-arrays form
+/// (`e[i][lane]`, `p[i][lane]` → `q[i][lane]`). Unsafe: call it only when [`lanes::available`] holds (it runs
+/// AVX2 + FMA code).
+pub type BatchedForceFn = unsafe fn(&[[f64; lanes::LANES]], &[[f64; lanes::LANES]], &mut [[f64; lanes::LANES]]);
+
 /// One generated kernel: its key, cost and entry points. Entry points take slices and convert them to the
 /// fixed-size arrays the generated code takes; the lengths are [`n_coords`](Self::n_coords),
 /// [`n_params`](Self::n_params) and n² (a mismatch is a bug of the caller, not user input).
@@ -40,6 +45,9 @@ pub struct GeneratedEntry {
     /// Force and Jacobian of four elements at once, for entries generated with `batched = true` (x86-64 only);
     /// bit-identical per lane to [`force_jacobian`](Self::force_jacobian).
     pub force_jacobian_x4: Option<BatchedFn>,
+    /// Force of four elements at once, for the same entries (x86-64 only); equal per lane to
+    /// [`force`](Self::force) to rounding (fused multiply–adds).
+    pub force_x4: Option<BatchedForceFn>,
 }
 
 /// A slice as a fixed-size array; the length is a caller invariant.
