@@ -10,11 +10,14 @@
 //! rounding (1e-12 relative, checked below and in tests/batched.rs) and are bit-identical from run to run,
 //! independent of an element's position in a batch and of the other lanes. `ANCF_SCALAR_KERNELS=1` turns
 //! batching off (every element on the scalar kernel; see [`ancf_kernels::lanes`]).
+//!
+//! [`force_slots`] does the same for the force alone (the kernels' `force_x4`), for the evaluations that want
+//! no tangent.
 
 use std::sync::Arc;
 
 pub use ancf_kernels::lanes::{LANES, available, force_scalar};
-use ancf_kernels::{BatchedFn, GeneratedEntry};
+use ancf_kernels::{BatchedFn, BatchedForceFn, GeneratedEntry};
 
 use super::ElementKernel;
 
@@ -107,6 +110,71 @@ pub fn force_jacobian_slots<'a>(
                     k[i * n + j] = v;
                     k[j * n + i] = v;
                 }
+            }
+        }
+        s = end;
+    }
+}
+
+/// The batched force-only form of `kernel`, if it has one and this process may run it.
+fn batched_force_entry(kernel: &Arc<dyn ElementKernel>, on: bool) -> Option<(&'static GeneratedEntry, BatchedForceFn)> {
+    if !on {
+        return None;
+    }
+    let entry = kernel.generated_entry()?;
+    Some((entry, entry.force_x4?))
+}
+
+/// Force alone of the elements in `slots` (the evaluations that want no tangent: modified Newton's reused-tangent
+/// iterations, residual checks, explicit dynamics): slot `s` holds element `kernel(s)` with parameters
+/// `params(s)`, its coordinates at `e[s * n_max..]`, its force goes to `f[s * n_max..]`. Batches as
+/// [`force_jacobian_slots`] does, through the kernels' `force_x4`; each lane equals the scalar `force` to rounding.
+pub fn force_slots<'a>(
+    slots: usize,
+    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+    e: &[f64],
+    f: &mut [f64],
+    n_max: usize,
+) {
+    let on = available();
+    let (mut lane_e, mut lane_p, mut lane_q): (Vec<[f64; LANES]>, Vec<[f64; LANES]>, Vec<[f64; LANES]>) =
+        (Vec::new(), Vec::new(), Vec::new());
+    let mut s = 0;
+    while s < slots {
+        let (kernel, params) = element(s);
+        let Some((entry, x4)) = batched_force_entry(kernel, on) else {
+            let n = kernel.n_coords();
+            kernel.force(&e[s * n_max..s * n_max + n], params, &mut f[s * n_max..s * n_max + n]);
+            s += 1;
+            continue;
+        };
+        // The run of slots (at most LANES) sharing this batched kernel.
+        let mut end = s + 1;
+        while end < slots
+            && end - s < LANES
+            && batched_force_entry(element(end).0, on).is_some_and(|(other, _)| std::ptr::eq(other, entry))
+        {
+            end += 1;
+        }
+        let (n, np) = (entry.n_coords, entry.n_params);
+        lane_e.resize(n, [0.0; LANES]);
+        lane_p.resize(np, [0.0; LANES]);
+        lane_q.resize(n, [0.0; LANES]);
+        for lane in 0..LANES {
+            let slot = (s + lane).min(end - 1); // padding: the run's last element again
+            for (x, &v) in lane_e.iter_mut().zip(&e[slot * n_max..slot * n_max + n]) {
+                x[lane] = v;
+            }
+            for (x, &v) in lane_p.iter_mut().zip(element(slot).1) {
+                x[lane] = v;
+            }
+        }
+        // SAFETY: `batched_force_entry` returns the batched form only when `available()` holds (AVX2 + FMA
+        // present); the buffers have the kernel's sizes (n, n_params).
+        unsafe { x4(&lane_e, &lane_p, &mut lane_q) };
+        for (lane, slot) in (s..end).enumerate() {
+            for (x, v) in f[slot * n_max..slot * n_max + n].iter_mut().zip(&lane_q) {
+                *x = v[lane];
             }
         }
         s = end;

@@ -25,7 +25,7 @@ use super::Model;
 use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
-use crate::kernel::batched::force_jacobian_slots;
+use crate::kernel::batched::{force_jacobian_slots, force_slots};
 
 /// Target size of one batch's element buffers, in f64 (256 KiB: fits in L2 next to the pattern data).
 const BATCH_VALUES: usize = 32 * 1024;
@@ -563,13 +563,12 @@ impl<'a> ReducedModel<'a> {
                 };
                 force_jacobian_slots(part.len(), element, &batch.e, &mut batch.f, &mut batch.k, n_max, k_len);
             } else {
-                for (slot, &idx) in part.iter().enumerate() {
-                    let elem = &self.model.elements[idx];
-                    let n = elem.dofs.len();
-                    let e = &batch.e[slot * n_max..slot * n_max + n];
-                    let f = &mut batch.f[slot * n_max..slot * n_max + n];
-                    elem.kernel.force(e, &elem.params, f);
-                }
+                // Force alone: four elements per call where a batched force kernel exists (`force_x4`).
+                let element = |slot: usize| {
+                    let elem = &self.model.elements[part[slot]];
+                    (&elem.kernel, &elem.params[..])
+                };
+                force_slots(part.len(), element, &batch.e, &mut batch.f, n_max);
             }
             share.kernel_s += kernels.elapsed().as_secs_f64();
             for (slot, &idx) in part.iter().enumerate() {
