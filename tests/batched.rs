@@ -4,15 +4,30 @@
 //! perform the scalar kernel's operations in its order but fuse multiply–adds (each fused product rounded once
 //! instead of twice), so the equilibria agree to rounding: 1e-12 relative to the largest coordinate. A second
 //! batched solve must repeat the first bit for bit (the batched path is deterministic).
+//!
+//! The force-only batched entry (`force_x4`, [`force_slots`]) is checked per catalogued batched kernel against
+//! the scalar and the generic force, and in a modified-Newton solve (`reuse_tangent`, whose reused-tangent
+//! iterations evaluate the force alone) against full Newton and against the same solve with batching off.
 
 use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, check_supported, eliminate};
 use laminate_ancf::runtime::element::{Plate48, PlateIntegration};
-use laminate_ancf::runtime::kernel::batched::{available, force_scalar};
-use laminate_ancf::runtime::kernel::{self, KernelChoice, KernelOrigin};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use laminate_ancf::runtime::kernel::batched::{available, force_scalar, force_slots};
+use laminate_ancf::runtime::kernel::generated::{CATALOGUE, GeneratedEntry};
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::{self, ElementKernel, KernelChoice, KernelOrigin, generic, generic_column};
 use laminate_ancf::runtime::model::{
     Body, Edge as PlateEdge, Laminate, Layer, LayerMaterial, Layout, ReducedModel, Support as PlateSupport,
 };
 use laminate_ancf::runtime::solver::{StaticOptions, solve_static};
+
+/// `force_scalar` switches the whole process: the tests that flip it take turns.
+static SWITCH: Mutex<()> = Mutex::new(());
+
+fn switch() -> MutexGuard<'static, ()> {
+    SWITCH.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
 
 fn steel(t: f64) -> Layer {
     let (e, nu) = (2.1e11, 0.3);
@@ -29,6 +44,13 @@ fn steel(t: f64) -> Layer {
 /// gravity (Newton takes several iterations); returns the raw coordinates at equilibrium and whether its kernel
 /// has a batched form.
 fn sag(layers: usize) -> (Vec<f64>, bool) {
+    let (e, batched, _) = sag_with(layers, 0.0);
+    (e, batched)
+}
+
+/// [`sag`] solved with `StaticOptions::reuse_tangent = rho` (0: full Newton); also returns the displacement
+/// (raw coordinates minus the reference) and the solve's force-only assemblies, in that order after the first.
+fn sag_with(layers: usize, rho: f64) -> (Vec<f64>, bool, (Vec<f64>, usize)) {
     let body: Laminate<Plate48> = Laminate {
         options: PlateIntegration::PoissonSplit,
         ..Laminate::new(1.0, 0.3, [7, 3], vec![steel(0.01 / layers as f64); layers], Layout::MultiLayerElement)
@@ -44,14 +66,17 @@ fn sag(layers: usize) -> (Vec<f64>, bool) {
     check_supported(model.n_coords, &model.constraints, &mesh.rigid_body_modes()).expect("supported");
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
     let reduced = ReducedModel::new(model, &reduction);
-    let options = StaticOptions { load_steps: 2, max_iterations: 30, ..StaticOptions::default() };
+    let options = StaticOptions { load_steps: 2, max_iterations: 30, reuse_tangent: rho, ..StaticOptions::default() };
     let solution = solve_static(&reduced, &options).expect("converges");
     assert!(solution.newton_iterations >= 3, "a nonlinear solve");
-    (reduced.raw_coordinates(&solution.q), batched)
+    let e = reduced.raw_coordinates(&solution.q);
+    let u = e.iter().zip(&model.reference).map(|(x, x0)| x - x0).collect();
+    (e, batched, (u, solution.timing.force_evaluations))
 }
 
 #[test]
 fn batched_solve_equals_the_scalar_solve() {
+    let _turn = switch();
     for layers in [1, 4] {
         force_scalar(false);
         let (batched, has_batched) = sag(layers);
@@ -66,5 +91,112 @@ fn batched_solve_equals_the_scalar_solve() {
         let scale = scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let worst = batched.iter().zip(&scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
         assert!(worst <= 1e-12, "{layers} layers: batched vs scalar solve differ by {worst:e}");
+    }
+}
+
+/// `count` sampled elements of `entry` (coordinates, parameters).
+fn cases(entry: &'static GeneratedEntry, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut rng = SampleRng::new(seed);
+    (0..count)
+        .filter_map(|_| match entry.key.column {
+            None => sample(&entry.key, &mut rng, 0.01),
+            Some(_) => sample_column(&entry.key, &mut rng, 0.01),
+        })
+        .collect()
+}
+
+/// The force of every case through [`force_slots`] (slots of stride n).
+fn forces_through_slots(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> Vec<f64> {
+    let n = kernel.n_coords();
+    let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+    let mut f = vec![f64::NAN; cases.len() * n];
+    force_slots(cases.len(), |s| (kernel, &cases[s].1[..]), &e, &mut f, n);
+    f
+}
+
+/// max |a − b| / max |b|.
+fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+/// For every catalogued kernel with a batched force (`force_x4`) and element counts 1..=9 (every remainder of
+/// 4): the batched force equals the scalar and the generic force to 1e-12 relative to its largest entry (the
+/// lanes fuse multiply–adds); an element's batched force is the same bit for bit whatever its position in a
+/// batch and on a second run; forced off, the path is the scalar kernel bit for bit.
+#[test]
+fn batched_force_equals_scalar_and_generic_to_1e_12() {
+    let _turn = switch();
+    let batched: Vec<&'static GeneratedEntry> = CATALOGUE.iter().filter(|entry| entry.force_x4.is_some()).collect();
+    if cfg!(target_arch = "x86_64") && available() {
+        assert!(!batched.is_empty(), "the default catalogue batches the plate and BE24 split kernels");
+    }
+    for entry in batched {
+        assert!(entry.force_jacobian_x4.is_some(), "{}: a batched force without a batched Jacobian", entry.name);
+        let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+        let generic_kernel = match entry.key.column {
+            None => generic(entry.key),
+            Some(reference) => generic_column(entry.key, reference),
+        }
+        .expect("every generated combination has a generic kernel");
+        let n = entry.n_coords;
+        let all = cases(entry, 9, 0xf0ce_0a11 ^ entry.flops_force);
+        assert!(!all.is_empty(), "{}: no sampled elements", entry.name);
+        let mut f_scalar = vec![0.0; all.len() * n];
+        for (i, (e, p)) in all.iter().enumerate() {
+            kernel.force(e, p, &mut f_scalar[i * n..(i + 1) * n]);
+        }
+        let f_all = forces_through_slots(&kernel, &all);
+        assert!(forces_through_slots(&kernel, &all) == f_all, "{}: a second batched run differs", entry.name);
+        assert!(forces_through_slots(&kernel, &all[1..]) == f_all[n..], "{}: lane position matters", entry.name);
+        for count in 1..=all.len() {
+            assert!(
+                forces_through_slots(&kernel, &all[..count]) == f_all[..count * n],
+                "{}: batched force of {count} elements",
+                entry.name
+            );
+        }
+        force_scalar(true);
+        let f_off = forces_through_slots(&kernel, &all);
+        force_scalar(false);
+        assert!(f_off == f_scalar, "{}: forced-off path", entry.name);
+        for (i, (e, p)) in all.iter().enumerate() {
+            let mut fg = vec![0.0; n];
+            generic_kernel.force(e, p, &mut fg);
+            let f = i * n..(i + 1) * n;
+            for (what, a, b) in [
+                ("batched force vs scalar", &f_all[f.clone()], &f_scalar[f.clone()]),
+                ("batched force vs generic", &f_all[f.clone()], &fg[..]),
+                ("scalar force vs generic", &f_scalar[f.clone()], &fg[..]),
+            ] {
+                let rel = max_rel(a, b);
+                assert!(rel < 1e-12, "{}: element {i}, {what}: {rel:e}", entry.name);
+            }
+        }
+    }
+}
+
+/// Modified Newton (`reuse_tangent`: its reused-tangent iterations run the batched force alone) reaches full
+/// Newton's equilibrium to the solver's tolerance (1e-7 of the largest displacement; both stop at a 1e-9
+/// relative residual), and equals the same modified-Newton solve with batching off to 1e-12 of the largest
+/// coordinate (the same iterations, the lanes' fused rounding apart).
+#[test]
+fn modified_newton_with_batched_forces_equals_full_newton() {
+    let _turn = switch();
+    for layers in [1, 4] {
+        force_scalar(false);
+        let (_, _, (u_full, none)) = sag_with(layers, 0.0);
+        assert_eq!(none, 0, "{layers} layers: full Newton evaluates no force alone");
+        let (e_mod, _, (u_mod, force_only)) = sag_with(layers, 0.5);
+        assert!(force_only > 0, "{layers} layers: modified Newton reused no tangent");
+        let scale = u_full.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = u_mod.iter().zip(&u_full).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
+        assert!(worst <= 1e-7, "{layers} layers: modified vs full Newton displacement differ by {worst:e}");
+        force_scalar(true);
+        let (e_scalar, _, _) = sag_with(layers, 0.5);
+        force_scalar(false);
+        let scale = e_scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = e_mod.iter().zip(&e_scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
+        assert!(worst <= 1e-12, "{layers} layers: batched vs scalar modified Newton differ by {worst:e}");
     }
 }
