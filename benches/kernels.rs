@@ -1,8 +1,9 @@
 //! Generated vs generic element kernels: force only, and force + Jacobian, on 1024 distinct deformed elements
 //! (same inputs for both), one thread. Criterion measures each; a closing table prints ns per element, the
 //! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s. For
-//! kernels with a batched form (`batched = true` in the catalogue) the force + Jacobian row adds the batched
-//! path (four elements per call through `kernel::batched`, transposition and mirroring included), its speedup
+//! kernels with a batched form (`batched = true` in the catalogue) both rows add the batched path (four elements
+//! per call through `kernel::batched`: `force_slots` for the force, `force_jacobian_slots` for force + Jacobian,
+//! transposition and mirroring included), its speedup
 //! over the generic kernel and the fraction of the core's double-precision peak, derived from the clock this
 //! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
 //!
@@ -17,7 +18,7 @@ use criterion::{Criterion, Throughput};
 use laminate_ancf::runtime::kernel::generated::CATALOGUE;
 use std::sync::Arc;
 
-use laminate_ancf::runtime::kernel::batched::{available, force_jacobian_slots};
+use laminate_ancf::runtime::kernel::batched::{available, force_jacobian_slots, force_slots};
 use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::runtime::kernel::generic::GenericColumn;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
@@ -95,6 +96,34 @@ fn sweep_batched(
     black_box((f, k));
 }
 
+/// All cases through the batched force-only path (slots of stride n).
+fn sweep_batched_force(kernel: &Arc<dyn ElementKernel>, e: &[f64], cases: &[(Vec<f64>, Vec<f64>)], f: &mut [f64]) {
+    force_slots(cases.len(), |s| (kernel, &cases[s].1[..]), e, f, kernel.n_coords());
+    black_box(f);
+}
+
+/// Best-of-repeats thread CPU time per element of the batched path (`jacobian`: force + Jacobian, else the
+/// force alone), ns; `None` when the kernel has no such batched form or this CPU cannot run it.
+fn time_batched_mode(entry: &'static GeneratedEntry, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) -> Option<f64> {
+    let has = if jacobian { entry.force_jacobian_x4.is_some() } else { entry.force_x4.is_some() };
+    if !has || !available() {
+        return None;
+    }
+    let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+    if jacobian {
+        return Some(time_batched(&kernel, cases));
+    }
+    let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+    let mut f = vec![0.0; e.len()];
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats() {
+        let start = thread_seconds();
+        sweep_batched_force(&kernel, &e, cases, &mut f);
+        best = best.min(thread_seconds() - start);
+    }
+    Some(best / cases.len() as f64 * 1e9)
+}
+
 /// Best-of-repeats thread CPU time per element of the batched path, ns.
 fn time_batched(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> f64 {
     let n = kernel.n_coords();
@@ -160,8 +189,7 @@ fn main() {
                     time_per_element(generic_kernel.as_ref(), &cases, jacobian),
                 );
                 let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
-                let t_batched = (jacobian && entry.force_jacobian_x4.is_some() && available())
-                    .then(|| time_batched(&(Arc::new(entry) as Arc<dyn ElementKernel>), &cases));
+                let t_batched = time_batched_mode(entry, &cases, jacobian);
                 rows.push((entry.name, mode, t_gen, t_ref, flops, t_batched));
                 continue;
             }
@@ -176,14 +204,17 @@ fn main() {
                 let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
                 group.bench_function("batched", |b| b.iter(|| sweep_batched(&kernel, &e, &cases, &mut f, &mut k)));
             }
+            if !jacobian && entry.force_x4.is_some() && available() {
+                let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+                let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
+                let mut f = vec![0.0; e.len()];
+                group.bench_function("batched", |b| b.iter(|| sweep_batched_force(&kernel, &e, &cases, &mut f)));
+            }
             group.finish();
             let t_gen = time_per_element(&entry, &cases, jacobian);
             let t_ref = time_per_element(generic_kernel.as_ref(), &cases, jacobian);
             let flops = if jacobian { entry.flops_jacobian } else { entry.flops_force };
-            let t_batched = (jacobian && entry.force_jacobian_x4.is_some() && available()).then(|| {
-                let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
-                time_batched(&kernel, &cases)
-            });
+            let t_batched = time_batched_mode(entry, &cases, jacobian);
             rows.push((entry.name, mode, t_gen, t_ref, flops, t_batched));
             if let Some(layered) = &layered {
                 let t_layers = time_per_element(layered.as_ref(), &cases, jacobian);
