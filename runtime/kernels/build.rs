@@ -36,8 +36,8 @@ struct Entry {
     /// Also generate the connection-type-1, C0 column kernels (reference layer ⌊L/2⌋) for L ≥ 2.
     #[serde(default)]
     c0_columns: bool,
-    /// Also generate the batched entry `force_jacobian_x4` (four elements per call, AVX2 + FMA); costs about
-    /// the compile time of the scalar Jacobian again.
+    /// Also generate the batched entries `force_jacobian_x4` and `force_x4` (four elements per call, AVX2 +
+    /// FMA); costs about the compile time of the scalar force and Jacobian again.
     #[serde(default)]
     batched: bool,
 }

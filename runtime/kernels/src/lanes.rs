@@ -1,7 +1,7 @@
 //! Four elements at once: the lane type [`X4`] the batched kernels compute in, and whether this CPU runs them.
 //!
-//! A batched kernel (`force_jacobian_x4` of a module generated with `batched = true`) is the module's scalar
-//! station code with every `f64` value replaced by an [`X4`]: four doubles, one per element, in one AVX2
+//! A batched kernel (`force_jacobian_x4` or `force_x4` of a module generated with `batched = true`) is the
+//! module's scalar code with every `f64` value replaced by an [`X4`]: four doubles, one per element, in one AVX2
 //! register. Its functions carry `#[target_feature(enable = "avx2,fma")]`, and the operators below are
 //! `#[inline(always)]`, so inside them each `+ − × ÷ √` is one packed instruction, and each product the generator
 //! fused into a sum ([`X4::mul_add`] and its three sign variants) one `vfmadd`. Each lane performs the operations

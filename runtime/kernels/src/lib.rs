@@ -43,7 +43,7 @@ pub struct GeneratedEntry {
     /// Elastic force and Jacobian `k = ∂Q/∂e` (row-major, symmetric).
     pub force_jacobian: fn(&[f64], &[f64], &mut [f64], &mut [f64]),
     /// Force and Jacobian of four elements at once, for entries generated with `batched = true` (x86-64 only);
-    /// bit-identical per lane to [`force_jacobian`](Self::force_jacobian).
+    /// equal per lane to [`force_jacobian`](Self::force_jacobian) to rounding (fused multiply–adds).
     pub force_jacobian_x4: Option<BatchedFn>,
     /// Force of four elements at once, for the same entries (x86-64 only); equal per lane to
     /// [`force`](Self::force) to rounding (fused multiply–adds).
