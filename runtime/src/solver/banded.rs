@@ -128,14 +128,26 @@ pub(crate) struct BandedCholesky {
     /// ordering), in value order; the upper triangle is not read by the factorisation, so it is not copied.
     copy: Vec<(u32, u32)>,
     band: Vec<f64>,
+    /// The permuted right-hand side and solution; for a fixed stride `w` zeros past n (the padding columns).
     work: Vec<f64>,
 }
 
 impl BandedCholesky {
     /// The workspace for `pattern` (square, symmetric, full storage) under `perm`/`inv` with half-bandwidth `b`.
     pub(crate) fn new(pattern: SymbolicSparseColMatRef<'_, usize>, perm: Vec<usize>, inv: &[usize], b: usize) -> Self {
+        Self::with_stride(pattern, perm, inv, b, true)
+    }
+
+    /// [`new`](Self::new), with the fixed-width kernels only when `fixed_width` (tests compare both paths).
+    fn with_stride(
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        perm: Vec<usize>,
+        inv: &[usize],
+        b: usize,
+        fixed_width: bool,
+    ) -> Self {
         let n = pattern.ncols();
-        let fixed = FIXED_WIDTHS.iter().copied().find(|&w| w > b);
+        let fixed = FIXED_WIDTHS.iter().copied().find(|&w| w > b).filter(|_| fixed_width);
         let w = fixed.unwrap_or(b + 1);
         let columns = if fixed.is_some() { n + w } else { n };
         let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
@@ -148,7 +160,7 @@ impl BandedCholesky {
                 }
             }
         }
-        BandedCholesky { n, b, w, perm, copy, band: vec![0.0; columns * w], work: vec![0.0; n] }
+        BandedCholesky { n, b, w, perm, copy, band: vec![0.0; columns * w], work: vec![0.0; columns] }
     }
 
     /// The half-bandwidth b.
@@ -166,11 +178,11 @@ impl BandedCholesky {
             band[slot as usize] = values[p as usize];
         }
         match w {
-            8 => return factor_fixed::<8>(band, n),
-            12 => return factor_fixed::<12>(band, n),
-            16 => return factor_fixed::<16>(band, n),
-            24 => return factor_fixed::<24>(band, n),
-            32 => return factor_fixed::<32>(band, n),
+            8 => return factor_fixed_dispatch::<8>(band, n),
+            12 => return factor_fixed_dispatch::<12>(band, n),
+            16 => return factor_fixed_dispatch::<16>(band, n),
+            24 => return factor_fixed_dispatch::<24>(band, n),
+            32 => return factor_fixed_dispatch::<32>(band, n),
             _ => {}
         }
         for j in 0..n {
@@ -205,6 +217,22 @@ impl BandedCholesky {
         for (new, &old) in self.perm.iter().enumerate() {
             y[new] = rhs[old];
         }
+        // The padding is zero again (a non-finite solve would have left NaN there).
+        y[n..].iter_mut().for_each(|v| *v = 0.0);
+        let fixed = match w {
+            8 => solve_fixed_dispatch::<8>(band, n, y),
+            12 => solve_fixed_dispatch::<12>(band, n, y),
+            16 => solve_fixed_dispatch::<16>(band, n, y),
+            24 => solve_fixed_dispatch::<24>(band, n, y),
+            32 => solve_fixed_dispatch::<32>(band, n, y),
+            _ => false,
+        };
+        if fixed {
+            for (new, &old) in self.perm.iter().enumerate() {
+                x[old] = y[new];
+            }
+            return;
+        }
         // L y = P rhs (column oriented).
         for j in 0..n {
             let col = &band[j * w..j * w + b + 1];
@@ -230,14 +258,34 @@ impl BandedCholesky {
     }
 }
 
+/// [`factor_fixed`] compiled for AVX2 when the CPU has it (four lanes instead of SSE2's two; no FMA, so every
+/// product and difference is rounded as in the portable build and the factor is bit-identical to it).
+fn factor_fixed_dispatch<const W: usize>(band: &mut [f64], n: usize) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { factor_fixed_avx2::<W>(band, n) };
+    }
+    factor_fixed::<W>(band, n)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn factor_fixed_avx2<const W: usize>(band: &mut [f64], n: usize) -> bool {
+    factor_fixed::<W>(band, n)
+}
+
 /// The factorisation of [`BandedCholesky::factor`] for a band stored with the fixed column stride `W` ≥ b + 1
-/// and `W` zero padding columns after the last: every column j updates the full W − 1 columns after it over all
-/// W rows (a rectangle instead of the triangle, twice the multiply-adds) in loops of constant length, which the
-/// compiler unrolls and vectorises — 2.1× fewer instructions than the triangular loops at b = 11 (callgrind).
-/// The extra terms are products with the zeros outside the band (rows beyond b + 1 and beyond n, which the
-/// updates never make non-zero), so every entry of L is bit-identical to the triangular loop's.
+/// (a multiple of 4) and `W` zero padding columns after the last: column j updates each of the W − 1 columns
+/// j + c after it over its rows 0 .. W − c rounded up to a multiple of 4 (whole AVX2 vectors; the rows past
+/// W − c would only subtract products with the zeros beyond column j's band), in loops of constant length that
+/// the compiler unrolls and vectorises ([`update_columns`]). The extra terms are products with the zeros outside the band (rows
+/// beyond b + 1 and beyond n, which the updates never make non-zero), so every entry of L is bit-identical to the
+/// triangular loop's.
+#[inline(always)]
 fn factor_fixed<const W: usize>(band: &mut [f64], n: usize) -> bool {
     assert!(band.len() >= (n + W) * W, "band storage with padding");
+    assert!(W % 4 == 0, "column stride a multiple of 4");
     // Column j's entries below the diagonal, then zeros (the rows past the band).
     let mut l = [[0.0f64; W]; 2];
     for j in 0..n {
@@ -254,16 +302,91 @@ fn factor_fixed<const W: usize>(band: &mut [f64], n: usize) -> bool {
             l[0][o] = column[o];
         }
         let flat = l.as_flattened();
-        for c in 1..W {
-            let lc = flat[c];
-            let lw: &[f64; W] = flat[c..c + W].try_into().expect("W entries");
-            let target: &mut [f64; W] = (&mut band[(j + c) * W..(j + c + 1) * W]).try_into().expect("W entries");
-            for (t, &x) in target.iter_mut().zip(lw) {
-                *t -= x * lc;
+        // Columns j + c with 4 g ≤ c < 4 g + 4 need their rows 0 .. W − 4 g (the rows from W − c on would only
+        // take products with the zeros past column j's band).
+        match W {
+            8 => {
+                update_columns::<W, 8>(band, flat, j, 1..4);
+                update_columns::<W, 4>(band, flat, j, 4..8);
             }
+            12 => {
+                update_columns::<W, 12>(band, flat, j, 1..4);
+                update_columns::<W, 8>(band, flat, j, 4..8);
+                update_columns::<W, 4>(band, flat, j, 8..12);
+            }
+            16 => {
+                update_columns::<W, 16>(band, flat, j, 1..4);
+                update_columns::<W, 12>(band, flat, j, 4..8);
+                update_columns::<W, 8>(band, flat, j, 8..12);
+                update_columns::<W, 4>(band, flat, j, 12..16);
+            }
+            _ => update_columns::<W, W>(band, flat, j, 1..W),
         }
     }
     true
+}
+
+/// Column j's update of the columns j + c, c in `columns`, over their first `R` rows: band[j + c][o] −=
+/// L[j + c + o, j] L[j + c, j] (`l` is column j below its diagonal, then zeros), loops of constant length.
+#[inline(always)]
+fn update_columns<const W: usize, const R: usize>(
+    band: &mut [f64],
+    l: &[f64],
+    j: usize,
+    columns: std::ops::Range<usize>,
+) {
+    for c in columns {
+        let lc = l[c];
+        let src: &[f64; R] = l[c..c + R].try_into().expect("R entries");
+        let target: &mut [f64; R] = (&mut band[(j + c) * W..(j + c) * W + R]).try_into().expect("R entries");
+        for (t, &x) in target.iter_mut().zip(src) {
+            *t -= x * lc;
+        }
+    }
+}
+
+/// The solves of [`BandedCholesky::solve`] for a fixed column stride `W` (as [`factor_fixed_dispatch`]); `y`
+/// holds P rhs and W zeros after it, and ends as the permuted solution. `false` when `W` is not fixed-width.
+fn solve_fixed_dispatch<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { solve_fixed_avx2::<W>(band, n, y) };
+        return true;
+    }
+    solve_fixed::<W>(band, n, y);
+    true
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_fixed_avx2<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) {
+    solve_fixed::<W>(band, n, y)
+}
+
+/// L y = P rhs then Lᵀ z = y over whole columns of W entries: the entries past the band (and past n) are zeros
+/// of the factor and of the padded `y`, so the sums are the triangular loop's, term for term in the same order,
+/// with zeros added after them.
+#[inline(always)]
+fn solve_fixed<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) {
+    assert!(band.len() >= n * W && y.len() >= n + W, "band storage and padded right-hand side");
+    for j in 0..n {
+        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("W entries");
+        let t: &mut [f64; W] = (&mut y[j..j + W]).try_into().expect("W entries");
+        let yj = t[0] / col[0];
+        t[0] = yj;
+        if yj != 0.0 {
+            for o in 1..W {
+                t[o] -= col[o] * yj;
+            }
+        }
+    }
+    for j in (0..n).rev() {
+        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("W entries");
+        let z: &[f64; W] = y[j..j + W].try_into().expect("W entries");
+        let s: f64 = col[1..].iter().zip(&z[1..]).map(|(l, z)| l * z).sum();
+        y[j] = (y[j] - s) / col[0];
+    }
 }
 
 #[cfg(test)]
@@ -315,5 +438,32 @@ mod tests {
         let d = (cp[3]..cp[4]).find(|&p| ri[p] == 3).unwrap();
         values[d] = -1.0;
         assert!(!chol.factor(&values));
+    }
+
+    /// The fixed-width factorisation and solves (whole columns, AVX2 where present) give the triangular loops'
+    /// factor and solution bit for bit (a scrambled chain, short and long, its RCM band in a wider stride).
+    #[test]
+    fn fixed_width_is_bit_identical_to_triangular() {
+        for blocks in [3usize, 40] {
+            let (k, _) = shuffled_chain(blocks);
+            let n = k.nrows();
+            let (perm, inv, b) = band_ordering(k.symbolic());
+            let mut fixed = BandedCholesky::new(k.symbolic(), perm.clone(), &inv, b);
+            let mut plain = BandedCholesky::with_stride(k.symbolic(), perm, &inv, b, false);
+            assert!(FIXED_WIDTHS.contains(&fixed.w), "a fixed stride");
+            assert_eq!(plain.w, b + 1);
+            assert!(fixed.factor(k.val()) && plain.factor(k.val()));
+            for j in 0..n {
+                for o in 0..=b {
+                    let (f, p) = (fixed.band[j * fixed.w + o], plain.band[j * plain.w + o]);
+                    assert!(f == p, "L entry ({}, {j}): {f:e} vs {p:e}", j + o);
+                }
+            }
+            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+            let (mut xf, mut xp) = (vec![0.0; n], vec![0.0; n]);
+            fixed.solve(&rhs, &mut xf);
+            plain.solve(&rhs, &mut xp);
+            assert_eq!(xf, xp, "{blocks} blocks");
+        }
     }
 }
