@@ -356,10 +356,13 @@ pub(crate) fn residual(a: SparseColMatRef<'_, usize, f64>, x: &[f64], b: &[f64])
     let mut r = b.to_vec();
     let ri = a.symbolic().row_idx();
     let v = a.val();
+    // faer's pattern holds row indices < nrows only; with r that long, every r[i] below is in bounds.
+    assert!(r.len() == a.nrows(), "residual: b has {} entries, the matrix {} rows", r.len(), a.nrows());
     for (c, &xj) in a.symbolic().col_ptr().windows(2).zip(x) {
         if xj != 0.0 {
             for (&i, &aij) in ri[c[0]..c[1]].iter().zip(&v[c[0]..c[1]]) {
-                r[i] -= aij * xj;
+                // SAFETY: i < nrows = r.len() (the pattern's invariant, asserted length above).
+                unsafe { *r.get_unchecked_mut(i) -= aij * xj };
             }
         }
     }
