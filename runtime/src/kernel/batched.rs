@@ -100,16 +100,43 @@ pub fn force_jacobian_slots<'a>(
                 *x = v[lane];
             }
             let k = &mut k[slot * k_len..slot * k_len + n * n];
-            let mut packed = lanes.upper.iter();
-            for i in 0..n {
-                for j in i..n {
-                    let v = packed.next().map_or(0.0, |u| u[lane]);
-                    k[i * n + j] = v;
-                    k[j * n + i] = v;
-                }
+            match n {
+                12 => mirror::<12>(&lanes.upper, lane, k),
+                24 => mirror::<24>(&lanes.upper, lane, k),
+                48 => mirror::<48>(&lanes.upper, lane, k),
+                _ => mirror_n(&lanes.upper, lane, k, n),
             }
         }
         s = end;
+    }
+}
+
+/// Lane `lane` of the packed upper triangle (row by row) into the full row-major n × n Jacobian `k`.
+fn mirror_n(upper: &[[f64; LANES]], lane: usize, k: &mut [f64], n: usize) {
+    let mut packed = upper.iter();
+    for i in 0..n {
+        for j in i..n {
+            let v = packed.next().map_or(0.0, |u| u[lane]);
+            k[i * n + j] = v;
+            k[j * n + i] = v;
+        }
+    }
+}
+
+/// [`mirror_n`] for an element size known at compile time (the catalogue's batched sizes): constant strides,
+/// the index checks hoisted.
+fn mirror<const N: usize>(upper: &[[f64; LANES]], lane: usize, k: &mut [f64]) {
+    if k.len() != N * N || upper.len() < N * (N + 1) / 2 {
+        return mirror_n(upper, lane, k, N);
+    }
+    let mut at = 0;
+    for i in 0..N {
+        for j in i..N {
+            let v = upper[at][lane];
+            at += 1;
+            k[i * N + j] = v;
+            k[j * N + i] = v;
+        }
     }
 }
 
