@@ -123,6 +123,8 @@ pub(crate) struct BandedCholesky {
     /// Storage stride of a column, ≥ b + 1: one of [`FIXED_WIDTHS`] for narrow bands (the rows below b + 1 and
     /// `w` padding columns after the last stay zero), else b + 1.
     w: usize,
+    /// `w` is one of [`FIXED_WIDTHS`] with its padding columns (the fixed-width kernels apply).
+    fixed: bool,
     perm: Vec<usize>,
     /// (position in K's value array, slot in `band`) of every stored entry in the lower band (in the new
     /// ordering), in value order; the upper triangle is not read by the factorisation, so it is not copied.
@@ -160,7 +162,16 @@ impl BandedCholesky {
                 }
             }
         }
-        BandedCholesky { n, b, w, perm, copy, band: vec![0.0; columns * w], work: vec![0.0; columns] }
+        BandedCholesky {
+            n,
+            b,
+            w,
+            fixed: fixed.is_some(),
+            perm,
+            copy,
+            band: vec![0.0; columns * w],
+            work: vec![0.0; columns],
+        }
     }
 
     /// The half-bandwidth b.
@@ -177,7 +188,7 @@ impl BandedCholesky {
         for &(p, slot) in &self.copy {
             band[slot as usize] = values[p as usize];
         }
-        match w {
+        match if self.fixed { w } else { 0 } {
             8 => return factor_fixed_dispatch::<8>(band, n),
             12 => return factor_fixed_dispatch::<12>(band, n),
             16 => return factor_fixed_dispatch::<16>(band, n),
@@ -219,7 +230,7 @@ impl BandedCholesky {
         }
         // The padding is zero again (a non-finite solve would have left NaN there).
         y[n..].iter_mut().for_each(|v| *v = 0.0);
-        let fixed = match w {
+        let fixed = match if self.fixed { w } else { 0 } {
             8 => solve_fixed_dispatch::<8>(band, n, y),
             12 => solve_fixed_dispatch::<12>(band, n, y),
             16 => solve_fixed_dispatch::<16>(band, n, y),
@@ -276,12 +287,13 @@ fn factor_fixed_avx2<const W: usize>(band: &mut [f64], n: usize) -> bool {
 }
 
 /// The factorisation of [`BandedCholesky::factor`] for a band stored with the fixed column stride `W` ≥ b + 1
-/// (a multiple of 4) and `W` zero padding columns after the last: column j updates each of the W − 1 columns
-/// j + c after it over its rows 0 .. W − c rounded up to a multiple of 4 (whole AVX2 vectors; the rows past
-/// W − c would only subtract products with the zeros beyond column j's band), in loops of constant length that
-/// the compiler unrolls and vectorises ([`update_columns`]). The extra terms are products with the zeros outside the band (rows
-/// beyond b + 1 and beyond n, which the updates never make non-zero), so every entry of L is bit-identical to the
-/// triangular loop's.
+/// (a multiple of 4) and `W` zero padding columns after the last: column j updates the W − 1 columns after it
+/// over rectangles of rows in loops of constant length that the compiler unrolls and vectorises
+/// ([`update_columns`]; for W ≤ 16 the columns j + c, 4 g ≤ c < 4 g + 4, over their first W − 4 g rows only:
+/// whole vectors of four, 21 instead of 33 at W = 12). The extra terms are products with the zeros outside the
+/// band (rows beyond b + 1 and beyond n, which the updates never make non-zero), so every entry of L is
+/// bit-identical to the triangular loop's. With AVX2: 86 k instructions per factorisation of the 64-element
+/// cantilever (b = 11) against 190 k for the SSE2 rectangle (callgrind).
 #[inline(always)]
 fn factor_fixed<const W: usize>(band: &mut [f64], n: usize) -> bool {
     assert!(band.len() >= (n + W) * W, "band storage with padding");
