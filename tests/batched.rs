@@ -81,7 +81,8 @@ fn cantilever(elements: usize) -> (Vec<f64>, bool) {
     let model = &body.model;
     let reduction = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).expect("consistent supports");
     let reduced = ReducedModel::new(model, &reduction);
-    let solution = solve_static(&reduced, &StaticOptions { load_steps: 5, ..StaticOptions::default() }).expect("converges");
+    let solution =
+        solve_static(&reduced, &StaticOptions { load_steps: 5, ..StaticOptions::default() }).expect("converges");
     assert!(solution.newton_iterations >= 10, "a nonlinear solve");
     (reduced.raw_coordinates(&solution.q), batched)
 }
