@@ -57,6 +57,8 @@ impl Shape for Truss2 {
 impl Element for Truss2 {
     // The kernel vocabulary names the catalogued elements only; the bar's kernel borrows Beam2D12's kind.
     const KIND: ElementKind = ElementKind::Beam2D12;
+    const DIM: usize = 2;
+    const N_SHAPE: usize = 2;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     type Options = ();

@@ -20,8 +20,9 @@
 //! coordinates e0 (12 values); see [`general`](crate::kernel::generic::general) for the frame the material acts in.
 
 use super::{Derivative, Element, Shape, law_block};
-use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
-use crate::material::{poisson_split, voigt_upper};
+use crate::kernel::samples::{SampleRng, from_upper3};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
+use crate::material::{OrthotropicPly, Plane, planar_stiffness, poisson_split, voigt_upper};
 use crate::model::{Layer, LayerMaterial, ReferenceLine, VectorMap};
 use crate::quadrature::GaussRule;
 
@@ -119,9 +120,12 @@ impl Shape for Beam2d12 {
 
 impl Element for Beam2d12 {
     const KIND: ElementKind = ElementKind::Beam2D12;
+    const DIM: usize = 2;
+    const N_SHAPE: usize = N_SHAPE;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const LAYER_MAJOR_SUPPORTS: bool = true;
+    const FULL_RULE: [usize; 3] = [5, 3, 1];
     type Options = Beam2dOptions;
 
     fn options(integration: Integration) -> Beam2dOptions {
@@ -198,6 +202,65 @@ impl Element for Beam2d12 {
             _ => law_block(l, material, 2).unwrap_or_default(),
         };
         layers.iter().zip(bounds).map(|(l, &(b, t))| (b, t, block(l))).collect()
+    }
+
+    /// The SVK samples: isotropic Lamé pairs, or distinct orthotropic plies turned in the x–y plane (normal z)
+    /// so every entry of the planar stiffness, C16 and C26 included, is non-zero (plane stress; for
+    /// `PoissonSplit` their D0/Dv split); a reference at a random angle.
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        match key.material {
+            MaterialKind::SvkIsotropic => {
+                let l = 0.3 + 0.05 * rng.next();
+                let h = 0.02;
+                let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
+                let layers: Vec<(f64, f64, f64, f64)> = (0..key.layers)
+                    .map(|_| {
+                        let t = h * (1.0 + 0.3 * rng.next());
+                        let b = (y, y + t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()));
+                        y += t;
+                        b
+                    })
+                    .collect();
+                let p = param_vector(l, 0.05, &layers);
+                let angle = 0.4 * rng.next();
+                let mut e = straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
+                e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+                Some((e, p))
+            }
+            MaterialKind::SvkAnisotropic => {
+                let l = 0.3 + 0.05 * rng.next();
+                let h = 0.02;
+                let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
+                let layers: Vec<(f64, f64, [f64; 6])> = (0..key.layers)
+                    .map(|_| {
+                        let t = h * (1.0 + 0.3 * rng.next());
+                        let ply = OrthotropicPly {
+                            youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * 2.0],
+                            poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.4],
+                            shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
+                            density: 1500.0,
+                        };
+                        let c = planar_stiffness(&ply.element_stiffness(2, 90.0 * rng.next()), Plane::Stress);
+                        let upper = voigt_upper(&c);
+                        let b = (y, y + t, std::array::from_fn(|i| upper.get(i).copied().unwrap_or(0.0)));
+                        y += t;
+                        b
+                    })
+                    .collect();
+                let p = if key.integration == Integration::PoissonSplit {
+                    // The same plies as their D0/Dv split.
+                    let split: Vec<_> = layers.iter().map(|&(b, t, c)| (b, t, from_upper3(&c))).collect();
+                    param_vector_poisson_split(l, 0.05, &split)
+                } else {
+                    param_vector_anisotropic(l, 0.05, &layers)
+                };
+                let angle = 0.4 * rng.next();
+                let mut e = straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
+                e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+                Some((e, p))
+            }
+            _ => None,
+        }
     }
 
     fn column_maps(&self, bounds: &[(f64, f64)], reference: usize) -> Option<Vec<VectorMap>> {

@@ -19,7 +19,8 @@
 
 use super::beam2d12::Beam2d12;
 use super::{Derivative, Element, Shape};
-use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::kernel::samples::SampleRng;
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{Layer, ReferenceLine};
 use crate::quadrature::GaussRule;
 
@@ -99,9 +100,14 @@ impl Shape for Beam2d3q {
 
 impl Element for Beam2d3q {
     const KIND: ElementKind = ElementKind::Beam2D3Q;
+    const DIM: usize = 2;
+    const N_SHAPE: usize = N_SHAPE;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const LAYER_MAJOR_SUPPORTS: bool = true;
+    // The quadratic element's rule is its locking remedy (ARCHITECTURE.md §5.5): 2 along ξ.
+    const FULL_RULE: [usize; 3] = [2, 3, 1];
+    const CONTINUUM_SVK: bool = true;
     type Options = super::Beam2dOptions;
 
     fn options(integration: Integration) -> Self::Options {
@@ -147,6 +153,15 @@ impl Element for Beam2d3q {
     /// As Beam2D12 (the same laws, integrations and material blocks).
     fn kernel_kind(layers: &[Layer], options: &Self::Options) -> Result<(MaterialKind, Integration), String> {
         Beam2d12::kernel_kind(layers, options)
+    }
+
+    /// Beam2D12's sample (the same parameter layout) with its straight element as three nodes (r, r_y).
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (e, p) = Beam2d12::kernel_sample(&KernelKey { element: ElementKind::Beam2D12, ..*key }, rng, 0.0)?;
+        let mid = [0.5 * (e[0] + e[6]), 0.5 * (e[1] + e[7])];
+        let mut q = vec![e[0], e[1], e[4], e[5], mid[0], mid[1], e[4], e[5], e[6], e[7], e[10], e[11]];
+        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        Some((q, p))
     }
 
     fn material_blocks(

@@ -28,7 +28,8 @@
 //! [`moment_force`] for the definition and its limits.
 
 use super::{Derivative, Element, Shape, law_block};
-use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::kernel::samples::{SampleRng, random_bounds, random_lame, random_ply};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::material::poisson_split;
 use crate::model::{ArcPlane, Layer, LayerMaterial, ReferenceLine};
 use crate::quadrature::GaussRule;
@@ -194,9 +195,12 @@ fn coords24(v: &[f64]) -> [f64; 24] {
 
 impl Element for Beam3d24 {
     const KIND: ElementKind = ElementKind::Beam3D24;
+    const DIM: usize = 3;
+    const N_SHAPE: usize = N_SHAPE;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const SECTION_MOMENTS: bool = true;
+    const FULL_RULE: [usize; 3] = [3, 2, 2];
     type Options = Beam3dOptions;
 
     /// The integration with the Poisson coupling sampled on the neutral axis.
@@ -302,6 +306,41 @@ impl Element for Beam3d24 {
     }
 
     /// [`moment_force`] on the cross-section at ξ = `point[0]`.
+    /// Distinct layers (isotropic 3D Lamé pairs, or orthotropic plies turned about y so all 21 stiffness
+    /// entries are non-zero; for `PoissonSplit` their D0/Dv split), a reference along a random direction with a
+    /// random cross-section orientation.
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (l, width, h) = (0.3 + 0.05 * rng.next(), 0.04 + 0.01 * rng.next(), 0.02);
+        let bounds = random_bounds(rng, key.layers, h, 0.003);
+        let ply = |rng: &mut SampleRng| random_ply(rng, 1);
+        let p = match (key.material, key.integration) {
+            (MaterialKind::SvkIsotropic, Integration::Full) => {
+                let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
+                param_vector(l, width, &layers)
+            }
+            (MaterialKind::SvkAnisotropic, Integration::Full) => {
+                let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, upper21(&ply(rng)))).collect();
+                param_vector_anisotropic(l, width, &layers)
+            }
+            (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+                let layers: Vec<_> = bounds
+                    .iter()
+                    .map(|&(b, t)| {
+                        let (d0, dv) = poisson_split(&ply(rng));
+                        (b, t, d0, upper21(&dv))
+                    })
+                    .collect();
+                param_vector_poisson_split(l, width, &layers)
+            }
+            _ => return None,
+        };
+        let tangent = [1.0 + 0.3 * rng.next(), 0.4 * rng.next(), 0.4 * rng.next()];
+        let normal = [0.5 * rng.next(), 1.0, 0.5 * rng.next()];
+        let mut e = straight_reference([0.1, -0.2, 0.05], tangent, normal, l).to_vec();
+        e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        Some((e, p))
+    }
+
     fn moment_force(&self, reference: &[f64], point: [f64; 3], moment: [f64; 3]) -> Option<Vec<f64>> {
         Some(moment_force(&coords24(reference), point[0], self.length, moment).to_vec())
     }

@@ -24,7 +24,8 @@
 use super::beam2d3q::{lagrange, lagrange_dxi};
 use super::beam3d24::Beam3d24;
 use super::{Beam3dOptions, Derivative, Element, Shape};
-use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::kernel::samples::SampleRng;
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{ArcPlane, Layer, ReferenceLine};
 use crate::quadrature::GaussRule;
 
@@ -105,10 +106,18 @@ fn coords27(v: &[f64]) -> [f64; 27] {
 
 impl Element for Beam3d3q {
     const KIND: ElementKind = ElementKind::Beam3D3Q;
+    const DIM: usize = 3;
+    const N_SHAPE: usize = N_SHAPE;
     const NORMAL_AXIS: usize = 1;
     const SURFACE_DIMS: usize = 1;
     const LAYER_MAJOR_SUPPORTS: bool = true;
     const SECTION_MOMENTS: bool = true;
+    // The quadratic element's 2 along ξ (its locking remedy, ARCHITECTURE.md §5.6), BE24's section rule.
+    const FULL_RULE: [usize; 3] = [2, 2, 2];
+    const CONTINUUM_SVK: bool = true;
+    // Dv at each region's centre, as BE24 (a multi-layer body passes its neutral-axis region as one more
+    // layer, `Beam3dOptions`).
+    const SHARED_POISSON_CENTRE: bool = false;
     type Options = Beam3dOptions;
 
     /// BE24's options: the Poisson coupling sampled on the neutral axis.
@@ -167,6 +176,15 @@ impl Element for Beam3d3q {
 
     fn kernel_layers(layers: &[Layer], options: &Beam3dOptions) -> usize {
         Beam3d24::kernel_layers(layers, options)
+    }
+
+    /// BE24's sample (the same parameter layout) with its straight element as three nodes (r, r_y, r_z).
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (e, p) = Beam3d24::kernel_sample(&KernelKey { element: ElementKind::Beam3D24, ..*key }, rng, 0.0)?;
+        let mid: Vec<f64> = (0..3).map(|i| 0.5 * (e[i] + e[12 + i])).collect();
+        let mut q = [&e[0..3], &e[6..12], &mid, &e[6..12], &e[12..15], &e[18..24]].concat();
+        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        Some((q, p))
     }
 
     fn material_blocks(

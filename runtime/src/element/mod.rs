@@ -26,6 +26,7 @@ pub mod registry;
 
 use std::fmt::Debug;
 
+use crate::kernel::samples::SampleRng;
 use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::model::{Layer, ReferenceLine, VectorMap};
 
@@ -34,7 +35,7 @@ pub use beam2d12::{Beam2d12, Beam2dOptions};
 pub use beam3d3q::Beam3d3q;
 pub use beam3d24::{Beam3d24, Beam3dOptions, PoissonSampling};
 pub use plate48::{Plate48, PlateIntegration};
-pub use registry::{BodyKind, BodyShape, ElementFacts, ElementFn};
+pub use registry::{BodyKind, BodyShape, ElementFacts, ElementFn, SizedElementFn};
 
 /// Which quantity of the field r is evaluated at a point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -89,6 +90,11 @@ pub trait Shape {
 pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// The kernel element kind.
     const KIND: ElementKind;
+    /// [`Shape::dim`] as a constant: the fixed sizes of the generic kernels, spelled once per element by the
+    /// [`registry`] (stable Rust cannot use `E::DIM` as a const argument inside generic code).
+    const DIM: usize;
+    /// [`Shape::n_shape`] as a constant (see [`DIM`](Self::DIM)).
+    const N_SHAPE: usize;
     /// Index of the stacking direction in local points and in space (beams: 1 = y; plates: 2 = z).
     const NORMAL_AXIS: usize;
     /// Directions the cells of a body span (beams 1: x; plates 2: x, y).
@@ -100,6 +106,19 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
     /// Whether [`moment_force`](Self::moment_force) and [`rotation`](Self::rotation) are defined: a problem may
     /// then load the body with moments and probe cross-section rotations.
     const SECTION_MOMENTS: bool = false;
+    /// Gauss orders of the continuum kernel's full rule along the parametric axes of
+    /// [`continuum_axes`](Self::continuum_axes) (ξ, then beams y[, z], plates η, z; entries past
+    /// [`DIM`](Self::DIM) are unused). The `reduced`, `sri` and `fbar` point sets follow from it
+    /// (`kernel::generic::continuum`).
+    const FULL_RULE: [usize; 3] = [2, 2, 2];
+    /// Whether the generic continuum kernel also serves this element's SVK `full` and `poisson_split` keys
+    /// (an element without a per-element SVK kernel: D0 on the full rule, Dv on the cross-section axes at
+    /// order 1).
+    const CONTINUUM_SVK: bool = false;
+    /// Whether the split SVK Poisson points of a multi-layer element sit on its reference line (normal
+    /// coordinate 0: the layers share the element's cross-section vectors) rather than at each layer's centre
+    /// (BE24-style sampling, where a multi-layer body passes its neutral-axis region as one more layer).
+    const SHARED_POISSON_CENTRE: bool = true;
     /// Element-specific choices of the kernel (integration variants).
     type Options: Clone + Copy + Debug + Default + PartialEq;
 
@@ -160,6 +179,60 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
 
     /// The kernel parameters' head: (l, width) for beams, (a, b) for plates.
     fn head(&self) -> [f64; HEAD_PARAMS];
+
+    /// The element whose kernel head is `head` (the inverse of [`head`](Self::head); by default
+    /// [`sized`](Self::sized) as one cell).
+    fn from_head(head: [f64; HEAD_PARAMS]) -> Self {
+        Self::sized(head[0], head[1], [1, 1])
+    }
+
+    /// The parametric axes of the layer [`bottom`, `top`] (normal coordinate) for the continuum kernel, and
+    /// the constant volume factor of its points. By default read off the element's geometry: axis 0 along ξ
+    /// ∈ [0, 1] (length l or a); a plate's axis 1 along η ∈ [0, 1] (length b); the normal axis through the
+    /// layer; a spatial beam's axis 2 across the width z ∈ [−w/2, w/2]; axes past [`DIM`](Self::DIM) unused; a
+    /// planar element's factor is its width (the volume element carries it), else 1. Orders:
+    /// [`FULL_RULE`](Self::FULL_RULE).
+    fn continuum_axes(&self, bottom: f64, top: f64) -> ([ParametricAxis; 3], f64) {
+        let [h0, h1] = self.head();
+        let order = Self::FULL_RULE;
+        let axes = std::array::from_fn(|a| {
+            let (lo, hi, length, cross) = if a >= Self::DIM {
+                return ParametricAxis { lo: 0.0, hi: 0.0, length: 1.0, order: 1, cross: false };
+            } else if a == Self::NORMAL_AXIS {
+                (bottom, top, top - bottom, true)
+            } else if a == 0 {
+                (0.0, 1.0, h0, false)
+            } else if Self::SURFACE_DIMS == 2 {
+                (0.0, 1.0, h1, false)
+            } else {
+                (-0.5 * h1, 0.5 * h1, h1, true)
+            };
+            ParametricAxis { lo, hi, length, order: order[a], cross }
+        });
+        (axes, if Self::DIM == 2 { h1 } else { 1.0 })
+    }
+
+    /// The parametric shape gradients G at the local `point` (rows: shape functions, columns ∂/∂x, ∂/∂y[,
+    /// ∂/∂z]) into `out`, column-major (`out[c * N_SHAPE + a]`, the layout of a fixed-size nalgebra matrix);
+    /// by default through [`Shape::shape`].
+    fn shape_gradients(&self, point: &[f64; 3], out: &mut [f64]) {
+        let n = Self::N_SHAPE;
+        for (c, d) in [Derivative::Dx, Derivative::Dy, Derivative::Dz].into_iter().take(Self::DIM).enumerate() {
+            let column = self.shape(point, d);
+            for (a, slot) in out[c * n..(c + 1) * n].iter_mut().enumerate() {
+                *slot = column.get(a).copied().unwrap_or(f64::NAN);
+            }
+        }
+    }
+
+    /// A deterministic sample (coordinates, parameters) of `key` on the prismatic reference for the kernel
+    /// checks and benches ([`crate::kernel::samples`], which derives the continuum kernel's keys from the SVK
+    /// `full` one of the same element and layers): a rigidly placed reference perturbed by `amplitude` and
+    /// distinct layers. `None` where the element defines no sample for the key (the default).
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let _ = (key, rng, amplitude);
+        None
+    }
 
     /// Calls `f(P, w)` at every point of the exact mass rule over `layers` = (bottom, top, ρ) in the element's
     /// normal coordinate, w including ρ and the prismatic volume element.
@@ -257,6 +330,23 @@ pub trait Element: Shape + Clone + Debug + Send + Sync + 'static {
         });
         q
     }
+}
+
+/// One parametric axis of an element's layer ([`Element::continuum_axes`]): local interval, physical length
+/// (the factor of the unit weight), the full rule's Gauss order, and whether it spans the cross-section
+/// (collapsed to one point by `sri` and by the Poisson coupling of a split SVK layer).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParametricAxis {
+    /// Lower end of the local interval.
+    pub lo: f64,
+    /// Upper end of the local interval.
+    pub hi: f64,
+    /// Physical length of the interval.
+    pub length: f64,
+    /// Gauss order of the full rule.
+    pub order: usize,
+    /// Whether the axis spans the cross-section.
+    pub cross: bool,
 }
 
 /// det J0 at local point `p` of an element with reference coordinates `e0`: J0's columns are the reference

@@ -69,7 +69,8 @@
 //! the layer's 2 D0 points, then its Dv point.
 
 use super::{Derivative, Element, Shape, law_block};
-use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, MaterialKind};
+use crate::kernel::samples::{SampleRng, random_bounds, random_lame, random_ply};
+use crate::kernel::{ElementKind, HEAD_PARAMS, Integration, KernelKey, MaterialKind};
 use crate::material::{poisson_split, voigt_upper};
 use crate::model::{ArcPlane, Layer, LayerMaterial, ReferenceLine};
 use crate::quadrature::GaussRule;
@@ -172,8 +173,11 @@ impl Shape for Plate48 {
 
 impl Element for Plate48 {
     const KIND: ElementKind = ElementKind::Plate48;
+    const DIM: usize = 3;
+    const N_SHAPE: usize = N_SHAPE;
     const NORMAL_AXIS: usize = 2;
     const SURFACE_DIMS: usize = 2;
+    const FULL_RULE: [usize; 3] = [INPLANE_POINTS, INPLANE_POINTS, THICKNESS_POINTS];
     type Options = PlateIntegration;
 
     fn options(integration: Integration) -> PlateIntegration {
@@ -225,6 +229,49 @@ impl Element for Plate48 {
             _ => MaterialKind::SvkAnisotropic,
         };
         super::svk_kind(svk, integration)
+    }
+
+    /// An a × b element (a ≈ 0.3, b ≈ 0.2) with distinct layers along z (isotropic 3D Lamé pairs, or
+    /// orthotropic plies turned about z so all 21 stiffness entries of each layer are non-zero; for
+    /// `PoissonSplit` their plane-stress D0/Dv split, [`plane_stress_split`]), the flat reference rotated by a
+    /// random rotation.
+    fn kernel_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (a, b, h) = (0.3 + 0.05 * rng.next(), 0.2 + 0.05 * rng.next(), 0.01);
+        let bounds = random_bounds(rng, key.layers, h, 0.002);
+        let ply = |rng: &mut SampleRng| random_ply(rng, 2);
+        let p = match (key.material, key.integration) {
+            (MaterialKind::SvkIsotropic, Integration::Full) => {
+                let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
+                isotropic_params(a, b, &layers)
+            }
+            (MaterialKind::SvkAnisotropic, Integration::Full) => {
+                let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, ply(rng))).collect();
+                anisotropic_params(a, b, &layers)
+            }
+            (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
+                let layers: Vec<_> = bounds
+                    .iter()
+                    .map(|&(b, t)| {
+                        let (d0, dv) = plane_stress_split(&ply(rng));
+                        (b, t, d0, dv)
+                    })
+                    .collect();
+                split_params(a, b, &layers)
+            }
+            _ => return None,
+        };
+        // Random rotation: Rodrigues about a random axis.
+        let mut u = [rng.next(), rng.next(), rng.next() + 1.5];
+        let n = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+        u.iter_mut().for_each(|x| *x /= n);
+        let (s, c) = (0.8 * rng.next()).sin_cos();
+        let cross = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+        let frame: [[f64; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| if i == j { c } else { 0.0 } + s * cross[i][j] + (1.0 - c) * u[i] * u[j])
+        });
+        let mut e = placed_reference([0.1, -0.2, 0.05], frame, a, b).to_vec();
+        e.iter_mut().for_each(|v| *v += amplitude * rng.next());
+        Some((e, p))
     }
 
     fn material_blocks(

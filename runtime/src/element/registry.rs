@@ -16,7 +16,19 @@ pub trait ElementFn {
     fn call<E: Element>(self) -> Self::Output;
 }
 
-/// Defines [`BodyKind`] from the registry's list: the enum, `ALL`, `NAMES`, `name` and `dispatch`.
+/// Code generic over the element type and its fixed sizes, run for the element a [`BodyKind`] names
+/// ([`BodyKind::dispatch_sized`]): `D` = [`Element::DIM`], `NS` = [`Element::N_SHAPE`], `NC` = D · NS
+/// coordinates and `NV` = D (D + 1) / 2 Voigt strain components. Stable Rust cannot write `E::DIM` as a const
+/// argument inside generic code, so the registry spells the sizes once for each concrete element type.
+pub trait SizedElementFn {
+    /// What the code returns.
+    type Output;
+    /// Run the code for element `E` with its sizes.
+    fn call<E: Element, const D: usize, const NS: usize, const NC: usize, const NV: usize>(self) -> Self::Output;
+}
+
+/// Defines [`BodyKind`] from the registry's list: the enum, `ALL`, `NAMES`, `name`, `of_element`, `dispatch`
+/// and `dispatch_sized`.
 macro_rules! registry {
     ($($(#[$doc:meta])* $variant:ident => $name:literal, $element:ty;)+) => {
         /// `body.element`: the element family the body is meshed with (scene names in [`BodyKind::NAMES`]).
@@ -38,10 +50,31 @@ macro_rules! registry {
                 }
             }
 
+            /// The registered kind whose element has kernel kind `kind` (the first, in registry order).
+            pub fn of_element(kind: ElementKind) -> Option<BodyKind> {
+                $(if <$element as Element>::KIND == kind {
+                    return Some(BodyKind::$variant);
+                })+
+                None
+            }
+
             /// Run `f` for this kind's element type: the one place a kind becomes a type.
             pub fn dispatch<F: ElementFn>(self, f: F) -> F::Output {
                 match self {
                     $(BodyKind::$variant => f.call::<$element>()),+
+                }
+            }
+
+            /// Run `f` for this kind's element type with its fixed sizes ([`SizedElementFn`]).
+            pub fn dispatch_sized<F: SizedElementFn>(self, f: F) -> F::Output {
+                match self {
+                    $(BodyKind::$variant => f.call::<
+                        $element,
+                        { <$element as Element>::DIM },
+                        { <$element as Element>::N_SHAPE },
+                        { <$element as Element>::DIM * <$element as Element>::N_SHAPE },
+                        { <$element as Element>::DIM * (<$element as Element>::DIM + 1) / 2 },
+                    >()),+
                 }
             }
         }
@@ -134,11 +167,6 @@ impl BodyKind {
         BodyKind::ALL.iter().copied().find(|k| k.name() == name)
     }
 
-    /// The registered kind whose element has kernel kind `kind`.
-    pub fn of_element(kind: ElementKind) -> Option<BodyKind> {
-        BodyKind::ALL.iter().copied().find(|k| k.facts().kind == kind)
-    }
-
     /// The scene names of the kinds whose element has `fact`, joined by " / " (for messages: `"beam3d"`).
     pub fn names_with(fact: impl Fn(&ElementFacts) -> bool) -> String {
         let names: Vec<&str> = BodyKind::ALL.iter().filter(|k| fact(&k.facts())).map(|k| k.name()).collect();
@@ -191,5 +219,23 @@ mod tests {
         assert_eq!(BodyKind::Plate.facts().shape(), BodyShape::Plate);
         assert_eq!(BodyKind::Beam2d3q.facts().shape(), BodyShape::PlanarBeam);
         assert_eq!(BodyKind::names_with(|f| f.section_moments), "beam3d / beam3d3q");
+    }
+
+    /// The sizes [`BodyKind::dispatch_sized`] passes are the element's own.
+    #[test]
+    fn dispatched_sizes_are_the_elements() {
+        struct Sizes;
+        impl SizedElementFn for Sizes {
+            type Output = ();
+            fn call<E: Element, const D: usize, const NS: usize, const NC: usize, const NV: usize>(self) {
+                let element = E::sized(1.0, 1.0, [1, 1]);
+                assert_eq!((D, NS, NC), (element.dim(), element.n_shape(), E::KIND.coords()), "{:?}", E::KIND);
+                assert_eq!(NV, if D == 2 { 3 } else { 6 });
+                assert_eq!(E::from_head(element.head()).head(), element.head());
+            }
+        }
+        for &kind in BodyKind::ALL {
+            kind.dispatch_sized(Sizes);
+        }
     }
 }

@@ -3,8 +3,8 @@
 //! exercise exactly the same inputs.
 
 use super::{ElementKind, Geometry, KernelKey, MaterialKind};
-use crate::element::beam2d12;
-use crate::material::{OrthotropicPly, Plane, planar_stiffness, voigt_upper};
+use crate::element::{BodyKind, Element, ElementFn};
+use crate::material::OrthotropicPly;
 
 /// Deterministic xorshift64 generator of numbers in [−1, 1).
 #[derive(Clone, Debug)]
@@ -77,85 +77,24 @@ pub fn curved_reference(element: ElementKind, e0: &[f64]) -> Vec<f64> {
     out
 }
 
-/// [`sample`] on the prismatic reference.
+/// [`sample`] on the prismatic reference: the continuum kernel's keys through [`continuum_sample`], the others
+/// from the element's own sample ([`Element::kernel_sample`], reached through the registry).
 fn prismatic_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     if key.material.is_hyperelastic() || key.integration == super::Integration::Reduced {
         return continuum_sample(key, rng, amplitude);
     }
-    if key.element == ElementKind::Beam2D3Q {
-        // Beam2D12's parameters (the same layout) and its straight element as three nodes (r, r_y).
-        let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam2D12, ..*key }, rng, 0.0)?;
-        let mid = [0.5 * (e[0] + e[6]), 0.5 * (e[1] + e[7])];
-        let mut q = vec![e[0], e[1], e[4], e[5], mid[0], mid[1], e[4], e[5], e[6], e[7], e[10], e[11]];
-        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
-        return Some((q, p));
+    struct Sample<'a> {
+        key: &'a KernelKey,
+        rng: &'a mut SampleRng,
+        amplitude: f64,
     }
-    if key.element == ElementKind::Beam3D3Q {
-        // BE24's parameters (the same layout) and its straight element as three nodes (r, r_y, r_z).
-        let (e, p) = prismatic_sample(&KernelKey { element: ElementKind::Beam3D24, ..*key }, rng, 0.0)?;
-        let mid: Vec<f64> = (0..3).map(|i| 0.5 * (e[i] + e[12 + i])).collect();
-        let mut q = [&e[0..3], &e[6..12], &mid, &e[6..12], &e[12..15], &e[18..24]].concat();
-        q.iter_mut().for_each(|v| *v += amplitude * rng.next());
-        return Some((q, p));
-    }
-    match (key.element, key.material) {
-        (ElementKind::Beam2D12, MaterialKind::SvkIsotropic) => {
-            let l = 0.3 + 0.05 * rng.next();
-            let h = 0.02;
-            let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
-            let layers: Vec<(f64, f64, f64, f64)> = (0..key.layers)
-                .map(|_| {
-                    let t = h * (1.0 + 0.3 * rng.next());
-                    let b = (y, y + t, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()));
-                    y += t;
-                    b
-                })
-                .collect();
-            let p = beam2d12::param_vector(l, 0.05, &layers);
-            let angle = 0.4 * rng.next();
-            let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
-            e.iter_mut().for_each(|v| *v += amplitude * rng.next());
-            Some((e, p))
+    impl ElementFn for Sample<'_> {
+        type Output = Option<(Vec<f64>, Vec<f64>)>;
+        fn call<E: Element>(self) -> Self::Output {
+            E::kernel_sample(self.key, self.rng, self.amplitude)
         }
-        (ElementKind::Beam2D12, MaterialKind::SvkAnisotropic) => {
-            // Distinct orthotropic plies turned in the x–y plane (normal z) so every entry of the planar
-            // stiffness, C16 and C26 included, is non-zero; plane stress (for `PoissonSplit` their D0/Dv split).
-            let l = 0.3 + 0.05 * rng.next();
-            let h = 0.02;
-            let mut y = -0.5 * h * key.layers as f64 + 0.003 * rng.next();
-            let layers: Vec<(f64, f64, [f64; 6])> = (0..key.layers)
-                .map(|_| {
-                    let t = h * (1.0 + 0.3 * rng.next());
-                    let ply = OrthotropicPly {
-                        youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * 2.0],
-                        poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.4],
-                        shear_modulus: [0.8e9 * (2.0 + rng.next()), 1.5e9, 0.7e9],
-                        density: 1500.0,
-                    };
-                    let c = planar_stiffness(&ply.element_stiffness(2, 90.0 * rng.next()), Plane::Stress);
-                    let upper = voigt_upper(&c);
-                    let b = (y, y + t, std::array::from_fn(|i| upper.get(i).copied().unwrap_or(0.0)));
-                    y += t;
-                    b
-                })
-                .collect();
-            let p = if key.integration == super::Integration::PoissonSplit {
-                // The same plies as their D0/Dv split.
-                let split: Vec<_> = layers.iter().map(|&(b, t, c)| (b, t, from_upper3(&c))).collect();
-                beam2d12::param_vector_poisson_split(l, 0.05, &split)
-            } else {
-                beam2d12::param_vector_anisotropic(l, 0.05, &layers)
-            };
-            let angle = 0.4 * rng.next();
-            let mut e = beam2d12::straight_reference([0.1, -0.2], [angle.cos(), angle.sin()], l).to_vec();
-            e.iter_mut().for_each(|v| *v += amplitude * rng.next());
-            Some((e, p))
-        }
-        (ElementKind::Beam2D12 | ElementKind::Beam2D3Q, _) => None,
-        (ElementKind::Beam3D24, _) => beam3d24_sample(key, rng, amplitude),
-        (ElementKind::Beam3D3Q, _) => None,
-        (ElementKind::Plate48, _) => plate48_sample(key, rng, amplitude),
     }
+    BodyKind::of_element(key.element)?.dispatch(Sample { key, rng, amplitude })
 }
 
 /// Samples of the continuum kernel's keys ([`crate::kernel::generic::GenericContinuum`]): the SVK full-rule
@@ -188,95 +127,13 @@ fn continuum_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Opt
     Some((e, key.params().write([p[0], p[1]], &blocks, &[])))
 }
 
-/// Beam3D24 samples: distinct layers (isotropic 3D Lamé pairs, or orthotropic plies turned about y so all 21
-/// stiffness entries are non-zero; for `PoissonSplit` their D0/Dv split), a reference along a random direction
-/// with a random cross-section orientation, every coordinate perturbed by `amplitude`.
-fn beam3d24_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    use super::Integration;
-    use crate::element::beam3d24::{self, upper21};
-    let (l, width, h) = (0.3 + 0.05 * rng.next(), 0.04 + 0.01 * rng.next(), 0.02);
-    let bounds = random_bounds(rng, key.layers, h, 0.003);
-    let ply = |rng: &mut SampleRng| random_ply(rng, 1);
-    let p = match (key.material, key.integration) {
-        (MaterialKind::SvkIsotropic, Integration::Full) => {
-            let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
-            beam3d24::param_vector(l, width, &layers)
-        }
-        (MaterialKind::SvkAnisotropic, Integration::Full) => {
-            let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, upper21(&ply(rng)))).collect();
-            beam3d24::param_vector_anisotropic(l, width, &layers)
-        }
-        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
-            let layers: Vec<_> = bounds
-                .iter()
-                .map(|&(b, t)| {
-                    let (d0, dv) = crate::material::poisson_split(&ply(rng));
-                    (b, t, d0, upper21(&dv))
-                })
-                .collect();
-            beam3d24::param_vector_poisson_split(l, width, &layers)
-        }
-        _ => return None,
-    };
-    let tangent = [1.0 + 0.3 * rng.next(), 0.4 * rng.next(), 0.4 * rng.next()];
-    let normal = [0.5 * rng.next(), 1.0, 0.5 * rng.next()];
-    let mut e = beam3d24::straight_reference([0.1, -0.2, 0.05], tangent, normal, l).to_vec();
-    e.iter_mut().for_each(|v| *v += amplitude * rng.next());
-    Some((e, p))
-}
-
-/// Plate48 samples: an a × b element (a ≈ 0.3, b ≈ 0.2) with distinct layers along z (isotropic 3D Lamé pairs,
-/// or orthotropic plies turned about z so all 21 stiffness entries of each layer are non-zero; for
-/// `PoissonSplit` their plane-stress D0/Dv split, see `element::plate48::plane_stress_split`), the flat
-/// reference rotated by a random rotation, every coordinate perturbed by `amplitude`.
-fn plate48_sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    use super::Integration;
-    use crate::element::plate48;
-    let (a, b, h) = (0.3 + 0.05 * rng.next(), 0.2 + 0.05 * rng.next(), 0.01);
-    let bounds = random_bounds(rng, key.layers, h, 0.002);
-    let ply = |rng: &mut SampleRng| random_ply(rng, 2);
-    let p = match (key.material, key.integration) {
-        (MaterialKind::SvkIsotropic, Integration::Full) => {
-            let layers: Vec<_> = bounds.iter().map(|&(b, t)| random_lame(rng, b, t)).collect();
-            plate48::isotropic_params(a, b, &layers)
-        }
-        (MaterialKind::SvkAnisotropic, Integration::Full) => {
-            let layers: Vec<_> = bounds.iter().map(|&(b, t)| (b, t, ply(rng))).collect();
-            plate48::anisotropic_params(a, b, &layers)
-        }
-        (MaterialKind::SvkAnisotropic, Integration::PoissonSplit) => {
-            let layers: Vec<_> = bounds
-                .iter()
-                .map(|&(b, t)| {
-                    let (d0, dv) = plate48::plane_stress_split(&ply(rng));
-                    (b, t, d0, dv)
-                })
-                .collect();
-            plate48::split_params(a, b, &layers)
-        }
-        _ => return None,
-    };
-    // Random rotation: Rodrigues about a random axis.
-    let mut u = [rng.next(), rng.next(), rng.next() + 1.5];
-    let n = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-    u.iter_mut().for_each(|x| *x /= n);
-    let (s, c) = (0.8 * rng.next()).sin_cos();
-    let cross = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
-    let frame: [[f64; 3]; 3] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| if i == j { c } else { 0.0 } + s * cross[i][j] + (1.0 - c) * u[i] * u[j])
-    });
-    let mut e = plate48::placed_reference([0.1, -0.2, 0.05], frame, a, b).to_vec();
-    e.iter_mut().for_each(|v| *v += amplitude * rng.next());
-    Some((e, p))
-}
-
 /// The symmetric 3 × 3 matrix from its row-major upper triangle.
-fn from_upper3(u: &[f64; 6]) -> [[f64; 3]; 3] {
+pub(crate) fn from_upper3(u: &[f64; 6]) -> [[f64; 3]; 3] {
     [[u[0], u[1], u[2]], [u[1], u[3], u[4]], [u[2], u[4], u[5]]]
 }
 
 /// `layers` layer bounds of thickness h (±30%) stacked upwards from −hL/2 (shifted by up to ±`shift`).
-fn random_bounds(rng: &mut SampleRng, layers: usize, h: f64, shift: f64) -> Vec<(f64, f64)> {
+pub(crate) fn random_bounds(rng: &mut SampleRng, layers: usize, h: f64, shift: f64) -> Vec<(f64, f64)> {
     let mut y = -0.5 * h * layers as f64 + shift * rng.next();
     (0..layers)
         .map(|_| {
@@ -289,7 +146,7 @@ fn random_bounds(rng: &mut SampleRng, layers: usize, h: f64, shift: f64) -> Vec<
 
 /// A distinct orthotropic ply (carbon/epoxy-like moduli, random within ±25%) turned by a random angle about
 /// element axis `normal`: every one of its 21 stiffness entries is non-zero.
-fn random_ply(rng: &mut SampleRng, normal: usize) -> [[f64; 6]; 6] {
+pub(crate) fn random_ply(rng: &mut SampleRng, normal: usize) -> [[f64; 6]; 6] {
     OrthotropicPly {
         youngs_modulus: [1.0e10 * (4.0 + rng.next()), 1.0e9 * (2.0 + rng.next()), 1.0e9 * (2.5 + rng.next())],
         poisson_ratio: [0.25 + 0.05 * rng.next(), 0.25, 0.35 + 0.05 * rng.next()],
@@ -300,7 +157,7 @@ fn random_ply(rng: &mut SampleRng, normal: usize) -> [[f64; 6]; 6] {
 }
 
 /// An isotropic layer (bottom, top, λ, μ) with a random 3D Lamé pair.
-fn random_lame(rng: &mut SampleRng, bottom: f64, top: f64) -> (f64, f64, f64, f64) {
+pub(crate) fn random_lame(rng: &mut SampleRng, bottom: f64, top: f64) -> (f64, f64, f64, f64) {
     (bottom, top, 1.0e9 * (2.0 + rng.next()), 0.8e9 * (2.0 + rng.next()))
 }
 

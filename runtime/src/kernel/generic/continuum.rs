@@ -7,8 +7,11 @@
 //! # Division of labour
 //!
 //! The **element** supplies its parametric axes (interval, physical length, Gauss order of the full rule, and
-//! whether the axis is a cross-section axis) and its shape-function gradients at a local point
-//! ([`ContinuumElement`]); the **law** supplies energy, second Piola–Kirchhoff stress and tangent at a point's
+//! whether the axis is a cross-section axis: [`Element::continuum_axes`]), its shape-function gradients at a
+//! local point ([`Element::shape_gradients`]), whether this kernel serves its SVK keys
+//! ([`Element::CONTINUUM_SVK`]) and where a multi-layer element's Poisson points sit
+//! ([`Element::SHARED_POISSON_CENTRE`]); the kernel is generic over the element type, which the registry
+//! turns a key's element into with its fixed sizes ([`BodyKind::dispatch_sized`]); the **law** supplies energy, second Piola–Kirchhoff stress and tangent at a point's
 //! Green–Lagrange strain (`PointLaw`, the closed forms of [`crate::material::hyperelastic`]); the
 //! **integration** picks the point sets and which part of the law each evaluates (`point_sets`). The per-point
 //! update is the standard one, shared by all:
@@ -42,82 +45,10 @@
 use nalgebra::SMatrix;
 
 use super::general::{Curved, PointMap, Prismatic};
-use crate::element::{beam2d3q, beam2d12, beam3d3q, beam3d24, plate48};
-use crate::kernel::{ElementKernel, ElementKind, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
+use crate::element::{BodyKind, Element, ParametricAxis as Axis, SizedElementFn};
+use crate::kernel::{ElementKernel, Geometry, Integration, KernelKey, KernelOrigin, MaterialKind};
 use crate::material::{Hyperelastic, LawPart, Response};
 use crate::quadrature::GaussRule;
-
-/// What the continuum kernel needs from an element.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ContinuumElement {
-    kind: ElementKind,
-}
-
-/// One parametric axis of an element's layer: local interval, physical length (the factor of the unit
-/// weight), the full rule's order, and whether it spans the cross-section (collapsed to one point by `sri`).
-#[derive(Clone, Copy, Debug)]
-struct Axis {
-    lo: f64,
-    hi: f64,
-    length: f64,
-    order: usize,
-    cross: bool,
-}
-
-impl ContinuumElement {
-    /// The axes of layer [bottom, top] for head (l, width) or (a, b), and the constant volume factor (Beam2D12:
-    /// the width).
-    fn axes(&self, head: [f64; 2], bottom: f64, top: f64) -> ([Axis; 3], f64) {
-        let [h0, h1] = head;
-        let along = |length, order| Axis { lo: 0.0, hi: 1.0, length, order, cross: false };
-        let through = |order| Axis { lo: bottom, hi: top, length: top - bottom, order, cross: true };
-        let unused = Axis { lo: 0.0, hi: 0.0, length: 1.0, order: 1, cross: false };
-        match self.kind {
-            ElementKind::Beam2D12 => ([along(h0, 5), through(3), unused], h1),
-            // The quadratic element's rule is its locking remedy (ARCHITECTURE.md §5.5): 2 along ξ.
-            ElementKind::Beam2D3Q => ([along(h0, 2), through(3), unused], h1),
-            ElementKind::Beam3D24 => {
-                let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
-                ([along(h0, 3), through(2), width], 1.0)
-            }
-            // The quadratic element's 2 along ξ (its locking remedy, ARCHITECTURE.md §5.6), BE24's section rule.
-            ElementKind::Beam3D3Q => {
-                let width = Axis { lo: -0.5 * h1, hi: 0.5 * h1, length: h1, order: 2, cross: true };
-                ([along(h0, 2), through(2), width], 1.0)
-            }
-            ElementKind::Plate48 => ([along(h0, 4), along(h1, 4), through(2)], 1.0),
-        }
-    }
-
-    /// Parametric shape gradients G (rows: shape functions, columns ∂/∂x, ∂/∂y[, ∂/∂z]) at the local point.
-    fn gradients<const D: usize, const NS: usize>(&self, head: [f64; 2], pt: [f64; 3]) -> SMatrix<f64, NS, D> {
-        let [h0, h1] = head;
-        let cols: [Vec<f64>; 3] = match self.kind {
-            ElementKind::Beam2D12 => {
-                [beam2d12::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d12::shape_dy(pt[0], pt[1], h0).to_vec(), vec![]]
-            }
-            ElementKind::Beam2D3Q => {
-                [beam2d3q::shape_dx(pt[0], pt[1], h0).to_vec(), beam2d3q::shape_dy(pt[0]).to_vec(), vec![]]
-            }
-            ElementKind::Beam3D24 => [
-                beam3d24::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
-                beam3d24::shape_dy(pt[0]).to_vec(),
-                beam3d24::shape_dz(pt[0]).to_vec(),
-            ],
-            ElementKind::Beam3D3Q => [
-                beam3d3q::shape_dx(pt[0], pt[1], pt[2], h0).to_vec(),
-                beam3d3q::shape_dy(pt[0]).to_vec(),
-                beam3d3q::shape_dz(pt[0]).to_vec(),
-            ],
-            ElementKind::Plate48 => [
-                plate48::shape_dx(pt[0], pt[1], pt[2], h0, h1).to_vec(),
-                plate48::shape_dy(pt[0], pt[1], pt[2], h0, h1).to_vec(),
-                plate48::shape_dz(pt[0], pt[1]).to_vec(),
-            ],
-        };
-        SMatrix::from_fn(|a, c| cols[c].get(a).copied().unwrap_or(f64::NAN))
-    }
-}
 
 /// One quadrature point of a layer: local point, weight (prismatic volume element), law part, and whether its
 /// weight is the layer's reference volume V (F-bar's centre point: not scaled by its own det J0).
@@ -293,165 +224,198 @@ impl PointLaw {
     }
 }
 
+/// One evaluation of the kernel for its key's element type: (kernel, e, p, q, k, u), q and k accumulated when
+/// non-empty.
+type Eval = fn(&GenericContinuum, &[f64], &[f64], &mut [f64], &mut [f64], &mut f64);
+
 /// The generic continuum kernel of one key (see the [module documentation](self)).
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct GenericContinuum {
     key: KernelKey,
-    element: ContinuumElement,
+    /// [`mapped`] for the key's element type, without and with the Jacobian.
+    eval: [Eval; 2],
 }
 
-impl GenericContinuum {
-    /// The kernel for `key` if it serves it: a hyperelastic law on `full`, `reduced`, `sri` or `fbar`, or an SVK
-    /// law on `reduced`; any element, layer count ≥ 1 and geometry (no C0 column: those wrap single layers).
-    pub fn for_key(key: &KernelKey) -> Option<Self> {
+impl std::fmt::Debug for GenericContinuum {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GenericContinuum").field("key", &self.key).finish_non_exhaustive()
+    }
+}
+
+/// Builds the kernel of `key` for element `E` (`check`: only if the kernel serves the key).
+struct Build {
+    key: KernelKey,
+    check: bool,
+}
+
+impl SizedElementFn for Build {
+    type Output = Option<GenericContinuum>;
+
+    fn call<E: Element, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+        self,
+    ) -> Option<GenericContinuum> {
+        let key = self.key;
+        debug_assert!(D == E::DIM && NS == E::N_SHAPE && NC == D * NS && NV == D * (D + 1) / 2);
         let serves = match key.integration {
             // The per-element SVK kernels serve the other elements' full and split SVK keys.
-            Integration::Full | Integration::PoissonSplit
-                if matches!(key.element, ElementKind::Beam2D3Q | ElementKind::Beam3D3Q) =>
-            {
+            Integration::Full | Integration::PoissonSplit if E::CONTINUUM_SVK => {
                 key.integration == Integration::Full || key.material == MaterialKind::SvkAnisotropic
             }
             Integration::Full | Integration::Sri | Integration::Fbar => key.material.is_hyperelastic(),
             Integration::Reduced => true,
             Integration::PoissonSplit => false,
         };
-        (serves && key.layers > 0 && key.column.is_none())
-            .then_some(GenericContinuum { key: *key, element: ContinuumElement { kind: key.element } })
+        (serves || !self.check).then_some(GenericContinuum {
+            key,
+            eval: [mapped::<E, false, D, NS, NC, NV>, mapped::<E, true, D, NS, NC, NV>],
+        })
+    }
+}
+
+impl GenericContinuum {
+    /// The kernel for `key` if it serves it: a hyperelastic law on `full`, `reduced`, `sri` or `fbar`, an SVK
+    /// law on `reduced`, and the SVK `full` and `poisson_split` keys of an element with
+    /// [`Element::CONTINUUM_SVK`]; any registered element, layer count ≥ 1 and geometry (no C0 column: those
+    /// wrap single layers).
+    pub fn for_key(key: &KernelKey) -> Option<Self> {
+        if key.layers == 0 || key.column.is_some() {
+            return None;
+        }
+        BodyKind::of_element(key.element)?.dispatch_sized(Build { key: *key, check: true })
+    }
+
+    /// The kernel for `key` whether or not [`for_key`](Self::for_key) serves it (tests: SVK on the full rule).
+    #[cfg(test)]
+    fn unchecked(key: &KernelKey) -> Self {
+        BodyKind::of_element(key.element)
+            .and_then(|kind| kind.dispatch_sized(Build { key: *key, check: false }))
+            .expect("a registered element")
     }
 
     /// Strain energy U = Σ w Ψ over the kernel's points (Q = ∂U/∂e).
     pub fn energy(&self, e: &[f64], p: &[f64]) -> f64 {
         let mut u = 0.0;
-        self.dispatch::<false>(e, p, &mut [], &mut [], &mut u);
+        (self.eval[0])(self, e, p, &mut [], &mut [], &mut u);
         u
     }
+}
 
-    fn dispatch<const JAC: bool>(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64], u: &mut f64) {
-        match self.key.element {
-            ElementKind::Beam2D12 | ElementKind::Beam2D3Q => self.mapped::<JAC, 2, 6, 12, 3>(e, p, q, k, u),
-            ElementKind::Beam3D24 => self.mapped::<JAC, 3, 8, 24, 6>(e, p, q, k, u),
-            ElementKind::Beam3D3Q => self.mapped::<JAC, 3, 9, 27, 6>(e, p, q, k, u),
-            ElementKind::Plate48 => self.mapped::<JAC, 3, 16, 48, 6>(e, p, q, k, u),
+/// [`run`] on the key's reference geometry.
+fn mapped<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+    kernel: &GenericContinuum,
+    e: &[f64],
+    p: &[f64],
+    q: &mut [f64],
+    k: &mut [f64],
+    u: &mut f64,
+) {
+    let key = &kernel.key;
+    match key.geometry {
+        Geometry::Prismatic => run::<E, JAC, D, NS, NC, NV>(key, e, p, &Prismatic, q, k, u),
+        Geometry::General => {
+            let map = Curved::<D, NS>::from_params(p, key.prismatic_params());
+            run::<E, JAC, D, NS, NC, NV>(key, e, p, &map, q, k, u)
         }
     }
+}
 
-    fn mapped<const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
-        &self,
-        e: &[f64],
-        p: &[f64],
-        q: &mut [f64],
-        k: &mut [f64],
-        u: &mut f64,
-    ) {
-        match self.key.geometry {
-            Geometry::Prismatic => self.run::<JAC, D, NS, NC, NV>(e, p, &Prismatic, q, k, u),
-            Geometry::General => {
-                let map = Curved::<D, NS>::from_params(p, self.key.prismatic_params());
-                self.run::<JAC, D, NS, NC, NV>(e, p, &map, q, k, u)
+/// Every layer's points; q and k are accumulated when non-empty (k: upper triangle, mirrored by the caller).
+#[allow(clippy::too_many_arguments)]
+fn run<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+    key: &KernelKey,
+    e: &[f64],
+    p: &[f64],
+    map: &impl PointMap<D, NS>,
+    q: &mut [f64],
+    k: &mut [f64],
+    u: &mut f64,
+) {
+    let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
+    let layout = key.params();
+    let element = E::from_head([par(0), par(1)]);
+    let ebar = SMatrix::<f64, D, NS>::from_fn(|i, a| e.get(D * a + i).copied().unwrap_or(f64::NAN));
+    let pairs: &[(usize, usize)] =
+        if D == 2 { &[(0, 0), (1, 1), (0, 1)] } else { &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)] };
+    let want_force = !q.is_empty();
+    let mut points = Vec::with_capacity(64);
+    let mut b = [[0.0; NC]; NV];
+    // A multi-layer element's Poisson points on its reference line, unless the element samples each layer's
+    // centre (Beam3D3Q, as BE24).
+    let shared = key.layers > 1 && E::SHARED_POISSON_CENTRE;
+    for layer in 0..key.layers {
+        let start = layout.layer_start(layer);
+        let (bottom, top) = (par(start), par(start + 1));
+        let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
+        let law = PointLaw::read(key.material, key.integration, NV, &constants);
+        let (axes, factor) = element.continuum_axes(bottom, top);
+        point_sets(&axes, D, factor, key.integration, shared, &mut points);
+        let mut volume = 0.0;
+        for pt in &points {
+            let mut g = SMatrix::<f64, NS, D>::zeros();
+            element.shape_gradients(&pt.at, g.as_mut_slice());
+            let det = map.map(&mut g);
+            let w = if pt.volume { volume } else { pt.w * det };
+            if !pt.volume && pt.part != LawPart::Volumetric {
+                volume += w; // the full rule's reference volume (F-bar's centre weight)
             }
-        }
-    }
-
-    /// Every layer's points; q and k are accumulated when non-empty (k: upper triangle, mirrored by the caller).
-    #[allow(clippy::too_many_arguments)]
-    fn run<const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
-        &self,
-        e: &[f64],
-        p: &[f64],
-        map: &impl PointMap<D, NS>,
-        q: &mut [f64],
-        k: &mut [f64],
-        u: &mut f64,
-    ) {
-        let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
-        let layout = self.key.params();
-        let head = [par(0), par(1)];
-        let ebar = SMatrix::<f64, D, NS>::from_fn(|i, a| e.get(D * a + i).copied().unwrap_or(f64::NAN));
-        let pairs: &[(usize, usize)] =
-            if D == 2 { &[(0, 0), (1, 1), (0, 1)] } else { &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)] };
-        let want_force = !q.is_empty();
-        let mut points = Vec::with_capacity(64);
-        let mut b = [[0.0; NC]; NV];
-        for layer in 0..self.key.layers {
-            let start = layout.layer_start(layer);
-            let (bottom, top) = (par(start), par(start + 1));
-            let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
-            let law = PointLaw::read(self.key.material, self.key.integration, NV, &constants);
-            let (axes, factor) = self.element.axes(head, bottom, top);
-            // Beam3D3Q samples Dv at each region's centre, as BE24 (a multi-layer body passes its neutral-axis
-            // region as one more layer, `element::Beam3dOptions`).
-            let shared = self.key.layers > 1 && self.key.element != ElementKind::Beam3D3Q;
-            point_sets(&axes, D, factor, self.key.integration, shared, &mut points);
-            let mut volume = 0.0;
-            for pt in &points {
-                let mut g = self.element.gradients::<D, NS>(head, pt.at);
-                let det = map.map(&mut g);
-                let w = if pt.volume { volume } else { pt.w * det };
-                if !pt.volume && pt.part != LawPart::Volumetric {
-                    volume += w; // the full rule's reference volume (F-bar's centre weight)
+            let f = ebar * g;
+            let c = f.transpose() * f;
+            let eps: [f64; NV] = std::array::from_fn(|m| {
+                let (i, j) = pairs[m];
+                if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
+            });
+            let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
+            *u += w * r.energy;
+            if !want_force {
+                continue;
+            }
+            let mut s = SMatrix::<f64, D, D>::zeros();
+            for (m, &(i, j)) in pairs.iter().enumerate() {
+                s[(i, j)] = w * r.stress[m];
+                s[(j, i)] = w * r.stress[m];
+            }
+            let pg = f * s * g.transpose(); // D × NS: w F S Gᵀ
+            for a in 0..NS {
+                for i in 0..D {
+                    q[D * a + i] += pg[(i, a)];
                 }
-                let f = ebar * g;
-                let c = f.transpose() * f;
-                let eps: [f64; NV] = std::array::from_fn(|m| {
-                    let (i, j) = pairs[m];
-                    if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
-                });
-                let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
-                *u += w * r.energy;
-                if !want_force {
-                    continue;
-                }
-                let mut s = SMatrix::<f64, D, D>::zeros();
-                for (m, &(i, j)) in pairs.iter().enumerate() {
-                    s[(i, j)] = w * r.stress[m];
-                    s[(j, i)] = w * r.stress[m];
-                }
-                let pg = f * s * g.transpose(); // D × NS: w F S Gᵀ
+            }
+            if !JAC {
+                continue;
+            }
+            for (m, &(i, j)) in pairs.iter().enumerate() {
                 for a in 0..NS {
-                    for i in 0..D {
-                        q[D * a + i] += pg[(i, a)];
+                    for c in 0..D {
+                        b[m][D * a + c] =
+                            if i == j { g[(a, i)] * f[(c, i)] } else { g[(a, i)] * f[(c, j)] + g[(a, j)] * f[(c, i)] };
                     }
                 }
-                if !JAC {
-                    continue;
-                }
-                for (m, &(i, j)) in pairs.iter().enumerate() {
-                    for a in 0..NS {
-                        for c in 0..D {
-                            b[m][D * a + c] = if i == j {
-                                g[(a, i)] * f[(c, i)]
-                            } else {
-                                g[(a, i)] * f[(c, j)] + g[(a, j)] * f[(c, i)]
-                            };
+            }
+            let mut db = [[0.0; NC]; NV];
+            for m in 0..NV {
+                for n in 0..NV {
+                    let t = w * r.tangent[m][n];
+                    if t != 0.0 {
+                        for col in 0..NC {
+                            db[m][col] += t * b[n][col];
                         }
                     }
                 }
-                let mut db = [[0.0; NC]; NV];
+            }
+            let gs = g * s * g.transpose(); // NS × NS: G_a · (w S) G_b
+            for row in 0..NC {
+                let kr = &mut k[row * NC..(row + 1) * NC];
                 for m in 0..NV {
-                    for n in 0..NV {
-                        let t = w * r.tangent[m][n];
-                        if t != 0.0 {
-                            for col in 0..NC {
-                                db[m][col] += t * b[n][col];
-                            }
+                    let bm = b[m][row];
+                    if bm != 0.0 {
+                        for col in row..NC {
+                            kr[col] += bm * db[m][col];
                         }
                     }
                 }
-                let gs = g * s * g.transpose(); // NS × NS: G_a · (w S) G_b
-                for row in 0..NC {
-                    let kr = &mut k[row * NC..(row + 1) * NC];
-                    for m in 0..NV {
-                        let bm = b[m][row];
-                        if bm != 0.0 {
-                            for col in row..NC {
-                                kr[col] += bm * db[m][col];
-                            }
-                        }
-                    }
-                    let (a, c) = (row / D, row % D);
-                    for bb in a..NS {
-                        kr[D * bb + c] += gs[(a, bb)];
-                    }
+                let (a, c) = (row / D, row % D);
+                for bb in a..NS {
+                    kr[D * bb + c] += gs[(a, bb)];
                 }
             }
         }
@@ -478,14 +442,14 @@ impl ElementKernel for GenericContinuum {
     fn force(&self, e: &[f64], p: &[f64], q: &mut [f64]) {
         q.fill(0.0);
         let mut u = 0.0;
-        self.dispatch::<false>(e, p, q, &mut [], &mut u);
+        (self.eval[0])(self, e, p, q, &mut [], &mut u);
     }
 
     fn force_jacobian(&self, e: &[f64], p: &[f64], q: &mut [f64], k: &mut [f64]) {
         q.fill(0.0);
         k.fill(0.0);
         let mut u = 0.0;
-        self.dispatch::<true>(e, p, q, k, &mut u);
+        (self.eval[1])(self, e, p, q, k, &mut u);
         let n = self.n_coords();
         for r in 0..n {
             for c in 0..r {
@@ -504,22 +468,44 @@ pub(crate) mod tests {
     //! layer with the same small-strain constants (λ = κ − 2μ/3).
 
     use super::*;
-    use crate::kernel::generic;
+    use crate::element::{Beam2d3q, Beam3d3q, ElementFn};
     use crate::kernel::generic::checks::{Rng, assert_force_is_energy_gradient, assert_jacobian_matches_fd, max_abs};
     use crate::kernel::samples::{SampleRng, sample};
+    use crate::kernel::{ElementKind, generic};
 
-    const ELEMENTS: [ElementKind; 5] = [
-        ElementKind::Beam2D12,
-        ElementKind::Beam2D3Q,
-        ElementKind::Beam3D24,
-        ElementKind::Beam3D3Q,
-        ElementKind::Plate48,
-    ];
+    /// Every registered element's kernel kind.
+    fn elements() -> Vec<ElementKind> {
+        BodyKind::ALL.iter().map(|k| k.facts().kind).collect()
+    }
+
+    /// Whether the continuum kernel serves `kind`'s SVK keys.
+    fn continuum_svk(kind: ElementKind) -> bool {
+        struct Svk;
+        impl ElementFn for Svk {
+            type Output = bool;
+            fn call<E: Element>(self) -> bool {
+                E::CONTINUUM_SVK
+            }
+        }
+        BodyKind::of_element(kind).expect("registered").dispatch(Svk)
+    }
+
+    /// `kind`'s continuum axes of layer [bottom, top] for head `head`.
+    fn axes_of(kind: ElementKind, head: [f64; 2], bottom: f64, top: f64) -> ([Axis; 3], f64) {
+        struct Axes([f64; 2], f64, f64);
+        impl ElementFn for Axes {
+            type Output = ([Axis; 3], f64);
+            fn call<E: Element>(self) -> ([Axis; 3], f64) {
+                E::from_head(self.0).continuum_axes(self.1, self.2)
+            }
+        }
+        BodyKind::of_element(kind).expect("registered").dispatch(Axes(head, bottom, top))
+    }
 
     /// Every prismatic key this kernel serves, 1 and 3 layers.
     pub(crate) fn served_keys(geometry: Geometry) -> Vec<KernelKey> {
         let mut out = Vec::new();
-        for element in ELEMENTS {
+        for element in elements() {
             for layers in [1, 3] {
                 for (material, integration) in [
                     (MaterialKind::NeoHookean, Integration::Full),
@@ -535,7 +521,7 @@ pub(crate) mod tests {
                 ] {
                     out.push(KernelKey { element, material, integration, layers, geometry, column: None });
                 }
-                if matches!(element, ElementKind::Beam2D3Q | ElementKind::Beam3D3Q) {
+                if continuum_svk(element) {
                     // Its SVK keys too: no per-element SVK kernel serves them.
                     for (material, integration) in [
                         (MaterialKind::SvkIsotropic, Integration::Full),
@@ -610,11 +596,7 @@ pub(crate) mod tests {
             } else {
                 *nalgebra::Rotation3::from_axis_angle(&axis, angle).matrix()
             };
-            let nodes = match key.element {
-                ElementKind::Plate48 => 4,
-                ElementKind::Beam2D3Q | ElementKind::Beam3D3Q => 3,
-                _ => 2,
-            };
+            let nodes = BodyKind::of_element(key.element).expect("registered").facts().nodes;
             let per_node = key.n_coords() / d / nodes;
             let mut e = e0.clone();
             for (blk, chunk) in e.chunks_mut(d).enumerate() {
@@ -635,11 +617,11 @@ pub(crate) mod tests {
     #[test]
     fn svk_on_the_full_rule_is_the_element_kernel() {
         let mut rng = SampleRng::new(0xfeed_beef);
-        for element in ELEMENTS {
+        for element in elements() {
             for material in [MaterialKind::SvkIsotropic, MaterialKind::SvkAnisotropic] {
                 for layers in [1, 3] {
                     let key = KernelKey::element(element, material, Integration::Full, layers, Geometry::Prismatic);
-                    let ours = GenericContinuum { key, element: ContinuumElement { kind: element } };
+                    let ours = GenericContinuum::unchecked(&key);
                     let theirs = generic(key).expect("svk kernel");
                     let (e, p) = sample(&key, &mut rng, 0.05).expect("sample");
                     let (q1, k1) = eval(&ours, &e, &p);
@@ -662,7 +644,7 @@ pub(crate) mod tests {
     #[test]
     fn reference_tangent_is_the_linear_elastic_one() {
         let mut rng = SampleRng::new(0xabc);
-        for element in ELEMENTS {
+        for element in elements() {
             let key = KernelKey::element(element, MaterialKind::NeoHookean, Integration::Full, 2, Geometry::Prismatic);
             let (e0, p) = sample(&key, &mut rng, 0.0).expect("sample");
             let layout = key.params();
@@ -690,8 +672,7 @@ pub(crate) mod tests {
     /// split kernel is the full one to 1e-12.
     #[test]
     fn beam2d3q_poisson_split_points_and_nu_zero() {
-        let element = ContinuumElement { kind: ElementKind::Beam2D3Q };
-        let (axes, factor) = element.axes([0.3, 0.2], 0.01, 0.04);
+        let (axes, factor) = Beam2d3q::from_head([0.3, 0.2]).continuum_axes(0.01, 0.04);
         for shared in [false, true] {
             let mut pts = Vec::new();
             point_sets(&axes, 2, factor, Integration::PoissonSplit, shared, &mut pts);
@@ -739,8 +720,7 @@ pub(crate) mod tests {
     /// multi-layer body's neutral-axis region is one more layer); its three-region split key is served.
     #[test]
     fn beam3d3q_poisson_points_sit_at_the_layer_centre() {
-        let element = ContinuumElement { kind: ElementKind::Beam3D3Q };
-        let (axes, factor) = element.axes([0.3, 0.2], 0.01, 0.04);
+        let (axes, factor) = Beam3d3q::from_head([0.3, 0.2]).continuum_axes(0.01, 0.04);
         let mut pts = Vec::new();
         point_sets(&axes, 3, factor, Integration::PoissonSplit, false, &mut pts);
         let (d0, dv): (Vec<&Point>, Vec<&Point>) = pts.iter().partition(|p| !p.poisson);
@@ -760,26 +740,29 @@ pub(crate) mod tests {
         assert!(GenericContinuum::for_key(&key).is_some());
     }
 
-    /// The point sets have the documented sizes, and F-bar's centre weight is the layer's reference volume.
+    /// The point sets have the documented sizes (the module table), and every registered element's sets weigh
+    /// the layer's reference volume (F-bar's centre weight too).
     #[test]
     fn point_set_sizes() {
-        let cases = [
+        let documented = [
             (ElementKind::Beam2D12, [15, 8, 15 + 5, 15 + 1]),
             (ElementKind::Beam2D3Q, [6, 2, 6 + 2, 6 + 1]),
             (ElementKind::Beam3D24, [12, 2, 12 + 3, 12 + 1]),
             (ElementKind::Beam3D3Q, [8, 1, 8 + 2, 8 + 1]),
             (ElementKind::Plate48, [32, 9, 32 + 16, 32 + 1]),
         ];
-        for (kind, sizes) in cases {
-            let element = ContinuumElement { kind };
-            let (axes, factor) = element.axes([0.3, 0.2], -0.01, 0.02);
+        for kind in elements() {
+            let sizes = documented.iter().find(|(k, _)| *k == kind).map(|(_, s)| *s);
+            let (axes, factor) = axes_of(kind, [0.3, 0.2], -0.01, 0.02);
             let dims = kind.dim();
             let mut pts = Vec::new();
-            for (integration, n) in
-                [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar].into_iter().zip(sizes)
+            for (i, integration) in
+                [Integration::Full, Integration::Reduced, Integration::Sri, Integration::Fbar].into_iter().enumerate()
             {
                 point_sets(&axes, dims, factor, integration, false, &mut pts);
-                assert_eq!(pts.len(), n, "{kind} {integration}");
+                if let Some(sizes) = sizes {
+                    assert_eq!(pts.len(), sizes[i], "{kind} {integration}");
+                }
                 let volume: f64 = pts.iter().filter(|p| p.part != LawPart::Volumetric).map(|p| p.w).sum();
                 let want = 0.3 * 0.03 * 0.2;
                 assert!((volume - want).abs() < 1e-15, "{kind} {integration}: {volume}");

@@ -181,15 +181,10 @@ mod tests {
         key.element.dim()
     }
 
-    /// Position blocks of the element (the only coordinates a translation moves).
+    /// Position blocks of the element (the only coordinates a translation moves): each node's first.
     fn positions(key: &KernelKey) -> Vec<usize> {
-        match key.element {
-            ElementKind::Beam2D12 => vec![0, 3],
-            ElementKind::Beam2D3Q => vec![0, 2, 4],
-            ElementKind::Beam3D24 => vec![0, 4],
-            ElementKind::Beam3D3Q => vec![0, 3, 6],
-            ElementKind::Plate48 => vec![0, 4, 8, 12],
-        }
+        let facts = crate::element::BodyKind::of_element(key.element).expect("registered").facts();
+        (0..facts.nodes).map(|n| n * facts.node_vectors).collect()
     }
 
     /// A rigid rotation (2D: about z) applied to every block, and a translation of the position blocks.

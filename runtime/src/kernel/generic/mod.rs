@@ -33,6 +33,6 @@ pub(crate) fn energy(key: &crate::kernel::KernelKey, e: &[f64], p: &[f64]) -> Op
         (ElementKind::Beam3D24, _, _) => GenericBeam3D24Svk::for_key(key).map(|k| k.energy(e, p)),
         (ElementKind::Plate48, material, integration) => GenericPlate48Svk::new(key.layers, material, integration)
             .map(|k| k.with_geometry(key.geometry).energy(e, p)),
-        (ElementKind::Beam2D12 | ElementKind::Beam2D3Q | ElementKind::Beam3D3Q, _, _) => None,
+        _ => None,
     }
 }
