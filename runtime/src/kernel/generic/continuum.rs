@@ -232,7 +232,7 @@ type Eval = fn(&GenericContinuum, &[f64], &[f64], &mut [f64], &mut [f64], &mut f
 #[derive(Clone)]
 pub struct GenericContinuum {
     key: KernelKey,
-    /// [`mapped`] for the key's element type, without and with the Jacobian.
+    /// `mapped` for the key's element type, without and with the Jacobian.
     eval: [Eval; 2],
 }
 
@@ -267,7 +267,10 @@ impl SizedElementFn for Build {
         };
         (serves || !self.check).then_some(GenericContinuum {
             key,
-            eval: [mapped::<E, false, D, NS, NC, NV>, mapped::<E, true, D, NS, NC, NV>],
+            eval: [
+                GenericContinuum::mapped::<E, false, D, NS, NC, NV>,
+                GenericContinuum::mapped::<E, true, D, NS, NC, NV>,
+            ],
         })
     }
 }
@@ -298,124 +301,126 @@ impl GenericContinuum {
         (self.eval[0])(self, e, p, &mut [], &mut [], &mut u);
         u
     }
-}
 
-/// [`run`] on the key's reference geometry.
-fn mapped<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
-    kernel: &GenericContinuum,
-    e: &[f64],
-    p: &[f64],
-    q: &mut [f64],
-    k: &mut [f64],
-    u: &mut f64,
-) {
-    let key = &kernel.key;
-    match key.geometry {
-        Geometry::Prismatic => run::<E, JAC, D, NS, NC, NV>(key, e, p, &Prismatic, q, k, u),
-        Geometry::General => {
-            let map = Curved::<D, NS>::from_params(p, key.prismatic_params());
-            run::<E, JAC, D, NS, NC, NV>(key, e, p, &map, q, k, u)
+    /// [`run`](Self::run) on the key's reference geometry.
+    fn mapped<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+        &self,
+        e: &[f64],
+        p: &[f64],
+        q: &mut [f64],
+        k: &mut [f64],
+        u: &mut f64,
+    ) {
+        match self.key.geometry {
+            Geometry::Prismatic => self.run::<E, JAC, D, NS, NC, NV>(e, p, &Prismatic, q, k, u),
+            Geometry::General => {
+                let map = Curved::<D, NS>::from_params(p, self.key.prismatic_params());
+                self.run::<E, JAC, D, NS, NC, NV>(e, p, &map, q, k, u)
+            }
         }
     }
-}
 
-/// Every layer's points; q and k are accumulated when non-empty (k: upper triangle, mirrored by the caller).
-#[allow(clippy::too_many_arguments)]
-fn run<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
-    key: &KernelKey,
-    e: &[f64],
-    p: &[f64],
-    map: &impl PointMap<D, NS>,
-    q: &mut [f64],
-    k: &mut [f64],
-    u: &mut f64,
-) {
-    let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
-    let layout = key.params();
-    let element = E::from_head([par(0), par(1)]);
-    let ebar = SMatrix::<f64, D, NS>::from_fn(|i, a| e.get(D * a + i).copied().unwrap_or(f64::NAN));
-    let pairs: &[(usize, usize)] =
-        if D == 2 { &[(0, 0), (1, 1), (0, 1)] } else { &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)] };
-    let want_force = !q.is_empty();
-    let mut points = Vec::with_capacity(64);
-    let mut b = [[0.0; NC]; NV];
-    // A multi-layer element's Poisson points on its reference line, unless the element samples each layer's
-    // centre (Beam3D3Q, as BE24).
-    let shared = key.layers > 1 && E::SHARED_POISSON_CENTRE;
-    for layer in 0..key.layers {
-        let start = layout.layer_start(layer);
-        let (bottom, top) = (par(start), par(start + 1));
-        let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
-        let law = PointLaw::read(key.material, key.integration, NV, &constants);
-        let (axes, factor) = element.continuum_axes(bottom, top);
-        point_sets(&axes, D, factor, key.integration, shared, &mut points);
-        let mut volume = 0.0;
-        for pt in &points {
-            let mut g = SMatrix::<f64, NS, D>::zeros();
-            element.shape_gradients(&pt.at, g.as_mut_slice());
-            let det = map.map(&mut g);
-            let w = if pt.volume { volume } else { pt.w * det };
-            if !pt.volume && pt.part != LawPart::Volumetric {
-                volume += w; // the full rule's reference volume (F-bar's centre weight)
-            }
-            let f = ebar * g;
-            let c = f.transpose() * f;
-            let eps: [f64; NV] = std::array::from_fn(|m| {
-                let (i, j) = pairs[m];
-                if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
-            });
-            let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
-            *u += w * r.energy;
-            if !want_force {
-                continue;
-            }
-            let mut s = SMatrix::<f64, D, D>::zeros();
-            for (m, &(i, j)) in pairs.iter().enumerate() {
-                s[(i, j)] = w * r.stress[m];
-                s[(j, i)] = w * r.stress[m];
-            }
-            let pg = f * s * g.transpose(); // D × NS: w F S Gᵀ
-            for a in 0..NS {
-                for i in 0..D {
-                    q[D * a + i] += pg[(i, a)];
+    /// Every layer's points; q and k are accumulated when non-empty (k: upper triangle, mirrored by the caller).
+    #[allow(clippy::too_many_arguments)]
+    fn run<E: Element, const JAC: bool, const D: usize, const NS: usize, const NC: usize, const NV: usize>(
+        &self,
+        e: &[f64],
+        p: &[f64],
+        map: &impl PointMap<D, NS>,
+        q: &mut [f64],
+        k: &mut [f64],
+        u: &mut f64,
+    ) {
+        let par = |i: usize| p.get(i).copied().unwrap_or(f64::NAN);
+        let layout = self.key.params();
+        let element = E::from_head([par(0), par(1)]);
+        let ebar = SMatrix::<f64, D, NS>::from_fn(|i, a| e.get(D * a + i).copied().unwrap_or(f64::NAN));
+        let pairs: &[(usize, usize)] =
+            if D == 2 { &[(0, 0), (1, 1), (0, 1)] } else { &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)] };
+        let want_force = !q.is_empty();
+        let mut points = Vec::with_capacity(64);
+        let mut b = [[0.0; NC]; NV];
+        // A multi-layer element's Poisson points on its reference line, unless the element samples each layer's
+        // centre (Beam3D3Q, as BE24).
+        let shared = self.key.layers > 1 && E::SHARED_POISSON_CENTRE;
+        for layer in 0..self.key.layers {
+            let start = layout.layer_start(layer);
+            let (bottom, top) = (par(start), par(start + 1));
+            let constants: Vec<f64> = (0..layout.material_params).map(|i| par(start + 2 + i)).collect();
+            let law = PointLaw::read(self.key.material, self.key.integration, NV, &constants);
+            let (axes, factor) = element.continuum_axes(bottom, top);
+            point_sets(&axes, D, factor, self.key.integration, shared, &mut points);
+            let mut volume = 0.0;
+            for pt in &points {
+                let mut g = SMatrix::<f64, NS, D>::zeros();
+                element.shape_gradients(&pt.at, g.as_mut_slice());
+                let det = map.map(&mut g);
+                let w = if pt.volume { volume } else { pt.w * det };
+                if !pt.volume && pt.part != LawPart::Volumetric {
+                    volume += w; // the full rule's reference volume (F-bar's centre weight)
                 }
-            }
-            if !JAC {
-                continue;
-            }
-            for (m, &(i, j)) in pairs.iter().enumerate() {
+                let f = ebar * g;
+                let c = f.transpose() * f;
+                let eps: [f64; NV] = std::array::from_fn(|m| {
+                    let (i, j) = pairs[m];
+                    if i == j { 0.5 * (c[(i, i)] - 1.0) } else { c[(i, j)] }
+                });
+                let r = law.half(pt.poisson).response::<NV>(&eps, pt.part);
+                *u += w * r.energy;
+                if !want_force {
+                    continue;
+                }
+                let mut s = SMatrix::<f64, D, D>::zeros();
+                for (m, &(i, j)) in pairs.iter().enumerate() {
+                    s[(i, j)] = w * r.stress[m];
+                    s[(j, i)] = w * r.stress[m];
+                }
+                let pg = f * s * g.transpose(); // D × NS: w F S Gᵀ
                 for a in 0..NS {
-                    for c in 0..D {
-                        b[m][D * a + c] =
-                            if i == j { g[(a, i)] * f[(c, i)] } else { g[(a, i)] * f[(c, j)] + g[(a, j)] * f[(c, i)] };
+                    for i in 0..D {
+                        q[D * a + i] += pg[(i, a)];
                     }
                 }
-            }
-            let mut db = [[0.0; NC]; NV];
-            for m in 0..NV {
-                for n in 0..NV {
-                    let t = w * r.tangent[m][n];
-                    if t != 0.0 {
-                        for col in 0..NC {
-                            db[m][col] += t * b[n][col];
+                if !JAC {
+                    continue;
+                }
+                for (m, &(i, j)) in pairs.iter().enumerate() {
+                    for a in 0..NS {
+                        for c in 0..D {
+                            b[m][D * a + c] = if i == j {
+                                g[(a, i)] * f[(c, i)]
+                            } else {
+                                g[(a, i)] * f[(c, j)] + g[(a, j)] * f[(c, i)]
+                            };
                         }
                     }
                 }
-            }
-            let gs = g * s * g.transpose(); // NS × NS: G_a · (w S) G_b
-            for row in 0..NC {
-                let kr = &mut k[row * NC..(row + 1) * NC];
+                let mut db = [[0.0; NC]; NV];
                 for m in 0..NV {
-                    let bm = b[m][row];
-                    if bm != 0.0 {
-                        for col in row..NC {
-                            kr[col] += bm * db[m][col];
+                    for n in 0..NV {
+                        let t = w * r.tangent[m][n];
+                        if t != 0.0 {
+                            for col in 0..NC {
+                                db[m][col] += t * b[n][col];
+                            }
                         }
                     }
                 }
-                let (a, c) = (row / D, row % D);
-                for bb in a..NS {
-                    kr[D * bb + c] += gs[(a, bb)];
+                let gs = g * s * g.transpose(); // NS × NS: G_a · (w S) G_b
+                for row in 0..NC {
+                    let kr = &mut k[row * NC..(row + 1) * NC];
+                    for m in 0..NV {
+                        let bm = b[m][row];
+                        if bm != 0.0 {
+                            for col in row..NC {
+                                kr[col] += bm * db[m][col];
+                            }
+                        }
+                    }
+                    let (a, c) = (row / D, row % D);
+                    for bb in a..NS {
+                        kr[D * bb + c] += gs[(a, bb)];
+                    }
                 }
             }
         }
