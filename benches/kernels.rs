@@ -21,7 +21,7 @@ use std::sync::Arc;
 use laminate_ancf::runtime::kernel::batched::{available, force_jacobian_slots, force_slots};
 use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::runtime::kernel::generic::GenericColumn;
-use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
 use laminate_ancf::runtime::kernel::{ElementKernel, KernelKey, generic, generic_column};
 
 const ELEMENTS: usize = 1024;
@@ -30,10 +30,7 @@ const ELEMENTS: usize = 1024;
 fn inputs(entry: &GeneratedEntry) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = SampleRng::new(0x5eed_1234_abcd_ef01);
     (0..ELEMENTS)
-        .filter_map(|_| match entry.key.column {
-            None => sample(&entry.key, &mut rng, 0.01),
-            Some(_) => sample_column(&entry.key, &mut rng, 0.01),
-        })
+        .filter_map(|_| sample(&entry.key, &mut rng, 0.01))
         .collect()
 }
 

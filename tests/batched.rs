@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use laminate_ancf::runtime::kernel::batched::{available, force_scalar, force_slots};
 use laminate_ancf::runtime::kernel::generated::{CATALOGUE, GeneratedEntry};
-use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
 use laminate_ancf::runtime::kernel::{
     self, ElementKernel, Integration, KernelChoice, KernelOrigin, generic, generic_column,
 };
@@ -154,10 +154,7 @@ fn batched_solve_equals_the_scalar_solve() {
 fn cases(entry: &'static GeneratedEntry, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = SampleRng::new(seed);
     (0..count)
-        .filter_map(|_| match entry.key.column {
-            None => sample(&entry.key, &mut rng, 0.01),
-            Some(_) => sample_column(&entry.key, &mut rng, 0.01),
-        })
+        .filter_map(|_| sample(&entry.key, &mut rng, 0.01))
         .collect()
 }
 

@@ -5,15 +5,11 @@ use laminate_ancf::runtime::kernel::generated::{CATALOGUE, GeneratedEntry};
 use std::sync::Arc;
 
 use laminate_ancf::BodyKind;
-use laminate_ancf::runtime::kernel::samples::{SampleRng, sample, sample_column};
+use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
 use laminate_ancf::runtime::kernel::{ElementKernel, ElementKind, generic, generic_column};
 
 fn case(entry: &GeneratedEntry, rng: &mut SampleRng, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
-    let state = match entry.key.column {
-        None => sample(&entry.key, rng, amplitude),
-        Some(_) => sample_column(&entry.key, rng, amplitude),
-    };
-    state.expect("a sample state for every catalogued kernel")
+    sample(&entry.key, rng, amplitude).expect("a sample state for every catalogued kernel")
 }
 
 /// The generic kernel the generated `entry` must reproduce.

@@ -212,17 +212,14 @@ fn mirror<const N: usize>(upper: &[[f64; LANES]], lane: usize, k: &mut [f64]) {
 mod tests {
     use super::*;
     use crate::kernel::generated::CATALOGUE;
-    use crate::kernel::samples::{SampleRng, sample, sample_column};
+    use crate::kernel::samples::{SampleRng, sample};
     use crate::kernel::{KernelOrigin, generic, generic_column};
 
     /// `count` sampled elements of `entry` (coordinates, parameters).
     fn cases(entry: &'static GeneratedEntry, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
         let mut rng = SampleRng::new(seed);
         (0..count)
-            .filter_map(|_| match entry.key.column {
-                None => sample(&entry.key, &mut rng, 0.01),
-                Some(_) => sample_column(&entry.key, &mut rng, 0.01),
-            })
+            .filter_map(|_| sample(&entry.key, &mut rng, 0.01))
             .collect()
     }
 

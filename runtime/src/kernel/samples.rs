@@ -26,12 +26,16 @@ impl SampleRng {
 }
 
 /// A sample (coordinates, parameters) for `key`: the reference rotated by a random angle, then every coordinate
-/// perturbed by `amplitude` × U(−1, 1). `None` if no sample is defined for the combination.
+/// perturbed by `amplitude` × U(−1, 1). `None` if no sample is defined for the combination. A C0 column key
+/// (`key.column`) gives its column sample ([`sample_column`]).
 ///
 /// On [`Geometry::General`] the reference is that straight sample bent by [`curved_reference`], the parameters
 /// are the prismatic ones followed by it, and the perturbation is applied to it; at `amplitude` 0 the
 /// coordinates are the (stress-free) reference itself.
 pub fn sample(key: &KernelKey, rng: &mut SampleRng, amplitude: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    if key.column.is_some() {
+        return sample_column(key, rng, amplitude);
+    }
     match key.geometry {
         Geometry::Prismatic => prismatic_sample(key, rng, amplitude),
         Geometry::General => {
