@@ -29,9 +29,7 @@ const ELEMENTS: usize = 1024;
 /// 1024 distinct deformed elements (coordinates, parameters) for `entry`, the same for both kernels.
 fn inputs(entry: &GeneratedEntry) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = SampleRng::new(0x5eed_1234_abcd_ef01);
-    (0..ELEMENTS)
-        .filter_map(|_| sample(&entry.key, &mut rng, 0.01))
-        .collect()
+    (0..ELEMENTS).filter_map(|_| sample(&entry.key, &mut rng, 0.01)).collect()
 }
 
 fn sweep(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], jacobian: bool) {

@@ -218,9 +218,7 @@ mod tests {
     /// `count` sampled elements of `entry` (coordinates, parameters).
     fn cases(entry: &'static GeneratedEntry, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
         let mut rng = SampleRng::new(seed);
-        (0..count)
-            .filter_map(|_| sample(&entry.key, &mut rng, 0.01))
-            .collect()
+        (0..count).filter_map(|_| sample(&entry.key, &mut rng, 0.01)).collect()
     }
 
     /// Force and Jacobian of every case through [`force_jacobian_slots`] (slots of stride n, n²).
