@@ -113,40 +113,42 @@ fn cantilever(elements: usize) -> (Vec<f64>, bool) {
     (reduced.raw_coordinates(&solution.q), batched)
 }
 
+/// `solve` with batching on (twice: bit-identical) and off: it reports whether it had a batched kernel
+/// (`expected` says why it must, on a CPU that runs batches), and the two solves agree to 1e-12 relative.
+fn batched_equals_scalar(label: &str, expected: &str, solve: impl Fn() -> (Vec<f64>, bool)) {
+    force_scalar(false);
+    let (batched, has_batched) = solve();
+    if available() {
+        assert!(has_batched, "{label}: {expected}");
+    }
+    let (again, _) = solve();
+    assert!(again == batched, "{label}: two batched solves differ");
+    force_scalar(true);
+    let (scalar, _) = solve();
+    force_scalar(false);
+    let scale = scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = batched.iter().zip(&scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
+    assert!(worst <= 1e-12, "{label}: batched vs scalar solve differ by {worst:e}");
+}
+
 /// One test for both models: `force_scalar` switches a process-wide state, which tests running in parallel
 /// would share.
 #[test]
 fn batched_solve_equals_the_scalar_solve() {
     let _turn = switch();
     for elements in [13, 64] {
-        force_scalar(false);
-        let (batched, has_batched) = cantilever(elements);
-        if available() {
-            assert!(has_batched, "the default catalogue batches the single-layer Beam2D12 Poisson split");
-        }
-        let (again, _) = cantilever(elements);
-        assert!(again == batched, "cantilever, {elements} elements: two batched solves differ");
-        force_scalar(true);
-        let (scalar, _) = cantilever(elements);
-        force_scalar(false);
-        let scale = scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let worst = batched.iter().zip(&scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
-        assert!(worst <= 1e-12, "cantilever, {elements} elements: batched vs scalar solve differ by {worst:e}");
+        batched_equals_scalar(
+            &format!("cantilever, {elements} elements"),
+            "the default catalogue batches the single-layer Beam2D12 Poisson split",
+            || cantilever(elements),
+        );
     }
     for layers in [1, 4] {
-        force_scalar(false);
-        let (batched, has_batched) = sag(layers);
-        if available() {
-            assert!(has_batched, "{layers} layers: the default catalogue batches the plate's poisson_split kernels");
-        }
-        let (again, _) = sag(layers);
-        assert!(again == batched, "{layers} layers: two batched solves differ");
-        force_scalar(true);
-        let (scalar, _) = sag(layers);
-        force_scalar(false);
-        let scale = scalar.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let worst = batched.iter().zip(&scalar).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
-        assert!(worst <= 1e-12, "{layers} layers: batched vs scalar solve differ by {worst:e}");
+        batched_equals_scalar(
+            &format!("{layers} layers"),
+            "the default catalogue batches the plate's poisson_split kernels",
+            || sag(layers),
+        );
     }
 }
 

@@ -305,7 +305,6 @@ impl Element for Beam3d24 {
         out
     }
 
-    /// [`moment_force`] on the cross-section at ξ = `point[0]`.
     /// Distinct layers (isotropic 3D Lamé pairs, or orthotropic plies turned about y so all 21 stiffness
     /// entries are non-zero; for `PoissonSplit` their D0/Dv split), a reference along a random direction with a
     /// random cross-section orientation.
@@ -341,6 +340,7 @@ impl Element for Beam3d24 {
         Some((e, p))
     }
 
+    /// [`moment_force`] on the cross-section at ξ = `point[0]`.
     fn moment_force(&self, reference: &[f64], point: [f64; 3], moment: [f64; 3]) -> Option<Vec<f64>> {
         Some(moment_force(&coords24(reference), point[0], self.length, moment).to_vec())
     }

@@ -21,16 +21,38 @@ use ancf_kernels::{BatchedFn, BatchedForceFn, GeneratedEntry};
 
 use super::ElementKernel;
 
-/// The batched form of `kernel`, if it has one and this process may run it.
-fn batched_entry(kernel: &Arc<dyn ElementKernel>, on: bool) -> Option<(&'static GeneratedEntry, BatchedFn)> {
+/// The batched form `form` of `kernel`'s generated entry, if it has one and this process may run it.
+fn batched_form<F>(
+    kernel: &Arc<dyn ElementKernel>,
+    on: bool,
+    form: impl Fn(&GeneratedEntry) -> Option<F>,
+) -> Option<(&'static GeneratedEntry, F)> {
     if !on {
         return None;
     }
     let entry = kernel.generated_entry()?;
-    Some((entry, entry.force_jacobian_x4?))
+    Some((entry, form(entry)?))
+}
+
+/// The end of the run of slots from `s` (at most [`LANES`]) whose kernel is `entry`'s.
+fn run_end<'a>(
+    s: usize,
+    slots: usize,
+    element: &impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+    entry: &'static GeneratedEntry,
+) -> usize {
+    let mut end = s + 1;
+    while end < slots
+        && end - s < LANES
+        && element(end).0.generated_entry().is_some_and(|other| std::ptr::eq(other, entry))
+    {
+        end += 1;
+    }
+    end
 }
 
 /// Lane buffers of one batch, sized for one kernel.
+#[derive(Default)]
 struct Lanes {
     e: Vec<[f64; LANES]>,
     p: Vec<[f64; LANES]>,
@@ -39,11 +61,36 @@ struct Lanes {
 }
 
 impl Lanes {
-    fn resize(&mut self, n: usize, np: usize) {
+    /// Size the coordinate, parameter and force lanes for `entry` and transpose slots `s..end` into them
+    /// (`e[i][lane]`); a last batch of fewer elements is padded with the run's last element.
+    fn gather<'a>(
+        &mut self,
+        entry: &GeneratedEntry,
+        (s, end): (usize, usize),
+        element: &impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+        e: &[f64],
+        n_max: usize,
+    ) {
+        let n = entry.n_coords;
         self.e.resize(n, [0.0; LANES]);
-        self.p.resize(np, [0.0; LANES]);
+        self.p.resize(entry.n_params, [0.0; LANES]);
         self.q.resize(n, [0.0; LANES]);
-        self.upper.resize(n * (n + 1) / 2, [0.0; LANES]);
+        for lane in 0..LANES {
+            let slot = (s + lane).min(end - 1); // padding: the run's last element again
+            for (x, &v) in self.e.iter_mut().zip(&e[slot * n_max..slot * n_max + n]) {
+                x[lane] = v;
+            }
+            for (x, &v) in self.p.iter_mut().zip(element(slot).1) {
+                x[lane] = v;
+            }
+        }
+    }
+
+    /// Lane `lane` of the force lanes into `f`.
+    fn scatter_force(&self, lane: usize, f: &mut [f64]) {
+        for (x, v) in f.iter_mut().zip(&self.q) {
+            *x = v[lane];
+        }
     }
 }
 
@@ -60,11 +107,11 @@ pub fn force_jacobian_slots<'a>(
     k_len: usize,
 ) {
     let on = available();
-    let mut lanes = Lanes { e: Vec::new(), p: Vec::new(), q: Vec::new(), upper: Vec::new() };
+    let mut lanes = Lanes::default();
     let mut s = 0;
     while s < slots {
         let (kernel, params) = element(s);
-        let Some((entry, x4)) = batched_entry(kernel, on) else {
+        let Some((entry, x4)) = batched_form::<BatchedFn>(kernel, on, |entry| entry.force_jacobian_x4) else {
             let n = kernel.n_coords();
             kernel.force_jacobian(
                 &e[s * n_max..s * n_max + n],
@@ -75,33 +122,15 @@ pub fn force_jacobian_slots<'a>(
             s += 1;
             continue;
         };
-        // The run of slots (at most LANES) sharing this batched kernel.
-        let mut end = s + 1;
-        while end < slots
-            && end - s < LANES
-            && batched_entry(element(end).0, on).is_some_and(|(other, _)| std::ptr::eq(other, entry))
-        {
-            end += 1;
-        }
-        let (n, np) = (entry.n_coords, entry.n_params);
-        lanes.resize(n, np);
-        for lane in 0..LANES {
-            let slot = (s + lane).min(end - 1); // padding: the run's last element again
-            let params = element(slot).1;
-            for (x, &v) in lanes.e.iter_mut().zip(&e[slot * n_max..slot * n_max + n]) {
-                x[lane] = v;
-            }
-            for (x, &v) in lanes.p.iter_mut().zip(params) {
-                x[lane] = v;
-            }
-        }
-        // SAFETY: `batched_entry` returns the batched form only when `available()` holds (AVX2 + FMA present);
+        let end = run_end(s, slots, &element, entry);
+        let n = entry.n_coords;
+        lanes.gather(entry, (s, end), &element, e, n_max);
+        lanes.upper.resize(n * (n + 1) / 2, [0.0; LANES]);
+        // SAFETY: `batched_form` returns a batched form only when `available()` holds (AVX2 + FMA present);
         // the buffers have the kernel's sizes (n, n_params, n(n+1)/2).
         unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q, &mut lanes.upper) };
         for (lane, slot) in (s..end).enumerate() {
-            for (x, v) in f[slot * n_max..slot * n_max + n].iter_mut().zip(&lanes.q) {
-                *x = v[lane];
-            }
+            lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
             let k = &mut k[slot * k_len..slot * k_len + n * n];
             match n {
                 12 => mirror::<12>(&lanes.upper, lane, k),
@@ -112,15 +141,6 @@ pub fn force_jacobian_slots<'a>(
         }
         s = end;
     }
-}
-
-/// The batched force-only form of `kernel`, if it has one and this process may run it.
-fn batched_force_entry(kernel: &Arc<dyn ElementKernel>, on: bool) -> Option<(&'static GeneratedEntry, BatchedForceFn)> {
-    if !on {
-        return None;
-    }
-    let entry = kernel.generated_entry()?;
-    Some((entry, entry.force_x4?))
 }
 
 /// Force alone of the elements in `slots` (the evaluations that want no tangent: modified Newton's reused-tangent
@@ -135,45 +155,24 @@ pub fn force_slots<'a>(
     n_max: usize,
 ) {
     let on = available();
-    let (mut lane_e, mut lane_p, mut lane_q): (Vec<[f64; LANES]>, Vec<[f64; LANES]>, Vec<[f64; LANES]>) =
-        (Vec::new(), Vec::new(), Vec::new());
+    let mut lanes = Lanes::default();
     let mut s = 0;
     while s < slots {
         let (kernel, params) = element(s);
-        let Some((entry, x4)) = batched_force_entry(kernel, on) else {
+        let Some((entry, x4)) = batched_form::<BatchedForceFn>(kernel, on, |entry| entry.force_x4) else {
             let n = kernel.n_coords();
             kernel.force(&e[s * n_max..s * n_max + n], params, &mut f[s * n_max..s * n_max + n]);
             s += 1;
             continue;
         };
-        // The run of slots (at most LANES) sharing this batched kernel.
-        let mut end = s + 1;
-        while end < slots
-            && end - s < LANES
-            && batched_force_entry(element(end).0, on).is_some_and(|(other, _)| std::ptr::eq(other, entry))
-        {
-            end += 1;
-        }
-        let (n, np) = (entry.n_coords, entry.n_params);
-        lane_e.resize(n, [0.0; LANES]);
-        lane_p.resize(np, [0.0; LANES]);
-        lane_q.resize(n, [0.0; LANES]);
-        for lane in 0..LANES {
-            let slot = (s + lane).min(end - 1); // padding: the run's last element again
-            for (x, &v) in lane_e.iter_mut().zip(&e[slot * n_max..slot * n_max + n]) {
-                x[lane] = v;
-            }
-            for (x, &v) in lane_p.iter_mut().zip(element(slot).1) {
-                x[lane] = v;
-            }
-        }
-        // SAFETY: `batched_force_entry` returns the batched form only when `available()` holds (AVX2 + FMA
-        // present); the buffers have the kernel's sizes (n, n_params).
-        unsafe { x4(&lane_e, &lane_p, &mut lane_q) };
+        let end = run_end(s, slots, &element, entry);
+        lanes.gather(entry, (s, end), &element, e, n_max);
+        // SAFETY: `batched_form` returns a batched form only when `available()` holds (AVX2 + FMA present);
+        // the buffers have the kernel's sizes (n, n_params).
+        unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q) };
+        let n = entry.n_coords;
         for (lane, slot) in (s..end).enumerate() {
-            for (x, v) in f[slot * n_max..slot * n_max + n].iter_mut().zip(&lane_q) {
-                *x = v[lane];
-            }
+            lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
         }
         s = end;
     }
