@@ -3,7 +3,8 @@
 //! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s. For
 //! kernels with a batched form (`batched = true` in the catalogue) both rows add the batched path (four elements
 //! per call through `kernel::batched`: `force_slots` for the force, `force_jacobian_slots` for force + Jacobian,
-//! transposition and mirroring included), its speedup
+//! transposition and mirroring included, in the assembly's batches of `batch_elements` slots whose buffers are
+//! reused, so the batched path writes its Jacobians to L2 as in a solve, not to a 19 MB array), its speedup
 //! over the generic kernel and the fraction of the core's double-precision peak, derived from the clock this
 //! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
 //!
@@ -18,7 +19,7 @@ use criterion::{Criterion, Throughput};
 use laminate_ancf::runtime::kernel::generated::CATALOGUE;
 use std::sync::Arc;
 
-use laminate_ancf::runtime::kernel::batched::{available, force_jacobian_slots, force_slots};
+use laminate_ancf::runtime::kernel::batched::{available, batch_elements, force_jacobian_slots, force_slots};
 use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::runtime::kernel::generic::GenericColumn;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
@@ -78,7 +79,8 @@ fn time_per_element(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], 
     best / cases.len() as f64 * 1e9
 }
 
-/// All cases through the batched path (slots of stride n, n²), force + Jacobian.
+/// All cases through the batched path, force + Jacobian, as the assembly runs it: in batches of
+/// [`batch_elements`] slots (stride n, n²) whose force and Jacobian buffers `f`, `k` are reused batch after batch.
 fn sweep_batched(
     kernel: &Arc<dyn ElementKernel>,
     e: &[f64],
@@ -87,14 +89,28 @@ fn sweep_batched(
     k: &mut [f64],
 ) {
     let n = kernel.n_coords();
-    force_jacobian_slots(cases.len(), |s| (kernel, &cases[s].1[..]), e, f, k, n, n * n);
-    black_box((f, k));
+    let batch = batch_elements(n, true);
+    for (b, part) in cases.chunks(batch).enumerate() {
+        let e = &e[b * batch * n..];
+        force_jacobian_slots(part.len(), |s| (kernel, &part[s].1[..]), e, f, k, n, n * n);
+        black_box((&mut *f, &mut *k));
+    }
 }
 
-/// All cases through the batched force-only path (slots of stride n).
+/// All cases through the batched force-only path, in batches as [`sweep_batched`] (slots of stride n).
 fn sweep_batched_force(kernel: &Arc<dyn ElementKernel>, e: &[f64], cases: &[(Vec<f64>, Vec<f64>)], f: &mut [f64]) {
-    force_slots(cases.len(), |s| (kernel, &cases[s].1[..]), e, f, kernel.n_coords());
-    black_box(f);
+    let n = kernel.n_coords();
+    let batch = batch_elements(n, false);
+    for (b, part) in cases.chunks(batch).enumerate() {
+        force_slots(part.len(), |s| (kernel, &part[s].1[..]), &e[b * batch * n..], f, n);
+        black_box(&mut *f);
+    }
+}
+
+/// One batch's force and (with `tangent`) Jacobian buffers for elements of n coordinates.
+fn batch_buffers(n: usize, tangent: bool) -> (Vec<f64>, Vec<f64>) {
+    let batch = batch_elements(n, tangent);
+    (vec![0.0; batch * n], vec![0.0; if tangent { batch * n * n } else { 0 }])
 }
 
 /// Best-of-repeats thread CPU time per element of the batched path (`jacobian`: force + Jacobian, else the
@@ -109,7 +125,7 @@ fn time_batched_mode(entry: &'static GeneratedEntry, cases: &[(Vec<f64>, Vec<f64
         return Some(time_batched(&kernel, cases));
     }
     let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-    let mut f = vec![0.0; e.len()];
+    let (mut f, _) = batch_buffers(entry.n_coords, false);
     let mut best = f64::INFINITY;
     for _ in 0..repeats() {
         let start = thread_seconds();
@@ -123,7 +139,7 @@ fn time_batched_mode(entry: &'static GeneratedEntry, cases: &[(Vec<f64>, Vec<f64
 fn time_batched(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> f64 {
     let n = kernel.n_coords();
     let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-    let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
+    let (mut f, mut k) = batch_buffers(n, true);
     let mut best = f64::INFINITY;
     for _ in 0..repeats() {
         let start = thread_seconds();
@@ -196,13 +212,13 @@ fn main() {
                 let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
                 let n = entry.n_coords;
                 let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-                let (mut f, mut k) = (vec![0.0; cases.len() * n], vec![0.0; cases.len() * n * n]);
+                let (mut f, mut k) = batch_buffers(n, true);
                 group.bench_function("batched", |b| b.iter(|| sweep_batched(&kernel, &e, &cases, &mut f, &mut k)));
             }
             if !jacobian && entry.force_x4.is_some() && available() {
                 let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
                 let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-                let mut f = vec![0.0; e.len()];
+                let (mut f, _) = batch_buffers(entry.n_coords, false);
                 group.bench_function("batched", |b| b.iter(|| sweep_batched_force(&kernel, &e, &cases, &mut f)));
             }
             group.finish();

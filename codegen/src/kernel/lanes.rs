@@ -44,6 +44,7 @@ pub fn lower_function(tokens: &TokenStream) -> TokenStream {
     let mut out: Vec<TokenTree> = Vec::new();
     let mut renamed = false;
     let mut after_fn = false;
+    let mut read_only = Vec::new();
     for tt in tokens.clone() {
         match tt {
             TokenTree::Ident(ref i) if after_fn && !renamed => {
@@ -59,16 +60,26 @@ pub fn lower_function(tokens: &TokenStream) -> TokenStream {
             }
             TokenTree::Ident(ref i) if i == "pub" => {} // parts are private to their module
             TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && renamed => {
+                read_only = read_only_arguments(&g.stream());
                 out.push(Group::new(Delimiter::Parenthesis, retype(g.stream())).into());
             }
             TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && renamed => {
-                out.push(Group::new(Delimiter::Brace, lower_body(g.stream())).into());
+                out.push(Group::new(Delimiter::Brace, lower_body(g.stream(), &read_only)).into());
             }
             other => out.push(other),
         }
     }
     assert!(renamed, "lanes: not a function item");
     out.into_iter().collect()
+}
+
+/// The `let` statements of a lowered function (its body's top level), for the catalogue's size report.
+pub fn lets(function: &TokenStream) -> usize {
+    let body = function.clone().into_iter().filter_map(|tt| match tt {
+        TokenTree::Group(g) if g.delimiter() == Delimiter::Brace => Some(g.stream()),
+        _ => None,
+    });
+    body.flat_map(|b| b.into_iter()).filter(|tt| matches!(tt, TokenTree::Ident(i) if i == "let")).count()
 }
 
 /// `tokens` with every `f64` identifier (a type: literals are not identifiers) replaced by `X4`.
@@ -87,6 +98,21 @@ fn retype(tokens: TokenStream) -> TokenStream {
         .collect()
 }
 
+/// The names of a signature's shared-reference arguments (`name: &[f64; n]`, not `&mut`): arrays the function
+/// only reads.
+fn read_only_arguments(signature: &TokenStream) -> Vec<String> {
+    let tokens: Vec<TokenTree> = signature.clone().into_iter().collect();
+    tokens
+        .windows(4)
+        .filter_map(|w| match w {
+            [TokenTree::Ident(name), colon, amp, TokenTree::Group(_)] if is_punct(colon, ':') && is_punct(amp, '&') => {
+                Some(name.to_string())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
 /// Whether `tokens` hold no identifier at any depth (a constant expression).
 fn is_constant(tokens: &[TokenTree]) -> bool {
     tokens.iter().all(|tt| match tt {
@@ -97,35 +123,170 @@ fn is_constant(tokens: &[TokenTree]) -> bool {
 }
 
 /// A function body's statements (`let`s and stores, each ending in `;`) retyped, constant right-hand sides
-/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]).
-fn lower_body(body: TokenStream) -> TokenStream {
+/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and two rewrites against
+/// the lane code's memory traffic, both exact up to the rounding of the fused products:
+///
+/// - a `let` that only copies an element of a read-only argument (`let m_3: X4 = m[3];`, `read_only` names the
+///   arrays) is dropped and each use reads the element where it is needed (`m[3]`): bound once at the top, the
+///   long-lived copies were spilled to the stack and reloaded (a store and a load each), where reading the
+///   argument again costs one load, often folded into the arithmetic;
+/// - a sum accumulated into an output once (`let t9: X4 = a * b + c * d; k[5] += t9;`, `t9` used nowhere else)
+///   becomes one chain of fused multiply–adds on the output (`k[5] = X4::mul_add(c, d, X4::mul_add(a, b, k[5]))`):
+///   the output enters as the first term, so the add that took the sum is fused away.
+fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
     let tokens: Vec<TokenTree> = retype(body).into_iter().collect();
-    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
-    for stmt in tokens.split_inclusive(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == ';')) {
-        let eq = stmt
-            .iter()
-            .position(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == Spacing::Alone));
-        let Some(eq) = eq else {
-            out.extend_from_slice(stmt);
-            continue;
-        };
-        let (head, rest) = stmt.split_at(eq + 1);
-        let (rhs, semi) = match rest.split_last() {
-            Some((last @ TokenTree::Punct(p), rhs)) if p.as_char() == ';' => (rhs, Some(last)),
-            _ => (rest, None),
-        };
-        out.extend_from_slice(head);
-        if !rhs.is_empty() && is_constant(rhs) {
-            let value: TokenStream = rhs.iter().cloned().collect();
-            out.extend(quote! { X4::splat(#value) });
-        } else if let Some(fused) = fuse(rhs) {
-            out.extend(fused);
-        } else {
-            out.extend_from_slice(rhs);
+    let statements: Vec<&[TokenTree]> =
+        tokens.split_inclusive(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == ';')).collect();
+    let mut reads = std::collections::HashMap::new();
+    for stmt in &statements {
+        if let Some((name, element)) = element_copy(stmt, read_only) {
+            reads.insert(name, element);
         }
-        out.extend(semi.cloned());
+    }
+    let statements: Vec<Vec<TokenTree>> = statements
+        .iter()
+        .filter(|stmt| element_copy(stmt, read_only).is_none())
+        .map(|stmt| substitute(stmt, &reads))
+        .collect();
+    let mut uses = std::collections::HashMap::new();
+    for stmt in &statements {
+        count_identifiers(stmt, &mut uses);
+    }
+    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < statements.len() {
+        if let Some(next) = statements.get(i + 1)
+            && let Some(merged) = accumulate_once(&statements[i], next, &uses)
+        {
+            lower_statement(&merged, &mut out);
+            i += 2;
+            continue;
+        }
+        lower_statement(&statements[i], &mut out);
+        i += 1;
     }
     out.into_iter().collect()
+}
+
+/// One statement retyped as [`lower_body`] says: a constant right-hand side broadcast, products fused.
+fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
+    let eq = stmt
+        .iter()
+        .position(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == Spacing::Alone));
+    let Some(eq) = eq else {
+        out.extend_from_slice(stmt);
+        return;
+    };
+    let (head, rest) = stmt.split_at(eq + 1);
+    let (rhs, semi) = match rest.split_last() {
+        Some((last @ TokenTree::Punct(p), rhs)) if p.as_char() == ';' => (rhs, Some(last)),
+        _ => (rest, None),
+    };
+    out.extend_from_slice(head);
+    if !rhs.is_empty() && is_constant(rhs) {
+        let value: TokenStream = rhs.iter().cloned().collect();
+        out.extend(quote! { X4::splat(#value) });
+    } else if let Some(fused) = fuse(rhs) {
+        out.extend(fused);
+    } else {
+        out.extend_from_slice(rhs);
+    }
+    out.extend(semi.cloned());
+}
+
+/// `let NAME: X4 = ARR[I];` with `ARR` in `read_only`: NAME and the element `ARR[I]`, as one invisible group (an
+/// operand wherever NAME was one).
+fn element_copy(stmt: &[TokenTree], read_only: &[String]) -> Option<(String, TokenTree)> {
+    match stmt {
+        [
+            TokenTree::Ident(l),
+            TokenTree::Ident(name),
+            colon,
+            TokenTree::Ident(ty),
+            eq,
+            TokenTree::Ident(arr),
+            TokenTree::Group(index),
+            semi,
+        ] if l == "let"
+            && ty == "X4"
+            && is_punct(colon, ':')
+            && is_punct(eq, '=')
+            && is_punct(semi, ';')
+            && index.delimiter() == Delimiter::Bracket
+            && read_only.iter().any(|r| arr == r) =>
+        {
+            let element: TokenStream =
+                [TokenTree::Ident(arr.clone()), TokenTree::Group(index.clone())].into_iter().collect();
+            Some((name.to_string(), Group::new(Delimiter::None, element).into()))
+        }
+        _ => None,
+    }
+}
+
+/// `tokens` with every identifier that `reads` names replaced by its element, at any depth.
+fn substitute(tokens: &[TokenTree], reads: &std::collections::HashMap<String, TokenTree>) -> Vec<TokenTree> {
+    tokens
+        .iter()
+        .map(|tt| match tt {
+            TokenTree::Ident(i) => reads.get(&i.to_string()).cloned().unwrap_or_else(|| tt.clone()),
+            TokenTree::Group(g) => {
+                let inner: TokenStream =
+                    substitute(&g.stream().into_iter().collect::<Vec<_>>(), reads).into_iter().collect();
+                let mut group = Group::new(g.delimiter(), inner);
+                group.set_span(g.span());
+                group.into()
+            }
+            other => other.clone(),
+        })
+        .collect()
+}
+
+/// Adds each identifier's occurrences in `tokens` (at any depth) to `uses`.
+fn count_identifiers(tokens: &[TokenTree], uses: &mut std::collections::HashMap<String, usize>) {
+    for tt in tokens {
+        match tt {
+            TokenTree::Ident(i) => *uses.entry(i.to_string()).or_default() += 1,
+            TokenTree::Group(g) => count_identifiers(&g.stream().into_iter().collect::<Vec<_>>(), uses),
+            _ => {}
+        }
+    }
+}
+
+/// `let t: X4 = RHS;` followed by `OUT[I] += t;`, `t` used nowhere else: the one statement `OUT[I] = OUT[I] + RHS;`
+/// (`OUT[I] - …` when RHS leads with a minus), whose terms [`fuse`] then folds onto the output.
+fn accumulate_once(
+    stmt: &[TokenTree],
+    next: &[TokenTree],
+    uses: &std::collections::HashMap<String, usize>,
+) -> Option<Vec<TokenTree>> {
+    let [TokenTree::Ident(l), TokenTree::Ident(name), colon, TokenTree::Ident(ty), eq, rhs @ .., semi] = stmt else {
+        return None;
+    };
+    let ok = l == "let" && ty == "X4" && is_punct(colon, ':') && is_punct(eq, '=') && is_punct(semi, ';');
+    let [TokenTree::Ident(out), TokenTree::Group(index), plus, assign, TokenTree::Ident(value), semi2] = next else {
+        return None;
+    };
+    let ok = ok
+        && !rhs.is_empty()
+        && index.delimiter() == Delimiter::Bracket
+        && is_punct(plus, '+')
+        && is_punct(assign, '=')
+        && value == name
+        && is_punct(semi2, ';')
+        && uses.get(&name.to_string()) == Some(&2);
+    if !ok {
+        return None;
+    }
+    let target = [TokenTree::Ident(out.clone()), TokenTree::Group(index.clone())];
+    let mut merged: Vec<TokenTree> = target.to_vec();
+    merged.push(Punct::new('=', Spacing::Alone).into());
+    merged.extend_from_slice(&target);
+    if !is_punct(&rhs[0], '-') {
+        merged.push(Punct::new('+', Spacing::Alone).into());
+    }
+    merged.extend_from_slice(rhs);
+    merged.push(semi2.clone());
+    Some(merged)
 }
 
 /// One term of a right-hand side `t₀ ± t₁ ± …`: its sign and its tokens (without the sign).
@@ -167,7 +328,7 @@ fn terms(rhs: &[TokenTree]) -> Vec<Term<'_>> {
 fn product(tokens: &[TokenTree]) -> Option<(&[TokenTree], &TokenTree)> {
     let operand = |tt: &TokenTree| match tt {
         TokenTree::Ident(_) | TokenTree::Literal(_) => true,
-        TokenTree::Group(g) => g.delimiter() == Delimiter::Parenthesis,
+        TokenTree::Group(g) => matches!(g.delimiter(), Delimiter::Parenthesis | Delimiter::None),
         TokenTree::Punct(_) => false,
     };
     let ok = tokens.len() >= 3
@@ -402,17 +563,21 @@ mod tests {
         assert!(src.contains("/// A part.\n#[inline(never)]\n#[cfg(target_arch = \"x86_64\")]\n"), "{src}");
         assert!(src.contains("#[target_feature(enable = \"avx2,fma\")]\nfn station_rows_0_x4("), "{src}");
         assert!(src.contains("(m: &[X4; 3], ps: &[X4; 2], q: &mut [X4; 2], upper: &mut [X4; 3])"), "{src}");
-        assert!(src.contains("    let m_0: X4 = m[0];\n"), "{src}");
-        assert!(src.contains(" = X4::neg_mul_add(2f64, m_1, m_0);\n"), "{src}");
+        assert!(!src.contains("let m_"), "{src}");
+        assert!(src.contains(" = X4::neg_mul_add(2f64, m[1], m[0]);\n"), "{src}");
         assert!(src.contains(".sqrt();\n"), "{src}");
-        assert!(src.contains("    upper[2] += t"), "{src}");
+        assert!(src.contains("    upper[2] = upper[2] + t"), "{src}");
         assert!(!src.contains("f64;") && !src.contains(": f64"), "{src}");
     }
 
     /// The lowered right-hand side of `text` (a scalar statement `let t1: f64 = text;`).
     fn fused(text: &str) -> String {
         let stmt: TokenStream = format!("let t1: f64 = {text};").parse().unwrap();
-        crate::render::source(&lower_body(stmt)).trim().trim_start_matches("let t1: X4 = ").trim_end_matches(';').into()
+        crate::render::source(&lower_body(stmt, &[]))
+            .trim()
+            .trim_start_matches("let t1: X4 = ")
+            .trim_end_matches(';')
+            .into()
     }
 
     /// Each product added to a sum is fused into the sum so far, in the terms' order, with its sign; a leading
@@ -455,9 +620,26 @@ mod tests {
             let s = g.sub(ab, cp);
             vec![Store { output: 1, index: 0, value: s, mode: StoreMode::Accumulate }]
         });
-        assert!(src.contains(" = X4::mul_sub(m_0, m_1, t") || src.contains("X4::neg_mul_add(m_2, ps_0, "), "{src}");
-        assert!(!src.contains(" - "), "{src}");
+        assert!(src.contains("    upper[0] = X4::mul_add(m[0], m[1], upper[0]) - t"), "{src}");
         assert!(syn::parse_file(&src).is_ok(), "{src}");
+    }
+
+    /// A sum accumulated into an output once folds onto the output as one chain of fused multiply–adds; a sum
+    /// that is also used elsewhere is kept and added as before. Elements of read-only arguments are read where
+    /// they are used; the outputs (mutable) are not substituted.
+    #[test]
+    fn single_use_sums_fold_onto_their_output() {
+        let body: TokenStream =
+            "let t1: f64 = a * b + c * d; k[5] += t1; let t2: f64 = m[1]; let t3: f64 = t2 * c + e; \
+                                 q[0] += t3; q[1] += t3; let t4: f64 = -a * b + c; k[6] += t4;"
+                .parse()
+                .unwrap();
+        let src = crate::render::source(&lower_body(body, &["m".into()]));
+        assert!(src.contains("k[5] = X4::mul_add(c, d, X4::mul_add(a, b, k[5]));"), "{src}");
+        assert!(src.contains("let t3: X4 = X4::mul_add(m[1], c, e);"), "{src}");
+        assert!(src.contains("q[0] += t3;") && src.contains("q[1] += t3;"), "{src}");
+        assert!(src.contains("k[6] = X4::neg_mul_add(a, b, k[6]) + c;"), "{src}");
+        assert!(!src.contains("t1") && !src.contains("t2") && !src.contains("t4"), "{src}");
     }
 
     /// A constant right-hand side is broadcast (a lane store cannot take a scalar).
@@ -472,7 +654,7 @@ mod tests {
             ]
         });
         assert!(src.contains("    q[1] = X4::splat(-2.5f64);\n"), "{src}");
-        assert!(src.contains("    q[0] = m_2;\n"), "{src}");
+        assert!(src.contains("    q[0] = m[2];\n"), "{src}");
     }
 
     /// The lowering is a function of the tokens: the same part lowers to the same text.

@@ -143,9 +143,6 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let ops_force = cost(&parts.force, &family_stations);
     let ops_jacobian = cost(&parts.jacobian, &family_stations);
     let scalar_lets: usize = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
-    let lane_lets: usize =
-        if batched { parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum() } else { 0 };
-    let lets = scalar_lets + lane_lets;
     let force_calls = calls(&parts.force, np, false);
     let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
         force_calls
@@ -228,6 +225,7 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     } else {
         (TokenStream::new(), Vec::new())
     };
+    let lets = scalar_lets + lane_functions.iter().map(lanes::lets).sum::<usize>();
     let tokens = quote! {
         #[doc = #doc]
         #[allow(clippy::all, unused_parens, non_snake_case)]
@@ -322,15 +320,26 @@ mod tests {
                 let lane = lanes::lane_name(&part.name);
                 assert!(names.contains(&lane), "{spec}: {lane} missing");
                 assert!(batched.source.contains(&format!("    {lane}(")), "{spec}: {lane} is never called");
-                // The lane form is the scalar part with f64 types as X4 (the `let` lines match one for one).
-                let lets = |src: &str| src.lines().filter(|l| l.starts_with("    let t")).count();
+                // The lane form is the scalar part with f64 types as X4, less the `let`s that only copied an
+                // input element (read where used) and the sums folded onto an output they were added to once.
+                let lets = |src: &str| -> Vec<String> {
+                    src.lines()
+                        .filter_map(|l| l.strip_prefix("    let "))
+                        .map(|l| l.split(':').next().unwrap_or_default().to_string())
+                        .collect()
+                };
                 let scalar_part = &part.function.source;
                 let start = batched.source.find(&format!("fn {lane}(")).unwrap();
                 let end = start + batched.source[start..].find("\n}\n").unwrap();
-                assert_eq!(lets(&batched.source[start..end]), lets(scalar_part), "{spec}: {lane}");
+                let lane_part = &batched.source[start..end];
+                let (scalar_lets, lane_lets) = (lets(scalar_part), lets(lane_part));
+                for name in &scalar_lets {
+                    let copied = scalar_part.contains(&format!("    let {name}: f64 = ")) && !name.starts_with('t');
+                    let folded = scalar_part.contains(&format!("] += {name};"));
+                    assert!(lane_lets.contains(name) || copied || folded, "{spec}: {lane} lost {name}");
+                }
+                assert!(lane_lets.iter().all(|name| scalar_lets.contains(name)), "{spec}: {lane}");
             }
-            let lane_lets: usize = p.force.iter().chain(&p.jacobian).map(|part| part.function.lets).sum();
-            assert_eq!(batched.lets, scalar.lets + lane_lets, "{spec}");
             // The same header but for the `let` count.
             assert_eq!(
                 batched.source.lines().take(4).collect::<Vec<_>>(),

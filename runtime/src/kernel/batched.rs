@@ -21,6 +21,19 @@ use ancf_kernels::{BatchedFn, BatchedForceFn, GeneratedEntry};
 
 use super::ElementKernel;
 
+/// Target size of one batch's element buffers, in f64 (256 KiB: fits in L2 next to the assembly's pattern data).
+const BATCH_VALUES: usize = 32 * 1024;
+/// At least this many elements per batch, so the clock reads stay negligible for large elements.
+const MIN_BATCH: usize = 16;
+
+/// Elements per batch of slots for elements of at most `n_max` coordinates: the assembly evaluates a colour
+/// group in batches of this many (coordinates, force and, with `tangent`, the n_max² Jacobian of each), reusing
+/// the buffers, so they stay in L2; the kernel bench times the batched path the same way.
+pub fn batch_elements(n_max: usize, tangent: bool) -> usize {
+    let k_len = if tangent { n_max * n_max } else { 0 };
+    (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH)
+}
+
 /// The batched form `form` of `kernel`'s generated entry, if it has one and this process may run it.
 fn batched_form<F>(
     kernel: &Arc<dyn ElementKernel>,

@@ -25,12 +25,8 @@ use super::Model;
 use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
-use crate::kernel::batched::{force_jacobian_slots, force_slots};
+use crate::kernel::batched::{batch_elements, force_jacobian_slots, force_slots};
 
-/// Target size of one batch's element buffers, in f64 (256 KiB: fits in L2 next to the pattern data).
-const BATCH_VALUES: usize = 32 * 1024;
-/// At least this many elements per batch, so the clock reads stay negligible for large elements.
-const MIN_BATCH: usize = 16;
 /// Work Σ n_e² (n_e the element's coordinates) a thread of a colour group must get before the group is split:
 /// starting a thread costs ~20–50 µs, an element's force + Jacobian 3–15 ns per Jacobian entry (Beam2D12
 /// 0.5–1 µs at n_e = 12, Plate48 20–40 µs at 48). 60 000 is ≥ 0.2 ms of kernel work per thread: a 64-element
@@ -538,7 +534,7 @@ impl<'a> ReducedModel<'a> {
         let mut share = Share { kernel_s: 0.0, busy_s: 0.0, error: None };
         let n_max = self.max_n;
         let k_len = if want_tangent { n_max * n_max } else { 0 };
-        let batch_len = (BATCH_VALUES / (2 * n_max + k_len).max(1)).max(MIN_BATCH).min(indices.len().max(1));
+        let batch_len = batch_elements(n_max, want_tangent).min(indices.len().max(1));
         let ShareBuffers { batch, scratch: s } = buf;
         batch.e.resize(batch_len * n_max, 0.0);
         batch.f.resize(batch_len * n_max, 0.0);
