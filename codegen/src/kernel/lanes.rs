@@ -26,6 +26,7 @@
 //! scalar parts cost to compile, so batching is a catalogue option for the kernels where it pays, not the default.
 
 use super::partition::{Call, Part};
+use super::reads;
 use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::quote;
 
@@ -60,7 +61,7 @@ pub fn lower_function(tokens: &TokenStream) -> TokenStream {
             }
             TokenTree::Ident(ref i) if i == "pub" => {} // parts are private to their module
             TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && renamed => {
-                read_only = read_only_arguments(&g.stream());
+                read_only = reads::read_only_arguments(&g.stream());
                 out.push(Group::new(Delimiter::Parenthesis, retype(g.stream())).into());
             }
             TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && renamed => {
@@ -71,15 +72,6 @@ pub fn lower_function(tokens: &TokenStream) -> TokenStream {
     }
     assert!(renamed, "lanes: not a function item");
     out.into_iter().collect()
-}
-
-/// The `let` statements of a lowered function (its body's top level), for the catalogue's size report.
-pub fn lets(function: &TokenStream) -> usize {
-    let body = function.clone().into_iter().filter_map(|tt| match tt {
-        TokenTree::Group(g) if g.delimiter() == Delimiter::Brace => Some(g.stream()),
-        _ => None,
-    });
-    body.flat_map(|b| b.into_iter()).filter(|tt| matches!(tt, TokenTree::Ident(i) if i == "let")).count()
 }
 
 /// `tokens` with every `f64` identifier (a type: literals are not identifiers) replaced by `X4`.
@@ -98,21 +90,6 @@ fn retype(tokens: TokenStream) -> TokenStream {
         .collect()
 }
 
-/// The names of a signature's shared-reference arguments (`name: &[f64; n]`, not `&mut`): arrays the function
-/// only reads.
-fn read_only_arguments(signature: &TokenStream) -> Vec<String> {
-    let tokens: Vec<TokenTree> = signature.clone().into_iter().collect();
-    tokens
-        .windows(4)
-        .filter_map(|w| match w {
-            [TokenTree::Ident(name), colon, amp, TokenTree::Group(_)] if is_punct(colon, ':') && is_punct(amp, '&') => {
-                Some(name.to_string())
-            }
-            _ => None,
-        })
-        .collect()
-}
-
 /// Whether `tokens` hold no identifier at any depth (a constant expression).
 fn is_constant(tokens: &[TokenTree]) -> bool {
     tokens.iter().all(|tt| match tt {
@@ -126,10 +103,7 @@ fn is_constant(tokens: &[TokenTree]) -> bool {
 /// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and two rewrites against
 /// the lane code's memory traffic, both exact up to the rounding of the fused products:
 ///
-/// - a `let` that only copies an element of a read-only argument (`let m_3: X4 = m[3];`, `read_only` names the
-///   arrays) is dropped and each use reads the element where it is needed (`m[3]`): bound once at the top, the
-///   long-lived copies were spilled to the stack and reloaded (a store and a load each), where reading the
-///   argument again costs one load, often folded into the arithmetic;
+/// - each element of a read-only argument is read where it is used ([`reads`]; `read_only` names the arrays);
 /// - a sum accumulated into an output once (`let t9: X4 = a * b + c * d; k[5] += t9;`, `t9` used nowhere else)
 ///   becomes one chain of fused multiply–adds on the output (`k[5] = X4::mul_add(c, d, X4::mul_add(a, b, k[5]))`):
 ///   the output enters as the first term, so the add that took the sum is fused away.
@@ -137,17 +111,7 @@ fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
     let tokens: Vec<TokenTree> = retype(body).into_iter().collect();
     let statements: Vec<&[TokenTree]> =
         tokens.split_inclusive(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == ';')).collect();
-    let mut reads = std::collections::HashMap::new();
-    for stmt in &statements {
-        if let Some((name, element)) = element_copy(stmt, read_only) {
-            reads.insert(name, element);
-        }
-    }
-    let statements: Vec<Vec<TokenTree>> = statements
-        .iter()
-        .filter(|stmt| element_copy(stmt, read_only).is_none())
-        .map(|stmt| substitute(stmt, &reads))
-        .collect();
+    let statements = reads::inline_statements(&statements, read_only);
     let mut uses = std::collections::HashMap::new();
     for stmt in &statements {
         count_identifiers(stmt, &mut uses);
@@ -192,53 +156,6 @@ fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
         out.extend_from_slice(rhs);
     }
     out.extend(semi.cloned());
-}
-
-/// `let NAME: X4 = ARR[I];` with `ARR` in `read_only`: NAME and the element `ARR[I]`, as one invisible group (an
-/// operand wherever NAME was one).
-fn element_copy(stmt: &[TokenTree], read_only: &[String]) -> Option<(String, TokenTree)> {
-    match stmt {
-        [
-            TokenTree::Ident(l),
-            TokenTree::Ident(name),
-            colon,
-            TokenTree::Ident(ty),
-            eq,
-            TokenTree::Ident(arr),
-            TokenTree::Group(index),
-            semi,
-        ] if l == "let"
-            && ty == "X4"
-            && is_punct(colon, ':')
-            && is_punct(eq, '=')
-            && is_punct(semi, ';')
-            && index.delimiter() == Delimiter::Bracket
-            && read_only.iter().any(|r| arr == r) =>
-        {
-            let element: TokenStream =
-                [TokenTree::Ident(arr.clone()), TokenTree::Group(index.clone())].into_iter().collect();
-            Some((name.to_string(), Group::new(Delimiter::None, element).into()))
-        }
-        _ => None,
-    }
-}
-
-/// `tokens` with every identifier that `reads` names replaced by its element, at any depth.
-fn substitute(tokens: &[TokenTree], reads: &std::collections::HashMap<String, TokenTree>) -> Vec<TokenTree> {
-    tokens
-        .iter()
-        .map(|tt| match tt {
-            TokenTree::Ident(i) => reads.get(&i.to_string()).cloned().unwrap_or_else(|| tt.clone()),
-            TokenTree::Group(g) => {
-                let inner: TokenStream =
-                    substitute(&g.stream().into_iter().collect::<Vec<_>>(), reads).into_iter().collect();
-                let mut group = Group::new(g.delimiter(), inner);
-                group.set_span(g.span());
-                group.into()
-            }
-            other => other.clone(),
-        })
-        .collect()
 }
 
 /// Adds each identifier's occurrences in `tokens` (at any depth) to `uses`.

@@ -29,6 +29,8 @@
 //! 5. **Batching** (`lanes`, for catalogue entries with `batched = true`). The Jacobian parts and the force parts
 //!    lowered to a lane type holding four elements, behind two more entry points `force_jacobian_x4` and
 //!    `force_x4`.
+//!
+//! Both forms of every part read their inputs where they are used (`reads`), not bound once at the top.
 
 mod column;
 mod continuum;
@@ -36,5 +38,6 @@ pub mod lanes;
 mod module;
 mod moments;
 mod partition;
+mod reads;
 
 pub use module::{GeneratedKernel, generate, generate_batched};

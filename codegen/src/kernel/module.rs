@@ -6,6 +6,7 @@
 use super::continuum::packed_upper;
 use super::lanes;
 use super::partition::{Call, Part, partition};
+use super::reads;
 use crate::render;
 use crate::schedule::OpCount;
 use crate::spec::KernelSpec;
@@ -142,7 +143,6 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
         .collect();
     let ops_force = cost(&parts.force, &family_stations);
     let ops_jacobian = cost(&parts.jacobian, &family_stations);
-    let scalar_lets: usize = parts.force.iter().chain(&parts.jacobian).map(|p| p.function.lets).sum();
     let force_calls = calls(&parts.force, np, false);
     let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
         force_calls
@@ -208,7 +208,9 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let module = spec.module_name();
     let ident = Ident::new(&module, Span::call_site());
     let doc = format!(" Generated kernel `{spec}`.");
-    let functions = parts.force.iter().chain(&parts.jacobian).map(|part| &part.function.tokens);
+    // The scalar parts as emitted, each input read where it is used (`reads`; bit-identical arithmetic).
+    let functions: Vec<TokenStream> =
+        parts.force.iter().chain(&parts.jacobian).map(|part| reads::inline_reads(&part.function.tokens)).collect();
     let (lane_entry, lane_functions) = if batched {
         let moments: Vec<(Option<usize>, usize)> =
             parts.moments.iter().zip(&parts.families).map(|(m, f)| (*m, f.len())).collect();
@@ -225,7 +227,7 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     } else {
         (TokenStream::new(), Vec::new())
     };
-    let lets = scalar_lets + lane_functions.iter().map(lanes::lets).sum::<usize>();
+    let lets = functions.iter().chain(&lane_functions).map(reads::lets).sum::<usize>();
     let tokens = quote! {
         #[doc = #doc]
         #[allow(clippy::all, unused_parens, non_snake_case)]
