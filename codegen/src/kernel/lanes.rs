@@ -106,7 +106,9 @@ fn is_constant(tokens: &[TokenTree]) -> bool {
 /// - each element of a read-only argument is read where it is used ([`reads`]; `read_only` names the arrays);
 /// - a sum accumulated into an output once (`let t9: X4 = a * b + c * d; k[5] += t9;`, `t9` used nowhere else)
 ///   becomes one chain of fused multiply–adds on the output (`k[5] = X4::mul_add(c, d, X4::mul_add(a, b, k[5]))`):
-///   the output enters as the first term, so the add that took the sum is fused away.
+///   the output enters as the first term, so the add that took the sum is fused away;
+/// - a product used once, as a whole term of a sum, is written into that sum and fused there
+///   ([`inline_single_use_products`]).
 fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
     let tokens: Vec<TokenTree> = retype(body).into_iter().collect();
     let statements: Vec<&[TokenTree]> =
@@ -116,20 +118,111 @@ fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
     for stmt in &statements {
         count_identifiers(stmt, &mut uses);
     }
-    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
+    let mut merged: Vec<Vec<TokenTree>> = Vec::with_capacity(statements.len());
     let mut i = 0;
     while i < statements.len() {
         if let Some(next) = statements.get(i + 1)
-            && let Some(merged) = accumulate_once(&statements[i], next, &uses)
+            && let Some(folded) = accumulate_once(&statements[i], next, &uses)
         {
-            lower_statement(&merged, &mut out);
+            merged.push(folded);
             i += 2;
             continue;
         }
-        lower_statement(&statements[i], &mut out);
+        merged.push(statements[i].clone());
         i += 1;
     }
+    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
+    for stmt in inline_single_use_products(merged, &uses) {
+        lower_statement(&stmt, &mut out);
+    }
     out.into_iter().collect()
+}
+
+/// The right-hand side of a statement `… = RHS;`: the index of its `=` and the end of RHS (before the `;`).
+fn rhs_range(stmt: &[TokenTree]) -> Option<(usize, usize)> {
+    let eq = stmt
+        .iter()
+        .position(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == Spacing::Alone))?;
+    let end = if stmt.last().is_some_and(|tt| is_punct(tt, ';')) { stmt.len() - 1 } else { stmt.len() };
+    Some((eq + 1, end))
+}
+
+/// Whether `rhs[i]` is a whole term of the sum `rhs`: preceded by nothing or a binary (or leading) sign, followed
+/// by nothing or a sign.
+fn is_lone_term(rhs: &[TokenTree], i: usize) -> bool {
+    let before = i == 0
+        || (is_punct(&rhs[i - 1], '+') || is_punct(&rhs[i - 1], '-'))
+            && (i == 1 || !matches!(rhs[i - 2], TokenTree::Punct(_)));
+    let after = i + 1 == rhs.len() || is_punct(&rhs[i + 1], '+') || is_punct(&rhs[i + 1], '-');
+    before && after
+}
+
+/// How many statements after a single-use product its use may be for [`inline_single_use_products`] to write
+/// the product into it.
+const PRODUCT_REACH: usize = 8;
+
+/// `statements` with each `let t: X4 = a * b;` (a plain [`product`]) whose one use is a whole term of a sum
+/// written into that term (`x + t` becomes `x + a * b`), so [`fuse`] takes the product into the sum (one fused
+/// multiply–add instead of a multiply, a spilled temporary and an add). The product is rounded with the addition
+/// that takes it, like every fused product; the other operations and their order are the scalar part's.
+fn inline_single_use_products(
+    statements: Vec<Vec<TokenTree>>,
+    uses: &std::collections::HashMap<String, usize>,
+) -> Vec<Vec<TokenTree>> {
+    let mut products: std::collections::HashMap<String, (usize, Vec<TokenTree>)> = std::collections::HashMap::new();
+    for (at, stmt) in statements.iter().enumerate() {
+        if let [TokenTree::Ident(l), TokenTree::Ident(name), colon, TokenTree::Ident(ty), eq, rhs @ .., semi] =
+            &stmt[..]
+            && l == "let"
+            && ty == "X4"
+            && is_punct(colon, ':')
+            && is_punct(eq, '=')
+            && is_punct(semi, ';')
+            && product(rhs).is_some()
+            && uses.get(&name.to_string()) == Some(&2)
+        {
+            products.insert(name.to_string(), (at, rhs.to_vec()));
+        }
+    }
+    // The products whose one use is a whole term of a sum of at least two terms, at most
+    // `PRODUCT_REACH` statements after the product: further away, carrying both factors instead of the product
+    // lengthens two live ranges to shorten one, and the spills that costs outweigh the fused add.
+    let mut inlined = std::collections::HashSet::new();
+    for (at, stmt) in statements.iter().enumerate() {
+        let Some((start, end)) = rhs_range(stmt) else { continue };
+        let rhs = &stmt[start..end];
+        if terms(rhs).len() < 2 {
+            continue;
+        }
+        for (i, tt) in rhs.iter().enumerate() {
+            if let TokenTree::Ident(id) = tt
+                && products.get(&id.to_string()).is_some_and(|(def, _)| at - def <= PRODUCT_REACH)
+                && is_lone_term(rhs, i)
+            {
+                inlined.insert(id.to_string());
+            }
+        }
+    }
+    let defines = |stmt: &[TokenTree]| matches!(stmt.get(1), Some(TokenTree::Ident(n)) if inlined.contains(&n.to_string()) && matches!(&stmt[0], TokenTree::Ident(l) if l == "let"));
+    statements
+        .iter()
+        .filter(|stmt| !defines(stmt))
+        .map(|stmt| {
+            let Some((start, end)) = rhs_range(stmt) else { return stmt.clone() };
+            let mut out = stmt[..start].to_vec();
+            let rhs = &stmt[start..end];
+            for (i, tt) in rhs.iter().enumerate() {
+                match tt {
+                    TokenTree::Ident(id) if inlined.contains(&id.to_string()) && is_lone_term(rhs, i) => {
+                        out.extend_from_slice(&products[&id.to_string()].1);
+                    }
+                    other => out.push(other.clone()),
+                }
+            }
+            out.extend_from_slice(&stmt[end..]);
+            out
+        })
+        .collect()
 }
 
 /// One statement retyped as [`lower_body`] says: a constant right-hand side broadcast, products fused.
@@ -537,7 +630,10 @@ mod tests {
             let s = g.sub(ab, cp);
             vec![Store { output: 1, index: 0, value: s, mode: StoreMode::Accumulate }]
         });
-        assert!(src.contains("    upper[0] = X4::mul_add(m[0], m[1], upper[0]) - t"), "{src}");
+        assert!(
+            src.contains("    upper[0] = X4::neg_mul_add(m[2], ps[0], X4::mul_add(m[0], m[1], upper[0]));"),
+            "{src}"
+        );
         assert!(syn::parse_file(&src).is_ok(), "{src}");
     }
 
@@ -557,6 +653,25 @@ mod tests {
         assert!(src.contains("q[0] += t3;") && src.contains("q[1] += t3;"), "{src}");
         assert!(src.contains("k[6] = X4::neg_mul_add(a, b, k[6]) + c;"), "{src}");
         assert!(!src.contains("t1") && !src.contains("t2") && !src.contains("t4"), "{src}");
+    }
+
+    /// A product used once as a whole term of a sum is fused there; used elsewhere (a factor, a call argument,
+    /// twice, after a unary minus inside a product) it stays a `let`.
+    #[test]
+    fn single_use_products_fuse_into_the_sum_that_takes_them() {
+        let body: TokenStream =
+            "let t1: f64 = a * b; let t2: f64 = c - t1; let t3: f64 = a * c; let t4: f64 = t3 * d + e; \
+                                 let t5: f64 = b * d; let t6: f64 = t5 + e; let t7: f64 = t5 + f; \
+                                 let t8: f64 = c * e; let t9: f64 = a * -t8 + f; q[0] = t2 + t4 + t6 + t7 + t9;"
+                .parse()
+                .unwrap();
+        let src = crate::render::source(&lower_body(body, &[]));
+        assert!(src.contains("let t2: X4 = X4::neg_mul_add(a, b, c);"), "{src}");
+        assert!(!src.contains("let t1"), "{src}");
+        assert!(src.contains("let t3: X4 = a * c;") && src.contains("X4::mul_add(t3, d, e)"), "{src}");
+        assert!(src.contains("let t5: X4 = b * d;") && src.contains("let t6: X4 = t5 + e;"), "{src}");
+        assert!(src.contains("let t8: X4 = c * e;"), "{src}");
+        assert!(syn::parse_file(&format!("fn f() {{ {src} }}")).is_ok(), "{src}");
     }
 
     /// A constant right-hand side is broadcast (a lane store cannot take a scalar).

@@ -338,7 +338,14 @@ mod tests {
                 for name in &scalar_lets {
                     let copied = scalar_part.contains(&format!("    let {name}: f64 = ")) && !name.starts_with('t');
                     let folded = scalar_part.contains(&format!("] += {name};"));
-                    assert!(lane_lets.contains(name) || copied || folded, "{spec}: {lane} lost {name}");
+                    // A plain product written into the one sum that used it.
+                    let product = scalar_part
+                        .lines()
+                        .find_map(|l| l.strip_prefix(&format!("    let {name}: f64 = ")))
+                        .is_some_and(|rhs| {
+                            rhs.contains(" * ") && !rhs.contains(['+', '/', '(']) && !rhs.contains(" - ")
+                        });
+                    assert!(lane_lets.contains(name) || copied || folded || product, "{spec}: {lane} lost {name}");
                 }
                 assert!(lane_lets.iter().all(|name| scalar_lets.contains(name)), "{spec}: {lane}");
             }
