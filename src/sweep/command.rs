@@ -73,6 +73,10 @@ pub fn run(
     shard: Option<Shard>,
     progress: &mut dyn FnMut(&Row),
 ) -> Result<Summary, Error> {
+    if out.exists() && !out.is_dir() {
+        let source = std::io::Error::other("exists and is not a directory (--out names the directory of the results)");
+        return Err(Error::Io { path: out.display().to_string(), source });
+    }
     std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.display().to_string(), source })?;
     let columns = columns(grid);
     let mut rows = Vec::new();
@@ -138,8 +142,7 @@ pub fn merge(dir: &Path) -> Result<Summary, Error> {
             return Err(bad(format!("shard {index} of {count} is missing ({})", s.csv_name())));
         }
         let meta_path = dir.join(s.meta_name());
-        let text = std::fs::read_to_string(&meta_path)
-            .map_err(|source| Error::Io { path: meta_path.display().to_string(), source })?;
+        let text = crate::scene::read_file(&meta_path)?;
         let mut m: Value = serde_json::from_str(&text).map_err(|e| bad(format!("{}: {e}", s.meta_name())))?;
         if let Value::Object(map) = &mut m {
             map.remove("shard");
@@ -165,12 +168,19 @@ pub fn merge(dir: &Path) -> Result<Summary, Error> {
         return Err(bad("no shard to merge".into()));
     };
     rows.sort_by_key(|r| r.index);
-    let points = meta["points"].as_u64().unwrap_or(0) as usize;
-    let indices: Vec<usize> = rows.iter().map(|r| r.index).collect();
-    if indices != (0..points).collect::<Vec<_>>() {
+    // `points` comes from a file: compared, never used to size an allocation.
+    let Some(points) = meta["points"].as_u64() else {
+        return Err(bad(format!("{}: points: expected a whole number", Shard { index: 0, count }.meta_name())));
+    };
+    if let Some((i, r)) = rows.iter().enumerate().find(|(i, r)| r.index != *i) {
+        let what = if r.index < i { format!("row {} is repeated", r.index) } else { format!("row {i} is missing") };
+        return Err(bad(format!("the shards do not hold the grid's {points} points once each: {what}")));
+    }
+    if rows.len() as u64 != points {
         return Err(bad(format!("the shards hold {} rows, not the grid's {points} points once each", rows.len())));
     }
-    let reference = reference_from_json(&meta["reference"]);
+    let reference = reference_from_json(&meta["reference"], &columns)
+        .map_err(|m| bad(format!("{}: {m}", Shard { index: 0, count }.meta_name())))?;
     let scene = meta["scene"].as_str().unwrap_or("sweep").to_owned();
     finish(dir, &scene, &columns, rows, reference.as_ref())
 }
@@ -213,13 +223,47 @@ fn reference_json(r: &Reference) -> Value {
     }
 }
 
-fn reference_from_json(v: &Value) -> Option<Reference> {
-    let probe = v["probe"].as_str()?.to_owned();
-    let target = match v["displacement"].as_array() {
-        Some(d) => Target::Displacement(d.iter().filter_map(Value::as_f64).collect()),
-        None => Target::Finest,
+/// The reference of a shard's meta file, checked against the table it is applied to (the file may have been
+/// edited): `null` is none; otherwise a probe with component columns in the table and either `finest = true` or
+/// a displacement of one finite number per component, not all zero (the error is relative to it).
+fn reference_from_json(v: &Value, columns: &Columns) -> Result<Option<Reference>, String> {
+    if v.is_null() {
+        return Ok(None);
+    }
+    let Some(probe) = v["probe"].as_str() else {
+        return Err(format!("reference.probe: expected a probe name, got {}", clip(&v["probe"].to_string())));
     };
-    Some(Reference { probe, target })
+    let components = columns.probe_components(probe).len();
+    if components == 0 {
+        return Err(format!("reference.probe: the table has no columns of probe {}", clip(&format!("{probe:?}"))));
+    }
+    let target = match (&v["displacement"], v["finest"].as_bool()) {
+        (Value::Null, Some(true)) => Target::Finest,
+        (Value::Array(d), None) => {
+            let d: Vec<f64> =
+                d.iter().map(Value::as_f64).collect::<Option<_>>().ok_or("reference.displacement: expected numbers")?;
+            if d.len() != components {
+                return Err(format!(
+                    "reference.displacement: {} components for probe {probe:?}'s {components}",
+                    d.len()
+                ));
+            }
+            if d.iter().any(|x| !x.is_finite()) || d.iter().all(|x| *x == 0.0) {
+                return Err("reference.displacement: must be finite and not zero (the error is relative to it)".into());
+            }
+            Target::Displacement(d)
+        }
+        _ => return Err("reference: expected a displacement = [...] or finest = true".into()),
+    };
+    Ok(Some(Reference { probe: probe.to_owned(), target }))
+}
+
+/// `text` cut to 80 characters.
+fn clip(text: &str) -> String {
+    match text.char_indices().nth(80) {
+        Some((i, _)) => format!("{}…", &text[..i]),
+        None => text.to_owned(),
+    }
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), Error> {

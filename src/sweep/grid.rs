@@ -61,8 +61,7 @@ pub struct Grid {
 impl Grid {
     /// Reads the scene file at `path` and its `[sweep]` table ([`Grid::from_str`]).
     pub fn from_file(path: &std::path::Path) -> Result<Grid, Error> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+        let text = scene::read_file(path)?;
         Grid::from_str(&text, &path.display().to_string())
     }
 

@@ -176,7 +176,14 @@ pub fn read(path: &Path) -> Result<(Columns, Vec<Row>), Error> {
         let f = |i: usize| -> Result<Option<f64>, Error> {
             if cell(i).is_empty() { Ok(None) } else { cell(i).parse().map(Some).map_err(|_| parse_err(i)) }
         };
-        let probes = (tangent + 1..error).map(f).collect::<Result<Vec<_>, _>>()?;
+        // A probe value, an error or a time a sweep wrote is finite (a failed point leaves the cell empty).
+        let finite = |i: usize| -> Result<Option<f64>, Error> {
+            match f(i)? {
+                Some(v) if !v.is_finite() => Err(parse_err(i)),
+                v => Ok(v),
+            }
+        };
+        let probes = (tangent + 1..error).map(finite).collect::<Result<Vec<_>, _>>()?;
         rows.push(Row {
             index: n(0)?.ok_or_else(|| parse_err(0))?,
             choices: (1..layers).map(|i| cell(i).to_owned()).collect(),
@@ -185,10 +192,10 @@ pub fn read(path: &Path) -> Result<(Columns, Vec<Row>), Error> {
             zero_energy_modes: n(layers + 2)?,
             tangent_condition: f(tangent)?,
             probes,
-            error: f(error)?,
+            error: finite(error)?,
             dofs: n(error + 1)?,
             newton_iterations: n(error + 2)?,
-            time_s: f(error + 3)?,
+            time_s: finite(error + 3)?,
             threads: n(error + 4)?,
             kernel_used: cell(error + 5).to_owned(),
             message: cell(error + 6).to_owned(),

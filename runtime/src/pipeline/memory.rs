@@ -17,16 +17,24 @@
 //!   nested-dissection count of a 2D grid of N nodes with blocks of b dofs, 2 · (31/8) · N log₂ N · b²
 //!   (George 1973), the factor 2 covering the approximate minimum-degree ordering actually used;
 //! * **kernel scratch**: the dense element Jacobians of one assembly batch (16 elements, 8 n² each) and two
-//!   more n × n temporaries of a generic kernel — what a C0 column of thousands of layers is dominated by.
+//!   more n × n temporaries of a generic kernel — what a C0 column of thousands of layers is dominated by;
+//! * **eigensolver block**: the shift-invert subspace iteration (the stability diagnostics of every analysis,
+//!   and a modal analysis's modes) holds about four dense blocks of dofs × p (8 each), p = max(2w, w + 8) for w
+//!   wanted modes (the diagnostics' w = 8, a modal analysis's `analysis.modes` + 6 free rigid modes at most),
+//!   and a modal analysis keeps its w shapes in raw and reduced coordinates (16 per coordinate and mode) —
+//!   what `modes = 1000` on a long beam is dominated by.
 //!
 //! The LU fallback of an indefinite tangent may need more than the Cholesky factor; the estimate does not
 //! cover it. A model whose estimate exceeds the machine's memory ([`machine_memory`]) is refused.
 
 use crate::error::Result;
 use crate::model::{Connection, Continuity};
-use crate::problem::{Elements, LayerElements, Problem};
+use crate::problem::{AnalysisKind, Elements, LayerElements, Problem};
 
 use super::value_error;
+
+/// Modes the stability diagnostics ask the eigensolver for: the free rigid-body modes (≤ 6) and two more.
+const DIAGNOSTIC_MODES: f64 = 8.0;
 
 /// Memory assumed when the machine's cannot be read (no `/proc/meminfo`), bytes: 16 GiB.
 pub const FALLBACK_MEMORY: f64 = 16.0 * GIB;
@@ -34,8 +42,25 @@ pub const FALLBACK_MEMORY: f64 = 16.0 * GIB;
 const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 
 /// The machine's memory in bytes and where the figure comes from: `MemTotal` of `/proc/meminfo` (Linux),
-/// lowered to a cgroup v2 limit (`/sys/fs/cgroup/memory.max`) where one is set; else [`FALLBACK_MEMORY`].
+/// lowered to a cgroup v2 limit (`/sys/fs/cgroup/memory.max`) or the process's address-space limit (`ulimit -v`,
+/// `Max address space` of `/proc/self/limits`) where one is set; else [`FALLBACK_MEMORY`].
 pub fn machine_memory() -> (f64, &'static str) {
+    let (memory, source) = physical_memory();
+    match address_space_limit() {
+        Some(limit) if limit < memory => (limit, "the process's address-space limit, ulimit -v"),
+        _ => (memory, source),
+    }
+}
+
+/// `Max address space` of `/proc/self/limits` (the soft limit) in bytes, if one is set.
+fn address_space_limit() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = text.lines().find(|l| l.starts_with("Max address space"))?;
+    line.trim_start_matches("Max address space").split_whitespace().next()?.parse::<f64>().ok()
+}
+
+/// `MemTotal`, lowered to a cgroup v2 limit (see [`machine_memory`]).
+fn physical_memory() -> (f64, &'static str) {
     let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|text| {
         let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
         let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
@@ -105,7 +130,17 @@ pub fn estimate(problem: &Problem, layers: usize) -> ModelSize {
     let factor = 16.0 * band.min(dissection).max(dofs * per_node);
     let scratch = (16.0 + 2.0) * 8.0 * n_e * n_e;
     let bytes = 80.0 * raw + elements + rows + pattern + factor + scratch;
-    ModelSize { raw_coordinates: raw, dofs, bytes }
+    let wanted = if problem.analysis.kind == AnalysisKind::Modal { problem.analysis.modes as f64 + 6.0 } else { 0.0 };
+    let eigen = eigen_bytes(dofs, raw, wanted.max(DIAGNOSTIC_MODES), wanted > 0.0);
+    ModelSize { raw_coordinates: raw, dofs, bytes: bytes + eigen }
+}
+
+/// The eigensolver's dense blocks for `wanted` modes of a model of `dofs` reduced dofs and `raw` coordinates,
+/// with the shapes kept (`shapes`: a modal analysis) or not (the diagnostics); see the module documentation.
+fn eigen_bytes(dofs: f64, raw: f64, wanted: f64, shapes: bool) -> f64 {
+    let block = (2.0 * wanted).max(wanted + 8.0).min(dofs);
+    let kept = if shapes { 16.0 * wanted.min(dofs) * (raw + dofs) } else { 0.0 };
+    4.0 * 8.0 * dofs * block + kept
 }
 
 /// Refuses a problem whose model would not fit in the machine's memory: an error naming `body.layers` when one
@@ -118,7 +153,14 @@ pub(crate) fn check(problem: &Problem, file: &str) -> Result<()> {
         return Ok(());
     }
     let one_layer = problem.body.layup.len() > 1 && estimate(problem, 1).bytes <= memory;
-    let (key, advice) = if one_layer {
+    let few_modes = problem.analysis.kind == AnalysisKind::Modal && {
+        let mut fewer = problem.clone();
+        fewer.analysis.modes = 1;
+        estimate(&fewer, problem.body.layup.len()).bytes <= memory
+    };
+    let (key, advice) = if few_modes {
+        ("analysis.modes", "ask for fewer modes (each needs about two dense vectors of the model's size)")
+    } else if one_layer {
         ("body.layers", "use fewer layers (or continuity \"C1\", whose laminate has one layer's dofs)")
     } else {
         ("body.elements", "use fewer elements")
@@ -128,7 +170,7 @@ pub(crate) fn check(problem: &Problem, file: &str) -> Result<()> {
         key,
         format!(
             "the model would need about {} of memory ({:.2e} raw coordinates, {:.2e} dofs: coordinates, \
-             elements, tangent pattern and sparse factor), more than this machine's {} ({source}); {advice}",
+             elements, tangent pattern, sparse factor and eigensolver block), more than this machine's {} ({source}); {advice}",
             bytes(size.bytes),
             size.raw_coordinates,
             size.dofs,

@@ -163,6 +163,13 @@ impl<'a> TangentAnalysis<'a> {
             );
         }
         let result = self.modes(problem.analysis.modes, problem.analysis.prestress, reference, probes)?;
+        if result.modes.len() < problem.analysis.modes {
+            notices.push(format!(
+                "analysis.modes = {} asks for more modes than the model has free dofs: all {} are reported",
+                problem.analysis.modes,
+                result.modes.len()
+            ));
+        }
         if result.negative_modes > 0 {
             notices.push(format!(
                 "UNRELIABLE: {} negative eigenvalue(s) of the tangent: the state is unstable (past buckling), its \

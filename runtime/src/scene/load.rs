@@ -26,8 +26,7 @@ pub fn load_str(text: &str, file: &str) -> Result<Problem, Error> {
 /// Reads, parses and lowers a scene file (see [`load_str`]); the path as given names it in errors. A relative
 /// `output.vtk` is taken relative to the scene file's directory.
 pub fn load_file(path: &Path) -> Result<Problem, Error> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+    let text = read_file(path)?;
     let mut problem = load_str(&text, &path.display().to_string())?;
     if let (Some(dir), Some(scene_dir)) = (&problem.output.vtk, path.parent())
         && dir.is_relative()
@@ -35,6 +34,26 @@ pub fn load_file(path: &Path) -> Result<Problem, Error> {
         problem.output.vtk = Some(scene_dir.join(dir));
     }
     Ok(problem)
+}
+
+/// The largest scene (or sweep meta) file read, bytes: 64 MiB, thousands of times any real scene, so that a
+/// path to `/dev/zero` or a runaway generated file is an error instead of exhausting the memory.
+pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// Reads a text file of at most [`MAX_SCENE_BYTES`]: an error naming the path if it cannot be read, is not
+/// UTF-8 or is larger.
+pub fn read_file(path: &Path) -> Result<String, Error> {
+    use std::io::Read;
+    let io = |source| Error::Io { path: path.display().to_string(), source };
+    let mut text = String::new();
+    std::fs::File::open(path).and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_string(&mut text)).map_err(io)?;
+    if text.len() as u64 > MAX_SCENE_BYTES {
+        return Err(io(std::io::Error::other(format!(
+            "larger than {} MiB: not a scene file",
+            MAX_SCENE_BYTES / (1024 * 1024)
+        ))));
+    }
+    Ok(text)
 }
 
 /// Widest part of the offending line echoed under a syntax error, in characters (a longer line is shown as a

@@ -10,7 +10,7 @@ use super::boundary::parse_boundary;
 use super::schema::{self, Scene};
 use super::values::{Constants, LoadAt};
 use crate::error::Error;
-use crate::problem::checks::{bad_component, clip, quoted, value_error};
+use crate::problem::checks::{bad_component, clip, positive, quoted, value_error};
 use crate::problem::{
     self, Analysis, AnalysisKind, Axis, Body, BodyKind, Connection, Continuity, Integration, KernelChoice, Layer,
     LayerElements, Layup, Load, Material, MaterialLaw, Probe, ProbeQuantity, Problem, Support, SupportAt,
@@ -394,9 +394,15 @@ fn triple(c: &Constants, key: &str, file: &str) -> Result<[f64; 3], Error> {
 fn support(s: &schema::Support, key: &str, body: &schema::Body, file: &str) -> Result<Support, Error> {
     let at = match &s.at {
         LoadAt::Point(p) => SupportAt::Point(p.clone()),
-        LoadAt::Boundary(at) => SupportAt::Boundary(
-            parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?,
-        ),
+        LoadAt::Boundary(at) => {
+            // A boundary name is read against the body's size: a size that is not a positive number (NaN, inf)
+            // is named first, not blamed on the support.
+            positive(file, "body.length", body.length)?;
+            positive(file, "body.width", body.width)?;
+            SupportAt::Boundary(
+                parse_boundary(at, body.length, body.width).map_err(|m| value_error(file, &format!("{key}.at"), m))?,
+            )
+        }
     };
     let kind = s.kind;
     let dim = body.element.dimension();

@@ -13,7 +13,7 @@ mod sweep;
 mod values;
 
 pub use boundary::{BOUNDARY_TOLERANCE, parse_boundary};
-pub use load::{load_file, load_str, parse_str};
+pub use load::{MAX_SCENE_BYTES, load_file, load_str, parse_str, read_file};
 pub use lower::lower;
 pub use schema::{
     Analysis, AnalysisKind, Body, Connection, Continuity, IntegrationKind, KernelChoice, Layer, LayerElements,
