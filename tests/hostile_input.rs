@@ -95,6 +95,25 @@ fn an_address_space_limit_is_the_memory_the_model_must_fit() {
     assert!(stderr.contains("`body.elements`") && stderr.contains("ulimit -v"), "{stderr}");
 }
 
+/// A dynamic run keeps its output states; their record was capped at 4 GiB whatever the memory, so under a
+/// 2 GB limit a 2.8 GiB record was accepted and the run aborted on the way. The cap is now also what the memory
+/// leaves beside the model: refused at once, naming `analysis.output_every` and the allowance.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_dynamic_record_must_fit_the_memory_left() {
+    let dir = temp_dir("record");
+    let text = include_str!("../scenes/flexible_pendulum.toml")
+        .replacen("elements = 8", "elements = 60", 1)
+        .replacen("time_step = 1.0e-3 ", "time_step = 1.0e-6 ", 1)
+        .replacen("output_every = 10 ", "output_every = 1 ", 1);
+    std::fs::write(dir.join("scene.toml"), text).expect("write scene");
+    let script = format!("ulimit -v 2000000 && exec '{}' run scene.toml", env!("CARGO_BIN_EXE_ancf"));
+    let out = Command::new("sh").arg("-c").arg(script).current_dir(&dir).output().expect("run sh");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("`analysis.output_every`") && stderr.contains("GiB allowed"), "{stderr}");
+}
+
 /// `ancf run /dev/zero` read zeros until the memory ran out: a scene file is read up to 64 MiB.
 #[cfg(unix)]
 #[test]

@@ -17,7 +17,7 @@ use crate::solver::dynamic::{
 };
 use crate::solver::{SolveTiming, StaticOptions};
 
-/// Largest record of output states a run may keep, bytes (4 GiB).
+/// Largest record of output states a run may keep, bytes (4 GiB; less where the memory left is less).
 const MAX_RECORD_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
 
 /// Records the outputs of a run and reports progress.
@@ -117,17 +117,20 @@ pub(super) fn solve(
             ),
         ));
     }
-    // The states at the output times are kept (for writers): refuse a run whose record would not fit.
+    // The states at the output times are kept (for writers): refuse a run whose record would not fit, in 4 GiB
+    // or in what the machine's memory (or the process's limit) leaves beside the model.
     let outputs = (d.end_time / d.time_step).ceil() / d.output_every as f64 + 2.0;
     let bytes = outputs * (n_raw + 8 * (probes.len() + 1)) as f64 * 8.0;
-    if bytes > MAX_RECORD_BYTES {
+    let free = super::memory::machine_memory().0 - super::memory::estimate(problem, problem.body.layup.len()).bytes;
+    if bytes > MAX_RECORD_BYTES.min(free) {
         return Err(value_error(
             file,
             "analysis.output_every",
             format!(
-                "recording {outputs:.0} output states of {n_raw} coordinates would need {:.1} GiB; record less often \
-                 (a larger output_every) or simulate a shorter end_time",
-                bytes / f64::powi(1024.0, 3)
+                "recording {outputs:.0} output states of {n_raw} coordinates would need {:.1} GiB, more than the \
+                 {:.1} GiB allowed; record less often (a larger output_every) or simulate a shorter end_time",
+                bytes / f64::powi(1024.0, 3),
+                MAX_RECORD_BYTES.min(free).max(0.0) / f64::powi(1024.0, 3)
             ),
         ));
     }

@@ -296,12 +296,12 @@ fn factor_fixed_avx2<const W: usize>(band: &mut [f64], n: usize) -> bool {
 /// cantilever (b = 11) against 190 k for the SSE2 rectangle (callgrind).
 #[inline(always)]
 fn factor_fixed<const W: usize>(band: &mut [f64], n: usize) -> bool {
-    assert!(band.len() >= (n + W) * W, "band storage with padding");
-    assert!(W % 4 == 0, "column stride a multiple of 4");
+    assert!(band.len() >= (n + W) * W, "band storage with padding (the caller sizes it)");
+    assert!(W % 4 == 0, "column stride a multiple of 4 (the dispatch only instantiates such W)");
     // Column j's entries below the diagonal, then zeros (the rows past the band).
     let mut l = [[0.0f64; W]; 2];
     for j in 0..n {
-        let column: &mut [f64; W] = (&mut band[j * W..(j + 1) * W]).try_into().expect("W entries");
+        let column: &mut [f64; W] = (&mut band[j * W..(j + 1) * W]).try_into().expect("a range of length W");
         let pivot = column[0];
         if !(pivot > 0.0 && pivot.is_finite()) {
             return false;
@@ -349,8 +349,8 @@ fn update_columns<const W: usize, const R: usize>(
 ) {
     for c in columns {
         let lc = l[c];
-        let src: &[f64; R] = l[c..c + R].try_into().expect("R entries");
-        let target: &mut [f64; R] = (&mut band[(j + c) * W..(j + c) * W + R]).try_into().expect("R entries");
+        let src: &[f64; R] = l[c..c + R].try_into().expect("a range of length R");
+        let target: &mut [f64; R] = (&mut band[(j + c) * W..(j + c) * W + R]).try_into().expect("a range of length R");
         for (t, &x) in target.iter_mut().zip(src) {
             *t -= x * lc;
         }
@@ -381,10 +381,10 @@ fn solve_fixed_avx2<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) {
 /// with zeros added after them.
 #[inline(always)]
 fn solve_fixed<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) {
-    assert!(band.len() >= n * W && y.len() >= n + W, "band storage and padded right-hand side");
+    assert!(band.len() >= n * W && y.len() >= n + W, "band storage and padded right-hand side (the caller sizes them)");
     for j in 0..n {
-        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("W entries");
-        let t: &mut [f64; W] = (&mut y[j..j + W]).try_into().expect("W entries");
+        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("a range of length W");
+        let t: &mut [f64; W] = (&mut y[j..j + W]).try_into().expect("a range of length W");
         let yj = t[0] / col[0];
         t[0] = yj;
         if yj != 0.0 {
@@ -394,8 +394,8 @@ fn solve_fixed<const W: usize>(band: &[f64], n: usize, y: &mut [f64]) {
         }
     }
     for j in (0..n).rev() {
-        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("W entries");
-        let z: &[f64; W] = y[j..j + W].try_into().expect("W entries");
+        let col: &[f64; W] = band[j * W..(j + 1) * W].try_into().expect("a range of length W");
+        let z: &[f64; W] = y[j..j + W].try_into().expect("a range of length W");
         let s: f64 = col[1..].iter().zip(&z[1..]).map(|(l, z)| l * z).sum();
         y[j] = (y[j] - s) / col[0];
     }
