@@ -116,6 +116,16 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    if let (Some(j), Some(c)) = (&json, &csv)
+        && (output::same_file(j, c) || std::path::absolute(j).ok() == std::path::absolute(c).ok())
+    {
+        print_stderr(&format!(
+            "error: --json {} and --csv {} name the same file: one would overwrite the other; choose two paths",
+            j.display(),
+            c.display()
+        ));
+        return ExitCode::from(2);
+    }
     let file = scene_path.as_ref().map_or_else(|| DEFAULT_NAME.to_owned(), |p| p.display().to_string());
     let scene = match &scene_path {
         None => scene::load_str(DEFAULT_SCENE, DEFAULT_NAME),

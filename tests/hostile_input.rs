@@ -267,3 +267,22 @@ fn edited_shard_files_are_errors_not_aborts_or_nan() {
     assert_eq!(code, Some(1), "{stderr}");
     assert!(stderr.contains("column \"tip.uy\": cannot read \"inf\""), "{stderr}");
 }
+
+/// `ancf run --json out --csv out` wrote the JSON and then the CSV over it, exit 0: the JSON was silently lost.
+/// Now a usage error (exit 2) before anything runs.
+#[test]
+fn json_and_csv_to_the_same_file_is_refused() {
+    let dir = temp_dir("json-csv");
+    std::fs::write(dir.join("d.toml"), include_str!("../scenes/flexible_pendulum.toml")).expect("write scene");
+    for (json, csv) in [("out", "out"), ("out", "./out")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_ancf"))
+            .args(["run", "d.toml", "--json", json, "--csv", csv])
+            .current_dir(&dir)
+            .output()
+            .expect("run ancf");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{json} {csv}: {stderr}");
+        assert!(stderr.contains("name the same file"), "{stderr}");
+        assert!(!dir.join("out").exists(), "nothing is written");
+    }
+}
