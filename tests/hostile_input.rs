@@ -286,3 +286,29 @@ fn json_and_csv_to_the_same_file_is_refused() {
         assert!(!dir.join("out").exists(), "nothing is written");
     }
 }
+
+/// `[sweep] sublayers = [1000000]` on a 100-layer scene split the layup into 1e8 layers before the solve's memory
+/// check: `memory allocation of 8192000000 bytes failed`, the sweep aborted. The split now asks first: a failed
+/// point naming `sweep.sublayers` (about 600 GiB), and the sweep goes on.
+#[test]
+fn a_sublayer_split_too_large_for_the_memory_is_a_failed_point() {
+    let dir = temp_dir("sublayers");
+    let layers = "[[body.layers]]\nthickness = 0.005              # m\nmaterial = \"steel\"\n[[body.layers]]\nthickness = 0.01\nmaterial = \"aluminium\"\n[[body.layers]]\nthickness = 0.005\nmaterial = \"steel\"\n";
+    let text = include_str!("../scenes/laminate_pareto.toml");
+    assert!(text.contains(layers));
+    let sweep = text.find("[sweep]").expect("a [sweep] table");
+    let text =
+        text[..sweep].replacen(layers, &"[[body.layers]]\nthickness = 0.0002\nmaterial = \"steel\"\n".repeat(100), 1)
+            + "[sweep]\nsublayers = [1000000]\n";
+    std::fs::write(dir.join("scene.toml"), text).expect("write scene");
+    let out = Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(["sweep", "scene.toml", "--repeats", "1", "--out", "out"])
+        .current_dir(&dir)
+        .output()
+        .expect("run ancf");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let table = std::fs::read_to_string(dir.join("out/sweep.csv")).expect("sweep.csv");
+    let row = table.lines().nth(1).expect("one row");
+    assert!(row.contains("failed") && row.contains("`sweep.sublayers`") && row.contains("100000000 layers"), "{row}");
+}

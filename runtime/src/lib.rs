@@ -20,6 +20,8 @@ pub mod solver;
 pub mod vtk;
 
 pub use error::Error;
+/// The memory estimate and the machine's memory (`runtime/src/pipeline/memory.rs`).
+pub use pipeline::memory;
 pub use pipeline::{
     DisplacementField, KernelNeed, SolvedState, kernels_needed, run, run_scene, run_scene_with_progress,
     run_with_progress, run_with_state,

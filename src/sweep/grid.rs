@@ -259,6 +259,17 @@ impl Grid {
         body.kernel = c.kernel;
         if c.sublayers > 1 {
             let n = c.sublayers;
+            // The split layup is allocated here, before the solve's own memory check: ask first.
+            let layers = body.layup.layers.len().saturating_mul(n);
+            ancf_runtime::memory::check_layers(&problem, layers, &self.file).map_err(|e| match e {
+                Error::SceneValue { file, message, .. } => Error::SceneValue {
+                    file,
+                    key: "sweep.sublayers".into(),
+                    message: format!("{n} sublayers of each of the scene's layers ({layers} layers): {message}"),
+                },
+                other => other,
+            })?;
+            let body = &mut problem.body;
             body.layup.layers = body
                 .layup
                 .layers

@@ -16,6 +16,7 @@
 //!   b · (nodes across + 1): exact for a beam's chain, where the fill is the band) and twice the
 //!   nested-dissection count of a 2D grid of N nodes with blocks of b dofs, 2 · (31/8) · N log₂ N · b²
 //!   (George 1973), the factor 2 covering the approximate minimum-degree ordering actually used;
+//! * **layup**: 200 per layer (thickness, angle, the material with its name);
 //! * **kernel scratch**: the dense element Jacobians of one assembly batch (16 elements, 8 n² each) and two
 //!   more n × n temporaries of a generic kernel — what a C0 column of thousands of layers is dominated by;
 //! * **eigensolver block**: the shift-invert subspace iteration (the stability diagnostics of every analysis,
@@ -32,6 +33,9 @@ use crate::model::{Connection, Continuity};
 use crate::problem::{AnalysisKind, Elements, LayerElements, Problem};
 
 use super::value_error;
+
+/// Bytes per layer of the layup itself (thickness, angle, the material with its name).
+const LAYER_BYTES: f64 = 200.0;
 
 /// Modes the stability diagnostics ask the eigensolver for: the free rigid-body modes (≤ 6) and two more.
 const DIAGNOSTIC_MODES: f64 = 8.0;
@@ -129,7 +133,7 @@ pub fn estimate(problem: &Problem, layers: usize) -> ModelSize {
     let dissection = 2.0 * (31.0 / 8.0) * nodes * nodes.max(2.0).log2() * per_node * per_node;
     let factor = 16.0 * band.min(dissection).max(dofs * per_node);
     let scratch = (16.0 + 2.0) * 8.0 * n_e * n_e;
-    let bytes = 80.0 * raw + elements + rows + pattern + factor + scratch;
+    let bytes = 80.0 * raw + elements + rows + pattern + factor + scratch + LAYER_BYTES * l;
     let wanted = if problem.analysis.kind == AnalysisKind::Modal { problem.analysis.modes as f64 + 6.0 } else { 0.0 };
     let eigen = eigen_bytes(dofs, raw, wanted.max(DIAGNOSTIC_MODES), wanted > 0.0);
     ModelSize { raw_coordinates: raw, dofs, bytes: bytes + eigen }
@@ -147,16 +151,22 @@ fn eigen_bytes(dofs: f64, raw: f64, wanted: f64, shapes: bool) -> f64 {
 /// layer would fit and `body.elements` otherwise, with the estimate and the machine's memory. Nothing is
 /// allocated, so it answers at once even for `elements = [1000000, 1000000]`.
 pub(crate) fn check(problem: &Problem, file: &str) -> Result<()> {
+    check_layers(problem, problem.body.layup.len(), file)
+}
+
+/// [`check`] for `problem`'s body with `layers` layers instead of its own: a caller about to split the layers
+/// (a sweep's `sublayers`) asks before it allocates them.
+pub fn check_layers(problem: &Problem, layers: usize, file: &str) -> Result<()> {
     let (memory, source) = machine_memory();
-    let size = estimate(problem, problem.body.layup.len());
+    let size = estimate(problem, layers);
     if size.bytes <= memory {
         return Ok(());
     }
-    let one_layer = problem.body.layup.len() > 1 && estimate(problem, 1).bytes <= memory;
+    let one_layer = layers > 1 && estimate(problem, 1).bytes <= memory;
     let few_modes = problem.analysis.kind == AnalysisKind::Modal && {
         let mut fewer = problem.clone();
         fewer.analysis.modes = 1;
-        estimate(&fewer, problem.body.layup.len()).bytes <= memory
+        estimate(&fewer, layers).bytes <= memory
     };
     let (key, advice) = if few_modes {
         ("analysis.modes", "ask for fewer modes (each needs about two dense vectors of the model's size)")
