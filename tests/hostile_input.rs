@@ -312,3 +312,28 @@ fn a_sublayer_split_too_large_for_the_memory_is_a_failed_point() {
     let row = table.lines().nth(1).expect("one row");
     assert!(row.contains("failed") && row.contains("`sweep.sublayers`") && row.contains("100000000 layers"), "{row}");
 }
+
+/// A `[sweep]` grid's point count is the product of its axis lengths: six 1000-value material axes (1e18
+/// points, here) started a sweep that could never end, and seven (1e21) wrapped around usize in a release build,
+/// so the sweep ran some other, smaller grid. The count is now checked: at most 1e6 points, an error naming
+/// `sweep`.
+#[test]
+fn a_sweep_grid_too_large_to_count_is_an_error() {
+    let text = include_str!("../scenes/laminate_pareto.toml");
+    let sweep = text.find("[sweep]").expect("a [sweep] table");
+    let values =
+        |base: f64, step: f64| (0..1000).map(|i| (base + step * i as f64).to_string()).collect::<Vec<_>>().join(", ");
+    let axes = format!(
+        "[sweep]\n[sweep.materials.steel]\nyoungs_modulus = [{}]\npoisson_ratio = [{}]\ndensity = [{}]\n\
+         [sweep.materials.aluminium]\nyoungs_modulus = [{}]\npoisson_ratio = [{}]\ndensity = [{}]\n",
+        values(1e9, 1.0),
+        values(0.1, 1e-5),
+        values(1000.0, 1.0),
+        values(1e9, 1.0),
+        values(0.1, 1e-5),
+        values(1000.0, 1.0),
+    );
+    let text = format!("{}{axes}\n[sweep.reference]\nprobe = \"tip\"\nfinest = true\n", &text[..sweep]);
+    let err = laminate_ancf::sweep::Grid::from_str(&text, "g.toml").map(|g| g.len()).unwrap_err().to_string();
+    assert!(err.contains("`sweep`") && err.contains("1.000e18 points") && err.contains("at most 1000000"), "{err}");
+}

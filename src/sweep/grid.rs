@@ -122,7 +122,7 @@ impl Grid {
             None => None,
             Some(r) => Some(Reference::from_scene(r, &base, file)?),
         };
-        Ok(Grid {
+        let grid = Grid {
             file: file.to_owned(),
             scene,
             base,
@@ -134,7 +134,17 @@ impl Grid {
             connection,
             kernel,
             reference,
-        })
+        };
+        // The product of the axis lengths, checked: it must not wrap (a wrapped count would skip points).
+        let points = grid.radices().iter().try_fold(1usize, |n, &r| n.checked_mul(r)).filter(|&n| n <= MAX_COUNT);
+        if points.is_none() {
+            let count = grid.radices().iter().map(|&r| r as f64).product::<f64>();
+            return Err(bad(
+                "sweep".into(),
+                format!("the grid has {count:.3e} points (the product of the axis lengths); at most {MAX_COUNT}"),
+            ));
+        }
+        Ok(grid)
     }
 
     /// The scene file's name as given.
