@@ -164,6 +164,21 @@ fn absurd_problems_built_in_code_are_errors() {
         ("1e300 steps", cantilever().dynamic(1e300, 1.0)),
         ("short angular velocity", cantilever().dynamic(1.0, 0.1).initial_velocity([0.0, 1.0], [0.0, 0.0])),
     ];
+    // The fields are public: a problem edited after it was built is validated the same way.
+    let mut grid_beam = cantilever();
+    grid_beam.body.elements = laminate_ancf::problem::Elements::Grid([2, 2]);
+    let mut many_modes = cantilever().modal(6);
+    many_modes.analysis.modes = usize::MAX;
+    let mut no_layers = cantilever();
+    no_layers.body.layup.layers.clear();
+    let mut huge_steps = cantilever();
+    huge_steps.analysis.load_steps = usize::MAX;
+    let cases = cases.into_iter().chain([
+        ("grid on a beam", grid_beam),
+        ("usize::MAX modes", many_modes),
+        ("layers cleared", no_layers),
+        ("usize::MAX load steps", huge_steps),
+    ]);
     for (what, problem) in cases {
         match solve(&problem) {
             Err(e) => assert!(!e.to_string().is_empty(), "{what}"),
