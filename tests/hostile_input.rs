@@ -352,3 +352,17 @@ fn a_sweep_grid_too_large_to_count_is_an_error() {
     let err = laminate_ancf::sweep::Grid::from_str(&text, "g.toml").map(|g| g.len()).unwrap_err().to_string();
     assert!(err.contains("`sweep`") && err.contains("1.000e18 points") && err.contains("at most 1000000"), "{err}");
 }
+
+/// `tolerance = 1e-300` was accepted and reported `converged` without a word, though no residual in double
+/// precision gets there: the solver stops at the round-off floor of the forces. Now a notice says so.
+#[test]
+fn a_tolerance_below_round_off_is_a_notice() {
+    let text = CANTILEVER.replacen("load_steps = 10", "load_steps = 10\ntolerance = 1e-300", 1);
+    let problem = scene::load_str(&text, "t.toml").expect("valid scene");
+    let report = laminate_ancf::run_scene(&problem, "t.toml").expect("converges at the round-off floor");
+    assert!(report.converged);
+    let n = &report.notices;
+    assert!(n.iter().any(|n| n.contains("`analysis.tolerance` = 1e-300") && n.contains("round-off floor")), "{n:?}");
+    let default = laminate_ancf::run_scene(&scene::load_str(CANTILEVER, "c.toml").unwrap(), "c.toml").unwrap();
+    assert!(!default.notices.iter().any(|n| n.contains("analysis.tolerance")), "{:?}", default.notices);
+}

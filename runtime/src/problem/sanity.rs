@@ -103,8 +103,21 @@ pub(crate) fn notices(p: &Problem) -> Vec<String> {
             ));
         }
     }
+    if let Some(tol) = p.analysis.tolerance
+        && tol < MIN_RESOLVED_TOLERANCE
+    {
+        out.push(format!(
+            "`analysis.tolerance` = {}: double precision resolves residuals down to about {} of the forces, so              Newton stops at the round-off floor of the model's forces instead (the JSON's newton_history shows              where)",
+            num(tol),
+            num(MIN_RESOLVED_TOLERANCE)
+        ));
+    }
     out
 }
+
+/// The smallest relative Newton tolerance double precision can meet (≈ 100 ε); below it the solver accepts the
+/// residual's round-off floor, and says so.
+const MIN_RESOLVED_TOLERANCE: f64 = 1e-14;
 
 /// Element length over laminate thickness, l_e / h (plates: the shorter element side).
 pub fn aspect_ratio(p: &Problem) -> f64 {
