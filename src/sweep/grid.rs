@@ -61,8 +61,7 @@ pub struct Grid {
 impl Grid {
     /// Reads the scene file at `path` and its `[sweep]` table ([`Grid::from_str`]).
     pub fn from_file(path: &std::path::Path) -> Result<Grid, Error> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+        let text = scene::read_file(path)?;
         Grid::from_str(&text, &path.display().to_string())
     }
 
@@ -123,7 +122,7 @@ impl Grid {
             None => None,
             Some(r) => Some(Reference::from_scene(r, &base, file)?),
         };
-        Ok(Grid {
+        let grid = Grid {
             file: file.to_owned(),
             scene,
             base,
@@ -135,7 +134,17 @@ impl Grid {
             connection,
             kernel,
             reference,
-        })
+        };
+        // The product of the axis lengths, checked: it must not wrap (a wrapped count would skip points).
+        let points = grid.radices().iter().try_fold(1usize, |n, &r| n.checked_mul(r)).filter(|&n| n <= MAX_COUNT);
+        if points.is_none() {
+            let count = grid.radices().iter().map(|&r| r as f64).product::<f64>();
+            return Err(bad(
+                "sweep".into(),
+                format!("the grid has {count:.3e} points (the product of the axis lengths); at most {MAX_COUNT}"),
+            ));
+        }
+        Ok(grid)
     }
 
     /// The scene file's name as given.
@@ -260,6 +269,17 @@ impl Grid {
         body.kernel = c.kernel;
         if c.sublayers > 1 {
             let n = c.sublayers;
+            // The split layup is allocated here, before the solve's own memory check: ask first.
+            let layers = body.layup.layers.len().saturating_mul(n);
+            ancf_runtime::memory::check_layers(&problem, layers, &self.file).map_err(|e| match e {
+                Error::SceneValue { file, message, .. } => Error::SceneValue {
+                    file,
+                    key: "sweep.sublayers".into(),
+                    message: format!("{n} sublayers of each of the scene's layers ({layers} layers): {message}"),
+                },
+                other => other,
+            })?;
+            let body = &mut problem.body;
             body.layup.layers = body
                 .layup
                 .layers
