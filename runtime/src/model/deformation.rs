@@ -33,8 +33,10 @@ pub struct Deformation {
 
 impl<E: Element> Body<E> {
     /// The deformation of raw coordinates `e` against the reference (module documentation). A non-finite
-    /// det F counts as the smallest.
-    pub fn deformation(&self, e: &[f64]) -> Deformation {
+    /// det F counts as the smallest. Without `strains` only det F is formed (the check after every load step;
+    /// the principal strains, an eigenvalue problem per point, are wanted of the last state only) and every
+    /// layer's largest strain is reported as 0.
+    pub fn deformation(&self, e: &[f64], strains: bool) -> Deformation {
         let dim = self.element.dim();
         let bounds = self.laminate.layer_bounds();
         let derivatives = [Derivative::Dx, Derivative::Dy, Derivative::Dz];
@@ -78,7 +80,7 @@ impl<E: Element> Body<E> {
                         if dim == 2 {
                             (j[2][2], j0[2][2]) = (1.0, 1.0);
                         }
-                        let (det, strain) = deformation_at(&j, &j0);
+                        let (det, strain) = if strains { deformation_at(&j, &j0) } else { (det_ratio(&j, &j0), 0.0) };
                         if !min_det.0.is_nan() && !(det >= min_det.0) {
                             min_det = (det, *layer, cell, *p);
                         }
@@ -101,6 +103,20 @@ impl<E: Element> Body<E> {
 pub(crate) fn deformation_at(j: &[[f64; 3]; 3], j0: &[[f64; 3]; 3]) -> (f64, f64) {
     let det0 = det3(j0);
     let Some(inv0) = inverse3(j0, det0) else { return (f64::NAN, f64::NAN) };
+    (det_ratio(j, j0), largest_strain(j, &inv0))
+}
+
+/// det F = det J / det J0 (NaN for a singular or non-finite reference), as [`deformation_at`] forms it.
+fn det_ratio(j: &[[f64; 3]; 3], j0: &[[f64; 3]; 3]) -> f64 {
+    let det0 = det3(j0);
+    if !(det0.is_finite() && det0 != 0.0) {
+        return f64::NAN;
+    }
+    det3(j) / det0
+}
+
+/// The largest principal |E| of F = J J0⁻¹.
+fn largest_strain(j: &[[f64; 3]; 3], inv0: &[[f64; 3]; 3]) -> f64 {
     let mut f = [[0.0; 3]; 3];
     for (r, row) in f.iter_mut().enumerate() {
         for (c, v) in row.iter_mut().enumerate() {
@@ -114,8 +130,7 @@ pub(crate) fn deformation_at(j: &[[f64; 3]; 3], j0: &[[f64; 3]; 3]) -> (f64, f64
             *v = 0.5 * (c - if a == b { 1.0 } else { 0.0 });
         }
     }
-    let largest = symmetric_eigenvalues(strain).iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (det3(j) / det0, largest)
+    symmetric_eigenvalues(strain).iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
 fn det3(m: &[[f64; 3]; 3]) -> f64 {
@@ -200,5 +215,21 @@ mod tests {
         let expected = (g * g + g * (g * g + 4.0f64).sqrt()) / 4.0;
         let (_, e) = deformation_at(&j, &I);
         assert!((e - expected).abs() < 1e-14, "{e} vs {expected}");
+    }
+
+    /// The per-step check forms det F alone: the same bits as the full evaluation, NaN on a singular reference.
+    #[test]
+    fn det_alone_equals_the_full_evaluation() {
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let cases = [
+            ([[1.1, 0.2, 0.0], [0.1, 0.9, 0.3], [0.0, 0.0, 1.0]], I),
+            ([[c, -s, 0.1], [s, c, 0.0], [0.0, 0.2, 1.7]], [[0.8, -0.6, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 2.0]]),
+            ([[-0.3, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], I),
+        ];
+        for (j, j0) in cases {
+            assert_eq!(det_ratio(&j, &j0).to_bits(), deformation_at(&j, &j0).0.to_bits());
+        }
+        let singular = [[1.0, 2.0, 0.0], [2.0, 4.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(det_ratio(&I, &singular).is_nan() && deformation_at(&I, &singular).0.is_nan());
     }
 }

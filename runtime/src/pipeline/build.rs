@@ -86,7 +86,7 @@ pub struct BuiltModel {
 }
 
 /// [`Body::deformation`] of the body a model was built from, at raw coordinates `e`.
-pub type DeformationOf = Rc<dyn Fn(&[f64]) -> crate::model::Deformation>;
+pub type DeformationOf = Rc<dyn Fn(&[f64], bool) -> crate::model::Deformation>;
 
 /// Displacement `u(e, at)` of material point `at` (the problem's coordinates: [x, y] for beam2d, [x, y, z]
 /// otherwise; curved bodies arc length first) at raw coordinates `e`. The point must lie inside the body.
@@ -278,7 +278,7 @@ pub(crate) fn build<E: Element>(problem: &Problem, file: &str) -> Result<BuiltMo
     let probes = probe_evaluators(&mesh, problem);
     let field_mesh = mesh.clone();
     let field: DisplacementField = Rc::new(move |e: &[f64], at: &[f64]| field_mesh.displacement(e, at));
-    let deformation: DeformationOf = Rc::new(move |e: &[f64]| mesh.deformation(e));
+    let deformation: DeformationOf = Rc::new(move |e: &[f64], strains: bool| mesh.deformation(e, strains));
     Ok(BuiltModel {
         model,
         rigid_modes,

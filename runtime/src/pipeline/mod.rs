@@ -151,16 +151,16 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let mut last = None;
     let solution = if static_solve {
         Some(solve_static_checked(&reduced, &options, &mut |q, load_factor| {
-            let state = deformation_of(&reduced.raw_coordinates(q));
-            deformation::check_inverted(problem, &state, load_factor)?;
-            last = Some(state);
+            let raw = reduced.raw_coordinates(q);
+            deformation::check_inverted(problem, &deformation_of(&raw, false), load_factor)?;
+            last = Some(raw);
             Ok(())
         })?)
     } else {
         None
     };
-    if let Some(state) = &last {
-        notices.extend(deformation::strain_notice(problem, state));
+    if let Some(raw) = &last {
+        notices.extend(deformation::strain_notice(problem, &deformation_of(raw, true)));
     }
     if let Some(solution) = &solution {
         let load_norm = reduced.external_force().iter().map(|f| f * f).sum::<f64>().sqrt();
