@@ -211,3 +211,38 @@ fn solution_evaluates_material_points() {
     assert!(solution.displacement_at(&[1.5, 0.0]).is_err(), "outside the body");
     assert!(solution.gradients_at(&[0.5, 0.0, 0.0]).is_err(), "a beam2d point has 2 components");
 }
+
+/// `analysis.diagnostics = false` (scene key and builder) skips the post-solve diagnostics and nothing else: the
+/// same Newton path, coordinates and probes bit for bit; the diagnostics are `null` with the reason, where the
+/// default run has them (no zero-energy mode, a finite condition estimate).
+#[test]
+fn diagnostics_off_skips_the_diagnostics_only() {
+    let steel = Material::svk("steel", 2.07e11, 0.0, 7800.0).with_plane(Plane::Stress);
+    let on = Problem::beam2d3q(2.0, 0.1, 8)
+        .layer(0.1, steel)
+        .clamp(Boundary::XStart)
+        .point_load([2.0, 0.0], [0.0, -1.0e5])
+        .probe("tip", [2.0, 0.0])
+        .load_steps(4);
+    let off = on.clone().diagnostics(false);
+    let text = "[analysis]\nkind = \"static\"\nload_steps = 4\ndiagnostics = false\n\n[body]\nelement = \"beam2d3q\"\n\
+                length = 2.0\nwidth = 0.1\nelements = 8\n\n[[body.layers]]\nthickness = 0.1\nmaterial = \"steel\"\n\n\
+                [materials.steel]\nmodel = \"svk\"\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.0\ndensity = 7800.0\n\
+                plane = \"stress\"\n\n[[supports]]\nat = \"x=0\"\nkind = \"clamped\"\n\n[[loads]]\nkind = \"point\"\n\
+                at = [2.0, 0.0]\nforce = [0.0, -1.0e5]\n\n[[probes]]\nname = \"tip\"\nat = [2.0, 0.0]\n";
+    assert_eq!(
+        scene::load_str(text, "api.toml").unwrap_or_else(|e| panic!("{e}")),
+        off,
+        "the scene key is the builder's"
+    );
+    let (a, b) = (solve(&on).expect("solves"), solve(&off).expect("solves"));
+    assert_eq!(a.coordinates(), b.coordinates(), "the same solve bit for bit");
+    assert_eq!(a.report().probes, b.report().probes);
+    assert_eq!(a.report().newton_iterations, b.report().newton_iterations);
+    let (da, db) = (a.diagnostics(), b.diagnostics());
+    assert_eq!(da.zero_energy_modes.map(|z| z.count), Some(0), "{da:?}");
+    assert!(da.tangent_condition.is_some_and(f64::is_finite), "{da:?}");
+    assert!(db.zero_energy_modes.is_none() && db.tangent_condition.is_none(), "{db:?}");
+    assert!(db.unavailable.iter().any(|r| r.contains("analysis.diagnostics = false")), "{db:?}");
+    assert_eq!(da.newton_history, db.newton_history, "the Newton history is kept");
+}

@@ -22,22 +22,26 @@ fn run(problem: &Problem, repeats: usize) -> Result<(f64, usize, usize, f64), Er
 
 /// Prints the race as a Markdown table: for each entry and element count, the free coordinates (the column is
 /// headed `coordinates`), the relative error of the tip deflection against the entry's converged value (solved
-/// once), the Newton iterations and the best solve time of `repeats`. `problem(quadratic, n)` builds the
-/// cantilever on n elements.
+/// once), the Newton iterations and the best solve time of `repeats` — with the post-solve diagnostics (the
+/// default) and without them (`analysis.diagnostics = false`, the same solve bit for bit; a peer's solve runs
+/// none). `problem(quadratic, n)` builds the cantilever on n elements.
 pub fn table(
     coordinates: &str,
     repeats: usize,
     entries: &[Entry],
     problem: impl Fn(bool, usize) -> Problem,
 ) -> Result<(), Error> {
-    println!("| element | elements | {coordinates} | error | Newton iterations | solve time (ms) |");
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!(
+        "| element | elements | {coordinates} | error | Newton iterations | solve time (ms) | without diagnostics (ms) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
     for &(quadratic, name, counts, converged) in entries {
         let (reference, ..) = run(&problem(quadratic, converged), 1)?;
         for &n in counts {
             let (v, dofs, iterations, time) = run(&problem(quadratic, n), repeats)?;
+            let (.., bare) = run(&problem(quadratic, n).diagnostics(false), repeats)?;
             let error = ((v - reference) / reference).abs();
-            println!("| {name} | {n} | {dofs} | {error:.2e} | {iterations} | {:.2} |", 1e3 * time);
+            println!("| {name} | {n} | {dofs} | {error:.2e} | {iterations} | {:.2} | {:.2} |", 1e3 * time, 1e3 * bare);
         }
     }
     Ok(())

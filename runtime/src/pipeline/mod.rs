@@ -174,12 +174,18 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     // The free rigid-body modes in reduced coordinates (they satisfy the homogeneous constraints: T q = δe).
     let free_reduced: Vec<Vec<f64>> =
         free_modes.iter().map(|v| reduction.independent().iter().map(|&i| v[i]).collect()).collect();
-    let mut tangent = modal::TangentAnalysis::new(&reduced, &mass_r, massive, &free_reduced, &q)?;
-    let modal_result = match modal {
-        true => Some(tangent.modal(problem, file, &model.reference, &probes, &free_names, curved, &mut notices)?),
+    // The tangent at the run's state: the modes, and the diagnostics unless `analysis.diagnostics = false`.
+    let mut tangent = match modal || problem.analysis.diagnostics {
+        true => Some(modal::TangentAnalysis::new(&reduced, &mass_r, massive, &free_reduced, &q)?),
         false => None,
     };
-    let mut diagnostics = tangent.diagnostics();
+    let modal_result = match (modal, tangent.as_mut()) {
+        (true, Some(t)) => {
+            Some(t.modal(problem, file, &model.reference, &probes, &free_names, curved, &mut notices)?)
+        }
+        _ => None,
+    };
+    let mut diagnostics = tangent.as_ref().map_or_else(Diagnostics::skipped, |t| t.diagnostics());
     diagnostics.newton_history = solution.as_ref().map(|s| s.history.clone()).unwrap_or_default();
     let wall_time_s = start.elapsed().as_secs_f64();
     let (reactions, applied_load) = match static_solve {
@@ -188,7 +194,7 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     };
     let probe_results = results::probe_results(problem, file, &probes, &e, &model.reference)?;
     let notices: Vec<String> = notices.into_iter().chain(problem.notices()).chain(diagnostics.notices()).collect();
-    let mode_shapes = tangent.take_shapes();
+    let mode_shapes = tangent.as_mut().map(|t| t.take_shapes()).unwrap_or_default();
     let report = Report {
         load_steps: solution.as_ref().map_or(0, |s| s.steps.len()),
         cuts: solution.as_ref().map_or(0, |s| s.cuts),

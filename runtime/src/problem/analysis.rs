@@ -45,6 +45,10 @@ pub struct Analysis {
     /// `threads`: threads the element assembly is split between (1 ..= 1024; `None`: the machine's available
     /// parallelism). Results are bit-identical for any value.
     pub threads: Option<usize>,
+    /// `diagnostics`: zero-energy modes at the reference state and the tangent's condition estimate after a
+    /// static solve (default true; a modal analysis counts its zero modes from its own spectrum either way).
+    /// `false` skips both: on small models they cost about as much as the solve.
+    pub diagnostics: bool,
     /// `modes`: modal analysis, the number of lowest modes wanted (default 6, 1 ..= [`MAX_MODES`]).
     pub modes: usize,
     /// `prestress`: modal analysis, first the static solve of the problem's loads, then the modes of the tangent
@@ -67,6 +71,7 @@ impl Default for Analysis {
             tolerance: None,
             reuse_tangent: 0.0,
             threads: None,
+            diagnostics: true,
             modes: 6,
             prestress: false,
             dynamic: Dynamic::default(),

@@ -183,6 +183,13 @@ impl Problem {
         self
     }
 
+    /// Sets `analysis.diagnostics` (default true): `false` skips the post-solve zero-energy-mode count and
+    /// condition estimate of a static solve.
+    pub fn diagnostics(mut self, on: bool) -> Self {
+        self.analysis.diagnostics = on;
+        self
+    }
+
     /// Sets `analysis.threads`.
     pub fn threads(mut self, threads: usize) -> Self {
         self.analysis.threads = Some(threads);

@@ -25,6 +25,16 @@ pub struct Diagnostics {
 pub const CONDITION_LIMIT: f64 = 1.0 / f64::EPSILON;
 
 impl Diagnostics {
+    /// The diagnostics of a static solve run with `analysis.diagnostics = false`: neither computed, and why.
+    pub fn skipped() -> Self {
+        Diagnostics {
+            zero_energy_modes: None,
+            tangent_condition: None,
+            newton_history: Vec::new(),
+            unavailable: vec!["not computed (analysis.diagnostics = false)".into()],
+        }
+    }
+
     /// `{zero_energy_modes, zero_energy_modes_complete, free_rigid_modes, zero_energy_method, tangent_condition,
     /// newton_history: [{load_factor, converged, residuals}]}`; a value not computed (or an infinite condition) is
     /// `null`.

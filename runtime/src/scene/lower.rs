@@ -125,6 +125,7 @@ fn analysis(a: &schema::Analysis, file: &str) -> Result<Analysis, Error> {
         tolerance: a.tolerance,
         reuse_tangent: a.reuse_tangent.unwrap_or(defaults.reuse_tangent),
         threads: a.threads,
+        diagnostics: a.diagnostics.unwrap_or(defaults.diagnostics),
         modes: a.modes.unwrap_or(defaults.modes),
         prestress: a.prestress.unwrap_or(defaults.prestress),
         dynamic,

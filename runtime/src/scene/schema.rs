@@ -144,6 +144,12 @@ pub struct Analysis {
     /// parallelism). Results are bit-identical for any value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub threads: Option<usize>,
+    /// `diagnostics`: the post-solve diagnostics of a static solve, zero-energy modes at the reference state and
+    /// the tangent's condition estimate (default true). `false` skips them (their two tangent assemblies, a
+    /// factorisation and, below 200 dofs, a dense eigen-decomposition: on a small model as long as the solve
+    /// itself); the report then gives both as `null`, with the reason.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diagnostics: Option<bool>,
     /// `modes`: modal analysis, the number of lowest modes (default 6).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modes: Option<usize>,
