@@ -119,37 +119,6 @@ pub fn force_jacobian_slots<'a>(
     n_max: usize,
     k_len: usize,
 ) {
-    jacobian_slots(slots, element, e, f, k, (n_max, k_len), None);
-}
-
-/// [`force_jacobian_slots`] as the assembly takes it: an element evaluated by a batched kernel leaves its
-/// Jacobian as the packed upper triangle (row by row, `k[s * k_len..][..n(n + 1)/2]`) and `packed[s] = true`,
-/// one evaluated alone the full row-major matrix and `packed[s] = false`. The assembly adds the packed triangle
-/// to both of its places in K_r, which saves mirroring it here (for BE24 a fifth of the batched time).
-#[allow(clippy::too_many_arguments)]
-pub fn force_packed_jacobian_slots<'a>(
-    slots: usize,
-    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
-    e: &[f64],
-    f: &mut [f64],
-    k: &mut [f64],
-    n_max: usize,
-    k_len: usize,
-    packed: &mut [bool],
-) {
-    jacobian_slots(slots, element, e, f, k, (n_max, k_len), Some(packed));
-}
-
-/// The two above: `packed` given, batched Jacobians stay packed and are flagged; else they are mirrored.
-fn jacobian_slots<'a>(
-    slots: usize,
-    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
-    e: &[f64],
-    f: &mut [f64],
-    k: &mut [f64],
-    (n_max, k_len): (usize, usize),
-    mut packed: Option<&mut [bool]>,
-) {
     let on = available();
     let mut lanes = Lanes::default();
     let mut s = 0;
@@ -163,9 +132,6 @@ fn jacobian_slots<'a>(
                 &mut f[s * n_max..s * n_max + n],
                 &mut k[s * k_len..s * k_len + n * n],
             );
-            if let Some(flags) = packed.as_deref_mut() {
-                flags[s] = false;
-            }
             s += 1;
             continue;
         };
@@ -178,14 +144,6 @@ fn jacobian_slots<'a>(
         unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q, &mut lanes.upper) };
         for (lane, slot) in (s..end).enumerate() {
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
-            if let Some(flags) = packed.as_deref_mut() {
-                let k = &mut k[slot * k_len..slot * k_len + n * (n + 1) / 2];
-                for (x, u) in k.iter_mut().zip(&lanes.upper) {
-                    *x = u[lane];
-                }
-                flags[slot] = true;
-                continue;
-            }
             let k = &mut k[slot * k_len..slot * k_len + n * n];
             match n {
                 12 => mirror::<12>(&lanes.upper, lane, k),
@@ -230,19 +188,6 @@ pub fn force_slots<'a>(
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
         }
         s = end;
-    }
-}
-
-/// The full row-major n × n matrix `k` of the packed upper triangle `upper` (row by row, as
-/// [`force_packed_jacobian_slots`] leaves it).
-pub fn unpack_upper(upper: &[f64], n: usize, k: &mut [f64]) {
-    let mut packed = upper.iter();
-    for i in 0..n {
-        for j in i..n {
-            let v = packed.next().copied().unwrap_or(0.0);
-            k[i * n + j] = v;
-            k[j * n + i] = v;
-        }
     }
 }
 

@@ -25,7 +25,7 @@ use super::Model;
 use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
-use crate::kernel::batched::{batch_elements, force_packed_jacobian_slots, force_slots, unpack_upper};
+use crate::kernel::batched::{batch_elements, force_jacobian_slots, force_slots};
 
 /// Work Σ n_e² (n_e the element's coordinates) a thread of a colour group must get before the group is split:
 /// starting a thread costs ~20–50 µs, an element's force + Jacobian 3–15 ns per Jacobian entry (Beam2D12
@@ -43,11 +43,7 @@ enum LocalMap {
     /// nowhere ([`NONE`]: a prescribed coordinate). `all_free` when no entry is [`NONE`]. One index per entry
     /// in the kernel's own order: the scatter is a single pass over K_e with no per-entry branching, and u32
     /// halves the index traffic (a 32 × 32 plate reads 2.4 M of them per assembly).
-    /// `distinct` when no two coordinates of the element share a reduced dof, so that every entry of K_e has a
-    /// K_r position of its own: a packed Jacobian (`kernel::batched::force_packed_jacobian_slots`) is then added
-    /// entry by entry to its two places (the same additions into each position as the full matrix makes, so the
-    /// same bits); otherwise it is unpacked first.
-    Selection { force: Vec<u32>, values: Vec<u32>, all_free: bool, distinct: bool },
+    Selection { force: Vec<u32>, values: Vec<u32>, all_free: bool },
     /// General T_e, n_e × m_e, by rows: `rows[a]` = the (local reduced slot, value) pairs of row a in increasing
     /// slot order. Tie rows leave most rows with one entry, so the products cost O(n_e · nnz(T_e)) instead of
     /// the dense O(n_e² m_e), with the same sums in the same order. `positions[a m_e + b]` is reduced block
@@ -70,8 +66,6 @@ struct Scratch {
     w: Vec<f64>,
     fr: Vec<f64>,
     kr: Vec<f64>,
-    /// A packed element Jacobian unpacked, where the map needs the full matrix.
-    full: Vec<f64>,
 }
 
 /// Element inputs and results of one batch: slot `s` holds coordinates at `e[s·n..]`, forces at `f[s·n..]` and
@@ -81,8 +75,6 @@ struct Batch {
     e: Vec<f64>,
     f: Vec<f64>,
     k: Vec<f64>,
-    /// Per slot: its Jacobian is the packed upper triangle (a batched kernel's), not the full matrix.
-    packed: Vec<bool>,
 }
 
 /// One thread's batch and scratch, kept between assemblies.
@@ -170,30 +162,6 @@ impl Accumulator {
         unsafe { *self.force.add(i) += v }
     }
 
-    /// [`add_values`](Self::add_values) for the packed upper triangle `upper` (row by row) of an n × n matrix whose
-    /// full row-major map is `at`: entry (i, j ≥ i) goes to `at[i n + j]` and, off the diagonal, to `at[j n + i]`.
-    /// Each position of a map whose entries are distinct gets the addition the full matrix would give it.
-    fn add_packed_values(&self, at: &[u32], n: usize, upper: &[f64], all_free: bool, top: usize) {
-        assert!(
-            top <= self.n_values && at.len() >= n * n && upper.len() >= n * (n + 1) / 2,
-            "assembly map out of range (checked at construction)"
-        );
-        let mut packed = upper.iter();
-        for i in 0..n {
-            for j in i..n {
-                let x = *packed.next().unwrap_or(&0.0);
-                let (p, q) = (at[i * n + j], at[j * n + i]);
-                for (r, first) in [(p, true), (q, false)] {
-                    if (first || i != j) && (all_free || r != NONE) {
-                        // SAFETY: r < top ≤ n_values (NONE skipped); no other thread writes entry r (disjoint
-                        // colour group).
-                        unsafe { *self.values.add(r as usize) += x }
-                    }
-                }
-            }
-        }
-    }
-
     /// values[at[i]] += v[i] for every i (in order), skipping [`NONE`] entries unless `all_free` says there are
     /// none. `top` bounds the indices (1 + the largest, precomputed with the map): one check per call, not per
     /// entry.
@@ -252,7 +220,7 @@ impl<'a> ReducedModel<'a> {
                         .iter()
                         .map(|&d| reduction.raw_row(d).first().map_or(NONE, |&(j, _)| slot(j) as u32))
                         .collect();
-                    LocalMap::Selection { force, values: Vec::new(), all_free: false, distinct: false }
+                    LocalMap::Selection { force, values: Vec::new(), all_free: false }
                 } else {
                     LocalMap::Sparse {
                         rows: elem
@@ -313,13 +281,8 @@ impl<'a> ReducedModel<'a> {
             let m = el.dofs.len();
             let dofs = &el.dofs;
             match &mut el.map {
-                LocalMap::Selection { force, values, all_free, distinct } => {
+                LocalMap::Selection { force, values, all_free } => {
                     let slots = std::mem::take(force);
-                    let mut used: Vec<u32> = slots.iter().copied().filter(|&sa| sa != NONE).collect();
-                    let free = used.len();
-                    used.sort_unstable();
-                    used.dedup();
-                    *distinct = used.len() == free;
                     *values = slots
                         .iter()
                         .flat_map(|&sa| {
@@ -576,11 +539,9 @@ impl<'a> ReducedModel<'a> {
         batch.e.resize(batch_len * n_max, 0.0);
         batch.f.resize(batch_len * n_max, 0.0);
         batch.k.resize(batch_len * k_len, 0.0);
-        batch.packed.resize(batch_len, false);
         s.w.resize(self.max_n * self.max_m, 0.0);
         s.fr.resize(self.max_m, 0.0);
         s.kr.resize(self.max_m * self.max_m, 0.0);
-        s.full.resize(self.max_n * self.max_n, 0.0);
         'batches: for part in indices.chunks(batch_len) {
             for (slot, &idx) in part.iter().enumerate() {
                 let dofs = &self.model.elements[idx].dofs;
@@ -596,8 +557,7 @@ impl<'a> ReducedModel<'a> {
                     let elem = &self.model.elements[part[slot]];
                     (&elem.kernel, &elem.params[..])
                 };
-                let (e, f, k, packed) = (&batch.e, &mut batch.f, &mut batch.k, &mut batch.packed);
-                force_packed_jacobian_slots(part.len(), element, e, f, k, n_max, k_len, packed);
+                force_jacobian_slots(part.len(), element, &batch.e, &mut batch.f, &mut batch.k, n_max, k_len);
             } else {
                 // Force alone: four elements per call where a batched force kernel exists (`force_x4`).
                 let element = |slot: usize| {
@@ -610,10 +570,8 @@ impl<'a> ReducedModel<'a> {
             for (slot, &idx) in part.iter().enumerate() {
                 let n = self.model.elements[idx].dofs.len();
                 let f = &batch.f[slot * n_max..slot * n_max + n];
-                let packed = want_tangent && batch.packed[slot];
-                let k_n = if packed { n * (n + 1) / 2 } else { n * n };
-                let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + k_n] } else { &[][..] };
-                if let Err(error) = self.add_element(idx, f, (k, packed), s, acc) {
+                let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + n * n] } else { &[][..] };
+                if let Err(error) = self.add_element(idx, f, k, s, acc) {
                     share.error = Some((idx, error));
                     break 'batches;
                 }
@@ -623,17 +581,9 @@ impl<'a> ReducedModel<'a> {
         share
     }
 
-    /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted; the packed
-    /// upper triangle with `packed`, else the full row-major matrix) — and adds its reduced force (and tangent
-    /// values).
-    fn add_element(
-        &self,
-        idx: usize,
-        f: &[f64],
-        (k, packed): (&[f64], bool),
-        s: &mut Scratch,
-        acc: Accumulator,
-    ) -> Result<(), Error> {
+    /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted) — and adds
+    /// its reduced force (and tangent values).
+    fn add_element(&self, idx: usize, f: &[f64], k: &[f64], s: &mut Scratch, acc: Accumulator) -> Result<(), Error> {
         let elem = &self.model.elements[idx];
         let map = &self.elements[idx];
         let (n, m) = (elem.dofs.len(), map.dofs.len());
@@ -648,36 +598,8 @@ impl<'a> ReducedModel<'a> {
         if want_tangent && !k.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(Error::NonFinite { place: format!("tangent stiffness in {}", elem.label) });
         }
-        if let LocalMap::Selection { distinct: true, force, values, all_free } = &map.map
-            && packed
-        {
-            for (&i, &fa) in force.iter().zip(f) {
-                if i != NONE {
-                    acc.add_force(i as usize, fa);
-                }
-            }
-            acc.add_packed_values(values, n, k, *all_free, map.top);
-            return Ok(());
-        }
-        if !packed {
-            return self.add_full(idx, f, k, s, acc);
-        }
-        // The other maps take the full matrix.
-        let mut full = std::mem::take(&mut s.full);
-        unpack_upper(k, n, &mut full[..n * n]);
-        let result = self.add_full(idx, f, &full[..n * n], s, acc);
-        s.full = full;
-        result
-    }
-
-    /// [`add_element`](Self::add_element) for a full row-major Jacobian `k` (empty when no tangent is wanted).
-    fn add_full(&self, idx: usize, f: &[f64], k: &[f64], s: &mut Scratch, acc: Accumulator) -> Result<(), Error> {
-        let elem = &self.model.elements[idx];
-        let map = &self.elements[idx];
-        let (n, m) = (elem.dofs.len(), map.dofs.len());
-        let want_tangent = !k.is_empty();
         match &map.map {
-            LocalMap::Selection { force, values, all_free, .. } => {
+            LocalMap::Selection { force, values, all_free } => {
                 for (&i, &fa) in force.iter().zip(f) {
                     if i != NONE {
                         acc.add_force(i as usize, fa);
@@ -908,49 +830,6 @@ mod tests {
         let (fr2, none) = rm.evaluate(&q, false).unwrap();
         assert!(none.is_none());
         assert_eq!(fr, fr2);
-    }
-
-    /// A packed Jacobian (a batched kernel's) adds to K_r exactly what its full mirror adds: the same bits in
-    /// every position, with prescribed coordinates (NONE) and without; and a map whose coordinates share a
-    /// reduced dof (a tie) unpacks it first, to the same result.
-    #[test]
-    fn packed_jacobians_add_what_their_mirrors_add() {
-        let mut model = chain(5);
-        model.constraints.fix(0, 0.0, "support");
-        // The two coordinates of element 3 tied equal: a selection whose slots repeat.
-        model.constraints.push(ConstraintRow { terms: vec![(4, 1.0), (3, -1.0)], rhs: 0.0, label: "tie".into() });
-        let red = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).unwrap();
-        let rm = ReducedModel::new(&model, &red);
-        let distinct: Vec<bool> =
-            rm.elements.iter().map(|el| matches!(el.map, LocalMap::Selection { distinct: true, .. })).collect();
-        assert!(distinct.contains(&true) && distinct.contains(&false), "{distinct:?}");
-        let n_values = rm.pattern.row_idx().len();
-        for (idx, elem) in model.elements.iter().enumerate() {
-            let n = elem.dofs.len();
-            let mut upper = Vec::new();
-            for i in 0..n {
-                for j in i..n {
-                    upper.push(((i * 7 + j * 3) as f64).sin() / 3.0 + if i == j { 1.0 } else { 0.0 });
-                }
-            }
-            let mut full = vec![0.0; n * n];
-            unpack_upper(&upper, n, &mut full);
-            let f: Vec<f64> = (0..n).map(|a| 0.1 * a as f64).collect();
-            let add = |k: &[f64], packed: bool| {
-                let (mut force, mut values) = (vec![0.25; rm.n()], vec![0.5; n_values]);
-                let acc = Accumulator::new(&mut force, &mut values);
-                let mut s = Scratch::default();
-                s.w.resize(rm.max_n * rm.max_m, 0.0);
-                s.fr.resize(rm.max_m, 0.0);
-                s.kr.resize(rm.max_m * rm.max_m, 0.0);
-                s.full.resize(rm.max_n * rm.max_n, 0.0);
-                rm.add_element(idx, &f, (k, packed), &mut s, acc).unwrap();
-                (force, values)
-            };
-            let (a, b) = (add(&full, false), add(&upper, true));
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!((bits(&a.0), bits(&a.1)), (bits(&b.0), bits(&b.1)), "element {idx}");
-        }
     }
 
     #[test]
