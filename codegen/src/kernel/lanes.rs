@@ -26,9 +26,10 @@
 //! scalar parts cost to compile, so batching is a catalogue option for the kernels where it pays, not the default.
 
 use super::partition::{Call, Part};
-use super::reads;
+use super::reads::{self, is_punct};
 use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::quote;
+use std::collections::{HashMap, HashSet};
 
 /// Lanes of a batch (the `X4` type).
 pub const LANES: usize = 4;
@@ -100,8 +101,8 @@ fn is_constant(tokens: &[TokenTree]) -> bool {
 }
 
 /// A function body's statements (`let`s and stores, each ending in `;`) retyped, constant right-hand sides
-/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and two rewrites against
-/// the lane code's memory traffic, both exact up to the rounding of the fused products:
+/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and three rewrites against
+/// the lane code's memory traffic, all exact up to the rounding of the fused products:
 ///
 /// - each element of a read-only argument is read where it is used ([`reads`]; `read_only` names the arrays);
 /// - a sum accumulated into an output once (`let t9: X4 = a * b + c * d; k[5] += t9;`, `t9` used nowhere else)
@@ -114,7 +115,7 @@ fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
     let statements: Vec<&[TokenTree]> =
         tokens.split_inclusive(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == ';')).collect();
     let statements = reads::inline_statements(&statements, read_only);
-    let mut uses = std::collections::HashMap::new();
+    let mut uses = HashMap::new();
     for stmt in &statements {
         count_identifiers(stmt, &mut uses);
     }
@@ -136,6 +137,18 @@ fn lower_body(body: TokenStream, read_only: &[String]) -> TokenStream {
         lower_statement(&stmt, &mut out);
     }
     out.into_iter().collect()
+}
+
+/// `let NAME: X4 = RHS;`: NAME and RHS.
+fn lane_let(stmt: &[TokenTree]) -> Option<(&Ident, &[TokenTree])> {
+    match stmt {
+        [TokenTree::Ident(l), TokenTree::Ident(name), colon, TokenTree::Ident(ty), eq, rhs @ .., semi]
+            if l == "let" && ty == "X4" && is_punct(colon, ':') && is_punct(eq, '=') && is_punct(semi, ';') =>
+        {
+            Some((name, rhs))
+        }
+        _ => None,
+    }
 }
 
 /// The right-hand side of a statement `… = RHS;`: the index of its `=` and the end of RHS (before the `;`).
@@ -165,19 +178,10 @@ const PRODUCT_REACH: usize = 8;
 /// written into that term (`x + t` becomes `x + a * b`), so [`fuse`] takes the product into the sum (one fused
 /// multiply–add instead of a multiply, a spilled temporary and an add). The product is rounded with the addition
 /// that takes it, like every fused product; the other operations and their order are the scalar part's.
-fn inline_single_use_products(
-    statements: Vec<Vec<TokenTree>>,
-    uses: &std::collections::HashMap<String, usize>,
-) -> Vec<Vec<TokenTree>> {
-    let mut products: std::collections::HashMap<String, (usize, Vec<TokenTree>)> = std::collections::HashMap::new();
+fn inline_single_use_products(statements: Vec<Vec<TokenTree>>, uses: &HashMap<String, usize>) -> Vec<Vec<TokenTree>> {
+    let mut products: HashMap<String, (usize, Vec<TokenTree>)> = HashMap::new();
     for (at, stmt) in statements.iter().enumerate() {
-        if let [TokenTree::Ident(l), TokenTree::Ident(name), colon, TokenTree::Ident(ty), eq, rhs @ .., semi] =
-            &stmt[..]
-            && l == "let"
-            && ty == "X4"
-            && is_punct(colon, ':')
-            && is_punct(eq, '=')
-            && is_punct(semi, ';')
+        if let Some((name, rhs)) = lane_let(stmt)
             && product(rhs).is_some()
             && uses.get(&name.to_string()) == Some(&2)
         {
@@ -187,7 +191,7 @@ fn inline_single_use_products(
     // The products whose one use is a whole term of a sum of at least two terms, at most
     // `PRODUCT_REACH` statements after the product: further away, carrying both factors instead of the product
     // lengthens two live ranges to shorten one, and the spills that costs outweigh the fused add.
-    let mut inlined = std::collections::HashSet::new();
+    let mut inlined = HashSet::new();
     for (at, stmt) in statements.iter().enumerate() {
         let Some((start, end)) = rhs_range(stmt) else { continue };
         let rhs = &stmt[start..end];
@@ -203,7 +207,7 @@ fn inline_single_use_products(
             }
         }
     }
-    let defines = |stmt: &[TokenTree]| matches!(stmt.get(1), Some(TokenTree::Ident(n)) if inlined.contains(&n.to_string()) && matches!(&stmt[0], TokenTree::Ident(l) if l == "let"));
+    let defines = |stmt: &[TokenTree]| lane_let(stmt).is_some_and(|(name, _)| inlined.contains(&name.to_string()));
     statements
         .iter()
         .filter(|stmt| !defines(stmt))
@@ -227,18 +231,11 @@ fn inline_single_use_products(
 
 /// One statement retyped as [`lower_body`] says: a constant right-hand side broadcast, products fused.
 fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
-    let eq = stmt
-        .iter()
-        .position(|tt| matches!(tt, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == Spacing::Alone));
-    let Some(eq) = eq else {
+    let Some((start, end)) = rhs_range(stmt) else {
         out.extend_from_slice(stmt);
         return;
     };
-    let (head, rest) = stmt.split_at(eq + 1);
-    let (rhs, semi) = match rest.split_last() {
-        Some((last @ TokenTree::Punct(p), rhs)) if p.as_char() == ';' => (rhs, Some(last)),
-        _ => (rest, None),
-    };
+    let (head, rhs, semi) = (&stmt[..start], &stmt[start..end], &stmt[end..]);
     out.extend_from_slice(head);
     if !rhs.is_empty() && is_constant(rhs) {
         let value: TokenStream = rhs.iter().cloned().collect();
@@ -248,11 +245,11 @@ fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
     } else {
         out.extend_from_slice(rhs);
     }
-    out.extend(semi.cloned());
+    out.extend_from_slice(semi);
 }
 
 /// Adds each identifier's occurrences in `tokens` (at any depth) to `uses`.
-fn count_identifiers(tokens: &[TokenTree], uses: &mut std::collections::HashMap<String, usize>) {
+fn count_identifiers(tokens: &[TokenTree], uses: &mut HashMap<String, usize>) {
     for tt in tokens {
         match tt {
             TokenTree::Ident(i) => *uses.entry(i.to_string()).or_default() += 1,
@@ -264,20 +261,12 @@ fn count_identifiers(tokens: &[TokenTree], uses: &mut std::collections::HashMap<
 
 /// `let t: X4 = RHS;` followed by `OUT[I] += t;`, `t` used nowhere else: the one statement `OUT[I] = OUT[I] + RHS;`
 /// (`OUT[I] - …` when RHS leads with a minus), whose terms [`fuse`] then folds onto the output.
-fn accumulate_once(
-    stmt: &[TokenTree],
-    next: &[TokenTree],
-    uses: &std::collections::HashMap<String, usize>,
-) -> Option<Vec<TokenTree>> {
-    let [TokenTree::Ident(l), TokenTree::Ident(name), colon, TokenTree::Ident(ty), eq, rhs @ .., semi] = stmt else {
-        return None;
-    };
-    let ok = l == "let" && ty == "X4" && is_punct(colon, ':') && is_punct(eq, '=') && is_punct(semi, ';');
+fn accumulate_once(stmt: &[TokenTree], next: &[TokenTree], uses: &HashMap<String, usize>) -> Option<Vec<TokenTree>> {
+    let (name, rhs) = lane_let(stmt)?;
     let [TokenTree::Ident(out), TokenTree::Group(index), plus, assign, TokenTree::Ident(value), semi2] = next else {
         return None;
     };
-    let ok = ok
-        && !rhs.is_empty()
+    let ok = !rhs.is_empty()
         && index.delimiter() == Delimiter::Bracket
         && is_punct(plus, '+')
         && is_punct(assign, '=')
@@ -303,10 +292,6 @@ fn accumulate_once(
 struct Term<'a> {
     negative: bool,
     tokens: &'a [TokenTree],
-}
-
-fn is_punct(tt: &TokenTree, ch: char) -> bool {
-    matches!(tt, TokenTree::Punct(p) if p.as_char() == ch)
 }
 
 /// The top-level terms of `rhs`: split at every binary `+`/`-` (one that follows an operand, not an operator), a

@@ -59,7 +59,8 @@ pub(super) fn lets(function: &TokenStream) -> usize {
     body.flat_map(|b| b.into_iter()).filter(|tt| matches!(tt, TokenTree::Ident(i) if i == "let")).count()
 }
 
-fn is_punct(tt: &TokenTree, ch: char) -> bool {
+/// Whether `tt` is the punctuation `ch`.
+pub(super) fn is_punct(tt: &TokenTree, ch: char) -> bool {
     matches!(tt, TokenTree::Punct(p) if p.as_char() == ch)
 }
 
@@ -78,8 +79,8 @@ pub(super) fn read_only_arguments(signature: &TokenStream) -> Vec<String> {
         .collect()
 }
 
-/// `let NAME: T = ARR[I];` (T `f64` or `X4`) with `ARR` in `read_only`: NAME and the element `ARR[I]`, as one invisible group (an
-/// operand wherever NAME was one).
+/// `let NAME: T = ARR[I];` (T `f64` or `X4`) with `ARR` in `read_only`: NAME and the element `ARR[I]`, as one
+/// invisible group (an operand wherever NAME was one).
 fn element_copy(stmt: &[TokenTree], read_only: &[String]) -> Option<(String, TokenTree)> {
     match stmt {
         [
