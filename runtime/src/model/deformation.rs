@@ -103,16 +103,21 @@ impl<E: Element> Body<E> {
 pub(crate) fn deformation_at(j: &[[f64; 3]; 3], j0: &[[f64; 3]; 3]) -> (f64, f64) {
     let det0 = det3(j0);
     let Some(inv0) = inverse3(j0, det0) else { return (f64::NAN, f64::NAN) };
-    (det_ratio(j, j0), largest_strain(j, &inv0))
+    (det3(j) / det0, largest_strain(j, &inv0))
 }
 
 /// det F = det J / det J0 (NaN for a singular or non-finite reference), as [`deformation_at`] forms it.
 fn det_ratio(j: &[[f64; 3]; 3], j0: &[[f64; 3]; 3]) -> f64 {
     let det0 = det3(j0);
-    if !(det0.is_finite() && det0 != 0.0) {
+    if !invertible(det0) {
         return f64::NAN;
     }
     det3(j) / det0
+}
+
+/// Whether a matrix of determinant `det` is taken as invertible (finite and not zero).
+fn invertible(det: f64) -> bool {
+    det.is_finite() && det != 0.0
 }
 
 /// The largest principal |E| of F = J J0⁻¹.
@@ -139,7 +144,7 @@ fn det3(m: &[[f64; 3]; 3]) -> f64 {
 }
 
 fn inverse3(m: &[[f64; 3]; 3], det: f64) -> Option<[[f64; 3]; 3]> {
-    if !(det.is_finite() && det != 0.0) {
+    if !invertible(det) {
         return None;
     }
     let c = |r: usize, s: usize| {

@@ -169,15 +169,19 @@ fn solve(problem: &Problem, file: &str, built: BuiltModel) -> Result<(Report, So
     let q = solution.as_ref().map_or_else(|| reduced.reference_q(), |s| s.q.clone());
     let e = reduced.raw_coordinates(&q);
 
-    let mass_r = reduced_mass(&mass, &reduction)?;
+    // The tangent at the run's state, for the modes and the diagnostics (unless `analysis.diagnostics = false`),
+    // with the reduced mass they take.
+    let mass_r = match modal || problem.analysis.diagnostics {
+        true => Some(reduced_mass(&mass, &reduction)?),
+        false => None,
+    };
     let massive = modal && problem.body.layup.layers.iter().all(|l| l.material.density() > 0.0);
     // The free rigid-body modes in reduced coordinates (they satisfy the homogeneous constraints: T q = δe).
     let free_reduced: Vec<Vec<f64>> =
         free_modes.iter().map(|v| reduction.independent().iter().map(|&i| v[i]).collect()).collect();
-    // The tangent at the run's state: the modes, and the diagnostics unless `analysis.diagnostics = false`.
-    let mut tangent = match modal || problem.analysis.diagnostics {
-        true => Some(modal::TangentAnalysis::new(&reduced, &mass_r, massive, &free_reduced, &q)?),
-        false => None,
+    let mut tangent = match &mass_r {
+        Some(mass_r) => Some(modal::TangentAnalysis::new(&reduced, mass_r, massive, &free_reduced, &q)?),
+        None => None,
     };
     let modal_result = match (modal, tangent.as_mut()) {
         (true, Some(t)) => {
