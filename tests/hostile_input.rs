@@ -363,6 +363,7 @@ fn a_tolerance_below_round_off_is_a_notice() {
     assert!(report.converged);
     let n = &report.notices;
     assert!(n.iter().any(|n| n.contains("`analysis.tolerance` = 1e-300") && n.contains("round-off floor")), "{n:?}");
+    assert!(n.iter().all(|n| !n.contains("  ")), "one space between words: {n:?}");
     let default = laminate_ancf::run_scene(&scene::load_str(CANTILEVER, "c.toml").unwrap(), "c.toml").unwrap();
     assert!(!default.notices.iter().any(|n| n.contains("analysis.tolerance")), "{:?}", default.notices);
 }

@@ -107,7 +107,9 @@ pub(crate) fn notices(p: &Problem) -> Vec<String> {
         && tol < MIN_RESOLVED_TOLERANCE
     {
         out.push(format!(
-            "`analysis.tolerance` = {}: double precision resolves residuals down to about {} of the forces, so              Newton stops at the round-off floor of the model's forces instead (the JSON's newton_history shows              where)",
+            "`analysis.tolerance` = {}: double precision resolves residuals down to about {} of the forces, so \
+             Newton stops at the round-off floor of the model's forces instead (the JSON's newton_history shows \
+             where)",
             num(tol),
             num(MIN_RESOLVED_TOLERANCE)
         ));
