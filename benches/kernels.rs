@@ -121,32 +121,18 @@ fn time_batched_mode(entry: &'static GeneratedEntry, cases: &[(Vec<f64>, Vec<f64
         return None;
     }
     let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
-    if jacobian {
-        return Some(time_batched(&kernel, cases));
-    }
     let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-    let (mut f, _) = batch_buffers(entry.n_coords, false);
+    let (mut f, mut k) = batch_buffers(entry.n_coords, jacobian);
     let mut best = f64::INFINITY;
     for _ in 0..repeats() {
         let start = thread_seconds();
-        sweep_batched_force(&kernel, &e, cases, &mut f);
+        match jacobian {
+            true => sweep_batched(&kernel, &e, cases, &mut f, &mut k),
+            false => sweep_batched_force(&kernel, &e, cases, &mut f),
+        }
         best = best.min(thread_seconds() - start);
     }
     Some(best / cases.len() as f64 * 1e9)
-}
-
-/// Best-of-repeats thread CPU time per element of the batched path, ns.
-fn time_batched(kernel: &Arc<dyn ElementKernel>, cases: &[(Vec<f64>, Vec<f64>)]) -> f64 {
-    let n = kernel.n_coords();
-    let e: Vec<f64> = cases.iter().flat_map(|(e, _)| e.iter().copied()).collect();
-    let (mut f, mut k) = batch_buffers(n, true);
-    let mut best = f64::INFINITY;
-    for _ in 0..repeats() {
-        let start = thread_seconds();
-        sweep_batched(kernel, &e, cases, &mut f, &mut k);
-        best = best.min(thread_seconds() - start);
-    }
-    best / cases.len() as f64 * 1e9
 }
 
 /// The core clock in GHz, from a chain of dependent double adds (latency 3 cycles on Zen 3 and most x86 cores
