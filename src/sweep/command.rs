@@ -13,6 +13,7 @@ use super::run::{columns, run_point};
 use super::table::{self, Columns, Row, Status};
 use super::{pareto, stability};
 use crate::Error;
+use crate::scene::{clip, quoted};
 
 /// `--shard I/N`: the grid points whose index ≡ I (mod N), 0 ≤ I < N.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -235,7 +236,7 @@ fn reference_from_json(v: &Value, columns: &Columns) -> Result<Option<Reference>
     };
     let components = columns.probe_components(probe).len();
     if components == 0 {
-        return Err(format!("reference.probe: the table has no columns of probe {}", clip(&format!("{probe:?}"))));
+        return Err(format!("reference.probe: the table has no columns of probe {}", quoted(probe)));
     }
     let target = match (&v["displacement"], v["finest"].as_bool()) {
         (Value::Null, Some(true)) => Target::Finest,
@@ -256,14 +257,6 @@ fn reference_from_json(v: &Value, columns: &Columns) -> Result<Option<Reference>
         _ => return Err("reference: expected a displacement = [...] or finest = true".into()),
     };
     Ok(Some(Reference { probe: probe.to_owned(), target }))
-}
-
-/// `text` cut to 80 characters.
-fn clip(text: &str) -> String {
-    match text.char_indices().nth(80) {
-        Some((i, _)) => format!("{}…", &text[..i]),
-        None => text.to_owned(),
-    }
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), Error> {

@@ -22,6 +22,7 @@ pub use schema::{
 pub use sweep::{Sweep, SweepReference};
 pub use values::{Constants, Elements, LoadAt};
 
+pub use crate::problem::checks::{clip, quoted};
 pub use crate::problem::{Boundary, INSIDE_TOLERANCE, MAX_COUNT, Problem};
 
 #[cfg(test)]
