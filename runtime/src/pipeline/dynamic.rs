@@ -122,7 +122,8 @@ pub(super) fn solve(
     let outputs = (d.end_time / d.time_step).ceil() / d.output_every as f64 + 2.0;
     let bytes = outputs * (n_raw + 8 * (probes.len() + 1)) as f64 * 8.0;
     let free = super::memory::machine_memory().0 - super::memory::estimate(problem, problem.body.layup.len()).bytes;
-    if bytes > MAX_RECORD_BYTES.min(free) {
+    let allowed = MAX_RECORD_BYTES.min(free);
+    if bytes > allowed {
         return Err(value_error(
             file,
             "analysis.output_every",
@@ -130,7 +131,7 @@ pub(super) fn solve(
                 "recording {outputs:.0} output states of {n_raw} coordinates would need {:.1} GiB, more than the \
                  {:.1} GiB allowed; record less often (a larger output_every) or simulate a shorter end_time",
                 bytes / f64::powi(1024.0, 3),
-                MAX_RECORD_BYTES.min(free).max(0.0) / f64::powi(1024.0, 3)
+                allowed.max(0.0) / f64::powi(1024.0, 3)
             ),
         ));
     }
