@@ -123,7 +123,8 @@ fn newton_failure_at_a_very_large_load_names_the_load_factor() {
 
 /// `reduced` with a hyperelastic law (BE24 2 × 1 × 1 points per layer): the clamped rubber cantilever, 1 and 2
 /// C0 layers. At the reference state (a modal analysis: no solve needed) its hourglass modes are counted,
-/// `zero_energy_modes` > 0 beyond the free rigid-body modes (the clamp leaves none), with an UNRELIABLE notice.
+/// `zero_energy_modes` > 0 beyond the free rigid-body modes (the clamp leaves none), with an UNRELIABLE notice;
+/// the inertia count equals the count of the computed eigenvalues of every mode.
 /// The static solve that depends on them either returns flagged the same way, or fails with an error in words
 /// (measured for 1 layer: "the first Newton correction … is 9.4e9 times the model's size … not fully
 /// supported"; also accepted: a singular tangent, Newton stalling or diverging, an element folded inside out).
@@ -137,6 +138,16 @@ fn hourglass_modes_of_reduced_hyperelastic_elements_are_detected_and_flagged() {
         assert!(z.count > 0 && z.free_rigid_modes == 0, "reduced L{layers}: {z:?}");
         let flagged = modal.notices().iter().any(|n| n.starts_with("UNRELIABLE") && n.contains("zero-energy"));
         assert!(flagged, "reduced L{layers}: {:?}", modal.notices());
+        // Three modes do not reach past the hourglass modes, so the diagnostics count them by the inertia of
+        // K − τM; the computed eigenvalues of every mode (dense for one layer, the subspace iteration for two)
+        // must count the same.
+        assert_eq!(z.method.name(), "inertia", "reduced L{layers}: {z:?}");
+        let every = solve(&cantilever(Continuity::C0, Integration::Reduced, layers, 16, 9.81).modal(1000))
+            .unwrap_or_else(|e| panic!("reduced L{layers} modal, every mode: {e}"));
+        let counted = every.diagnostics().zero_energy_modes.expect("zero-energy modes computed");
+        assert_ne!(counted.method.name(), "inertia", "reduced L{layers}: {counted:?}");
+        assert_eq!(counted.count, z.count, "reduced L{layers}: {counted:?} against {z:?}");
+        println!("reduced L{layers}: {} zero-energy modes by inertia and by {}", z.count, counted.method.name());
         match solve(&cantilever(Continuity::C0, Integration::Reduced, layers, 16, 9.81)) {
             Ok(s) => {
                 let z = s.diagnostics().zero_energy_modes.expect("zero-energy modes computed");

@@ -14,7 +14,8 @@ use crate::model::ReducedModel;
 use crate::problem::Problem;
 use crate::report::{Diagnostics, ModalResult, ModeResult};
 use crate::solver::{
-    EigenMethod, ModalOptions, ZeroEnergyModes, condition_estimate, lowest_modes_with_null, zero_energy_modes,
+    EigenMethod, ModalOptions, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate, lowest_modes_with_null,
+    zero_energy_modes,
 };
 
 /// The reduced tangent at the state of a run and what is computed from it.
@@ -86,7 +87,7 @@ impl<'a> TangentAnalysis<'a> {
                 count: zero.saturating_sub(self.free_rigid),
                 complete: true,
                 free_rigid_modes: self.free_rigid,
-                method: modes.method,
+                method: ZeroEnergyMethod::Eigenvalues(modes.method),
             });
         }
         let frequencies = modes.frequencies_hz();

@@ -4,13 +4,18 @@
 //!
 //! Both are bounded in cost, whatever the model's size:
 //!
-//! * **Zero-energy modes** — the few lowest eigenvalues of K_r φ = λ M_r φ ([`lowest_modes`]: dense up to
-//!   [`DIAGNOSTIC_DENSE_LIMIT`] dofs, else one sparse factorisation of K_r − σM_r and a shift-invert subspace
-//!   iteration on a block of ≈ 10 vectors to a relative tolerance of 1e-4). A static run uses the identity for M
-//!   (no mass matrix is built). The cost is two assemblies and two sparse factorisations beyond the solve. Any positive definite M gives the same count
-//!   (Sylvester's law of inertia): a static run, or a layer without mass, uses the identity. An eigenvalue counts
-//!   as zero when λ ≤ 10⁻¹⁰ λ_max (λ_max estimated from below by max K_ii/M_ii): hourglass and spurious modes,
-//!   mechanisms, and rigid-body modes the supports leave free, which are then subtracted.
+//! * **Zero-energy modes** — the eigenvalues of K_r φ = λ M_r φ with λ ≤ τ = 10⁻¹⁰ λ_max (λ_max estimated from
+//!   below by max K_ii/M_ii, a Rayleigh quotient): hourglass and spurious modes, mechanisms, and rigid-body modes
+//!   the supports leave free, which are then subtracted. A static run uses the identity for M (no mass matrix is
+//!   built); any positive definite M gives the same count of exact zeros.
+//!   - Up to [`DIAGNOSTIC_DENSE_LIMIT`] dofs the count is the **inertia** of K_r − τM_r: by Sylvester's law of
+//!     inertia the number of eigenvalues below τ equals the number of negative eigenvalues of the congruent block
+//!     diagonal B of a pivoted L B Lᵀ factorisation (Bunch–Kaufman; 1 × 1 and 2 × 2 blocks). One dense
+//!     factorisation, n³/3 flops, and the count is exact — no eigenvalue is computed. A backward-stable
+//!     factorisation counts the eigenvalues of K − τM + δK with ‖δK‖ ~ nε‖K‖, far below τ's 10⁻¹⁰.
+//!   - Beyond, the few lowest eigenvalues ([`lowest_modes`]): one sparse factorisation of K_r − σM_r and a
+//!     shift-invert subspace iteration on a block of ≈ 10 vectors to a relative tolerance of 1e-4; the count is
+//!     then a lower bound when every computed eigenvalue is zero.
 //! * **Condition estimate** — κ₁(K_r) = ‖K_r‖₁ ‖K_r⁻¹‖₁ with ‖K_r⁻¹‖₁ from Hager's estimator as refined by Higham
 //!   (LAPACK's `dlacon`): one sparse factorisation (Cholesky, LU for an indefinite tangent) and at most ten
 //!   solves. It is a lower bound of κ₁, usually within a factor of a few; K_r is taken as assembled (positions
@@ -21,27 +26,49 @@ use faer::sparse::SparseColMat;
 use faer::sparse::Triplet;
 use faer::{Mat, Side};
 
-use super::modal::{EigenMethod, ModalOptions, lowest_modes};
+use super::modal::{EigenMethod, ModalOptions, largest_diagonal_ratio, lowest_modes, to_dense};
 use crate::error::{Error, Result};
 
-/// Models up to this many dofs count zero-energy modes with the dense method, larger ones with the sparse
-/// subspace iteration (kept low so that the diagnostic stays cheap next to the solve).
+/// Models up to this many dofs count zero-energy modes by the inertia of a dense factorisation, larger ones with
+/// the sparse subspace iteration (kept low so that the diagnostic stays cheap next to the solve).
 pub const DIAGNOSTIC_DENSE_LIMIT: usize = 300;
 
-/// Modes computed beyond the free rigid-body ones when counting zero-energy modes.
+/// Modes computed beyond the free rigid-body ones when the subspace iteration counts zero-energy modes.
 const EXTRA_MODES: usize = 2;
+
+/// λ ≤ ZERO_TOLERANCE · λ_max counts as a zero eigenvalue (the eigensolver's default zero tolerance).
+const ZERO_TOLERANCE: f64 = 1e-10;
+
+/// How the zero-energy modes were counted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ZeroEnergyMethod {
+    /// The inertia of a dense L B Lᵀ factorisation of K − τM (exact count).
+    Inertia,
+    /// The lowest eigenvalues, computed (or reused from a modal analysis).
+    Eigenvalues(EigenMethod),
+}
+
+impl ZeroEnergyMethod {
+    /// Name used in reports and JSON (`zero_energy_method`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            ZeroEnergyMethod::Inertia => "inertia",
+            ZeroEnergyMethod::Eigenvalues(method) => method.name(),
+        }
+    }
+}
 
 /// Zero-energy modes of a reduced tangent.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ZeroEnergyModes {
     /// Zero (or negative) eigenvalues beyond the free rigid-body modes (hourglass, spurious modes, mechanisms).
     pub count: usize,
-    /// False when every computed eigenvalue was zero: `count` is then a lower bound.
+    /// False when every computed eigenvalue was zero: `count` is then a lower bound (never with the inertia).
     pub complete: bool,
     /// Rigid-body modes the supports leave free (subtracted).
     pub free_rigid_modes: usize,
-    /// How the eigenvalues were computed.
-    pub method: EigenMethod,
+    /// How they were counted.
+    pub method: ZeroEnergyMethod,
 }
 
 /// Counts the zero-energy modes of tangent `k` (n × n, symmetric) against the mass `m` (`None`: identity), with
@@ -62,6 +89,15 @@ pub fn zero_energy_modes(
             &identity
         }
     };
+    if n <= DIAGNOSTIC_DENSE_LIMIT {
+        let zero = eigenvalues_below_threshold(k, m)?;
+        return Ok(ZeroEnergyModes {
+            count: zero.saturating_sub(free_rigid_modes),
+            complete: true,
+            free_rigid_modes,
+            method: ZeroEnergyMethod::Inertia,
+        });
+    }
     let wanted = (free_rigid_modes + EXTRA_MODES).min(n);
     let options = ModalOptions {
         modes: wanted,
@@ -69,7 +105,7 @@ pub fn zero_energy_modes(
         // Only zero or not is asked: a loose tolerance (a zero eigenvalue converges first, amplified by 1/|σ|).
         tolerance: 1e-4,
         max_iterations: 50,
-        ..ModalOptions::default()
+        zero_tolerance: ZERO_TOLERANCE,
     };
     let modes = lowest_modes(k, m, &options)?;
     let zero = modes.zero_modes + modes.negative_modes;
@@ -77,8 +113,48 @@ pub fn zero_energy_modes(
         count: zero.saturating_sub(free_rigid_modes),
         complete: zero < wanted || wanted == n,
         free_rigid_modes,
-        method: modes.method,
+        method: ZeroEnergyMethod::Eigenvalues(modes.method),
     })
+}
+
+/// The number of eigenvalues λ ≤ τ of K φ = λ M φ, τ = [`ZERO_TOLERANCE`] · max K_ii/M_ii: the non-positive
+/// eigenvalues of the block diagonal of K − τM = P L B Lᵀ Pᵀ (Sylvester's law of inertia).
+fn eigenvalues_below_threshold(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> Result<usize> {
+    if [k, m].iter().any(|a| a.val().iter().any(|v| !v.is_finite())) {
+        return Err(Error::NonFinite { place: "stiffness or mass matrix of the zero-energy count".into() });
+    }
+    let tau = ZERO_TOLERANCE * largest_diagonal_ratio(k, m);
+    let (k, m) = (to_dense(k), to_dense(m));
+    let shifted = Mat::<f64>::from_fn(k.nrows(), k.ncols(), |i, j| k[(i, j)] - tau * m[(i, j)]);
+    let lblt = shifted.lblt(Side::Lower);
+    let (d, s) = (lblt.B_diag(), lblt.B_subdiag());
+    let n = k.nrows();
+    let (mut count, mut i) = (0, 0);
+    while i < n {
+        if s[i] == 0.0 || i + 1 == n {
+            count += usize::from(d[i] <= 0.0);
+            i += 1;
+        } else {
+            count += non_positive_eigenvalues_2x2(d[i], s[i], d[i + 1]);
+            i += 2;
+        }
+    }
+    Ok(count)
+}
+
+/// The non-positive eigenvalues of the symmetric [[a, b], [b, c]]: their product is the determinant, their sum
+/// the trace.
+fn non_positive_eigenvalues_2x2(a: f64, b: f64, c: f64) -> usize {
+    let (det, trace) = (a * c - b * b, a + c);
+    if det < 0.0 {
+        1
+    } else if det == 0.0 {
+        1 + usize::from(trace <= 0.0)
+    } else if trace < 0.0 {
+        2
+    } else {
+        0
+    }
 }
 
 /// An estimate of the 1-norm condition number κ₁(K) = ‖K‖₁ ‖K⁻¹‖₁ (see the module documentation);
@@ -196,8 +272,56 @@ mod tests {
             assert_eq!(broken.count, 1, "n = {n}: {broken:?}");
             let sound = zero_energy_modes(&chain(n, true, None), Some(&mass), 0).unwrap();
             assert_eq!((sound.count, sound.complete), (0, true), "n = {n}: {sound:?}");
-            let expected = if n <= DIAGNOSTIC_DENSE_LIMIT { "dense" } else { "shift-invert subspace iteration" };
+            let expected = if n <= DIAGNOSTIC_DENSE_LIMIT { "inertia" } else { "shift-invert subspace iteration" };
             assert_eq!(sound.method.name(), expected);
         }
+    }
+
+    /// The inertia count against a spectrum known by construction: K = Q Λ Qᵀ with Q a Householder reflection
+    /// (dense, so the factorisation pivots and forms 2 × 2 blocks), Λ holding exact zeros, negative eigenvalues
+    /// (an unstable state counts too) and positive ones just above and below τ = 10⁻¹⁰ max K_ii. Exact count:
+    /// the eigenvalues ≤ τ. A second Q and the mass M = 2.5 I (τ scales with 1/2.5, λ with 1/2.5: the same
+    /// count) check that the count does not hinge on one factorisation's pivots.
+    #[test]
+    fn inertia_counts_the_eigenvalues_below_the_threshold() {
+        let n = 40;
+        let spectrum = |below: &[f64]| -> Vec<f64> {
+            let mut l: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+            l[..below.len()].copy_from_slice(below);
+            l
+        };
+        for (seed, m_scale) in [(1.0, 1.0), (3.7, 2.5)] {
+            let v: Vec<f64> = (0..n).map(|i| (seed * (i as f64 + 1.0)).sin() + 0.3).collect();
+            let vv: f64 = v.iter().map(|x| x * x).sum();
+            let q = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv;
+            for (lambda, expected) in [
+                (spectrum(&[0.0, 0.0, 0.0]), 3),
+                (spectrum(&[-5.0, 0.0, -1e-3]), 3),
+                (spectrum(&[-2.0, 1e-3]), 1),
+                (spectrum(&[1e-13]), 1),
+                (spectrum(&[]), 0),
+            ] {
+                let k: Vec<(usize, usize, f64)> = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| (i, j, (0..n).map(|p| q(i, p) * lambda[p] * q(j, p)).sum::<f64>()))
+                    .collect();
+                let k = sparse(n, &k);
+                let m = sparse(n, &(0..n).map(|i| (i, i, m_scale)).collect::<Vec<_>>());
+                let tau = ZERO_TOLERANCE * largest_diagonal_ratio(&k, &m);
+                assert!(1e-13 / m_scale < tau && tau < 1e-3 / m_scale, "τ = {tau}");
+                let counted = zero_energy_modes(&k, Some(&m), 0).unwrap();
+                assert_eq!((counted.count, counted.complete), (expected, true), "{:?}", &lambda[..3]);
+                assert_eq!(counted.method, ZeroEnergyMethod::Inertia);
+            }
+        }
+    }
+
+    #[test]
+    fn a_two_by_two_block_counts_by_determinant_and_trace() {
+        assert_eq!(non_positive_eigenvalues_2x2(1.0, 2.0, 1.0), 1); // eigenvalues 3, −1
+        assert_eq!(non_positive_eigenvalues_2x2(-1.0, 0.5, -1.0), 2);
+        assert_eq!(non_positive_eigenvalues_2x2(1.0, 0.5, 1.0), 0);
+        assert_eq!(non_positive_eigenvalues_2x2(1.0, 1.0, 1.0), 1); // 2, 0
+        assert_eq!(non_positive_eigenvalues_2x2(-1.0, 1.0, -1.0), 2); // −2, 0
     }
 }

@@ -11,7 +11,9 @@ mod modal;
 mod reactions;
 mod static_newton;
 
-pub use diagnostics::{DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyModes, condition_estimate, zero_energy_modes};
+pub use diagnostics::{
+    DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate, zero_energy_modes,
+};
 pub use linear::{BANDED_MAX_BANDWIDTH, LinearSolver};
 #[cfg(test)]
 pub(crate) use modal::diagonal;

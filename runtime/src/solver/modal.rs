@@ -234,7 +234,7 @@ fn m_orthonormal(m: &SparseColMat<usize, f64>, vectors: &[Vec<f64>]) -> Result<M
 }
 
 /// max_i K_ii / M_ii over the dofs with M_ii > 0 (0 if there is none).
-fn largest_diagonal_ratio(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> f64 {
+pub(crate) fn largest_diagonal_ratio(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> f64 {
     let (dk, dm) = (diagonal(k), diagonal(m));
     dk.iter().zip(&dm).filter(|(_, m)| **m > 0.0).fold(0.0f64, |a, (k, m)| a.max(k.abs() / m))
 }
