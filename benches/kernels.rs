@@ -3,7 +3,7 @@
 //! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s. For
 //! kernels with a batched form (`batched = true` in the catalogue) both rows add the batched path (four elements
 //! per call through `kernel::batched`: `force_slots` for the force, `force_jacobian_slots` for force + Jacobian,
-//! transposition and mirroring included, in the assembly's batches of `batch_elements` slots whose buffers are
+//! transposition included, the Jacobian left packed as the assembly takes it, in the assembly's batches of `batch_elements` slots whose buffers are
 //! reused, so the batched path writes its Jacobians to L2 as in a solve, not to a 19 MB array), its speedup
 //! over the generic kernel and the fraction of the core's double-precision peak, derived from the clock this
 //! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
@@ -19,7 +19,7 @@ use criterion::{Criterion, Throughput};
 use laminate_ancf::runtime::kernel::generated::CATALOGUE;
 use std::sync::Arc;
 
-use laminate_ancf::runtime::kernel::batched::{available, batch_elements, force_jacobian_slots, force_slots};
+use laminate_ancf::runtime::kernel::batched::{available, batch_elements, force_packed_jacobian_slots, force_slots};
 use laminate_ancf::runtime::kernel::generated::{GeneratedEntry, find};
 use laminate_ancf::runtime::kernel::generic::GenericColumn;
 use laminate_ancf::runtime::kernel::samples::{SampleRng, sample};
@@ -80,7 +80,8 @@ fn time_per_element(kernel: &dyn ElementKernel, cases: &[(Vec<f64>, Vec<f64>)], 
 }
 
 /// All cases through the batched path, force + Jacobian, as the assembly runs it: in batches of
-/// [`batch_elements`] slots (stride n, n²) whose force and Jacobian buffers `f`, `k` are reused batch after batch.
+/// [`batch_elements`] slots (stride n, n²) whose force and Jacobian buffers `f`, `k` are reused batch after batch,
+/// each Jacobian left as its packed upper triangle (the assembly adds it to both places in K_r).
 fn sweep_batched(
     kernel: &Arc<dyn ElementKernel>,
     e: &[f64],
@@ -90,9 +91,10 @@ fn sweep_batched(
 ) {
     let n = kernel.n_coords();
     let batch = batch_elements(n, true);
+    let mut packed = vec![false; batch];
     for (b, part) in cases.chunks(batch).enumerate() {
         let e = &e[b * batch * n..];
-        force_jacobian_slots(part.len(), |s| (kernel, &part[s].1[..]), e, f, k, n, n * n);
+        force_packed_jacobian_slots(part.len(), |s| (kernel, &part[s].1[..]), e, f, k, n, n * n, &mut packed);
         black_box((&mut *f, &mut *k));
     }
 }

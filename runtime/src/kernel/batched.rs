@@ -4,7 +4,8 @@
 //! [`force_jacobian_slots`] takes a run of elements whose coordinates are already gathered (one slot each),
 //! groups consecutive elements that share a batched kernel into batches of [`LANES`], transposes their
 //! coordinates and parameters into lanes (`e[i][lane]`), calls the batched kernel, and writes each lane's force
-//! and mirrored Jacobian back into its slot. A last batch of fewer elements is padded with copies of its last
+//! and mirrored Jacobian back into its slot ([`force_packed_jacobian_slots`], the assembly's: its packed upper
+//! triangle). A last batch of fewer elements is padded with copies of its last
 //! element, whose lanes are discarded. Each lane computes what the scalar kernel computes, with its products
 //! fused into the sums that take them (`vfmadd`, rounded once), so the results equal the scalar path's to
 //! rounding (1e-12 relative, checked below and in tests/batched.rs) and are bit-identical from run to run,
@@ -45,6 +46,12 @@ fn batched_form<F>(
     }
     let entry = kernel.generated_entry()?;
     Some((entry, form(entry)?))
+}
+
+/// Whether [`force_packed_jacobian_slots`] leaves `kernel`'s Jacobian packed (it has a batched form this process
+/// runs): the assembly orders its map for the packed triangle then, and for the full matrix otherwise.
+pub fn leaves_packed_jacobian(kernel: &Arc<dyn ElementKernel>) -> bool {
+    batched_form::<BatchedFn>(kernel, available(), |entry| entry.force_jacobian_x4).is_some()
 }
 
 /// The end of the run of slots from `s` (at most [`LANES`]) whose kernel is `entry`'s.
@@ -119,6 +126,37 @@ pub fn force_jacobian_slots<'a>(
     n_max: usize,
     k_len: usize,
 ) {
+    jacobian_slots(slots, element, e, f, k, (n_max, k_len), None);
+}
+
+/// [`force_jacobian_slots`] as the assembly takes it: an element evaluated by a batched kernel leaves its
+/// Jacobian as the packed upper triangle (row by row, `k[s * k_len..][..n(n + 1)/2]`) and `packed[s] = true`,
+/// one evaluated alone the full row-major matrix and `packed[s] = false`. The assembly adds the packed triangle
+/// to both of its places in K_r, which saves mirroring it here (for BE24 a fifth of the batched time).
+#[allow(clippy::too_many_arguments)]
+pub fn force_packed_jacobian_slots<'a>(
+    slots: usize,
+    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+    e: &[f64],
+    f: &mut [f64],
+    k: &mut [f64],
+    n_max: usize,
+    k_len: usize,
+    packed: &mut [bool],
+) {
+    jacobian_slots(slots, element, e, f, k, (n_max, k_len), Some(packed));
+}
+
+/// The two above: `packed` given, batched Jacobians stay packed and are flagged; else they are mirrored.
+fn jacobian_slots<'a>(
+    slots: usize,
+    element: impl Fn(usize) -> (&'a Arc<dyn ElementKernel>, &'a [f64]),
+    e: &[f64],
+    f: &mut [f64],
+    k: &mut [f64],
+    (n_max, k_len): (usize, usize),
+    mut packed: Option<&mut [bool]>,
+) {
     let on = available();
     let mut lanes = Lanes::default();
     let mut s = 0;
@@ -132,6 +170,9 @@ pub fn force_jacobian_slots<'a>(
                 &mut f[s * n_max..s * n_max + n],
                 &mut k[s * k_len..s * k_len + n * n],
             );
+            if let Some(flags) = packed.as_deref_mut() {
+                flags[s] = false;
+            }
             s += 1;
             continue;
         };
@@ -144,6 +185,14 @@ pub fn force_jacobian_slots<'a>(
         unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q, &mut lanes.upper) };
         for (lane, slot) in (s..end).enumerate() {
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
+            if let Some(flags) = packed.as_deref_mut() {
+                let k = &mut k[slot * k_len..slot * k_len + n * (n + 1) / 2];
+                for (x, u) in k.iter_mut().zip(&lanes.upper) {
+                    *x = u[lane];
+                }
+                flags[slot] = true;
+                continue;
+            }
             let k = &mut k[slot * k_len..slot * k_len + n * n];
             match n {
                 12 => mirror::<12>(&lanes.upper, lane, k),
@@ -188,6 +237,19 @@ pub fn force_slots<'a>(
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
         }
         s = end;
+    }
+}
+
+/// The full row-major n × n matrix `k` of the packed upper triangle `upper` (row by row, as
+/// [`force_packed_jacobian_slots`] leaves it).
+pub fn unpack_upper(upper: &[f64], n: usize, k: &mut [f64]) {
+    let mut packed = upper.iter();
+    for i in 0..n {
+        for j in i..n {
+            let v = packed.next().copied().unwrap_or(0.0);
+            k[i * n + j] = v;
+            k[j * n + i] = v;
+        }
     }
 }
 

@@ -17,6 +17,7 @@
 //! each entry in (group, element) order whatever the thread count or batch size, so results are bit-identical
 //! for any number of threads.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
@@ -25,7 +26,10 @@ use super::Model;
 use super::colouring::colour_elements;
 use crate::constraints::Reduction;
 use crate::error::Error;
-use crate::kernel::batched::{batch_elements, force_jacobian_slots, force_slots};
+use crate::kernel::ElementKernel;
+use crate::kernel::batched::{
+    batch_elements, force_packed_jacobian_slots, force_slots, leaves_packed_jacobian, unpack_upper,
+};
 
 /// Work Σ n_e² (n_e the element's coordinates) a thread of a colour group must get before the group is split:
 /// starting a thread costs ~20–50 µs, an element's force + Jacobian 3–15 ns per Jacobian entry (Beam2D12
@@ -39,11 +43,23 @@ const NONE: u32 = u32::MAX;
 /// How an element's local coordinates map to its reduced dofs.
 enum LocalMap {
     /// T_e is a selection (every row empty or a single 1.0): element force entry a goes to `force[a]` of Q_r and
-    /// element Jacobian entry (a, b) (row-major, n_e × n_e) to `values[a n_e + b]` of K_r's value array, or
-    /// nowhere ([`NONE`]: a prescribed coordinate). `all_free` when no entry is [`NONE`]. One index per entry
-    /// in the kernel's own order: the scatter is a single pass over K_e with no per-entry branching, and u32
-    /// halves the index traffic (a 32 × 32 plate reads 2.4 M of them per assembly).
-    Selection { force: Vec<u32>, values: Vec<u32>, all_free: bool },
+    /// each element Jacobian entry to one position of K_r's value array, or nowhere ([`NONE`]: a prescribed
+    /// coordinate); `all_free` when no entry is [`NONE`]. u32 halves the index traffic (a 32 × 32 plate reads
+    /// 2.4 M of them per assembly). The order of `values` is the order the scatter reads K_e in:
+    ///
+    /// * `packed_order` — the element's kernel leaves its Jacobian packed
+    ///   (`kernel::batched::force_packed_jacobian_slots`) and no two of its coordinates share a reduced dof, so
+    ///   every entry of K_e has a K_r position of its own: row by row of the upper triangle, for row i the
+    ///   diagonal's position p_ii, then for each j > i the pair p_ij, p_ji. The packed Jacobian is read once, in
+    ///   order, each entry added to its two places, map and values read in sequence (a full K_e, should one
+    ///   come, adds K_ij at p_ij and K_ji at p_ji).
+    /// * otherwise (a scalar kernel's full K_e, or a tie inside the element): row-major, entry (a, b) at
+    ///   `values[a n_e + b]`, read with K_e in one pass; a packed Jacobian is unpacked first, so colliding
+    ///   entries are summed in the row-major order.
+    ///
+    /// Either way each position receives the same additions in the same order as from the full matrix, so the
+    /// same bits.
+    Selection { force: Vec<u32>, values: Vec<u32>, all_free: bool, packed_order: bool },
     /// General T_e, n_e × m_e, by rows: `rows[a]` = the (local reduced slot, value) pairs of row a in increasing
     /// slot order. Tie rows leave most rows with one entry, so the products cost O(n_e · nnz(T_e)) instead of
     /// the dense O(n_e² m_e), with the same sums in the same order. `positions[a m_e + b]` is reduced block
@@ -66,6 +82,8 @@ struct Scratch {
     w: Vec<f64>,
     fr: Vec<f64>,
     kr: Vec<f64>,
+    /// A packed element Jacobian unpacked, where the map needs the full matrix.
+    full: Vec<f64>,
 }
 
 /// Element inputs and results of one batch: slot `s` holds coordinates at `e[s·n..]`, forces at `f[s·n..]` and
@@ -75,6 +93,8 @@ struct Batch {
     e: Vec<f64>,
     f: Vec<f64>,
     k: Vec<f64>,
+    /// Per slot: its Jacobian is the packed upper triangle (a batched kernel's), not the full matrix.
+    packed: Vec<bool>,
 }
 
 /// One thread's batch and scratch, kept between assemblies.
@@ -162,6 +182,54 @@ impl Accumulator {
         unsafe { *self.force.add(i) += v }
     }
 
+    /// The packed upper triangle `upper` (row by row) of an n × n symmetric matrix through a packed-order map
+    /// `at` (see [`LocalMap::Selection`]): the diagonal entry of row i to its position, each entry right of it to
+    /// its pair of positions. One pass over `upper` and one over `at`, both in sequence.
+    fn add_packed_values(&self, at: &[u32], n: usize, upper: &[f64], all_free: bool, top: usize) {
+        assert!(
+            top <= self.n_values && at.len() >= n * n && upper.len() >= n * (n + 1) / 2,
+            "assembly map out of range (checked at construction)"
+        );
+        let (mut at, mut upper) = (at, upper);
+        for i in 0..n {
+            let (row_at, rest_at) = at.split_at(1 + 2 * (n - 1 - i));
+            let (row, rest) = upper.split_at(n - i);
+            self.add_one(row_at[0], row[0], all_free);
+            for (pair, &x) in row_at[1..].chunks_exact(2).zip(&row[1..]) {
+                self.add_one(pair[0], x, all_free);
+                self.add_one(pair[1], x, all_free);
+            }
+            (at, upper) = (rest_at, rest);
+        }
+    }
+
+    /// A full row-major n × n matrix `k` through a packed-order map `at`: K_ii, then K_ij and K_ji for j > i.
+    fn add_full_in_packed_order(&self, at: &[u32], n: usize, k: &[f64], all_free: bool, top: usize) {
+        assert!(top <= self.n_values && at.len() >= n * n && k.len() >= n * n, "assembly map out of range");
+        let mut at = at;
+        for i in 0..n {
+            let (row_at, rest_at) = at.split_at(1 + 2 * (n - 1 - i));
+            let (row, column) = (&k[i * n + i..(i + 1) * n], k[i * n + i..].iter().step_by(n));
+            self.add_one(row_at[0], row[0], all_free);
+            for ((pair, &upper), &lower) in row_at[1..].chunks_exact(2).zip(&row[1..]).zip(column.skip(1)) {
+                self.add_one(pair[0], upper, all_free);
+                self.add_one(pair[1], lower, all_free);
+            }
+            at = rest_at;
+        }
+    }
+
+    /// values[p] += x, unless p is [`NONE`] (`all_free`: there is none). Callers have checked the map's `top`
+    /// against the value array once.
+    #[inline(always)]
+    fn add_one(&self, p: u32, x: f64, all_free: bool) {
+        if all_free || p != NONE {
+            // SAFETY: p < top ≤ n_values (checked by the caller; NONE skipped); no other thread writes entry p
+            // (disjoint colour group).
+            unsafe { *self.values.add(p as usize) += x }
+        }
+    }
+
     /// values[at[i]] += v[i] for every i (in order), skipping [`NONE`] entries unless `all_free` says there are
     /// none. `top` bounds the indices (1 + the largest, precomputed with the map): one check per call, not per
     /// entry.
@@ -195,6 +263,12 @@ impl<'a> ReducedModel<'a> {
     /// dofs out of range, kernel/parameter length mismatch, reduction of another model) are reported as
     /// [`Error::InvalidModel`] by [`evaluate`](Self::evaluate).
     pub fn new(model: &'a Model, reduction: &'a Reduction) -> Self {
+        Self::build(model, reduction, leaves_packed_jacobian)
+    }
+
+    /// [`new`](Self::new), with `packed(kernel)` telling whether an element's Jacobian comes packed (tests order
+    /// the maps either way for any kernel).
+    fn build(model: &'a Model, reduction: &'a Reduction, packed: impl Fn(&Arc<dyn ElementKernel>) -> bool) -> Self {
         let n = reduction.n_reduced();
         let invalid = check_consistency(model, reduction);
         let mut elements = Vec::with_capacity(model.elements.len());
@@ -220,7 +294,7 @@ impl<'a> ReducedModel<'a> {
                         .iter()
                         .map(|&d| reduction.raw_row(d).first().map_or(NONE, |&(j, _)| slot(j) as u32))
                         .collect();
-                    LocalMap::Selection { force, values: Vec::new(), all_free: false }
+                    LocalMap::Selection { force, values: Vec::new(), all_free: false, packed_order: false }
                 } else {
                     LocalMap::Sparse {
                         rows: elem
@@ -277,24 +351,38 @@ impl<'a> ReducedModel<'a> {
             ));
             elements.clear();
         }
-        for el in &mut elements {
+        for (e, el) in elements.iter_mut().enumerate() {
             let m = el.dofs.len();
             let dofs = &el.dofs;
             match &mut el.map {
-                LocalMap::Selection { force, values, all_free } => {
+                LocalMap::Selection { force, values, all_free, packed_order } => {
                     let slots = std::mem::take(force);
-                    *values = slots
-                        .iter()
-                        .flat_map(|&sa| {
-                            slots.iter().map(move |&sb| (sa, sb)).map(|(sa, sb)| {
-                                if sa == NONE || sb == NONE {
-                                    NONE
-                                } else {
-                                    position(dofs[sa as usize], dofs[sb as usize]) as u32
-                                }
-                            })
-                        })
-                        .collect();
+                    let mut used: Vec<u32> = slots.iter().copied().filter(|&sa| sa != NONE).collect();
+                    let free = used.len();
+                    used.sort_unstable();
+                    used.dedup();
+                    *packed_order = used.len() == free && packed(&model.elements[e].kernel);
+                    let at = |a: usize, b: usize| {
+                        let (sa, sb) = (slots[a], slots[b]);
+                        if sa == NONE || sb == NONE {
+                            NONE
+                        } else {
+                            position(dofs[sa as usize], dofs[sb as usize]) as u32
+                        }
+                    };
+                    let n_e = slots.len();
+                    values.clear();
+                    values.reserve(n_e * n_e);
+                    for a in 0..n_e {
+                        if *packed_order {
+                            values.push(at(a, a));
+                            for b in a + 1..n_e {
+                                values.extend([at(a, b), at(b, a)]);
+                            }
+                        } else {
+                            values.extend((0..n_e).map(|b| at(a, b)));
+                        }
+                    }
                     *force = slots.iter().map(|&sa| if sa == NONE { NONE } else { dofs[sa as usize] as u32 }).collect();
                     *all_free = !slots.contains(&NONE);
                 }
@@ -539,9 +627,11 @@ impl<'a> ReducedModel<'a> {
         batch.e.resize(batch_len * n_max, 0.0);
         batch.f.resize(batch_len * n_max, 0.0);
         batch.k.resize(batch_len * k_len, 0.0);
+        batch.packed.resize(batch_len, false);
         s.w.resize(self.max_n * self.max_m, 0.0);
         s.fr.resize(self.max_m, 0.0);
         s.kr.resize(self.max_m * self.max_m, 0.0);
+        s.full.resize(self.max_n * self.max_n, 0.0);
         'batches: for part in indices.chunks(batch_len) {
             for (slot, &idx) in part.iter().enumerate() {
                 let dofs = &self.model.elements[idx].dofs;
@@ -557,7 +647,8 @@ impl<'a> ReducedModel<'a> {
                     let elem = &self.model.elements[part[slot]];
                     (&elem.kernel, &elem.params[..])
                 };
-                force_jacobian_slots(part.len(), element, &batch.e, &mut batch.f, &mut batch.k, n_max, k_len);
+                let (e, f, k, packed) = (&batch.e, &mut batch.f, &mut batch.k, &mut batch.packed);
+                force_packed_jacobian_slots(part.len(), element, e, f, k, n_max, k_len, packed);
             } else {
                 // Force alone: four elements per call where a batched force kernel exists (`force_x4`).
                 let element = |slot: usize| {
@@ -570,8 +661,10 @@ impl<'a> ReducedModel<'a> {
             for (slot, &idx) in part.iter().enumerate() {
                 let n = self.model.elements[idx].dofs.len();
                 let f = &batch.f[slot * n_max..slot * n_max + n];
-                let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + n * n] } else { &[][..] };
-                if let Err(error) = self.add_element(idx, f, k, s, acc) {
+                let packed = want_tangent && batch.packed[slot];
+                let k_n = if packed { n * (n + 1) / 2 } else { n * n };
+                let k = if want_tangent { &batch.k[slot * k_len..slot * k_len + k_n] } else { &[][..] };
+                if let Err(error) = self.add_element(idx, f, (k, packed), s, acc) {
                     share.error = Some((idx, error));
                     break 'batches;
                 }
@@ -581,9 +674,17 @@ impl<'a> ReducedModel<'a> {
         share
     }
 
-    /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted) — and adds
-    /// its reduced force (and tangent values).
-    fn add_element(&self, idx: usize, f: &[f64], k: &[f64], s: &mut Scratch, acc: Accumulator) -> Result<(), Error> {
+    /// Checks element `idx`'s results — force `f` and Jacobian `k` (empty when no tangent is wanted; the packed
+    /// upper triangle with `packed`, else the full row-major matrix) — and adds its reduced force (and tangent
+    /// values).
+    fn add_element(
+        &self,
+        idx: usize,
+        f: &[f64],
+        (k, packed): (&[f64], bool),
+        s: &mut Scratch,
+        acc: Accumulator,
+    ) -> Result<(), Error> {
         let elem = &self.model.elements[idx];
         let map = &self.elements[idx];
         let (n, m) = (elem.dofs.len(), map.dofs.len());
@@ -598,15 +699,47 @@ impl<'a> ReducedModel<'a> {
         if want_tangent && !k.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(Error::NonFinite { place: format!("tangent stiffness in {}", elem.label) });
         }
+        if let LocalMap::Selection { packed_order: true, force, values, all_free } = &map.map
+            && packed
+        {
+            for (&i, &fa) in force.iter().zip(f) {
+                if i != NONE {
+                    acc.add_force(i as usize, fa);
+                }
+            }
+            acc.add_packed_values(values, n, k, *all_free, map.top);
+            return Ok(());
+        }
+        if !packed {
+            return self.add_full(idx, f, k, s, acc);
+        }
+        // The other maps take the full matrix.
+        let mut full = std::mem::take(&mut s.full);
+        unpack_upper(k, n, &mut full[..n * n]);
+        let result = self.add_full(idx, f, &full[..n * n], s, acc);
+        s.full = full;
+        result
+    }
+
+    /// [`add_element`](Self::add_element) for a full row-major Jacobian `k` (empty when no tangent is wanted).
+    fn add_full(&self, idx: usize, f: &[f64], k: &[f64], s: &mut Scratch, acc: Accumulator) -> Result<(), Error> {
+        let elem = &self.model.elements[idx];
+        let map = &self.elements[idx];
+        let (n, m) = (elem.dofs.len(), map.dofs.len());
+        let want_tangent = !k.is_empty();
         match &map.map {
-            LocalMap::Selection { force, values, all_free } => {
+            LocalMap::Selection { force, values, all_free, packed_order } => {
                 for (&i, &fa) in force.iter().zip(f) {
                     if i != NONE {
                         acc.add_force(i as usize, fa);
                     }
                 }
                 if want_tangent {
-                    acc.add_values(values, &k[..n * n], *all_free, map.top);
+                    if *packed_order {
+                        acc.add_full_in_packed_order(values, n, k, *all_free, map.top);
+                    } else {
+                        acc.add_values(values, &k[..n * n], *all_free, map.top);
+                    }
                 }
             }
             LocalMap::Sparse { rows: t, positions } => {
@@ -830,6 +963,61 @@ mod tests {
         let (fr2, none) = rm.evaluate(&q, false).unwrap();
         assert!(none.is_none());
         assert_eq!(fr, fr2);
+    }
+
+    /// A packed Jacobian (a batched kernel's) adds to K_r exactly what its full mirror adds, through a map in
+    /// packed order and through a row-major one: the same bits in every position, with prescribed coordinates
+    /// (NONE) and without; a map whose coordinates share a reduced dof (a tie) stays row-major and unpacks it
+    /// first, to the same result. A full K_e that is not symmetric (a scalar kernel's, rounded differently on
+    /// each side) adds the same bits through either order of map.
+    #[test]
+    fn packed_jacobians_add_what_their_mirrors_add() {
+        let mut model = chain(5);
+        model.constraints.fix(0, 0.0, "support");
+        // The two coordinates of element 3 tied equal: a selection whose slots repeat.
+        model.constraints.push(ConstraintRow { terms: vec![(4, 1.0), (3, -1.0)], rhs: 0.0, label: "tie".into() });
+        let red = eliminate(model.n_coords, &model.constraints, DEFAULT_TOLERANCE).unwrap();
+        let (packed_maps, row_major_maps) =
+            (ReducedModel::build(&model, &red, |_| true), ReducedModel::build(&model, &red, |_| false));
+        let order = |rm: &ReducedModel| -> Vec<bool> {
+            rm.elements.iter().map(|el| matches!(el.map, LocalMap::Selection { packed_order: true, .. })).collect()
+        };
+        assert_eq!(order(&packed_maps), [true, true, true, false, true], "the tie keeps element 3 row-major");
+        assert_eq!(order(&row_major_maps), [false; 5]);
+        let n_values = packed_maps.pattern.row_idx().len();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (idx, elem) in model.elements.iter().enumerate() {
+            let n = elem.dofs.len();
+            let mut upper = Vec::new();
+            for i in 0..n {
+                for j in i..n {
+                    upper.push(((i * 7 + j * 3) as f64).sin() / 3.0 + if i == j { 1.0 } else { 0.0 });
+                }
+            }
+            let mut full = vec![0.0; n * n];
+            unpack_upper(&upper, n, &mut full);
+            let lopsided: Vec<f64> = full.iter().enumerate().map(|(a, x)| x * (1.0 + 1e-9 * a as f64)).collect();
+            let f: Vec<f64> = (0..n).map(|a| 0.1 * a as f64).collect();
+            let add = |rm: &ReducedModel, k: &[f64], packed: bool| {
+                let (mut force, mut values) = (vec![0.25; rm.n()], vec![0.5; n_values]);
+                let acc = Accumulator::new(&mut force, &mut values);
+                let mut s = Scratch::default();
+                s.w.resize(rm.max_n * rm.max_m, 0.0);
+                s.fr.resize(rm.max_m, 0.0);
+                s.kr.resize(rm.max_m * rm.max_m, 0.0);
+                s.full.resize(rm.max_n * rm.max_n, 0.0);
+                rm.add_element(idx, &f, (k, packed), &mut s, acc).unwrap();
+                (bits(&force), bits(&values))
+            };
+            let reference = add(&row_major_maps, &full, false);
+            for rm in [&packed_maps, &row_major_maps] {
+                assert_eq!(add(rm, &upper, true), reference, "element {idx}, packed");
+                assert_eq!(add(rm, &full, false), reference, "element {idx}, full");
+            }
+            let lopsided_reference = add(&row_major_maps, &lopsided, false);
+            assert_ne!(lopsided_reference, reference);
+            assert_eq!(add(&packed_maps, &lopsided, false), lopsided_reference, "element {idx}, lopsided");
+        }
     }
 
     #[test]
