@@ -2,9 +2,10 @@
 //! (same inputs for both), one thread. Criterion measures each; a closing table prints ns per element, the
 //! generated/generic ratio measured in this run, the generated kernel's flop count and achieved GFLOP/s. For
 //! kernels with a batched form (`batched = true` in the catalogue) both rows add the batched path (four elements
-//! per call through `kernel::batched`: `force_slots` for the force, `force_jacobian_slots` for force + Jacobian,
-//! transposition included, the Jacobian left packed as the assembly takes it, in the assembly's batches of `batch_elements` slots whose buffers are
-//! reused, so the batched path writes its Jacobians to L2 as in a solve, not to a 19 MB array), its speedup
+//! per call through `kernel::batched`: `force_slots` for the force, `force_packed_jacobian_slots` for force +
+//! Jacobian, transposition included, the Jacobian left packed as the assembly takes it, in the assembly's batches
+//! of `batch_elements` slots whose buffers are reused, so the batched path writes its Jacobians to L2 as in a
+//! solve, not to a 19 MB array), its speedup
 //! over the generic kernel and the fraction of the core's double-precision peak, derived from the clock this
 //! run measures (a chain of dependent adds, 3 cycles each on Zen 3) × 4 lanes × 2 FMA pipes × 2 flops.
 //!
