@@ -183,16 +183,17 @@ fn jacobian_slots<'a>(
         // SAFETY: `batched_form` returns a batched form only when `available()` holds (AVX2 + FMA present);
         // the buffers have the kernel's sizes (n, n_params, n(n+1)/2).
         unsafe { x4(&lanes.e, &lanes.p, &mut lanes.q, &mut lanes.upper) };
+        if let Some(flags) = packed.as_deref_mut() {
+            for (lane, slot) in (s..end).enumerate() {
+                lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
+                flags[slot] = true;
+            }
+            unlane_packed(&lanes.upper, &mut k[s * k_len..end * k_len], k_len);
+            s = end;
+            continue;
+        }
         for (lane, slot) in (s..end).enumerate() {
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
-            if let Some(flags) = packed.as_deref_mut() {
-                let k = &mut k[slot * k_len..slot * k_len + n * (n + 1) / 2];
-                for (x, u) in k.iter_mut().zip(&lanes.upper) {
-                    *x = u[lane];
-                }
-                flags[slot] = true;
-                continue;
-            }
             let k = &mut k[slot * k_len..slot * k_len + n * n];
             match n {
                 12 => mirror::<12>(&lanes.upper, lane, k),
@@ -237,6 +238,28 @@ pub fn force_slots<'a>(
             lanes.scatter_force(lane, &mut f[slot * n_max..slot * n_max + n]);
         }
         s = end;
+    }
+}
+
+/// Each lane's packed triangle out of `upper` into its slot (`k` holds the run's slots, `k_len` apart; lane l
+/// to `k[l · k_len..]`). A full run goes in one pass over the lanes, each entry's four values stored to the four
+/// slots (four passes, one per lane, read `upper` four times).
+fn unlane_packed(upper: &[[f64; LANES]], k: &mut [f64], k_len: usize) {
+    let entries = upper.len();
+    if k.len() == LANES * k_len {
+        let (a, rest) = k.split_at_mut(k_len);
+        let (b, rest) = rest.split_at_mut(k_len);
+        let (c, d) = rest.split_at_mut(k_len);
+        let (a, b, c, d) = (&mut a[..entries], &mut b[..entries], &mut c[..entries], &mut d[..entries]);
+        for ((((u, a), b), c), d) in upper.iter().zip(a).zip(b).zip(c).zip(d) {
+            (*a, *b, *c, *d) = (u[0], u[1], u[2], u[3]);
+        }
+        return;
+    }
+    for (lane, slot) in k.chunks_exact_mut(k_len).enumerate() {
+        for (x, u) in slot[..entries].iter_mut().zip(upper) {
+            *x = u[lane];
+        }
     }
 }
 
@@ -379,6 +402,47 @@ mod tests {
             // every element (as they did before fused multiply–adds).
             if available() {
                 assert!(f_all != f_scalar || k_all != k_scalar, "{}: no fused rounding anywhere", entry.name);
+            }
+        }
+    }
+
+    /// The assembly's path: for every batched kernel and 1..=9 elements (full runs of four, which leave the lanes
+    /// in one pass, and shorter ones), each slot's packed triangle unpacks to the mirrored Jacobian bit for bit,
+    /// with the same force, and is flagged packed; interleaved with a kernel without a batched form, that slot
+    /// keeps its full matrix and is flagged so.
+    #[test]
+    fn packed_slots_unpack_to_the_mirrored_jacobians() {
+        for entry in CATALOGUE.iter().filter(|entry| entry.force_jacobian_x4.is_some()) {
+            let kernel: Arc<dyn ElementKernel> = Arc::new(entry);
+            let other: Arc<dyn ElementKernel> = generic(entry.key).expect("generic kernel");
+            let n = entry.n_coords;
+            let all = cases(entry, 9, 0x9ac6 ^ entry.flops_jacobian);
+            for count in [1, 3, 4, 5, 9] {
+                for mixed in [false, true] {
+                    let which = |s: usize| if mixed && s % 5 == 2 { &other } else { &kernel };
+                    let e: Vec<f64> = all[..count].iter().flat_map(|(e, _)| e.iter().copied()).collect();
+                    let (mut f, mut k) = (vec![0.0; count * n], vec![0.0; count * n * n]);
+                    force_jacobian_slots(count, |s| (which(s), &all[s].1[..]), &e, &mut f, &mut k, n, n * n);
+                    let (mut fp, mut kp) = (vec![0.0; count * n], vec![f64::NAN; count * n * n]);
+                    let mut packed = vec![false; count];
+                    let element = |s: usize| (which(s), &all[s].1[..]);
+                    force_packed_jacobian_slots(count, element, &e, &mut fp, &mut kp, n, n * n, &mut packed);
+                    assert!(fp == f, "{}: {count} elements, mixed {mixed}: force", entry.name);
+                    for s in 0..count {
+                        let full = &kp[s * n * n..(s + 1) * n * n];
+                        let expect_packed = available() && !(mixed && s % 5 == 2);
+                        assert_eq!(packed[s], expect_packed, "{}: slot {s} of {count}", entry.name);
+                        let mut unpacked = vec![0.0; n * n];
+                        if packed[s] {
+                            unpack_upper(full, n, &mut unpacked);
+                        } else {
+                            unpacked.copy_from_slice(full);
+                        }
+                        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        let mirrored = &k[s * n * n..(s + 1) * n * n];
+                        assert!(bits(&unpacked) == bits(mirrored), "{}: slot {s} of {count}", entry.name);
+                    }
+                }
             }
         }
     }
