@@ -4,9 +4,9 @@
 //! [`force_jacobian_slots`] takes a run of elements whose coordinates are already gathered (one slot each),
 //! groups consecutive elements that share a batched kernel into batches of [`LANES`], transposes their
 //! coordinates and parameters into lanes (`e[i][lane]`), calls the batched kernel, and writes each lane's force
-//! and mirrored Jacobian back into its slot ([`force_packed_jacobian_slots`], the assembly's: its packed upper
-//! triangle). A last batch of fewer elements is padded with copies of its last
-//! element, whose lanes are discarded. Each lane computes what the scalar kernel computes, with its products
+//! and mirrored Jacobian back into its slot; [`force_packed_jacobian_slots`], the assembly's, leaves the packed
+//! upper triangle instead. A last batch of fewer elements is padded with copies of its last element, whose lanes
+//! are discarded. Each lane computes what the scalar kernel computes, with its products
 //! fused into the sums that take them (`vfmadd`, rounded once), so the results equal the scalar path's to
 //! rounding (1e-12 relative, checked below and in tests/batched.rs) and are bit-identical from run to run,
 //! independent of an element's position in a batch and of the other lanes. `ANCF_SCALAR_KERNELS=1` turns
