@@ -25,6 +25,7 @@ use std::time::Instant;
 
 use laminate_ancf::runtime::constraints::{DEFAULT_TOLERANCE, eliminate};
 use laminate_ancf::runtime::element::{Plate48, PlateIntegration};
+use laminate_ancf::runtime::kernel::batched::{batch_elements, force_packed_jacobian_slots};
 use laminate_ancf::runtime::kernel::generated::find;
 use laminate_ancf::runtime::kernel::{ElementKernel, generic};
 use laminate_ancf::runtime::material::OrthotropicPly;
@@ -135,17 +136,23 @@ fn run(
     }
 }
 
-/// The kernel on its own: µs per force + Jacobian call, best of 20 sweeps over every element at the converged
-/// state `e` (less exposed to a busy machine than the in-solve figure, which is one pass per assembly).
+/// The kernel on its own: µs per element force + Jacobian, best of 20 sweeps over every element at the converged
+/// state `e` (less exposed to a busy machine than the in-solve figure, which is one pass per assembly), called as
+/// the assembly calls it: in batches of `batch_elements` slots through `force_packed_jacobian_slots`, so a kernel
+/// with a batched form runs four elements per call (the scalar kernel alone would be timed otherwise).
 fn kernel_alone(model: &Model, e: &[f64]) -> f64 {
-    let states: Vec<Vec<f64>> = model.elements.iter().map(|el| el.dofs.iter().map(|&d| e[d]).collect()).collect();
     let n = model.elements.first().map_or(0, |el| el.dofs.len());
-    let (mut f, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+    let states: Vec<f64> = model.elements.iter().flat_map(|el| el.dofs.iter().map(|&d| e[d])).collect();
+    let batch = batch_elements(n, true);
+    let (mut f, mut k) = (vec![0.0; batch * n], vec![0.0; batch * n * n]);
+    let mut packed = vec![false; batch];
     let mut best = f64::INFINITY;
     for _ in 0..20 {
         let start = Instant::now();
-        for (el, state) in model.elements.iter().zip(&states) {
-            el.kernel.force_jacobian(state, &el.params, &mut f, &mut k);
+        for (b, part) in model.elements.chunks(batch).enumerate() {
+            let element = |s: usize| (&part[s].kernel, &part[s].params[..]);
+            let e = &states[b * batch * n..];
+            force_packed_jacobian_slots(part.len(), element, e, &mut f, &mut k, n, n * n, &mut packed);
             black_box((&f, &k));
         }
         best = best.min(start.elapsed().as_secs_f64());
@@ -346,7 +353,8 @@ fn main() {
     println!(
         "\nms per iteration: phase total / Newton iterations. The solve assembles once more than it iterates (before the\n\
          first iteration); kernel and assembly include that share. µs/elem: in-solve kernel time per element call;\n\
-         alone µs: the same kernel, best of 20 sweeps over the converged elements. GFLOP/s only for generated kernels\n\
+         alone µs: the same kernel as the assembly calls it (batched where it can be), best of 20 sweeps over the\n\
+         converged elements. GFLOP/s only for generated kernels\n\
          (the generic kernel has no flop count). thr: assembly threads (with more than one, the kernel and assembly\n\
          columns split each colour group's wall time as the threads' own times were split)."
     );
