@@ -14,8 +14,8 @@ use crate::model::ReducedModel;
 use crate::problem::Problem;
 use crate::report::{Diagnostics, ModalResult, ModeResult};
 use crate::solver::{
-    EigenMethod, ModalOptions, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate, lowest_modes_with_null,
-    zero_energy_modes,
+    EigenMethod, ModalOptions, SymbolicCache, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate_cached,
+    lowest_modes_with_null, zero_energy_modes_cached,
 };
 
 /// The reduced tangent at the state of a run and what is computed from it.
@@ -191,6 +191,8 @@ impl<'a> TangentAnalysis<'a> {
     /// never as a number.
     pub(super) fn diagnostics(&self) -> Diagnostics {
         let mut unavailable = Vec::new();
+        // Both factorisations below are of K_r's pattern: one symbolic analysis serves them.
+        let mut cache = SymbolicCache::default();
         let zero = match self.zero {
             Some(z) => Some(z),
             None => {
@@ -200,7 +202,7 @@ impl<'a> TangentAnalysis<'a> {
                     tangent_at(self.reduced, &self.reduced.reference_q())
                 };
                 let mass = self.massive.then_some(self.mass);
-                match reference.and_then(|k| zero_energy_modes(&k, mass, self.free_rigid)) {
+                match reference.and_then(|k| zero_energy_modes_cached(&k, mass, self.free_rigid, &mut cache)) {
                     Ok(z) => Some(z),
                     Err(e) => {
                         unavailable.push(format!("zero-energy modes not computed: {e}"));
@@ -211,7 +213,7 @@ impl<'a> TangentAnalysis<'a> {
         };
         Diagnostics {
             zero_energy_modes: zero,
-            tangent_condition: Some(condition_estimate(&self.tangent)),
+            tangent_condition: Some(condition_estimate_cached(&self.tangent, &mut cache)),
             newton_history: Vec::new(),
             unavailable,
         }

@@ -26,7 +26,8 @@ use faer::sparse::SparseColMat;
 use faer::sparse::Triplet;
 use faer::{Mat, Side};
 
-use super::modal::{EigenMethod, ModalOptions, largest_diagonal_ratio, lowest_modes, to_dense};
+use super::modal::{EigenMethod, ModalOptions, largest_diagonal_ratio, lowest_modes_cached, to_dense};
+use super::symbolic_cache::SymbolicCache;
 use crate::error::{Error, Result};
 
 /// Models up to this many dofs count zero-energy modes by the inertia of a dense factorisation, larger ones with
@@ -78,6 +79,16 @@ pub fn zero_energy_modes(
     m: Option<&SparseColMat<usize, f64>>,
     free_rigid_modes: usize,
 ) -> Result<ZeroEnergyModes> {
+    zero_energy_modes_cached(k, m, free_rigid_modes, &mut SymbolicCache::default())
+}
+
+/// [`zero_energy_modes`], a sparse factorisation reusing `cache`'s symbolic analysis of the same pattern.
+pub(crate) fn zero_energy_modes_cached(
+    k: &SparseColMat<usize, f64>,
+    m: Option<&SparseColMat<usize, f64>>,
+    free_rigid_modes: usize,
+    cache: &mut SymbolicCache,
+) -> Result<ZeroEnergyModes> {
     let n = k.nrows();
     let identity;
     let m = match m {
@@ -107,7 +118,7 @@ pub fn zero_energy_modes(
         max_iterations: 50,
         zero_tolerance: ZERO_TOLERANCE,
     };
-    let modes = lowest_modes(k, m, &options)?;
+    let modes = lowest_modes_cached(k, m, &[], &options, cache)?;
     let zero = modes.zero_modes + modes.negative_modes;
     Ok(ZeroEnergyModes {
         count: zero.saturating_sub(free_rigid_modes),
@@ -160,6 +171,11 @@ fn non_positive_eigenvalues_2x2(a: f64, b: f64, c: f64) -> usize {
 /// An estimate of the 1-norm condition number κ₁(K) = ‖K‖₁ ‖K⁻¹‖₁ (see the module documentation);
 /// `f64::INFINITY` if K cannot be factorised (singular).
 pub fn condition_estimate(k: &SparseColMat<usize, f64>) -> f64 {
+    condition_estimate_cached(k, &mut SymbolicCache::default())
+}
+
+/// [`condition_estimate`], its Cholesky factorisation reusing `cache`'s symbolic analysis of the same pattern.
+pub(crate) fn condition_estimate_cached(k: &SparseColMat<usize, f64>, cache: &mut SymbolicCache) -> f64 {
     let n = k.nrows();
     if n == 0 {
         return 1.0;
@@ -169,9 +185,9 @@ pub fn condition_estimate(k: &SparseColMat<usize, f64>) -> f64 {
     if !norm.is_finite() {
         return f64::INFINITY;
     }
-    let inverse_norm = match k.sp_cholesky(Side::Lower) {
-        Ok(llt) => inverse_norm_estimate(n, |x| llt.solve(x)),
-        Err(_) => match k.sp_lu() {
+    let inverse_norm = match cache.cholesky(k) {
+        Some(llt) => inverse_norm_estimate(n, |x| cache.solve(&llt, x)),
+        None => match k.sp_lu() {
             Ok(lu) => inverse_norm_estimate(n, |x| lu.solve(x)),
             Err(_) => return f64::INFINITY,
         },

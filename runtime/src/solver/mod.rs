@@ -10,10 +10,12 @@ mod linear;
 mod modal;
 mod reactions;
 mod static_newton;
+mod symbolic_cache;
 
 pub use diagnostics::{
     DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate, zero_energy_modes,
 };
+pub(crate) use diagnostics::{condition_estimate_cached, zero_energy_modes_cached};
 pub use linear::{BANDED_MAX_BANDWIDTH, LinearSolver};
 #[cfg(test)]
 pub(crate) use modal::diagonal;
@@ -22,3 +24,4 @@ pub use reactions::{constraint_multipliers, resultant};
 pub use static_newton::{
     NewtonAttempt, SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static, solve_static_checked,
 };
+pub(crate) use symbolic_cache::SymbolicCache;

@@ -17,10 +17,13 @@
 //! [`ModalOptions::zero_tolerance`] times the largest computed one counts as a zero-frequency (rigid-body or
 //! mechanism) mode.
 
+use std::borrow::Cow;
+
 use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 
+use super::symbolic_cache::SymbolicCache;
 use crate::error::{Error, Result};
 
 /// How [`lowest_modes`] works.
@@ -115,6 +118,18 @@ pub fn lowest_modes_with_null(
     null: &[Vec<f64>],
     options: &ModalOptions,
 ) -> Result<Modes> {
+    lowest_modes_cached(k, m, null, options, &mut SymbolicCache::default())
+}
+
+/// [`lowest_modes_with_null`] whose sparse factorisation of K − σM reuses `cache`'s symbolic analysis when the
+/// pattern is the one it analysed last (the diagnostics factorise K_r's pattern again for the condition estimate).
+pub(crate) fn lowest_modes_cached(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    null: &[Vec<f64>],
+    options: &ModalOptions,
+    cache: &mut SymbolicCache,
+) -> Result<Modes> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
         return Err(failure(format!("K is {}×{}, M is {}×{}", k.nrows(), k.ncols(), m.nrows(), m.ncols())));
@@ -143,14 +158,14 @@ pub fn lowest_modes_with_null(
     } else {
         let iterative = (n > options.dense_limit).then(|| {
             let p = block_size(rest, n - rigid.ncols());
-            subspace_iteration(k, m, rest, options, start_block(n, p), &rigid)
+            subspace_iteration(k, m, rest, options, start_block(n, p), &rigid, cache)
         });
         match iterative {
             Some(Ok(pairs)) => pairs,
             // Zero-energy (hourglass) modes cluster eigenvalues at 0, where the shift-invert iteration may not
             // separate them: mid-sized models then take the dense method, which always does.
             Some(Err(error)) if n > DENSE_FALLBACK_LIMIT => return Err(error),
-            _ => dense_modes(k, m, &rigid, rest, options)?,
+            _ => dense_modes(k, m, &rigid, rest, options, cache)?,
         }
     };
     // The known null vectors first, at λ = 0.
@@ -178,6 +193,7 @@ fn dense_modes(
     rigid: &Mat<f64>,
     rest: usize,
     options: &ModalOptions,
+    cache: &mut SymbolicCache,
 ) -> Result<(Vec<f64>, Mat<f64>, EigenMethod)> {
     let n = k.nrows();
     let mut kd = to_dense(k);
@@ -199,7 +215,7 @@ fn dense_modes(
     // eigenvectors (it converges in a few steps), whose Rayleigh–Ritz step works on K and M directly.
     let p = block_size(rest, n - rigid.ncols());
     let polish = (p + rigid.ncols() < n)
-        .then(|| subspace_iteration(k, m, rest, options, vectors.subcols(0, p).to_owned(), &rigid));
+        .then(|| subspace_iteration(k, m, rest, options, vectors.subcols(0, p).to_owned(), &rigid, cache));
     Ok(match polish {
         Some(Ok((values, vectors, _))) => (values, vectors, EigenMethod::Dense),
         _ => (values, vectors, EigenMethod::Dense),
@@ -331,6 +347,7 @@ fn subspace_iteration(
     options: &ModalOptions,
     start: Mat<f64>,
     deflate: &Mat<f64>,
+    cache: &mut SymbolicCache,
 ) -> Result<(Vec<f64>, Mat<f64>, EigenMethod)> {
     let p = start.ncols();
     let project = |y: Mat<f64>| -> Mat<f64> {
@@ -350,19 +367,21 @@ fn subspace_iteration(
     let mut factor = None;
     let shifts: &[f64] = if deflate.ncols() == 0 { &[0.0, -1e-8, -1e-4] } else { &[-1e-8, -1e-4] };
     for sigma in shifts.iter().map(|s| s * ratio) {
-        let a = shifted(k, m, sigma)?;
-        if let Ok(llt) = a.sp_cholesky(Side::Lower) {
+        // σ = 0 factorises K itself (no copy of it).
+        let a = if sigma == 0.0 { Cow::Borrowed(k) } else { Cow::Owned(shifted(k, m, sigma)?) };
+        if let Some(llt) = cache.cholesky(&a) {
             factor = Some(llt);
             break;
         }
     }
     let llt = factor.ok_or_else(|| failure("K − σM is not positive definite for any trial shift σ ≤ 0"))?;
+
     let mut x = start;
     let mut previous: Option<Vec<f64>> = None;
     for iteration in 1..=options.max_iterations {
         // Orthonormalise the block before the projection: A⁻¹ amplifies the lowest modes (a rigid mode by
         // ~1/|σ|), so the raw columns of A⁻¹ M X are nearly parallel and their projected M nearly singular.
-        let y = project(project(llt.solve(&sparse_times(m, &x)))).qr().compute_thin_Q();
+        let y = project(project(cache.solve(&llt, &sparse_times(m, &x)))).qr().compute_thin_Q();
         let (kp, mp) = (y.transpose() * sparse_times(k, &y), y.transpose() * sparse_times(m, &y));
         let (values, phi) = dense_pairs(&kp, &mp)?;
         x = &y * &phi;
