@@ -132,7 +132,8 @@ pub fn force_jacobian_slots<'a>(
 /// [`force_jacobian_slots`] as the assembly takes it: an element evaluated by a batched kernel leaves its
 /// Jacobian as the packed upper triangle (row by row, `k[s * k_len..][..n(n + 1)/2]`) and `packed[s] = true`,
 /// one evaluated alone the full row-major matrix and `packed[s] = false`. The assembly adds the packed triangle
-/// to both of its places in K_r, which saves mirroring it here (for BE24 a fifth of the batched time).
+/// to both of its places in K_r, which saves mirroring it here (for BE24 a sixth of the batched time: 1.12 µs
+/// mirrored, 0.94 µs packed).
 #[allow(clippy::too_many_arguments)]
 pub fn force_packed_jacobian_slots<'a>(
     slots: usize,
@@ -243,8 +244,9 @@ pub fn force_slots<'a>(
 
 /// Each lane's packed triangle out of `upper` into its slot (`k` holds the run's slots, `k_len` apart; lane l
 /// to `k[l · k_len..]`). A full run goes in one pass over the lanes, each entry's four values stored to the four
-/// slots (four passes, one per lane, read `upper` four times).
+/// slots; a shorter run (the end of a batch) takes one pass per lane.
 fn unlane_packed(upper: &[[f64; LANES]], k: &mut [f64], k_len: usize) {
+    const _: () = assert!(LANES == 4, "the full-run pass below names four lanes");
     let entries = upper.len();
     if k.len() == LANES * k_len {
         let (a, rest) = k.split_at_mut(k_len);

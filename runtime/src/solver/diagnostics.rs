@@ -13,7 +13,7 @@
 //!     diagonal B of a pivoted L B Lᵀ factorisation (Bunch–Kaufman; 1 × 1 and 2 × 2 blocks). One dense
 //!     factorisation, n³/3 flops, and the count is exact — no eigenvalue is computed. A backward-stable
 //!     factorisation counts the eigenvalues of K − τM + δK with ‖δK‖ ~ nε‖K‖, far below τ's 10⁻¹⁰.
-//!   - Beyond, the few lowest eigenvalues ([`lowest_modes`]): one sparse factorisation of K_r − σM_r and a
+//!   - Beyond, the few lowest eigenvalues ([`lowest_modes`](super::lowest_modes)): one sparse factorisation of K_r − σM_r and a
 //!     shift-invert subspace iteration on a block of ≈ 10 vectors to a relative tolerance of 1e-4; the count is
 //!     then a lower bound when every computed eigenvalue is zero.
 //! * **Condition estimate** — κ₁(K_r) = ‖K_r‖₁ ‖K_r⁻¹‖₁ with ‖K_r⁻¹‖₁ from Hager's estimator as refined by Higham

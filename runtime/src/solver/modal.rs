@@ -375,7 +375,6 @@ fn subspace_iteration(
         }
     }
     let llt = factor.ok_or_else(|| failure("K − σM is not positive definite for any trial shift σ ≤ 0"))?;
-
     let mut x = start;
     let mut previous: Option<Vec<f64>> = None;
     for iteration in 1..=options.max_iterations {
