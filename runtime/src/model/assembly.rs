@@ -24,6 +24,7 @@ use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 
 use super::Model;
 use super::colouring::colour_elements;
+use super::pattern::{Pattern, block_positions, pattern};
 use crate::constraints::Reduction;
 use crate::error::Error;
 use crate::kernel::ElementKernel;
@@ -272,7 +273,6 @@ impl<'a> ReducedModel<'a> {
         let n = reduction.n_reduced();
         let invalid = check_consistency(model, reduction);
         let mut elements = Vec::with_capacity(model.elements.len());
-        let mut pairs: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
         let (mut max_n, mut max_m) = (0, 0);
         if invalid.is_none() {
             for elem in &model.elements {
@@ -317,43 +317,30 @@ impl<'a> ReducedModel<'a> {
                         positions: Vec::new(),
                     }
                 };
-                for &i in &dofs {
-                    for &j in &dofs {
-                        pairs.push((j, i)); // (column, row)
-                    }
-                }
                 max_n = max_n.max(elem.dofs.len());
                 max_m = max_m.max(m);
                 elements.push(ElementMap { dofs, map, top: 0 });
             }
         }
-        pairs.sort_unstable();
-        pairs.dedup();
-        let mut col_ptr = vec![0usize; n + 1];
-        for &(c, _) in &pairs {
-            col_ptr[c + 1] += 1;
-        }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
-        drop(pairs);
-        let position = |row: usize, col: usize| -> usize {
-            let range = col_ptr[col]..col_ptr[col + 1];
-            // Present by construction (every element block was inserted).
-            col_ptr[col] + row_idx[range].binary_search(&row).unwrap_or(0)
-        };
+        let element_dofs: Vec<&[usize]> = elements.iter().map(|el: &ElementMap| el.dofs.as_slice()).collect();
+        let tangent = pattern(n, &element_dofs);
+        let nnz = tangent.row_idx.len();
         let mut invalid = invalid;
-        if invalid.is_none() && (row_idx.len() >= NONE as usize || n >= NONE as usize) {
+        if invalid.is_none() && (nnz >= NONE as usize || n >= NONE as usize) {
             invalid = Some((
                 "reduced assembly".into(),
-                format!("the tangent has {} stored entries, more than this assembly indexes (2³² − 1)", row_idx.len()),
+                format!("the tangent has {nnz} stored entries, more than this assembly indexes (2³² − 1)"),
             ));
+        }
+        let mut blocks = if invalid.is_none() { block_positions(&tangent, &element_dofs) } else { Vec::new() };
+        drop(element_dofs);
+        if invalid.is_some() {
             elements.clear();
         }
-        for (e, el) in elements.iter_mut().enumerate() {
+        for ((e, el), block) in elements.iter_mut().enumerate().zip(&mut blocks) {
             let m = el.dofs.len();
-            let dofs = &el.dofs;
+            // Position of (row dofs[a], column dofs[b]) in K_r's value array.
+            let position = |a: usize, b: usize| block[a * m + b];
             match &mut el.map {
                 LocalMap::Selection { force, values, all_free, packed_order } => {
                     let slots = std::mem::take(force);
@@ -364,11 +351,7 @@ impl<'a> ReducedModel<'a> {
                     *packed_order = used.len() == free && packed(&model.elements[e].kernel);
                     let at = |a: usize, b: usize| {
                         let (sa, sb) = (slots[a], slots[b]);
-                        if sa == NONE || sb == NONE {
-                            NONE
-                        } else {
-                            position(dofs[sa as usize], dofs[sb as usize]) as u32
-                        }
+                        if sa == NONE || sb == NONE { NONE } else { position(sa as usize, sb as usize) }
                     };
                     let n_e = slots.len();
                     values.clear();
@@ -383,12 +366,11 @@ impl<'a> ReducedModel<'a> {
                             values.extend((0..n_e).map(|b| at(a, b)));
                         }
                     }
-                    *force = slots.iter().map(|&sa| if sa == NONE { NONE } else { dofs[sa as usize] as u32 }).collect();
+                    *force =
+                        slots.iter().map(|&sa| if sa == NONE { NONE } else { el.dofs[sa as usize] as u32 }).collect();
                     *all_free = !slots.contains(&NONE);
                 }
-                LocalMap::Sparse { positions, .. } => {
-                    *positions = (0..m * m).map(|ab| position(dofs[ab / m], dofs[ab % m]) as u32).collect();
-                }
+                LocalMap::Sparse { positions, .. } => *positions = std::mem::take(block),
             }
             let at = match &el.map {
                 LocalMap::Selection { values, .. } => values,
@@ -396,6 +378,7 @@ impl<'a> ReducedModel<'a> {
             };
             el.top = at.iter().filter(|&&p| p != NONE).max().map_or(0, |&p| p as usize + 1);
         }
+        let Pattern { col_ptr, row_idx } = tangent;
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let (external, reference_q) = if invalid.is_none() {
             (reduction.reduce(&model.external_force), reduction.project(&model.reference))

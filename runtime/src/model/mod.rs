@@ -13,6 +13,7 @@ mod body;
 mod colouring;
 mod layout;
 mod mass;
+mod pattern;
 mod reference_line;
 pub mod ties;
 
