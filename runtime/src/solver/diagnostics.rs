@@ -27,7 +27,7 @@ use faer::sparse::Triplet;
 use faer::{Mat, Side};
 
 use super::modal::{EigenMethod, ModalOptions, largest_diagonal_ratio, lowest_modes_cached, to_dense};
-use super::symbolic_cache::SymbolicCache;
+use super::sparse_cholesky::SymbolicCache;
 use crate::error::{Error, Result};
 
 /// Models up to this many dofs count zero-energy modes by the inertia of a dense factorisation, larger ones with
@@ -186,8 +186,8 @@ pub(crate) fn condition_estimate_cached(k: &SparseColMat<usize, f64>, cache: &mu
         return f64::INFINITY;
     }
     let inverse_norm = match cache.cholesky(k) {
-        Some(llt) => inverse_norm_estimate(n, |x| cache.solve(&llt, x)),
-        None => match k.sp_lu() {
+        true => inverse_norm_estimate(n, |x| cache.solve(x)),
+        false => match k.sp_lu() {
             Ok(lu) => inverse_norm_estimate(n, |x| lu.solve(x)),
             Err(_) => return f64::INFINITY,
         },
@@ -197,7 +197,7 @@ pub(crate) fn condition_estimate_cached(k: &SparseColMat<usize, f64>, cache: &mu
 }
 
 /// ‖A⁻¹‖₁ of a symmetric A by Hager's method with Higham's safeguards, `solve(x)` = A⁻¹ x.
-fn inverse_norm_estimate(n: usize, solve: impl Fn(&Mat<f64>) -> Mat<f64>) -> f64 {
+fn inverse_norm_estimate(n: usize, mut solve: impl FnMut(&Mat<f64>) -> Mat<f64>) -> f64 {
     let one_norm = |y: &Mat<f64>| (0..n).map(|i| y[(i, 0)].abs()).sum::<f64>();
     let mut x = Mat::<f64>::from_fn(n, 1, |_, _| 1.0 / n as f64);
     let mut estimate = 0.0f64;

@@ -16,15 +16,12 @@
 
 use std::time::Instant;
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::prelude::*;
-use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky};
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, Side};
 
 use super::banded::{BandedCholesky, band_ordering};
+use super::sparse_cholesky::{CholeskyWorkspace, SeenPattern};
 
 /// Largest half-bandwidth (after ordering) at which [`LinearSolver::Auto`] factorises in band storage. Measured
 /// on Plate48 plates of growing size (`benches/small_solve.rs`, docs/performance.md "Linear solver"): banded is
@@ -62,15 +59,6 @@ pub(crate) enum SolveFailure {
     Singular(String),
 }
 
-/// A copy of the pattern the analysis was made for, and where its row indices were last seen.
-struct Pattern {
-    nrows: usize,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    /// Address of the row-index storage of the last matrix checked (equal address and length: same pattern).
-    row_idx_at: usize,
-}
-
 /// The Cholesky backend of one pattern.
 enum Backend {
     Banded(BandedCholesky),
@@ -82,7 +70,7 @@ enum Backend {
 pub(crate) struct TangentSolver {
     choice: LinearSolver,
     /// The pattern the analysis below belongs to (a copy, checked on every solve).
-    pattern: Option<Pattern>,
+    pattern: Option<SeenPattern>,
     llt: Option<Backend>,
     lu: Option<SymbolicLu<usize>>,
     /// Set when Cholesky failed on this pattern's current stretch; cleared by `reset_preference`.
@@ -184,9 +172,7 @@ impl TangentSolver {
     /// is no such factor (none yet, the last solve fell back to LU, or the pattern changed) or the check fails:
     /// the caller then factorises a fresh tangent.
     pub(crate) fn solve_reused(&mut self, k: SparseColMatRef<'_, usize, f64>, b: &[f64]) -> Option<Vec<f64>> {
-        let same = self.pattern.as_ref().is_some_and(|p| {
-            p.row_idx_at == k.symbolic().row_idx().as_ptr() as usize && p.col_ptr.as_slice() == k.symbolic().col_ptr()
-        });
+        let same = self.pattern.as_ref().is_some_and(|p| p.is_storage_of(k.symbolic()));
         if !self.factored || !same || b.is_empty() {
             return None;
         }
@@ -199,27 +185,9 @@ impl TangentSolver {
         solved
     }
 
-    /// Drops the analysis when `pattern` is not the one it was made for. The column pointers are compared on
-    /// every call (n + 1 entries); the row indices only when they are not the storage seen last (the assembly
-    /// hands the same pattern storage every iteration, so a plate's 1.3 M indices are not re-read).
+    /// Drops the analysis when `pattern` is not the one it was made for ([`SeenPattern::check`]).
     fn check_pattern(&mut self, pattern: SymbolicSparseColMatRef<'_, usize>) {
-        let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
-        let same = self.pattern.as_ref().is_some_and(|p| {
-            p.col_ptr.as_slice() == cp
-                && p.nrows == pattern.nrows()
-                && ((p.row_idx_at == ri.as_ptr() as usize && p.row_idx.len() == ri.len()) || p.row_idx.as_slice() == ri)
-        });
-        if same {
-            if let Some(p) = self.pattern.as_mut() {
-                p.row_idx_at = ri.as_ptr() as usize;
-            }
-        } else {
-            self.pattern = Some(Pattern {
-                nrows: pattern.nrows(),
-                col_ptr: cp.to_vec(),
-                row_idx: ri.to_vec(),
-                row_idx_at: ri.as_ptr() as usize,
-            });
+        if !SeenPattern::check(&mut self.pattern, pattern) {
             self.llt = None;
             self.lu = None;
             self.prefer_lu = false;
@@ -279,62 +247,6 @@ impl Backend {
             }
             Backend::Sparse(sparse) => sparse.solve(b),
         }
-    }
-}
-
-/// Sparse Cholesky storage for one pattern, kept across Newton iterations: the symbolic analysis (AMD ordering,
-/// elimination tree, supernodes), the values of L and the scratch of the numeric factorisation and the solves.
-/// Allocating L anew each iteration (faer's `Llt`) cost 52–60 ms per factorisation of a 32 × 32 plate tangent
-/// (3.4 M entries in L) against 42–44 ms for the numeric factorisation into reused storage.
-struct CholeskyWorkspace {
-    symbolic: SymbolicCholesky<usize>,
-    values: Vec<f64>,
-    scratch: MemBuffer,
-    par: Par,
-}
-
-impl CholeskyWorkspace {
-    /// The symbolic analysis of `k`'s pattern (lower triangle) and storage for its factor.
-    fn new(k: SparseColMatRef<'_, usize, f64>) -> Option<Self> {
-        let symbolic =
-            factorize_symbolic_cholesky(k.symbolic(), Side::Lower, SymmetricOrdering::Amd, Default::default()).ok()?;
-        let par = faer::get_global_parallelism();
-        let scratch = MemBuffer::try_new(StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, par),
-        ]))
-        .ok()?;
-        let values = vec![0.0; symbolic.len_val()];
-        Some(CholeskyWorkspace { symbolic, values, scratch, par })
-    }
-
-    /// L Lᵀ = k (same pattern as at `new`); `None` on a non-positive pivot.
-    fn factor(&mut self, k: SparseColMatRef<'_, usize, f64>) -> Option<()> {
-        self.symbolic
-            .factorize_numeric_llt::<f64>(
-                &mut self.values,
-                k,
-                Side::Lower,
-                LltRegularization::default(),
-                self.par,
-                MemStack::new(&mut self.scratch),
-                Default::default(),
-            )
-            .ok()
-            .map(|_| ())
-    }
-
-    /// x with L Lᵀ x = b.
-    fn solve(&mut self, b: &[f64]) -> Vec<f64> {
-        let mut x = b.to_vec();
-        let n = x.len();
-        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut x, n, 1),
-            self.par,
-            MemStack::new(&mut self.scratch),
-        );
-        x
     }
 }
 

@@ -9,8 +9,8 @@ pub mod dynamic;
 mod linear;
 mod modal;
 mod reactions;
+mod sparse_cholesky;
 mod static_newton;
-mod symbolic_cache;
 
 pub use diagnostics::{
     DIAGNOSTIC_DENSE_LIMIT, ZeroEnergyMethod, ZeroEnergyModes, condition_estimate, zero_energy_modes,
@@ -21,7 +21,7 @@ pub use linear::{BANDED_MAX_BANDWIDTH, LinearSolver};
 pub(crate) use modal::diagonal;
 pub use modal::{EigenMethod, ModalOptions, Modes, lowest_modes, lowest_modes_with_null};
 pub use reactions::{constraint_multipliers, resultant};
+pub(crate) use sparse_cholesky::SymbolicCache;
 pub use static_newton::{
     NewtonAttempt, SolveTiming, StaticOptions, StaticSolution, StaticStep, solve_static, solve_static_checked,
 };
-pub(crate) use symbolic_cache::SymbolicCache;

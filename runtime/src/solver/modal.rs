@@ -23,7 +23,7 @@ use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 
-use super::symbolic_cache::SymbolicCache;
+use super::sparse_cholesky::SymbolicCache;
 use crate::error::{Error, Result};
 
 /// How [`lowest_modes`] works.
@@ -364,23 +364,25 @@ fn subspace_iteration(
         (0..a.ncols()).map(|j| (cp[j]..cp[j + 1]).filter(|&q| ri[q] == j).map(|q| v[q].abs()).sum::<f64>()).sum()
     };
     let ratio = diag(k) / diag(m).max(f64::MIN_POSITIVE);
-    let mut factor = None;
+    let mut factored = false;
     let shifts: &[f64] = if deflate.ncols() == 0 { &[0.0, -1e-8, -1e-4] } else { &[-1e-8, -1e-4] };
     for sigma in shifts.iter().map(|s| s * ratio) {
         // σ = 0 factorises K itself (no copy of it).
         let a = if sigma == 0.0 { Cow::Borrowed(k) } else { Cow::Owned(shifted(k, m, sigma)?) };
-        if let Some(llt) = cache.cholesky(&a) {
-            factor = Some(llt);
+        if cache.cholesky(&a) {
+            factored = true;
             break;
         }
     }
-    let llt = factor.ok_or_else(|| failure("K − σM is not positive definite for any trial shift σ ≤ 0"))?;
+    if !factored {
+        return Err(failure("K − σM is not positive definite for any trial shift σ ≤ 0"));
+    }
     let mut x = start;
     let mut previous: Option<Vec<f64>> = None;
     for iteration in 1..=options.max_iterations {
         // Orthonormalise the block before the projection: A⁻¹ amplifies the lowest modes (a rigid mode by
         // ~1/|σ|), so the raw columns of A⁻¹ M X are nearly parallel and their projected M nearly singular.
-        let y = project(project(cache.solve(&llt, &sparse_times(m, &x)))).qr().compute_thin_Q();
+        let y = project(project(cache.solve(&sparse_times(m, &x)))).qr().compute_thin_Q();
         let (kp, mp) = (y.transpose() * sparse_times(k, &y), y.transpose() * sparse_times(m, &y));
         let (values, phi) = dense_pairs(&kp, &mp)?;
         x = &y * &phi;
