@@ -268,10 +268,14 @@ fn unlane_packed(upper: &[[f64; LANES]], k: &mut [f64], k_len: usize) {
 /// The full row-major n × n matrix `k` of the packed upper triangle `upper` (row by row, as
 /// [`force_packed_jacobian_slots`] leaves it).
 pub fn unpack_upper(upper: &[f64], n: usize, k: &mut [f64]) {
-    let mut packed = upper.iter();
+    mirror_packed(upper.iter().copied(), n, k);
+}
+
+/// The full row-major n × n matrix `k` of the packed upper triangle `packed` yields row by row (0 past its end).
+fn mirror_packed(mut packed: impl Iterator<Item = f64>, n: usize, k: &mut [f64]) {
     for i in 0..n {
         for j in i..n {
-            let v = packed.next().copied().unwrap_or(0.0);
+            let v = packed.next().unwrap_or(0.0);
             k[i * n + j] = v;
             k[j * n + i] = v;
         }
@@ -280,14 +284,7 @@ pub fn unpack_upper(upper: &[f64], n: usize, k: &mut [f64]) {
 
 /// Lane `lane` of the packed upper triangle (row by row) into the full row-major n × n Jacobian `k`.
 fn mirror_n(upper: &[[f64; LANES]], lane: usize, k: &mut [f64], n: usize) {
-    let mut packed = upper.iter();
-    for i in 0..n {
-        for j in i..n {
-            let v = packed.next().map_or(0.0, |u| u[lane]);
-            k[i * n + j] = v;
-            k[j * n + i] = v;
-        }
-    }
+    mirror_packed(upper.iter().map(|u| u[lane]), n, k);
 }
 
 /// [`mirror_n`] for an element size known at compile time (the catalogue's batched sizes): constant strides,

@@ -236,18 +236,11 @@ impl Accumulator {
     /// entry.
     fn add_values(&self, at: &[u32], v: &[f64], all_free: bool, top: usize) {
         assert!(top <= self.n_values && at.len() <= v.len(), "assembly map out of range (checked at construction)");
+        // Two loops, so that the NONE test is compiled out of the common all-free one.
         if all_free {
-            for (&p, &x) in at.iter().zip(v) {
-                // SAFETY: p < top ≤ n_values; no other thread writes entry p (disjoint colour group).
-                unsafe { *self.values.add(p as usize) += x }
-            }
+            at.iter().zip(v).for_each(|(&p, &x)| self.add_one(p, x, true));
         } else {
-            for (&p, &x) in at.iter().zip(v) {
-                if p != NONE {
-                    // SAFETY: as above.
-                    unsafe { *self.values.add(p as usize) += x }
-                }
-            }
+            at.iter().zip(v).for_each(|(&p, &x)| self.add_one(p, x, false));
         }
     }
 }
