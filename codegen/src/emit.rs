@@ -60,6 +60,10 @@ pub struct FunctionSpec {
     pub inputs: (String, usize),
     /// `(name, len)`: `Param(i)` reads `name[i]` from an argument `name: &[f64; len]`.
     pub params: (String, usize),
+    /// `(name, len)`: `Param(params.1 + j)` reads `name[j]` from an argument `name: &[f64; len]` after the
+    /// params (a station's numbers, passed by reference instead of copied behind the parameters); `None`: every
+    /// parameter index is below `params.1`.
+    pub numbers: Option<(String, usize)>,
     /// Output arguments `name: &mut [f64; len]`, after inputs and params.
     pub outputs: Vec<OutputArray>,
     /// The writes, emitted in this order, each as soon as its value (and every earlier write) is computed.
@@ -99,21 +103,23 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
         assert!((i as usize) < f.inputs.1, "{}: reads {}[{i}] beyond length {}", f.name, f.inputs.0, f.inputs.1);
     }
     if let Some(&i) = plan.params.last() {
-        assert!((i as usize) < f.params.1, "{}: reads {}[{i}] beyond length {}", f.name, f.params.0, f.params.1);
+        let len = f.params.1 + f.numbers.as_ref().map_or(0, |n| n.1);
+        assert!((i as usize) < len, "{}: reads parameter {i} beyond length {len}", f.name);
     }
 
     // Statements are written into one token buffer for the whole body, so each token is built once and never
     // copied between intermediate streams; the text is rendered from the finished tokens ([`crate::render`]).
-    let w = Writer { g, input: &f.inputs.0, param: &f.params.0 };
+    let numbers = f.numbers.as_ref().map(|(name, _)| (name.as_str(), f.params.1 as u32));
+    let w = Writer { g, input: &f.inputs.0, param: &f.params.0, numbers };
     let mut body = Body { tokens: Vec::new(), stmt_start: 0, statements: 0 };
-    for (array, indices, var) in [(&f.inputs.0, &plan.inputs, w.input), (&f.params.0, &plan.params, w.param)] {
-        for &i in indices {
-            let t = body.begin_let(leaf_var(var, i));
-            t.push(ident(array).into());
-            let index = Literal::usize_unsuffixed(i as usize);
-            t.push(Group::new(Delimiter::Bracket, TokenTree::from(index).into()).into());
-            body.end();
-        }
+    let leaves =
+        plan.inputs.iter().map(|&i| (f.inputs.0.as_str(), i)).chain(plan.params.iter().map(|&i| w.param_leaf(i)));
+    for (array, i) in leaves {
+        let t = body.begin_let(leaf_var(array, i));
+        t.push(ident(array).into());
+        let index = Literal::usize_unsuffixed(i as usize);
+        t.push(Group::new(Delimiter::Bracket, TokenTree::from(index).into()).into());
+        body.end();
     }
     // Each store is written as soon as its value is computed (stores keep their relative order), so a value
     // does not stay live until the end of a long function just to be stored.
@@ -163,10 +169,13 @@ pub fn emit_function(g: &Graph, f: &FunctionSpec) -> EmittedFunction {
     let lets = body.statements;
 
     let arg = |name: &str, used: bool| if used { ident(name) } else { format_ident!("_{}", name) };
-    let mut args = Vec::with_capacity(2 + f.outputs.len());
-    for (name, len, used) in
-        [(&f.inputs.0, f.inputs.1, !plan.inputs.is_empty()), (&f.params.0, f.params.1, !plan.params.is_empty())]
-    {
+    let mut args = Vec::with_capacity(3 + f.outputs.len());
+    let reads_params = plan.params.iter().any(|&i| (i as usize) < f.params.1);
+    let reads_numbers = plan.params.iter().any(|&i| (i as usize) >= f.params.1);
+    let mut read_arrays =
+        vec![(&f.inputs.0, f.inputs.1, !plan.inputs.is_empty()), (&f.params.0, f.params.1, reads_params)];
+    read_arrays.extend(f.numbers.iter().map(|(name, len)| (name, *len, reads_numbers)));
+    for (name, len, used) in read_arrays {
         let (a, len) = (arg(name, used), Literal::usize_unsuffixed(len));
         args.push(quote!(#a: &[f64; #len]));
     }
@@ -204,6 +213,7 @@ fn looks_like_node_var(name: &str) -> bool {
 
 fn check_names(f: &FunctionSpec) {
     let mut names: Vec<&str> = vec![&f.inputs.0, &f.params.0];
+    names.extend(f.numbers.iter().map(|n| n.0.as_str()));
     names.extend(f.outputs.iter().map(|o| o.name.as_str()));
     for (i, n) in names.iter().enumerate() {
         assert!(!looks_like_node_var(n), "{}: argument name `{n}` collides with node variables t<id>", f.name);
@@ -273,9 +283,19 @@ struct Writer<'a> {
     g: &'a Graph,
     input: &'a str,
     param: &'a str,
+    /// The numbers argument and the first parameter index it holds ([`FunctionSpec::numbers`]).
+    numbers: Option<(&'a str, u32)>,
 }
 
 impl Writer<'_> {
+    /// The array and index parameter `i` is read from.
+    fn param_leaf(&self, i: u32) -> (&str, u32) {
+        match self.numbers {
+            Some((name, first)) if i >= first => (name, i - first),
+            _ => (self.param, i),
+        }
+    }
+
     /// An already computed value: a local, a node variable, or a literal (negative ones parenthesised).
     fn value(&self, t: &mut Vec<TokenTree>, id: ExprId) {
         match *self.g.node(id) {
@@ -291,7 +311,10 @@ impl Writer<'_> {
                 }
             }
             Node::Input(i) => t.push(leaf_var(self.input, i).into()),
-            Node::Param(i) => t.push(leaf_var(self.param, i).into()),
+            Node::Param(i) => {
+                let (array, i) = self.param_leaf(i);
+                t.push(leaf_var(array, i).into())
+            }
             _ => t.push(node_var(id).into()),
         }
     }
@@ -464,6 +487,7 @@ mod tests {
             doc: Some("Test kernel.\nSecond line.".into()),
             inputs: ("e".into(), 3),
             params: ("p".into(), 2),
+            numbers: None,
             outputs: vec![OutputArray { name: "q".into(), len: 3 }, OutputArray { name: "k".into(), len: 1 }],
             stores,
         }

@@ -306,6 +306,7 @@ fn test_kernel() -> (Graph, FunctionSpec) {
         doc: Some("Engine test kernel.".into()),
         inputs: ("e".into(), N_IN),
         params: ("p".into(), N_PAR),
+        numbers: None,
         outputs: vec![
             OutputArray { name: "q".into(), len: nq },
             OutputArray { name: "k".into(), len: values.len() - nq },
@@ -593,6 +594,7 @@ fn large_dag_generates_quickly() {
         doc: None,
         inputs: ("e".into(), 12),
         params: ("p".into(), 4),
+        numbers: None,
         outputs: vec![OutputArray { name: "q".into(), len: 12 }, OutputArray { name: "k".into(), len: 144 }],
         stores,
     };

@@ -7,16 +7,20 @@
 //! register; `runtime/kernels/src/lanes.rs`). The lowering is a rewrite of each scalar part's tokens, not a
 //! second emission, so the two compute the same sums of the same products in the same order:
 //!
-//! - every `f64` type becomes `X4` (`let t5: X4 = …`, arguments `&[X4; n]`); literals stay `f64` and the lane
-//!   type's operators take them on either side, so `-2f64 * e_0 / (t3 * t3)` reads the same;
-//! - a statement whose right-hand side is a constant (no identifier in it) broadcasts it: `q[0] = X4::splat(…)`;
+//! - every `f64` type becomes `X4` (`let t5: X4 = …`, arguments `&[X4; n]`) except, in the parts of a split
+//!   station, the station's numbers `s: &[f64; n]`, which are the same for the four elements ([`Numbers`]: a
+//!   whole-station part reads them broadcast after its parameters instead); literals and station numbers stay
+//!   `f64` and the lane type's operators take them on either side, so `-2f64 * e_0 / (t3 * s[2])` reads the same;
+//! - a statement whose right-hand side is the same in every lane (no identifier in it but the station's numbers)
+//!   is computed once and broadcast: `q[0] = X4::splat(…)`;
 //! - a product added to or subtracted from a sum is fused into it (`fuse`): `t1 * t2 + p_3 * t4` becomes
 //!   `X4::mul_add(p_3, t4, t1 * t2)`, one `vfmadd` instead of a multiply and an add;
 //! - the part is renamed `<name>_x4` and compiled with `#[target_feature(enable = "avx2,fma")]`, where each
 //!   operator is one packed instruction.
 //!
-//! An entry point loads the lanes, broadcasts each station's numbers after the parameters, runs the parts in
-//! the scalar entry's order and stores the force (and the packed upper triangle of K, which the caller mirrors).
+//! An entry point loads the lanes, runs the parts in the scalar entry's order, each station function with its
+//! station's numbers (the row of the table, or broadcast after the parameters), and stores the force (and the
+//! packed upper triangle of K, which the caller mirrors).
 //! The force-only entry serves the evaluations that want no tangent (modified Newton's reused-tangent
 //! iterations, residual checks, explicit dynamics).
 //! Every lane performs the scalar kernel's operations in its order except that a fused product is not rounded
@@ -25,7 +29,7 @@
 //! a function of the tokens alone, so generation stays deterministic. The lowered code costs about what the
 //! scalar parts cost to compile, so batching is a catalogue option for the kernels where it pays, not the default.
 
-use super::partition::{Call, Part};
+use super::partition::{Call, Part, STATION_NUMBERS};
 use super::reads::{self, is_punct};
 use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::quote;
@@ -39,15 +43,34 @@ pub(super) fn lane_name(name: &str) -> String {
     format!("{name}_x4")
 }
 
+/// Where a lane part reads its station's numbers (a scalar part takes them by reference, `s: &[f64; n]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Numbers {
+    /// As the scalar part: one `&[f64; n]` row that the four lanes share. For the parts of a split station,
+    /// which would otherwise each broadcast the row into lanes at every station: Plate48 L1 force + Jacobian
+    /// 3–4% faster than so with 5 parts, and with 17 parts 12% faster than with every station's numbers
+    /// broadcast once per call into a table of lanes (one run each, alternating).
+    Shared,
+    /// Broadcast into lanes after the parameters, `p: &[X4; n_params + n]` (`s[j]` is `p[n_params + j]`), by
+    /// the entry once per station. For whole-station parts, each the only part of its station: the BE24 split
+    /// station runs 8% faster so than with the shared row (one run, alternating; the instructions are the same
+    /// but for the broadcasts, so the cause is not in their count).
+    AfterParams,
+}
+
 /// The lane form of one emitted function (an item `#[doc] #[inline(never)] fn name(args) { body }`): renamed
-/// to `lane_name`, `f64` types as `X4`, constant right-hand sides broadcast, multiply–adds fused, compiled for
-/// AVX2 + FMA.
-pub fn lower_function(tokens: &TokenStream) -> TokenStream {
+/// to `lane_name`, `f64` types as `X4` (but for station numbers read as [`Numbers::Shared`]), right-hand sides
+/// the same in every lane broadcast, multiply–adds fused, compiled for AVX2 + FMA.
+pub fn lower_function(tokens: &TokenStream, numbers: Numbers) -> TokenStream {
+    let tokens = match numbers {
+        Numbers::Shared => tokens.clone(),
+        Numbers::AfterParams => numbers_after_params(tokens),
+    };
     let mut out: Vec<TokenTree> = Vec::new();
     let mut renamed = false;
     let mut after_fn = false;
     let mut read_only = Vec::new();
-    for tt in tokens.clone() {
+    for tt in tokens {
         match tt {
             TokenTree::Ident(ref i) if after_fn && !renamed => {
                 out.push(Ident::new(&lane_name(&i.to_string()), i.span()).into());
@@ -63,7 +86,7 @@ pub fn lower_function(tokens: &TokenStream) -> TokenStream {
             TokenTree::Ident(ref i) if i == "pub" => {} // parts are private to their module
             TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && renamed => {
                 read_only = reads::read_only_arguments(&g.stream());
-                out.push(Group::new(Delimiter::Parenthesis, retype(g.stream())).into());
+                out.push(Group::new(Delimiter::Parenthesis, retype_arguments(g.stream())).into());
             }
             TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && renamed => {
                 out.push(Group::new(Delimiter::Brace, lower_body(g.stream(), &read_only)).into());
@@ -91,17 +114,121 @@ fn retype(tokens: TokenStream) -> TokenStream {
         .collect()
 }
 
-/// Whether `tokens` hold no identifier at any depth (a constant expression).
-fn is_constant(tokens: &[TokenTree]) -> bool {
-    tokens.iter().all(|tt| match tt {
-        TokenTree::Ident(_) => false,
-        TokenTree::Group(g) => is_constant(&g.stream().into_iter().collect::<Vec<_>>()),
+/// `function` (a scalar part) reading its station's numbers after its parameters: the arguments
+/// `p: &[f64; np], s: &[f64; ns]` become `p: &[f64; np + ns]`, and each read `let s_j: f64 = s[j];` reads
+/// `p[np + j]` (the reads are then inlined as any other). A part without station numbers is returned as it is.
+fn numbers_after_params(function: &TokenStream) -> TokenStream {
+    let mut np = None;
+    let mut signature_seen = false;
+    function
+        .clone()
+        .into_iter()
+        .map(|tt| match tt {
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && !signature_seen => {
+                signature_seen = true;
+                let (arguments, params) = merge_numbers_into_params(g.stream());
+                np = params;
+                Group::new(Delimiter::Parenthesis, arguments).into()
+            }
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && signature_seen => match np {
+                Some(np) => Group::new(Delimiter::Brace, read_numbers_from_params(g.stream(), np)).into(),
+                None => TokenTree::Group(g),
+            },
+            other => other,
+        })
+        .collect()
+}
+
+/// The array length of an argument `name: &[f64; len]`.
+fn argument_length(argument: &[TokenTree]) -> Option<usize> {
+    let [TokenTree::Ident(_), colon, amp, TokenTree::Group(array), ..] = argument else { return None };
+    if !is_punct(colon, ':') || !is_punct(amp, '&') || array.delimiter() != Delimiter::Bracket {
+        return None;
+    }
+    match array.stream().into_iter().collect::<Vec<_>>().as_slice() {
+        [TokenTree::Ident(ty), semi, TokenTree::Literal(len)] if ty == "f64" && is_punct(semi, ';') => {
+            len.to_string().parse().ok()
+        }
+        _ => None,
+    }
+}
+
+/// The arguments with the station's numbers merged into the parameters' array, and the parameters' length
+/// (`None`: the part reads no station numbers).
+fn merge_numbers_into_params(arguments: TokenStream) -> (TokenStream, Option<usize>) {
+    let tokens: Vec<TokenTree> = arguments.clone().into_iter().collect();
+    let arguments_list: Vec<&[TokenTree]> = tokens.split_inclusive(|tt| is_punct(tt, ',')).collect();
+    // An argument the part does not read is emitted as `_name`.
+    let named = |a: &[TokenTree], name: &str| matches!(a.first(), Some(TokenTree::Ident(i)) if *i == name || *i == format!("_{name}"));
+    let used = |a: &[TokenTree]| matches!(a.first(), Some(TokenTree::Ident(i)) if !i.to_string().starts_with('_'));
+    let params = arguments_list.iter().find(|a| named(a, "p"));
+    let numbers = arguments_list.iter().find(|a| named(a, STATION_NUMBERS));
+    let (Some(params), Some(numbers)) = (params, numbers) else { return (arguments, None) };
+    let (Some(np), Some(ns)) = (argument_length(params), argument_length(numbers)) else { return (arguments, None) };
+    let name = Ident::new(if used(params) || used(numbers) { "p" } else { "_p" }, Span::call_site());
+    let merged = arguments_list.iter().filter(|a| !named(a, STATION_NUMBERS)).flat_map(|a| {
+        if named(a, "p") {
+            let len = proc_macro2::Literal::usize_unsuffixed(np + ns);
+            let comma = a.last().filter(|tt| is_punct(tt, ',')).cloned();
+            let mut p: Vec<TokenTree> = quote! { #name: &[f64; #len] }.into_iter().collect();
+            p.extend(comma);
+            p
+        } else {
+            a.to_vec()
+        }
+    });
+    (merged.collect(), Some(np))
+}
+
+/// A body whose reads `let s_j: f64 = s[j];` read `p[np + j]` instead.
+fn read_numbers_from_params(body: TokenStream, np: usize) -> TokenStream {
+    let tokens: Vec<TokenTree> = body.into_iter().collect();
+    let mut out = Vec::with_capacity(tokens.len());
+    for stmt in tokens.split_inclusive(|tt| is_punct(tt, ';')) {
+        match stmt {
+            [l, name, colon, ty, eq, TokenTree::Ident(array), TokenTree::Group(index), semi]
+                if array == STATION_NUMBERS && index.delimiter() == Delimiter::Bracket =>
+            {
+                let j: usize = index.stream().to_string().parse().expect("a station number read has a literal index");
+                let at = proc_macro2::Literal::usize_unsuffixed(np + j);
+                out.extend([l, name, colon, ty, eq].into_iter().cloned());
+                out.extend(quote! { p[#at] });
+                out.push(semi.clone());
+            }
+            _ => out.extend_from_slice(stmt),
+        }
+    }
+    out.into_iter().collect()
+}
+
+/// The arguments `name: &[f64; n], …` retyped as [`retype`] does, except the station's numbers
+/// ([`STATION_NUMBERS`]), which every lane shares and which stay `&[f64; n]`.
+fn retype_arguments(arguments: TokenStream) -> TokenStream {
+    let tokens: Vec<TokenTree> = arguments.into_iter().collect();
+    let mut out = Vec::with_capacity(tokens.len());
+    for argument in tokens.split_inclusive(|tt| is_punct(tt, ',')) {
+        let numbers = matches!(argument.first(), Some(TokenTree::Ident(name)) if name == STATION_NUMBERS);
+        match numbers {
+            true => out.extend_from_slice(argument),
+            false => out.extend(retype(argument.iter().cloned().collect())),
+        }
+    }
+    out.into_iter().collect()
+}
+
+/// Whether `tokens` are the same in every lane: no identifier at any depth but the station's numbers
+/// ([`STATION_NUMBERS`]) and the methods called on them (`s[3].sqrt()`), so a literal expression or one of
+/// station numbers, computed in `f64` as the scalar part computes it.
+fn is_lane_invariant(tokens: &[TokenTree]) -> bool {
+    tokens.iter().enumerate().all(|(i, tt)| match tt {
+        TokenTree::Ident(name) => name == STATION_NUMBERS || i > 0 && is_punct(&tokens[i - 1], '.'),
+        TokenTree::Group(g) => is_lane_invariant(&g.stream().into_iter().collect::<Vec<_>>()),
         _ => true,
     })
 }
 
-/// A function body's statements (`let`s and stores, each ending in `;`) retyped, constant right-hand sides
-/// broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and three rewrites against
+/// A function body's statements (`let`s and stores, each ending in `;`) retyped, right-hand sides the same in
+/// every lane broadcast with `X4::splat`, products fused into the sums that take them ([`fuse`]), and three rewrites against
 /// the lane code's memory traffic, all exact up to the rounding of the fused products:
 ///
 /// - each element of a read-only argument is read where it is used ([`reads`]; `read_only` names the arrays);
@@ -229,7 +356,8 @@ fn inline_single_use_products(statements: Vec<Vec<TokenTree>>, uses: &HashMap<St
         .collect()
 }
 
-/// One statement retyped as [`lower_body`] says: a constant right-hand side broadcast, products fused.
+/// One statement retyped as [`lower_body`] says: a right-hand side the same in every lane broadcast, products
+/// fused.
 fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
     let Some((start, end)) = rhs_range(stmt) else {
         out.extend_from_slice(stmt);
@@ -237,7 +365,7 @@ fn lower_statement(stmt: &[TokenTree], out: &mut Vec<TokenTree>) {
     };
     let (head, rhs, semi) = (&stmt[..start], &stmt[start..end], &stmt[end..]);
     out.extend_from_slice(head);
-    if !rhs.is_empty() && is_constant(rhs) {
+    if !rhs.is_empty() && is_lane_invariant(rhs) {
         let value: TokenStream = rhs.iter().cloned().collect();
         out.extend(quote! { X4::splat(#value) });
     } else if let Some(fused) = fuse(rhs) {
@@ -393,19 +521,41 @@ pub(super) struct Sizes<'a> {
     pub n: usize,
     /// Runtime parameters.
     pub np: usize,
-    /// Parameters plus one station's numbers.
-    pub np_station: usize,
+    /// Numbers of one station.
+    pub ns: usize,
     /// Entries of the packed upper triangle of K.
     pub n_upper: usize,
     /// Per family: its moments per station (`None`: no moments parts) and its station count.
     pub moments: &'a [(Option<usize>, usize)],
 }
 
+/// How a lane entry's part reads its station's numbers ([`Numbers`]): whole-station parts after the parameters,
+/// the parts of a split station by reference.
+pub(super) fn numbers_of(call: Call) -> Numbers {
+    match call {
+        Call::Station => Numbers::AfterParams,
+        Call::Once | Call::Moments | Call::Rows => Numbers::Shared,
+    }
+}
+
+/// The statements that declare `ps`, the parameters followed by a station's numbers in lanes, when one of
+/// `parts` reads its numbers after the parameters ([`Numbers::AfterParams`]).
+fn station_array(parts: &[Part], np: usize, ns: usize) -> TokenStream {
+    if !parts.iter().any(|p| numbers_of(p.call) == Numbers::AfterParams) {
+        return TokenStream::new();
+    }
+    let np_station = np + ns;
+    quote! {
+        let mut ps = [X4::splat(0.0); #np_station];
+        ps[..#np].copy_from_slice(p);
+    }
+}
+
 /// `force_x4`, the lane entry running the lane forms of `parts` (the force parts, in order): what
-/// [`entry`] is to the scalar `force_jacobian`, this is to the scalar `force` (the same calls, the station numbers
-/// broadcast). Emitted after [`entry`], which brings `X4` into scope.
+/// [`entry`] is to the scalar `force_jacobian`, this is to the scalar `force` (the same calls). Emitted after
+/// [`entry`], which brings `X4` into scope.
 pub(super) fn force_entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
-    let Sizes { n, np, np_station, .. } = *sizes;
+    let Sizes { n, np, ns, .. } = *sizes;
     let calls = parts.iter().map(|part| {
         let ident = Ident::new(&lane_name(&part.name), Span::call_site());
         let (stations, _) = family_idents(part.family);
@@ -413,23 +563,14 @@ pub(super) fn force_entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
             Call::Once => quote! { #ident(e, p, q); },
             Call::Station => quote! {
                 for row in #stations.iter() {
-                    splat_into(&mut ps[#np..], row);
+                    crate::lanes::splat_into(&mut ps[#np..], row);
                     #ident(e, &ps, q);
                 }
             },
             Call::Moments | Call::Rows => panic!("lanes: the force parts are whole elements or stations"),
         }
     });
-    // A force baked into one function reads no station numbers (as the scalar `force`).
-    let station_numbers = if parts.iter().all(|p| p.call == Call::Once) {
-        TokenStream::new()
-    } else {
-        quote! {
-            use crate::lanes::splat_into;
-            let mut ps = [X4::splat(0.0); #np_station];
-            ps[..#np].copy_from_slice(p);
-        }
-    };
+    let station_array = station_array(parts, np, ns);
     let lanes = LANES;
     quote! {
         /// Elastic force of four elements at once: `e[i][l]`, `p[i][l]` are coordinate and parameter `i` of lane
@@ -445,7 +586,7 @@ pub(super) fn force_entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
             let e = &load_all(e);
             let p = &load_all(p);
             let q = &mut [X4::splat(0.0); #n];
-            #station_numbers
+            #station_array
             #(#calls)*
             store_all(q, q_out);
         }
@@ -454,7 +595,7 @@ pub(super) fn force_entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
 
 /// `force_jacobian_x4`, the lane entry running the lane forms of `parts` (the Jacobian parts, in order).
 pub(super) fn entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
-    let Sizes { n, np, np_station, n_upper, .. } = *sizes;
+    let Sizes { n, np, ns, n_upper, .. } = *sizes;
     let moment_arrays = sizes.moments.iter().enumerate().filter_map(|(family, &(n_moments, n_rows))| {
         let n_moments = n_moments?;
         let (_, m) = family_idents(family);
@@ -467,24 +608,23 @@ pub(super) fn entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
             Call::Once => panic!("lanes: the Jacobian parts run per station"),
             Call::Station => quote! {
                 for row in #stations.iter() {
-                    splat_into(&mut ps[#np..], row);
+                    crate::lanes::splat_into(&mut ps[#np..], row);
                     #ident(e, &ps, q, &mut upper);
                 }
             },
             Call::Moments => quote! {
                 for (s, row) in #stations.iter().enumerate() {
-                    splat_into(&mut ps[#np..], row);
-                    #ident(e, &ps, &mut #m[s]);
+                    #ident(e, p, row, &mut #m[s]);
                 }
             },
             Call::Rows => quote! {
                 for (s, row) in #stations.iter().enumerate() {
-                    splat_into(&mut ps[#np..], row);
-                    #ident(&#m[s], &ps, q, &mut upper);
+                    #ident(&#m[s], p, row, q, &mut upper);
                 }
             },
         }
     });
+    let station_array = station_array(parts, np, ns);
     let lanes = LANES;
     quote! {
         #[cfg(target_arch = "x86_64")]
@@ -504,13 +644,12 @@ pub(super) fn entry(parts: &[Part], sizes: &Sizes) -> TokenStream {
             q_out: &mut [[f64; #lanes]; #n],
             upper_out: &mut [[f64; #lanes]; #n_upper],
         ) {
-            use crate::lanes::{load_all, splat_into, store_all};
+            use crate::lanes::{load_all, store_all};
             let e = &load_all(e);
             let p = &load_all(p);
             let q = &mut [X4::splat(0.0); #n];
             let mut upper = [X4::splat(0.0); #n_upper];
-            let mut ps = [X4::splat(0.0); #np_station];
-            ps[..#np].copy_from_slice(p);
+            #station_array
             #(#moment_arrays)*
             #(#calls)*
             store_all(q, q_out);
@@ -535,10 +674,11 @@ mod tests {
             doc: Some("A part.".into()),
             inputs: ("m".into(), 3),
             params: ("ps".into(), 2),
+            numbers: None,
             outputs: vec![OutputArray { name: "q".into(), len: 2 }, OutputArray { name: "upper".into(), len: 3 }],
             stores,
         };
-        crate::render::source(&lower_function(&emit_function(&g, &f).tokens))
+        crate::render::source(&lower_function(&emit_function(&g, &f).tokens, Numbers::Shared))
     }
 
     /// Types become lanes, literals stay scalars, the name and the target feature change, nothing else.
@@ -563,6 +703,79 @@ mod tests {
         assert!(src.contains(".sqrt();\n"), "{src}");
         assert!(src.contains("    upper[2] = upper[2] + t"), "{src}");
         assert!(!src.contains("f64;") && !src.contains(": f64"), "{src}");
+    }
+
+    /// The station's numbers stay one `&[f64; n]` for the four lanes, read where they are used; a value of
+    /// station numbers and literals alone is computed in `f64`, as the scalar part computes it, and broadcast,
+    /// while a product of one with a lane value fuses as any other.
+    #[test]
+    fn station_numbers_stay_scalars_shared_by_the_lanes() {
+        let mut g = Graph::new();
+        let (m0, p0, s0, s1) = (g.input(0), g.param(0), g.param(2), g.param(3));
+        let numbers_only = g.mul(s0, s1);
+        let w = g.sqrt(numbers_only);
+        let lane = g.mul(m0, p0);
+        let scaled = g.mul(w, lane);
+        let sum = g.add(scaled, s0);
+        let f = FunctionSpec {
+            name: "station_rows_0".into(),
+            public: false,
+            inline_never: true,
+            doc: Some("A part.".into()),
+            inputs: ("m".into(), 1),
+            params: ("p".into(), 2),
+            numbers: Some((STATION_NUMBERS.into(), 2)),
+            outputs: vec![OutputArray { name: "q".into(), len: 2 }],
+            stores: vec![
+                Store { output: 0, index: 0, value: w, mode: StoreMode::Assign },
+                Store { output: 0, index: 1, value: sum, mode: StoreMode::Accumulate },
+            ],
+        };
+        let scalar = emit_function(&g, &f);
+        assert!(
+            scalar.source.contains("(m: &[f64; 1], p: &[f64; 2], s: &[f64; 2], q: &mut [f64; 2])"),
+            "{}",
+            scalar.source
+        );
+        assert!(scalar.source.contains("let s_1: f64 = s[1];"), "{}", scalar.source);
+        let src = crate::render::source(&lower_function(&scalar.tokens, Numbers::Shared));
+        assert!(src.contains("(m: &[X4; 1], p: &[X4; 2], s: &[f64; 2], q: &mut [X4; 2])"), "{src}");
+        assert!(!src.contains("let s_"), "{src}");
+        // s0 s1 once in f64, broadcast: the lanes share it.
+        assert!(src.contains(" = X4::splat(s[0] * s[1]);\n"), "{src}");
+        assert!(src.contains("X4::mul_add("), "{src}");
+    }
+
+    /// A whole-station part reads its station's numbers after its parameters: one `p: &[X4; np + ns]`, `s[j]`
+    /// read as `p[np + j]`; a part that reads no numbers keeps its arguments.
+    #[test]
+    fn numbers_after_params_join_the_parameters() {
+        let mut g = Graph::new();
+        let (e0, p1, s1) = (g.input(0), g.param(1), g.param(3));
+        let a = g.mul(e0, p1);
+        let b = g.mul(a, s1);
+        let spec = |numbers| FunctionSpec {
+            name: "jacobian_station".into(),
+            public: false,
+            inline_never: true,
+            doc: Some("A part.".into()),
+            inputs: ("e".into(), 1),
+            params: ("p".into(), 2),
+            numbers,
+            outputs: vec![OutputArray { name: "q".into(), len: 1 }],
+            stores: vec![Store { output: 0, index: 0, value: b, mode: StoreMode::Accumulate }],
+        };
+        let scalar = emit_function(&g, &spec(Some((STATION_NUMBERS.into(), 2))));
+        let src = crate::render::source(&lower_function(&scalar.tokens, Numbers::AfterParams));
+        assert!(src.contains("fn jacobian_station_x4(e: &[X4; 1], p: &[X4; 4], q: &mut [X4; 1])"), "{src}");
+        assert!(src.contains("e[0] * p[1]") && src.contains("X4::mul_add(p[3], t"), "{src}");
+        assert!(!src.contains("s[") && !src.contains("let p_"), "{src}");
+        // Without station numbers the lowering is the shared one.
+        let plain = emit_function(&g, &FunctionSpec { params: ("p".into(), 4), ..spec(None) });
+        assert_eq!(
+            crate::render::source(&lower_function(&plain.tokens, Numbers::AfterParams)),
+            crate::render::source(&lower_function(&plain.tokens, Numbers::Shared))
+        );
     }
 
     /// The lowered right-hand side of `text` (a scalar statement `let t1: f64 = text;`).

@@ -56,8 +56,9 @@ fn family_names(family: usize) -> (Ident, Ident) {
     (Ident::new(&format!("STATIONS{suffix}"), Span::call_site()), Ident::new(&format!("m{suffix}"), Span::call_site()))
 }
 
-/// The statements calling `parts` (`jacobian`: the force + Jacobian entry) after `ps` holds the parameters.
-fn calls(parts: &[Part], np: usize, jacobian: bool) -> TokenStream {
+/// The statements calling `parts` (`jacobian`: the force + Jacobian entry), each station function with its
+/// station's row of the table.
+fn calls(parts: &[Part], jacobian: bool) -> TokenStream {
     let calls = parts.iter().map(|part| {
         let ident = Ident::new(&part.name, Span::call_site());
         let (stations, m) = family_names(part.family);
@@ -65,26 +66,22 @@ fn calls(parts: &[Part], np: usize, jacobian: bool) -> TokenStream {
             (Call::Once, _) => quote! { #ident(e, p, q); },
             (Call::Station, false) => quote! {
                 for row in #stations.iter() {
-                    ps[#np..].copy_from_slice(row);
-                    #ident(e, &ps, q);
+                    #ident(e, p, row, q);
                 }
             },
             (Call::Station, true) => quote! {
                 for row in #stations.iter() {
-                    ps[#np..].copy_from_slice(row);
-                    #ident(e, &ps, q, &mut upper);
+                    #ident(e, p, row, q, &mut upper);
                 }
             },
             (Call::Moments, _) => quote! {
                 for (s, row) in #stations.iter().enumerate() {
-                    ps[#np..].copy_from_slice(row);
-                    #ident(e, &ps, &mut #m[s]);
+                    #ident(e, p, row, &mut #m[s]);
                 }
             },
             (Call::Rows, _) => quote! {
                 for (s, row) in #stations.iter().enumerate() {
-                    ps[#np..].copy_from_slice(row);
-                    #ident(&#m[s], &ps, q, &mut upper);
+                    #ident(&#m[s], p, row, q, &mut upper);
                 }
             },
         }
@@ -111,7 +108,6 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let n_rows = parts.stations.len();
     let points: usize = parts.stations.iter().map(Vec::len).sum();
     let slots = parts.tables[0][0].len();
-    let np_station = np + slots;
     let family_stations: Vec<u64> = parts.families.iter().map(|f| f.len() as u64).collect();
     let tables: Vec<TokenStream> = parts
         .tables
@@ -126,9 +122,9 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
             });
             let docs: Vec<String> = if family == 0 {
                 vec![
-                    " The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), read by the"
+                    " The numbers of each station (ξ-polynomials of the shape functions, Gauss weight), one row per"
                         .into(),
-                    " station functions after the parameters.".into(),
+                    " station, passed to the station functions.".into(),
                 ]
             } else {
                 vec![format!(
@@ -143,17 +139,8 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
         .collect();
     let ops_force = cost(&parts.force, &family_stations);
     let ops_jacobian = cost(&parts.jacobian, &family_stations);
-    let force_calls = calls(&parts.force, np, false);
-    let force_body = if parts.force.iter().all(|p| p.call == Call::Once) {
-        force_calls
-    } else {
-        quote! {
-            let mut ps = [0.0f64; #np_station];
-            ps[..#np].copy_from_slice(p);
-            #force_calls
-        }
-    };
-    let jacobian_calls = calls(&parts.jacobian, np, true);
+    let force_body = calls(&parts.force, false);
+    let jacobian_calls = calls(&parts.jacobian, true);
     let moment_arrays = parts.moments.iter().enumerate().filter_map(|(family, n_moments)| {
         let n_moments = (*n_moments)?;
         let (_, m) = family_names(family);
@@ -199,8 +186,6 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
         pub fn force_jacobian(e: &[f64; #n], p: &[f64; #np], q: &mut [f64; #n], k: &mut [f64; #n * #n]) {
             *q = [0.0; #n];
             let mut upper = [0.0f64; #n_upper];
-            let mut ps = [0.0f64; #np_station];
-            ps[..#np].copy_from_slice(p);
             #jacobian_body
             #(#mirror)*
         }
@@ -214,12 +199,12 @@ fn build(spec: &KernelSpec, batched: bool) -> GeneratedKernel {
     let (lane_entry, lane_functions) = if batched {
         let moments: Vec<(Option<usize>, usize)> =
             parts.moments.iter().zip(&parts.families).map(|(m, f)| (*m, f.len())).collect();
-        let sizes = lanes::Sizes { n, np, np_station, n_upper, moments: &moments };
+        let sizes = lanes::Sizes { n, np, ns: slots, n_upper, moments: &moments };
         let functions: Vec<TokenStream> = parts
             .force
             .iter()
             .chain(&parts.jacobian)
-            .map(|part| lanes::lower_function(&part.function.tokens))
+            .map(|part| lanes::lower_function(&part.function.tokens, lanes::numbers_of(part.call)))
             .collect();
         let (jacobian_entry, force_entry) =
             (lanes::entry(&parts.jacobian, &sizes), lanes::force_entry(&parts.force, &sizes));

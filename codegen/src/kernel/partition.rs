@@ -1,13 +1,13 @@
 //! Instruction-cache partitioning: which functions a kernel consists of, and what each of them computes.
 //!
 //! Every ξ station runs the same code: the numbers that depend on ξ (shape-function polynomials, the ξ
-//! weight) are read from a table after the parameters instead of being baked in, so one station function
-//! serves all stations. Baked per-station functions were as many flops but 2–3× slower once their code
-//! outgrew the instruction cache (measured: Beam2D12 L3, BE24, C0 columns at ~4 GFLOP/s). A station function
-//! longer than [`STATION_FLOPS`] is split into parts of about [`PART_FLOPS`] that each run over all stations
-//! before the next, so only one part's code is hot at a time: chunks of whole layers (a C0 column's layers
-//! are elements of their own), or chunks of layers adding into the station's thickness moments followed by
-//! blocks of rows of the contraction. Every function stays below [`MAX_LETS`] `let`s.
+//! weight) are a row of a table, passed by reference ([`STATION_NUMBERS`]) instead of being baked in, so one
+//! station function serves all stations. Baked per-station functions were as many flops but 2–3× slower once
+//! their code outgrew the instruction cache (measured: Beam2D12 L3, BE24, C0 columns at ~4 GFLOP/s). A station
+//! function longer than [`STATION_FLOPS`] is split into parts that each run over all stations before the next,
+//! so only one part's code is hot at a time: chunks of whole layers (a C0 column's layers are elements of their
+//! own), or chunks of layers adding into the station's thickness moments followed by blocks of rows of the
+//! contraction ([`PART_FLOPS`] each). Every function stays below [`MAX_LETS`] `let`s.
 
 use super::column::{add_region, region_coordinates, regions};
 use super::continuum::{LayerLaws, PointKernel, contract, layer_laws, packed_upper};
@@ -37,12 +37,12 @@ pub(super) const MAX_LETS: usize = 3000;
 pub(super) enum Call {
     /// Once per element, every number baked in: `name(e, p, q)`.
     Once,
-    /// Once per station with the station's numbers after the parameters: `name(e, &ps, q)` (force) or
-    /// `name(e, &ps, q, &mut upper)` (force + Jacobian).
+    /// Once per station with the station's numbers `row`: `name(e, p, row, q)` (force) or
+    /// `name(e, p, row, q, &mut upper)` (force + Jacobian).
     Station,
-    /// Once per station, adding into that station's moments: `name(e, &ps, &mut m[s])`.
+    /// Once per station, adding into that station's moments: `name(e, p, row, &mut m[s])`.
     Moments,
-    /// Once per station, contracting that station's moments: `name(&m[s], &ps, q, &mut upper)`.
+    /// Once per station, contracting that station's moments: `name(&m[s], p, row, q, &mut upper)`.
     Rows,
 }
 
@@ -71,7 +71,7 @@ pub(super) struct Partition {
     pub(super) stations: Vec<Vec<Point>>,
     /// The families of stations that share code ([`families`]): indices into `stations`.
     pub(super) families: Vec<Vec<usize>>,
-    /// Each family's station numbers, read by its station functions after the parameters (`STATIONS`, then
+    /// Each family's station numbers, one row per station passed to its station functions (`STATIONS`, then
     /// `STATIONS_1`, …).
     pub(super) tables: Vec<Vec<Vec<f64>>>,
     /// The force's parts, in call order.
@@ -347,7 +347,7 @@ fn emit_group(
         (group.to_vec(), "")
     } else {
         let first: Vec<Point> = group.iter().filter(|p| p.xi == group[0].xi).copied().collect();
-        (first, " Run once per station: `p` is the parameters followed by the station's numbers.")
+        (first, " Run once per station: `s` is the station's numbers.")
     };
     let layers: Vec<String> = listed
         .iter()
@@ -357,17 +357,21 @@ fn emit_group(
         })
         .collect();
     let doc = format!("{} quadrature points: {}.{doc}", listed.len(), layers.join(", "));
-    emit_part(&g, name, doc, ("e", n), spec.n_params() + slots, outputs, stores)
+    emit_part(&g, name, doc, ("e", n), (spec.n_params(), slots), outputs, stores)
 }
 
-/// One part of a kernel: a private `#[inline(never)]` function reading `inputs` (name, length) and `p`
-/// (`params` long: the parameters, then any station numbers), writing `outputs`.
+/// The argument through which a station function reads its station's numbers (a row of the family's table,
+/// passed by reference: `Param(n_params + j)` is `s[j]`).
+pub(super) const STATION_NUMBERS: &str = "s";
+
+/// One part of a kernel: a private `#[inline(never)]` function reading `inputs` (name, length), the parameters
+/// `p` and, when `numbers` is not 0, that many station numbers [`STATION_NUMBERS`], writing `outputs`.
 fn emit_part(
     g: &Graph,
     name: &str,
     doc: String,
     inputs: (&str, usize),
-    params: usize,
+    (params, numbers): (usize, usize),
     outputs: Vec<OutputArray>,
     stores: Vec<Store>,
 ) -> EmittedFunction {
@@ -380,6 +384,7 @@ fn emit_part(
             doc: Some(doc),
             inputs: (inputs.0.into(), inputs.1),
             params: ("p".into(), params),
+            numbers: (numbers > 0).then(|| (STATION_NUMBERS.into(), numbers)),
             outputs,
             stores,
         },
@@ -416,13 +421,13 @@ fn emit_station_points(
     let listed: Vec<String> =
         pts.iter().map(|p| format!("(layer {}, t {}, s {}, {:?})", p.layer, p.t, p.s, p.part)).collect();
     let doc = format!(
-        "Thickness moments of {} quadrature points of a station: {}. Run once per station: `p` is the parameters \
-         followed by the station's numbers.",
+        "Thickness moments of {} quadrature points of a station: {}. Run once per station: `s` is the station's \
+         numbers.",
         pts.len(),
         listed.join(", ")
     );
     let outputs = vec![OutputArray { name: "m".into(), len: layout.len() }];
-    emit_part(&g, name, doc, ("e", n), spec.n_params() + numbers.values.len(), outputs, stores)
+    emit_part(&g, name, doc, ("e", n), (spec.n_params(), numbers.values.len()), outputs, stores)
 }
 
 /// A split station, second part: one function contracting the moments `m` with the gradients for the rows
@@ -474,7 +479,7 @@ fn emit_station_rows(
     );
     let outputs =
         vec![OutputArray { name: "q".into(), len: n }, OutputArray { name: "k".into(), len: n * (n + 1) / 2 }];
-    emit_part(&g, name, doc, ("m", layout.len()), spec.n_params() + numbers.values.len(), outputs, stores)
+    emit_part(&g, name, doc, ("m", layout.len()), (spec.n_params(), numbers.values.len()), outputs, stores)
 }
 
 #[cfg(test)]

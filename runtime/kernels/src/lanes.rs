@@ -227,7 +227,8 @@ mod x86 {
         }
     }
 
-    /// Broadcasts a station's numbers into the lanes after the parameters.
+    /// Broadcasts a station's numbers into the lanes after the parameters (the whole-station parts read them
+    /// there).
     #[inline(always)]
     pub fn splat_into(dst: &mut [X4], row: &[f64]) {
         for (d, &v) in dst.iter_mut().zip(row) {
