@@ -6,8 +6,8 @@
 //! their code outgrew the instruction cache (measured: Beam2D12 L3, BE24, C0 columns at ~4 GFLOP/s). A station
 //! function longer than [`STATION_FLOPS`] is split into parts that each run over all stations before the next,
 //! so only one part's code is hot at a time: chunks of whole layers (a C0 column's layers are elements of their
-//! own), or chunks of layers adding into the station's thickness moments followed by blocks of rows of the
-//! contraction ([`PART_FLOPS`] each). Every function stays below [`MAX_LETS`] `let`s.
+//! own), or chunks of layers adding into the station's thickness moments ([`PART_FLOPS`] each) followed by
+//! blocks of rows of the contraction ([`ROW_FLOPS`] each). Every function stays below [`MAX_LETS`] `let`s.
 
 use super::column::{add_region, region_coordinates, regions};
 use super::continuum::{LayerLaws, PointKernel, contract, layer_laws, packed_upper};
@@ -26,6 +26,13 @@ pub(super) const STATION_FLOPS: u64 = 5000;
 /// into the station's moments, then blocks of rows of the contraction. Plate48 L1 force + Jacobian: 72 µs as
 /// one station function, 22 µs in parts of ≤ 5000 flops, 17 µs of ≤ 2500 (single runs on a shared machine).
 pub(super) const PART_FLOPS: u64 = 2500;
+
+/// Flops of each block of rows of a split station's contraction: smaller than [`PART_FLOPS`] because what
+/// bounds a block is not its code but the rows of K it loads and stores once per station and the products of
+/// the moments it keeps live across them. Plate48 L1 force + Jacobian (kernel table, the builds before and
+/// after alternating): 4 blocks of ≤ 2500 flops 37.5 µs scalar, 8.40 µs per element batched; 16 blocks (one
+/// shape each) 28.2 µs, 7.57 µs; the curved BE24 split station in 4 blocks 2% faster than in one.
+pub(super) const ROW_FLOPS: u64 = 500;
 
 /// `let`s from which one function crashes rustc under full debuginfo (a stack overflow in LLVM, see
 /// rust-lang/rust#93908): the flop budgets above keep every function well below it, and [`partition`]
@@ -269,7 +276,7 @@ fn jacobian_parts(
         .collect();
     let shapes = crate::element::formulation(spec.element).shapes();
     let all_rows = emit_station_rows(spec, &first[0], &format!("{prefix}station_rows_0"), &layout, 0..shapes);
-    let blocks = all_rows.ops.flops().div_ceil(PART_FLOPS).max(1) as usize;
+    let blocks = all_rows.ops.flops().div_ceil(ROW_FLOPS).max(1) as usize;
     for (b, range) in row_blocks(shapes, spec.dim(), layout.len(), blocks).into_iter().enumerate() {
         let name = format!("{prefix}station_rows_{b}");
         let function = emit_station_rows(spec, &first[0], &name, &layout, range.clone());
@@ -551,7 +558,7 @@ mod tests {
             (column(4, 2), vec![Call::Station; 2]),
             (
                 spec(Element::Beam3D24, Material::SvkAnisotropic, Integration::PoissonSplit, 3),
-                vec![Call::Moments, Call::Moments, Call::Moments, Call::Rows],
+                vec![Call::Moments, Call::Moments, Call::Moments, Call::Rows, Call::Rows, Call::Rows],
             ),
             (spec(Element::Plate48, Material::SvkIsotropic, Integration::Full, 1), vec![]),
             // F-bar: the full rule's stations and the centre station are two families of their own.
