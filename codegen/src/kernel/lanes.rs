@@ -118,25 +118,10 @@ fn retype(tokens: TokenStream) -> TokenStream {
 /// `p: &[f64; np], s: &[f64; ns]` become `p: &[f64; np + ns]`, and each read `let s_j: f64 = s[j];` reads
 /// `p[np + j]` (the reads are then inlined as any other). A part without station numbers is returned as it is.
 fn numbers_after_params(function: &TokenStream) -> TokenStream {
-    let mut np = None;
-    let mut signature_seen = false;
-    function
-        .clone()
-        .into_iter()
-        .map(|tt| match tt {
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && !signature_seen => {
-                signature_seen = true;
-                let (arguments, params) = merge_numbers_into_params(g.stream());
-                np = params;
-                Group::new(Delimiter::Parenthesis, arguments).into()
-            }
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && signature_seen => match np {
-                Some(np) => Group::new(Delimiter::Brace, read_numbers_from_params(g.stream(), np)).into(),
-                None => TokenTree::Group(g),
-            },
-            other => other,
-        })
-        .collect()
+    reads::rewrite_function(function, merge_numbers_into_params, |body, np| match *np {
+        Some(np) => read_numbers_from_params(body, np),
+        None => body,
+    })
 }
 
 /// The array length of an argument `name: &[f64; len]`.

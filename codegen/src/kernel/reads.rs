@@ -12,26 +12,47 @@ use std::collections::HashMap;
 
 /// `function` (an item `… fn name(args) { body }`) with its read-only inputs read where they are used.
 pub(super) fn inline_reads(function: &TokenStream) -> TokenStream {
-    let mut read_only = Vec::new();
-    let mut signature_seen = false;
-    function
-        .clone()
-        .into_iter()
-        .map(|tt| match tt {
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && !signature_seen => {
-                signature_seen = true;
-                read_only = read_only_arguments(&g.stream());
-                g.into()
+    rewrite_function(
+        function,
+        |arguments| {
+            let read_only = read_only_arguments(&arguments);
+            (arguments, read_only)
+        },
+        |body, read_only| {
+            let tokens: Vec<TokenTree> = body.into_iter().collect();
+            let statements: Vec<&[TokenTree]> = tokens.split_inclusive(|tt| is_punct(tt, ';')).collect();
+            inline_statements(&statements, read_only).into_iter().flatten().collect()
+        },
+    )
+}
+
+/// `function` (an item `… fn name(args) { body }`) with its argument list rewritten by `signature`, which also
+/// returns what `body` needs to know of it, and its body rewritten by `body`; every other token as it is.
+pub(super) fn rewrite_function<S>(
+    function: &TokenStream,
+    signature: impl FnOnce(TokenStream) -> (TokenStream, S),
+    body: impl FnOnce(TokenStream, &S) -> TokenStream,
+) -> TokenStream {
+    let (mut signature, mut body) = (Some(signature), Some(body));
+    let mut seen: Option<S> = None;
+    let mut out = Vec::new();
+    for tt in function.clone() {
+        match tt {
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && seen.is_none() => {
+                let rewrite = signature.take().expect("one argument list");
+                let (arguments, state) = rewrite(g.stream());
+                seen = Some(state);
+                out.push(Group::new(Delimiter::Parenthesis, arguments).into());
             }
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && signature_seen => {
-                let tokens: Vec<TokenTree> = g.stream().into_iter().collect();
-                let statements: Vec<&[TokenTree]> = tokens.split_inclusive(|tt| is_punct(tt, ';')).collect();
-                let body: TokenStream = inline_statements(&statements, &read_only).into_iter().flatten().collect();
-                Group::new(Delimiter::Brace, body).into()
+            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && seen.is_some() && body.is_some() => {
+                let rewrite = body.take().expect("one body");
+                let state = seen.as_ref().expect("the signature comes first");
+                out.push(Group::new(Delimiter::Brace, rewrite(g.stream(), state)).into());
             }
-            other => other,
-        })
-        .collect()
+            other => out.push(other),
+        }
+    }
+    out.into_iter().collect()
 }
 
 /// `statements` without the `let`s that copy an element of a `read_only` array, each use of such a copy
