@@ -33,26 +33,25 @@ pub(super) fn rewrite_function<S>(
     signature: impl FnOnce(TokenStream) -> (TokenStream, S),
     body: impl FnOnce(TokenStream, &S) -> TokenStream,
 ) -> TokenStream {
-    let (mut signature, mut body) = (Some(signature), Some(body));
-    let mut seen: Option<S> = None;
-    let mut out = Vec::new();
-    for tt in function.clone() {
-        match tt {
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis && seen.is_none() => {
-                let rewrite = signature.take().expect("one argument list");
-                let (arguments, state) = rewrite(g.stream());
-                seen = Some(state);
-                out.push(Group::new(Delimiter::Parenthesis, arguments).into());
-            }
-            TokenTree::Group(g) if g.delimiter() == Delimiter::Brace && seen.is_some() && body.is_some() => {
-                let rewrite = body.take().expect("one body");
-                let state = seen.as_ref().expect("the signature comes first");
-                out.push(Group::new(Delimiter::Brace, rewrite(g.stream(), state)).into());
-            }
-            other => out.push(other),
-        }
+    let mut tokens: Vec<TokenTree> = function.clone().into_iter().collect();
+    let group = |tt: &TokenTree, d: Delimiter| matches!(tt, TokenTree::Group(g) if g.delimiter() == d);
+    // The argument list is the item's first parenthesised group (attributes are bracketed), the body the first
+    // brace after it.
+    let Some(at) = tokens.iter().position(|tt| group(tt, Delimiter::Parenthesis)) else { return function.clone() };
+    let (arguments, state) = signature(group_stream(&tokens[at]));
+    tokens[at] = Group::new(Delimiter::Parenthesis, arguments).into();
+    if let Some(b) = tokens[at..].iter().position(|tt| group(tt, Delimiter::Brace)) {
+        tokens[at + b] = Group::new(Delimiter::Brace, body(group_stream(&tokens[at + b]), &state)).into();
     }
-    out.into_iter().collect()
+    tokens.into_iter().collect()
+}
+
+/// The tokens inside a group (none for any other token).
+fn group_stream(tt: &TokenTree) -> TokenStream {
+    match tt {
+        TokenTree::Group(g) => g.stream(),
+        _ => TokenStream::new(),
+    }
 }
 
 /// `statements` without the `let`s that copy an element of a `read_only` array, each use of such a copy
